@@ -1,0 +1,11 @@
+# engine/io: recordings (ROS bag v2.0, rosbag2) and point-cloud files.
+# Each part is its own target; traverse_io gathers them and adds file-kind detection.
+foreach(part messages bag cloud rosbag2)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+
+traverse_engine_module(traverse_io
+  SOURCES FileKind.cpp
+  DEPS traverse_core traverse_messages traverse_bag traverse_cloudio traverse_rosbag2)

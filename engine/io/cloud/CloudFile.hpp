@@ -1,0 +1,57 @@
+#pragma once
+// Point-cloud files: PLY (ascii, binary little/big endian), PCD (ascii, binary,
+// binary_compressed), LAS 1.2-1.4 uncompressed, XYZ/CSV text. The format is chosen from the
+// file's content when reading and from its extension when writing.
+//
+// Streaming: streamCloudFile() hands out chunks of at most `chunkPoints` points, so a 30 M
+// point file is read in bounded memory; readCloudFile() fills one cloud, reserving once from
+// the header's count, so it needs about the cloud's own size (not twice).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/PointCloud.hpp"
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+
+namespace traverse {
+
+enum class CloudFormat { Ply, Pcd, Las, Xyz, Unknown };
+
+struct CloudFileInfo {
+  std::string path;
+  CloudFormat format = CloudFormat::Unknown;
+  std::string formatDetail;        // "PLY binary_little_endian 1.0", "LAS 1.4 point format 6"
+  std::size_t pointCount = 0;      // from the header; for text formats, counted
+  std::uint32_t fields = 0;        // CloudField bits the file provides
+  std::vector<std::string> fileFields;  // the file's own field names, in order
+  Bounds bounds;                   // from the header when it has one (LAS), else scanned
+  std::uint64_t fileSize = 0;      // [bytes]
+};
+
+struct CloudWriteOptions {
+  bool binary = true;               // PLY/PCD: binary (default) or ascii
+  double lasScale = 0.001;          // LAS: coordinate resolution [m]
+  int lasVersionMinor = 4;          // LAS: 2 (1.2, point format 3) or 4 (1.4, point format 7)
+};
+
+CloudFormat cloudFormatFromExtension(const std::string& path);
+const char* cloudFormatName(CloudFormat format);
+
+Result<CloudFileInfo> probeCloudFile(const std::string& path);
+Result<PointCloud> readCloudFile(const std::string& path, const Progress& progress = Progress::none());
+Status streamCloudFile(const std::string& path, const CloudChunkSink& sink,
+                       std::size_t chunkPoints = 1 << 20,
+                       const Progress& progress = Progress::none());
+Status writeCloudFile(const std::string& path, const PointCloud& cloud,
+                      const CloudWriteOptions& options = {},
+                      const Progress& progress = Progress::none());
+// Streams IN to OUT (any supported pair) without holding the whole cloud.
+Status convertCloudFile(const std::string& in, const std::string& out,
+                        const CloudWriteOptions& options = {},
+                        const Progress& progress = Progress::none());
+
+// The `traverse info` text for a cloud file.
+Result<std::string> describeCloudFile(const std::string& path);
+
+}  // namespace traverse

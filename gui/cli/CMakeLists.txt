@@ -1,0 +1,11 @@
+# The headless command line. Qt-free: it links only the engine.
+add_library(traverse_cli STATIC
+  Args.cpp
+  BagCommand.cpp
+  Cli.cpp
+  ConvertCommand.cpp
+  InfoCommand.cpp)
+target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
+target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors)
+target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
+traverse_warnings(traverse_cli)

@@ -1,0 +1,41 @@
+#pragma once
+// One `traverse` subcommand: its name, a one-line summary for `traverse --help`, the full
+// help text for `traverse NAME --help`, its flags, and the function that runs it.
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "cli/Args.hpp"
+#include "core/Progress.hpp"
+
+namespace traverse::cli {
+
+struct Context {
+  std::ostream& out;   // the result summary
+  std::ostream& err;   // progress, warnings and the one-line error
+  const Progress& progress;
+};
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::string help;  // usage line first, then the flags
+  FlagSpec flags;
+  std::function<int(const Args&, Context&)> run;  // returns the exit code
+};
+
+// Exit codes shared by every subcommand.
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;  // the work failed: bad, damaged or unsupported input
+constexpr int kExitUsage = 2;   // wrong flags or arguments
+
+// Prints "traverse NAME: MESSAGE" and returns `code`.
+int fail(Context& ctx, const std::string& command, const std::string& message,
+         int code = kExitFailed);
+
+std::vector<Command> infoCommands();
+std::vector<Command> bagCommands();
+std::vector<Command> convertCommands();
+
+}  // namespace traverse::cli

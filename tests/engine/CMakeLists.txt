@@ -1,0 +1,6 @@
+add_subdirectory(core)
+foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
