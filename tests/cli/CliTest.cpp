@@ -1,0 +1,151 @@
+// The `traverse` command line, run in-process as a user would call it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "TestData.hpp"
+#include "cli/Cli.hpp"
+
+namespace traverse {
+namespace {
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+Run traverseCli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = cli::run(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string shell(const std::string& cmd) {
+  std::string result;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return result;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) result.append(buf.data(), n);
+  pclose(p);
+  return result;
+}
+
+// "/topic   123 msgs : type" lines of a rosbag-info text, as topic -> count.
+std::map<std::string, long> topicCounts(const std::string& info) {
+  std::map<std::string, long> counts;
+  const std::regex line(R"((/\S+)\s+(\d+) msgs? +: )");
+  for (std::sregex_iterator it(info.begin(), info.end(), line), end; it != end; ++it) {
+    counts[(*it)[1]] += std::stol((*it)[2]);
+  }
+  return counts;
+}
+
+TEST(Cli, HelpListsEveryCommandAndEachCommandHasHelp) {
+  const Run r = traverseCli({"--help"});
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"info", "bag", "convert"}) {
+    EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
+    const Run h = traverseCli({cmd, "--help"});
+    EXPECT_EQ(h.code, 0);
+    EXPECT_EQ(h.out.rfind("Usage: traverse ", 0), 0u) << h.out;
+  }
+}
+
+TEST(Cli, UsageErrorsExitWithTwoAndOneLine) {
+  Run r = traverseCli({"frobnicate"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = traverseCli({"convert", "--no-such-flag", "a.ply", "b.ply"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--no-such-flag"), std::string::npos);
+  r = traverseCli({"info"});
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, InfoOnAMissingOrForeignFileFailsWithOneSentence) {
+  Run r = traverseCli({"info", "/nonexistent/recording.bag"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  const std::string junk = test::scratchDir() + "/notes.bin";
+  std::ofstream(junk) << "\x01\x02 this is not a survey";
+  r = traverseCli({"info", junk});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is not a bag, pcap or point-cloud file"), std::string::npos) << r.err;
+}
+
+TEST(Cli, InfoOnRealBagsCountsLikePythonRosbag) {
+  for (const char* name : {"turtlesim_uncompressed_rosbagjs.bag", "turtlesim_lz4_rosbagjs.bag",
+                           "psenscan_laserscan_pilz.bag", "imu_stationary_serpent.bag"}) {
+    const std::string path = test::realData(std::string("rosbag/") + name);
+    const Run r = traverseCli({"info", path});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string theirs =
+        shell("TZ=UTC /usr/bin/python3 -c 'import rosbag,sys; print(rosbag.Bag(sys.argv[1]))' " +
+              path + " 2>/dev/null");
+    ASSERT_FALSE(theirs.empty()) << "python3-rosbag is not installed";
+    const auto ours = topicCounts(r.out);
+    EXPECT_FALSE(ours.empty()) << r.out;
+    EXPECT_EQ(ours, topicCounts(theirs)) << "ours:\n" << r.out << "\nrosbag:\n" << theirs;
+    EXPECT_NE(r.out.find("version:     2.0"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, InfoOnPcapAndCloudFiles) {
+  Run r = traverseCli({"info", test::realData("velodyne/vlp16_gps_mrpt.pcap")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("293"), std::string::npos) << r.out;  // data packets
+  r = traverseCli({"info", test::realData("pointcloud/las/simple.las")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1065"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ConvertStreamsBetweenFormatsAndKeepsTheCount) {
+  const std::string dir = test::scratchDir();
+  Run r = traverseCli({"convert", test::realData("pointcloud/las/vegetation_1_3.las"),
+                       dir + "/veg.ply"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 10683 points"), std::string::npos) << r.out;
+  r = traverseCli({"convert", dir + "/veg.ply", dir + "/veg.pcd", "--ascii"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = traverseCli({"info", dir + "/veg.pcd"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("10683"), std::string::npos) << r.out;
+  r = traverseCli({"convert", test::realData("pointcloud/las/simple.laz"), dir + "/x.ply"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("LAZ"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.ply"));
+}
+
+TEST(Cli, ReindexRepairsATruncatedRecording) {
+  const std::string dir = test::scratchDir();
+  const std::string src = test::realData("rosbag/psenscan_laserscan_pilz.bag");
+  const auto size = std::filesystem::file_size(src);
+  {  // the recorder was killed: the tail (index and part of the last chunk) is gone
+    std::ifstream in(src, std::ios::binary);
+    std::vector<char> bytes(size * 3 / 4);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(dir + "/cut.bag", std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  Run r = traverseCli({"info", dir + "/cut.bag"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  r = traverseCli({"bag", "reindex", dir + "/cut.bag", "--out", dir + "/fixed.bag"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string theirs =
+      shell("TZ=UTC /usr/bin/python3 -c 'import rosbag,sys; print(rosbag.Bag(sys.argv[1]))' " +
+            dir + "/fixed.bag 2>&1");
+  const auto counts = topicCounts(theirs);
+  ASSERT_TRUE(counts.count("/laser_scanner/scan")) << theirs;
+  EXPECT_GT(counts.at("/laser_scanner/scan"), 300);
+  EXPECT_LT(counts.at("/laser_scanner/scan"), 522);
+}
+
+}  // namespace
+}  // namespace traverse
