@@ -1,0 +1,22 @@
+# gui/window: the Qt 5.15 / VTK 9.1 main window (`traverse` with no subcommand).
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Concurrent)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel GUISupportQt RenderingCore RenderingOpenGL2 InteractionStyle)
+
+add_library(traverse_window STATIC
+  CloudLoader.cpp
+  CloudView.cpp
+  ColourRange.cpp
+  LayersDock.cpp
+  MainWindow.cpp
+  Window.cpp
+  window.qrc)
+set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
+# Includes are rooted at gui/ ("window/Window.hpp") like the engine's are at engine/.
+target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(traverse_window
+  PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag
+  PRIVATE Qt5::Concurrent ${VTK_LIBRARIES})
+target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
+traverse_warnings(traverse_window)
+vtk_module_autoinit(TARGETS traverse_window MODULES ${VTK_LIBRARIES})

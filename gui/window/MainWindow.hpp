@@ -1,0 +1,63 @@
+#pragma once
+// The Traverse main window: a 3-D CloudView in the centre, the Layers dock on the left, a
+// status bar with the point count and the last file, and the File / View / Help menus.
+// Files arrive through File > Open, drag-and-drop or openFiles(); CloudLoader reads them off
+// the UI thread. Threading: UI thread only.
+#include <QMainWindow>
+#include <QStringList>
+
+class QAction;
+class QActionGroup;
+class QLabel;
+
+namespace traverse::gui {
+
+class CloudLoader;
+class CloudView;
+class LayersDock;
+struct LoadedFile;
+enum class ColourMode;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+
+  void openFiles(const QStringList& paths);  // queued; returns at once
+
+  CloudView* view() const { return view_; }
+  LayersDock* layers() const { return layers_; }
+  CloudLoader* loader() const { return loader_; }
+  QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
+  QString fileText() const;        // the last file opened, e.g. "simple.las"
+  QAction* colourAction(ColourMode mode) const;
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void createFileMenu();
+  void createViewMenu();
+  void createHelpMenu();
+  QAction* addColourAction(QMenu* menu, const QString& text, ColourMode mode);
+  void showOpenDialog();
+  void showAbout();
+  void onLoaded(const LoadedFile& file);
+  void onLayerVisibility(int layerId, bool visible);
+  void updateStatus();
+  void updateColourActions();
+
+  CloudView* view_;
+  LayersDock* layers_;
+  CloudLoader* loader_;
+  QLabel* fileLabel_;
+  QLabel* countLabel_;
+  QActionGroup* colourGroup_ = nullptr;
+  QAction* heightAction_ = nullptr;
+  QAction* intensityAction_ = nullptr;
+  QAction* ringAction_ = nullptr;
+};
+
+}  // namespace traverse::gui
