@@ -1,0 +1,47 @@
+# tests/gui: the window end to end under a virtual X server (Xvfb + Mesa llvmpipe renders
+# VTK's OpenGL 3.2 core context; Qt's "offscreen" platform has no GL for VTK).
+if(NOT TARGET traverse_window)
+  return()
+endif()
+find_package(Qt5 5.15 REQUIRED COMPONENTS Gui Test)
+find_program(XVFB_RUN xvfb-run)
+
+add_executable(gui_tests
+  WindowTest.cpp
+  BagFixture.cpp
+  ImageChecks.cpp
+  RoomScan.cpp)
+set_target_properties(gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(gui_tests PRIVATE traverse_window traverse_bag traverse_messages Qt5::Test)
+target_include_directories(gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gui_tests PRIVATE
+  TRAVERSE_SHARED_DATA_DEFAULT="${TRAVERSE_SHARED_DATA}"
+  TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")
+traverse_warnings(gui_tests)
+
+if(XVFB_RUN)
+  set(gui_display ${XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+else()
+  message(STATUS "xvfb-run not found: the GUI tests need a running X display")
+  set(gui_display)
+endif()
+add_test(NAME gui.window COMMAND ${gui_display} $<TARGET_FILE:gui_tests>)
+set_tests_properties(gui.window PROPERTIES
+  LABELS gui
+  TIMEOUT 300
+  ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=xcb")
+
+# `traverse simple.las` starts and shows the cloud: a screen grabber watches the X screen.
+add_executable(gui_screen_grab ScreenGrab.cpp ImageChecks.cpp)
+target_link_libraries(gui_screen_grab PRIVATE Qt5::Gui Qt5::Test)
+target_compile_definitions(gui_screen_grab PRIVATE
+  TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")
+traverse_warnings(gui_screen_grab)
+add_dependencies(gui_tests gui_screen_grab)
+if(XVFB_RUN AND TARGET traverse)
+  add_test(NAME gui.startup COMMAND ${gui_display} sh ${CMAKE_CURRENT_SOURCE_DIR}/startup.sh
+    $<TARGET_FILE:traverse> $<TARGET_FILE:gui_screen_grab>
+    ${TRAVERSE_SHARED_DATA}/pointcloud/las/simple.las traverse_simple_las_screen)
+  set_tests_properties(gui.startup PROPERTIES LABELS gui TIMEOUT 120
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+endif()

@@ -1,0 +1,240 @@
+// The Traverse window end to end: real files go through the same CloudLoader path the File >
+// Open menu uses, are rendered by VTK (under Xvfb with Mesa), and the tests look at the
+// pixels. Screenshots land in tests/gui/artifacts/ of the build folder.
+#include <QAction>
+#include <QApplication>
+#include <QDropEvent>
+#include <QFile>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTreeWidget>
+#include <QUrl>
+#include <memory>
+
+#include "BagFixture.hpp"
+#include "ImageChecks.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "window/CloudLoader.hpp"
+#include "window/CloudView.hpp"
+#include "window/LayersDock.hpp"
+#include "window/MainWindow.hpp"
+#include "window/Window.hpp"
+
+namespace traverse::gui::test {
+namespace {
+
+QString realData(const QString& relative) {
+  const QByteArray env = qgetenv("TRAVERSE_SHARED_DATA");
+  const QString root = env.isEmpty() ? QStringLiteral(TRAVERSE_SHARED_DATA_DEFAULT)
+                                     : QString::fromLocal8Bit(env);
+  return root + QLatin1Char('/') + relative;
+}
+
+QString simpleLas() { return realData(QStringLiteral("pointcloud/las/simple.las")); }
+
+}  // namespace
+
+class WindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init();
+  void cleanup();
+  void opensRealLasWithEveryPoint();
+  void rendersTheCloud();
+  void intensityColouringChangesTheImage();
+  void layerCheckBoxHidesTheCloud();
+  void viewDirectionsKeepTheCloudInView();
+  void droppedFileOpens();
+  void brokenFileShowsTheEngineMessage();
+  void bagCloudsBecomeLayers();
+  void bagBeyondTheLimitSaysSo();
+
+ private:
+  bool openAndWait(const QStringList& paths);
+  QImage grabView() { return window_->view()->grabImage(); }
+
+  std::unique_ptr<MainWindow> window_;
+  QTemporaryDir scratch_;
+};
+
+void WindowTest::init() {
+  QVERIFY(scratch_.isValid());
+  window_ = std::make_unique<MainWindow>();
+  window_->resize(1280, 800);
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+}
+
+void WindowTest::cleanup() {
+  for (QWidget* widget : QApplication::topLevelWidgets()) {
+    if (qobject_cast<QMessageBox*>(widget) != nullptr) widget->close();
+  }
+  window_.reset();
+}
+
+bool WindowTest::openAndWait(const QStringList& paths) {
+  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
+  window_->openFiles(paths);
+  if (!idle.wait(60000)) return false;
+  QTest::qWait(50);  // let the view repaint
+  return true;
+}
+
+void WindowTest::opensRealLasWithEveryPoint() {
+  const auto info = probeCloudFile(simpleLas().toStdString());
+  QVERIFY2(info.ok(), info.ok() ? "" : info.error().message.c_str());
+  QVERIFY(info->pointCount > 0);
+  QVERIFY(openAndWait({simpleLas()}));
+  QCOMPARE(window_->view()->layerCount(), std::size_t{1});
+  QCOMPARE(window_->view()->layerPointCount(0), info->pointCount);
+  QCOMPARE(window_->view()->renderedPointCount(), info->pointCount);
+  QCOMPARE(window_->fileText(), QStringLiteral("simple.las"));
+  QVERIFY(window_->pointCountText().startsWith(QLocale().toString(qulonglong(info->pointCount))));
+  QTreeWidget* tree = window_->layers()->tree();
+  QCOMPARE(tree->topLevelItemCount(), 1);
+  QCOMPARE(tree->topLevelItem(0)->text(0), QStringLiteral("simple.las"));
+  QCOMPARE(tree->topLevelItem(0)->checkState(0), Qt::Checked);
+}
+
+void WindowTest::rendersTheCloud() {
+  QVERIFY(openAndWait({simpleLas()}));
+  const QImage image = grabView();
+  QVERIFY(!image.isNull());
+  const double drawn = nonBackgroundFraction(image, CloudView::backgroundColour());
+  qInfo("simple.las covers %.1f %% of the view", 100.0 * drawn);
+  QVERIFY2(drawn > 0.01, "the view is (nearly) blank");
+  QVERIFY(!saveArtifact(image, QStringLiteral("simple_las_view_height")).isEmpty());
+  QVERIFY(!saveArtifact(window_->grab().toImage(), QStringLiteral("simple_las_window")).isEmpty());
+}
+
+void WindowTest::intensityColouringChangesTheImage() {
+  QVERIFY(openAndWait({simpleLas()}));
+  const QImage byHeight = grabView();
+  QAction* intensity = window_->colourAction(ColourMode::Intensity);
+  QVERIFY(intensity->isEnabled());  // simple.las carries intensity
+  intensity->trigger();
+  QCOMPARE(window_->view()->colourMode(), ColourMode::Intensity);
+  const QImage byIntensity = grabView();
+  const double changed = differingFraction(byHeight, byIntensity);
+  qInfo("intensity colouring changed %.1f %% of the pixels", 100.0 * changed);
+  QVERIFY(changed > 0.005);
+  QVERIFY(nonBackgroundFraction(byIntensity, CloudView::backgroundColour()) > 0.01);
+  saveArtifact(byIntensity, QStringLiteral("simple_las_view_intensity"));
+  window_->colourAction(ColourMode::Height)->trigger();
+  QVERIFY(differingFraction(byHeight, grabView()) < 0.001);  // and back
+}
+
+void WindowTest::layerCheckBoxHidesTheCloud() {
+  QVERIFY(openAndWait({simpleLas()}));
+  QTreeWidgetItem* item = window_->layers()->tree()->topLevelItem(0);
+  item->setCheckState(0, Qt::Unchecked);
+  QCOMPARE(window_->view()->renderedPointCount(), std::size_t{0});
+  QVERIFY(window_->pointCountText().startsWith(QLatin1Char('0')));
+  QVERIFY(nonBackgroundFraction(grabView(), CloudView::backgroundColour()) < 0.001);
+  item->setCheckState(0, Qt::Checked);
+  QVERIFY(nonBackgroundFraction(grabView(), CloudView::backgroundColour()) > 0.01);
+}
+
+void WindowTest::viewDirectionsKeepTheCloudInView() {
+  QVERIFY(openAndWait({simpleLas()}));
+  const QImage top = grabView();
+  for (auto direction : {ViewDirection::Front, ViewDirection::Side, ViewDirection::Iso}) {
+    window_->view()->setViewDirection(direction);
+    const QImage image = grabView();
+    QVERIFY(nonBackgroundFraction(image, CloudView::backgroundColour()) > 0.005);
+    QVERIFY(differingFraction(top, image) > 0.005);
+  }
+  saveArtifact(grabView(), QStringLiteral("simple_las_view_iso"));
+}
+
+void WindowTest::droppedFileOpens() {
+  QMimeData mime;
+  mime.setUrls({QUrl::fromLocalFile(simpleLas())});
+  QDragEnterEvent enter(QPoint(600, 400), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(window_.get(), &enter);
+  QVERIFY(enter.isAccepted());
+  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
+  QDropEvent drop(QPointF(600, 400), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(window_.get(), &drop);
+  QVERIFY(idle.wait(60000));
+  QCOMPARE(window_->view()->layerCount(), std::size_t{1});
+  QCOMPARE(window_->fileText(), QStringLiteral("simple.las"));
+}
+
+void WindowTest::brokenFileShowsTheEngineMessage() {
+  // A LAS header cut short after the signature: what a failed download leaves.
+  const QString path = scratch_.filePath(QStringLiteral("broken.las"));
+  QFile original(simpleLas());
+  QVERIFY(original.open(QIODevice::ReadOnly));
+  QFile broken(path);
+  QVERIFY(broken.open(QIODevice::WriteOnly));
+  broken.write(original.read(60));
+  broken.close();
+  QSignalSpy failed(window_->loader(), &CloudLoader::failed);
+  QVERIFY(openAndWait({path}));
+  QCOMPARE(failed.count(), 1);
+  const QString message = failed.at(0).at(1).toString();
+  QVERIFY2(message.contains(QStringLiteral("broken.las")), qPrintable(message));
+  QMessageBox* box = nullptr;
+  for (QWidget* widget : QApplication::topLevelWidgets()) {
+    if (auto* b = qobject_cast<QMessageBox*>(widget); b != nullptr && b->isVisible()) box = b;
+  }
+  QVERIFY(box != nullptr);
+  QCOMPARE(box->text(), message);
+  QCOMPARE(window_->view()->layerCount(), std::size_t{0});
+}
+
+void WindowTest::bagCloudsBecomeLayers() {
+  const QString path = scratch_.filePath(QStringLiteral("room.bag"));
+  const auto written = writeScanBag(path.toStdString(), 3);
+  QVERIFY2(written.ok(), written.ok() ? "" : written.error().message.c_str());
+  std::size_t total = 0;
+  for (const PointCloud& cloud : *written) total += cloud.size();
+  QVERIFY(openAndWait({path}));
+  QCOMPARE(window_->view()->layerCount(), written->size());
+  QCOMPARE(window_->view()->renderedPointCount(), total);
+  QTreeWidgetItem* file = window_->layers()->tree()->topLevelItem(0);
+  QCOMPARE(file->text(0), QStringLiteral("room.bag"));
+  QCOMPARE(file->childCount(), 3);
+  QVERIFY(file->child(0)->text(0).contains(QStringLiteral("/velodyne_points")));
+  QVERIFY(file->child(0)->toolTip(0).contains(QStringLiteral("no trajectory")));
+  const QImage byHeight = grabView();
+  QVERIFY(nonBackgroundFraction(byHeight, CloudView::backgroundColour()) > 0.01);
+  QAction* ring = window_->colourAction(ColourMode::Ring);
+  QVERIFY(ring->isVisible());  // the sweeps carry ring
+  ring->trigger();
+  QVERIFY(differingFraction(byHeight, grabView()) > 0.005);
+  file->child(1)->setCheckState(0, Qt::Unchecked);
+  QCOMPARE(window_->view()->renderedPointCount(), total - (*written)[1].size());
+  QCOMPARE(file->checkState(0), Qt::PartiallyChecked);
+  window_->view()->setViewDirection(ViewDirection::Iso);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("room_bag_window_ring"));
+}
+
+void WindowTest::bagBeyondTheLimitSaysSo() {
+  const QString path = scratch_.filePath(QStringLiteral("long.bag"));
+  const auto written = writeScanBag(path.toStdString(), 4);
+  QVERIFY2(written.ok(), written.ok() ? "" : written.error().message.c_str());
+  window_->loader()->setMaxBagClouds(3);
+  QVERIFY(openAndWait({path}));
+  QCOMPARE(window_->view()->layerCount(), std::size_t{3});
+  QCOMPARE(window_->layers()->tree()->topLevelItem(0)->childCount(), 3);
+  const QString note = window_->statusBar()->currentMessage();
+  QVERIFY2(note.contains(QStringLiteral("first 3")), qPrintable(note));
+}
+
+}  // namespace traverse::gui::test
+
+int main(int argc, char** argv) {
+  traverse::gui::useVtkSurfaceFormat();
+  QApplication app(argc, argv);
+  traverse::gui::test::WindowTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "WindowTest.moc"
