@@ -1,0 +1,8 @@
+add_library(traverse_cloud_testutil STATIC CloudTestUtil.cpp)
+target_link_libraries(traverse_cloud_testutil PUBLIC traverse_core traverse_testsupport)
+target_include_directories(traverse_cloud_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+traverse_add_test(cloudio_tests
+  SOURCES CloudRealFilesTest.cpp
+  LIBS traverse_cloudio traverse_cloud_testutil
+  LABELS unit)
