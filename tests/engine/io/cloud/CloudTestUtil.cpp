@@ -16,8 +16,8 @@ PointCloud makeRoomCloud(std::size_t n, const Eigen::Vector3d& origin, std::uint
   PointCloud c;
   c.origin = origin;
   c.scalarName = "distance";
+  c.positions.resize(n);
   c.setFields(kIntensity | kRing | kTime | kPoseId | kLabel | kPlaneId | kScalar | kColor);
-  c.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const int wall = static_cast<int>(rng() % 6);
     float x = 12.0f * u(rng), y = 8.0f * u(rng), z = 3.0f * u(rng);
