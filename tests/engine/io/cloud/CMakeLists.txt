@@ -3,6 +3,6 @@ target_link_libraries(traverse_cloud_testutil PUBLIC traverse_core traverse_test
 target_include_directories(traverse_cloud_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 traverse_add_test(cloudio_tests
-  SOURCES CloudRealFilesTest.cpp CloudRoundTripTest.cpp
+  SOURCES CloudRealFilesTest.cpp CloudRoundTripTest.cpp CloudBadInputTest.cpp
   LIBS traverse_cloudio traverse_cloud_testutil
   LABELS unit)

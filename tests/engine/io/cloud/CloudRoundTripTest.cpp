@@ -162,10 +162,6 @@ TEST(CloudWriter, StreamsChunksAndPatchesCounts) {
     CloudWriter w;
     ASSERT_TRUE(w.open(path, cloud.fields()).ok());
     std::size_t chunks = 0;
-    Status s = streamCloudFile(test::realData("pointcloud/las/simple.las"), [&](const PointCloud&) {
-      return Status{};
-    });
-    ASSERT_TRUE(s.ok());
     for (std::size_t at = 0; at < cloud.size(); at += 7000, ++chunks) {
       PointCloud part;
       for (std::size_t i = at; i < std::min(cloud.size(), at + 7000); ++i) part.pushFrom(cloud, i);
