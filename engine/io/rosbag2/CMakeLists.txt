@@ -1,0 +1,10 @@
+# engine/io/rosbag2: ROS 2 bags (sqlite3 storage) and CDR message decoding.
+find_package(SQLite3 REQUIRED)
+traverse_engine_module(traverse_rosbag2
+  SOURCES
+    CdrReader.cpp
+    CdrMessages.cpp
+    Rosbag2Reader.cpp
+    Rosbag2Info.cpp
+  DEPS traverse_core
+  PRIVATE_DEPS SQLite::SQLite3)

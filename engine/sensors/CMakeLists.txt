@@ -1,0 +1,10 @@
+# engine/sensors: Velodyne packet decoding, pcap capture files, calibration tables.
+traverse_engine_module(traverse_sensors
+  SOURCES
+    VelodyneCalibration.cpp
+    Vlp16Decoder.cpp
+    VelodynePosition.cpp
+    PcapReader.cpp
+    VelodynePcap.cpp
+    PcapInfo.cpp
+  DEPS traverse_core Eigen3::Eigen)
