@@ -94,6 +94,14 @@ void addScalars(vtkPointData* data, const PointCloud& cloud, double zShift) {
   }
 }
 
+// 2 px points for real scans; sparse clouds (a few thousand points, e.g. a thinned LAS tile)
+// get bigger points so they do not vanish in a full-screen view.
+float pointSizeFor(std::size_t points) {
+  if (points < 20000) return 4.0f;
+  if (points < 200000) return 3.0f;
+  return 2.0f;
+}
+
 }  // namespace
 
 struct CloudView::Impl {
@@ -153,7 +161,7 @@ int CloudView::addCloud(const PointCloud& cloud) {
   layer.actor = vtkSmartPointer<vtkActor>::New();
   layer.actor->SetMapper(layer.mapper);
   layer.actor->SetPosition(shift.x(), shift.y(), shift.z());
-  layer.actor->GetProperty()->SetPointSize(2);
+  layer.actor->GetProperty()->SetPointSize(pointSizeFor(cloud.size()));
   layer.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);  // when the field is absent
   impl_->renderer->AddActor(layer.actor);
   impl_->layers.push_back(layer);

@@ -5,7 +5,8 @@
 // cloud's own origin; the actor is placed at (cloud origin - scene origin), where the scene
 // origin is the origin of the first cloud added, so georeferenced clouds keep their precision.
 // Colouring maps height (world z), intensity or ring through one shared lookup table whose
-// range is the 2nd-98th percentile over the visible clouds. Threading: UI thread only.
+// range is the 2nd-98th percentile over the visible clouds. Points are 2 px (3-4 px for
+// sparse clouds under 200 k points). Threading: UI thread only.
 #include <QImage>
 #include <QWidget>
 #include <cstddef>

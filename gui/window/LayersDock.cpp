@@ -57,7 +57,7 @@ void LayersDock::addFile(const LoadedFile& file, const std::vector<int>& layerId
     }
   }
   tree_->addTopLevelItem(top);
-  top->setExpanded(false);
+  top->setExpanded(layerIds.size() <= 10);
 }
 
 void LayersDock::clear() { tree_->clear(); }

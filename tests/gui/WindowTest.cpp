@@ -107,9 +107,9 @@ void WindowTest::rendersTheCloud() {
   QVERIFY(!image.isNull());
   const double drawn = nonBackgroundFraction(image, CloudView::backgroundColour());
   qInfo("simple.las covers %.1f %% of the view", 100.0 * drawn);
-  QVERIFY2(drawn > 0.01, "the view is (nearly) blank");
   QVERIFY(!saveArtifact(image, QStringLiteral("simple_las_view_height")).isEmpty());
   QVERIFY(!saveArtifact(window_->grab().toImage(), QStringLiteral("simple_las_window")).isEmpty());
+  QVERIFY2(drawn > 0.01, "the view is (nearly) blank");
 }
 
 void WindowTest::intensityColouringChangesTheImage() {
