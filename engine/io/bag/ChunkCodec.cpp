@@ -124,7 +124,11 @@ Result<std::vector<std::uint8_t>> compressChunk(const std::string& compression,
     out.resize(n);
   } else if (compression == "lz4") {
     LZ4F_preferences_t prefs{};
-    prefs.frameInfo.blockSizeID = LZ4F_max4MB;
+    // roslz4's frame settings (1 MiB independent blocks, content checksum): its decoder
+    // accepts only what its encoder writes.
+    prefs.frameInfo.blockSizeID = LZ4F_max1MB;
+    prefs.frameInfo.blockMode = LZ4F_blockIndependent;
+    prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;
     out.resize(LZ4F_compressFrameBound(inSize, &prefs));
     const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), in, inSize, &prefs);
     if (LZ4F_isError(n)) return Error::io(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));

@@ -40,8 +40,8 @@ PointCloud roomSweep(std::mt19937& rng, int frame) {
   return c;
 }
 
-// 10 s of recording: clouds at 10 Hz, IMU at 100 Hz, images at 5 Hz, velodyne scans at 10 Hz.
-Session writeSession(const std::string& path, BagCompression compression) {
+// `seconds` of recording: clouds at 10 Hz, IMU at 100 Hz, images at 5 Hz, velodyne scans at 10 Hz.
+Session writeSession(const std::string& path, BagCompression compression, int seconds) {
   auto writer = BagWriter::open(path, {compression});
   EXPECT_TRUE(writer.ok());
   auto add = [&](const std::string& topic, const ros::TypeInfo& t) {
@@ -60,7 +60,7 @@ Session writeSession(const std::string& path, BagCompression compression) {
     s.messages.push_back({topics[id], t.toNsec(), std::move(bytes)});
   };
   const std::uint64_t t0 = 1700000000ull * 1000000000ull;
-  for (int tick = 0; tick < 1000; ++tick) {  // 10 ms ticks
+  for (int tick = 0; tick < seconds * 100; ++tick) {  // 10 ms ticks
     const msg::Time t = msg::Time::fromNsec(t0 + tick * 10'000'000ull);
     msg::Imu imu;
     imu.header = {static_cast<std::uint32_t>(tick), t, "imu"};
@@ -97,16 +97,18 @@ class BagRoundTrip : public ::testing::TestWithParam<BagCompression> {};
 
 TEST_P(BagRoundTrip, EveryMessageComesBackInOrder) {
   const std::string path = test::scratchDir() + "/session.bag";
-  const Session s = writeSession(path, GetParam());
+  // bz2 (level 9, as rosbag) compresses ~2 MB/s here, so its session is shorter.
+  const int seconds = GetParam() == BagCompression::Bz2 ? 2 : 10;
+  const Session s = writeSession(path, GetParam(), seconds);
   auto reader = BagReader::open(path);
   ASSERT_TRUE(reader.ok()) << reader.error().message;
   const BagInfo& info = reader->info();
   EXPECT_TRUE(info.indexed);
   EXPECT_TRUE(info.warnings.empty());
   EXPECT_EQ(info.messages, s.messages.size());
-  EXPECT_EQ(info.messages, 1000u + 100u + 100u + 50u);
-  // Chunks close at 768 KiB or 1 s: 10 s of ~7 MB/s gives many chunks.
-  EXPECT_GT(info.chunks, 50u);
+  EXPECT_EQ(info.messages, seconds * (100u + 10u + 10u + 5u));
+  // Chunks close at 768 KiB or 1 s: ~7 MB/s of traffic gives ~9 chunks per second.
+  EXPECT_GT(info.chunks, seconds * 5u);
   const auto back = test::readAll(*reader);
   ASSERT_EQ(back.size(), s.messages.size());
   EXPECT_TRUE(back == s.messages);
@@ -123,7 +125,7 @@ TEST_P(BagRoundTrip, EveryMessageComesBackInOrder) {
     ++clouds;
     return {};
   }).ok());
-  EXPECT_EQ(clouds, 100u);
+  EXPECT_EQ(clouds, seconds * 10u);
   if (GetParam() != BagCompression::None) {
     ASSERT_EQ(info.compression.size(), 1u);
     EXPECT_LT(info.compression[0].compressedBytes, info.compression[0].uncompressedBytes);
