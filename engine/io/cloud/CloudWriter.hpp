@@ -5,8 +5,8 @@
 // The file is written as `path.part` and renamed onto `path` by close(), so an error, a cancel
 // or a crash never leaves a half-written file under the final name (the .part is removed when
 // the writer is destroyed without a successful close). Headers are written from the first
-// chunk (its origin decides float or double coordinates in PLY/PCD; its scalarName names the
-// scalar column) and their point counts and bounds are patched at close().
+// chunk (PLY/PCD store x y z as double when its coordinates reach 1 km, else float; its
+// scalarName names the scalar column) and their point counts and bounds are patched at close().
 // Not thread-safe: one thread drives one writer.
 #include <cstdint>
 #include <memory>

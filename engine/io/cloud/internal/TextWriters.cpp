@@ -3,6 +3,7 @@
 // PLY/PCD headers are written from the first chunk and rewritten at finish() with the real
 // point count; a comment line absorbs the difference in digits, so the header keeps its length
 // and the patch fits in place while the points stream.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -113,7 +114,11 @@ class TableWriter : public FormatWriter {
       : fields_(fields), binary_(o.binary), pcd_(pcd) {}
 
   Status begin(Output& out, const PointCloud& first) override {
-    const bool doubleXyz = !first.origin.isZero();
+    // Doubles only where floats would lose precision (beyond 1 km, like the readers' origin
+    // rule): float files are what most tools expect.
+    const Bounds b = first.bounds();
+    const bool doubleXyz = !b.empty() && std::max(b.min.cwiseAbs().maxCoeff(),
+                                                  b.max.cwiseAbs().maxCoeff()) >= 1000.0;
     columns_ = columnsFor(fields_, doubleXyz, first.scalarName, pcd_);
     headerLength_ = header(0, 0).size() + kHeaderSlack;
     out.put(paddedHeader(0));

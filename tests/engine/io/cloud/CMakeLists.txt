@@ -6,3 +6,9 @@ traverse_add_test(cloudio_tests
   SOURCES CloudRealFilesTest.cpp CloudRoundTripTest.cpp CloudBadInputTest.cpp
   LIBS traverse_cloudio traverse_cloud_testutil
   LABELS unit)
+
+# Third-party readers on our files (CloudCompare, loaders.gl); skipped when a tool is missing.
+traverse_add_test(cloudio_interop_tests
+  SOURCES CloudInteropTest.cpp
+  LIBS traverse_cloudio traverse_cloud_testutil
+  LABELS interop)

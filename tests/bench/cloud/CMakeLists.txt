@@ -1,0 +1,10 @@
+# Cloud I/O benchmark beside PCL's readers/writers. PCL's io component is linked here only.
+find_package(PCL 1.13 QUIET COMPONENTS common io)
+if(PCL_FOUND)
+  add_executable(cloud_bench CloudBench.cpp)
+  target_include_directories(cloud_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(cloud_bench PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(cloud_bench PRIVATE traverse_cloudio ${PCL_LIBRARIES})
+else()
+  message(STATUS "PCL io not found: cloud_bench not built")
+endif()
