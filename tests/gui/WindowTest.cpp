@@ -7,6 +7,8 @@
 #include <QFile>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressDialog>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -53,6 +55,8 @@ class WindowTest : public QObject {
   void brokenFileShowsTheEngineMessage();
   void bagCloudsBecomeLayers();
   void bagBeyondTheLimitSaysSo();
+  void realBagWithoutCloudsSaysSo();
+  void cancelStopsTheLoad();
 
  private:
   bool openAndWait(const QStringList& paths);
@@ -226,6 +230,38 @@ void WindowTest::bagBeyondTheLimitSaysSo() {
   QCOMPARE(window_->layers()->tree()->topLevelItem(0)->childCount(), 3);
   const QString note = window_->statusBar()->currentMessage();
   QVERIFY2(note.contains(QStringLiteral("first 3")), qPrintable(note));
+}
+
+void WindowTest::realBagWithoutCloudsSaysSo() {
+  // A real recording holding only sensor_msgs/Imu: nothing to show, and the user is told why.
+  const QString path = realData(QStringLiteral("rosbag/imu_stationary_serpent.bag"));
+  QSignalSpy failed(window_->loader(), &CloudLoader::failed);
+  QVERIFY(openAndWait({path}));
+  QCOMPARE(failed.count(), 1);
+  const QString message = failed.at(0).at(1).toString();
+  QVERIFY2(message.contains(QStringLiteral("imu_stationary_serpent.bag")) &&
+               message.contains(QStringLiteral("PointCloud2")),
+           qPrintable(message));
+  QCOMPARE(window_->view()->layerCount(), std::size_t{0});
+  QCOMPARE(window_->layers()->tree()->topLevelItemCount(), 0);
+}
+
+void WindowTest::cancelStopsTheLoad() {
+  const QString path = scratch_.filePath(QStringLiteral("long_walk.bag"));
+  const auto written = writeScanBag(path.toStdString(), 40);  // ~13 MB of sweeps
+  QVERIFY2(written.ok(), written.ok() ? "" : written.error().message.c_str());
+  QSignalSpy cancelled(window_->loader(), &CloudLoader::cancelled);
+  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
+  window_->openFiles({path, simpleLas()});  // Cancel drops the rest of the batch too
+  auto* dialog = window_->findChild<QProgressDialog*>();
+  QVERIFY(dialog != nullptr);
+  auto* cancel = dialog->findChild<QPushButton*>();
+  QVERIFY(cancel != nullptr);
+  cancel->click();  // what the user's click does, while the worker reads
+  QVERIFY(idle.wait(60000));
+  QCOMPARE(cancelled.count(), 1);
+  QCOMPARE(window_->view()->layerCount(), std::size_t{0});
+  QVERIFY(window_->statusBar()->currentMessage().contains(QStringLiteral("cancelled")));
 }
 
 }  // namespace traverse::gui::test
