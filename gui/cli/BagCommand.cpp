@@ -2,8 +2,7 @@
 #include <ostream>
 
 #include "cli/Command.hpp"
-#include "io/bag/BagInfo.hpp"
-#include "io/bag/BagReindex.hpp"
+#include "io/bag/BagInfoFormat.hpp"
 
 namespace traverse::cli {
 namespace {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +48,8 @@ void printUsage(std::ostream& os, const std::vector<Command>& cmds) {
 }
 
 // Progress on stderr: a rewritten line on a terminal, a line per 10 % otherwise (logs).
+// Nothing is printed for jobs that finish within the first second, so quick commands stay
+// quiet; warnings are always printed.
 class StderrProgress {
  public:
   explicit StderrProgress(std::ostream& err) : err_(err), tty_(isatty(STDERR_FILENO) != 0) {}
@@ -62,6 +65,7 @@ class StderrProgress {
 
  private:
   void report(double fraction, const std::string& stage) {
+    if (std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return;
     const int percent = static_cast<int>(std::floor(fraction * 100.0));
     if (tty_) {
       if (percent == lastPercent_ && stage == lastStage_) return;
@@ -81,6 +85,7 @@ class StderrProgress {
 
   std::ostream& err_;
   bool tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   int lastPercent_ = -1;
   std::string lastStage_;
 };

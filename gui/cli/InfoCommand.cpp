@@ -3,7 +3,7 @@
 
 #include "cli/Command.hpp"
 #include "io/FileKind.hpp"
-#include "io/bag/BagInfo.hpp"
+#include "io/bag/BagInfoFormat.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "io/rosbag2/Rosbag2Info.hpp"
 #include "sensors/PcapInfo.hpp"
