@@ -7,6 +7,7 @@
 
 #include "BagTestUtil.hpp"
 #include "TestData.hpp"
+#include "io/bag/BagClouds.hpp"
 #include "io/bag/BagWriter.hpp"
 #include "io/messages/PointCloudConversion.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -159,6 +160,49 @@ TEST(BagWriter, KilledRecorderLosesAtMostTheOpenChunk) {
   EXPECT_LT(got.size(), 1000u);
   EXPECT_EQ(got.front().timeNs, t0);
   ASSERT_TRUE(writer->close().ok());
+}
+
+}  // namespace
+}  // namespace traverse
+
+namespace traverse {
+namespace {
+
+TEST(BagClouds, ReadsPointCloud2TopicsWithStampsAndFrames) {
+  const std::string path = test::scratchDir() + "/clouds.bag";
+  {
+    auto w = BagWriter::open(path, {BagCompression::Lz4});
+    ASSERT_TRUE(w.ok());
+    const auto& pc = ros::typeInfo<msg::PointCloud2>();
+    const auto& imu = ros::typeInfo<msg::Imu>();
+    const auto front = w->addConnection("/front/points", pc.type, pc.md5sum, pc.definition);
+    const auto rear = w->addConnection("/rear/points", pc.type, pc.md5sum, pc.definition);
+    const auto imuId = w->addConnection("/imu", imu.type, imu.md5sum, imu.definition);
+    std::mt19937 rng(1);
+    for (int k = 0; k < 6; ++k) {
+      const msg::Time t{1700000000u + k, 0};
+      const PointCloud c = roomSweep(rng, k);
+      ASSERT_TRUE(w->write(front, t, ros::encode(ros::toPointCloud2(c, {0, t, "front"}))).ok());
+      ASSERT_TRUE(w->write(rear, t, ros::encode(ros::toPointCloud2(c, {0, t, "rear"}))).ok());
+      ASSERT_TRUE(w->write(imuId, t, ros::encode(msg::Imu{})).ok());
+    }
+    ASSERT_TRUE(w->close().ok());
+  }
+  auto all = readBagClouds(path);
+  ASSERT_TRUE(all.ok()) << all.error().message;
+  ASSERT_EQ(all->size(), 12u);
+  EXPECT_EQ((*all)[0].topic, "/front/points");
+  EXPECT_EQ((*all)[1].frameId, "rear");
+  EXPECT_EQ((*all)[11].stamp, 1700000005.0);
+  EXPECT_EQ((*all)[3].cloud.size(), 30000u);
+  EXPECT_TRUE((*all)[3].cloud.has(kRing));
+  auto rear = readBagClouds(path, "/rear/points", 2);
+  ASSERT_TRUE(rear.ok());
+  ASSERT_EQ(rear->size(), 2u);
+  EXPECT_EQ((*rear)[1].topic, "/rear/points");
+  auto none = readBagClouds(path, "/imu");
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("no sensor_msgs/PointCloud2"), std::string::npos);
 }
 
 }  // namespace
