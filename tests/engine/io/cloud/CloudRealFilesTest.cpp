@@ -162,6 +162,16 @@ TEST(PcdRealFile, BunnyAscii) {
   EXPECT_LT(b.max.x() - b.min.x(), 0.2);
 }
 
+TEST(PcdRealFile, DescribeScansBoundsAndValidPoints) {
+  auto text = describeCloudFile(realData("pointcloud/pcd/office1_kinect_binary_compressed.pcd"));
+  ASSERT_TRUE(text.ok()) << text.error().message;
+  EXPECT_NE(text->find("points:        307,200 (254,456 valid)"), std::string::npos) << *text;
+  EXPECT_NE(text->find("PCD 0.7 binary_compressed"), std::string::npos) << *text;
+  EXPECT_NE(text->find("file fields:   x y z rgb"), std::string::npos) << *text;
+  EXPECT_NE(text->find("bounds:"), std::string::npos) << *text;
+  EXPECT_NE(text->find("size:          1,878,399 bytes"), std::string::npos) << *text;
+}
+
 TEST(PcdRealFile, StreamsInBoundedChunks) {
   const std::string path = realData("pointcloud/pcd/office1_kinect_binary_compressed.pcd");
   std::size_t total = 0, chunks = 0, largest = 0;

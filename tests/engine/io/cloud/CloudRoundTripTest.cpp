@@ -2,6 +2,7 @@
 // streaming writes with patched counts, cancellation and atomic (.part) writes.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -90,6 +91,12 @@ TEST_P(LasRoundTrip, KeepsPositionsToScaleAndLasFields) {
   auto back = readCloudFile(path);
   ASSERT_TRUE(back.ok()) << back.error().message;
   expectSamePoints(cloud, *back, kIntensity | kTime | kLabel | kColor, {0.0005 + 1e-4, true});
+  // LAS 1.4 point formats 6-10 keep the legacy 32-bit count at zero; 1.2 uses only it.
+  const auto bytes = test::readBytes(path);
+  std::uint32_t legacy = 0;
+  std::memcpy(&legacy, bytes.data() + 107, 4);
+  EXPECT_EQ(legacy, minor == 4 ? 0u : cloud.size());
+  EXPECT_EQ(bytes.size(), (minor == 4 ? 375u : 227u) + cloud.size() * (minor == 4 ? 36u : 34u));
   // The independent reader sees the same count and bounds.
   const auto ref = test::lasReference(path);
   ASSERT_FALSE(ref.empty());
