@@ -1,5 +1,7 @@
 #include "sensors/VelodynePcap.hpp"
 
+#include <utility>
+
 #include "sensors/PcapReader.hpp"
 
 namespace traverse::sensors {

@@ -77,6 +77,17 @@ const char* returnModeName(ReturnMode m) {
   }
 }
 
+void VelodyneReturns::reserve(std::size_t n) {
+  xyz.reserve(n);
+  intensity.reserve(n);
+  azimuthDeg.reserve(n);
+  distance.reserve(n);
+  timeOffset.reserve(n);
+  laserId.reserve(n);
+  ring.reserve(n);
+  returnType.reserve(n);
+}
+
 void VelodyneReturns::clear() {
   xyz.clear();
   intensity.clear();
@@ -272,7 +283,7 @@ Result<VelodyneReturns> Vlp16Decoder::decodePacket(const std::uint8_t* data, std
   const double minR = config_.minRange, maxR = config_.maxRange;
   const double res = calibration_.distanceResolution;
   VelodyneReturns out;
-  out.clear();
+  out.reserve(kBlocks * kSlots);
   int lastGap = 0;
   for (std::size_t b = 0; b < kBlocks; b += stride) {
     const int az = le16(data + b * kBlockSize + 2);
@@ -350,7 +361,13 @@ void Vlp16Decoder::appendToSweep(const VelodyneReturns& r, double stampSec,
     if (sweep_.cloud.empty()) {
       sweep_.startTime = t;
       sweep_.cloud.setFields(kIntensity | kRing | kTime);
-      sweep_.cloud.clear();
+      // Sweeps of a stream have similar sizes: one allocation instead of ~15 regrowths.
+      const std::size_t expect = expectedSweepPoints_ + expectedSweepPoints_ / 8;
+      sweep_.cloud.reserve(expect);
+      sweep_.azimuthDeg.reserve(expect);
+      sweep_.distance.reserve(expect);
+      sweep_.returnType.reserve(expect);
+      sweep_.laserId.reserve(expect);
     }
     if (!sweepHasPacket_) {
       ++sweep_.packets;
@@ -371,6 +388,7 @@ void Vlp16Decoder::appendToSweep(const VelodyneReturns& r, double stampSec,
 std::optional<VelodyneSweep> Vlp16Decoder::finish() {
   sweepHasPacket_ = false;
   if (sweep_.cloud.empty()) return std::nullopt;
+  expectedSweepPoints_ = std::max(expectedSweepPoints_, sweep_.cloud.size());
   VelodyneSweep s = std::move(sweep_);
   sweep_ = VelodyneSweep{};
   return s;

@@ -79,6 +79,7 @@ struct VelodyneReturns {
   std::vector<std::uint16_t> ring;   // rank by elevation, 0 = lowest
   std::vector<ReturnType> returnType;
   std::size_t size() const { return xyz.size(); }
+  void reserve(std::size_t n);
   void clear();
 };
 
@@ -138,10 +139,10 @@ class Vlp16Decoder {
   ReturnMode mode_ = ReturnMode::Unknown;
   DataPacketHeader header_;
   std::optional<std::uint32_t> previousTimestampUs_;
-  VelodyneReturns scratch_;
   VelodyneSweep sweep_;
   bool sweepHasPacket_ = false;
-  double previousAzimuth_ = -1.0;  // [°] relative to the cut angle, -1 = none yet
+  double previousAzimuth_ = -1.0;
+  std::size_t expectedSweepPoints_ = 4096;  // [°] relative to the cut angle, -1 = none yet
 };
 
 }  // namespace traverse::sensors
