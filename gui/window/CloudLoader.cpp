@@ -135,12 +135,16 @@ void CloudLoader::finishCurrent() {
   const Outcome outcome = watcher_.result();
   const QString path = std::exchange(current_, QString());
   if (dialog_ != nullptr) dialog_->reset();
-  if (outcome->ok()) {
-    outcome->value().warnings = warnings_->take();
-    emit loaded(outcome->value());
-  } else if (outcome->error().kind == ErrorKind::Cancelled) {
+  // A Cancel the reader did not see in time (it checks only now and then) still wins: the
+  // user asked for nothing to be opened.
+  const bool cancel = progress_.cancelled() ||
+                      (!outcome->ok() && outcome->error().kind == ErrorKind::Cancelled);
+  if (cancel) {
     queue_.clear();  // Cancel stops the whole batch
     emit cancelled(path);
+  } else if (outcome->ok()) {
+    outcome->value().warnings = warnings_->take();
+    emit loaded(outcome->value());
   } else {
     const QString message = QString::fromStdString(outcome->error().message);
     showError(message);
