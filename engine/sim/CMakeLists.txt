@@ -1,0 +1,36 @@
+# engine/sim: simulated surveys with ground truth (scenes, sensor models, walks, outputs).
+# Ray casting uses Embree 3 (Debian libembree-dev); scene JSON uses nlohmann-json; both
+# stay private. The built-in scenes in resources/scenes/*.json are compiled in.
+find_package(embree 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(traverse_scene_files
+  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-55m.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/hall-glass.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-room.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-110m.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/lab-13m.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-37m.json)
+set(traverse_embedded_scenes ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp)
+add_custom_command(
+  OUTPUT ${traverse_embedded_scenes}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${traverse_embedded_scenes}
+          "-DSCENES=${traverse_scene_files}" -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedScenes.cmake
+  DEPENDS ${traverse_scene_files} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedScenes.cmake
+  COMMENT "Embedding the built-in scenes"
+  VERBATIM)
+
+traverse_engine_module(traverse_sim
+  SOURCES
+    Scene.cpp
+    SceneMesh.cpp
+    RayCaster.cpp
+    Vlp16Model.cpp
+    WalkingMotion.cpp
+    ImuModel.cpp
+    ReferenceCloud.cpp
+    Truth.cpp
+    Simulator.cpp
+    ${traverse_embedded_scenes}
+  DEPS traverse_core traverse_messages
+  PRIVATE_DEPS traverse_bag traverse_cloudio embree nlohmann_json::nlohmann_json Threads::Threads)

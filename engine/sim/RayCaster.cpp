@@ -1,0 +1,146 @@
+#include "sim/RayCaster.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <limits>
+
+namespace traverse::sim {
+
+struct RayCaster::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+// Embree wants the triangle buffers filled in place; two triangles per quad.
+void fillGeometry(RTCGeometry geometry, const SceneMesh& mesh) {
+  const std::size_t quads = mesh.quads.size();
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), quads * 4));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), quads * 2));
+  for (std::size_t q = 0; q < quads; ++q) {
+    const auto& quad = mesh.quads[q];
+    const Eigen::Vector3d corners[4] = {quad.corner, quad.corner + quad.edgeU,
+                                        quad.corner + quad.edgeU + quad.edgeV,
+                                        quad.corner + quad.edgeV};
+    for (int c = 0; c < 4; ++c) {
+      for (int k = 0; k < 3; ++k) v[(q * 4 + c) * 3 + k] = static_cast<float>(corners[c][k]);
+    }
+    const auto base = static_cast<unsigned>(q * 4);
+    const unsigned tri[6] = {base, base + 1, base + 2, base, base + 2, base + 3};
+    for (int k = 0; k < 6; ++k) idx[q * 6 + k] = tri[k];
+  }
+}
+
+void toRtc(const Ray& r, RTCRayHit& rh) {
+  rh.ray.org_x = r.origin.x();
+  rh.ray.org_y = r.origin.y();
+  rh.ray.org_z = r.origin.z();
+  rh.ray.dir_x = r.direction.x();
+  rh.ray.dir_y = r.direction.y();
+  rh.ray.dir_z = r.direction.z();
+  rh.ray.tnear = r.minRange;
+  rh.ray.tfar = r.maxRange;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = std::numeric_limits<unsigned>::max();
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+Hit fromRtc(const RTCRayHit& rh) {
+  Hit h;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+  h.distance = rh.ray.tfar;
+  h.triangle = rh.hit.primID;
+  h.normal = Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  return h;
+}
+
+}  // namespace
+
+RayCaster::RayCaster(const SceneMesh& mesh) : mesh_(mesh), impl_(std::make_unique<Impl>()) {}
+
+RayCaster::~RayCaster() = default;
+
+Result<std::unique_ptr<RayCaster>> RayCaster::create(const SceneMesh& mesh) {
+  std::unique_ptr<RayCaster> caster(new RayCaster(mesh));
+  auto& impl = *caster->impl_;
+  // Embree's own threads are not used: callers cast from their own workers.
+  impl.device = rtcNewDevice("threads=1");
+  if (!impl.device) return Error::unsupported("the Embree ray tracer could not start on this CPU");
+  impl.scene = rtcNewScene(impl.device);
+  rtcSetSceneBuildQuality(impl.scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geometry = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  fillGeometry(geometry, caster->mesh_);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(impl.scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(impl.scene);
+  if (rtcGetDeviceError(impl.device) != RTC_ERROR_NONE) {
+    return Error::unsupported("the Embree ray tracer failed to build the scene");
+  }
+  return caster;
+}
+
+void RayCaster::cast(const Ray* rays, Hit* hits, std::size_t count) const {
+  constexpr std::size_t kBatch = 256;
+  alignas(64) RTCRayHit batch[kBatch];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (std::size_t begin = 0; begin < count; begin += kBatch) {
+    const std::size_t n = std::min(kBatch, count - begin);
+    for (std::size_t i = 0; i < n; ++i) toRtc(rays[begin + i], batch[i]);
+    rtcIntersect1M(impl_->scene, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
+    for (std::size_t i = 0; i < n; ++i) hits[begin + i] = fromRtc(batch[i]);
+  }
+}
+
+std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays) const {
+  std::vector<Hit> hits(rays.size());
+  cast(rays.data(), hits.data(), rays.size());
+  return hits;
+}
+
+Hit RayCaster::cast(const Ray& ray) const {
+  Hit h;
+  cast(&ray, &h, 1);
+  return h;
+}
+
+bool RayCaster::occluded(const Eigen::Vector3f& from, const Eigen::Vector3f& to,
+                         float margin) const {
+  const Eigen::Vector3f d = to - from;
+  const float length = d.norm();
+  if (length <= 2 * margin) return false;
+  RTCRay ray;
+  const Eigen::Vector3f u = d / length;
+  ray.org_x = from.x();
+  ray.org_y = from.y();
+  ray.org_z = from.z();
+  ray.dir_x = u.x();
+  ray.dir_y = u.y();
+  ray.dir_z = u.z();
+  ray.tnear = margin;
+  ray.tfar = length - margin;
+  ray.time = 0;
+  ray.mask = std::numeric_limits<unsigned>::max();
+  ray.id = 0;
+  ray.flags = 0;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded1(impl_->scene, &context, &ray);
+  return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace traverse::sim

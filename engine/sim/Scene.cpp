@@ -1,0 +1,261 @@
+#include "sim/Scene.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sim/EmbeddedScenes.hpp"
+
+namespace traverse::sim {
+namespace {
+
+using nlohmann::json;
+
+constexpr struct {
+  SurfaceClass surface;
+  const char* name;
+} kClassNames[] = {
+    {SurfaceClass::Unknown, "unknown"},  {SurfaceClass::Floor, "floor"},
+    {SurfaceClass::Ceiling, "ceiling"},  {SurfaceClass::Wall, "wall"},
+    {SurfaceClass::Pillar, "pillar"},    {SurfaceClass::Door, "door"},
+    {SurfaceClass::Window, "window"},    {SurfaceClass::Glass, "glass"},
+    {SurfaceClass::Furniture, "furniture"}, {SurfaceClass::Person, "person"},
+};
+
+// Parse failures carry the JSON path of the bad value ("walls[2].openings[0].width").
+struct SceneError {
+  std::string message;
+};
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw SceneError{where + " " + what};
+}
+
+double number(const json& j, const char* key, const std::string& where, double fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_number()) fail(where + "." + key, "must be a number");
+  return j[key].get<double>();
+}
+
+double requiredNumber(const json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) fail(where, std::string("needs '") + key + "'");
+  return number(j, key, where, 0.0);
+}
+
+std::string text(const json& j, const char* key, const std::string& fallback = {}) {
+  return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
+}
+
+Eigen::Vector2d vec2(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
+    fail(where, "must be [x, y] in metres");
+  }
+  return {j[0].get<double>(), j[1].get<double>()};
+}
+
+Eigen::Vector3d vec3(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
+      !j[2].is_number()) {
+    fail(where, "must be [x, y, z] in metres");
+  }
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+SurfaceClass surface(const json& j, const std::string& where, SurfaceClass fallback) {
+  if (!j.contains("surface")) return fallback;
+  const auto name = text(j, "surface");
+  const auto c = surfaceClassFromName(name);
+  if (c == SurfaceClass::Unknown) fail(where + ".surface", "is not a surface class: '" + name + "'");
+  return c;
+}
+
+Opening parseOpening(const json& j, const std::string& where, double wallLength) {
+  Opening o;
+  const auto kind = text(j, "kind", "entrance");
+  if (kind == "entrance") {
+    o.kind = Opening::Kind::Entrance;
+  } else if (kind == "door") {
+    o.kind = Opening::Kind::Door;
+  } else if (kind == "window") {
+    o.kind = Opening::Kind::Window;
+    o.sill = 0.9;
+  } else {
+    fail(where + ".kind", "must be entrance, door or window, not '" + kind + "'");
+  }
+  o.start = requiredNumber(j, "start", where);
+  o.width = requiredNumber(j, "width", where);
+  o.sill = number(j, "sill", where, o.sill);
+  o.head = number(j, "head", where, o.head);
+  if (o.width <= 0 || o.start < 0 || o.start + o.width > wallLength + 1e-9) {
+    fail(where, "does not fit inside its wall");
+  }
+  if (o.sill < 0 || o.head <= o.sill) fail(where, "needs 0 <= sill < head");
+  return o;
+}
+
+Wall parseWall(const json& j, const std::string& where) {
+  Wall w;
+  if (!j.contains("from") || !j.contains("to")) fail(where, "needs 'from' and 'to'");
+  w.from = vec2(j["from"], where + ".from");
+  w.to = vec2(j["to"], where + ".to");
+  w.thickness = number(j, "thickness", where, w.thickness);
+  w.surface = surface(j, where, SurfaceClass::Wall);
+  const double length = (w.to - w.from).norm();
+  if (length < 1e-3) fail(where, "has zero length");
+  if (w.thickness <= 0) fail(where + ".thickness", "must be > 0");
+  if (j.contains("openings")) {
+    const auto& list = j["openings"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      w.openings.push_back(parseOpening(list[i], where + ".openings[" + std::to_string(i) + "]",
+                                        length));
+    }
+  }
+  std::sort(w.openings.begin(), w.openings.end(),
+            [](const Opening& a, const Opening& b) { return a.start < b.start; });
+  for (std::size_t i = 1; i < w.openings.size(); ++i) {
+    if (w.openings[i].start < w.openings[i - 1].start + w.openings[i - 1].width) {
+      fail(where, "has overlapping openings");
+    }
+  }
+  return w;
+}
+
+Block parseBlock(const json& j, const std::string& where) {
+  Block b;
+  if (!j.contains("min") || !j.contains("max")) fail(where, "needs 'min' and 'max'");
+  b.min = vec3(j["min"], where + ".min");
+  b.max = vec3(j["max"], where + ".max");
+  b.surface = surface(j, where, SurfaceClass::Furniture);
+  if ((b.max - b.min).minCoeff() <= 0) fail(where, "needs max > min on every axis");
+  return b;
+}
+
+TruthDimension parseTruth(const json& j, const std::string& where) {
+  TruthDimension t;
+  t.name = text(j, "name");
+  if (t.name.empty()) fail(where, "needs a 'name'");
+  t.value = requiredNumber(j, "value", where);
+  t.height = number(j, "height", where, t.height);
+  if (!j.contains("at")) fail(where, "needs 'at'");
+  t.at = vec2(j["at"], where + ".at");
+  t.source = text(j, "source");
+  const json& axis = j.contains("axis") ? j["axis"] : json("x");
+  if (axis.is_string()) {
+    const auto a = axis.get<std::string>();
+    if (a == "x") t.axis = Eigen::Vector3d::UnitX();
+    else if (a == "y") t.axis = Eigen::Vector3d::UnitY();
+    else if (a == "z") t.axis = Eigen::Vector3d::UnitZ();
+    else fail(where + ".axis", "must be x, y, z or [dx, dy, dz]");
+  } else {
+    t.axis = vec3(axis, where + ".axis");
+    if (t.axis.norm() < 1e-9) fail(where + ".axis", "must not be zero");
+    t.axis.normalize();
+  }
+  if (t.value <= 0) fail(where + ".value", "must be > 0");
+  return t;
+}
+
+template <class T, class F>
+std::vector<T> parseList(const json& j, const char* key, F parse) {
+  std::vector<T> out;
+  if (!j.contains(key)) return out;
+  if (!j[key].is_array()) fail(key, "must be a list");
+  for (std::size_t i = 0; i < j[key].size(); ++i) {
+    out.push_back(parse(j[key][i], std::string(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+Scene parseSceneJson(const json& j) {
+  if (!j.is_object()) fail("the document", "must be a JSON object");
+  Scene s;
+  s.name = text(j, "name");
+  if (s.name.empty()) fail("the scene", "needs a 'name'");
+  s.description = text(j, "description");
+  s.source = text(j, "source");
+  if (j.contains("rigs") && j["rigs"].is_array()) {
+    for (const auto& r : j["rigs"]) {
+      if (r.is_string()) s.rigs.push_back(r.get<std::string>());
+    }
+  }
+  if (s.rigs.empty()) s.rigs.push_back("backpack-vlp16");
+  s.floorZ = number(j, "floorZ", "scene", s.floorZ);
+  s.ceilingHeight = number(j, "ceilingHeight", "scene", s.ceilingHeight);
+  s.slabThickness = number(j, "slabThickness", "scene", s.slabThickness);
+  if (s.ceilingHeight <= 0.5) fail("ceilingHeight", "must be more than 0.5 m");
+  if (s.slabThickness <= 0) fail("slabThickness", "must be > 0");
+  s.walls = parseList<Wall>(j, "walls", parseWall);
+  s.blocks = parseList<Block>(j, "blocks", parseBlock);
+  s.truth = parseList<TruthDimension>(j, "truth", parseTruth);
+  s.path = parseList<Eigen::Vector2d>(j, "path", vec2);
+  if (s.walls.empty()) fail("walls", "must list at least one wall");
+  if (s.path.size() < 2) fail("path", "needs at least two points");
+  return s;
+}
+
+}  // namespace
+
+const char* surfaceClassName(SurfaceClass c) {
+  for (const auto& entry : kClassNames) {
+    if (entry.surface == c) return entry.name;
+  }
+  return "unknown";
+}
+
+SurfaceClass surfaceClassFromName(const std::string& name) {
+  for (const auto& entry : kClassNames) {
+    if (name == entry.name) return entry.surface;
+  }
+  return SurfaceClass::Unknown;
+}
+
+Eigen::AlignedBox2d Scene::footprint() const {
+  Eigen::AlignedBox2d box;
+  for (const auto& w : walls) {
+    const Eigen::Vector2d pad = Eigen::Vector2d::Constant(w.thickness / 2);
+    box.extend(w.from - pad).extend(w.from + pad).extend(w.to - pad).extend(w.to + pad);
+  }
+  return box;
+}
+
+Result<Scene> parseScene(const std::string& text, const std::string& where) {
+  try {
+    return parseSceneJson(json::parse(text));
+  } catch (const SceneError& e) {
+    return Error::format(where + ": " + e.message);
+  } catch (const json::exception& e) {
+    return Error::format(where + ": not valid scene JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+std::vector<SceneSummary> builtinScenes() {
+  std::vector<SceneSummary> out;
+  for (const auto& e : detail::embeddedScenes()) {
+    auto scene = parseScene(e.json, std::string(e.name) + ".json");
+    if (!scene) continue;  // a broken built-in fails SceneTest, never the user
+    out.push_back({scene->name, scene->description, scene->rigs});
+  }
+  return out;
+}
+
+Result<Scene> loadScene(const std::string& nameOrPath) {
+  const bool isFile = nameOrPath.size() > 5 &&
+                      nameOrPath.compare(nameOrPath.size() - 5, 5, ".json") == 0;
+  if (isFile) {
+    std::ifstream in(nameOrPath, std::ios::binary);
+    if (!in) return Error::io("cannot open scene file '" + nameOrPath + "'");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    return parseScene(buffer.str(), nameOrPath);
+  }
+  std::string names;
+  for (const auto& e : detail::embeddedScenes()) {
+    if (nameOrPath == e.name) return parseScene(e.json, nameOrPath + ".json");
+    names += (names.empty() ? "" : ", ") + std::string(e.name);
+  }
+  return Error::invalid("no built-in scene '" + nameOrPath + "' (built-in: " + names +
+                        "; or give a .json scene file)");
+}
+
+}  // namespace traverse::sim

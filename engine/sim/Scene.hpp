@@ -1,0 +1,105 @@
+#pragma once
+// A simulated building interior, as data: walls with thickness and openings, floor and
+// ceiling slabs, free-standing blocks (pillars, furniture), the operator's walking path and
+// the scene's named ground-truth dimensions.
+//
+// Frame: the scene's world frame, metres, z up, floor top at `floorZ`. Walls are vertical
+// prisms around a 2D centre line; openings are measured along that line from its start.
+// Scenes are read from JSON (resources/scenes/*.json holds the built-in ones, compiled into
+// the library, so `loadScene("corridor-55m")` needs no installed data). The JSON schema is
+// documented in resources/scenes/README.md.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/Result.hpp"
+
+namespace traverse::sim {
+
+// Surface classes, also written as the `label` field of gt_cloud.ply.
+enum class SurfaceClass : std::uint16_t {
+  Unknown = 0,
+  Floor = 1,
+  Ceiling = 2,
+  Wall = 3,
+  Pillar = 4,
+  Door = 5,
+  Window = 6,
+  Glass = 7,
+  Furniture = 8,
+  Person = 9,
+};
+
+const char* surfaceClassName(SurfaceClass c);  // "floor", "wall", ...
+// Parses a class name; Unknown for an unknown name.
+SurfaceClass surfaceClassFromName(const std::string& name);
+
+struct Opening {
+  enum class Kind { Entrance, Door, Window };
+  Kind kind = Kind::Entrance;  // Entrance: empty hole; Door: closed leaf; Window: glazed pane
+  double start = 0.0;          // [m] along the wall centre line from its `from` end
+  double width = 0.9;          // [m]
+  double sill = 0.0;           // [m] above the floor top
+  double head = 2.1;           // [m] above the floor top
+};
+
+struct Wall {
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();  // centre line [m]
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  double thickness = 0.2;                          // [m]
+  SurfaceClass surface = SurfaceClass::Wall;       // Wall or Glass
+  std::vector<Opening> openings;                   // sorted by start, not overlapping
+};
+
+// An axis-aligned box on the floor: a pillar, a table, a vending machine.
+struct Block {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();  // [m]
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  SurfaceClass surface = SurfaceClass::Furniture;
+};
+
+// A named dimension the scene guarantees, measured like a surveyor on a section: from the
+// point (at.x, at.y, height) rays go both ways along `axis` to the first surfaces; the sum of
+// the two distances is `value`. Vertical dimensions use axis (0, 0, 1).
+struct TruthDimension {
+  std::string name;      // "corridor width 1"
+  double value = 0.0;    // [m], the published dimension this scene reproduces
+  double height = 1.5;   // [m] above the floor top where it is measured
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // unit vector
+  std::string source;    // "seed 000 Table 6"
+};
+
+struct Scene {
+  std::string name;         // "corridor-55m"
+  std::string description;  // one line
+  std::string source;       // which seed and table the dimensions come from
+  std::vector<std::string> rigs;  // rig names, the seed's own first ("backpack-vlp16")
+  double floorZ = 0.0;            // [m] floor top
+  double ceilingHeight = 3.0;     // [m] ceiling underside above the floor top
+  double slabThickness = 0.3;     // [m]
+  std::vector<Wall> walls;
+  std::vector<Block> blocks;
+  std::vector<Eigen::Vector2d> path;  // operator's walk, polyline in the floor plane [m]
+  std::vector<TruthDimension> truth;
+
+  Eigen::AlignedBox2d footprint() const;  // bounds of the walls' outer faces
+};
+
+// Parses a scene from its JSON text; `where` names the source in error messages.
+Result<Scene> parseScene(const std::string& json, const std::string& where);
+
+struct SceneSummary {
+  std::string name;
+  std::string description;
+  std::vector<std::string> rigs;
+};
+
+// The built-in scenes, in a stable order.
+std::vector<SceneSummary> builtinScenes();
+
+// A built-in scene by name, or a scene file when `nameOrPath` ends in ".json".
+Result<Scene> loadScene(const std::string& nameOrPath);
+
+}  // namespace traverse::sim

@@ -1,0 +1,107 @@
+#pragma once
+// Simulated surveys with exact ground truth: the façade of engine/sim.
+//
+//   auto scene = loadScene("corridor-55m");
+//   auto session = Session::create(*scene, settings);   // mesh, BVH, walk
+//   session->record("out/", progress);                   // bag + truth files
+//
+// A Session is the operator walking the scene's path with a rig; sweeps can also be taken
+// one by one (tests, benchmarks). Outputs of record(DIR):
+//   recording.bag       ROS bag v2.0: /velodyne_points (sensor_msgs/PointCloud2, frame
+//                       "velodyne", x y z intensity ring time, stamp = sweep start, record
+//                       time = sweep end) and /imu (sensor_msgs/Imu, frame "velodyne")
+//   trajectory_gt.tum   T_world_sensor at the walk's sample rate (TUM: t x y z qx qy qz qw)
+//   truth.json          the scene's named dimensions (see Truth.hpp)
+//   gt_cloud.ply        dense labelled reference of the visible surfaces (world frame)
+// Threading: record() and referenceCloud() use settings.threads workers; sweep() is
+// thread-safe. Everything is deterministic for a given seed.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/PointCloud.hpp"
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+#include "core/Trajectory.hpp"
+#include "sim/ImuModel.hpp"
+#include "sim/RayCaster.hpp"
+#include "sim/ReferenceCloud.hpp"
+#include "sim/Scene.hpp"
+#include "sim/Truth.hpp"
+#include "sim/Vlp16Model.hpp"
+#include "sim/WalkingMotion.hpp"
+
+namespace traverse::sim {
+
+// Rigs this build simulates, in the order they are preferred.
+const std::vector<std::string>& simulatedRigs();
+
+struct SimulationSettings {
+  std::string rig;                  // empty: the scene's first rig this build simulates
+  double duration = 0.0;            // [s] of recording; 0: the whole path
+  std::uint64_t seed = 1;
+  double startTime = 1486465301.0;  // [s] ROS time of the first pose (seed 000's bag start)
+  int threads = 2;
+  bool writeReference = true;       // gt_cloud.ply (the slowest output of a long session)
+  Vlp16Settings lidar;
+  WalkSettings walk;
+  ImuSettings imu;
+  ReferenceSettings reference;
+  Status validate() const;
+};
+
+struct SimulationReport {
+  std::string scene;
+  std::string rig;
+  double duration = 0.0;    // [s] recorded
+  double pathLength = 0.0;  // [m] walked
+  double speed = 0.0;       // [m/s] cruising speed of the operator
+  std::size_t sweeps = 0;
+  std::size_t points = 0;
+  std::size_t rays = 0;
+  std::size_t imuMessages = 0;
+  std::size_t referencePoints = 0;
+  double sweepSeconds = 0.0;  // [s] wall time spent simulating sweeps
+  std::vector<std::string> files;
+};
+
+class Session {
+ public:
+  static Result<std::unique_ptr<Session>> create(const Scene& scene,
+                                                 const SimulationSettings& settings);
+
+  const Scene& scene() const { return scene_; }
+  const SimulationSettings& settings() const { return settings_; }
+  const std::string& rig() const { return rig_; }
+  const Walk& walk() const { return walk_; }
+  const Trajectory& groundTruth() const { return walk_.trajectory; }  // T_world_sensor
+  const RayCaster& caster() const { return *caster_; }
+  const Vlp16Model& lidar() const { return *lidar_; }
+
+  std::size_t sweepCount() const { return lidar_->sweepCount(); }
+  Sweep sweep(std::size_t index) const { return lidar_->sweep(index); }
+
+  std::vector<MeasuredDimension> truth() const { return measureTruth(scene_, *caster_); }
+  Result<PointCloud> referenceCloud(const Progress& progress = Progress::none()) const;
+
+  // Writes the four outputs into `outDir` (created if missing).
+  Result<SimulationReport> record(const std::string& outDir,
+                                  const Progress& progress = Progress::none()) const;
+
+ private:
+  Session() = default;
+  Scene scene_;
+  SimulationSettings settings_;
+  std::string rig_;
+  Walk walk_;
+  std::unique_ptr<RayCaster> caster_;
+  std::unique_ptr<Vlp16Model> lidar_;
+};
+
+// loadScene + Session::create + record.
+Result<SimulationReport> simulate(const std::string& sceneNameOrPath, const std::string& outDir,
+                                  const SimulationSettings& settings,
+                                  const Progress& progress = Progress::none());
+
+}  // namespace traverse::sim

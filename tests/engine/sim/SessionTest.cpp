@@ -1,0 +1,177 @@
+// A recorded session on disk: the bag (our reader and Debian's python3-rosbag), the
+// ground-truth trajectory, truth.json and the labelled reference cloud.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "TestData.hpp"
+#include "io/bag/BagClouds.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "sim/Simulator.hpp"
+
+namespace traverse::sim {
+namespace {
+
+std::string run(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return out;
+  char buffer[512];
+  while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  pclose(pipe);
+  return out;
+}
+
+class SessionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(std::filesystem::temp_directory_path() / "traverse-tests" /
+                           "SessionTest.lab");
+    std::filesystem::remove_all(*dir_);
+    SimulationSettings settings;
+    settings.duration = 3.0;
+    settings.seed = 11;
+    auto r = simulate("lab-13m", *dir_, settings);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    report_ = new SimulationReport(*r);
+  }
+  static void TearDownTestSuite() {
+    delete report_;
+    delete dir_;
+  }
+  static std::string file(const std::string& name) { return *dir_ + "/" + name; }
+  static std::string* dir_;
+  static SimulationReport* report_;
+};
+
+std::string* SessionTest::dir_ = nullptr;
+SimulationReport* SessionTest::report_ = nullptr;
+
+TEST_F(SessionTest, ReportsWhatWasRecorded) {
+  ASSERT_NE(report_, nullptr);
+  EXPECT_EQ(report_->scene, "lab-13m");
+  EXPECT_EQ(report_->rig, "backpack-vlp16");  // rover-2d is not simulated yet
+  EXPECT_EQ(report_->sweeps, static_cast<std::size_t>(3.0 / 0.0995328));
+  EXPECT_EQ(report_->rays, report_->sweeps * 16 * 1800);
+  EXPECT_EQ(report_->points, report_->rays);  // the lab is closed
+  EXPECT_NEAR(static_cast<double>(report_->imuMessages), 600, 3);
+  EXPECT_GT(report_->referencePoints, 100000u);
+  for (const auto& f : report_->files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+TEST_F(SessionTest, BagOpensInDebianRosbag) {
+  ASSERT_NE(report_, nullptr);
+  const std::string script =
+      "import rosbag,sys\n"
+      "b=rosbag.Bag(sys.argv[1])\n"
+      "c={}\n"
+      "for topic,m,t in b.read_messages():\n"
+      "  c[topic]=c.get(topic,0)+1\n"
+      "  if topic=='/velodyne_points': last=m\n"
+      "print(c.get('/velodyne_points',0),c.get('/imu',0),last.width,"
+      "','.join(f.name for f in last.fields),last.header.frame_id)\n";
+  std::ofstream(file("count.py")) << script;
+  const auto out = run("/usr/bin/python3 " + file("count.py") + " " + file("recording.bag") +
+                       " 2>&1");
+  std::istringstream in(out);
+  std::size_t clouds = 0, imu = 0, width = 0;
+  std::string fields, frame;
+  in >> clouds >> imu >> width >> fields >> frame;
+  EXPECT_EQ(clouds, report_->sweeps) << out;
+  EXPECT_EQ(imu, report_->imuMessages) << out;
+  EXPECT_EQ(width, 16u * 1800u) << out;
+  EXPECT_EQ(fields, "x,y,z,intensity,ring,time") << out;
+  EXPECT_EQ(frame, "velodyne") << out;
+}
+
+TEST_F(SessionTest, BagCloudsAreTheSimulatedSweeps) {
+  ASSERT_NE(report_, nullptr);
+  auto clouds = readBagClouds(file("recording.bag"), "/velodyne_points");
+  ASSERT_TRUE(clouds.ok()) << clouds.error().message;
+  ASSERT_EQ(clouds->size(), report_->sweeps);
+  // Re-simulate sweep 5 in memory: same seed, same points.
+  auto scene = loadScene("lab-13m");
+  SimulationSettings settings;
+  settings.duration = 3.0;
+  settings.seed = 11;
+  auto session = Session::create(*scene, settings);
+  ASSERT_TRUE(session.ok());
+  const auto sweep = (*session)->sweep(5);
+  const auto& fromBag = (*clouds)[5];
+  EXPECT_NEAR(fromBag.stamp, sweep.startTime, 1e-6);
+  ASSERT_EQ(fromBag.cloud.size(), sweep.cloud.size());
+  for (std::size_t i = 0; i < sweep.cloud.size(); i += 997) {
+    EXPECT_LT((fromBag.cloud.world(i).cast<float>() - sweep.cloud.positions[i]).norm(), 1e-5);
+    EXPECT_EQ(fromBag.cloud.ring[i], sweep.cloud.ring[i]);
+    EXPECT_FLOAT_EQ(fromBag.cloud.time[i], sweep.cloud.time[i]);
+  }
+}
+
+TEST_F(SessionTest, GroundTruthTrajectoryCoversTheRecording) {
+  ASSERT_NE(report_, nullptr);
+  auto tum = readTum(file("trajectory_gt.tum"));
+  ASSERT_TRUE(tum.ok()) << tum.error().message;
+  EXPECT_NEAR(tum->endTime() - tum->startTime(), 3.0, 0.01);
+  EXPECT_NEAR(static_cast<double>(tum->size()), 601, 1);
+  EXPECT_NEAR(tum->poses().front().translation.z(), 2.0, 0.03);
+}
+
+TEST_F(SessionTest, TruthJsonListsTheDimensionsWithTheirHeights) {
+  ASSERT_NE(report_, nullptr);
+  std::ifstream in(file("truth.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scene"], "lab-13m");
+  std::set<std::string> names;
+  for (const auto& d : j["dimensions"]) {
+    names.insert(d["name"].get<std::string>());
+    EXPECT_NEAR(d["measured"].get<double>(), d["value"].get<double>(), 0.001) << d["name"];
+    EXPECT_TRUE(d.contains("height"));
+    EXPECT_EQ(d["from"].size(), 3u);
+  }
+  for (const char* n : {"length", "width", "height", "left wall length", "pillar displacement"}) {
+    EXPECT_TRUE(names.count(n)) << n;
+  }
+}
+
+TEST_F(SessionTest, ReferenceCloudIsLabelledAndDense) {
+  ASSERT_NE(report_, nullptr);
+  auto cloud = readCloudFile(file("gt_cloud.ply"));
+  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
+  ASSERT_TRUE(cloud->has(kLabel));
+  EXPECT_EQ(cloud->size(), report_->referencePoints);
+  std::set<std::uint16_t> labels(cloud->label.begin(), cloud->label.end());
+  for (auto c : {SurfaceClass::Floor, SurfaceClass::Ceiling, SurfaceClass::Wall,
+                 SurfaceClass::Pillar, SurfaceClass::Window, SurfaceClass::Furniture}) {
+    EXPECT_TRUE(labels.count(static_cast<std::uint16_t>(c))) << surfaceClassName(c);
+  }
+  // Everything lies inside the lab's shell.
+  const auto b = cloud->bounds();
+  EXPECT_GT(b.min.x(), -0.21);
+  EXPECT_LT(b.max.x(), 13.21);
+  EXPECT_GT(b.min.z(), -0.01);
+  EXPECT_LT(b.max.z(), 2.31);
+}
+
+TEST(SimulateErrorsTest, UnknownSceneRigAndBadSettingsAreClearErrors) {
+  const std::string dir = test::scratchDir();
+  SimulationSettings settings;
+  auto unknown = simulate("mall-200m", dir, settings);
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("mall-200m"), std::string::npos);
+  settings.rig = "rover-2d";
+  auto rig = simulate("lab-13m", dir, settings);
+  ASSERT_FALSE(rig.ok());
+  EXPECT_EQ(rig.error().kind, ErrorKind::Unsupported);
+  settings.rig.clear();
+  settings.duration = -1;
+  auto bad = simulate("lab-13m", dir, settings);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().kind, ErrorKind::Invalid);
+}
+
+}  // namespace
+}  // namespace traverse::sim
