@@ -108,14 +108,35 @@ TEST(Vlp16ModelTest, PointsCarryRingAndFiringTime) {
   EXPECT_NEAR(sweep.startTime, session->settings().startTime + 3 * s.sweepDuration(), 1e-9);
 }
 
-TEST(Vlp16ModelTest, SweepLiesOnTheReferenceWithinTheNoise) {
-  auto session = makeSession("corridor-55m", 3.0);
-  auto reference = session->referenceCloud();
-  ASSERT_TRUE(reference.ok()) << reference.error().message;
-  const test::VoxelIndex index(reference->positions, kCell);
+// One 3 s walk in corridor-55m and its reference, shared by the geometric tests.
+class CorridorWalkTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    session_ = makeSession("corridor-55m", 3.0).release();
+    auto reference = session_->referenceCloud();
+    ASSERT_TRUE(reference.ok()) << reference.error().message;
+    reference_ = new PointCloud(std::move(reference.value()));
+    index_ = new test::VoxelIndex(reference_->positions, kCell);
+  }
+  static void TearDownTestSuite() {
+    delete index_;
+    delete reference_;
+    delete session_;
+  }
+  static Session* session_;
+  static PointCloud* reference_;
+  static test::VoxelIndex* index_;
+};
+
+Session* CorridorWalkTest::session_ = nullptr;
+PointCloud* CorridorWalkTest::reference_ = nullptr;
+test::VoxelIndex* CorridorWalkTest::index_ = nullptr;
+
+TEST_F(CorridorWalkTest, SweepLiesOnTheReferenceWithinTheNoise) {
+  ASSERT_NE(index_, nullptr);
   for (std::size_t k : {4ul, 22ul}) {
-    const auto sweep = session->sweep(k);
-    const auto stats = test::nnStats(index, toWorld(*session, sweep, true), kCell);
+    const auto sweep = session_->sweep(k);
+    const auto stats = test::nnStats(*index_, toWorld(*session_, sweep, true), kCell);
     std::cout << "[ figures  ] sweep " << k << ": " << sweep.cloud.size() << " points, NN mean "
               << stats.mean << " m, median " << stats.median << " m\n";
     EXPECT_LE(stats.mean, 0.02) << "sweep " << k;
@@ -125,20 +146,27 @@ TEST(Vlp16ModelTest, SweepLiesOnTheReferenceWithinTheNoise) {
   }
 }
 
-TEST(Vlp16ModelTest, MotionDistortsTheSweep) {
+TEST_F(CorridorWalkTest, MotionDistortsTheSweep) {
   // At walking speed the sensor moves ~12 cm during a sweep: one pose per sweep smears the
   // points off the surfaces; the per-point poses put them back.
-  auto session = makeSession("corridor-55m", 3.0);
-  auto reference = session->referenceCloud();
-  ASSERT_TRUE(reference.ok());
-  const test::VoxelIndex index(reference->positions, kCell);
-  const auto sweep = session->sweep(24);
-  const auto deskewed = test::nnStats(index, toWorld(*session, sweep, true), kCell);
-  const auto raw = test::nnStats(index, toWorld(*session, sweep, false), kCell);
+  ASSERT_NE(index_, nullptr);
+  const auto sweep = session_->sweep(24);
+  const auto deskewed = test::nnStats(*index_, toWorld(*session_, sweep, true), kCell);
+  const auto raw = test::nnStats(*index_, toWorld(*session_, sweep, false), kCell);
   std::cout << "[ figures  ] NN mean with per-point poses " << deskewed.mean
             << " m, with the sweep-start pose " << raw.mean << " m\n";
   EXPECT_GT(raw.mean, 2.0 * deskewed.mean) << raw.mean << " vs " << deskewed.mean;
   EXPECT_GT(raw.mean, 0.03);
+}
+
+TEST_F(CorridorWalkTest, ReferenceHoldsOnlyVisibleSurfaces) {
+  // Faces the walk never sees (the slabs' outer sides, wall faces inside other boxes) are
+  // not sampled: nothing below the floor top or above the ceiling underside.
+  ASSERT_NE(reference_, nullptr);
+  const auto b = reference_->bounds();
+  EXPECT_GT(b.min.z(), -0.001);
+  EXPECT_LT(b.max.z(), 3.001);
+  EXPECT_GT(reference_->size(), 500000u);
 }
 
 TEST(WalkTest, OperatorWalksLikeAPerson) {

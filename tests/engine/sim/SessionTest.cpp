@@ -7,9 +7,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <unistd.h>
 
 #include "TestData.hpp"
 #include "io/bag/BagClouds.hpp"
+#include "io/bag/BagInfoFormat.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
 
@@ -30,7 +32,7 @@ class SessionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(std::filesystem::temp_directory_path() / "traverse-tests" /
-                           "SessionTest.lab");
+                           ("SessionTest.lab." + std::to_string(::getpid())));
     std::filesystem::remove_all(*dir_);
     SimulationSettings settings;
     settings.duration = 3.0;
@@ -40,6 +42,7 @@ class SessionTest : public ::testing::Test {
     report_ = new SimulationReport(*r);
   }
   static void TearDownTestSuite() {
+    if (dir_) std::filesystem::remove_all(*dir_);
     delete report_;
     delete dir_;
   }
@@ -86,6 +89,16 @@ TEST_F(SessionTest, BagOpensInDebianRosbag) {
   EXPECT_EQ(width, 16u * 1800u) << out;
   EXPECT_EQ(fields, "x,y,z,intensity,ring,time") << out;
   EXPECT_EQ(frame, "velodyne") << out;
+}
+
+TEST_F(SessionTest, BagSummaryIsWhatTraverseInfoPrints) {
+  ASSERT_NE(report_, nullptr);
+  auto text = describeBag(file("recording.bag"));
+  ASSERT_TRUE(text.ok()) << text.error().message;
+  EXPECT_NE(text->find("sensor_msgs/PointCloud2"), std::string::npos) << *text;
+  EXPECT_NE(text->find("sensor_msgs/Imu"), std::string::npos) << *text;
+  EXPECT_NE(text->find("/velodyne_points"), std::string::npos) << *text;
+  EXPECT_NE(text->find(std::to_string(report_->sweeps) + " msgs"), std::string::npos) << *text;
 }
 
 TEST_F(SessionTest, BagCloudsAreTheSimulatedSweeps) {
