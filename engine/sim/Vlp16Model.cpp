@@ -14,6 +14,28 @@ constexpr std::array<int, 16> kElevationDeg = {-15, 1, -13, 3, -11, 5, -9, 7,
                                                 -7, 9, -5, 11, -3, 13, -1, 15};
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
+bool isPane(SurfaceClass c) { return c == SurfaceClass::Glass || c == SurfaceClass::Window; }
+
+// What a firing that met a pane reports: the pane, a mirrored ghost or the surface beyond.
+// Returns the range along the original ray (< 0: no return) and the surface that answered.
+float throughGlass(const RayCaster& caster, const Ray& ray, const Hit& pane, double u,
+                   const Vlp16Settings& s, SurfaceClass& surface, Hit& answer) {
+  const Eigen::Vector3f at = ray.origin + ray.direction * pane.distance;
+  Ray next = ray;
+  next.minRange = 0.002f;
+  next.maxRange = ray.maxRange - pane.distance;
+  if (u < s.glassReturn) return pane.distance;
+  if (u < s.glassReturn + s.glassMirror) {
+    next.direction = ray.direction - 2.0f * ray.direction.dot(pane.normal) * pane.normal;
+  }
+  next.origin = at;
+  answer = caster.cast(next);
+  if (!answer.hit()) return -1.0f;
+  surface = caster.mesh().surfaceOfTriangle(answer.triangle);
+  if (isPane(surface)) return -1.0f;  // a second pane: too weak to come back
+  return pane.distance + answer.distance;
+}
+
 }  // namespace
 
 Status Vlp16Settings::validate() const {
@@ -23,6 +45,9 @@ Status Vlp16Settings::validate() const {
   if (firingsPerSweep < 1) return Error::invalid("VLP-16 sweeps need at least one firing");
   if (!(rangeNoise >= 0) || !(rangeResolution >= 0)) {
     return Error::invalid("VLP-16 range noise and resolution must be >= 0");
+  }
+  if (!(glassReturn >= 0) || !(glassMirror >= 0) || glassReturn + glassMirror > 1) {
+    return Error::invalid("VLP-16 glass shares need return + mirror <= 1");
   }
   if (!(minRange >= 0) || !(maxRange > minRange)) {
     return Error::invalid("VLP-16 range limits need 0 <= min < max");
@@ -108,15 +133,22 @@ Sweep Vlp16Model::sweep(std::size_t index) const {
   out.rays = n;
   out.cloud.setFields(kIntensity | kRing | kTime);
   out.cloud.reserve(n);
+  std::uniform_real_distribution<double> share(0.0, 1.0);
   for (std::size_t k = 0; k < n; ++k) {
     if (!hits[k].hit()) continue;
-    float range = hits[k].distance + noise(rng);
+    auto surface = caster_.mesh().surfaceOfTriangle(hits[k].triangle);
+    Hit answer = hits[k];
+    float distance = hits[k].distance;
+    if (isPane(surface)) {
+      distance = throughGlass(caster_, rays[k], hits[k], share(rng), s, surface, answer);
+      if (distance < 0) continue;
+    }
+    float range = distance + noise(rng);
     if (s.rangeResolution > 0) {
       range = static_cast<float>(std::round(range / s.rangeResolution) * s.rangeResolution);
     }
     if (range < s.minRange || range > s.maxRange) continue;
-    const auto surface = caster_.mesh().surfaceOfTriangle(hits[k].triangle);
-    const float cosIncidence = hits[k].normal.dot(rays[k].direction);
+    const float cosIncidence = answer.normal.dot(rays[k].direction);
     const float intensity = simulatedIntensity(surface, cosIncidence) + speckle(rng);
     out.cloud.positions.push_back(localDirs[k] * range);
     out.cloud.intensity.push_back(std::clamp(std::round(intensity), 0.0f, 255.0f));

@@ -30,6 +30,12 @@ struct Vlp16Settings {
   double rangeResolution = 0.002;     // [m] distance units of the packets
   double minRange = 0.4;              // [m] closer returns are dropped (the operator's head)
   double maxRange = 100.0;            // [m]
+  // Glass and window panes (seed 000: "double registration" of glass walls). Of the firings
+  // that meet a pane, `glassReturn` return from the pane itself, `glassMirror` are reflected
+  // and report the mirrored surface at the total path length along the original ray (a
+  // ghost behind the glass), and the rest pass through to whatever lies beyond.
+  double glassReturn = 0.2;
+  double glassMirror = 0.25;
   Status validate() const;
 
   double sweepDuration() const { return firingsPerSweep * firingCycle; }  // [s]

@@ -13,11 +13,17 @@ namespace {
 
 constexpr float kCell = 0.1f;  // [m] voxel of the NN index
 
+// opaqueGlass: panes return every firing (no pass-through, no ghosts), so that a ray that
+// hits a surface is exactly a firing that returns.
 std::unique_ptr<Session> makeSession(const std::string& name, double duration,
-                                     std::uint64_t seed = 7) {
+                                     std::uint64_t seed = 7, bool opaqueGlass = true) {
   auto scene = loadScene(name);
   EXPECT_TRUE(scene.ok());
   SimulationSettings settings;
+  if (opaqueGlass) {
+    settings.lidar.glassReturn = 1.0;
+    settings.lidar.glassMirror = 0.0;
+  }
   settings.duration = duration;
   settings.seed = seed;
   settings.reference.spacing = 0.015;
@@ -53,7 +59,7 @@ TEST(Vlp16ModelTest, FiringTableFollowsTheDataSheet) {
 }
 
 TEST(Vlp16ModelTest, ClosedRoomReturnsEveryFiring) {
-  // lab-13m is closed (doors shut, windows glazed): all 16 x 1800 firings return.
+  // lab-13m is closed (doors shut, windows glazed and opaque here): every firing returns.
   auto session = makeSession("lab-13m", 1.5);
   ASSERT_GE(session->sweepCount(), 10u);
   for (std::size_t k : {0ul, 5ul, 12ul}) {
@@ -167,6 +173,33 @@ TEST_F(CorridorWalkTest, ReferenceHoldsOnlyVisibleSurfaces) {
   EXPECT_GT(b.min.z(), -0.001);
   EXPECT_LT(b.max.z(), 3.001);
   EXPECT_GT(reference_->size(), 500000u);
+}
+
+TEST(Vlp16ModelTest, GlassPassesMirrorsAndReturns) {
+  // Walking along hall-glass's south glass wall (y = 0, outside is y < -0.1): some firings
+  // return from the pane, some pass through and find nothing (the hall's outside is empty),
+  // and mirrored ones come back as ghosts behind the glass, as seed 000 describes.
+  auto session = makeSession("hall-glass", 12.0, 7, false);
+  std::size_t ghosts = 0, onPane = 0, points = 0, rays = 0;
+  for (std::size_t k = 70; k < 110; k += 10) {
+    const auto sweep = session->sweep(k);
+    rays += sweep.rays;
+    points += sweep.cloud.size();
+    const auto world = toWorld(*session, sweep, true);
+    for (const auto& p : world) {
+      if (p.y() < -0.3f) ++ghosts;
+      if (std::abs(p.y() + 0.05f) < 0.1f && p.z() > 0.2f && p.z() < 3.3f) ++onPane;
+    }
+  }
+  EXPECT_GT(ghosts, 500u);
+  EXPECT_GT(onPane, 200u);
+  EXPECT_LT(points, rays - 1000u);  // pass-through firings that found nothing
+  // Glass that always answers gives no ghosts.
+  auto opaque = makeSession("hall-glass", 12.0, 7, true);
+  std::size_t opaqueGhosts = 0;
+  const auto sweep = opaque->sweep(80);
+  for (const auto& p : toWorld(*opaque, sweep, true)) opaqueGhosts += p.y() < -0.3f ? 1 : 0;
+  EXPECT_EQ(opaqueGhosts, 0u);
 }
 
 TEST(WalkTest, OperatorWalksLikeAPerson) {

@@ -60,7 +60,9 @@ TEST_F(SessionTest, ReportsWhatWasRecorded) {
   EXPECT_EQ(report_->rig, "backpack-vlp16");  // rover-2d is not simulated yet
   EXPECT_EQ(report_->sweeps, static_cast<std::size_t>(3.0 / 0.0995328));
   EXPECT_EQ(report_->rays, report_->sweeps * 16 * 1800);
-  EXPECT_EQ(report_->points, report_->rays);  // the lab is closed
+  // The lab is closed but glazed: only firings through the windows find nothing.
+  EXPECT_LE(report_->points, report_->rays);
+  EXPECT_GT(report_->points, report_->rays * 9 / 10);
   EXPECT_NEAR(static_cast<double>(report_->imuMessages), 600, 3);
   EXPECT_GT(report_->referencePoints, 100000u);
   for (const auto& f : report_->files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
@@ -86,7 +88,8 @@ TEST_F(SessionTest, BagOpensInDebianRosbag) {
   in >> clouds >> imu >> width >> fields >> frame;
   EXPECT_EQ(clouds, report_->sweeps) << out;
   EXPECT_EQ(imu, report_->imuMessages) << out;
-  EXPECT_EQ(width, 16u * 1800u) << out;
+  EXPECT_LE(width, 16u * 1800u) << out;
+  EXPECT_GT(width, 16u * 1800u * 9 / 10) << out;
   EXPECT_EQ(fields, "x,y,z,intensity,ring,time") << out;
   EXPECT_EQ(frame, "velodyne") << out;
 }
