@@ -8,22 +8,23 @@ build="${TRAVERSE_BUILD_DIR:-$root/build}"
 "$root/installer/install-deps.sh"
 "$root/installer/build.sh"
 traverse="$build/gui/traverse"
-demo="$root/resources/demo/vlp16_gps_mrpt.pcap"
+capture="$root/resources/demo/vlp16_gps_mrpt.pcap"
 out="${TRAVERSE_DEMO_OUT:-$root/out/demo}"
 mkdir -p "$out"
 
-echo "== traverse info (the bundled VLP-16 capture)"
-"$traverse" info "$demo" | tee "$out/capture_info.txt"
-echo "== traverse convert: decode every packet into points"
-"$traverse" convert "$demo" "$out/vlp16_sweeps.ply"
-"$traverse" convert "$out/vlp16_sweeps.ply" "$out/vlp16_sweeps.las"
-"$traverse" info "$out/vlp16_sweeps.las" | tee "$out/cloud_info.txt"
+echo "== traverse simulate: a walk with a backpack VLP-16 through the lab of seed 003 (13.0 x 5.5 x 2.3 m)"
+"$traverse" simulate lab-13m --out "$out/lab" --duration 12 --seed 1
+echo "== traverse info: the recording, as rosbag info prints it"
+"$traverse" info "$out/lab/recording.bag" | tee "$out/lab/recording_info.txt"
+echo "== traverse convert: a real VLP-16 capture (bundled) decoded into points"
+"$traverse" info "$capture" | tee "$out/capture_info.txt"
+"$traverse" convert "$capture" "$out/vlp16_capture.las"
 
 if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ] && [ -z "${TRAVERSE_HEADLESS:-}" ]; then
-  echo "== opening the window"
-  exec "$traverse" "$out/vlp16_sweeps.ply"
+  echo "== opening the window: the lab's reference survey and its recorded sweeps"
+  exec "$traverse" "$out/lab/gt_cloud.ply" "$out/lab/recording.bag"
 fi
 echo
 echo "No display: ran the demo headless. Outputs are in $out:"
-ls -l "$out"
-echo "Open them in the window with: $traverse $out/vlp16_sweeps.ply"
+find "$out" -type f -printf "  %p  (%s bytes)\n" | sort
+echo "Open them in the window with: $traverse $out/lab/gt_cloud.ply $out/lab/recording.bag"

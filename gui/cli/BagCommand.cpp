@@ -22,6 +22,7 @@ int runBag(const Args& args, Context& ctx) {
   auto text = describeBag(out, Progress::none());
   if (!text) return fail(ctx, "bag reindex", text.error().message);
   ctx.out << "reindexed '" << in << "' into '" << out << "'\n" << *text;
+  if (!text->empty() && text->back() != '\n') ctx.out << '\n';
   return kExitOk;
 }
 

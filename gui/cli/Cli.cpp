@@ -21,7 +21,7 @@ namespace {
 
 std::vector<Command> allCommands() {
   std::vector<Command> all;
-  for (auto group : {infoCommands, bagCommands, convertCommands}) {
+  for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }

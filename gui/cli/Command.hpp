@@ -37,5 +37,6 @@ int fail(Context& ctx, const std::string& command, const std::string& message,
 std::vector<Command> infoCommands();
 std::vector<Command> bagCommands();
 std::vector<Command> convertCommands();
+std::vector<Command> simulateCommands();
 
 }  // namespace traverse::cli

@@ -7,9 +7,6 @@
 #include "sim/Simulator.hpp"
 
 namespace traverse::cli {
-
-std::vector<Command> simulateCommands();  // also declared in Command.hpp by Cli.cpp's owner
-
 namespace {
 
 // Parses a non-negative number option; false (and an error on ctx) when it is not one.

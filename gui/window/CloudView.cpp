@@ -166,9 +166,14 @@ int CloudView::addCloud(const PointCloud& cloud) {
   impl_->renderer->AddActor(layer.actor);
   impl_->layers.push_back(layer);
   updateColours();
-  if (firstVisible) impl_->renderer->ResetCamera();
-  render();
-  return static_cast<int>(impl_->layers.size() - 1);
+  const int id = static_cast<int>(impl_->layers.size() - 1);
+  // A survey is read best from above at an angle: the top view of a room shows its ceiling.
+  if (firstVisible) {
+    setViewDirection(ViewDirection::Iso);
+  } else {
+    render();
+  }
+  return id;
 }
 
 void CloudView::removeAll() {

@@ -15,12 +15,12 @@
 namespace traverse {
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string out, err;
 };
 
-Run traverseCli(const std::vector<std::string>& args) {
+CliRun traverseCli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
   const int code = cli::run(args, out, err);
   return {code, out.str(), err.str()};
@@ -39,7 +39,7 @@ std::string shell(const std::string& cmd) {
 // "/topic   123 msgs : type" lines of a rosbag-info text, as topic -> count.
 std::map<std::string, long> topicCounts(const std::string& info) {
   std::map<std::string, long> counts;
-  const std::regex line(R"((/\S+)\s+(\d+) msgs? +: )");
+  const std::regex line(R"((/\S+)\s+(\d+) msgs?\b)");
   for (std::sregex_iterator it(info.begin(), info.end(), line), end; it != end; ++it) {
     counts[(*it)[1]] += std::stol((*it)[2]);
   }
@@ -47,18 +47,18 @@ std::map<std::string, long> topicCounts(const std::string& info) {
 }
 
 TEST(Cli, HelpListsEveryCommandAndEachCommandHasHelp) {
-  const Run r = traverseCli({"--help"});
+  const CliRun r = traverseCli({"--help"});
   EXPECT_EQ(r.code, 0);
   for (const char* cmd : {"info", "bag", "convert"}) {
     EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
-    const Run h = traverseCli({cmd, "--help"});
+    const CliRun h = traverseCli({cmd, "--help"});
     EXPECT_EQ(h.code, 0);
     EXPECT_EQ(h.out.rfind("Usage: traverse ", 0), 0u) << h.out;
   }
 }
 
 TEST(Cli, UsageErrorsExitWithTwoAndOneLine) {
-  Run r = traverseCli({"frobnicate"});
+  CliRun r = traverseCli({"frobnicate"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   r = traverseCli({"convert", "--no-such-flag", "a.ply", "b.ply"});
@@ -69,7 +69,7 @@ TEST(Cli, UsageErrorsExitWithTwoAndOneLine) {
 }
 
 TEST(Cli, InfoOnAMissingOrForeignFileFailsWithOneSentence) {
-  Run r = traverseCli({"info", "/nonexistent/recording.bag"});
+  CliRun r = traverseCli({"info", "/nonexistent/recording.bag"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
   const std::string junk = test::scratchDir() + "/notes.bin";
@@ -83,7 +83,7 @@ TEST(Cli, InfoOnRealBagsCountsLikePythonRosbag) {
   for (const char* name : {"turtlesim_uncompressed_rosbagjs.bag", "turtlesim_lz4_rosbagjs.bag",
                            "psenscan_laserscan_pilz.bag", "imu_stationary_serpent.bag"}) {
     const std::string path = test::realData(std::string("rosbag/") + name);
-    const Run r = traverseCli({"info", path});
+    const CliRun r = traverseCli({"info", path});
     ASSERT_EQ(r.code, 0) << r.err;
     const std::string theirs =
         shell("TZ=UTC /usr/bin/python3 -c 'import rosbag,sys; print(rosbag.Bag(sys.argv[1]))' " +
@@ -92,30 +92,31 @@ TEST(Cli, InfoOnRealBagsCountsLikePythonRosbag) {
     const auto ours = topicCounts(r.out);
     EXPECT_FALSE(ours.empty()) << r.out;
     EXPECT_EQ(ours, topicCounts(theirs)) << "ours:\n" << r.out << "\nrosbag:\n" << theirs;
-    EXPECT_NE(r.out.find("version:     2.0"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(version:\s+2\.0)"))) << r.out;
   }
 }
 
 TEST(Cli, InfoOnPcapAndCloudFiles) {
-  Run r = traverseCli({"info", test::realData("velodyne/vlp16_gps_mrpt.pcap")});
+  CliRun r = traverseCli({"info", test::realData("velodyne/vlp16_gps_mrpt.pcap")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("293"), std::string::npos) << r.out;  // data packets
   r = traverseCli({"info", test::realData("pointcloud/las/simple.las")});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("1065"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1,065"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ConvertStreamsBetweenFormatsAndKeepsTheCount) {
   const std::string dir = test::scratchDir();
-  Run r = traverseCli({"convert", test::realData("pointcloud/las/vegetation_1_3.las"),
+  CliRun r = traverseCli({"convert", test::realData("pointcloud/las/vegetation_1_3.las"),
                        dir + "/veg.ply"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("wrote 10683 points"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PLY binary"), std::string::npos) << r.out;
   r = traverseCli({"convert", dir + "/veg.ply", dir + "/veg.pcd", "--ascii"});
   ASSERT_EQ(r.code, 0) << r.err;
   r = traverseCli({"info", dir + "/veg.pcd"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("10683"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("10,683"), std::string::npos) << r.out;
   r = traverseCli({"convert", test::realData("pointcloud/las/simple.laz"), dir + "/x.ply"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("LAZ"), std::string::npos) << r.err;
@@ -133,7 +134,7 @@ TEST(Cli, ReindexRepairsATruncatedRecording) {
     std::ofstream(dir + "/cut.bag", std::ios::binary)
         .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   }
-  Run r = traverseCli({"info", dir + "/cut.bag"});
+  CliRun r = traverseCli({"info", dir + "/cut.bag"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
   r = traverseCli({"bag", "reindex", dir + "/cut.bag", "--out", dir + "/fixed.bag"});

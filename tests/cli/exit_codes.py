@@ -34,7 +34,11 @@ with tempfile.TemporaryDirectory() as d:
     b[mid:mid + 5000] = random.Random(7).randbytes(5000)
     with open(garbage, "wb") as f:
         f.write(b)
-    check(["info", garbage], 0, "warning")
-passed = 8 - failures
+    check(["bag", "reindex", garbage, "--out", os.path.join(d, "fixed.bag")], 0,
+          "damaged messages were skipped")
+    check(["info", os.path.join(d, "fixed.bag")], 0, "/turtle1/pose", "out")
+    check(["convert", os.path.join(data, "pointcloud/las/simple.laz"), os.path.join(d, "x.ply")],
+          1, "LAZ-compressed")
+passed = 10 - failures
 print(f"{passed} passed, {failures} failed")
 sys.exit(1 if failures else 0)

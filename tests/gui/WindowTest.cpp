@@ -146,7 +146,10 @@ void WindowTest::layerCheckBoxHidesTheCloud() {
 
 void WindowTest::viewDirectionsKeepTheCloudInView() {
   QVERIFY(openAndWait({simpleLas()}));
+  const QImage opened = grabView();  // a new cloud opens in the iso view
+  window_->view()->setViewDirection(ViewDirection::Top);
   const QImage top = grabView();
+  QVERIFY(differingFraction(opened, top) > 0.005);
   for (auto direction : {ViewDirection::Front, ViewDirection::Side, ViewDirection::Iso}) {
     window_->view()->setViewDirection(direction);
     const QImage image = grabView();
