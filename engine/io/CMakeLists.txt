@@ -1,9 +1,7 @@
 # engine/io: recordings (ROS bag v2.0, rosbag2) and point-cloud files.
 # Each part is its own target; traverse_io gathers them and adds file-kind detection.
 foreach(part messages bag cloud rosbag2)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()
 
 traverse_engine_module(traverse_io

@@ -1,8 +1,6 @@
 # Benchmarks: built with the project, never part of the test run. installer/bench.sh runs
 # them and the peer tools side by side and prints the figures.
 find_package(benchmark QUIET)
-foreach(area bag cloud sensors gui sim)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+foreach(area bag cloud sensors sim)
+  add_subdirectory(${area})
 endforeach()

@@ -1,6 +1,4 @@
 add_subdirectory(core)
 foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -20,7 +20,5 @@ function(traverse_add_fuzzer name)
 endfunction()
 
 foreach(target bag vlp16 cloud rosbag2)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${target}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${target}.cmake)
-  endif()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${target}.cmake)
 endforeach()
