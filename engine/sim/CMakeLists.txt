@@ -1,8 +1,9 @@
 # engine/sim: simulated surveys with ground truth (scenes, sensor models, walks, outputs).
-# Ray casting uses Embree 3 (Debian libembree-dev); scene JSON uses nlohmann-json; both
-# stay private. The built-in scenes in resources/scenes/*.json are compiled in.
+# Ray casting uses Embree 3 (Debian libembree-dev), scene JSON nlohmann-json, camera images
+# OpenCV; all stay private. The built-in scenes in resources/scenes/*.json are compiled in.
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 set(traverse_scene_files
   ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-55m.json
@@ -28,9 +29,13 @@ traverse_engine_module(traverse_sim
     Vlp16Model.cpp
     WalkingMotion.cpp
     ImuModel.cpp
+    LossEvents.cpp
+    CameraModel.cpp
+    RoverRig.cpp
     ReferenceCloud.cpp
     Truth.cpp
     Simulator.cpp
     ${traverse_embedded_scenes}
   DEPS traverse_core traverse_messages
-  PRIVATE_DEPS traverse_bag traverse_cloudio embree nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE_DEPS traverse_bag traverse_cloudio embree nlohmann_json::nlohmann_json
+    opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 #include <thread>
 
 #include "io/bag/BagWriter.hpp"
@@ -30,8 +33,10 @@ Result<std::string> chooseRig(const Scene& scene, const std::string& wanted) {
   };
   if (!wanted.empty()) {
     if (simulated(wanted)) return wanted;
+    std::string list;
+    for (const auto& r : known) list += (list.empty() ? "" : ", ") + r;
     return Error::unsupported("rig '" + wanted + "' is not simulated yet (this build simulates " +
-                              known.front() + ")");
+                              list + ")");
   }
   for (const auto& r : scene.rigs) {
     if (simulated(r)) return r;
@@ -62,23 +67,111 @@ std::vector<Sweep> sweepBatch(const Vlp16Model& lidar, std::size_t first, std::s
 }
 
 struct BagOutput {
-  std::size_t sweeps = 0, points = 0, rays = 0, imu = 0;
+  std::size_t sweeps = 0, points = 0, rays = 0, imu = 0, images = 0, scans = 0, odometry = 0;
+  std::size_t skipped = 0;
   double sweepSeconds = 0.0;
+  std::vector<CameraFrame> frames;
 };
+
+// A message waiting for its turn in the bag (every stream but the VLP-16's).
+struct Pending {
+  double time;  // [s] record time
+  std::uint32_t connection;
+  std::vector<std::uint8_t> bytes;
+};
+
+// Renders every camera frame on `threads` workers (index order: camera-major).
+std::vector<CameraFrame> renderFrames(const Session& session, int threads) {
+  const auto& mounts = session.cameraMounts();
+  const std::size_t perCamera = session.cameras().frameCount();
+  std::vector<CameraFrame> frames(mounts.size() * perCamera);
+  std::vector<std::thread> pool;
+  const auto workers = static_cast<std::size_t>(std::max(1, threads));
+  auto work = [&](std::size_t w) {
+    for (std::size_t i = w; i < frames.size(); i += workers) {
+      frames[i] = session.cameras().render(mounts[i / perCamera], i / perCamera, i % perCamera);
+    }
+  };
+  for (std::size_t w = 1; w < workers && w < frames.size(); ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  return frames;
+}
+
+// IMU, cameras, scans and odometry as time-ordered pending messages.
+std::vector<Pending> sideStreams(const Session& session, BagWriter& bag, BagOutput& out) {
+  const auto& s = session.settings();
+  std::vector<Pending> pending;
+  const auto imuConn = connect<msg::Imu>(bag, "/imu");
+  const auto imu = simulateImu(session.groundTruth(), s.imu, s.seed,
+                               session.isRover() ? "base_link" : kLidarFrame);
+  for (const auto& m : imu) pending.push_back({m.header.stamp.toSec(), imuConn, ros::encode(m)});
+  out.imu = imu.size();
+  if (!session.cameraMounts().empty()) {
+    out.frames = renderFrames(session, s.threads);
+    std::vector<std::uint32_t> conns;
+    for (const auto& m : session.cameraMounts()) {
+      conns.push_back(connect<msg::CompressedImage>(bag, m.topic));
+    }
+    const std::size_t perCamera = session.cameras().frameCount();
+    for (std::size_t i = 0; i < out.frames.size(); ++i) {
+      msg::CompressedImage image;
+      image.header.seq = static_cast<std::uint32_t>(out.frames[i].index);
+      image.header.stamp = rosTime(out.frames[i].stamp);
+      image.header.frameId = out.frames[i].frameId;
+      image.format = "jpeg";
+      image.data = out.frames[i].jpeg;
+      pending.push_back({out.frames[i].stamp, conns[i / perCamera], ros::encode(image)});
+    }
+  }
+  if (session.isRover()) {
+    const auto h = connect<msg::LaserScan>(bag, "/scan_horizontal");
+    const auto v = connect<msg::LaserScan>(bag, "/scan_vertical");
+    const auto o = connect<msg::Odometry>(bag, "/odom");
+    const double scanTime = s.rplidar.scanTime();
+    for (std::size_t k = 0; k < session.horizontalScanner()->scanCount(); ++k) {
+      const auto scan = session.horizontalScanner()->scan(k, "laser_horizontal");
+      pending.push_back({scan.header.stamp.toSec() + scanTime, h, ros::encode(scan)});
+    }
+    for (std::size_t k = 0; k < session.verticalScanner()->scanCount(); ++k) {
+      const auto scan = session.verticalScanner()->scan(k, "laser_vertical");
+      pending.push_back({scan.header.stamp.toSec() + scanTime, v, ros::encode(scan)});
+    }
+    out.scans = session.horizontalScanner()->scanCount() + session.verticalScanner()->scanCount();
+    const auto odom = simulateOdometry(session.groundTruth(), s.odometry, s.seed);
+    for (const auto& m : odom) pending.push_back({m.header.stamp.toSec(), o, ros::encode(m)});
+    out.odometry = odom.size();
+  }
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const Pending& a, const Pending& b) { return a.time < b.time; });
+  return pending;
+}
 
 Result<BagOutput> writeBag(const Session& session, const std::string& path,
                            const Progress& progress) {
   auto opened = BagWriter::open(path);
   if (!opened) return opened.error();
   BagWriter bag = std::move(opened.value());
-  const auto cloudConn = connect<msg::PointCloud2>(bag, "/velodyne_points");
-  const auto imuConn = connect<msg::Imu>(bag, "/imu");
   const auto& s = session.settings();
-  const auto imu = simulateImu(session.groundTruth(), s.imu, s.seed, kLidarFrame);
-  const std::size_t total = session.sweepCount();
-  const std::size_t batch = static_cast<std::size_t>(std::max(1, s.threads)) * 2;
+  const auto& losses = session.losses();
   BagOutput out;
-  std::size_t nextImu = 0;
+  const auto cloudConn =
+      session.isRover() ? 0u : connect<msg::PointCloud2>(bag, "/velodyne_points");
+  auto pending = sideStreams(session, bag, out);
+  std::size_t next = 0;
+  auto flushUntil = [&](double t) -> Status {
+    for (; next < pending.size() && pending[next].time <= t; ++next) {
+      if (skipped(losses, pending[next].time)) {
+        ++out.skipped;
+        continue;
+      }
+      TRAVERSE_TRY(bag.write(pending[next].connection, rosTime(pending[next].time),
+                             pending[next].bytes));
+    }
+    return Status::success();
+  };
+  const std::size_t total = session.isRover() ? 0 : session.sweepCount();
+  const std::size_t batch = static_cast<std::size_t>(std::max(1, s.threads)) * 2;
   for (std::size_t first = 0; first < total; first += batch) {
     if (progress.cancelled()) return Error::cancelled();
     const auto t0 = std::chrono::steady_clock::now();
@@ -86,8 +179,10 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
     out.sweepSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& sweep : sweeps) {
       const double published = sweep.startTime + s.lidar.sweepDuration();
-      for (; nextImu < imu.size() && imu[nextImu].header.stamp.toSec() <= published; ++nextImu) {
-        TRAVERSE_TRY(bag.write(imuConn, imu[nextImu].header.stamp, ros::encode(imu[nextImu])));
+      TRAVERSE_TRY(flushUntil(published));
+      if (skipped(losses, sweep.startTime) || skipped(losses, published)) {
+        ++out.skipped;
+        continue;
       }
       msg::Header header;
       header.seq = static_cast<std::uint32_t>(sweep.index);
@@ -101,12 +196,39 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
     }
     progress.report(static_cast<double>(first + sweeps.size()) / total, "simulating sweeps");
   }
-  for (; nextImu < imu.size(); ++nextImu) {
-    TRAVERSE_TRY(bag.write(imuConn, imu[nextImu].header.stamp, ros::encode(imu[nextImu])));
-  }
-  out.imu = imu.size();
+  TRAVERSE_TRY(flushUntil(std::numeric_limits<double>::infinity()));
   TRAVERSE_TRY(bag.close());
   return out;
+}
+
+std::string isometryJson(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  std::ostringstream out;
+  out << std::setprecision(12) << "{\"translation\": [" << T.translation().x() << ", "
+      << T.translation().y() << ", " << T.translation().z() << "], \"quaternion\": [" << q.x()
+      << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]}";
+  return out.str();
+}
+
+// rig.json: the rig's frames, each with its parent and T_parent_frame.
+std::string rigJson(const Session& session) {
+  std::ostringstream out;
+  out << "{\n  \"rig\": \"" << session.rig() << "\",\n  \"trajectoryFrame\": \""
+      << (session.isRover() ? "base_link" : kLidarFrame) << "\",\n  \"frames\": [";
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> frames;
+  std::string parent = kLidarFrame;
+  if (session.isRover()) {
+    parent = "base_link";
+    frames.emplace_back("laser_horizontal", Eigen::Isometry3d::Identity());
+    frames.emplace_back("laser_vertical", roverVerticalExtrinsics());
+  }
+  for (const auto& m : session.cameraMounts()) frames.emplace_back(m.frameId, m.sensorFromCamera);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    out << (i ? ",\n" : "\n") << "    {\"frame\": \"" << frames[i].first << "\", \"parent\": \""
+        << parent << "\", \"parentFromFrame\": " << isometryJson(frames[i].second) << "}";
+  }
+  out << (frames.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  return out.str();
 }
 
 Status writeText(const std::string& path, const std::string& text) {
@@ -121,7 +243,7 @@ Status writeText(const std::string& path, const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& simulatedRigs() {
-  static const std::vector<std::string> rigs = {"backpack-vlp16"};
+  static const std::vector<std::string> rigs = {"backpack-vlp16", "rover-2d"};
   return rigs;
 }
 
@@ -133,6 +255,10 @@ Status SimulationSettings::validate() const {
   TRAVERSE_TRY(lidar.validate());
   TRAVERSE_TRY(walk.validate());
   TRAVERSE_TRY(imu.validate());
+  TRAVERSE_TRY(loss.validate());
+  TRAVERSE_TRY(cameras.validate());
+  TRAVERSE_TRY(rplidar.validate());
+  TRAVERSE_TRY(odometry.validate());
   return reference.validate();
 }
 
@@ -148,13 +274,37 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& scene,
   auto caster = RayCaster::create(buildSceneMesh(scene));
   if (!caster) return caster.error();
   session->caster_ = std::move(caster.value());
-  auto walk = walkPath(scene.path, scene.floorZ, settings.walk, settings.seed,
-                       settings.startTime, settings.duration);
+  const bool rover = *rig == "rover-2d";
+  auto walk = walkPath(scene.path, scene.floorZ, rover ? roverMotionSettings() : settings.walk,
+                       settings.seed, settings.startTime, settings.duration);
   if (!walk) return walk.error();
   session->walk_ = std::move(walk.value());
-  session->lidar_ = std::make_unique<Vlp16Model>(*session->caster_, session->walk_.trajectory,
-                                                 settings.lidar, settings.seed,
-                                                 settings.startTime);
+  auto losses = placeLosses(settings.loss, session->walk_.trajectory, settings.seed);
+  if (!losses) return losses.error();
+  session->losses_ = std::move(losses.value());
+  session->walk_.trajectory = applySpins(session->walk_.trajectory, session->losses_);
+  std::vector<std::pair<double, double>> covered;
+  for (const auto& e : session->losses_) {
+    if (e.kind == LossKind::Occlusion) covered.emplace_back(e.time, e.time + e.duration);
+  }
+  const auto& gt = session->walk_.trajectory;
+  session->lidar_ = std::make_unique<Vlp16Model>(*session->caster_, gt, settings.lidar,
+                                                 settings.seed, settings.startTime);
+  session->lidar_->setCovered(covered, settings.loss.occlusionReturn);
+  session->cameras_ =
+      std::make_unique<CameraModel>(*session->caster_, gt, settings.cameras, settings.seed);
+  if (!rover && settings.cameras.enabled) session->mounts_ = frontBackCameras(0.45);
+  if (rover) {
+    session->horizontal_ = std::make_unique<RplidarModel>(
+        *session->caster_, gt, Eigen::Isometry3d::Identity(), settings.rplidar, settings.seed,
+        1, settings.startTime);
+    session->vertical_ = std::make_unique<RplidarModel>(*session->caster_, gt,
+                                                        roverVerticalExtrinsics(),
+                                                        settings.rplidar, settings.seed, 2,
+                                                        settings.startTime);
+    session->horizontal_->setCovered(covered, settings.loss.occlusionReturn);
+    session->vertical_->setCovered(covered, settings.loss.occlusionReturn);
+  }
   return session;
 }
 
@@ -165,6 +315,10 @@ Result<PointCloud> Session::referenceCloud(const Progress& progress) const {
   ReferenceSettings rs = settings_.reference;
   rs.threads = settings_.threads;
   rs.maxRange = std::min(rs.maxRange, settings_.lidar.maxRange);
+  if (isRover()) {  // the vertical scanner sees its whole plane, up to the A1's 12 m
+    rs.maxElevationDeg = 90.0;
+    rs.maxRange = std::min(rs.maxRange, settings_.rplidar.maxRange);
+  }
   return sampleReferenceCloud(*caster_, viewpointsAlong(positions, rs.viewpointStep), rs,
                               progress);
 }
@@ -178,6 +332,7 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   SimulationReport report;
   report.scene = scene_.name;
   report.rig = rig_;
+  report.startTime = groundTruth().startTime();
   report.duration = groundTruth().endTime() - groundTruth().startTime();
   report.pathLength = groundTruth().pathLength();
   report.speed = walk_.speed;
@@ -190,7 +345,23 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   report.rays = bag->rays;
   report.imuMessages = bag->imu;
   report.sweepSeconds = bag->sweepSeconds;
+  report.images = bag->frames.size();
+  report.scans = bag->scans;
+  report.odometryMessages = bag->odometry;
+  report.skippedMessages = bag->skipped;
+  report.losses = losses_;
   report.files.push_back(bagPath);
+  if (!mounts_.empty()) {
+    const auto imagesPath = (dir / "images.json").string();
+    TRAVERSE_TRY(writeText(imagesPath, imagesJson(mounts_, settings_.cameras, bag->frames)));
+    report.files.push_back(imagesPath);
+  }
+  const auto lossesPath = (dir / "losses.json").string();
+  TRAVERSE_TRY(writeText(lossesPath, lossesJson(scene_.name, rig_, settings_.startTime, losses_)));
+  report.files.push_back(lossesPath);
+  const auto rigPath = (dir / "rig.json").string();
+  TRAVERSE_TRY(writeText(rigPath, rigJson(*this)));
+  report.files.push_back(rigPath);
 
   const auto tumPath = (dir / "trajectory_gt.tum").string();
   TRAVERSE_TRY(writeTum(tumPath, groundTruth()));

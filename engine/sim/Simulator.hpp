@@ -6,11 +6,18 @@
 //   session->record("out/", progress);                   // bag + truth files
 //
 // A Session is the operator walking the scene's path with a rig; sweeps can also be taken
-// one by one (tests, benchmarks). Outputs of record(DIR):
-//   recording.bag       ROS bag v2.0: /velodyne_points (sensor_msgs/PointCloud2, frame
-//                       "velodyne", x y z intensity ring time, stamp = sweep start, record
-//                       time = sweep end) and /imu (sensor_msgs/Imu, frame "velodyne")
-//   trajectory_gt.tum   T_world_sensor at the walk's sample rate (TUM: t x y z qx qy qz qw)
+// one by one (tests, benchmarks). Rigs: backpack-vlp16 (walking operator, VLP-16 on a pole,
+// IMU, front/back webcams) and rover-2d (seed 003's rover, RoverRig.hpp). record(DIR) writes:
+//   recording.bag       ROS bag v2.0. backpack-vlp16: /velodyne_points (sensor_msgs/
+//                       PointCloud2, frame "velodyne", x y z intensity ring time, stamp =
+//                       sweep start, record time = sweep end), /imu (sensor_msgs/Imu, frame
+//                       "velodyne"), /camera/{front,back}/image_raw/compressed (JPEG).
+//                       rover-2d: /scan_horizontal, /scan_vertical (sensor_msgs/LaserScan),
+//                       /odom (nav_msgs/Odometry), /imu (frame "base_link")
+//   images.json         per camera frame: topic, stamp, blurLength [px], sharpness
+//   losses.json         injected loss events (LossEvents.hpp); an empty list without --loss
+//   rig.json            the rig's sensor frames and extrinsics
+//   trajectory_gt.tum   T_world_sensor (rover: base_link) at the walk's sample rate (TUM: t x y z qx qy qz qw)
 //   truth.json          the scene's named dimensions (see Truth.hpp)
 //   gt_cloud.ply        dense labelled reference of the visible surfaces (world frame)
 // Threading: record() and referenceCloud() use settings.threads workers; sweep() is
@@ -24,9 +31,12 @@
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
 #include "core/Trajectory.hpp"
+#include "sim/CameraModel.hpp"
 #include "sim/ImuModel.hpp"
+#include "sim/LossEvents.hpp"
 #include "sim/RayCaster.hpp"
 #include "sim/ReferenceCloud.hpp"
+#include "sim/RoverRig.hpp"
 #include "sim/Scene.hpp"
 #include "sim/Truth.hpp"
 #include "sim/Vlp16Model.hpp"
@@ -48,12 +58,17 @@ struct SimulationSettings {
   WalkSettings walk;
   ImuSettings imu;
   ReferenceSettings reference;
+  LossSettings loss;            // kinds empty: no loss injected
+  CameraSettings cameras;       // backpack-vlp16 only
+  RplidarSettings rplidar;      // rover-2d
+  OdometrySettings odometry;    // rover-2d
   Status validate() const;
 };
 
 struct SimulationReport {
   std::string scene;
   std::string rig;
+  double startTime = 0.0;   // [s] ROS time of the first pose
   double duration = 0.0;    // [s] recorded
   double pathLength = 0.0;  // [m] walked
   double speed = 0.0;       // [m/s] cruising speed of the operator
@@ -62,6 +77,11 @@ struct SimulationReport {
   std::size_t rays = 0;
   std::size_t imuMessages = 0;
   std::size_t referencePoints = 0;
+  std::size_t images = 0;            // camera frames (both cameras)
+  std::size_t scans = 0;             // LaserScans (both scanners)
+  std::size_t odometryMessages = 0;
+  std::size_t skippedMessages = 0;   // dropped by jumps
+  std::vector<LossEvent> losses;
   double sweepSeconds = 0.0;  // [s] wall time spent simulating sweeps
   std::vector<std::string> files;
 };
@@ -78,6 +98,14 @@ class Session {
   const Trajectory& groundTruth() const { return walk_.trajectory; }  // T_world_sensor
   const RayCaster& caster() const { return *caster_; }
   const Vlp16Model& lidar() const { return *lidar_; }
+  const std::vector<LossEvent>& losses() const { return losses_; }
+  bool isRover() const { return rig_ == "rover-2d"; }
+  // Cameras (backpack-vlp16 with settings.cameras.enabled; otherwise no mounts).
+  const CameraModel& cameras() const { return *cameras_; }
+  const std::vector<CameraMount>& cameraMounts() const { return mounts_; }
+  // The rover's scanners (rover-2d only; null otherwise).
+  const RplidarModel* horizontalScanner() const { return horizontal_.get(); }
+  const RplidarModel* verticalScanner() const { return vertical_.get(); }
 
   std::size_t sweepCount() const { return lidar_->sweepCount(); }
   Sweep sweep(std::size_t index) const { return lidar_->sweep(index); }
@@ -97,6 +125,10 @@ class Session {
   Walk walk_;
   std::unique_ptr<RayCaster> caster_;
   std::unique_ptr<Vlp16Model> lidar_;
+  std::vector<LossEvent> losses_;
+  std::unique_ptr<CameraModel> cameras_;
+  std::vector<CameraMount> mounts_;
+  std::unique_ptr<RplidarModel> horizontal_, vertical_;
 };
 
 // loadScene + Session::create + record.

@@ -94,11 +94,23 @@ Vlp16Model::Vlp16Model(const RayCaster& caster, const Trajectory& world_from_sen
       seed_(seed),
       firstSweepTime_(firstSweepTime) {}
 
+void Vlp16Model::setCovered(std::vector<std::pair<double, double>> windows, double returnShare) {
+  covered_ = std::move(windows);
+  coverReturn_ = returnShare;
+}
+
 std::size_t Vlp16Model::sweepCount() const {
   if (trajectory_.empty()) return 0;
   const double span = trajectory_.endTime() - firstSweepTime_;
   if (span < settings_.sweepDuration()) return 0;
   return static_cast<std::size_t>(std::floor(span / settings_.sweepDuration() + 1e-9));
+}
+
+bool Vlp16Model::isCovered(double t) const {
+  for (const auto& w : covered_) {
+    if (t >= w.first && t < w.second) return true;
+  }
+  return false;
 }
 
 Sweep Vlp16Model::sweep(std::size_t index) const {
@@ -134,7 +146,20 @@ Sweep Vlp16Model::sweep(std::size_t index) const {
   out.cloud.setFields(kIntensity | kRing | kTime);
   out.cloud.reserve(n);
   std::uniform_real_distribution<double> share(0.0, 1.0);
+  const double sweepEnd = out.startTime + s.sweepDuration();
+  const bool anyCover = std::any_of(covered_.begin(), covered_.end(), [&](const auto& w) {
+    return w.first < sweepEnd && w.second > out.startTime;
+  });
   for (std::size_t k = 0; k < n; ++k) {
+    if (anyCover && isCovered(out.startTime + times[k])) {
+      if (share(rng) >= coverReturn_) continue;
+      const float range = static_cast<float>(0.40 + 0.10 * share(rng));
+      out.cloud.positions.push_back(localDirs[k] * range);
+      out.cloud.intensity.push_back(std::clamp(std::round(90.0f + speckle(rng)), 0.0f, 255.0f));
+      out.cloud.ring.push_back(vlp16Ring(static_cast<int>(k % 16)));
+      out.cloud.time.push_back(times[k]);
+      continue;
+    }
     if (!hits[k].hit()) continue;
     auto surface = caster_.mesh().surfaceOfTriangle(hits[k].triangle);
     Hit answer = hits[k];

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "core/PointCloud.hpp"
 #include "core/Result.hpp"
@@ -67,14 +69,22 @@ class Vlp16Model {
   std::size_t sweepCount() const;
   Sweep sweep(std::size_t index) const;
 
+  // Covers the sensor during the time windows [start, end) (ROS time [s]): a firing then
+  // returns from the cover at 0.40-0.50 m with probability `returnShare`, otherwise nothing.
+  // Call before sweeping.
+  void setCovered(std::vector<std::pair<double, double>> windows, double returnShare);
+
   const Vlp16Settings& settings() const { return settings_; }
 
  private:
+  bool isCovered(double t) const;
   const RayCaster& caster_;
   const Trajectory& trajectory_;
   Vlp16Settings settings_;
   std::uint64_t seed_;
   double firstSweepTime_;
+  std::vector<std::pair<double, double>> covered_;
+  double coverReturn_ = 0.0;
 };
 
 // Intensity model shared by the simulated sensors: the surface's reflectivity (0..255,

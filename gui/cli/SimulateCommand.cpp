@@ -39,7 +39,20 @@ void printReport(const sim::SimulationReport& r, Context& ctx) {
           << std::setprecision(2) << r.speed << " m/s\n";
   ctx.out << "  sweeps      " << r.sweeps << " (" << r.points << " points of " << r.rays
           << " rays), " << r.imuMessages << " IMU messages\n";
+  if (r.scans > 0) {
+    ctx.out << "  scans       " << r.scans << " LaserScans, " << r.odometryMessages
+            << " odometry messages\n";
+  }
+  if (r.images > 0) ctx.out << "  images      " << r.images << " camera frames (JPEG)\n";
   if (r.referencePoints > 0) ctx.out << "  reference   " << r.referencePoints << " points\n";
+  for (const auto& e : r.losses) {
+    ctx.out << std::setprecision(3) << "  loss        " << sim::lossKindName(e.kind) << " at t="
+            << e.time << " (+" << std::setprecision(2) << e.time - r.startTime << " s) for "
+            << e.duration << " s\n";
+  }
+  if (r.skippedMessages > 0) {
+    ctx.out << "  skipped     " << r.skippedMessages << " messages (jump)\n";
+  }
   for (const auto& f : r.files) ctx.out << "  wrote       " << f << '\n';
 }
 
@@ -60,6 +73,12 @@ int runSimulate(const Args& args, Context& ctx) {
   settings.seed = static_cast<std::uint64_t>(seed);
   settings.threads = static_cast<int>(threads);
   settings.writeReference = !args.has("no-reference");
+  settings.cameras.enabled = !args.has("no-cameras");
+  if (const auto loss = args.value("loss")) {
+    auto kinds = sim::parseLossKinds(*loss);
+    if (!kinds) return fail(ctx, "simulate", kinds.error().message, kExitUsage);
+    settings.loss.kinds = *kinds;
+  }
   if (auto st = settings.validate(); !st) {
     return fail(ctx, "simulate", st.error().message, kExitUsage);
   }
@@ -80,23 +99,33 @@ std::vector<Command> simulateCommands() {
   c.summary = "record a simulated survey of a scene, with exact ground truth";
   c.help =
       "Usage: traverse simulate SCENE --out DIR [--rig R] [--duration S] [--seed N]\n"
+      "                         [--loss occlusion|spin|jump[,...]] [--no-cameras]\n"
       "       traverse simulate --list\n\n"
       "Walks an operator through SCENE (a built-in name, see --list, or a scene .json\n"
       "file) and writes into DIR:\n"
-      "  recording.bag      ROS bag v2.0: /velodyne_points (PointCloud2 x y z intensity ring\n"
-      "                     time, sensor frame, stamp = sweep start) and /imu (sensor_msgs/Imu)\n"
+      "  recording.bag      ROS bag v2.0. backpack-vlp16: /velodyne_points (PointCloud2 x y z\n"
+      "                     intensity ring time, stamp = sweep start), /imu, and JPEG frames on\n"
+      "                     /camera/front/image_raw/compressed, /camera/back/image_raw/compressed.\n"
+      "                     rover-2d: /scan_horizontal, /scan_vertical (LaserScan), /odom, /imu\n"
+      "  images.json        per camera frame: topic, stamp, blurLength [px], sharpness\n"
+      "  losses.json        injected loss events {kind, time, duration, ...} (empty without --loss)\n"
+      "  rig.json           the rig's sensor frames and extrinsics\n"
       "  trajectory_gt.tum  the true sensor poses (TUM: t x y z qx qy qz qw)\n"
       "  truth.json         the scene's named dimensions, each with its measuring height\n"
       "  gt_cloud.ply       dense labelled reference of the surfaces the sensor could see\n"
       "  --list             print the built-in scenes with their rigs\n"
       "  --rig R            rig to simulate (default: the scene's first simulated rig;\n"
-      "                     this build simulates backpack-vlp16)\n"
+      "                     this build simulates backpack-vlp16 and rover-2d)\n"
       "  --duration S       seconds to record (default: the whole path)\n"
       "  --seed N           random seed for speed, noise and biases (default 1)\n"
       "  --threads N        worker threads (default 2)\n"
-      "  --no-reference     skip gt_cloud.ply (the slowest output of a long session)\n";
-  c.flags.switches = {"list", "no-reference"};
-  c.flags.options = {"out", "rig", "duration", "seed", "threads"};
+      "  --no-reference     skip gt_cloud.ply (the slowest output of a long session)\n"
+      "  --loss K[,K...]    inject what makes SLAM lose track: occlusion (lidar covered 3 s),\n"
+      "                     spin (a full turn at ~3.3 rad/s in 2 s), jump (the recording skips\n"
+      "                     while the platform moves 1.5 m); times go to losses.json\n"
+      "  --no-cameras       do not render the webcams (backpack-vlp16)\n";
+  c.flags.switches = {"list", "no-reference", "no-cameras"};
+  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss"};
   c.run = runSimulate;
   return {c};
 }

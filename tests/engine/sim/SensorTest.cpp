@@ -26,6 +26,8 @@ std::unique_ptr<Session> makeSession(const std::string& name, double duration,
   }
   settings.duration = duration;
   settings.seed = seed;
+  settings.rig = "backpack-vlp16";  // corridor-37m and lab-13m default to the rover
+  settings.cameras.enabled = false;
   settings.reference.spacing = 0.015;
   auto session = Session::create(*scene, settings);
   EXPECT_TRUE(session.ok()) << session.error().message;

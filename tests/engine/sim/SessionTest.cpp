@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <unistd.h>
@@ -37,6 +38,7 @@ class SessionTest : public ::testing::Test {
     SimulationSettings settings;
     settings.duration = 3.0;
     settings.seed = 11;
+    settings.rig = "backpack-vlp16";
     auto r = simulate("lab-13m", *dir_, settings);
     ASSERT_TRUE(r.ok()) << r.error().message;
     report_ = new SimulationReport(*r);
@@ -57,7 +59,8 @@ SimulationReport* SessionTest::report_ = nullptr;
 TEST_F(SessionTest, ReportsWhatWasRecorded) {
   ASSERT_NE(report_, nullptr);
   EXPECT_EQ(report_->scene, "lab-13m");
-  EXPECT_EQ(report_->rig, "backpack-vlp16");  // rover-2d is not simulated yet
+  EXPECT_EQ(report_->rig, "backpack-vlp16");
+  EXPECT_EQ(report_->images, 2u * 15u);  // two cameras at 5 Hz
   EXPECT_EQ(report_->sweeps, static_cast<std::size_t>(3.0 / 0.0995328));
   EXPECT_EQ(report_->rays, report_->sweeps * 16 * 1800);
   // The lab is closed but glazed: only firings through the windows find nothing.
@@ -94,6 +97,40 @@ TEST_F(SessionTest, BagOpensInDebianRosbag) {
   EXPECT_EQ(frame, "velodyne") << out;
 }
 
+TEST_F(SessionTest, ImagesJsonMatchesTheBagsCameraFrames) {
+  ASSERT_NE(report_, nullptr);
+  const std::string script =
+      "import rosbag,sys\n"
+      "b=rosbag.Bag(sys.argv[1])\n"
+      "for t in ('/camera/front/image_raw/compressed','/camera/back/image_raw/compressed'):\n"
+      "  n=0\n"
+      "  for topic,m,_ in b.read_messages(topics=[t]):\n"
+      "    n+=1; fmt=m.format; ok=m.data[:2]==b'\\xff\\xd8'\n"
+      "  print(n,fmt,ok)\n";
+  std::ofstream(file("images.py")) << script;
+  const auto out = run("/usr/bin/python3 " + file("images.py") + " " + file("recording.bag") +
+                       " 2>&1");
+  std::ifstream in(file("images.json"));
+  const auto j = nlohmann::json::parse(in);
+  std::map<std::string, std::size_t> perTopic;
+  for (const auto& f : j["frames"]) {
+    ++perTopic[f["topic"].get<std::string>()];
+    EXPECT_GE(f["blurLength"].get<double>(), 0.0);
+    EXPECT_GT(f["sharpness"].get<double>(), 0.0);
+    EXPECT_LE(f["sharpness"].get<double>(), 1.0 + 1e-9);
+  }
+  std::istringstream lines(out);
+  std::size_t front = 0, back = 0;
+  std::string fmt1, ok1, fmt2, ok2;
+  lines >> front >> fmt1 >> ok1 >> back >> fmt2 >> ok2;
+  EXPECT_EQ(front, perTopic["/camera/front/image_raw/compressed"]) << out;
+  EXPECT_EQ(back, perTopic["/camera/back/image_raw/compressed"]) << out;
+  EXPECT_EQ(front + back, report_->images) << out;
+  EXPECT_EQ(fmt1, "jpeg") << out;
+  EXPECT_EQ(ok1, "True") << out;  // JPEG SOI marker
+  EXPECT_EQ(ok2, "True") << out;
+}
+
 TEST_F(SessionTest, BagSummaryIsWhatTraverseInfoPrints) {
   ASSERT_NE(report_, nullptr);
   auto text = describeBag(file("recording.bag"));
@@ -114,6 +151,7 @@ TEST_F(SessionTest, BagCloudsAreTheSimulatedSweeps) {
   SimulationSettings settings;
   settings.duration = 3.0;
   settings.seed = 11;
+  settings.rig = "backpack-vlp16";
   auto session = Session::create(*scene, settings);
   ASSERT_TRUE(session.ok());
   const auto sweep = (*session)->sweep(5);
@@ -178,7 +216,7 @@ TEST(SimulateErrorsTest, UnknownSceneRigAndBadSettingsAreClearErrors) {
   auto unknown = simulate("mall-200m", dir, settings);
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("mall-200m"), std::string::npos);
-  settings.rig = "rover-2d";
+  settings.rig = "hokuyo-3";
   auto rig = simulate("lab-13m", dir, settings);
   ASSERT_FALSE(rig.ok());
   EXPECT_EQ(rig.error().kind, ErrorKind::Unsupported);
