@@ -13,7 +13,7 @@ out="${TRAVERSE_DEMO_OUT:-$root/out/demo}"
 mkdir -p "$out"
 
 echo "== traverse simulate: a walk with a backpack VLP-16 through the lab of seed 003 (13.0 x 5.5 x 2.3 m)"
-"$traverse" simulate lab-13m --out "$out/lab" --duration 12 --seed 1
+"$traverse" simulate lab-13m --rig backpack-vlp16 --out "$out/lab" --duration 12 --seed 1
 echo "== traverse info: the recording, as rosbag info prints it"
 "$traverse" info "$out/lab/recording.bag" | tee "$out/lab/recording_info.txt"
 echo "== traverse convert: a real VLP-16 capture (bundled) decoded into points"
