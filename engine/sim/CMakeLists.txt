@@ -11,7 +11,10 @@ set(traverse_scene_files
   ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-room.json
   ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-110m.json
   ${CMAKE_SOURCE_DIR}/resources/scenes/lab-13m.json
-  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-37m.json)
+  ${CMAKE_SOURCE_DIR}/resources/scenes/corridor-37m.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/flat-4-rooms.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/construction-site.json
+  ${CMAKE_SOURCE_DIR}/resources/scenes/seminar-epochs.json)
 set(traverse_embedded_scenes ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedScenes.cpp)
 add_custom_command(
   OUTPUT ${traverse_embedded_scenes}

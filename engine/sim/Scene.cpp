@@ -140,6 +140,7 @@ TruthDimension parseTruth(const json& j, const std::string& where) {
   if (!j.contains("at")) fail(where, "needs 'at'");
   t.at = vec2(j["at"], where + ".at");
   t.source = text(j, "source");
+  t.epoch = static_cast<int>(number(j, "epoch", where, 1));
   const json& axis = j.contains("axis") ? j["axis"] : json("x");
   if (axis.is_string()) {
     const auto a = axis.get<std::string>();
@@ -167,6 +168,63 @@ std::vector<T> parseList(const json& j, const char* key, F parse) {
   return out;
 }
 
+SceneChange parseChange(const json& j, const std::string& where, int epoch) {
+  SceneChange c;
+  c.epoch = epoch;
+  c.name = text(j, "name");
+  c.objectClass = text(j, "class");
+  if (c.name.empty() || c.objectClass.empty()) fail(where, "needs a 'name' and a 'class'");
+  c.walls = parseList<Wall>(j, "walls", parseWall);
+  c.blocks = parseList<Block>(j, "blocks", parseBlock);
+  if (j.contains("open")) {
+    if (!j["open"].is_array()) fail(where + ".open", "must be a list");
+    for (const auto& o : j["open"]) {
+      const double w = number(o, "wall", where + ".open", -1), k = number(o, "opening", where, -1);
+      if (w < 0 || k < 0) fail(where + ".open", "needs 'wall' and 'opening' indices");
+      c.opens.emplace_back(static_cast<std::size_t>(w), static_cast<std::size_t>(k));
+    }
+  }
+  if (j.contains("box")) {
+    c.box.extend(vec3(j["box"].value("min", json()), where + ".box.min"));
+    c.box.extend(vec3(j["box"].value("max", json()), where + ".box.max"));
+  }
+  const bool adds = !c.walls.empty() || !c.blocks.empty();
+  if (adds == c.removes()) fail(where, "must either add walls or blocks, or open doors");
+  return c;
+}
+
+// "epochs": [{"epoch": 2, "path": [...], "changes": [...]}, ...]
+void parseEpochs(const json& j, Scene& s) {
+  if (!j.contains("epochs")) return;
+  if (!j["epochs"].is_array()) fail("epochs", "must be a list");
+  for (std::size_t i = 0; i < j["epochs"].size(); ++i) {
+    const auto& e = j["epochs"][i];
+    const std::string where = "epochs[" + std::to_string(i) + "]";
+    const int epoch = static_cast<int>(requiredNumber(e, "epoch", where));
+    if (epoch != s.epochCount + 1) fail(where + ".epoch", "must count up from 2");
+    s.epochCount = epoch;
+    if (e.contains("path")) {
+      EpochPath p{epoch, parseList<Eigen::Vector2d>(e, "path", vec2)};
+      if (p.path.size() < 2) fail(where + ".path", "needs at least two points");
+      s.epochPaths.push_back(p);
+    }
+    const auto& list = e.contains("changes") ? e["changes"] : json::array();
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      s.changes.push_back(parseChange(list[k], where + ".changes[" + std::to_string(k) + "]",
+                                      epoch));
+      for (const auto& [wall, opening] : s.changes.back().opens) {
+        if (wall >= s.walls.size() || opening >= s.walls[wall].openings.size() ||
+            s.walls[wall].openings[opening].kind != Opening::Kind::Door) {
+          fail(where + ".changes[" + std::to_string(k) + "].open", "must name a door opening");
+        }
+      }
+    }
+  }
+  for (const auto& t : s.truth) {
+    if (t.epoch < 1 || t.epoch > s.epochCount) fail("truth '" + t.name + "'", "has no such epoch");
+  }
+}
+
 Scene parseSceneJson(const json& j) {
   if (!j.is_object()) fail("the document", "must be a JSON object");
   Scene s;
@@ -191,6 +249,16 @@ Scene parseSceneJson(const json& j) {
   s.path = parseList<Eigen::Vector2d>(j, "path", vec2);
   if (s.walls.empty()) fail("walls", "must list at least one wall");
   if (s.path.size() < 2) fail("path", "needs at least two points");
+  if (j.contains("stations")) {
+    if (!j["stations"].is_array()) fail("stations", "must be a list of path vertex indices");
+    for (const auto& v : j["stations"]) {
+      if (!v.is_number_unsigned() || v.get<std::size_t>() >= s.path.size()) {
+        fail("stations", "must list indices of path vertices");
+      }
+      s.stations.push_back(v.get<std::size_t>());
+    }
+  }
+  parseEpochs(j, s);
   return s;
 }
 
@@ -215,6 +283,63 @@ Eigen::AlignedBox2d Scene::footprint() const {
   for (const auto& w : walls) {
     const Eigen::Vector2d pad = Eigen::Vector2d::Constant(w.thickness / 2);
     box.extend(w.from - pad).extend(w.from + pad).extend(w.to - pad).extend(w.to + pad);
+  }
+  return box;
+}
+
+Result<Scene> sceneAtEpoch(const Scene& scene, int epoch) {
+  if (epoch < 1 || epoch > scene.epochCount) {
+    return Error::invalid("scene '" + scene.name + "' has " +
+                          (scene.epochCount == 1 ? std::string("one epoch")
+                                                 : std::to_string(scene.epochCount) + " epochs") +
+                          ", not epoch " + std::to_string(epoch));
+  }
+  Scene out = scene;
+  out.epoch = epoch;
+  for (const auto& c : scene.changes) {
+    if (c.epoch > epoch) continue;
+    out.walls.insert(out.walls.end(), c.walls.begin(), c.walls.end());
+    out.blocks.insert(out.blocks.end(), c.blocks.begin(), c.blocks.end());
+    for (const auto& [wall, opening] : c.opens) {
+      out.walls[wall].openings[opening].kind = Opening::Kind::Entrance;
+    }
+  }
+  for (const auto& p : scene.epochPaths) {
+    if (p.epoch <= epoch) out.path = p.path;
+  }
+  out.truth.clear();
+  for (const auto& t : scene.truth) {
+    if (t.epoch <= epoch) out.truth.push_back(t);
+  }
+  return out;
+}
+
+Eigen::AlignedBox3d changeBox(const Scene& scene, const SceneChange& c) {
+  if (!c.box.isEmpty()) return c.box;
+  Eigen::AlignedBox3d box;
+  const double z0 = scene.floorZ, z1 = scene.floorZ + scene.ceilingHeight;
+  for (const auto& w : c.walls) {
+    const Eigen::Vector2d u = (w.to - w.from).normalized(), n(-u.y(), u.x());
+    for (const Eigen::Vector2d& end : {w.from, w.to}) {
+      for (const double side : {-0.5, 0.5}) {
+        const Eigen::Vector2d p = end + n * (side * w.thickness);
+        box.extend(Eigen::Vector3d(p.x(), p.y(), z0)).extend(Eigen::Vector3d(p.x(), p.y(), z1));
+      }
+    }
+  }
+  for (const auto& b : c.blocks) box.extend(b.min).extend(b.max);
+  for (const auto& [wall, opening] : c.opens) {  // the leaf as SceneMesh builds it
+    const Wall& w = scene.walls[wall];
+    const Opening& o = w.openings[opening];
+    const Eigen::Vector2d u = (w.to - w.from).normalized(), n(-u.y(), u.x());
+    const Eigen::Vector2d face = w.from - n * (w.thickness / 2);
+    for (const double s : {o.start, o.start + o.width}) {
+      for (const double d : {0.01, 0.05}) {
+        const Eigen::Vector2d p = face + u * s + n * d;
+        box.extend(Eigen::Vector3d(p.x(), p.y(), z0 + o.sill));
+        box.extend(Eigen::Vector3d(p.x(), p.y(), z0 + std::min(o.head, scene.ceilingHeight)));
+      }
+    }
   }
   return box;
 }

@@ -69,6 +69,28 @@ struct TruthDimension {
   Eigen::Vector2d at = Eigen::Vector2d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // unit vector
   std::string source;    // "seed 000 Table 6"
+  int epoch = 1;         // the first survey epoch this dimension exists in
+};
+
+// What changes between survey epochs (seed 002's repeated surveys of one place): from
+// `epoch` on, `walls` and `blocks` are added, or the closed doors in `opens` stand open
+// (their leaves are removed). A change is either an addition or an opening, never both.
+// Its box (changeBox) is what change detection is scored against.
+struct SceneChange {
+  std::string name;         // "chair 1 in the corridor"
+  std::string objectClass;  // what change detection should call it: "chair", "room", "door"
+  int epoch = 2;
+  std::vector<Wall> walls;
+  std::vector<Block> blocks;
+  std::vector<std::pair<std::size_t, std::size_t>> opens;  // (wall, opening) of closed doors
+  Eigen::AlignedBox3d box;  // the JSON's explicit "box" (e.g. a room's volume), or empty
+  bool removes() const { return !opens.empty(); }
+};
+
+// A later epoch's walk (the robot also visits what was added).
+struct EpochPath {
+  int epoch = 2;
+  std::vector<Eigen::Vector2d> path;
 };
 
 struct Scene {
@@ -82,13 +104,27 @@ struct Scene {
   std::vector<Wall> walls;
   std::vector<Block> blocks;
   std::vector<Eigen::Vector2d> path;  // operator's walk, polyline in the floor plane [m]
+  std::vector<std::size_t> stations;  // path vertices a stop-and-go rig scans at (empty: all)
   std::vector<TruthDimension> truth;
+  int epochCount = 1;                // survey epochs the scene describes (1, 2, ...)
+  int epoch = 1;                     // the epoch this geometry shows (sceneAtEpoch)
+  std::vector<SceneChange> changes;  // every change of every epoch > 1, in file order
+  std::vector<EpochPath> epochPaths;
 
   Eigen::AlignedBox2d footprint() const;  // bounds of the walls' outer faces
 };
 
 // Parses a scene from its JSON text; `where` names the source in error messages.
 Result<Scene> parseScene(const std::string& json, const std::string& where);
+
+// The scene as surveyed at `epoch` (1..epochCount): epoch 1 is the file's base geometry;
+// later epochs add every change up to theirs, walk their epoch's path and measure only the
+// truth dimensions that exist by then. An Invalid error for an epoch the scene lacks.
+Result<Scene> sceneAtEpoch(const Scene& scene, int epoch);
+
+// The world box [m] of a change: its explicit box, else the union of its walls (outer
+// faces, floor to ceiling), blocks and removed door leaves. `scene` is any epoch's scene.
+Eigen::AlignedBox3d changeBox(const Scene& scene, const SceneChange& change);
 
 struct SceneSummary {
   std::string name;

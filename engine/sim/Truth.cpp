@@ -52,6 +52,18 @@ std::string truthJson(const Scene& scene, const std::vector<MeasuredDimension>& 
     e["source"] = d.truth.source;
     list.push_back(e);
   }
+  j["epoch"] = scene.epoch;
+  j["epochs"] = scene.epochCount;
+  auto& changes = j["changes"] = nlohmann::json::array();
+  for (const auto& c : scene.changes) {
+    if (c.epoch > scene.epoch) continue;
+    const auto box = changeBox(scene, c);
+    changes.push_back({{"name", c.name},
+                       {"class", c.objectClass},
+                       {"action", c.removes() ? "removed" : "added"},
+                       {"epoch", c.epoch},
+                       {"box", {{"min", array3(box.min())}, {"max", array3(box.max())}}}});
+  }
   return j.dump(2) + "\n";
 }
 

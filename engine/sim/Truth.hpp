@@ -26,7 +26,9 @@ struct MeasuredDimension {
 std::vector<MeasuredDimension> measureTruth(const Scene& scene, const RayCaster& caster);
 
 // truth.json: {"scene", "source", "floorZ", "ceilingHeight", "frame", "dimensions": [{name,
-// value, measured, height, from, to, axis, source}]}; heights are above the floor top [m].
+// value, measured, height, from, to, axis, source}], "epoch", "epochs", "changes": [{name,
+// class, action ("added" | "removed"), epoch, box {min, max}}]}; heights are above the floor
+// top [m]; changes are every change from epoch 1 to the scene's epoch (empty at epoch 1).
 std::string truthJson(const Scene& scene, const std::vector<MeasuredDimension>& dims);
 
 }  // namespace traverse::sim

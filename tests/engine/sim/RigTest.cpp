@@ -25,7 +25,7 @@ std::unique_ptr<Session> makeSession(const std::string& scene, SimulationSetting
 }
 
 double yawAt(const Trajectory& traj, double t) {
-  const auto R = traj.at(t)->transform().linear();
+  const Eigen::Matrix3d R = traj.at(t)->transform().linear();
   return std::atan2(R(1, 0), R(0, 0));
 }
 

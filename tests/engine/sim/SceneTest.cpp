@@ -14,8 +14,9 @@
 namespace traverse::sim {
 namespace {
 
-const char* kRequired[] = {"corridor-55m", "hall-glass", "corridor-110m",
-                           "corridor-room", "lab-13m", "corridor-37m"};
+const char* kRequired[] = {"corridor-55m", "hall-glass",        "corridor-110m",
+                           "corridor-room", "lab-13m",           "corridor-37m",
+                           "flat-4-rooms",  "construction-site", "seminar-epochs"};
 
 TEST(SceneTest, BuiltinScenesAreListedWithTheirRigs) {
   const auto list = builtinScenes();
@@ -29,17 +30,26 @@ TEST(SceneTest, BuiltinScenesAreListedWithTheirRigs) {
 
 TEST(SceneTest, EveryTruthDimensionMatchesTheGeometryToOneMillimetre) {
   for (const auto& summary : builtinScenes()) {
-    auto scene = loadScene(summary.name);
-    ASSERT_TRUE(scene.ok()) << scene.error().message;
-    auto caster = RayCaster::create(buildSceneMesh(*scene));
-    ASSERT_TRUE(caster.ok());
-    const auto dims = measureTruth(*scene, **caster);
-    ASSERT_GE(dims.size(), 3u) << summary.name;
-    for (const auto& d : dims) {
-      ASSERT_TRUE(d.complete) << summary.name << ": " << d.truth.name;
-      EXPECT_NEAR(d.measured, d.truth.value, 0.001) << summary.name << ": " << d.truth.name;
-      EXPECT_NEAR(d.from.z() - scene->floorZ, d.truth.axis.z() == 0 ? d.truth.height : 0.0, 1e-4)
-          << summary.name << ": " << d.truth.name;
+    auto base = loadScene(summary.name);
+    ASSERT_TRUE(base.ok()) << base.error().message;
+    for (int epoch = 1; epoch <= base->epochCount; ++epoch) {
+      auto scene = sceneAtEpoch(*base, epoch);
+      ASSERT_TRUE(scene.ok()) << scene.error().message;
+      auto caster = RayCaster::create(buildSceneMesh(*scene));
+      ASSERT_TRUE(caster.ok());
+      const auto dims = measureTruth(*scene, **caster);
+      ASSERT_GE(dims.size(), 3u) << summary.name;
+      for (const auto& d : dims) {
+        const std::string what = summary.name + " epoch " + std::to_string(epoch) + ": " +
+                                 d.truth.name;
+        ASSERT_TRUE(d.complete) << what;
+        EXPECT_NEAR(d.measured, d.truth.value, 0.001) << what;
+        if (d.truth.axis.z() == 0) {
+          EXPECT_NEAR(d.from.z() - scene->floorZ, d.truth.height, 1e-4) << what;
+        } else {  // vertical: measured on the vertical through `at`
+          EXPECT_NEAR((d.from.head<2>() - d.truth.at).norm(), 0.0, 1e-4) << what;
+        }
+      }
     }
   }
 }
@@ -64,6 +74,24 @@ TEST(SceneTest, PublishedCaseStudyDimensionsArePresent) {
   ASSERT_TRUE(lab.ok());
   EXPECT_DOUBLE_EQ(value(*lab, "height"), 2.3);
   EXPECT_EQ(lab->rigs.front(), "rover-2d");
+  auto site = loadScene("construction-site");
+  ASSERT_TRUE(site.ok());
+  EXPECT_DOUBLE_EQ(value(*site, "length"), 18.0);
+  EXPECT_DOUBLE_EQ(value(*site, "width"), 12.0);
+  EXPECT_DOUBLE_EQ(value(*site, "height"), 3.8);
+  EXPECT_GE(site->blocks.size(), 12u);  // cluttered: columns, stacks, scaffold, wall
+  auto flat = loadScene("flat-4-rooms");
+  ASSERT_TRUE(flat.ok());
+  EXPECT_DOUBLE_EQ(value(*flat, "room B length"), 6.5);  // seed 001's 650 cm
+  for (const char* room : {"room A length", "room B width", "room C length", "room D width"}) {
+    EXPECT_GT(value(*flat, room), 0.0) << room;
+  }
+  EXPECT_EQ(flat->rigs.front(), "static-pantilt");
+  EXPECT_EQ(flat->stations.size(), 4u);
+  auto seminar = loadScene("seminar-epochs");
+  ASSERT_TRUE(seminar.ok());
+  EXPECT_EQ(seminar->rigs.front(), "hokuyo-3");
+  EXPECT_EQ(seminar->epochCount, 2);
 }
 
 TEST(SceneTest, MeshHasEverySurfaceClassOfTheScene) {
