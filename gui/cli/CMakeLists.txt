@@ -5,8 +5,9 @@ add_library(traverse_cli STATIC
   Cli.cpp
   ConvertCommand.cpp
   InfoCommand.cpp
+  SectionCommand.cpp
   SimulateCommand.cpp)
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
-target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim)
+target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_measure)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

@@ -21,7 +21,8 @@ namespace {
 
 std::vector<Command> allCommands() {
   std::vector<Command> all;
-  for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands}) {
+  for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands,
+                     sectionCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }

@@ -38,5 +38,6 @@ std::vector<Command> infoCommands();
 std::vector<Command> bagCommands();
 std::vector<Command> convertCommands();
 std::vector<Command> simulateCommands();
+std::vector<Command> sectionCommands();
 
 }  // namespace traverse::cli
