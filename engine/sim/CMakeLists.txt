@@ -35,6 +35,8 @@ traverse_engine_module(traverse_sim
     LossEvents.cpp
     CameraModel.cpp
     RoverRig.cpp
+    HokuyoRig.cpp
+    PanTiltRig.cpp
     ReferenceCloud.cpp
     Truth.cpp
     Simulator.cpp

@@ -44,6 +44,16 @@ Result<std::string> chooseRig(const Scene& scene, const std::string& wanted) {
   return known.front();
 }
 
+// std_msgs/String (ROS1: a uint32 length and the bytes), for seed 001's raw packet lines.
+constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
+std::vector<std::uint8_t> encodeString(const std::string& text) {
+  std::vector<std::uint8_t> out(4 + text.size());
+  const auto n = static_cast<std::uint32_t>(text.size());
+  for (int i = 0; i < 4; ++i) out[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(n >> (8 * i));
+  std::copy(text.begin(), text.end(), out.begin() + 4);
+  return out;
+}
+
 template <class M>
 std::uint32_t connect(BagWriter& bag, const std::string& topic) {
   const auto& info = ros::typeInfo<M>();
@@ -68,7 +78,7 @@ std::vector<Sweep> sweepBatch(const Vlp16Model& lidar, std::size_t first, std::s
 
 struct BagOutput {
   std::size_t sweeps = 0, points = 0, rays = 0, imu = 0, images = 0, scans = 0, odometry = 0;
-  std::size_t skipped = 0;
+  std::size_t skipped = 0, stations = 0;
   double sweepSeconds = 0.0;
   std::vector<CameraFrame> frames;
 };
@@ -98,15 +108,62 @@ std::vector<CameraFrame> renderFrames(const Session& session, int threads) {
   return frames;
 }
 
+// hokuyo-3's three LaserScan streams and its wheel odometry.
+void lrfStreams(const Session& session, BagWriter& bag, BagOutput& out,
+                std::vector<Pending>& pending) {
+  const auto& s = session.settings();
+  for (const auto& lrf : session.lrfs()) {
+    const auto conn = connect<msg::LaserScan>(bag, lrf->mount().topic);
+    for (std::size_t k = 0; k < lrf->scanCount(); ++k) {
+      const auto scan = lrf->scan(k);
+      pending.push_back({scan.header.stamp.toSec() + s.hokuyo.scanTime(), conn, ros::encode(scan)});
+    }
+    out.scans += lrf->scanCount();
+  }
+  const auto o = connect<msg::Odometry>(bag, "/odom");
+  const auto odom = simulateOdometry(session.groundTruth(), s.odometry, s.seed);
+  for (const auto& m : odom) pending.push_back({m.header.stamp.toSec(), o, ros::encode(m)});
+  out.odometry = odom.size();
+}
+
+// static-pantilt: a PointCloud2 per station, the odometry packets as Odometry and as lines.
+void panTiltStreams(const Session& session, BagWriter& bag, BagOutput& out,
+                    std::vector<Pending>& pending) {
+  const auto cloudConn = connect<msg::PointCloud2>(bag, "/pantilt/points");
+  for (const auto& station : session.stopAndGo().stations) {
+    const auto scan = session.panTilt()->scan(station);
+    msg::Header header;
+    header.seq = static_cast<std::uint32_t>(station.index);
+    header.stamp = rosTime(station.start);
+    header.frameId = "pantilt";
+    pending.push_back({station.end, cloudConn, ros::encode(ros::toPointCloud2(scan.cloud, header))});
+    out.points += scan.cloud.size();
+    out.rays += scan.rays;
+    ++out.stations;
+  }
+  const auto& packets = session.stopAndGo().packets;
+  const auto odomConn = connect<msg::Odometry>(bag, "/odom");
+  for (const auto& m : packetOdometry(packets, session.groundTruth().startTime())) {
+    pending.push_back({m.header.stamp.toSec(), odomConn, ros::encode(m)});
+    ++out.odometry;
+  }
+  const auto lineConn = bag.addConnection("/odometry_packets", "std_msgs/String", kStringMd5,
+                                          "string data\n", "/traverse_sim");
+  for (const auto& p : packets) pending.push_back({p.time, lineConn, encodeString(p.line())});
+}
+
 // IMU, cameras, scans and odometry as time-ordered pending messages.
 std::vector<Pending> sideStreams(const Session& session, BagWriter& bag, BagOutput& out) {
   const auto& s = session.settings();
   std::vector<Pending> pending;
-  const auto imuConn = connect<msg::Imu>(bag, "/imu");
-  const auto imu = simulateImu(session.groundTruth(), s.imu, s.seed,
-                               session.isRover() ? "base_link" : kLidarFrame);
-  for (const auto& m : imu) pending.push_back({m.header.stamp.toSec(), imuConn, ros::encode(m)});
-  out.imu = imu.size();
+  if (!session.isPanTilt()) {  // seed 001's 3-DOF IMU only feeds the packets' heading
+    const auto imuConn = connect<msg::Imu>(bag, "/imu");
+    const auto imu = simulateImu(session.groundTruth(), s.imu, s.seed, session.trajectoryFrame());
+    for (const auto& m : imu) pending.push_back({m.header.stamp.toSec(), imuConn, ros::encode(m)});
+    out.imu = imu.size();
+  }
+  if (!session.lrfs().empty()) lrfStreams(session, bag, out, pending);
+  if (session.isPanTilt()) panTiltStreams(session, bag, out, pending);
   if (!session.cameraMounts().empty()) {
     out.frames = renderFrames(session, s.threads);
     std::vector<std::uint32_t> conns;
@@ -156,7 +213,7 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
   const auto& losses = session.losses();
   BagOutput out;
   const auto cloudConn =
-      session.isRover() ? 0u : connect<msg::PointCloud2>(bag, "/velodyne_points");
+      session.hasVlp16() ? connect<msg::PointCloud2>(bag, "/velodyne_points") : 0u;
   auto pending = sideStreams(session, bag, out);
   std::size_t next = 0;
   auto flushUntil = [&](double t) -> Status {
@@ -170,7 +227,7 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
     }
     return Status::success();
   };
-  const std::size_t total = session.isRover() ? 0 : session.sweepCount();
+  const std::size_t total = session.hasVlp16() ? session.sweepCount() : 0;
   const std::size_t batch = static_cast<std::size_t>(std::max(1, s.threads)) * 2;
   for (std::size_t first = 0; first < total; first += batch) {
     if (progress.cancelled()) return Error::cancelled();
@@ -214,11 +271,13 @@ std::string isometryJson(const Eigen::Isometry3d& T) {
 std::string rigJson(const Session& session) {
   std::ostringstream out;
   out << "{\n  \"rig\": \"" << session.rig() << "\",\n  \"trajectoryFrame\": \""
-      << (session.isRover() ? "base_link" : kLidarFrame) << "\",\n  \"frames\": [";
+      << session.trajectoryFrame() << "\",\n  \"frames\": [";
   std::vector<std::pair<std::string, Eigen::Isometry3d>> frames;
-  std::string parent = kLidarFrame;
+  const std::string parent = session.trajectoryFrame();
+  for (const auto& lrf : session.lrfs()) {
+    frames.emplace_back(lrf->mount().frameId, lrf->mount().baseFromScanner);
+  }
   if (session.isRover()) {
-    parent = "base_link";
     frames.emplace_back("laser_horizontal", Eigen::Isometry3d::Identity());
     frames.emplace_back("laser_vertical", roverVerticalExtrinsics());
   }
@@ -240,11 +299,39 @@ Status writeText(const std::string& path, const std::string& text) {
   return Status::success();
 }
 
+// stations.json: each station's scan window and true pose, and the odometry packets.
+std::string stationsJson(const Session& session) {
+  std::ostringstream out;
+  out << std::setprecision(15) << "{\n  \"rig\": \"static-pantilt\",\n  \"pointsPerStation\": "
+      << session.settings().pantilt.pointsPerStation() << ",\n  \"stations\": [";
+  const auto& plan = session.stopAndGo();
+  for (std::size_t i = 0; i < plan.stations.size(); ++i) {
+    const auto& st = plan.stations[i];
+    out << (i ? ",\n" : "\n") << "    {\"index\": " << st.index << ", \"start\": " << st.start
+        << ", \"end\": " << st.end << ", \"worldFromScanner\": "
+        << isometryJson(st.worldFromScanner) << "}";
+  }
+  out << "\n  ],\n  \"packets\": [";
+  for (std::size_t i = 0; i < plan.packets.size(); ++i) {
+    const auto& p = plan.packets[i];
+    out << (i ? ",\n" : "\n") << "    {\"time\": " << p.time << ", \"line\": \"" << p.line()
+        << "\", \"trueDistance\": " << p.trueDistance << ", \"trueAngle\": " << p.trueAngle << "}";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
 }  // namespace
 
 const std::vector<std::string>& simulatedRigs() {
-  static const std::vector<std::string> rigs = {"backpack-vlp16", "rover-2d"};
+  static const std::vector<std::string> rigs = {"backpack-vlp16", "rover-2d", "hokuyo-3",
+                                                "static-pantilt"};
   return rigs;
+}
+
+std::string Session::trajectoryFrame() const {
+  if (isPanTilt()) return "pantilt";
+  return hasVlp16() ? kLidarFrame : "base_link";
 }
 
 Status SimulationSettings::validate() const {
@@ -259,24 +346,55 @@ Status SimulationSettings::validate() const {
   TRAVERSE_TRY(cameras.validate());
   TRAVERSE_TRY(rplidar.validate());
   TRAVERSE_TRY(odometry.validate());
+  TRAVERSE_TRY(hokuyo.validate());
+  TRAVERSE_TRY(pantilt.validate());
+  if (epoch < 1) return Error::invalid("the epoch must be 1 or more");
   return reference.validate();
 }
 
-Result<std::unique_ptr<Session>> Session::create(const Scene& scene,
+namespace {
+
+// The platform's motion for `rig`: walk, rover, Pioneer or stop-and-go (fills `plan`).
+Result<Walk> platformMotion(const Scene& scene, const std::string& rig,
+                            const SimulationSettings& s, StopAndGo& plan) {
+  if (rig == "static-pantilt") {
+    if (!s.loss.kinds.empty()) {
+      return Error::invalid("--loss is not simulated for static-pantilt (it scans standing still)");
+    }
+    auto planned = planStopAndGo(scene.path, scene.stations, scene.floorZ, s.pantilt, s.seed,
+                                 s.startTime, s.duration);
+    if (!planned) return planned.error();
+    plan = std::move(planned.value());
+    Walk walk;
+    walk.trajectory = plan.trajectory;
+    walk.speed = s.pantilt.speed;
+    walk.pathTime = walk.trajectory.endTime() - walk.trajectory.startTime();
+    return walk;
+  }
+  const WalkSettings motion = rig == "rover-2d"   ? roverMotionSettings()
+                              : rig == "hokuyo-3" ? pioneerMotionSettings()
+                                                  : s.walk;
+  return walkPath(scene.path, scene.floorZ, motion, s.seed, s.startTime, s.duration);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Session>> Session::create(const Scene& base,
                                                  const SimulationSettings& settings) {
   TRAVERSE_TRY(settings.validate());
-  auto rig = chooseRig(scene, settings.rig);
+  auto rig = chooseRig(base, settings.rig);
   if (!rig) return rig.error();
+  auto scene = sceneAtEpoch(base, settings.epoch);
+  if (!scene) return scene.error();
   std::unique_ptr<Session> session(new Session());
-  session->scene_ = scene;
+  session->scene_ = std::move(scene.value());
   session->settings_ = settings;
   session->rig_ = *rig;
-  auto caster = RayCaster::create(buildSceneMesh(scene));
+  auto caster = RayCaster::create(buildSceneMesh(session->scene_));
   if (!caster) return caster.error();
   session->caster_ = std::move(caster.value());
   const bool rover = *rig == "rover-2d";
-  auto walk = walkPath(scene.path, scene.floorZ, rover ? roverMotionSettings() : settings.walk,
-                       settings.seed, settings.startTime, settings.duration);
+  auto walk = platformMotion(session->scene_, *rig, settings, session->plan_);
   if (!walk) return walk.error();
   session->walk_ = std::move(walk.value());
   auto losses = placeLosses(settings.loss, session->walk_.trajectory, settings.seed);
@@ -293,7 +411,7 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& scene,
   session->lidar_->setCovered(covered, settings.loss.occlusionReturn);
   session->cameras_ =
       std::make_unique<CameraModel>(*session->caster_, gt, settings.cameras, settings.seed);
-  if (!rover && settings.cameras.enabled) session->mounts_ = frontBackCameras(0.45);
+  if (session->hasVlp16() && settings.cameras.enabled) session->mounts_ = frontBackCameras(0.45);
   if (rover) {
     session->horizontal_ = std::make_unique<RplidarModel>(
         *session->caster_, gt, Eigen::Isometry3d::Identity(), settings.rplidar, settings.seed,
@@ -304,6 +422,20 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& scene,
                                                         settings.startTime);
     session->horizontal_->setCovered(covered, settings.loss.occlusionReturn);
     session->vertical_->setCovered(covered, settings.loss.occlusionReturn);
+  }
+  if (*rig == "hokuyo-3") {
+    std::uint64_t stream = 11;
+    for (auto& mount : hokuyoMounts()) {
+      session->lrfs_.push_back(std::make_unique<HokuyoModel>(*session->caster_, gt,
+                                                             std::move(mount), settings.hokuyo,
+                                                             settings.seed, stream++,
+                                                             settings.startTime));
+      session->lrfs_.back()->setCovered(covered, settings.loss.occlusionReturn);
+    }
+  }
+  if (session->isPanTilt()) {
+    session->pantilt_ =
+        std::make_unique<PanTiltModel>(*session->caster_, settings.pantilt, settings.seed);
   }
   return session;
 }
@@ -318,6 +450,10 @@ Result<PointCloud> Session::referenceCloud(const Progress& progress) const {
   if (isRover()) {  // the vertical scanner sees its whole plane, up to the A1's 12 m
     rs.maxElevationDeg = 90.0;
     rs.maxRange = std::min(rs.maxRange, settings_.rplidar.maxRange);
+  } else if (!hasVlp16()) {  // vertical LRFs, or a pan-tilt raster to the zenith
+    rs.maxElevationDeg = 90.0;
+    rs.maxRange = std::min(rs.maxRange, isPanTilt() ? settings_.pantilt.maxRange
+                                                    : settings_.hokuyo.maxRange);
   }
   return sampleReferenceCloud(*caster_, viewpointsAlong(positions, rs.viewpointStep), rs,
                               progress);
@@ -348,6 +484,7 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   report.images = bag->frames.size();
   report.scans = bag->scans;
   report.odometryMessages = bag->odometry;
+  report.stations = bag->stations;
   report.skippedMessages = bag->skipped;
   report.losses = losses_;
   report.files.push_back(bagPath);
@@ -359,6 +496,11 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   const auto lossesPath = (dir / "losses.json").string();
   TRAVERSE_TRY(writeText(lossesPath, lossesJson(scene_.name, rig_, settings_.startTime, losses_)));
   report.files.push_back(lossesPath);
+  if (isPanTilt()) {
+    const auto stationsPath = (dir / "stations.json").string();
+    TRAVERSE_TRY(writeText(stationsPath, stationsJson(*this)));
+    report.files.push_back(stationsPath);
+  }
   const auto rigPath = (dir / "rig.json").string();
   TRAVERSE_TRY(writeText(rigPath, rigJson(*this)));
   report.files.push_back(rigPath);

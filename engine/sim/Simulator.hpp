@@ -7,18 +7,28 @@
 //
 // A Session is the operator walking the scene's path with a rig; sweeps can also be taken
 // one by one (tests, benchmarks). Rigs: backpack-vlp16 (walking operator, VLP-16 on a pole,
-// IMU, front/back webcams) and rover-2d (seed 003's rover, RoverRig.hpp). record(DIR) writes:
+// IMU, front/back webcams), rover-2d (seed 003's rover, RoverRig.hpp), hokuyo-3 (seed 002's
+// robot with three UTM-30LX, HokuyoRig.hpp) and static-pantilt (seed 001's stop-and-go
+// LiDAR-Lite scanner, PanTiltRig.hpp). A scene with epochs is surveyed at settings.epoch.
+// record(DIR) writes:
 //   recording.bag       ROS bag v2.0. backpack-vlp16: /velodyne_points (sensor_msgs/
 //                       PointCloud2, frame "velodyne", x y z intensity ring time, stamp =
 //                       sweep start, record time = sweep end), /imu (sensor_msgs/Imu, frame
 //                       "velodyne"), /camera/{front,back}/image_raw/compressed (JPEG).
 //                       rover-2d: /scan_horizontal, /scan_vertical (sensor_msgs/LaserScan),
-//                       /odom (nav_msgs/Odometry), /imu (frame "base_link")
+//                       /odom (nav_msgs/Odometry), /imu (frame "base_link").
+//                       hokuyo-3: /scan_front, /scan_left, /scan_right (LaserScan), /odom,
+//                       /imu (frame "base_link"). static-pantilt: /pantilt/points (one
+//                       PointCloud2 per station, frame "pantilt", x y z intensity, stamp =
+//                       scan start, record time = scan end), /odom (nav_msgs/Odometry from
+//                       the packets) and /odometry_packets (std_msgs/String "O,cm,deg")
 //   images.json         per camera frame: topic, stamp, blurLength [px], sharpness
 //   losses.json         injected loss events (LossEvents.hpp); an empty list without --loss
 //   rig.json            the rig's sensor frames and extrinsics
-//   trajectory_gt.tum   T_world_sensor (rover: base_link) at the walk's sample rate (TUM: t x y z qx qy qz qw)
-//   truth.json          the scene's named dimensions (see Truth.hpp)
+//   trajectory_gt.tum   T_world_sensor (rover, hokuyo-3: base_link; static-pantilt: pantilt)
+//                       at the walk's sample rate (TUM: t x y z qx qy qz qw)
+//   truth.json          the scene's named dimensions and epoch changes (see Truth.hpp)
+//   stations.json       static-pantilt: each station's scan window and true pose, the packets
 //   gt_cloud.ply        dense labelled reference of the visible surfaces (world frame)
 // Threading: record() and referenceCloud() use settings.threads workers; sweep() is
 // thread-safe. Everything is deterministic for a given seed.
@@ -32,8 +42,10 @@
 #include "core/Result.hpp"
 #include "core/Trajectory.hpp"
 #include "sim/CameraModel.hpp"
+#include "sim/HokuyoRig.hpp"
 #include "sim/ImuModel.hpp"
 #include "sim/LossEvents.hpp"
+#include "sim/PanTiltRig.hpp"
 #include "sim/RayCaster.hpp"
 #include "sim/ReferenceCloud.hpp"
 #include "sim/RoverRig.hpp"
@@ -51,6 +63,7 @@ struct SimulationSettings {
   std::string rig;                  // empty: the scene's first rig this build simulates
   double duration = 0.0;            // [s] of recording; 0: the whole path
   std::uint64_t seed = 1;
+  int epoch = 1;                    // survey epoch of a scene with epochs (seminar-epochs: 1|2)
   double startTime = 1486465301.0;  // [s] ROS time of the first pose (seed 000's bag start)
   int threads = 2;
   bool writeReference = true;       // gt_cloud.ply (the slowest output of a long session)
@@ -61,7 +74,9 @@ struct SimulationSettings {
   LossSettings loss;            // kinds empty: no loss injected
   CameraSettings cameras;       // backpack-vlp16 only
   RplidarSettings rplidar;      // rover-2d
-  OdometrySettings odometry;    // rover-2d
+  OdometrySettings odometry;    // rover-2d, hokuyo-3
+  HokuyoSettings hokuyo;        // hokuyo-3
+  PanTiltSettings pantilt;      // static-pantilt (stepDeg: 1 deg as seed 001; coarser is quicker)
   Status validate() const;
 };
 
@@ -80,6 +95,7 @@ struct SimulationReport {
   std::size_t images = 0;            // camera frames (both cameras)
   std::size_t scans = 0;             // LaserScans (both scanners)
   std::size_t odometryMessages = 0;
+  std::size_t stations = 0;          // static-pantilt station scans
   std::size_t skippedMessages = 0;   // dropped by jumps
   std::vector<LossEvent> losses;
   double sweepSeconds = 0.0;  // [s] wall time spent simulating sweeps
@@ -100,12 +116,21 @@ class Session {
   const Vlp16Model& lidar() const { return *lidar_; }
   const std::vector<LossEvent>& losses() const { return losses_; }
   bool isRover() const { return rig_ == "rover-2d"; }
+  bool hasVlp16() const { return rig_ == "backpack-vlp16"; }
+  bool isPanTilt() const { return rig_ == "static-pantilt"; }
+  // The frame trajectory_gt.tum and the IMU use: "velodyne", "base_link" or "pantilt".
+  std::string trajectoryFrame() const;
   // Cameras (backpack-vlp16 with settings.cameras.enabled; otherwise no mounts).
   const CameraModel& cameras() const { return *cameras_; }
   const std::vector<CameraMount>& cameraMounts() const { return mounts_; }
   // The rover's scanners (rover-2d only; null otherwise).
   const RplidarModel* horizontalScanner() const { return horizontal_.get(); }
   const RplidarModel* verticalScanner() const { return vertical_.get(); }
+  // hokuyo-3's scanners in the order front, left, right (empty otherwise).
+  const std::vector<std::unique_ptr<HokuyoModel>>& lrfs() const { return lrfs_; }
+  // static-pantilt: the stations, odometry packets and the scanner (null otherwise).
+  const StopAndGo& stopAndGo() const { return plan_; }
+  const PanTiltModel* panTilt() const { return pantilt_.get(); }
 
   std::size_t sweepCount() const { return lidar_->sweepCount(); }
   Sweep sweep(std::size_t index) const { return lidar_->sweep(index); }
@@ -129,6 +154,9 @@ class Session {
   std::unique_ptr<CameraModel> cameras_;
   std::vector<CameraMount> mounts_;
   std::unique_ptr<RplidarModel> horizontal_, vertical_;
+  std::vector<std::unique_ptr<HokuyoModel>> lrfs_;
+  StopAndGo plan_;
+  std::unique_ptr<PanTiltModel> pantilt_;
 };
 
 // loadScene + Session::create + record.

@@ -37,8 +37,15 @@ void printReport(const sim::SimulationReport& r, Context& ctx) {
   ctx.out << std::fixed << std::setprecision(1) << "simulated " << r.scene << " with " << r.rig
           << ": " << r.duration << " s, " << r.pathLength << " m walked at "
           << std::setprecision(2) << r.speed << " m/s\n";
-  ctx.out << "  sweeps      " << r.sweeps << " (" << r.points << " points of " << r.rays
-          << " rays), " << r.imuMessages << " IMU messages\n";
+  if (r.sweeps > 0) {
+    ctx.out << "  sweeps      " << r.sweeps << " (" << r.points << " points of " << r.rays
+            << " rays)\n";
+  }
+  if (r.imuMessages > 0) ctx.out << "  imu         " << r.imuMessages << " IMU messages\n";
+  if (r.stations > 0) {
+    ctx.out << "  stations    " << r.stations << " pan-tilt scans (" << r.points << " points of "
+            << r.rays << " rays), " << r.odometryMessages << " odometry messages\n";
+  }
   if (r.scans > 0) {
     ctx.out << "  scans       " << r.scans << " LaserScans, " << r.odometryMessages
             << " odometry messages\n";
@@ -65,11 +72,17 @@ int runSimulate(const Args& args, Context& ctx) {
   if (!out || out->empty()) return fail(ctx, "simulate", "give --out DIR", kExitUsage);
   sim::SimulationSettings settings;
   settings.rig = args.value("rig").value_or("");
-  double seed = 1, threads = 2;
+  double seed = 1, threads = 2, epoch = 1;
   if (!numberOption(args, "duration", settings.duration, ctx) ||
-      !numberOption(args, "seed", seed, ctx) || !numberOption(args, "threads", threads, ctx)) {
+      !numberOption(args, "seed", seed, ctx) || !numberOption(args, "threads", threads, ctx) ||
+      !numberOption(args, "epoch", epoch, ctx) ||
+      !numberOption(args, "pantilt-step", settings.pantilt.stepDeg, ctx)) {
     return kExitUsage;
   }
+  if (epoch != static_cast<int>(epoch)) {
+    return fail(ctx, "simulate", "--epoch needs a whole number (1, 2, ...)", kExitUsage);
+  }
+  settings.epoch = static_cast<int>(epoch);
   settings.seed = static_cast<std::uint64_t>(seed);
   settings.threads = static_cast<int>(threads);
   settings.writeReference = !args.has("no-reference");
@@ -100,6 +113,7 @@ std::vector<Command> simulateCommands() {
   c.help =
       "Usage: traverse simulate SCENE --out DIR [--rig R] [--duration S] [--seed N]\n"
       "                         [--loss occlusion|spin|jump[,...]] [--no-cameras]\n"
+      "                         [--epoch E] [--pantilt-step DEG]\n"
       "       traverse simulate --list\n\n"
       "Walks an operator through SCENE (a built-in name, see --list, or a scene .json\n"
       "file) and writes into DIR:\n"
@@ -107,15 +121,24 @@ std::vector<Command> simulateCommands() {
       "                     intensity ring time, stamp = sweep start), /imu, and JPEG frames on\n"
       "                     /camera/front/image_raw/compressed, /camera/back/image_raw/compressed.\n"
       "                     rover-2d: /scan_horizontal, /scan_vertical (LaserScan), /odom, /imu\n"
+      "                     hokuyo-3: /scan_front, /scan_left, /scan_right (LaserScan), /odom, /imu\n"
+      "                     static-pantilt: /pantilt/points (a PointCloud2 per station), /odom,\n"
+      "                     /odometry_packets (std_msgs/String 'O,<cm>,<deg>')\n"
       "  images.json        per camera frame: topic, stamp, blurLength [px], sharpness\n"
       "  losses.json        injected loss events {kind, time, duration, ...} (empty without --loss)\n"
       "  rig.json           the rig's sensor frames and extrinsics\n"
       "  trajectory_gt.tum  the true sensor poses (TUM: t x y z qx qy qz qw)\n"
-      "  truth.json         the scene's named dimensions, each with its measuring height\n"
+      "  truth.json         the scene's named dimensions, each with its measuring height, and\n"
+      "                     the epoch's changes (name, class, added|removed, box)\n"
+      "  stations.json      static-pantilt: station scan windows, true poses, odometry packets\n"
       "  gt_cloud.ply       dense labelled reference of the surfaces the sensor could see\n"
       "  --list             print the built-in scenes with their rigs\n"
       "  --rig R            rig to simulate (default: the scene's first simulated rig;\n"
-      "                     this build simulates backpack-vlp16 and rover-2d)\n"
+      "                     this build simulates backpack-vlp16, rover-2d, hokuyo-3 and\n"
+      "                     static-pantilt)\n"
+      "  --epoch E          survey epoch of a scene with epochs (seminar-epochs: 1 or 2; default 1)\n"
+      "  --pantilt-step DEG static-pantilt raster step (default 1 deg as seed 001: 181 x 91 points,\n"
+      "                     ~5.5 min per station at 50 points/s; 5 deg: 703 points, 14 s)\n"
       "  --duration S       seconds to record (default: the whole path)\n"
       "  --seed N           random seed for speed, noise and biases (default 1)\n"
       "  --threads N        worker threads (default 2)\n"
@@ -125,7 +148,8 @@ std::vector<Command> simulateCommands() {
       "                     while the platform moves 1.5 m); times go to losses.json\n"
       "  --no-cameras       do not render the webcams (backpack-vlp16)\n";
   c.flags.switches = {"list", "no-reference", "no-cameras"};
-  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss"};
+  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss", "epoch",
+                     "pantilt-step"};
   c.run = runSimulate;
   return {c};
 }

@@ -216,11 +216,23 @@ TEST(SimulateErrorsTest, UnknownSceneRigAndBadSettingsAreClearErrors) {
   auto unknown = simulate("mall-200m", dir, settings);
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("mall-200m"), std::string::npos);
-  settings.rig = "hokuyo-3";
+  settings.rig = "ouster-os1";
   auto rig = simulate("lab-13m", dir, settings);
   ASSERT_FALSE(rig.ok());
   EXPECT_EQ(rig.error().kind, ErrorKind::Unsupported);
+  EXPECT_NE(rig.error().message.find("static-pantilt"), std::string::npos);  // lists the rigs
   settings.rig.clear();
+  settings.epoch = 2;  // lab-13m has one epoch
+  auto epoch = simulate("lab-13m", dir, settings);
+  ASSERT_FALSE(epoch.ok());
+  EXPECT_EQ(epoch.error().kind, ErrorKind::Invalid);
+  EXPECT_NE(epoch.error().message.find("epoch 2"), std::string::npos);
+  settings.epoch = 1;
+  settings.pantilt.stepDeg = 1.0;
+  settings.duration = 100;  // one 1-deg station needs 333.4 s
+  auto shortScan = simulate("flat-4-rooms", dir, settings);
+  ASSERT_FALSE(shortScan.ok());
+  EXPECT_NE(shortScan.error().message.find("--duration"), std::string::npos);
   settings.duration = -1;
   auto bad = simulate("lab-13m", dir, settings);
   ASSERT_FALSE(bad.ok());
