@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "TestData.hpp"
@@ -49,6 +50,45 @@ TEST(SceneTest, EveryTruthDimensionMatchesTheGeometryToOneMillimetre) {
         } else {  // vertical: measured on the vertical through `at`
           EXPECT_NEAR((d.from.head<2>() - d.truth.at).norm(), 0.0, 1e-4) << what;
         }
+      }
+    }
+  }
+}
+
+// The smallest horizontal distance [m] from the path (sampled every 5 cm) to any surface,
+// at `height` above the floor.
+double pathClearance(const Scene& scene, const RayCaster& caster, double height) {
+  double clearance = 1e9;
+  for (std::size_t i = 0; i + 1 < scene.path.size(); ++i) {
+    const Eigen::Vector2d a = scene.path[i], b = scene.path[i + 1];
+    const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05));
+    for (int k = 0; k <= steps; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / steps);
+      for (int r = 0; r < 36; ++r) {
+        const double az = r * 3.14159265358979 / 18;
+        const Ray ray{Eigen::Vector3f(p.x(), p.y(), scene.floorZ + height),
+                      Eigen::Vector3f(std::cos(az), std::sin(az), 0), 5.0f, 0.0f};
+        const Hit h = caster.cast(ray);
+        if (h.hit()) clearance = std::min(clearance, static_cast<double>(h.distance));
+      }
+    }
+  }
+  return clearance;
+}
+
+TEST(SceneTest, PathsOfTheSeedScenesKeepClearOfWallsAndClutter) {
+  // A platform drives these paths: 0.25 m from every wall, door jamb and stack, low (the
+  // rovers' height) and at chest height.
+  for (const char* name : {"flat-4-rooms", "construction-site", "seminar-epochs", "lab-13m"}) {
+    auto base = loadScene(name);
+    ASSERT_TRUE(base.ok());
+    for (int epoch = 1; epoch <= base->epochCount; ++epoch) {
+      auto scene = sceneAtEpoch(*base, epoch);
+      auto caster = RayCaster::create(buildSceneMesh(*scene));
+      ASSERT_TRUE(caster.ok());
+      for (const double h : {0.1, 0.5, 1.2}) {
+        EXPECT_GT(pathClearance(*scene, **caster, h), 0.25)
+            << name << " epoch " << epoch << " at " << h << " m";
       }
     }
   }
