@@ -44,8 +44,12 @@ Status HokuyoSettings::validate() const {
   return Status::success();
 }
 
-double HokuyoSettings::angleIncrement() const { return fovDeg * kDeg / (beams - 1); }
-double HokuyoSettings::angleMin() const { return -fovDeg * kDeg / 2; }
+double HokuyoSettings::angleIncrement() const {
+  return fovDeg * kDeg / (beams - 1);
+}
+double HokuyoSettings::angleMin() const {
+  return -fovDeg * kDeg / 2;
+}
 
 std::vector<LrfMount> hokuyoMounts() {
   return {
@@ -71,9 +75,9 @@ WalkSettings pioneerMotionSettings() {
   return w;
 }
 
-HokuyoModel::HokuyoModel(const RayCaster& caster, const Trajectory& world_from_base,
-                         LrfMount mount, const HokuyoSettings& settings, std::uint64_t seed,
-                         std::uint64_t stream, double firstScanTime)
+HokuyoModel::HokuyoModel(const RayCaster& caster, const Trajectory& world_from_base, LrfMount mount,
+                         const HokuyoSettings& settings, std::uint64_t seed, std::uint64_t stream,
+                         double firstScanTime)
     : caster_(caster),
       trajectory_(world_from_base),
       mount_(std::move(mount)),
@@ -89,16 +93,15 @@ std::size_t HokuyoModel::scanCount() const {
   return static_cast<std::size_t>(std::floor(span / settings_.scanTime() + 1e-9));
 }
 
-void HokuyoModel::setCovered(std::vector<std::pair<double, double>> windows,
-                             double returnShare) {
+void HokuyoModel::setCovered(std::vector<std::pair<double, double>> windows, double returnShare) {
   covered_ = std::move(windows);
   coverReturn_ = returnShare;
 }
 
 Ray HokuyoModel::beamRay(std::size_t index, int beam) const {
   const auto& s = settings_;
-  const double t = firstScanTime_ + static_cast<double>(index) * s.scanTime() +
-                   beam * s.timeIncrement();
+  const double t =
+      firstScanTime_ + static_cast<double>(index) * s.scanTime() + beam * s.timeIncrement();
   const auto pose = trajectory_.at(t);
   const Eigen::Isometry3d T =
       (pose ? pose->transform() : Eigen::Isometry3d::Identity()) * mount_.baseFromScanner;
@@ -164,8 +167,8 @@ msg::LaserScan HokuyoModel::scan(std::size_t index) const {
     if (range < s.minRange || range > s.maxRange) continue;
     out.ranges[b] = static_cast<float>(range);
     // Returned signal: stronger head-on and near, as the UTM-30LX's intensity channel.
-    out.intensities[b] = static_cast<float>(std::round(
-        500.0 + 7000.0 * cosine / std::max(1.0, range * range / 4.0)));
+    out.intensities[b] = static_cast<float>(
+        std::round(500.0 + 7000.0 * cosine / std::max(1.0, range * range / 4.0)));
   }
   return out;
 }

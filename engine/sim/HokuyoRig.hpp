@@ -34,14 +34,14 @@ namespace traverse::sim {
 struct HokuyoSettings {
   int beams = 1081;
   double fovDeg = 270.0;
-  double rate = 40.0;          // [Hz]
+  double rate = 40.0;  // [Hz]
   int stepsPerRevolution = 1440;
-  double minRange = 0.1;       // [m]
-  double maxRange = 30.0;      // [m]
-  double noiseNear = 0.01;     // [m] 1-sigma up to nearLimit
-  double noiseFar = 0.03;      // [m] 1-sigma beyond
-  double nearLimit = 10.0;     // [m]
-  double glassReturn = 0.3;    // share of beams a pane answers (the rest pass through)
+  double minRange = 0.1;     // [m]
+  double maxRange = 30.0;    // [m]
+  double noiseNear = 0.01;   // [m] 1-sigma up to nearLimit
+  double noiseFar = 0.03;    // [m] 1-sigma beyond
+  double nearLimit = 10.0;   // [m]
+  double glassReturn = 0.3;  // share of beams a pane answers (the rest pass through)
   Status validate() const;
   double scanTime() const { return 1.0 / rate; }
   double timeIncrement() const { return scanTime() / stepsPerRevolution; }
@@ -50,8 +50,8 @@ struct HokuyoSettings {
 };
 
 struct LrfMount {
-  std::string name;   // "front"
-  std::string topic;  // "/scan_front"
+  std::string name;     // "front"
+  std::string topic;    // "/scan_front"
   std::string frameId;  // "laser_front"
   Eigen::Isometry3d baseFromScanner = Eigen::Isometry3d::Identity();
 };

@@ -19,7 +19,9 @@ msg::Time rosTime(double t) {
   return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
 }
 
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+double wrap(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
 
 // Appends poses of the platform at `height` over the floor, sampled every kSampleStep.
 class PoseWriter {
@@ -63,10 +65,12 @@ class PoseWriter {
 }  // namespace
 
 Status PanTiltSettings::validate() const {
-  if (!(stepDeg >= 0.1 && stepDeg <= 45)) return Error::invalid("the pan-tilt step must be 0.1-45 deg");
+  if (!(stepDeg >= 0.1 && stepDeg <= 45))
+    return Error::invalid("the pan-tilt step must be 0.1-45 deg");
   if (!(panDeg > 0 && panDeg <= 360) || !(tiltMinDeg >= -90 && tiltMaxDeg <= 90) ||
       !(tiltMaxDeg >= tiltMinDeg)) {
-    return Error::invalid("the pan-tilt span needs 0 < pan <= 360 and -90 <= tilt min <= max <= 90");
+    return Error::invalid(
+        "the pan-tilt span needs 0 < pan <= 360 and -90 <= tilt min <= max <= 90");
   }
   if (!(pointRate > 0 && pointRate <= 100000)) return Error::invalid("the point rate must be > 0");
   if (!(minRange >= 0) || !(maxRange > minRange)) {
@@ -74,8 +78,7 @@ Status PanTiltSettings::validate() const {
   }
   if (!(rangeNoise >= 0) || !(resolution >= 0) || !(jitterDeg >= 0) || !(height > 0) ||
       !(speed > 0) || !(turnRate > 0) || !(settle >= 0) || !(odometryScaleError >= 0) ||
-      !(odometryNoise >= 0) || !(headingNoiseDeg >= 0) ||
-      !(glassReturn >= 0 && glassReturn <= 1)) {
+      !(odometryNoise >= 0) || !(headingNoiseDeg >= 0) || !(glassReturn >= 0 && glassReturn <= 1)) {
     return Error::invalid("pan-tilt noise and motion settings must be >= 0 (height, speeds > 0)");
   }
   return Status::success();
@@ -140,8 +143,10 @@ Result<StopAndGo> planStopAndGo(const std::vector<Eigen::Vector2d>& path,
     if (t <= end) plan.packets.push_back(p);
   }
   if (plan.stations.empty()) {
-    return Error::invalid("one pan-tilt station takes " + std::to_string(s.scanTime() + 2 * s.settle) +
-                          " s; give a longer --duration or a coarser step");
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f", s.scanTime() + 2 * s.settle);
+    return Error::invalid("one pan-tilt station takes " + std::string(seconds) +
+                          " s; give a longer --duration or a coarser --pantilt-step");
   }
   if (duration > 0) {  // cut the trajectory at the end of the recording
     std::vector<StampedPose> kept;

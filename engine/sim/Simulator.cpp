@@ -49,7 +49,7 @@ constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
 std::vector<std::uint8_t> encodeString(const std::string& text) {
   std::vector<std::uint8_t> out(4 + text.size());
   const auto n = static_cast<std::uint32_t>(text.size());
-  for (int i = 0; i < 4; ++i) out[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(n >> (8 * i));
+  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
   std::copy(text.begin(), text.end(), out.begin() + 4);
   return out;
 }
@@ -116,7 +116,8 @@ void lrfStreams(const Session& session, BagWriter& bag, BagOutput& out,
     const auto conn = connect<msg::LaserScan>(bag, lrf->mount().topic);
     for (std::size_t k = 0; k < lrf->scanCount(); ++k) {
       const auto scan = lrf->scan(k);
-      pending.push_back({scan.header.stamp.toSec() + s.hokuyo.scanTime(), conn, ros::encode(scan)});
+      const double published = scan.header.stamp.toSec() + s.hokuyo.scanTime();
+      pending.push_back({published, conn, ros::encode(scan)});
     }
     out.scans += lrf->scanCount();
   }
@@ -136,7 +137,8 @@ void panTiltStreams(const Session& session, BagWriter& bag, BagOutput& out,
     header.seq = static_cast<std::uint32_t>(station.index);
     header.stamp = rosTime(station.start);
     header.frameId = "pantilt";
-    pending.push_back({station.end, cloudConn, ros::encode(ros::toPointCloud2(scan.cloud, header))});
+    const auto message = ros::toPointCloud2(scan.cloud, header);
+    pending.push_back({station.end, cloudConn, ros::encode(message)});
     out.points += scan.cloud.size();
     out.rays += scan.rays;
     ++out.stations;
@@ -158,8 +160,11 @@ std::vector<Pending> sideStreams(const Session& session, BagWriter& bag, BagOutp
   std::vector<Pending> pending;
   if (!session.isPanTilt()) {  // seed 001's 3-DOF IMU only feeds the packets' heading
     const auto imuConn = connect<msg::Imu>(bag, "/imu");
-    const auto imu = simulateImu(session.groundTruth(), s.imu, s.seed, session.trajectoryFrame());
-    for (const auto& m : imu) pending.push_back({m.header.stamp.toSec(), imuConn, ros::encode(m)});
+    const auto imu =
+        simulateImu(session.groundTruth(), s.imu, s.seed, session.trajectoryFrame());
+    for (const auto& m : imu) {
+      pending.push_back({m.header.stamp.toSec(), imuConn, ros::encode(m)});
+    }
     out.imu = imu.size();
   }
   if (!session.lrfs().empty()) lrfStreams(session, bag, out, pending);
@@ -302,7 +307,8 @@ Status writeText(const std::string& path, const std::string& text) {
 // stations.json: each station's scan window and true pose, and the odometry packets.
 std::string stationsJson(const Session& session) {
   std::ostringstream out;
-  out << std::setprecision(15) << "{\n  \"rig\": \"static-pantilt\",\n  \"pointsPerStation\": "
+  out << std::setprecision(15)
+      << "{\n  \"rig\": \"static-pantilt\",\n  \"pointsPerStation\": "
       << session.settings().pantilt.pointsPerStation() << ",\n  \"stations\": [";
   const auto& plan = session.stopAndGo();
   for (std::size_t i = 0; i < plan.stations.size(); ++i) {
@@ -314,8 +320,9 @@ std::string stationsJson(const Session& session) {
   out << "\n  ],\n  \"packets\": [";
   for (std::size_t i = 0; i < plan.packets.size(); ++i) {
     const auto& p = plan.packets[i];
-    out << (i ? ",\n" : "\n") << "    {\"time\": " << p.time << ", \"line\": \"" << p.line()
-        << "\", \"trueDistance\": " << p.trueDistance << ", \"trueAngle\": " << p.trueAngle << "}";
+    out << (i ? ",\n" : "\n") << "    {\"time\": " << p.time << ", \"line\": \""
+        << p.line() << "\", \"trueDistance\": " << p.trueDistance
+        << ", \"trueAngle\": " << p.trueAngle << "}";
   }
   out << "\n  ]\n}\n";
   return out.str();
@@ -359,7 +366,8 @@ Result<Walk> platformMotion(const Scene& scene, const std::string& rig,
                             const SimulationSettings& s, StopAndGo& plan) {
   if (rig == "static-pantilt") {
     if (!s.loss.kinds.empty()) {
-      return Error::invalid("--loss is not simulated for static-pantilt (it scans standing still)");
+      return Error::invalid("--loss is not simulated for static-pantilt (it scans standing "
+                            "still)");
     }
     auto planned = planStopAndGo(scene.path, scene.stations, scene.floorZ, s.pantilt, s.seed,
                                  s.startTime, s.duration);

@@ -36,9 +36,10 @@ int main(int argc, char** argv) {
       for (const auto& lrf : lrfs) lrf->scan(k);
     }
     const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::printf("%s: %zu x 3 UTM-30LX scans on 1 thread in %.3f s: %.0f scans/s, %.2f M rays/s "
-                "(real time needs 120 scans/s)\n",
-                scene.c_str(), scans, dt, 3 * scans / dt, 3 * scans * 1081 / dt / 1e6);
+    std::printf(
+        "%s: %zu x 3 UTM-30LX scans on 1 thread in %.3f s: %.0f scans/s, %.2f M rays/s "
+        "(real time needs 120 scans/s)\n",
+        scene.c_str(), scans, dt, 3 * scans / dt, 3 * scans * 1081 / dt / 1e6);
   }
   if (const auto* pantilt = (*session)->panTilt()) {
     const auto& stations = (*session)->stopAndGo().stations;
@@ -50,7 +51,8 @@ int main(int argc, char** argv) {
                 scene.c_str(), stations.size(), rays, dt, rays / dt / 1e6);
   }
   // Sweeps alone, one thread.
-  const std::size_t n = (*session)->hasVlp16() ? std::min<std::size_t>(50, (*session)->sweepCount()) : 0;
+  const std::size_t n =
+      (*session)->hasVlp16() ? std::min<std::size_t>(50, (*session)->sweepCount()) : 0;
   std::size_t rays = 0;
   auto t0 = Clock::now();
   for (std::size_t k = 0; k < n; ++k) rays += (*session)->sweep(k).rays;
@@ -68,11 +70,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (report->sweeps > 0) {
-    std::printf("%s: %.0f s session, %zu sweeps, %zu points on %d threads: sweeps %.2f s "
-                "(%.1f sweeps/s, %.2f M rays/s)\n",
-                scene.c_str(), report->duration, report->sweeps, report->points,
-                settings.threads, report->sweepSeconds, report->sweeps / report->sweepSeconds,
-                report->rays / report->sweepSeconds / 1e6);
+    std::printf(
+        "%s: %.0f s session, %zu sweeps, %zu points on %d threads: sweeps %.2f s "
+        "(%.1f sweeps/s, %.2f M rays/s)\n",
+        scene.c_str(), report->duration, report->sweeps, report->points, settings.threads,
+        report->sweepSeconds, report->sweeps / report->sweepSeconds,
+        report->rays / report->sweepSeconds / 1e6);
   } else {
     std::printf("%s: %.0f s session with %s: %zu LaserScans, %zu stations, %zu points\n",
                 scene.c_str(), report->duration, report->rig.c_str(), report->scans,

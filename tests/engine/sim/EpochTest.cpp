@@ -22,8 +22,8 @@ bool sameQuad(const Quad& a, const Quad& b) {
 std::vector<Quad> missingFrom(const SceneMesh& a, const SceneMesh& b) {
   std::vector<Quad> out;
   for (const auto& q : a.quads) {
-    const bool found = std::any_of(b.quads.begin(), b.quads.end(),
-                                   [&](const Quad& p) { return sameQuad(q, p); });
+    const bool found =
+        std::any_of(b.quads.begin(), b.quads.end(), [&](const Quad& p) { return sameQuad(q, p); });
     if (!found) out.push_back(q);
   }
   return out;
@@ -31,9 +31,9 @@ std::vector<Quad> missingFrom(const SceneMesh& a, const SceneMesh& b) {
 
 bool inside(const Eigen::AlignedBox3d& box, const Quad& q) {
   const Eigen::AlignedBox3d grown(box.min().array() - 1e-6, box.max().array() + 1e-6);
-  for (const Eigen::Vector3d& p : {q.corner, Eigen::Vector3d(q.corner + q.edgeU),
-                                   Eigen::Vector3d(q.corner + q.edgeV),
-                                   Eigen::Vector3d(q.corner + q.edgeU + q.edgeV)}) {
+  for (const Eigen::Vector3d& p :
+       {q.corner, Eigen::Vector3d(q.corner + q.edgeU), Eigen::Vector3d(q.corner + q.edgeV),
+        Eigen::Vector3d(q.corner + q.edgeU + q.edgeV)}) {
     if (!grown.contains(p)) return false;
   }
   return true;
@@ -69,8 +69,8 @@ TEST_F(EpochTest, EpochTwoDiffersByExactlyTheListedChanges) {
         owned = true;
         ++hits[i];
       }
-      EXPECT_TRUE(owned) << (removal ? "removed" : "added") << " quad at "
-                         << q.corner.transpose() << " is in no listed change";
+      EXPECT_TRUE(owned) << (removal ? "removed" : "added") << " quad at " << q.corner.transpose()
+                         << " is in no listed change";
     }
   };
   attribute(added, false);
@@ -101,8 +101,7 @@ TEST_F(EpochTest, TruthJsonListsEachChangeWithBoxAndClass) {
   EXPECT_EQ(removed, 1);
   const auto& room = j["changes"][0];
   EXPECT_EQ(room["class"], "room");
-  EXPECT_NEAR(room["box"]["max"][0].get<double>() - room["box"]["min"][0].get<double>(), 6.0,
-              1e-9);
+  EXPECT_NEAR(room["box"]["max"][0].get<double>() - room["box"]["min"][0].get<double>(), 6.0, 1e-9);
   // The added room's dimensions exist only in epoch 2; epoch 1 lists no change.
   auto c1 = RayCaster::create(buildSceneMesh(first));
   const auto j1 = nlohmann::json::parse(truthJson(first, measureTruth(first, **c1)));

@@ -3,6 +3,7 @@
 // against a noise-free cast, extrinsics, odometry packets, and the bags in python3-rosbag.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "sim/Simulator.hpp"
 
@@ -63,8 +63,8 @@ TEST(HokuyoTest, SeminarEpochsDefaultsToThreeUtm30lxWith1081BeamsAt40Hz) {
   EXPECT_LE(session->walk().speed, 0.4);
   ASSERT_EQ(session->lrfs().size(), 3u);
   const char* topics[] = {"/scan_front", "/scan_left", "/scan_right"};
-  double sum2Near = 0;
-  int nNear = 0;
+  double sum2Near = 0, sum2Far = 0;
+  int nNear = 0, nFar = 0;
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& lrf = *session->lrfs()[i];
     EXPECT_EQ(lrf.mount().topic, topics[i]);
@@ -91,6 +91,9 @@ TEST(HokuyoTest, SeminarEpochsDefaultsToThreeUtm30lxWith1081BeamsAt40Hz) {
         if (truth < 9.5) {
           sum2Near += e * e;
           ++nNear;
+        } else if (truth > 10.5) {
+          sum2Far += e * e;
+          ++nFar;
         }
       }
       EXPECT_GT(finite, 1000) << topics[i];  // indoors, the windows let a few beams out
@@ -99,6 +102,35 @@ TEST(HokuyoTest, SeminarEpochsDefaultsToThreeUtm30lxWith1081BeamsAt40Hz) {
   const double sigma = std::sqrt(sum2Near / nNear);
   EXPECT_GT(sigma, 0.008);  // ~1 cm up to 10 m
   EXPECT_LT(sigma, 0.012);
+  // Down the 20 m corridor the front scanner sees beyond 10 m: ~3 cm there.
+  ASSERT_GT(nFar, 30);
+  const double far = std::sqrt(sum2Far / nFar);
+  EXPECT_GT(far, 0.024);
+  EXPECT_LT(far, 0.036);
+}
+
+TEST(ConstructionSiteTest, TheRoversScansSeeTheClutterBeforeTheWalls) {
+  SimulationSettings settings;  // construction-site defaults to seed 003's rover
+  settings.duration = 3.0;
+  auto session = makeSession("construction-site", settings);
+  ASSERT_NE(session, nullptr);
+  EXPECT_EQ(session->rig(), "rover-2d");
+  const auto* h = session->horizontalScanner();
+  ASSERT_NE(h, nullptr);
+  const auto scan = h->scan(10, "laser_horizontal");
+  int finite = 0, inside = 0;
+  for (std::size_t b = 0; b < scan.ranges.size(); ++b) {
+    if (!std::isfinite(scan.ranges[b])) continue;
+    ++finite;
+    const double a = scan.angleMin + b * scan.angleIncrement;
+    const auto pose = session->groundTruth().at(scan.header.stamp.toSec() + b * scan.timeIncrement);
+    const Eigen::Vector3d w = pose->transform() * Eigen::Vector3d(scan.ranges[b] * std::cos(a),
+                                                                  scan.ranges[b] * std::sin(a), 0);
+    // Not on the 18 x 12 m envelope: a column, a stack, the scaffold or the unfinished wall.
+    inside += w.x() > 0.15 && w.x() < 17.85 && w.y() > 0.15 && w.y() < 11.85;
+  }
+  EXPECT_GT(finite, 200);
+  EXPECT_GT(inside, finite / 5);  // cluttered: a fifth of the beams stop short of the walls
 }
 
 TEST(HokuyoTest, ExtrinsicsPutTheScanPlanesWhereRigJsonSays) {
@@ -126,15 +158,15 @@ TEST(HokuyoTest, ExtrinsicsPutTheScanPlanesWhereRigJsonSays) {
           Eigen::Vector3d(v.ranges[b] * std::cos(v.angleMin + b * v.angleIncrement),
                           v.ranges[b] * std::sin(v.angleMin + b * v.angleIncrement), 0);
       // In the base frame the plane is vertical and yawed +-30 deg from the cross-section.
-      const Eigen::Vector3d normal(-std::cos(kPi / 6), i == 1 ? -std::sin(kPi / 6)
-                                                              : std::sin(kPi / 6), 0);
+      const Eigen::Vector3d normal(-std::cos(kPi / 6),
+                                   i == 1 ? -std::sin(kPi / 6) : std::sin(kPi / 6), 0);
       EXPECT_NEAR((inBase - mounts[i].baseFromScanner.translation()).dot(normal), 0.0, 1e-4);
       const double z = beamPoint(*session, mounts[i], v, b).z();
       minZ = std::min(minZ, z);
       maxZ = std::max(maxZ, z);
     }
-    EXPECT_LT(minZ, 0.05) << i;   // floor
-    EXPECT_GT(maxZ, 2.95) << i;   // ceiling
+    EXPECT_LT(minZ, 0.05) << i;  // floor
+    EXPECT_GT(maxZ, 2.95) << i;  // ceiling
     EXPECT_LT(maxZ, 3.06) << i;
   }
 }
@@ -235,7 +267,7 @@ TEST_F(PanTiltSession, BeamsPassTheWindowsOfRoomC) {
     onPane += w.y() < -0.05 && w.x() > 1.5 && w.x() < 2.7 && w.z() > 0.9 && w.z() < 2.1;
   }
   EXPECT_LT(scan.cloud.size(), 703u - 10u);
-  EXPECT_GT(onPane, 3);   // the pane's 30 %
+  EXPECT_GT(onPane, 3);  // the pane's 30 %
   EXPECT_LT(onPane, 25);
 }
 
