@@ -6,8 +6,9 @@ add_library(traverse_cli STATIC
   ConvertCommand.cpp
   InfoCommand.cpp
   SectionCommand.cpp
-  SimulateCommand.cpp)
+  SimulateCommand.cpp
+  SlamCommand.cpp)
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
-target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_measure)
+target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_slam traverse_measure)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

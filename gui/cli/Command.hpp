@@ -39,5 +39,6 @@ std::vector<Command> bagCommands();
 std::vector<Command> convertCommands();
 std::vector<Command> simulateCommands();
 std::vector<Command> sectionCommands();
+std::vector<Command> slamCommands();
 
 }  // namespace traverse::cli

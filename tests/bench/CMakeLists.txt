@@ -1,6 +1,6 @@
 # Benchmarks: built with the project, never part of the test run. installer/bench.sh runs
 # them and the peer tools side by side and prints the figures.
 find_package(benchmark QUIET)
-foreach(area bag cloud sensors sim)
+foreach(area bag cloud sensors sim slam)
   add_subdirectory(${area})
 endforeach()

@@ -1,0 +1,18 @@
+# engine/slam: SLAM Post-process (seed 000 section 2.1): features, ICP on a voxel map, the
+# two-step trajectory, loss detection, pose tree and outputs. Eigen only; JSON stays private.
+find_package(nlohmann_json 3 REQUIRED)
+
+traverse_engine_module(traverse_slam
+  SOURCES
+    SlamConfig.cpp
+    VoxelMap.cpp
+    Features.cpp
+    Icp.cpp
+    Evaluation.cpp
+    SlamInput.cpp
+    Tracking.cpp
+    Slam.cpp
+    SlamOutput.cpp
+  DEPS traverse_core
+  PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
+               Threads::Threads)

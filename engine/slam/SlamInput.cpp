@@ -1,0 +1,204 @@
+// Reading the recording: topic choice, intervals, decoding and per-sweep features.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "io/messages/PointCloudConversion.hpp"
+#include "io/messages/RosSerialization.hpp"
+#include "slam/internal/SlamInternal.hpp"
+
+namespace traverse::slam::internal {
+namespace {
+
+constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
+
+std::string fileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
+Result<std::string> chooseTopic(const BagReader& bag, const SlamConfig& c) {
+  std::vector<std::string> clouds;
+  bool hasPackets = false;
+  for (const auto& t : bag.info().topics) {
+    if (t.type == kCloudType) clouds.push_back(t.topic);
+    hasPackets |= t.type == "velodyne_msgs/VelodyneScan";
+  }
+  const auto name = fileName(c.bagPath);
+  if (!c.topic.empty()) {
+    for (const auto& t : bag.info().topics) {
+      if (t.topic != c.topic) continue;
+      if (t.type != kCloudType) {
+        return Error::unsupported(name + ": topic " + c.topic + " holds " + t.type +
+                                  ", the SLAM reads " + kCloudType + " sweeps");
+      }
+      return c.topic;
+    }
+    return Error::invalid(name + " has no topic " + c.topic);
+  }
+  if (clouds.size() == 1) return clouds.front();
+  if (clouds.empty()) {
+    return Error::unsupported(name + " has no " + kCloudType + " topic" +
+                              (hasPackets ? " (raw VelodyneScan packets are not read by the "
+                                            "SLAM yet: convert them to sweeps first)"
+                                          : ""));
+  }
+  std::string list;
+  for (const auto& t : clouds) list += (list.empty() ? "" : ", ") + t;
+  return Error::invalid(name + " has several " + kCloudType + " topics (" + list +
+                        "): choose one with --topic");
+}
+
+// The processed intervals: the configured ones (or the whole recording), split into
+// fixedInterval-second parts, the first dropped when asked.
+Result<std::vector<SlamInterval>> resolveIntervals(const SlamConfig& c, double duration) {
+  std::vector<SlamInterval> base = c.intervals;
+  if (base.empty()) base.push_back({0.0, std::max(duration, 0.0) + 1.0});
+  std::vector<SlamInterval> out;
+  for (const auto& i : base) {
+    if (i.from > duration) {
+      return Error::invalid("interval " + std::to_string(i.from) + ":" + std::to_string(i.to) +
+                            " starts after the end of the recording (" +
+                            std::to_string(duration) + " s)");
+    }
+    if (c.fixedInterval <= 0) {
+      out.push_back(i);
+      continue;
+    }
+    for (double from = i.from; from < std::min(i.to, duration + 1e-9); from += c.fixedInterval) {
+      out.push_back({from, std::min(i.to, from + c.fixedInterval)});
+    }
+  }
+  if (c.skipFirstInterval && !out.empty()) out.erase(out.begin());
+  if (out.empty()) return Error::invalid("no interval is left to process after skipping the first");
+  return out;
+}
+
+int intervalOf(const std::vector<SlamInterval>& intervals, double t) {
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    if (t >= intervals[i].from && t < intervals[i].to) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+SweepPoints refinePoints(const SweepFeatures& f, const SlamConfig& c) {
+  (void)c;
+  return voxelDownsample(f.dense, c.refineVoxel);  // the map's planes give the normals
+}
+
+}  // namespace
+
+FeatureSettings featureSettings(const SlamConfig& c) {
+  FeatureSettings s;
+  s.minRange = c.minRange;
+  s.maxRange = c.maxRange;
+  s.halfWindow = c.curvatureHalfWindow;
+  s.planarCurvature = c.planarCurvature;
+  s.angularCurvature = c.angularCurvature;
+  s.planarNeighbours = c.planarNeighbours;
+  s.perSector = c.featuresPerSector;
+  s.normalRadius = c.normalRadius;
+  s.denseVoxel = c.denseVoxel;
+  return s;
+}
+
+Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& m, double s) {
+  const Eigen::AngleAxisd aa(m.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  out.translation() = m.translation() * s;
+  return out;
+}
+
+Status forEachSweepCloud(const Input& input,
+                         const std::function<Status(std::size_t, const PointCloud&)>& fn,
+                         const Progress& progress) {
+  BagQuery query;
+  query.topics = {input.topic};
+  std::size_t message = 0, next = 0;
+  return input.reader->read(query, [&](const BagMessageView& m) -> Status {
+    const std::size_t index = message++;
+    if (next >= input.sweeps.size()) return {};
+    if (input.sweeps[next].message != index) return {};
+    if (progress.cancelled()) return Error::cancelled();
+    auto decoded = ros::decode<msg::PointCloud2>(m.data, m.size);
+    if (!decoded) return decoded.error();
+    auto cloud = ros::toPointCloud(*decoded);
+    if (!cloud) return cloud.error();
+    progress.report(static_cast<double>(next) / static_cast<double>(input.sweeps.size()));
+    return fn(next++, *cloud);
+  });
+}
+
+Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
+  auto bag = BagReader::open(c.bagPath, progress.child(0, 0.02));
+  if (!bag) return bag.error();
+  Input in;
+  in.reader = std::make_unique<BagReader>(std::move(*bag));
+  auto topic = chooseTopic(*in.reader, c);
+  if (!topic) return topic.error();
+  in.topic = *topic;
+  in.recordingStart = in.reader->info().start.toSec();
+  in.recordingDuration = in.reader->info().duration();
+  auto intervals = resolveIntervals(c, in.recordingDuration);
+  if (!intervals) return intervals.error();
+  in.intervals = *intervals;
+
+  BagQuery query;
+  query.topics = {in.topic};
+  const double total = static_cast<double>(std::max<std::uint64_t>(1, in.reader->count(query)));
+  const auto features = featureSettings(c);
+  const auto name = fileName(c.bagPath);
+  std::size_t message = 0;
+  auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
+    const std::size_t index = message++;
+    if (progress.cancelled()) return Error::cancelled();
+    progress.report(0.02 + 0.98 * static_cast<double>(index) / total, "reading sweeps");
+    auto decoded = ros::decode<msg::PointCloud2>(m.data, m.size);
+    if (!decoded) {
+      progress.warn(name + ": sweep " + std::to_string(index) + " skipped: " +
+                    decoded.error().message);
+      return {};
+    }
+    const double stamp = decoded->header.stamp.toSec();
+    const int interval = intervalOf(in.intervals, stamp - in.recordingStart);
+    if (interval < 0) return {};
+    auto cloud = ros::toPointCloud(*decoded);
+    if (!cloud) {
+      progress.warn(name + ": sweep " + std::to_string(index) + " skipped: " +
+                    cloud.error().message);
+      return {};
+    }
+    if (!cloud->has(kRing) || !cloud->has(kTime)) {
+      return Error::unsupported(name + ": topic " + in.topic +
+                                " has no ring and time fields (backpack-vlp16 needs the "
+                                "velodyne driver's x y z intensity ring time sweeps)");
+    }
+    if (!in.sweeps.empty() && stamp <= in.sweeps.back().stamp) return {};  // duplicate stamp
+    const auto f = extractFeatures(*cloud, features);
+    Sweep s;
+    s.stamp = stamp;
+    s.message = index;
+    s.interval = interval;
+    s.planar = f.planar;
+    s.angular = f.angular;
+    s.refine = refinePoints(f, c);
+    s.dense = f.dense;
+    in.sweeps.push_back(std::move(s));
+    return {};
+  });
+  if (!st) return st.error();
+  if (in.sweeps.size() < 2) {
+    return Error::invalid(name + ": the selected intervals hold " +
+                          std::to_string(in.sweeps.size()) + " sweep(s) of " + in.topic +
+                          "; the SLAM needs at least 2");
+  }
+  std::vector<double> dts;
+  for (std::size_t i = 1; i < in.sweeps.size(); ++i) {
+    dts.push_back(in.sweeps[i].stamp - in.sweeps[i - 1].stamp);
+  }
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  in.period = dts[dts.size() / 2];
+  return in;
+}
+
+}  // namespace traverse::slam::internal

@@ -1,0 +1,321 @@
+// Steps 1 and 2: sweep-to-local-map tracking with loss detection and recovery.
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "slam/internal/SlamInternal.hpp"
+
+namespace traverse::slam::internal {
+namespace {
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+struct StepParams {
+  bool coarse = true;
+  IcpSettings icp;
+  double mapVoxel = 0.5;
+  int perVoxel = 20;
+  int deskewPasses = 1;
+};
+
+// One step's state: the local map, the poses so far and the last motion per sweep period.
+class Tracker {
+ public:
+  Tracker(const Input& in, const SlamConfig& c, StepParams p, std::vector<SlamLoss>& losses)
+      : in_(in), c_(c), p_(p), losses_(losses), map_(p.mapVoxel, p.perVoxel) {}
+
+  // Registers sweep k (raw points `source`) seeded by `seed` (motion from the last tracked
+  // sweep) and deskewed with `deskewMotion` (motion over one sweep period).
+  IcpResult track(std::size_t k, const SweepPoints& source, const Eigen::Isometry3d& seed,
+                  const Eigen::Isometry3d& deskewMotion);
+  // Adds the last tracked sweep, deskewed with the motion its registration used.
+  void insertIntoMap(const SweepPoints& raw) {
+    map_.insert(deskew(raw, usedMotion_, in_.period), lastPose_);
+  }
+
+  bool started() const { return started_; }
+  const Eigen::Isometry3d& lastPose() const { return lastPose_; }
+  const Eigen::Isometry3d& lastMotion() const { return lastMotion_; }
+  double lastStamp() const { return lastStamp_; }
+  VoxelMap& map() { return map_; }
+
+ private:
+  std::string implausible(const Eigen::Isometry3d& pose, double dt, const IcpResult& icp,
+                          bool withAcceleration) const;
+  IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
+                    std::string& reasonLeft) const;
+
+  // ICP of mid-sweep points from a sweep-start guess; the result is the sweep-start pose.
+  IcpResult registerFromStart(const SweepPoints& mid, const Eigen::Isometry3d& start,
+                              const IcpSettings& s) const {
+    auto r = registerToMap(mid, map_, start * mid_, s);
+    r.pose = r.pose * mid_.inverse();
+    return r;
+  }
+
+  const Input& in_;
+  const SlamConfig& c_;
+  Eigen::Isometry3d mid_ = Eigen::Isometry3d::Identity();  // sweep start -> middle
+  Eigen::Isometry3d usedMotion_ = Eigen::Isometry3d::Identity();  // last deskew motion
+  StepParams p_;
+  std::vector<SlamLoss>& losses_;
+  VoxelMap map_;
+  static constexpr int kWarmUpSweeps = 5;  // a map of fewer sweeps is not judged degenerate
+  int tracked_ = 0;
+  bool started_ = false;
+  Eigen::Isometry3d lastPose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d lastMotion_ = Eigen::Isometry3d::Identity();  // over one period
+  Eigen::Vector3d lastVelocity_ = Eigen::Vector3d::Zero();          // [m/s]
+  double lastStamp_ = 0.0;
+};
+
+std::string Tracker::implausible(const Eigen::Isometry3d& pose, double dt,
+                                 const IcpResult& icp, bool withAcceleration) const {
+  const Eigen::Vector3d d = pose.translation() - lastPose_.translation();
+  const double angle = Eigen::AngleAxisd((lastPose_.inverse() * pose).linear()).angle();
+  const Eigen::Vector3d v = d / dt;
+  if (std::abs(d.z()) > c_.maxVerticalJump) {
+    return "vertical jump of " + fixed(d.z(), 2) + " m between consecutive sweeps";
+  }
+  if (v.norm() > c_.maxSpeed) return "speed of " + fixed(v.norm(), 1) + " m/s";
+  if (angle / dt > c_.maxAngularSpeed) {
+    return "rotation rate of " + fixed(angle / dt, 1) + " rad/s";
+  }
+  if (withAcceleration && (v - lastVelocity_).norm() / dt > c_.maxAcceleration) {
+    return "acceleration of " + fixed((v - lastVelocity_).norm() / dt, 1) + " m/s^2";
+  }
+  if (icp.constraint < c_.minConstraint && tracked_ >= kWarmUpSweeps) {
+    return "degenerate match (constraint " + fixed(icp.constraint, 4) + ")";
+  }
+  if (icp.fitness < c_.minFitness) {
+    return "only " + fixed(100 * icp.fitness, 0) + " % of the points matched the map";
+  }
+  return {};
+}
+
+IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed,
+                           double dt, std::string& reasonLeft) const {
+  // Passthrough: far points are the least accurate and the most likely to alias.
+  SweepPoints near;
+  const float max2 = static_cast<float>(c_.recoveryMaxRange * c_.recoveryMaxRange);
+  for (std::size_t i = 0; i < deskewed.size(); ++i) {
+    if (deskewed.points[i].squaredNorm() > max2) continue;
+    near.points.push_back(deskewed.points[i]);
+  }
+  const SweepPoints coarse = voxelDownsample(near, 2 * p_.mapVoxel);
+  const double s = dt / in_.period;
+  std::vector<Eigen::Isometry3d> motions = {seed, scaleMotion(lastMotion_, s),
+                                            Eigen::Isometry3d::Identity(),
+                                            scaleMotion(lastMotion_, 0.5 * s),
+                                            scaleMotion(lastMotion_, 1.5 * s)};
+  IcpSettings wide = p_.icp;
+  wide.maxCorrespondence = c_.recoveryMaxCorrespondence;
+  wide.maxIterations = 15;
+  std::vector<std::pair<double, Eigen::Isometry3d>> ranked;
+  for (const auto& m : motions) {
+    for (double yawDeg : {0.0, 20.0, -20.0, 45.0, -45.0}) {
+      Eigen::Isometry3d yaw = Eigen::Isometry3d::Identity();
+      yaw.linear() = Eigen::AngleAxisd(yawDeg * M_PI / 180, Eigen::Vector3d::UnitZ()).matrix();
+      const auto r = registerFromStart(coarse, lastPose_ * m * yaw, wide);
+      ranked.push_back({r.fitness - r.rmse, r.pose});
+    }
+  }
+  std::sort(ranked.begin(), ranked.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  IcpResult best;
+  best.fitness = -1;
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, ranked.size()); ++i) {
+    const auto r = registerFromStart(deskewed, ranked[i].second, p_.icp);
+    if (r.fitness - r.rmse > best.fitness - best.rmse) best = r;
+  }
+  reasonLeft = implausible(best.pose, dt, best, false);
+  return best;
+}
+
+IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::Isometry3d& seed,
+                         const Eigen::Isometry3d& deskewMotion) {
+  const auto& sweep = in_.sweeps[k];
+  // Registration runs in the frame of the sweep's middle; poses are kept at its start.
+  mid_ = interpolateMotion(deskewMotion, 0.5);
+  usedMotion_ = deskewMotion;
+  const SweepPoints deskewed = deskew(source, deskewMotion, in_.period, 0.5);
+  IcpResult icp;
+  if (!started_) {
+    started_ = true;
+    lastStamp_ = sweep.stamp;
+    icp.fitness = 1;
+    icp.constraint = 1;
+    return icp;
+  }
+  const double dt = sweep.stamp - lastStamp_;
+  const bool gap = p_.coarse && dt > c_.maxGap;
+  std::string reason;
+  if (gap) {
+    reason = "gap of " + fixed(dt, 2) + " s between consecutive sweeps";
+  } else {
+    icp = registerFromStart(deskewed, lastPose_ * seed, p_.icp);
+    // Second pass: deskew again with the motion just measured (it ends at this sweep's
+    // start, half a period from its middle, where the prediction was 1.5 periods old).
+    for (int pass = 0; pass < p_.deskewPasses; ++pass) {
+      const auto motion = scaleMotion(lastPose_.inverse() * icp.pose, in_.period / dt);
+      mid_ = interpolateMotion(motion, 0.5);
+      usedMotion_ = motion;
+      icp = registerFromStart(deskew(source, motion, in_.period, 0.5), icp.pose, p_.icp);
+    }
+    reason = implausible(icp.pose, dt, icp, true);
+  }
+  if (!reason.empty()) {
+    SlamLoss loss;
+    loss.stamp = sweep.stamp;
+    loss.time = sweep.stamp - in_.recordingStart;
+    loss.step = p_.coarse ? "coarse" : "refine";
+    loss.reason = reason;
+    if (c_.lossDetection) {
+      std::string left;
+      icp = recover(deskewed, seed, dt, left);
+      loss.recovered = left.empty();
+      if (!left.empty()) loss.reason += "; after re-registration: " + left;
+    } else if (gap) {
+      icp = registerFromStart(deskewed, lastPose_ * seed, p_.icp);
+    }
+    loss.fitness = icp.fitness;
+    losses_.push_back(loss);
+  }
+  const Eigen::Isometry3d motion = lastPose_.inverse() * icp.pose;
+  lastVelocity_ = (icp.pose.translation() - lastPose_.translation()) / dt;
+  lastMotion_ = scaleMotion(motion, in_.period / dt);
+  lastPose_ = icp.pose;
+  lastStamp_ = sweep.stamp;
+  ++tracked_;
+  return icp;
+}
+
+SweepPoints featurePoints(const Sweep& s) {
+  SweepPoints out = s.planar;
+  out.points.insert(out.points.end(), s.angular.points.begin(), s.angular.points.end());
+  out.time.insert(out.time.end(), s.angular.time.begin(), s.angular.time.end());
+  out.normals.insert(out.normals.end(), s.angular.normals.begin(), s.angular.normals.end());
+  return out;
+}
+
+// Step 2 registers all points (voxel-downsampled) together with the step-1 features.
+SweepPoints refineSource(const Sweep& s) {
+  SweepPoints out = s.refine;
+  out.points.insert(out.points.end(), s.planar.points.begin(), s.planar.points.end());
+  out.time.insert(out.time.end(), s.planar.time.begin(), s.planar.time.end());
+  out.normals.clear();
+  return out;
+}
+
+// Motion of the coarse trajectory from t0 to t1, when both are inside it.
+bool coarseMotion(const Trajectory& coarse, double t0, double t1, Eigen::Isometry3d& out) {
+  auto a = coarse.at(t0), b = coarse.at(t1);
+  if (!a || !b) return false;
+  out = a->transform().inverse() * b->transform();
+  return true;
+}
+
+}  // namespace
+
+Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
+                                std::vector<SlamLoss>& losses, const Progress& progress) {
+  StepParams p;
+  p.coarse = true;
+  p.icp.maxCorrespondence = c.coarseMaxCorrespondence;
+  p.icp.maxIterations = c.coarseIterations;
+  p.icp.kernel = c.robustKernel;
+  p.mapVoxel = c.coarseMapVoxel;
+  p.perVoxel = c.mapPointsPerVoxel;
+  Tracker tracker(in, c, p, losses);
+  TrackOutput out;
+  const std::size_t n = in.sweeps.size();
+  out.poses.resize(n, Eigen::Isometry3d::Identity());
+  out.tracked.resize(n, false);
+  out.icp.resize(n);
+  double lastPrune = in.sweeps.front().stamp;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k % static_cast<std::size_t>(c.coarseStride) != 0 && k + 1 != n) continue;
+    if (progress.cancelled()) return Error::cancelled();
+    progress.report(static_cast<double>(k) / static_cast<double>(n), "step 1: coarse trajectory");
+    const double dt = tracker.started() ? in.sweeps[k].stamp - tracker.lastStamp() : 0.0;
+    const auto seed = scaleMotion(tracker.lastMotion(), dt / in.period);
+    const auto skew = tracker.lastMotion();
+    out.icp[k] = tracker.track(k, featurePoints(in.sweeps[k]), seed, skew);
+    tracker.insertIntoMap(in.sweeps[k].dense);
+    out.poses[k] = tracker.lastPose();
+    out.tracked[k] = true;
+    if (in.sweeps[k].stamp - lastPrune > c.refineWindow) {
+      tracker.map().removeFar(tracker.lastPose().translation(), c.mapRadius);
+      lastPrune = in.sweeps[k].stamp;
+    }
+  }
+  return out;
+}
+
+Result<TrackOutput> trackRefine(const Input& in, const SlamConfig& c, const Trajectory& coarse,
+                                std::vector<SlamLoss>& losses, const Progress& progress) {
+  StepParams p;
+  p.coarse = false;
+  p.deskewPasses = 1;
+  p.icp.maxCorrespondence = c.refineMaxCorrespondence;
+  p.icp.maxIterations = c.refineIterations;
+  p.icp.kernel = c.robustKernel;
+  p.mapVoxel = c.mapVoxel;
+  p.perVoxel = c.mapPointsPerVoxel;
+  Tracker tracker(in, c, p, losses);
+  TrackOutput out;
+  const std::size_t n = in.sweeps.size();
+  out.poses.resize(n);
+  out.tracked.resize(n, true);
+  out.icp.resize(n);
+  SlamWindow window;
+  auto closeWindow = [&](double end) {
+    if (window.sweeps == 0) return;
+    window.to = end - in.recordingStart;
+    window.meanRmse /= static_cast<double>(window.sweeps);
+    window.meanFitness /= static_cast<double>(window.sweeps);
+    out.windows.push_back(window);
+    tracker.map().removeFar(tracker.lastPose().translation(), c.mapRadius);
+  };
+  double windowStart = in.sweeps.front().stamp;
+  window.from = windowStart - in.recordingStart;
+  window.minConstraint = 1e9;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& s = in.sweeps[k];
+    if (s.stamp - windowStart >= c.refineWindow) {
+      closeWindow(s.stamp);
+      window = SlamWindow{};
+      windowStart = s.stamp;
+      window.from = s.stamp - in.recordingStart;
+      window.minConstraint = 1e9;
+    }
+    if (progress.cancelled()) return Error::cancelled();
+    progress.report(static_cast<double>(k) / static_cast<double>(n), "step 2: refinement");
+    Eigen::Isometry3d seed, skew;
+    const double dt = tracker.started() ? s.stamp - tracker.lastStamp() : 0.0;
+    if (!tracker.started() || !coarseMotion(coarse, tracker.lastStamp(), s.stamp, seed)) {
+      seed = scaleMotion(tracker.lastMotion(), dt / in.period);
+    }
+    if (!coarseMotion(coarse, s.stamp, s.stamp + in.period, skew) &&
+        !coarseMotion(coarse, s.stamp - in.period, s.stamp, skew)) {
+      skew = tracker.lastMotion();
+    }
+    out.icp[k] = tracker.track(k, refineSource(s), seed, skew);
+    tracker.insertIntoMap(s.dense);
+    out.poses[k] = tracker.lastPose();
+    if (k > 0) {
+      ++window.sweeps;
+      window.meanRmse += out.icp[k].rmse;
+      window.meanFitness += out.icp[k].fitness;
+      window.minConstraint = std::min(window.minConstraint, out.icp[k].constraint);
+    }
+  }
+  closeWindow(in.sweeps.back().stamp + in.period);
+  return out;
+}
+
+}  // namespace traverse::slam::internal

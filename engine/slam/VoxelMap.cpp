@@ -1,0 +1,150 @@
+#include "slam/VoxelMap.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+namespace traverse::slam {
+namespace {
+
+int cellOf(float v, double voxel) { return static_cast<int>(std::floor(v / voxel)); }
+
+}  // namespace
+
+SweepPoints voxelDownsample(const SweepPoints& in, double voxel) {
+  SweepPoints out;
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(in.size());
+  const bool hasTime = !in.time.empty(), hasNormals = !in.normals.empty();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto& p = in.points[i];
+    const auto k = packVoxel(cellOf(p.x(), voxel), cellOf(p.y(), voxel), cellOf(p.z(), voxel));
+    if (!seen.insert(k).second) continue;
+    out.points.push_back(p);
+    if (hasTime) out.time.push_back(in.time[i]);
+    if (hasNormals) out.normals.push_back(in.normals[i]);
+  }
+  return out;
+}
+
+Eigen::Isometry3d interpolateMotion(const Eigen::Isometry3d& motion, double s) {
+  const Eigen::Quaterniond q(motion.rotation());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond::Identity().slerp(s, q).toRotationMatrix();
+  T.translation() = s * motion.translation();
+  return T;
+}
+
+SweepPoints deskew(const SweepPoints& in, const Eigen::Isometry3d& motion, double period,
+                   double reference) {
+  SweepPoints out = in;
+  if (in.time.empty() || !(period > 0)) return out;
+  // Per-point slerp is the cost; sample the motion at 64 steps over the sweep instead.
+  constexpr int kSteps = 64;
+  std::vector<Eigen::Matrix3f> R(kSteps + 1);
+  std::vector<Eigen::Vector3f> t(kSteps + 1);
+  const Eigen::Isometry3d toReference = interpolateMotion(motion, reference).inverse();
+  for (int i = 0; i <= kSteps; ++i) {
+    const auto T = toReference * interpolateMotion(motion, static_cast<double>(i) / kSteps);
+    R[i] = T.linear().cast<float>();
+    t[i] = T.translation().cast<float>();
+  }
+  const bool hasNormals = !in.normals.empty();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const double s = std::clamp(in.time[i] / period, 0.0, 1.0);
+    const int k = static_cast<int>(std::lround(s * kSteps));
+    out.points[i] = R[k] * in.points[i] + t[k];
+    if (hasNormals) out.normals[i] = R[k] * in.normals[i];
+  }
+  return out;
+}
+
+VoxelMap::VoxelMap(double voxel, int maxPerVoxel) : voxel_(voxel), maxPerVoxel_(maxPerVoxel) {}
+
+std::uint64_t VoxelMap::key(int x, int y, int z) { return packVoxel(x, y, z); }
+
+void VoxelMap::insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_sensor) {
+  const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
+  const Eigen::Vector3f t = T_map_sensor.translation().cast<float>();
+  const float minGap = static_cast<float>(voxel_) / std::sqrt(static_cast<float>(maxPerVoxel_));
+  std::vector<Cell*> touched;
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    const Eigen::Vector3f p = R * sweep.points[i] + t;
+    auto& cell = cells_[key(cellOf(p.x(), voxel_), cellOf(p.y(), voxel_), cellOf(p.z(), voxel_))];
+    if (cell.count == 0 || touched.empty() || touched.back() != &cell) touched.push_back(&cell);
+    const Eigen::Vector3d pd = p.cast<double>();
+    cell.sum += pd;
+    cell.outer += pd * pd.transpose();
+    ++cell.count;
+    if (static_cast<int>(cell.points.size()) >= maxPerVoxel_) continue;
+    // Keep the cell's points spread out: skip near-duplicates of what it holds.
+    bool close = false;
+    for (const auto& q : cell.points) {
+      if ((q - p).squaredNorm() < minGap * minGap) {
+        close = true;
+        break;
+      }
+    }
+    if (close) continue;
+    cell.points.push_back(p);
+    ++count_;
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  for (auto* c : touched) fitPlane(*c);
+}
+
+void VoxelMap::fitPlane(Cell& c) {
+  c.normal.setZero();
+  if (c.count < 6) return;
+  const Eigen::Vector3d mean = c.sum / c.count;
+  const Eigen::Matrix3d cov = c.outer / c.count - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  if (ev(0) > 0.1 * ev(1) || ev(1) < 0.05 * ev(2)) return;  // not flat, or a line
+  c.normal = eig.eigenvectors().col(0).cast<float>().normalized();
+}
+
+void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
+  const double r2 = radius * radius;
+  for (auto it = cells_.begin(); it != cells_.end();) {
+    const auto& p = it->second.points.front();
+    if ((p.cast<double>() - centre).squaredNorm() > r2) {
+      count_ -= it->second.points.size();
+      it = cells_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+VoxelMap::Hit VoxelMap::nearest(const Eigen::Vector3f& q, float maxDistance) const {
+  Hit hit;
+  const int cx = cellOf(q.x(), voxel_), cy = cellOf(q.y(), voxel_), cz = cellOf(q.z(), voxel_);
+  const int r = std::max(1, static_cast<int>(std::ceil(maxDistance / voxel_)));
+  float best = maxDistance * maxDistance;
+  for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dz = -r; dz <= r; ++dz) {
+        auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
+        if (it == cells_.end()) continue;
+        const auto& c = it->second;
+        for (std::size_t i = 0; i < c.points.size(); ++i) {
+          const float d2 = (c.points[i] - q).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            hit.found = true;
+            hit.point = c.points[i];
+            hit.normal = c.normal;
+          }
+        }
+      }
+    }
+  }
+  hit.distance = std::sqrt(best);
+  return hit;
+}
+
+}  // namespace traverse::slam

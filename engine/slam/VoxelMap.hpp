@@ -1,0 +1,84 @@
+#pragma once
+// Points of one sweep and the voxel-hash map SLAM registers them against.
+//
+// Frames: a SweepPoints is in the sensor frame at the sweep's start (the header stamp) once
+// deskewed; a VoxelMap is in the map (world) frame. Neither is thread-safe for writing;
+// const queries may run concurrently.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace traverse::slam {
+
+struct SweepPoints {
+  std::vector<Eigen::Vector3f> points;   // [m]
+  std::vector<float> time;               // [s] from the sweep start (empty after deskew ok)
+  std::vector<Eigen::Vector3f> normals;  // unit normals; zero = no plane (angular point)
+  std::size_t size() const { return points.size(); }
+};
+
+// Keeps the first point of every `voxel`-sized cell (with its time and normal).
+SweepPoints voxelDownsample(const SweepPoints& in, double voxel);
+
+// Motion correction: `motion` is T_start_next, the sensor's motion over `period` seconds
+// (start of this sweep to start of the next). A point measured at time t is moved into the
+// frame at the sweep start by the pose interpolated at t / period (slerp + linear), so the
+// circle the driver reports becomes the spiral the sensor really swept. `reference` picks
+// the frame the result is in: 0 the sweep start, 0.5 the middle of the sweep (registering in
+// the middle frame keeps an error of `motion` from shifting the sweep as a whole, which
+// would otherwise feed back into the next motion estimate as an alternating error).
+SweepPoints deskew(const SweepPoints& in, const Eigen::Isometry3d& motion, double period,
+                   double reference = 0.0);
+
+// Pose at fraction s of `motion` (0: identity, 1: motion).
+Eigen::Isometry3d interpolateMotion(const Eigen::Isometry3d& motion, double s);
+
+// Voxel-hash map: at most `maxPerVoxel` points per cell of `voxel` metres. Every cell keeps
+// the first and second moments of ALL points inserted into it (many sweeps fill in what one
+// VLP-16 sweep leaves between its rings) and its PCA plane: the normal is the direction of
+// least spread when the cell's points are flat (and not a single line); zero otherwise.
+class VoxelMap {
+ public:
+  VoxelMap(double voxel, int maxPerVoxel);
+
+  void insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_sensor);
+  void removeFar(const Eigen::Vector3d& centre, double radius);  // drops whole voxels
+  void clear() { cells_.clear(); count_ = 0; }
+
+  struct Hit {
+    bool found = false;
+    Eigen::Vector3f point = Eigen::Vector3f::Zero();
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    float distance = 0.0f;
+  };
+  // Nearest map point within maxDistance, with its cell's plane normal (searches ceil(maxDistance/voxel) cells around).
+  Hit nearest(const Eigen::Vector3f& q, float maxDistance) const;
+
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  double voxel() const { return voxel_; }
+
+ private:
+  struct Cell {
+    std::vector<Eigen::Vector3f> points;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    std::uint32_t count = 0;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  };
+  static void fitPlane(Cell& cell);
+  static std::uint64_t key(int x, int y, int z);
+  double voxel_;
+  int maxPerVoxel_;
+  std::unordered_map<std::uint64_t, Cell> cells_;
+  std::size_t count_ = 0;
+};
+
+// Voxel key helper shared by the grid users: 21 bits per axis (±1e6 cells).
+inline std::uint64_t packVoxel(int x, int y, int z) {
+  const auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
+  return (u(x) << 42) | (u(y) << 21) | u(z);
+}
+
+}  // namespace traverse::slam

@@ -1,0 +1,134 @@
+// traverse slam BAG --out DIR: the SLAM Post-process (seed 000 section 2.1).
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "cli/Command.hpp"
+#include "slam/Slam.hpp"
+
+namespace traverse::cli {
+namespace {
+
+bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx) {
+  const auto text = args.value(flag);
+  if (!text) return true;
+  std::istringstream in(*text);
+  double v = 0;
+  if (!(in >> v) || !in.eof() || !(v >= 0)) {
+    fail(ctx, "slam", "--" + flag + " needs a number >= 0, not '" + *text + "'", kExitUsage);
+    return false;
+  }
+  value = v;
+  return true;
+}
+
+// --config FILE first (a saved report.json "parameters" object or a bare config), then flags.
+bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
+  if (const auto file = args.value("config")) {
+    std::ifstream in(*file);
+    if (!in) {
+      fail(ctx, "slam", *file + ": cannot be read", kExitUsage);
+      return false;
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    auto parsed = slam::slamConfigFromJson(text.str());
+    if (!parsed) {
+      fail(ctx, "slam", *file + ": " + parsed.error().message, kExitUsage);
+      return false;
+    }
+    c = *parsed;
+  }
+  c.bagPath = args.positional().front();
+  if (auto v = args.value("name")) c.processName = *v;
+  if (auto v = args.value("profile")) c.profile = *v;
+  if (auto v = args.value("topic")) c.topic = *v;
+  if (args.has("skip-first")) c.skipFirstInterval = true;
+  if (args.has("loss-detection")) c.lossDetection = true;
+  if (!numberOption(args, "fixed-interval", c.fixedInterval, ctx)) return false;
+  if (args.has("interval")) c.intervals.clear();
+  for (const auto& text : args.values("interval")) {
+    auto i = slam::parseInterval(text);
+    if (!i) {
+      fail(ctx, "slam", i.error().message, kExitUsage);
+      return false;
+    }
+    c.intervals.push_back(*i);
+  }
+  if (auto st = c.validate(); !st) {
+    fail(ctx, "slam", st.error().message, kExitUsage);
+    return false;
+  }
+  return true;
+}
+
+void printReport(const slam::SlamResult& r, Context& ctx) {
+  const auto& rep = r.report;
+  ctx.out << std::fixed << std::setprecision(1) << "SLAM on " << rep.topic << ": "
+          << rep.sweepsProcessed << " sweeps (" << rep.processedDuration << " s) in "
+          << rep.totalSeconds << " s, " << rep.sweepsPerSecond << " sweeps/s, "
+          << std::setprecision(2) << rep.realTimeFactor << "x real time\n";
+  ctx.out << std::setprecision(2) << "  trajectory  " << r.trajectory.size() << " poses, "
+          << r.trajectory.pathLength() << " m, " << r.keyframes.size() << " keyframes\n";
+  ctx.out << std::setprecision(4) << "  residuals   mean " << rep.meanRmse << " m, max "
+          << rep.maxRmse << " m, fitness " << rep.meanFitness << '\n';
+  ctx.out << "  cloud       " << rep.cloudPoints << " points\n";
+  ctx.out << std::setprecision(2) << "  losses      " << rep.losses.size()
+          << (rep.lostTrack ? " (the run LOST TRACK)" : "") << '\n';
+  for (const auto& l : rep.losses) {
+    ctx.out << "    " << l.time << " s " << l.step << ": " << l.reason << " — "
+            << (l.recovered ? "recovered" : "not recovered") << '\n';
+  }
+  for (const auto& f : rep.files) ctx.out << "  wrote       " << f << '\n';
+}
+
+int runSlamCommand(const Args& args, Context& ctx) {
+  if (args.positional().size() != 1) return fail(ctx, "slam", "give one BAG", kExitUsage);
+  const auto out = args.value("out");
+  if (!out || out->empty()) return fail(ctx, "slam", "give --out DIR", kExitUsage);
+  slam::SlamConfig config;
+  if (!buildConfig(args, config, ctx)) return kExitUsage;
+  auto result = slam::runSlam(config, *out, ctx.progress);
+  if (!result) {
+    const bool usage = result.error().kind == ErrorKind::Invalid;
+    return fail(ctx, "slam", result.error().message, usage ? kExitUsage : kExitFailed);
+  }
+  printReport(*result, ctx);
+  return kExitOk;
+}
+
+}  // namespace
+
+std::vector<Command> slamCommands() {
+  Command c;
+  c.name = "slam";
+  c.summary = "SLAM Post-process: trajectory, point cloud and pose tree of a recording";
+  c.help =
+      "Usage: traverse slam BAG --out DIR [--interval FROM:TO]... [--skip-first]\n"
+      "       [--fixed-interval S] [--loss-detection] [--profile P] [--topic T]\n"
+      "       [--name NAME] [--config FILE]\n\n"
+      "Two-step SLAM of a backpack recording (seed 000): step 1 registers per-ring\n"
+      "features sweep to local map with motion correction, step 2 refines with all points\n"
+      "by point-to-plane ICP in 5 s windows. Writes into DIR:\n"
+      "  trajectory.tum     sensor poses in the map frame, stamped with the sweeps' header\n"
+      "                     times (TUM: t x y z qx qy qz qw)\n"
+      "  cloud.ply          binary PLY, map frame, deskewed, 2 cm voxels, pose id per point\n"
+      "  posetree.json      keyframes with pose, time and their point range in cloud.ply\n"
+      "  report.json        timing, sweeps/s, losses, residuals and every parameter\n"
+      "  --interval FROM:TO process this part (seconds from the recording start); repeat\n"
+      "                     for several, in time order (default: the whole recording)\n"
+      "  --skip-first       skip the first interval\n"
+      "  --fixed-interval S split the selection into intervals of S seconds\n"
+      "  --loss-detection   detect implausible motion and gaps, re-register and go on\n"
+      "  --profile P        rig profile (default backpack-vlp16, the only one implemented)\n"
+      "  --topic T          the sensor_msgs/PointCloud2 topic when the bag has several\n"
+      "  --name NAME        process name kept in report.json\n"
+      "  --config FILE      start from a saved configuration (report.json 'parameters')\n";
+  c.flags.switches = {"skip-first", "loss-detection"};
+  c.flags.options = {"out", "interval", "fixed-interval", "profile", "topic", "name", "config"};
+  c.run = runSlamCommand;
+  return {c};
+}
+
+}  // namespace traverse::cli

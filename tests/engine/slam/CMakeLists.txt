@@ -1,0 +1,5 @@
+find_package(nlohmann_json 3 REQUIRED)
+traverse_add_test(slam_tests
+  SOURCES SlamConfigTest.cpp GeometryTest.cpp SlamRunTest.cpp
+  LIBS traverse_slam traverse_sim traverse_cloudio traverse_cli nlohmann_json::nlohmann_json
+  LABELS slam)

@@ -1,0 +1,166 @@
+// The building blocks: rigid alignment, deskew, voxel map, ICP on a synthetic room.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "slam/Evaluation.hpp"
+#include "slam/Features.hpp"
+#include "slam/Icp.hpp"
+#include "slam/VoxelMap.hpp"
+
+namespace traverse::slam {
+namespace {
+
+Eigen::Isometry3d pose(double x, double y, double z, double yawDeg, double rollDeg = 0) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yawDeg * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rollDeg * M_PI / 180, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+// Points on the six faces of a 10 x 6 x 3 m box with a 1 m pillar, with 5 mm noise.
+SweepPoints room(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::normal_distribution<float> noise(0, 0.005f);
+  SweepPoints s;
+  for (int i = 0; i < n; ++i) {
+    const float a = u(rng), b = u(rng);
+    Eigen::Vector3f p;
+    switch (i % 7) {
+      case 0: p = {-5 + 10 * a, -3 + 6 * b, 0}; break;
+      case 1: p = {-5 + 10 * a, -3 + 6 * b, 3}; break;
+      case 2: p = {-5, -3 + 6 * a, 3 * b}; break;
+      case 3: p = {5, -3 + 6 * a, 3 * b}; break;
+      case 4: p = {-5 + 10 * a, -3, 3 * b}; break;
+      case 5: p = {-5 + 10 * a, 3, 3 * b}; break;
+      default: p = {2.0f + (a < 0.5f ? 0.0f : 1.0f), 1 + b, 3 * u(rng)}; break;
+    }
+    p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+    s.points.push_back(p);
+  }
+  return s;
+}
+
+TEST(Alignment, RecoversAKnownRigidMotion) {
+  const auto T = pose(3, -2, 0.5, 37, 5);
+  std::vector<Eigen::Vector3d> a, b;
+  for (int i = 0; i < 50; ++i) {
+    a.emplace_back(std::sin(i * 0.3) * 10, i * 0.5, std::cos(i * 0.7));
+    b.push_back(T * a.back());
+  }
+  auto r = alignRigid(a, b);
+  ASSERT_TRUE(r.ok());
+  EXPECT_LT((r->matrix() - T.matrix()).norm(), 1e-9);
+  std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  EXPECT_FALSE(alignRigid(line, line).ok());
+  EXPECT_FALSE(alignRigid({}, {}).ok());
+}
+
+TEST(Alignment, AteIsZeroForAMovedCopyAndSeesAnError) {
+  Trajectory truth, moved, bent;
+  const auto T = pose(10, 5, 1, 90);
+  for (int i = 0; i <= 100; ++i) {
+    const auto p = pose(0.1 * i, std::sin(0.05 * i), 0, 3 * i);
+    truth.add(StampedPose::fromTransform(i * 0.1, p));
+    moved.add(StampedPose::fromTransform(i * 0.1, T * p));
+    bent.add(StampedPose::fromTransform(i * 0.1, pose(0.1 * i, std::sin(0.05 * i) +
+                                                     (i > 50 ? 0.2 : 0.0), 0, 0)));
+  }
+  auto a = absoluteTrajectoryError(moved, truth);
+  ASSERT_TRUE(a.ok());
+  EXPECT_LT(a->rmse, 1e-9);
+  EXPECT_EQ(a->pairs, 101u);
+  auto b = absoluteTrajectoryError(bent, truth);
+  ASSERT_TRUE(b.ok());
+  EXPECT_GT(b->rmse, 0.05);
+  EXPECT_LT(b->rmse, 0.15);
+}
+
+TEST(Deskew, TurnsTheReportedCircleIntoTheSweptSpiral) {
+  // A sensor moving 1 m along x during the sweep sees a wall point at the sweep's end
+  // displaced by 1 m; deskew moves it back into the start frame.
+  SweepPoints s;
+  s.points = {{5, 0, 0}, {4, 0, 0}};
+  s.time = {0.0f, 0.1f};
+  const auto motion = pose(1, 0, 0, 0);
+  const auto d = deskew(s, motion, 0.1);
+  EXPECT_NEAR(d.points[0].x(), 5, 1e-6);
+  EXPECT_NEAR(d.points[1].x(), 5, 1e-6);
+  const auto half = interpolateMotion(pose(0, 0, 0, 90), 0.5);
+  EXPECT_NEAR(Eigen::AngleAxisd(half.linear()).angle(), M_PI / 4, 1e-9);
+}
+
+TEST(VoxelMap, NearestFindsTheClosestPointWithinTheGate) {
+  VoxelMap map(0.5, 20);
+  SweepPoints s;
+  s.points = {{0.1f, 0.1f, 0.1f}, {1, 0, 0}, {1.2f, 0.1f, 0}};
+  map.insert(s, pose(0, 0, 0, 0));
+  EXPECT_EQ(map.size(), 3u);
+  auto hit = map.nearest({1.15f, 0.1f, 0}, 0.5f);
+  ASSERT_TRUE(hit.found);
+  EXPECT_NEAR(hit.point.x(), 1.2f, 1e-6);
+  EXPECT_TRUE(hit.normal.isZero());  // 2 points are no plane
+  EXPECT_FALSE(map.nearest({3, 3, 3}, 0.5f).found);
+  // A flat patch in one voxel (a wall at y = 2.2) gets its plane normal.
+  SweepPoints wall;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) wall.points.push_back({2.05f + 0.04f * i, 2.2f, 0.05f + 0.04f * j});
+  map.insert(wall, pose(0, 0, 0, 0));
+  hit = map.nearest({2.2f, 2.3f, 0.2f}, 0.5f);
+  ASSERT_TRUE(hit.found);
+  EXPECT_NEAR(std::abs(hit.normal.y()), 1.0f, 1e-4);
+  // Kept points stay voxel/sqrt(20) = 11 cm apart: a 4 x 4 grid of the 4 cm patch.
+  EXPECT_EQ(map.size(), 3u + 16u);
+  map.removeFar(Eigen::Vector3d(0, 0, 0), 0.6);
+  EXPECT_EQ(map.size(), 1u);
+}
+
+TEST(Icp, PointToPlaneRecoversASmallMotionInARoom) {
+  const auto target = room(20000, 1);
+  SweepPoints withNormals = target;
+  withNormals.normals = estimateNormals(target.points, target.points, 0.6, 10);
+  std::size_t planar = 0;
+  for (const auto& n : withNormals.normals) planar += !n.isZero();
+  EXPECT_GT(planar, target.size() * 6 / 10);  // faces are planes, edges and corners are not
+  VoxelMap map(0.5, 20);
+  map.insert(withNormals, Eigen::Isometry3d::Identity());
+  const auto truth = pose(0.3, -0.2, 0.05, 6);
+  SweepPoints source = room(4000, 2);
+  for (auto& p : source.points) p = (truth.inverse().cast<float>() * p).eval();
+  IcpSettings settings;
+  settings.maxCorrespondence = 1.0;
+  settings.maxIterations = 40;
+  const auto r = registerToMap(source, map, Eigen::Isometry3d::Identity(), settings);
+  EXPECT_LT((r.pose.translation() - truth.translation()).norm(), 0.01);
+  EXPECT_LT(Eigen::AngleAxisd(r.pose.linear().transpose() * truth.linear()).angle(), 0.002);
+  EXPECT_GT(r.fitness, 0.95);
+  EXPECT_LT(r.rmse, 0.02);
+  EXPECT_GT(r.constraint, 0.05);  // six faces constrain every direction
+}
+
+TEST(Icp, AFeaturelessCorridorIsReportedAsDegenerate) {
+  // Floor, ceiling and two walls along x: nothing fixes the position along x.
+  SweepPoints s;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int i = 0; i < 8000; ++i) {
+    const float x = -20 + 40 * u(rng), a = u(rng);
+    switch (i % 4) {
+      case 0: s.points.push_back({x, -1 + 2 * a, 0}); break;
+      case 1: s.points.push_back({x, -1 + 2 * a, 3}); break;
+      case 2: s.points.push_back({x, -1, 3 * a}); break;
+      default: s.points.push_back({x, 1, 3 * a}); break;
+    }
+  }
+  s.normals = estimateNormals(s.points, s.points, 0.6, 10);
+  VoxelMap map(0.5, 20);
+  map.insert(s, Eigen::Isometry3d::Identity());
+  const auto r = registerToMap(s, map, pose(0.05, 0, 0, 0), IcpSettings{});
+  EXPECT_LT(r.constraint, 0.01);
+}
+
+}  // namespace
+}  // namespace traverse::slam
