@@ -81,7 +81,6 @@ int intervalOf(const std::vector<SlamInterval>& intervals, double t) {
 }
 
 SweepPoints refinePoints(const SweepFeatures& f, const SlamConfig& c) {
-  (void)c;
   return voxelDownsample(f.dense, c.refineVoxel);  // the map's planes give the normals
 }
 
