@@ -1,5 +1,6 @@
 traverse_engine_module(traverse_core
   SOURCES
+    AtomicFile.cpp
     PointCloud.cpp
     Progress.cpp
     Trajectory.cpp

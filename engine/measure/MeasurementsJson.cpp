@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/AtomicFile.hpp"
 #include "measure/Measurements.hpp"
 
 namespace traverse::measure {
@@ -15,19 +16,7 @@ namespace {
 using nlohmann::json;
 
 Status writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error::io(path + ": cannot be written");
-    out << text;
-    out.flush();
-    if (!out) return Error::io(path + ": writing failed (disk full?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Error::io(path + ": cannot replace the file");
-  }
-  return {};
+  return writeFileAtomically(path, text);
 }
 
 Result<std::string> readText(const std::string& path) {

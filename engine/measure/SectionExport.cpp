@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "measure/Grid2d.hpp"
 
@@ -42,19 +43,7 @@ std::vector<std::size_t> drawnPoints(const Section& section, double cell) {
 }
 
 Status writeText(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error::io(path + ": cannot be written");
-    out << text;
-    out.flush();
-    if (!out) return Error::io(path + ": writing failed (disk full?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Error::io(path + ": cannot replace the file");
-  }
-  return {};
+  return writeFileAtomically(path, text);
 }
 
 struct Box {
