@@ -5,6 +5,7 @@
 #include <random>
 
 #include "sim/Random.hpp"
+#include "sim/Panes.hpp"
 
 namespace traverse::sim {
 namespace {
@@ -15,7 +16,6 @@ msg::Time rosTime(double t) {
   return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
 }
 
-bool isPane(SurfaceClass c) { return c == SurfaceClass::Glass || c == SurfaceClass::Window; }
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
@@ -150,14 +150,11 @@ msg::LaserScan RplidarModel::scan(std::size_t index, const std::string& frameId)
     }
     Hit h = hits[b];
     float distance = h.distance;
-    if (h.hit() && isPane(caster_.mesh().surfaceOfTriangle(h.triangle)) &&
+    if (h.hit() && isPaneSurface(caster_.mesh().surfaceOfTriangle(h.triangle)) &&
         u01(rng) >= s.glassReturn) {
-      Ray next = rays[b];
-      next.origin = rays[b].origin + rays[b].direction * h.distance;
-      next.minRange = 0.002f;
-      next.maxRange = rays[b].maxRange - h.distance;
-      const Hit beyond = caster_.cast(next);
-      distance = beyond.hit() ? h.distance + beyond.distance : -1.0f;
+      // Past the pane and its own back face (a pane is a thin box).
+      const Hit beyond = castPastPanes(caster_, rays[b], h.distance);
+      distance = beyond.hit() ? beyond.distance : -1.0f;
     }
     if (!h.hit() || distance < 0) continue;
     double range = distance * (1.0 + s.rangeNoise * n01(rng));
