@@ -9,32 +9,17 @@
 #include <regex>
 #include <sstream>
 
+#include "CliRun.hpp"
 #include "TestData.hpp"
 #include "cli/Cli.hpp"
 
 namespace traverse {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using test::CliRun;
+using test::traverseCli;
 
-CliRun traverseCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = cli::run(args, out, err);
-  return {code, out.str(), err.str()};
-}
-
-std::string shell(const std::string& cmd) {
-  std::string result;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return result;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) result.append(buf.data(), n);
-  pclose(p);
-  return result;
-}
+std::string shell(const std::string& cmd) { return traverse::test::commandOutput(cmd); }
 
 // "/topic   123 msgs : type" lines of a rosbag-info text, as topic -> count.
 std::map<std::string, long> topicCounts(const std::string& info) {

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -23,5 +26,31 @@ std::string scratchDir() {
 }
 
 std::string sourceDir() { return TRAVERSE_SOURCE_DIR; }
+
+namespace {
+
+// Reads all of `command`'s stdout; returns the raw pclose status (-1 if it did not start).
+int readPipe(const std::string& command, std::string& out) {
+  std::FILE* p = popen(command.c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  return pclose(p);
+}
+
+}  // namespace
+
+int runCommand(const std::string& command, std::string* output) {
+  std::string out;
+  const int rc = readPipe(command + " 2>&1", out);
+  if (output) *output = out;
+  return rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string commandOutput(const std::string& command) {
+  std::string out;
+  readPipe(command, out);
+  return out;
+}
 
 }  // namespace traverse::test

@@ -14,4 +14,11 @@ std::string scratchDir();
 // Source tree root (for resources/ and tests/ fixtures).
 std::string sourceDir();
 
+// Runs a shell command; returns its exit code (-1 if it could not run or was killed) and
+// fills `output` with its stdout and stderr.
+int runCommand(const std::string& command, std::string* output = nullptr);
+
+// Runs a shell command and returns its stdout only (stderr goes where the test's goes).
+std::string commandOutput(const std::string& command);
+
 }  // namespace traverse::test

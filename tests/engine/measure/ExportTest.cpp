@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "CliRun.hpp"
 #include "MeasureFixture.hpp"
 #include "TestData.hpp"
 #include "cli/Cli.hpp"
@@ -23,15 +24,7 @@ namespace {
 
 using test::corridor;
 
-std::string shell(const std::string& cmd) {
-  std::string result;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return result;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) result.append(buf.data(), n);
-  pclose(p);
-  return result;
-}
+std::string shell(const std::string& cmd) { return traverse::test::commandOutput(cmd); }
 
 std::string writeScript(const std::string& dir, const std::string& name, const std::string& text) {
   const std::string path = dir + "/" + name;
@@ -141,16 +134,8 @@ TEST(SectionExport, PlyHoldsTheSectionPointsWithTheirFields) {
   EXPECT_EQ(writeSection(dir + "/slice.txt", *s, {}).ok(), false);
 }
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun traverseCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = cli::run(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using traverse::test::CliRun;
+using traverse::test::traverseCli;
 
 TEST(SectionCommand, CutsDrawsAndWritesTheWallsOfTheSimulatedCorridor) {
   const std::string dir = traverse::test::scratchDir();

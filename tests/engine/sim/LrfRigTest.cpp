@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "TestData.hpp"
 #include "sim/Simulator.hpp"
 
 namespace traverse::sim {
@@ -27,15 +28,7 @@ std::unique_ptr<Session> makeSession(const std::string& scene, SimulationSetting
   return session.ok() ? std::move(session.value()) : nullptr;
 }
 
-std::string run(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  ::pclose(pipe);
-  return out;
-}
+std::string run(const std::string& command) { return traverse::test::commandOutput(command); }
 
 std::string scratch(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "traverse-tests" /

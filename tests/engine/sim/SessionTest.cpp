@@ -19,15 +19,7 @@
 namespace traverse::sim {
 namespace {
 
-std::string run(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  pclose(pipe);
-  return out;
-}
+std::string run(const std::string& command) { return traverse::test::commandOutput(command); }
 
 class SessionTest : public ::testing::Test {
  protected:

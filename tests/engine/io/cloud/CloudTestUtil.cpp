@@ -41,17 +41,6 @@ PointCloud makeRoomCloud(std::size_t n, const Eigen::Vector3d& origin, std::uint
   return c;
 }
 
-int runCommand(const std::string& command, std::string* output) {
-  std::FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  std::string out;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  const int rc = pclose(p);
-  if (output) *output = out;
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 std::map<std::string, double> lasReference(const std::string& path) {
   std::string out;
   const std::string script = sourceDir() + "/tests/engine/io/cloud/las_reference.py";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "TestData.hpp"  // runCommand, realData, scratchDir
 #include "core/PointCloud.hpp"
 
 namespace traverse::test {
@@ -20,8 +21,5 @@ std::map<std::string, double> lasReference(const std::string& path);
 
 std::vector<std::uint8_t> readBytes(const std::string& path);
 void writeBytes(const std::string& path, const std::vector<std::uint8_t>& bytes);
-
-// Runs a shell command; returns its exit code and fills `output` with stdout+stderr.
-int runCommand(const std::string& command, std::string* output = nullptr);
 
 }  // namespace traverse::test
