@@ -98,6 +98,11 @@ int fail(Context& ctx, const std::string& command, const std::string& message, i
   return code;
 }
 
+int fail(Context& ctx, const std::string& command, const Error& error) {
+  return fail(ctx, command, error.message,
+              error.kind == ErrorKind::Invalid ? kExitUsage : kExitFailed);
+}
+
 bool wantsCli(const std::vector<std::string>& args) {
   if (args.empty()) return false;
   const std::string& first = args.front();

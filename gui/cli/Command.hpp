@@ -34,6 +34,10 @@ constexpr int kExitUsage = 2;   // wrong flags or arguments
 int fail(Context& ctx, const std::string& command, const std::string& message,
          int code = kExitFailed);
 
+// Reports an engine error: an Invalid one (the user asked for something impossible, such as
+// an unknown scene) is a usage error (2); any other is a failed job (1).
+int fail(Context& ctx, const std::string& command, const Error& error);
+
 std::vector<Command> infoCommands();
 std::vector<Command> bagCommands();
 std::vector<Command> convertCommands();

@@ -96,10 +96,7 @@ int runSimulate(const Args& args, Context& ctx) {
     return fail(ctx, "simulate", st.error().message, kExitUsage);
   }
   auto report = sim::simulate(args.positional().front(), *out, settings, ctx.progress);
-  if (!report) {
-    const bool usage = report.error().kind == ErrorKind::Invalid;
-    return fail(ctx, "simulate", report.error().message, usage ? kExitUsage : kExitFailed);
-  }
+  if (!report) return fail(ctx, "simulate", report.error());
   printReport(*report, ctx);
   return kExitOk;
 }

@@ -90,10 +90,7 @@ int runSlamCommand(const Args& args, Context& ctx) {
   slam::SlamConfig config;
   if (!buildConfig(args, config, ctx)) return kExitUsage;
   auto result = slam::runSlam(config, *out, ctx.progress);
-  if (!result) {
-    const bool usage = result.error().kind == ErrorKind::Invalid;
-    return fail(ctx, "slam", result.error().message, usage ? kExitUsage : kExitFailed);
-  }
+  if (!result) return fail(ctx, "slam", result.error());
   printReport(*result, ctx);
   return kExitOk;
 }
