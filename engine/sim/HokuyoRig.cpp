@@ -5,6 +5,7 @@
 #include <random>
 
 #include "sim/Panes.hpp"
+#include "sim/PlanarBeam.hpp"
 #include "sim/Random.hpp"
 
 namespace traverse::sim {
@@ -102,21 +103,12 @@ Ray HokuyoModel::beamRay(std::size_t index, int beam) const {
   const auto& s = settings_;
   const double t =
       firstScanTime_ + static_cast<double>(index) * s.scanTime() + beam * s.timeIncrement();
-  const auto pose = trajectory_.at(t);
-  const Eigen::Isometry3d T =
-      (pose ? pose->transform() : Eigen::Isometry3d::Identity()) * mount_.baseFromScanner;
-  const double a = s.angleMin() + beam * s.angleIncrement();
-  Ray r;
-  r.origin = T.translation().cast<float>();
-  r.direction = (T.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0)).cast<float>();
-  r.minRange = static_cast<float>(s.minRange);
-  r.maxRange = pose ? static_cast<float>(s.maxRange) : r.minRange;
-  return r;
+  return planarBeamRay(trajectory_, t, mount_.baseFromScanner,
+                       s.angleMin() + beam * s.angleIncrement(), s.minRange, s.maxRange);
 }
 
 float HokuyoModel::trueRange(std::size_t index, int beam) const {
-  const Hit h = caster_.cast(beamRay(index, beam));
-  return h.hit() ? h.distance : std::numeric_limits<float>::infinity();
+  return trueRangeAlong(caster_, beamRay(index, beam));
 }
 
 msg::LaserScan HokuyoModel::scan(std::size_t index) const {

@@ -6,6 +6,7 @@
 
 #include "sim/Random.hpp"
 #include "sim/Panes.hpp"
+#include "sim/PlanarBeam.hpp"
 
 namespace traverse::sim {
 namespace {
@@ -97,21 +98,12 @@ Ray RplidarModel::beamRay(std::size_t index, int beam) const {
   const auto& s = settings_;
   const double t = firstScanTime_ + static_cast<double>(index) * s.scanTime() +
                    beam * s.scanTime() / s.beams;
-  const auto pose = trajectory_.at(t);
-  const Eigen::Isometry3d T =
-      (pose ? pose->transform() : Eigen::Isometry3d::Identity()) * baseFromScanner_;
-  const double a = -kPi + beam * 2 * kPi / s.beams;
-  Ray r;
-  r.origin = T.translation().cast<float>();
-  r.direction = (T.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0)).cast<float>();
-  r.minRange = static_cast<float>(s.minRange);
-  r.maxRange = pose ? static_cast<float>(s.maxRange) : r.minRange;
-  return r;
+  return planarBeamRay(trajectory_, t, baseFromScanner_, -kPi + beam * 2 * kPi / s.beams,
+                       s.minRange, s.maxRange);
 }
 
 float RplidarModel::trueRange(std::size_t index, int beam) const {
-  const Hit h = caster_.cast(beamRay(index, beam));
-  return h.hit() ? h.distance : std::numeric_limits<float>::infinity();
+  return trueRangeAlong(caster_, beamRay(index, beam));
 }
 
 msg::LaserScan RplidarModel::scan(std::size_t index, const std::string& frameId) const {
