@@ -1,6 +1,17 @@
 #include "cli/Args.hpp"
 
+#include <cmath>
+#include <sstream>
+
 namespace traverse::cli {
+
+bool parseNumber(const std::string& text, double& value) {
+  std::istringstream in(text);
+  double v = 0;
+  if (!(in >> v) || !in.eof() || !std::isfinite(v)) return false;
+  value = v;
+  return true;
+}
 
 Result<Args> Args::parse(const std::vector<std::string>& argv, const FlagSpec& spec) {
   Args a;
@@ -11,7 +22,8 @@ Result<Args> Args::parse(const std::vector<std::string>& argv, const FlagSpec& s
       continue;
     }
     if (s == "--") {
-      a.positional_.insert(a.positional_.end(), argv.begin() + static_cast<long>(i) + 1, argv.end());
+      a.positional_.insert(a.positional_.end(), argv.begin() + static_cast<long>(i) + 1,
+                           argv.end());
       break;
     }
     if (s.size() < 3 || s.rfind("--", 0) != 0) {

@@ -17,6 +17,9 @@ struct FlagSpec {
   std::set<std::string> options;   // flags with a value (--out DIR)
 };
 
+// A whole finite number ("1.5", "-2", "1e-3"); false for text with anything else in it.
+bool parseNumber(const std::string& text, double& value);
+
 class Args {
  public:
   static Result<Args> parse(const std::vector<std::string>& argv, const FlagSpec& spec);

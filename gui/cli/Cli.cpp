@@ -21,8 +21,8 @@ namespace {
 
 std::vector<Command> allCommands() {
   std::vector<Command> all;
-  for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands,
-                     slamCommands, sectionCommands}) {
+  for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
+                     sectionCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }
@@ -41,7 +41,8 @@ void printUsage(std::ostream& os, const std::vector<Command>& cmds) {
         "       traverse COMMAND [ARGS...]    run headless (no display needed)\n\n"
         "Traverse records indoor LiDAR surveys, post-processes them and measures the result.\n\n"
         "Commands:\n";
-  for (const auto& c : cmds) os << "  " << std::left << std::setw(14) << c.name << c.summary << '\n';
+  for (const auto& c : cmds)
+    os << "  " << std::left << std::setw(14) << c.name << c.summary << '\n';
   os << "\nGlobal flags:\n"
         "  -h, --help      this text; 'traverse COMMAND --help' for a command's flags\n"
         "  --version       print the version\n\n"
@@ -101,6 +102,21 @@ int fail(Context& ctx, const std::string& command, const std::string& message, i
 int fail(Context& ctx, const std::string& command, const Error& error) {
   return fail(ctx, command, error.message,
               error.kind == ErrorKind::Invalid ? kExitUsage : kExitFailed);
+}
+
+bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx,
+                  const std::string& command, bool nonNegative) {
+  const auto text = args.value(flag);
+  if (!text) return true;
+  double v = 0;
+  if (!parseNumber(*text, v) || (nonNegative && v < 0)) {
+    fail(ctx, command,
+         "--" + flag + " needs a number" + (nonNegative ? " >= 0" : "") + ", not '" + *text + "'",
+         kExitUsage);
+    return false;
+  }
+  value = v;
+  return true;
 }
 
 bool wantsCli(const std::vector<std::string>& args) {

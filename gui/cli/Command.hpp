@@ -34,6 +34,11 @@ constexpr int kExitUsage = 2;   // wrong flags or arguments
 int fail(Context& ctx, const std::string& command, const std::string& message,
          int code = kExitFailed);
 
+// --FLAG as a number into `value` (kept when the flag is absent). A value that is no number,
+// or negative when `nonNegative`, prints a usage error for `command` and returns false.
+bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx,
+                  const std::string& command, bool nonNegative = true);
+
 // Reports an engine error: an Invalid one (the user asked for something impossible, such as
 // an unknown scene) is a usage error (2); any other is a failed job (1).
 int fail(Context& ctx, const std::string& command, const Error& error);

@@ -17,23 +17,6 @@ namespace {
 
 constexpr const char* kName = "section";
 
-bool parseNumber(const std::string& text, double& value) {
-  std::istringstream in(text);
-  double v = 0;
-  if (!(in >> v) || !in.eof() || !std::isfinite(v)) return false;
-  value = v;
-  return true;
-}
-
-// --FLAG as a finite number (kept when absent); false after reporting a usage error.
-bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx) {
-  const auto text = args.value(flag);
-  if (!text) return true;
-  if (parseNumber(*text, value)) return true;
-  fail(ctx, kName, "--" + flag + " needs a number, not '" + *text + "'", kExitUsage);
-  return false;
-}
-
 // "x1,y1,x2,y2[,x3,y3...]" -> the polyline.
 bool parseLine(const std::string& text, std::vector<Eigen::Vector2d>& line) {
   std::vector<double> v;
@@ -48,21 +31,21 @@ bool parseLine(const std::string& text, std::vector<Eigen::Vector2d>& line) {
   return true;
 }
 
-Result<measure::Section> cut(const Args& args, const PointCloud& cloud, Context& ctx,
-                             bool& usage) {
+Result<measure::Section> cut(const Args& args, const PointCloud& cloud, Context& ctx, bool& usage) {
   usage = true;
   if (const auto line = args.value("line")) {
     measure::VerticalSectionSettings vs;
     if (!parseLine(*line, vs.polyline)) {
       return Error::invalid("--line needs x1,y1,x2,y2[,x3,y3...] in metres, not '" + *line + "'");
     }
-    if (!numberOption(args, "width", vs.halfWidth, ctx)) return Error::invalid("");
+    if (!numberOption(args, "width", vs.halfWidth, ctx, kName, false)) return Error::invalid("");
     if (auto st = vs.validate(); !st) return st.error();
     usage = false;
     return measure::verticalSection(cloud, vs, ctx.progress);
   }
   measure::HorizontalSectionSettings hs;
-  if (!numberOption(args, "z", hs.z, ctx) || !numberOption(args, "dz", hs.dz, ctx)) {
+  if (!numberOption(args, "z", hs.z, ctx, kName, false) ||
+      !numberOption(args, "dz", hs.dz, ctx, kName, false)) {
     return Error::invalid("");
   }
   if (auto st = hs.validate(); !st) return st.error();
@@ -85,8 +68,8 @@ void printSummary(const measure::Section& s, const std::vector<measure::WallLine
   if (s.kind == measure::SectionKind::Horizontal) {
     ctx.out << "horizontal section at z = " << s.z << " +- " << s.dz << " m: ";
   } else {
-    ctx.out << "vertical section along " << measure::polylineLength2d(s.polyline)
-            << " m (+- " << s.halfWidth << " m): ";
+    ctx.out << "vertical section along " << measure::polylineLength2d(s.polyline) << " m (+- "
+            << s.halfWidth << " m): ";
   }
   ctx.out << s.size() << " points, " << walls.size() << " wall lines\n";
   std::size_t shown = 0;
@@ -108,7 +91,7 @@ int runSection(const Args& args, Context& ctx) {
     return fail(ctx, kName, *out + ": --out must end in .svg, .dxf or .ply", kExitUsage);
   }
   measure::DrawingOptions drawing;
-  if (!numberOption(args, "cell", drawing.cell, ctx)) return kExitUsage;
+  if (!numberOption(args, "cell", drawing.cell, ctx, kName, false)) return kExitUsage;
   if (!(drawing.cell >= 0)) return fail(ctx, kName, "--cell must be >= 0", kExitUsage);
   auto cloud = readCloudFile(args.positional().front(), ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);

@@ -9,20 +9,6 @@
 namespace traverse::cli {
 namespace {
 
-// Parses a non-negative number option; false (and an error on ctx) when it is not one.
-bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx) {
-  const auto text = args.value(flag);
-  if (!text) return true;
-  std::istringstream in(*text);
-  double v = 0;
-  if (!(in >> v) || !in.eof() || !(v >= 0)) {
-    fail(ctx, "simulate", "--" + flag + " needs a number >= 0, not '" + *text + "'", kExitUsage);
-    return false;
-  }
-  value = v;
-  return true;
-}
-
 int listScenes(Context& ctx) {
   for (const auto& s : sim::builtinScenes()) {
     std::string rigs;
@@ -35,8 +21,8 @@ int listScenes(Context& ctx) {
 
 void printReport(const sim::SimulationReport& r, Context& ctx) {
   ctx.out << std::fixed << std::setprecision(1) << "simulated " << r.scene << " with " << r.rig
-          << ": " << r.duration << " s, " << r.pathLength << " m walked at "
-          << std::setprecision(2) << r.speed << " m/s\n";
+          << ": " << r.duration << " s, " << r.pathLength << " m walked at " << std::setprecision(2)
+          << r.speed << " m/s\n";
   if (r.sweeps > 0) {
     ctx.out << "  sweeps      " << r.sweeps << " (" << r.points << " points of " << r.rays
             << " rays)\n";
@@ -53,9 +39,9 @@ void printReport(const sim::SimulationReport& r, Context& ctx) {
   if (r.images > 0) ctx.out << "  images      " << r.images << " camera frames (JPEG)\n";
   if (r.referencePoints > 0) ctx.out << "  reference   " << r.referencePoints << " points\n";
   for (const auto& e : r.losses) {
-    ctx.out << std::setprecision(3) << "  loss        " << sim::lossKindName(e.kind) << " at t="
-            << e.time << " (+" << std::setprecision(2) << e.time - r.startTime << " s) for "
-            << e.duration << " s\n";
+    ctx.out << std::setprecision(3) << "  loss        " << sim::lossKindName(e.kind)
+            << " at t=" << e.time << " (+" << std::setprecision(2) << e.time - r.startTime
+            << " s) for " << e.duration << " s\n";
   }
   if (r.skippedMessages > 0) {
     ctx.out << "  skipped     " << r.skippedMessages << " messages (jump)\n";
@@ -73,10 +59,11 @@ int runSimulate(const Args& args, Context& ctx) {
   sim::SimulationSettings settings;
   settings.rig = args.value("rig").value_or("");
   double seed = 1, threads = 2, epoch = 1;
-  if (!numberOption(args, "duration", settings.duration, ctx) ||
-      !numberOption(args, "seed", seed, ctx) || !numberOption(args, "threads", threads, ctx) ||
-      !numberOption(args, "epoch", epoch, ctx) ||
-      !numberOption(args, "pantilt-step", settings.pantilt.stepDeg, ctx)) {
+  if (!numberOption(args, "duration", settings.duration, ctx, "simulate") ||
+      !numberOption(args, "seed", seed, ctx, "simulate") ||
+      !numberOption(args, "threads", threads, ctx, "simulate") ||
+      !numberOption(args, "epoch", epoch, ctx, "simulate") ||
+      !numberOption(args, "pantilt-step", settings.pantilt.stepDeg, ctx, "simulate")) {
     return kExitUsage;
   }
   if (epoch != static_cast<int>(epoch)) {
@@ -116,14 +103,16 @@ std::vector<Command> simulateCommands() {
       "file) and writes into DIR:\n"
       "  recording.bag      ROS bag v2.0. backpack-vlp16: /velodyne_points (PointCloud2 x y z\n"
       "                     intensity ring time, stamp = sweep start), /imu, and JPEG frames on\n"
-      "                     /camera/front/image_raw/compressed, /camera/back/image_raw/compressed.\n"
+      "                     /camera/front/image_raw/compressed, "
+      "/camera/back/image_raw/compressed.\n"
       "                     rover-2d: /scan_horizontal, /scan_vertical (LaserScan), /odom, /imu\n"
       "                     hokuyo-3: /scan_front, /scan_left, /scan_right (LaserScan), /odom,\n"
       "                     /imu\n"
       "                     static-pantilt: /pantilt/points (a PointCloud2 per station), /odom,\n"
       "                     /odometry_packets (std_msgs/String 'O,<cm>,<deg>')\n"
       "  images.json        per camera frame: topic, stamp, blurLength [px], sharpness\n"
-      "  losses.json        injected loss events {kind, time, duration, ...} (empty without --loss)\n"
+      "  losses.json        injected loss events {kind, time, duration, ...} (empty without "
+      "--loss)\n"
       "  rig.json           the rig's sensor frames and extrinsics\n"
       "  trajectory_gt.tum  the true sensor poses (TUM: t x y z qx qy qz qw)\n"
       "  truth.json         the scene's named dimensions, each with its measuring height, and\n"
@@ -147,8 +136,7 @@ std::vector<Command> simulateCommands() {
       "                     while the platform moves 1.5 m); times go to losses.json\n"
       "  --no-cameras       do not render the webcams (backpack-vlp16)\n";
   c.flags.switches = {"list", "no-reference", "no-cameras"};
-  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss", "epoch",
-                     "pantilt-step"};
+  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss", "epoch", "pantilt-step"};
   c.run = runSimulate;
   return {c};
 }

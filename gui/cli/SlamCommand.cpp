@@ -10,19 +10,6 @@
 namespace traverse::cli {
 namespace {
 
-bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx) {
-  const auto text = args.value(flag);
-  if (!text) return true;
-  std::istringstream in(*text);
-  double v = 0;
-  if (!(in >> v) || !in.eof() || !(v >= 0)) {
-    fail(ctx, "slam", "--" + flag + " needs a number >= 0, not '" + *text + "'", kExitUsage);
-    return false;
-  }
-  value = v;
-  return true;
-}
-
 // --config FILE first (a saved report.json "parameters" object or a bare config), then flags.
 bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
   if (const auto file = args.value("config")) {
@@ -46,7 +33,7 @@ bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
   if (auto v = args.value("topic")) c.topic = *v;
   if (args.has("skip-first")) c.skipFirstInterval = true;
   if (args.has("loss-detection")) c.lossDetection = true;
-  if (!numberOption(args, "fixed-interval", c.fixedInterval, ctx)) return false;
+  if (!numberOption(args, "fixed-interval", c.fixedInterval, ctx, "slam")) return false;
   if (args.has("interval")) c.intervals.clear();
   for (const auto& text : args.values("interval")) {
     auto i = slam::parseInterval(text);
