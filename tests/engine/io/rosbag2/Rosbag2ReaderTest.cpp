@@ -115,7 +115,8 @@ TEST(Rosbag2Reader, RejectsWhatIsNotABag) {
          "    - 1673400471837873222_0.db3\n";
   }
   EXPECT_EQ(Rosbag2Reader::open(dir + "/zstd").error().kind, ErrorKind::Unsupported);
-  // A truncated copy of a real bag: either refused or read as far as sqlite allows.
+  // A truncated copy of a real bag (a third of the .db3): sqlite finds it malformed, so the
+  // open is refused with a sentence that names the file, and nothing is half-read.
   {
     std::ifstream in(test::realData(kVlp16 + "/1673400471837873222_0.db3"), std::ios::binary);
     std::vector<char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -123,15 +124,9 @@ TEST(Rosbag2Reader, RejectsWhatIsNotABag) {
     out.write(b.data(), static_cast<std::streamsize>(b.size() / 3));
   }
   auto cut = Rosbag2Reader::open(dir + "/cut.db3");
-  if (cut.ok()) {
-    Status st = cut->forEachMessage({}, [](const BagMessage& m) -> Status {
-      return decodeVelodyneScan(m.data.data(), m.data.size()).ok() ? Status()
-                                                                    : Error::format("bad");
-    });
-    SUCCEED() << (st.ok() ? "read" : st.error().message);
-  } else {
-    EXPECT_NE(cut.error().message.find("cut.db3"), std::string::npos) << cut.error().message;
-  }
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().message.find("cut.db3"), std::string::npos) << cut.error().message;
+  EXPECT_NE(cut.error().message.find("malformed"), std::string::npos) << cut.error().message;
 }
 
 TEST(Rosbag2Info, LooksLikeRos2BagInfo) {
