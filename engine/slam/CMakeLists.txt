@@ -13,6 +13,6 @@ traverse_engine_module(traverse_slam
     Tracking.cpp
     Slam.cpp
     SlamOutput.cpp
-  DEPS traverse_core
+  DEPS traverse_core traverse_images
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
                Threads::Threads)

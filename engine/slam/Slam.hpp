@@ -26,6 +26,7 @@
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
 #include "core/Trajectory.hpp"
+#include "images/ImageChoice.hpp"
 #include "slam/SlamConfig.hpp"
 
 namespace traverse::slam {
@@ -57,6 +58,9 @@ struct SlamKeyframe {
   StampedPose pose;              // T_map_sensor at the keyframe's sweep
   std::size_t firstSweep = 0, lastSweep = 0;  // processed sweeps it owns (inclusive)
   std::size_t firstPoint = 0, pointCount = 0; // its range in cloud.ply
+  // Per camera, the least-blurred frame taken during its sweeps (or within 0.5 s of them),
+  // with every candidate's focus score (images/ImageSelection.hpp); empty without cameras.
+  std::vector<images::ImageChoice> images;
 };
 
 struct SlamReport {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 
+#include "images/ImageSelection.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "slam/internal/SlamInternal.hpp"
 
@@ -101,6 +102,34 @@ json poseJson(const StampedPose& p) {
           {"rotation", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}}};
 }
 
+// Each keyframe's least-blurred frame per camera; its span runs from its first sweep's stamp to
+// the end of its last sweep, so consecutive keyframes tile the recording.
+Status chooseKeyframeImages(const Input& in, const Trajectory& tr,
+                            std::vector<SlamKeyframe>& keyframes, const std::string& outDir,
+                            const Progress& progress) {
+  std::vector<images::KeyframeSpan> spans;
+  for (const auto& k : keyframes) {
+    spans.push_back({k.id, tr[k.firstSweep].time, tr[k.lastSweep].time + in.period});
+  }
+  auto chosen = images::chooseImages(*in.reader, spans, outDir, {}, progress);
+  if (!chosen) return chosen.error();
+  for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
+  return Status::success();
+}
+
+json imagesJson(const std::vector<images::ImageChoice>& choices) {
+  json out = json::object();
+  for (const auto& c : choices) {
+    json candidates = json::array();
+    for (const auto& k : c.candidates) {
+      candidates.push_back({{"stamp", k.stamp}, {"score", k.score}});
+    }
+    out[c.camera] = {{"topic", c.topic}, {"stamp", c.stamp}, {"file", c.file},
+                     {"score", c.score}, {"candidates", candidates}};
+  }
+  return out;
+}
+
 Status writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text << '\n';
@@ -116,7 +145,7 @@ Status writePoseTree(const std::string& path, const std::vector<SlamKeyframe>& k
     node["id"] = k.id;
     node["sweeps"] = {{"first", k.firstSweep}, {"last", k.lastSweep}};
     node["points"] = {{"first", k.firstPoint}, {"count", k.pointCount}};
-    node["images"] = json::array();  // image pairs: not chosen yet for this profile
+    node["images"] = imagesJson(k.images);
     nodes.push_back(node);
   }
   json j = {{"frame", "map (sensor frame of the first processed sweep)"},
@@ -137,10 +166,12 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
   auto cloud = buildCloud(in, c, trajectory, keyframes, progress);
   if (!cloud) return cloud.error();
   if (progress.cancelled()) return Error::cancelled();
+  TRAVERSE_TRY(
+      chooseKeyframeImages(in, trajectory, keyframes, outDir, progress.child(0.8, 0.9)));
   const std::string tum = outDir + "/trajectory.tum", ply = outDir + "/cloud.ply",
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, trajectory));
-  TRAVERSE_TRY(writeCloudFile(ply, *cloud, {}, progress.child(0.8, 1.0)));
+  TRAVERSE_TRY(writeCloudFile(ply, *cloud, {}, progress.child(0.9, 1.0)));
   TRAVERSE_TRY(writePoseTree(tree, keyframes, in));
   report.cloudPoints = cloud->size();
   report.files = {tum, ply, tree};
