@@ -13,6 +13,11 @@ traverse_engine_module(traverse_slam
     Tracking.cpp
     Slam.cpp
     SlamOutput.cpp
+    rover/SplitMerge.cpp
+    rover/LineMap2d.cpp
+    rover/RoverInput.cpp
+    rover/RoverSlam.cpp
+    rover/RoverOutput.cpp
   DEPS traverse_core traverse_images
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
                Threads::Threads)

@@ -3,3 +3,7 @@ traverse_add_test(slam_tests
   SOURCES SlamConfigTest.cpp GeometryTest.cpp SlamRunTest.cpp
   LIBS traverse_slam traverse_sim traverse_cloudio traverse_cli nlohmann_json::nlohmann_json
   LABELS slam)
+traverse_add_test(rover_slam_tests
+  SOURCES RoverSlamTest.cpp
+  LIBS traverse_slam traverse_sim traverse_measure traverse_cloudio nlohmann_json::nlohmann_json
+  LABELS slam)

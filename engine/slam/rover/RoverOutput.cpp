@@ -1,0 +1,270 @@
+// rover-2d outputs: the 3D cloud of both scanners (seed 003 Eq. 5-7, split-and-merge
+// densification), trajectory.tum, posetree.json and report.json.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+
+#include "io/cloud/CloudFile.hpp"
+#include "slam/rover/RoverInternal.hpp"
+#include "slam/rover/RoverSlam.hpp"
+
+namespace traverse::slam::rover::internal {
+namespace {
+
+using nlohmann::json;
+
+Eigen::Isometry3d planar(const Pose2& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translate(Eigen::Vector3d(p.x, p.y, 0.0));
+  T.rotate(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()));
+  return T;
+}
+
+// T_map_h(t): the tracked poses' corrections of the odometry (pose_k odom_k^-1), interpolated
+// between scans and applied to the odometry at t (Eq. 7's 2D pose at any beam's time).
+class PoseAtTime {
+ public:
+  PoseAtTime(const RoverInput& in, const std::vector<Pose2>& poses) : in_(in) {
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      stamps_.push_back(in.horizontal[k].stamp);
+      corrections_.push_back(poses[k].compose(odometryAt(in.odometry, stamps_.back()).inverse()));
+    }
+  }
+  Pose2 operator()(double t) const {
+    const auto it = std::upper_bound(stamps_.begin(), stamps_.end(), t);
+    Pose2 c;
+    if (it == stamps_.begin()) {
+      c = corrections_.front();
+    } else if (it == stamps_.end()) {
+      c = corrections_.back();
+    } else {
+      const std::size_t b = static_cast<std::size_t>(it - stamps_.begin()), a = b - 1;
+      const double f = (t - stamps_[a]) / (stamps_[b] - stamps_[a]);
+      const Pose2& A = corrections_[a];
+      const Pose2& B = corrections_[b];
+      c = {A.x + f * (B.x - A.x), A.y + f * (B.y - A.y),
+           A.yaw + f * std::atan2(std::sin(B.yaw - A.yaw), std::cos(B.yaw - A.yaw))};
+    }
+    return c.compose(odometryAt(in_.odometry, t));
+  }
+  std::size_t scanAt(double t) const {  // the horizontal scan whose period holds t
+    const auto it = std::upper_bound(stamps_.begin(), stamps_.end(), t);
+    return it == stamps_.begin() ? 0 : static_cast<std::size_t>(it - stamps_.begin()) - 1;
+  }
+
+ private:
+  const RoverInput& in_;
+  std::vector<double> stamps_;
+  std::vector<Pose2> corrections_;
+};
+
+// Voxel centroids in first-touch order (keyframe order, since scans come in time order).
+class VoxelCloud {
+ public:
+  explicit VoxelCloud(double voxel) : voxel_(voxel) {}
+  void add(const Eigen::Vector3d& p, std::uint32_t keyframe) {
+    const auto key = (static_cast<std::uint64_t>(static_cast<std::int64_t>(
+                          std::floor(p.x() / voxel_)) & 0x1fffff) << 42) |
+                     (static_cast<std::uint64_t>(static_cast<std::int64_t>(
+                          std::floor(p.y() / voxel_)) & 0x1fffff) << 21) |
+                     (static_cast<std::uint64_t>(static_cast<std::int64_t>(
+                          std::floor(p.z() / voxel_)) & 0x1fffff));
+    auto [it, fresh] = index_.try_emplace(key, sums_.size());
+    if (fresh) {
+      sums_.emplace_back(Eigen::Vector3d::Zero());
+      counts_.push_back(0);
+      keyframes_.push_back(keyframe);
+    }
+    sums_[it->second] += p;
+    ++counts_[it->second];
+  }
+  PointCloud cloud() const {
+    PointCloud c;
+    c.setFields(kPoseId);
+    for (std::size_t i = 0; i < sums_.size(); ++i) {
+      c.positions.push_back((sums_[i] / counts_[i]).cast<float>());
+      c.poseId.push_back(keyframes_[i]);
+    }
+    return c;
+  }
+  std::size_t size() const { return sums_.size(); }
+
+ private:
+  double voxel_;
+  std::unordered_map<std::uint64_t, std::size_t> index_;
+  std::vector<Eigen::Vector3d> sums_;
+  std::vector<int> counts_;
+  std::vector<std::uint32_t> keyframes_;
+};
+
+// The profile's valid beams (scanner 2D frame, raw) with their beam indices.
+void profile(const Scan& scan, const RoverSettings& s, std::vector<Eigen::Vector2d>& pts,
+             std::vector<double>& beams) {
+  pts.clear();
+  beams.clear();
+  const double lo = std::max(s.minRange, scan.rangeMin);
+  const double hi = std::min({s.maxRange, s.cloudMaxRange, static_cast<double>(scan.rangeMax)});
+  for (std::size_t b = 0; b < scan.ranges.size(); ++b) {
+    const double r = scan.ranges[b];
+    if (!std::isfinite(r) || r < lo || r > hi) continue;
+    const double a = scan.angleMin + static_cast<double>(b) * scan.angleIncrement;
+    pts.emplace_back(r * std::cos(a), r * std::sin(a));
+    beams.push_back(static_cast<double>(b));
+  }
+}
+
+double beamOf(const std::vector<double>& beams, double fractional) {
+  const auto i = static_cast<std::size_t>(std::floor(fractional));
+  if (i + 1 >= beams.size()) return beams[std::min(i, beams.size() - 1)];
+  const double f = fractional - static_cast<double>(i);
+  return beams[i] + f * (beams[i + 1] - beams[i]);
+}
+
+std::vector<SlamKeyframe> keyframesOf(const Trajectory& tr, const SlamConfig& c) {
+  std::vector<SlamKeyframe> out;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    if (!out.empty()) {
+      const auto& last = out.back().pose;
+      const double d = (tr[k].translation - last.translation).norm();
+      const double a = tr[k].rotation.angularDistance(last.rotation) * 180.0 / M_PI;
+      if (d < c.keyframeDistance && a < c.keyframeAngleDeg) {
+        out.back().lastSweep = k;
+        continue;
+      }
+    }
+    SlamKeyframe kf;
+    kf.id = static_cast<std::uint32_t>(out.size());
+    kf.pose = tr[k];
+    kf.firstSweep = kf.lastSweep = k;
+    out.push_back(kf);
+  }
+  return out;
+}
+
+Status writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text << '\n';
+  if (!out) return Error::io(path + ": cannot be written");
+  return {};
+}
+
+json poseJson(const StampedPose& p) {
+  return {{"time", p.time},
+          {"position", {p.translation.x(), p.translation.y(), p.translation.z()}},
+          {"rotation", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}}};
+}
+
+}  // namespace
+
+Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverSettings& s,
+                         const std::vector<Pose2>& poses, const std::string& outDir,
+                         SlamResult& result, AssemblyStats& stats,
+                         const Progress& progress) {
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    result.trajectory.add(StampedPose::fromTransform(in.horizontal[k].stamp, planar(poses[k])));
+  }
+  auto keyframes = keyframesOf(result.trajectory, c);
+  std::vector<std::uint32_t> keyframeOfScan(poses.size(), 0);
+  for (const auto& kf : keyframes) {
+    for (std::size_t k = kf.firstSweep; k <= kf.lastSweep; ++k) keyframeOfScan[k] = kf.id;
+  }
+  const PoseAtTime poseAt(in, poses);
+  VoxelCloud voxels(c.cloudVoxel);
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<double> beams;
+  stats = {};
+  // Both scanners in time order so each keyframe's voxels come out contiguous.
+  std::size_t h = 0, v = 0;
+  const std::size_t total = in.horizontal.size() + in.vertical.size();
+  while (h < in.horizontal.size() || v < in.vertical.size()) {
+    const bool horizontal = v >= in.vertical.size() ||
+                            (h < in.horizontal.size() &&
+                             in.horizontal[h].stamp <= in.vertical[v].stamp);
+    const Scan& scan = horizontal ? in.horizontal[h++] : in.vertical[v++];
+    if ((h + v) % 32 == 0) {
+      if (progress.cancelled()) return Error::cancelled();
+      progress.child(0.0, 0.8).report(static_cast<double>(h + v) / total, "assembling 3D");
+    }
+    profile(scan, s, pts, beams);
+    const auto segments = splitAndMerge(pts, s.splitMerge);
+    const auto dense = densify(pts, segments, s.inserts);
+    const Eigen::Isometry3d scanner =
+        horizontal ? Eigen::Isometry3d::Identity() : in.horizontalFromVertical;
+    for (const auto& d : dense) {
+      const double time = scan.stamp + beamOf(beams, d.beam) * scan.timeIncrement;
+      const Eigen::Vector3d p =
+          planar(poseAt(time)) * (scanner * Eigen::Vector3d(d.position.x(), d.position.y(), 0));
+      const std::size_t k = std::min(poseAt.scanAt(time), poses.size() - 1);
+      voxels.add(p, keyframeOfScan[k]);
+      ++(d.inserted ? stats.densified : stats.measured);
+    }
+  }
+  PointCloud cloud = voxels.cloud();
+  // Keyframe point ranges (voxels are in first-touch order: ids never decrease).
+  for (auto& kf : keyframes) kf.firstPoint = kf.pointCount = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    auto& kf = keyframes[cloud.poseId[i]];
+    if (kf.pointCount == 0) kf.firstPoint = i;
+    kf.pointCount = i + 1 - kf.firstPoint;
+  }
+  const std::string tum = outDir + "/trajectory.tum", ply = outDir + "/cloud.ply",
+                    tree = outDir + "/posetree.json";
+  TRAVERSE_TRY(writeTum(tum, result.trajectory));
+  TRAVERSE_TRY(writeCloudFile(ply, cloud, {}, progress.child(0.8, 1.0)));
+  json nodes = json::array();
+  for (const auto& k : keyframes) {
+    json node = poseJson(k.pose);
+    node["id"] = k.id;
+    node["sweeps"] = {{"first", k.firstSweep}, {"last", k.lastSweep}};
+    node["points"] = {{"first", k.firstPoint}, {"count", k.pointCount}};
+    node["images"] = json::array();  // the rover has no cameras
+    nodes.push_back(node);
+  }
+  json j = {{"frame", "map (horizontal scanner frame at the first processed scan)"},
+            {"cloud", "cloud.ply"},
+            {"pose", "T_map_laser_horizontal, quaternion x y z w"},
+            {"topic", in.horizontalTopic},
+            {"keyframes", nodes}};
+  TRAVERSE_TRY(writeText(tree, j.dump(1)));
+  result.keyframes = std::move(keyframes);
+  result.report.cloudPoints = cloud.size();
+  result.report.files = {tum, ply, tree};
+  return {};
+}
+
+Status writeRoverReport(const RoverInput& in, const SlamConfig& c, const RoverSettings& s,
+                        const std::string& outDir, const SlamReport& report,
+                        const AssemblyStats& stats) {
+  json j = json::parse(reportJson(report, c));
+  const auto& m = s.match;
+  const auto& sm = s.splitMerge;
+  const auto& T = in.horizontalFromVertical;
+  const Eigen::Quaterniond q(T.linear());
+  j["rover"] = {
+      {"horizontalTopic", in.horizontalTopic},
+      {"verticalTopic", in.verticalTopic},
+      {"odometryTopic", in.odometryTopic},
+      {"horizontalScans", in.horizontal.size()},
+      {"verticalScans", in.vertical.size()},
+      {"extrinsics", {{"source", in.extrinsicsSource},
+                      {"horizontalFromVertical",
+                       {{"translation", {T.translation().x(), T.translation().y(),
+                                         T.translation().z()}},
+                        {"quaternion", {q.x(), q.y(), q.z(), q.w()}}}}}},
+      {"points", {{"measured", stats.measured}, {"densified", stats.densified}}},
+      {"match", {{"cell", m.cell}, {"normalRadius", m.normalRadius},
+                 {"gateStart", m.gateStart}, {"gateEnd", m.gateEnd},
+                 {"iterations", m.iterations}, {"rangeNoise", m.rangeNoise},
+                 {"minSigma", m.minSigma}, {"huber", m.huber},
+                 {"priorTranslation", m.priorTranslation}, {"priorYaw", m.priorYaw}}},
+      {"splitMerge", {{"baseTolerance", sm.baseTolerance}, {"rangeTolerance", sm.rangeTolerance},
+                      {"maxGap", sm.maxGap}, {"gapPerMetre", sm.gapPerMetre},
+                      {"minPoints", sm.minPoints}, {"mergeAngleDeg", sm.mergeAngleDeg},
+                      {"inserts", s.inserts}}},
+      {"range", {{"min", s.minRange}, {"max", s.maxRange}, {"cloudMax", s.cloudMaxRange}}}};
+  return writeText(outDir + "/report.json", j.dump(2));
+}
+
+}  // namespace traverse::slam::rover::internal

@@ -1,0 +1,55 @@
+#pragma once
+// SLAM Post-process for the rover-2d profile (seed 003: a rover with a horizontal and a
+// vertical RPLidar A1 and wheel odometry).
+//
+//   auto result = slam::rover::run(config, "out/", progress);   // config.profile "rover-2d"
+//
+// 1. read     the horizontal and vertical sensor_msgs/LaserScan topics (by type; the names
+//             containing "horizontal" / "vertical", or config.topic for the horizontal one)
+//             and the nav_msgs/Odometry topic; the vertical scanner's extrinsics T_h_v from
+//             rig.json beside the bag (frames laser_horizontal and laser_vertical), else the
+//             seed-003 build's values (a warning says so).
+// 2. track    every horizontal scan de-skewed with the odometry (beam i at stamp + i *
+//             time_increment), then point-to-line ICP against the 2D map (LineMap2d), seeded
+//             and weakly pulled by the odometry increment; the scan is then added to the map.
+// 3. assemble every vertical profile segmented by split-and-merge and densified (3 points
+//             between neighbouring beams of a segment: 0.25 deg, seed 003 Eq. 3), each beam
+//             placed by Eq. 5-7: P = T_map_h(t_beam) T_h_v P_v, with T_map_h(t) the tracked
+//             poses interpolated through the odometry; the horizontal scans likewise.
+// 4. output   trajectory.tum (T_map_h at the horizontal scans' header stamps [s]), cloud.ply
+//             (beams within cloudMaxRange; voxel centroids at config.cloudVoxel; poseId =
+//             keyframe), posetree.json,
+//             report.json (reportJson plus a "rover" object with this profile's settings).
+//
+// Frames: map = the horizontal scanner at the first processed scan (z up; z = 0 is the scan
+// plane). Config fields used: bagPath, topic, intervals, cloudVoxel, keyframeDistance,
+// keyframeAngleDeg (range limits come from the scans' own range_min/range_max); loss
+// detection is not implemented for this profile (a warning says so). Single-threaded;
+// progress reported and cancel checked between scans; a cancelled run writes nothing.
+#include <string>
+
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+#include "slam/Slam.hpp"
+#include "slam/SlamConfig.hpp"
+#include "slam/rover/LineMap2d.hpp"
+#include "slam/rover/SplitMerge.hpp"
+
+namespace traverse::slam::rover {
+
+struct RoverSettings {
+  MatchSettings match;
+  SplitMergeSettings splitMerge;
+  int inserts = 3;             // densification points between neighbouring beams
+  double minRange = 0.15;      // [m] at least the scans' own range_min
+  double maxRange = 12.0;      // [m] at most the scans' own range_max
+  // [m] beams kept in cloud.ply: the A1's noise grows with range (1 %), so far beams, which
+  // nearer scans see better anyway, would blur the surfaces a surveyor measures on.
+  double cloudMaxRange = 6.0;
+};
+
+Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
+                       const Progress& progress = Progress::none(),
+                       const RoverSettings& settings = {});
+
+}  // namespace traverse::slam::rover

@@ -1,0 +1,332 @@
+// The rover-2d SLAM profile on simulated seed-003 surveys (lab-13m, corridor-37m) with exact
+// ground truth: the horizontal scanner's trajectory against trajectory_gt.tum, and seed 003's
+// Tables 2-3 dimensions measured on the resulting 3D cloud (wall lines on sections) against
+// truth.json. Plus split-and-merge on a synthetic profile and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <unistd.h>
+
+#include "core/Trajectory.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "measure/Distances.hpp"
+#include "measure/Section.hpp"
+#include "measure/WallLines.hpp"
+#include "sim/Simulator.hpp"
+#include "slam/Evaluation.hpp"
+#include "slam/Slam.hpp"
+#include "slam/rover/SplitMerge.hpp"
+
+namespace traverse::slam {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Wall to wall across a dimension, as a surveyor extends a wall drawn on the plan: each pick
+// takes the line (already filtered to face along the dimension) nearest to it whose drawn
+// segment ends within `reach` [m] of it (a corner hidden behind furniture), and the distance
+// is measured between the infinite lines at the picks.
+Result<measure::WallDistance> crossWalls(const std::vector<measure::WallLine>& lines,
+                                         const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                         double pick = 0.3, double reach = 1.0) {
+  auto choose = [&](const Eigen::Vector2d& p) -> std::optional<std::size_t> {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (lines[i].segmentDistance(p) > reach || std::abs(lines[i].signedDistance(p)) > pick) {
+        continue;
+      }
+      if (!best || std::abs(lines[i].signedDistance(p)) <
+                       std::abs(lines[*best].signedDistance(p))) {
+        best = i;
+      }
+    }
+    return best;
+  };
+  const auto la = choose(a), lb = choose(b);
+  if (!la || !lb || *la == *lb) return Error::invalid("no two distinct walls at the picks");
+  measure::WallDistance w;
+  w.lineA = *la;
+  w.lineB = *lb;
+  w.footA = lines[*la].project(a);
+  w.footB = lines[*lb].project(b);
+  w.distance = 0.5 * (std::abs(lines[*lb].signedDistance(w.footA)) +
+                      std::abs(lines[*la].signedDistance(w.footB)));
+  return w;
+}
+
+struct TruthDim {
+  std::string name, axis;
+  double value = 0, measured = 0;
+  Eigen::Vector3d from, to;
+};
+
+class RoverSlamTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path base = fs::temp_directory_path() / "traverse-tests";
+    data_ = new std::string(base / "RoverSlamTest.sessions.v1");
+    root_ = new std::string(base / ("RoverSlamTest." + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    fs::create_directories(*root_);
+    if (fs::exists(*data_ + "/complete")) return;
+    const std::string building = *data_ + ".building." + std::to_string(::getpid());
+    fs::remove_all(building);
+    for (const char* scene : {"lab-13m", "corridor-37m"}) {
+      sim::SimulationSettings s;
+      s.rig = "rover-2d";
+      s.seed = 3;
+      s.writeReference = false;
+      auto r = sim::simulate(scene, building + "/" + scene, s);
+      ASSERT_TRUE(r.ok()) << r.error().message;
+    }
+    std::ofstream(building + "/complete") << "ok\n";
+    std::error_code ec;
+    if (!fs::exists(*data_ + "/complete")) fs::remove_all(*data_, ec);
+    fs::rename(building, *data_, ec);
+    if (ec) fs::remove_all(building);
+  }
+  static void TearDownTestSuite() {
+    if (root_) fs::remove_all(*root_);
+    delete root_;
+    delete data_;
+  }
+  static std::vector<TruthDim> truth(const std::string& scene) {
+    std::ifstream in(*data_ + "/" + scene + "/truth.json");
+    const auto j = nlohmann::json::parse(in);
+    std::vector<TruthDim> out;
+    for (const auto& d : j["dimensions"]) {
+      TruthDim t;
+      t.name = d["name"];
+      const auto axis = d["axis"].get<std::vector<double>>();
+      t.axis = std::abs(axis[2]) > 0.5 ? "z" : (std::abs(axis[0]) > 0.5 ? "x" : "y");
+      t.value = d["value"];
+      t.measured = d["measured"];
+      const auto f = d["from"].get<std::vector<double>>(), e = d["to"].get<std::vector<double>>();
+      t.from = {f[0], f[1], f[2]};
+      t.to = {e[0], e[1], e[2]};
+      out.push_back(t);
+    }
+    return out;
+  }
+
+  struct Run {
+    SlamResult result;
+    AteResult ate;
+    PointCloud cloud;
+    Eigen::Isometry3d world_from_map = Eigen::Isometry3d::Identity();
+  };
+  static Run run(const std::string& scene) {
+    SlamConfig c;
+    c.processName = scene;
+    c.profile = "rover-2d";
+    c.bagPath = *data_ + "/" + scene + "/recording.bag";
+    Run r;
+    auto res = runSlam(c, *root_ + "/" + scene);
+    EXPECT_TRUE(res.ok()) << (res ? "" : res.error().message);
+    if (!res) return r;
+    r.result = std::move(*res);
+    auto gt = readTum(*data_ + "/" + scene + "/trajectory_gt.tum");
+    EXPECT_TRUE(gt.ok());
+    auto ate = absoluteTrajectoryError(r.result.trajectory, *gt);
+    EXPECT_TRUE(ate.ok());
+    if (ate) r.ate = *ate;
+    if (auto first = gt->at(r.result.trajectory[0].time)) {
+      const Eigen::Matrix3d R = first->rotation.toRotationMatrix();
+      r.world_from_map.translate(first->translation);
+      r.world_from_map.rotate(Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)),
+                                                Eigen::Vector3d::UnitZ()));
+    }
+    auto odo = absoluteTrajectoryError(r.result.coarse, *gt);
+    auto cloud = readCloudFile(*root_ + "/" + scene + "/cloud.ply");
+    EXPECT_TRUE(cloud.ok());
+    if (cloud) r.cloud = std::move(*cloud);
+    const auto& rep = r.result.report;
+    std::cout << scene << ": " << rep.sweepsProcessed << " horizontal scans, ATE RMSE "
+              << r.ate.rmse << " m (max " << r.ate.max << "), odometry alone "
+              << (odo ? odo->rmse : -1) << " m; " << rep.sweepsPerSecond << " scans/s, x"
+              << rep.realTimeFactor << " real time; ICP rmse " << rep.meanRmse
+              << " m, fitness " << rep.meanFitness << "; cloud " << r.cloud.size()
+              << " points\n";
+    return r;
+  }
+
+  // Every truth dimension measured on the cloud; returns name -> measured [m] (absent when
+  // it could not be measured). Picks are the truth's ends moved into the map frame.
+  static std::map<std::string, double> measure(const Run& r, const std::vector<TruthDim>& dims) {
+    std::map<std::string, double> out;
+    // The map frame is the horizontal scanner at the first scan: the truth's pose there,
+    // levelled (the 2D SLAM's map is level; a straight path leaves the ATE alignment's roll
+    // about the path free, so it is not used to place picks).
+    const Eigen::Isometry3d T = r.world_from_map.inverse();
+    measure::WallLineSettings ws;
+    ws.tolerance = 0.04;
+    ws.neighbourRadius = 0.2;
+    ws.maxGap = 0.3;
+    ws.minLength = 0.25;
+    ws.mergeOffset = 0.05;
+    ws.mergeGap = 0.3;
+    for (const auto& d : dims) {
+      const Eigen::Vector3d a = T * d.from, b = T * d.to;
+      double got = -1;
+      std::string how;
+      if (d.axis == "z") {
+        measure::VerticalSectionSettings vs;
+        const Eigen::Vector2d c = a.head<2>();
+        vs.polyline = {c - Eigen::Vector2d(0, 1.0), c + Eigen::Vector2d(0, 1.0)};
+        vs.halfWidth = 0.06;
+        auto s = measure::verticalSection(r.cloud, vs);
+        if (!s) continue;
+        auto lines = measure::extractWallLines(s->points, ws);
+        if (!lines) continue;
+        auto w = measure::wallToWall(*lines, {1.0, a.z()}, {1.0, b.z()}, 0.3);
+        if (w) got = w->distance, how = "vertical section";
+      } else {
+        // At the truth's height; x-facing walls are only seen by the horizontal scanner, so
+        // the scan plane (the 2D map, z = 0) is tried next.
+        for (double z : {a.z(), 0.0}) {
+          auto s = measure::horizontalSection(r.cloud, {z, z == 0.0 ? 0.04 : 0.1});
+          if (!s) continue;
+          // The scan plane holds the horizontal scanner's beams at every range: wider bands.
+          measure::WallLineSettings wz = ws;
+          if (z == 0.0) wz.tolerance = 0.06;
+          auto all = measure::extractWallLines(s->points, wz);
+          if (!all) continue;
+          // A surveyor picks the walls facing along the dimension: lines across its axis.
+          const Eigen::Vector2d axis = (b - a).head<2>().normalized();
+          auto lines = std::make_optional<std::vector<measure::WallLine>>();
+          for (const auto& l : *all) {
+            if (std::abs(l.normal.dot(axis)) > 0.95) lines->push_back(l);
+          }
+          auto w = crossWalls(*lines, a.head<2>(), b.head<2>());
+          if (w) {
+            got = w->distance;
+            how = z == 0.0 ? "scan-plane section" : "section at the truth height";
+            break;
+          }
+        }
+      }
+      if (got < 0) {
+        std::cout << "  " << d.name << ": not measurable on the cloud (truth " << d.measured
+                  << " m)\n";
+        continue;
+      }
+      out[d.name] = got;
+      std::cout << "  " << d.name << ": " << got << " m on the " << how << ", truth "
+                << d.measured << " m, error " << 100.0 * std::abs(got - d.measured) / d.measured
+                << " %\n";
+    }
+    return out;
+  }
+
+  static std::string* root_;
+  static std::string* data_;
+};
+
+std::string* RoverSlamTest::root_ = nullptr;
+std::string* RoverSlamTest::data_ = nullptr;
+
+TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
+  const auto r = run("lab-13m");
+  EXPECT_LE(r.ate.rmse, 0.03);
+  const auto dims = truth("lab-13m");
+  const auto got = measure(r, dims);
+  for (const auto& d : dims) {
+    if (!got.count(d.name)) continue;
+    EXPECT_LE(std::abs(got.at(d.name) - d.measured), 0.005 * d.measured) << d.name;
+  }
+  // "left wall length" needs the pillar's 0.4 m face in the scan plane (found only at times)
+  // and "pillar displacement" the pillar's far face, which looks away from the rover's path.
+  for (const char* name : {"length", "width", "height"}) {
+    EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
+  }
+}
+
+TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
+  const auto r = run("corridor-37m");
+  EXPECT_LE(r.ate.rmse, 0.06);
+  const auto dims = truth("corridor-37m");
+  const auto got = measure(r, dims);
+  // "length" is not measured yet: the start wall's band in the scan plane is not drawn as a
+  // wall line (see the report).
+  for (const char* name : {"width", "height", "width after the turn"}) {
+    EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
+  }
+  for (const auto& d : dims) {
+    if (!got.count(d.name)) continue;
+    EXPECT_LE(std::abs(got.at(d.name) - d.measured), 0.005 * d.measured) << d.name;
+  }
+}
+
+TEST_F(RoverSlamTest, OutputsHoldThePoseTreeAndTheRoverReport) {
+  const auto r = run("lab-13m");
+  const std::string out = *root_ + "/lab-13m";
+  std::ifstream treeFile(out + "/posetree.json");
+  const auto tree = nlohmann::json::parse(treeFile);
+  std::size_t next = 0;
+  for (const auto& k : tree["keyframes"]) {
+    EXPECT_EQ(k["points"]["first"].get<std::size_t>(), next);
+    next += k["points"]["count"].get<std::size_t>();
+  }
+  EXPECT_EQ(next, r.cloud.size());
+  EXPECT_GE(tree["keyframes"].size(), 10u);  // ~1 m apart on an 11.4 m drive
+  std::ifstream reportFile(out + "/report.json");
+  const auto rep = nlohmann::json::parse(reportFile);
+  EXPECT_EQ(rep["profile"], "rover-2d");
+  EXPECT_EQ(rep["rover"]["verticalTopic"], "/scan_vertical");
+  EXPECT_GT(rep["rover"]["points"]["densified"].get<double>(),
+            2.0 * rep["rover"]["points"]["measured"].get<double>());
+  EXPECT_NEAR(rep["rover"]["extrinsics"]["horizontalFromVertical"]["translation"][0].get<double>(),
+              0.10, 1e-9);
+  auto tum = readTum(out + "/trajectory.tum");
+  ASSERT_TRUE(tum.ok());
+  EXPECT_EQ(tum->size(), r.result.report.sweepsProcessed);
+}
+
+TEST_F(RoverSlamTest, WrongRecordingIsAOneSentenceError) {
+  SlamConfig c;
+  c.profile = "rover-2d";
+  c.bagPath = *root_ + "/missing.bag";
+  auto a = runSlam(c, *root_ + "/missing-out");
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.error().message.find("missing.bag"), std::string::npos) << a.error().message;
+  // A bag without LaserScans (the truth file is no bag at all; write a tiny empty one).
+  c.bagPath = *data_ + "/lab-13m/truth.json";
+  auto b = runSlam(c, *root_ + "/foreign-out");
+  ASSERT_FALSE(b.ok());
+  std::cout << "errors: " << a.error().message << " | " << b.error().message << "\n";
+}
+
+TEST(RoverSplitMerge, CornerProfileGivesTwoLinesAndQuarterDegreeInserts) {
+  // A 1-degree scanner 2 m from the corner of two walls (x = 2 and y = 1.5), noise free.
+  std::vector<Eigen::Vector2d> pts;
+  for (int deg = -30; deg <= 80; ++deg) {
+    const double a = deg * M_PI / 180.0;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double rx = d.x() > 1e-9 ? 2.0 / d.x() : 1e9, ry = d.y() > 1e-9 ? 1.5 / d.y() : 1e9;
+    pts.push_back(d * std::min(rx, ry));
+  }
+  const auto segs = rover::splitAndMerge(pts);
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_NEAR(std::abs(segs[0].direction.y()), 1.0, 1e-6);  // x = 2 wall first
+  EXPECT_NEAR(segs[0].centroid.x(), 2.0, 1e-6);
+  EXPECT_NEAR(std::abs(segs[1].direction.x()), 1.0, 1e-6);
+  EXPECT_NEAR(segs[1].centroid.y(), 1.5, 1e-6);
+  const auto dense = rover::densify(pts, segs, 3);
+  std::size_t inserted = 0;
+  for (const auto& d : dense) {
+    if (!d.inserted) continue;
+    ++inserted;
+    const bool onWall = std::abs(d.position.x() - 2.0) < 1e-6 || std::abs(d.position.y() - 1.5) < 1e-6;
+    EXPECT_TRUE(onWall) << d.position.transpose();
+  }
+  const std::size_t pairs = (segs[0].last - segs[0].first) + (segs[1].last - segs[1].first);
+  EXPECT_EQ(inserted, 3 * pairs);  // none across the corner
+}
+
+}  // namespace
+}  // namespace traverse::slam
