@@ -1,44 +1,48 @@
 #include "CloudView.hpp"
 
 #include <QVBoxLayout>
-#include <QVTKOpenGLNativeWidget.h>
-#include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkEDLShading.h>
 #include <vtkFloatArray.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
-#include <vtkLookupTable.h>
-#include <vtkNew.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkOpenGLRenderer.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
-#include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderer.h>
-#include <vtkSmartPointer.h>
-#include <vtkUnsignedCharArray.h>
+#include <vtkRenderStepsPass.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkWindowToImageFilter.h>
 
-#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
-#include <vector>
+#include <random>
 
+#include "CloudViewImpl.hpp"
 #include "ColourRange.hpp"
-#include "core/PointCloud.hpp"
 
 namespace traverse::gui {
 namespace {
+
+constexpr int kCategoryColours = 16;
 
 const char* arrayName(ColourMode mode) {
   switch (mode) {
     case ColourMode::Height: return "height";
     case ColourMode::Intensity: return "intensity";
     case ColourMode::Ring: return "ring";
+    case ColourMode::Pose: return "pose";
+    case ColourMode::Plane: return "plane";
+    case ColourMode::Label: return "label";
   }
   return "height";
+}
+
+bool categorical(ColourMode mode) {
+  return mode == ColourMode::Pose || mode == ColourMode::Plane || mode == ColourMode::Label;
 }
 
 vtkSmartPointer<vtkFloatArray> floatArray(const char* name, std::size_t n) {
@@ -49,29 +53,47 @@ vtkSmartPointer<vtkFloatArray> floatArray(const char* name, std::size_t n) {
   return array;
 }
 
-// Points as float offsets from the cloud's origin: one copy of the position block.
+// VTK reads the cloud's float positions in place (the layer keeps the cloud alive).
 vtkSmartPointer<vtkPoints> makePoints(const PointCloud& cloud) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f must be packed");
   vtkNew<vtkFloatArray> xyz;
   xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples(static_cast<vtkIdType>(cloud.size()));
   if (!cloud.empty()) {
-    std::memcpy(xyz->GetPointer(0), cloud.positions.data(), cloud.size() * 3 * sizeof(float));
+    auto* data = const_cast<float*>(cloud.positions.front().data());
+    xyz->SetArray(data, static_cast<vtkIdType>(cloud.size() * 3), 1 /* VTK does not free */);
   }
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetData(xyz);
   return points;
 }
 
-// One vertex cell per point, built in one go (no per-point InsertNextCell).
+// One poly-vertex cell holding every point, with 32-bit ids: 4 bytes a point.
 vtkSmartPointer<vtkCellArray> makeVertices(std::size_t n) {
-  vtkNew<vtkIdTypeArray> connectivity;
+  vtkNew<vtkTypeInt32Array> offsets;
+  offsets->SetNumberOfValues(n > 0 ? 2 : 1);
+  offsets->SetValue(0, 0);
+  if (n > 0) offsets->SetValue(1, static_cast<std::int32_t>(n));
+  vtkNew<vtkTypeInt32Array> connectivity;
   connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
-  vtkIdType* ids = connectivity->GetPointer(0);
-  std::iota(ids, ids + n, vtkIdType{0});
+  std::int32_t* ids = connectivity->GetPointer(0);
+  std::iota(ids, ids + n, std::int32_t{0});
   auto cells = vtkSmartPointer<vtkCellArray>::New();
-  cells->SetData(1, connectivity);
+  cells->SetData(offsets, connectivity);
   return cells;
+}
+
+template <class T, class F>
+void addField(vtkPointData* data, const char* name, const std::vector<T>& values, std::size_t n,
+              F&& toFloat) {
+  if (values.size() != n || n == 0) return;
+  auto array = floatArray(name, n);
+  float* out = array->GetPointer(0);
+  for (std::size_t i = 0; i < n; ++i) out[i] = toFloat(values[i]);
+  data->AddArray(array);
+}
+
+float categoryOf(long long id) {
+  return id < 0 ? 0.0f : static_cast<float>(1 + id % kCategoryColours);
 }
 
 // Height is world z relative to the scene origin, so all layers share one scale.
@@ -79,19 +101,38 @@ void addScalars(vtkPointData* data, const PointCloud& cloud, double zShift) {
   const std::size_t n = cloud.size();
   auto height = floatArray("height", n);
   for (std::size_t i = 0; i < n; ++i) {
-    height->SetValue(static_cast<vtkIdType>(i), static_cast<float>(cloud.positions[i].z() + zShift));
+    height->SetValue(static_cast<vtkIdType>(i),
+                     static_cast<float>(cloud.positions[i].z() + zShift));
   }
   data->AddArray(height);
-  if (cloud.intensity.size() == n && n > 0) {
-    auto intensity = floatArray("intensity", n);
-    std::memcpy(intensity->GetPointer(0), cloud.intensity.data(), n * sizeof(float));
-    data->AddArray(intensity);
+  addField(data, "intensity", cloud.intensity, n, [](float v) { return v; });
+  addField(data, "ring", cloud.ring, n, [](std::uint16_t v) { return float(v); });
+  addField(data, "pose", cloud.poseId, n, [](std::uint32_t v) { return categoryOf(v); });
+  addField(data, "plane", cloud.planeId, n, [](std::int32_t v) { return categoryOf(v); });
+  addField(data, "label", cloud.label, n, [](std::uint16_t v) { return categoryOf(v); });
+}
+
+vtkSmartPointer<vtkPolyData> makePoly(const PointCloud& cloud, double zShift) {
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(makePoints(cloud));
+  poly->SetVerts(makeVertices(cloud.size()));
+  addScalars(poly->GetPointData(), cloud, zShift);
+  return poly;
+}
+
+// About `count` points drawn evenly at random (one per stride, jittered): no visible pattern.
+std::shared_ptr<PointCloud> randomSubset(const PointCloud& cloud, std::size_t count) {
+  auto sample = std::make_shared<PointCloud>();
+  sample->origin = cloud.origin;
+  const double stride = static_cast<double>(cloud.size()) / static_cast<double>(count);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(0.0, 1.0);
+  sample->reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto i = static_cast<std::size_t>((static_cast<double>(k) + jitter(rng)) * stride);
+    sample->pushFrom(cloud, std::min(i, cloud.size() - 1));
   }
-  if (cloud.ring.size() == n && n > 0) {
-    auto ring = floatArray("ring", n);
-    for (std::size_t i = 0; i < n; ++i) ring->SetValue(static_cast<vtkIdType>(i), cloud.ring[i]);
-    data->AddArray(ring);
-  }
+  return sample;
 }
 
 // 2 px points for real scans; sparse clouds (a few thousand points, e.g. a thinned LAS tile)
@@ -104,28 +145,6 @@ float pointSizeFor(std::size_t points) {
 
 }  // namespace
 
-struct CloudView::Impl {
-  struct Layer {
-    vtkSmartPointer<vtkPolyData> poly;
-    vtkSmartPointer<vtkPolyDataMapper> mapper;
-    vtkSmartPointer<vtkActor> actor;
-    bool visible = true;
-  };
-
-  QVTKOpenGLNativeWidget* widget = nullptr;
-  vtkNew<vtkGenericOpenGLRenderWindow> window;
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkLookupTable> lut;
-  std::vector<Layer> layers;
-  Eigen::Vector3d sceneOrigin = Eigen::Vector3d::Zero();
-  ColourMode mode = ColourMode::Height;
-
-  vtkFloatArray* scalars(const Layer& layer) const {
-    return vtkFloatArray::SafeDownCast(layer.poly->GetPointData()->GetArray(arrayName(mode)));
-  }
-  bool validId(int id) const { return id >= 0 && static_cast<std::size_t>(id) < layers.size(); }
-};
-
 CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   impl_->widget = new QVTKOpenGLNativeWidget(this);
   impl_->widget->setRenderWindow(impl_->window);
@@ -135,6 +154,18 @@ CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   impl_->lut->SetHueRange(0.667, 0.0);  // blue (low) to red (high)
   impl_->lut->SetNumberOfTableValues(256);
   impl_->lut->Build();
+  impl_->categories->SetNumberOfTableValues(kCategoryColours + 1);
+  impl_->categories->SetTableRange(0, kCategoryColours);
+  impl_->categories->SetTableValue(0, 0.55, 0.55, 0.55);  // none (plane -1)
+  for (int k = 0; k < kCategoryColours; ++k) {  // hues spaced by the golden angle
+    const QColor c = QColor::fromHsvF(std::fmod(k * 0.618034, 1.0), 0.75, 0.95);
+    impl_->categories->SetTableValue(k + 1, c.redF(), c.greenF(), c.blueF());
+  }
+  impl_->clipPlane->SetNormal(0, 0, -1);
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  style->AddObserver(vtkCommand::StartInteractionEvent, this, &CloudView::startInteraction);
+  style->AddObserver(vtkCommand::EndInteractionEvent, this, &CloudView::endInteraction);
+  impl_->window->GetInteractor()->SetInteractorStyle(style);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(impl_->widget);
@@ -147,24 +178,27 @@ QColor CloudView::backgroundColour() { return QColor(30, 32, 38); }
 int CloudView::addCloud(const PointCloud& cloud) {
   const bool firstVisible = renderedPointCount() == 0;
   if (impl_->layers.empty()) impl_->sceneOrigin = cloud.origin;
-  const Eigen::Vector3d shift = cloud.origin - impl_->sceneOrigin;
   Impl::Layer layer;
-  layer.poly = vtkSmartPointer<vtkPolyData>::New();
-  layer.poly->SetPoints(makePoints(cloud));
-  layer.poly->SetVerts(makeVertices(cloud.size()));
-  addScalars(layer.poly->GetPointData(), cloud, shift.z());
+  layer.cloud = std::make_shared<const PointCloud>(cloud);
+  layer.shift = cloud.origin - impl_->sceneOrigin;
+  layer.poly = makePoly(*layer.cloud, layer.shift.z());
+  if (impl_->lodThreshold > 0 && cloud.size() > impl_->lodThreshold) {
+    layer.sample = randomSubset(*layer.cloud, impl_->lodThreshold);
+    layer.samplePoly = makePoly(*layer.sample, layer.shift.z());
+  }
   layer.mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   layer.mapper->SetInputData(layer.poly);
-  layer.mapper->SetLookupTable(impl_->lut);
   layer.mapper->UseLookupTableScalarRangeOn();
   layer.mapper->SetScalarModeToUsePointFieldData();
+  if (impl_->clipAbove) layer.mapper->AddClippingPlane(impl_->clipPlane);
   layer.actor = vtkSmartPointer<vtkActor>::New();
   layer.actor->SetMapper(layer.mapper);
-  layer.actor->SetPosition(shift.x(), shift.y(), shift.z());
-  layer.actor->GetProperty()->SetPointSize(pointSizeFor(cloud.size()));
+  layer.actor->SetPosition(layer.shift.x(), layer.shift.y(), layer.shift.z());
+  layer.actor->GetProperty()->SetPointSize(
+      impl_->pointSize > 0 ? impl_->pointSize : pointSizeFor(cloud.size()));
   layer.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);  // when the field is absent
   impl_->renderer->AddActor(layer.actor);
-  impl_->layers.push_back(layer);
+  impl_->layers.push_back(std::move(layer));
   updateColours();
   const int id = static_cast<int>(impl_->layers.size() - 1);
   // A survey is read best from above at an angle: the top view of a room shows its ceiling.
@@ -177,7 +211,7 @@ int CloudView::addCloud(const PointCloud& cloud) {
 }
 
 void CloudView::removeAll() {
-  impl_->renderer->RemoveAllViewProps();
+  for (const auto& layer : impl_->layers) impl_->renderer->RemoveActor(layer.actor);
   impl_->layers.clear();
   render();
 }
@@ -189,6 +223,14 @@ void CloudView::setLayerVisible(int id, bool visible) {
   layer.actor->SetVisibility(visible);
   updateColours();
   render();
+}
+
+bool CloudView::layerVisible(int id) const {
+  return impl_->validId(id) && impl_->layers[static_cast<std::size_t>(id)].visible;
+}
+
+const PointCloud* CloudView::layerCloud(int id) const {
+  return impl_->validId(id) ? impl_->layers[static_cast<std::size_t>(id)].cloud.get() : nullptr;
 }
 
 void CloudView::setColourMode(ColourMode mode) {
@@ -208,16 +250,97 @@ bool CloudView::anyLayerHas(ColourMode mode) const {
 
 void CloudView::updateColours() {
   ColourRange range;
+  const bool byCategory = categorical(impl_->mode);
   for (const auto& layer : impl_->layers) {
-    vtkFloatArray* values = impl_->scalars(layer);
+    auto* values = vtkFloatArray::SafeDownCast(
+        layer.poly->GetPointData()->GetArray(arrayName(impl_->mode)));
     layer.mapper->SetScalarVisibility(values != nullptr);
+    layer.mapper->SetLookupTable(byCategory ? impl_->categories.Get() : impl_->lut.Get());
     if (values != nullptr) layer.mapper->SelectColorArray(arrayName(impl_->mode));
-    if (values != nullptr && layer.visible) {
+    if (values != nullptr && layer.visible && !byCategory) {
       range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
     }
   }
   const auto [low, high] = range.range();
   impl_->lut->SetTableRange(low, high);
+}
+
+void CloudView::setPointSize(float pixels) {
+  impl_->pointSize = std::max(0.0f, pixels);
+  for (const auto& layer : impl_->layers) {
+    layer.actor->GetProperty()->SetPointSize(
+        impl_->pointSize > 0 ? impl_->pointSize : pointSizeFor(layer.cloud->size()));
+  }
+  render();
+}
+
+float CloudView::pointSize() const { return impl_->pointSize; }
+
+void CloudView::setEyeDomeLighting(bool on) {
+  impl_->edl = on;
+  auto* renderer = vtkOpenGLRenderer::SafeDownCast(impl_->renderer);
+  if (renderer == nullptr) return;
+  if (on) {
+    vtkNew<vtkRenderStepsPass> steps;
+    vtkNew<vtkEDLShading> edl;
+    edl->SetDelegatePass(steps);
+    renderer->SetPass(edl);
+  } else {
+    renderer->SetPass(nullptr);
+  }
+  render();
+}
+
+bool CloudView::eyeDomeLighting() const { return impl_->edl; }
+
+void CloudView::setClipAbove(std::optional<double> z) {
+  impl_->clipAbove = z;
+  if (z) impl_->clipPlane->SetOrigin(0, 0, *z - impl_->sceneOrigin.z());
+  for (const auto& layer : impl_->layers) {
+    layer.mapper->RemoveAllClippingPlanes();
+    if (z) layer.mapper->AddClippingPlane(impl_->clipPlane);
+  }
+  render();
+}
+
+std::optional<double> CloudView::clipAbove() const { return impl_->clipAbove; }
+
+void CloudView::setLodThreshold(std::size_t points) { impl_->lodThreshold = points; }
+std::size_t CloudView::lodThreshold() const { return impl_->lodThreshold; }
+
+void CloudView::setInteracting(bool interacting) {
+  impl_->interacting = interacting;
+  applyLod();
+}
+
+// While the camera moves and the visible layers exceed the threshold, layers with a subset
+// draw it; otherwise every layer draws its full cloud.
+void CloudView::applyLod() {
+  const bool reduce = impl_->interacting && impl_->lodThreshold > 0 &&
+                      renderedPointCount() > impl_->lodThreshold;
+  for (auto& layer : impl_->layers) {
+    const bool sample = reduce && layer.samplePoly != nullptr;
+    if (sample == layer.showingSample) continue;
+    layer.mapper->SetInputData(sample ? layer.samplePoly : layer.poly);
+    layer.showingSample = sample;
+  }
+}
+
+void CloudView::startInteraction() { setInteracting(true); }
+
+void CloudView::endInteraction() {
+  setInteracting(false);
+  render();  // the full cloud once the camera stops
+}
+
+std::size_t CloudView::drawnPointCount() const {
+  std::size_t total = 0;
+  for (const auto& layer : impl_->layers) {
+    if (!layer.visible) continue;
+    const auto& poly = layer.showingSample ? layer.samplePoly : layer.poly;
+    total += static_cast<std::size_t>(poly->GetNumberOfPoints());
+  }
+  return total;
 }
 
 void CloudView::resetView() {
@@ -246,16 +369,20 @@ std::size_t CloudView::layerCount() const { return impl_->layers.size(); }
 
 std::size_t CloudView::layerPointCount(int id) const {
   if (!impl_->validId(id)) return 0;
-  return static_cast<std::size_t>(impl_->layers[static_cast<std::size_t>(id)].poly->GetNumberOfPoints());
+  return impl_->layers[static_cast<std::size_t>(id)].cloud->size();
 }
 
 std::size_t CloudView::renderedPointCount() const {
   std::size_t total = 0;
   for (const auto& layer : impl_->layers) {
-    if (layer.visible) total += static_cast<std::size_t>(layer.poly->GetNumberOfPoints());
+    if (layer.visible) total += layer.cloud->size();
   }
   return total;
 }
+
+Eigen::Vector3d CloudView::sceneOrigin() const { return impl_->sceneOrigin; }
+QWidget* CloudView::renderWidget() const { return impl_->widget; }
+vtkRenderer* CloudView::renderer() const { return impl_->renderer; }
 
 void CloudView::render() { impl_->window->Render(); }
 
@@ -274,7 +401,8 @@ QImage CloudView::grabImage() {
   QImage result(dims[0], dims[1], QImage::Format_RGB888);
   const int rowBytes = dims[0] * 3;
   for (int y = 0; y < dims[1]; ++y) {  // VTK rows run bottom-up
-    std::memcpy(result.scanLine(dims[1] - 1 - y), pixels + static_cast<std::ptrdiff_t>(y) * rowBytes,
+    std::memcpy(result.scanLine(dims[1] - 1 - y),
+                pixels + static_cast<std::ptrdiff_t>(y) * rowBytes,
                 static_cast<std::size_t>(rowBytes));
   }
   return result;

@@ -1,16 +1,28 @@
 #pragma once
 // The 3-D view: a QVTKOpenGLNativeWidget showing point clouds as coloured points.
 //
-// Each added cloud becomes one actor (a layer). Points are stored as float offsets from the
-// cloud's own origin; the actor is placed at (cloud origin - scene origin), where the scene
-// origin is the origin of the first cloud added, so georeferenced clouds keep their precision.
+// Each added cloud becomes one actor (a layer). The view keeps the cloud (shared, read-only)
+// and VTK reads its float positions in place; the actor is placed at (cloud origin - scene
+// origin), where the scene origin is the origin of the first cloud added, so georeferenced
+// clouds keep their precision. "VTK coordinates" below are world minus the scene origin.
 // Colouring maps height (world z), intensity or ring through one shared lookup table whose
-// range is the 2nd-98th percentile over the visible clouds. Points are 2 px (3-4 px for
-// sparse clouds under 200 k points). Threading: UI thread only.
+// range is the 2nd-98th percentile over the visible clouds; pose, plane and label are
+// categories (one colour per id, cycling through 16). Points are 2 px (3-4 px for sparse
+// clouds under 200 k points) unless a size is set.
+// Level of detail: when the visible layers hold more than `lodThreshold` points, a random
+// subset of about `lodThreshold` points is drawn while the camera moves; the full cloud is
+// drawn when it stops. Eye-dome lighting (vtkEDLShading) shades depth edges when on.
+// Threading: UI thread only.
 #include <QImage>
+#include <QPointF>
 #include <QWidget>
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
+#include <optional>
+
+class vtkRenderer;
+class vtkRenderWindow;
 
 namespace traverse {
 struct PointCloud;
@@ -18,8 +30,16 @@ struct PointCloud;
 
 namespace traverse::gui {
 
-enum class ColourMode { Height, Intensity, Ring };
+enum class ColourMode { Height, Intensity, Ring, Pose, Plane, Label };
 enum class ViewDirection { Top, Front, Side, Iso };
+
+// A picked point of a layer: the cloud point nearest the click's ray on the nearest surface.
+struct CloudPick {
+  int layer = -1;
+  std::size_t index = 0;                          // in the layer's cloud
+  Eigen::Vector3d world = Eigen::Vector3d::Zero();  // [m] world (cloud origin added)
+  double rayDistance = 0.0;                       // [m] of the point from the ray
+};
 
 class CloudView : public QWidget {
   Q_OBJECT
@@ -28,15 +48,33 @@ class CloudView : public QWidget {
   explicit CloudView(QWidget* parent = nullptr);
   ~CloudView() override;
 
-  // Adds `cloud` as a new layer and returns its id (>= 0). The data is copied; the caller may
-  // drop the cloud afterwards. The camera is reset when it is the first visible layer.
+  // Adds `cloud` as a new layer and returns its id (>= 0). The data is copied once; the
+  // caller may drop the cloud afterwards. The camera is reset when it is the first visible
+  // layer.
   int addCloud(const PointCloud& cloud);
   void removeAll();
   void setLayerVisible(int id, bool visible);
+  bool layerVisible(int id) const;
+  const PointCloud* layerCloud(int id) const;  // null for an unknown id
 
   void setColourMode(ColourMode mode);
   ColourMode colourMode() const;
   bool anyLayerHas(ColourMode mode) const;  // some layer carries that field
+
+  void setPointSize(float pixels);  // 0: automatic (by the layer's point count)
+  float pointSize() const;
+  void setEyeDomeLighting(bool on);
+  bool eyeDomeLighting() const;
+  // Hides the points above world height z (e.g. the ceiling, to look into a room from
+  // above); nullopt shows everything. Picking ignores the hidden points too.
+  void setClipAbove(std::optional<double> z);
+  std::optional<double> clipAbove() const;
+
+  // Level of detail: the subset size drawn while interacting (0 disables the scheme).
+  void setLodThreshold(std::size_t points);
+  std::size_t lodThreshold() const;
+  void setInteracting(bool interacting);  // what camera interaction does; for tests/benchmarks
+  std::size_t drawnPointCount() const;    // points the next frame draws (subset or full)
 
   void resetView();
   void setViewDirection(ViewDirection direction);
@@ -47,10 +85,26 @@ class CloudView : public QWidget {
   QImage grabImage();                         // renders and reads back the 3-D view
   static QColor backgroundColour();
 
+  // Picking: the visible point under widget position `pos` (logical pixels of
+  // renderWidget()): of the points within `pixelTolerance` px of the click's ray, the
+  // front-most of the innermost ring (1/4, 1/2 or all of the tolerance) holding any. None
+  // when no point is that near.
+  std::optional<CloudPick> pick(const QPoint& pos, double pixelTolerance = 6.0) const;
+  // Where world point `world` [m] appears in renderWidget() (logical pixels), if in front
+  // of the camera.
+  std::optional<QPointF> worldToWidget(const Eigen::Vector3d& world) const;
+  Eigen::Vector3d sceneOrigin() const;  // world position of VTK (0, 0, 0)
+
+  QWidget* renderWidget() const;  // the widget receiving the mouse (for tools' filters)
+  vtkRenderer* renderer() const;  // for overlays (VTK coordinates)
+  void render();
+
  private:
   struct Impl;
-  void render();
   void updateColours();
+  void applyLod();
+  void startInteraction();
+  void endInteraction();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,55 @@
+#pragma once
+// Internal to CloudView (CloudView.cpp, CloudViewPick.cpp): the layers and VTK objects.
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPlane.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "CloudView.hpp"
+#include "core/PointCloud.hpp"
+
+namespace traverse::gui {
+
+struct CloudView::Impl {
+  struct Layer {
+    std::shared_ptr<const PointCloud> cloud;   // VTK reads its positions in place
+    std::shared_ptr<const PointCloud> sample;  // the level-of-detail subset, if any
+    vtkSmartPointer<vtkPolyData> poly;
+    vtkSmartPointer<vtkPolyData> samplePoly;
+    vtkSmartPointer<vtkPolyDataMapper> mapper;
+    vtkSmartPointer<vtkActor> actor;
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // cloud origin - scene origin
+    bool visible = true;
+    bool showingSample = false;
+  };
+
+  QVTKOpenGLNativeWidget* widget = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkLookupTable> lut;         // continuous: height, intensity, ring
+  vtkNew<vtkLookupTable> categories;  // pose, plane, label
+  vtkNew<vtkPlane> clipPlane;
+  std::vector<Layer> layers;
+  Eigen::Vector3d sceneOrigin = Eigen::Vector3d::Zero();
+  ColourMode mode = ColourMode::Height;
+  float pointSize = 0.0f;  // 0: automatic
+  bool edl = false;
+  std::optional<double> clipAbove;
+  std::size_t lodThreshold = 2000000;
+  bool interacting = false;
+
+  bool validId(int id) const { return id >= 0 && static_cast<std::size_t>(id) < layers.size(); }
+};
+
+}  // namespace traverse::gui

@@ -1,0 +1,102 @@
+// Prints the 3-D view's frame time for clouds of 1, 10 and 30 M points (or the counts given):
+// a full still frame, a frame while the camera moves (the level-of-detail subset), the time
+// to add the cloud and to pick a point. The cloud is a synthetic 60 x 20 x 3 m hall (floor,
+// ceiling, walls and scattered clutter) with intensity, seen from the iso view.
+//   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [MILLIONS...]
+#include <QApplication>
+#include <QTest>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "core/PointCloud.hpp"
+#include "window/CloudView.hpp"
+#include "window/Window.hpp"
+
+using namespace traverse;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+PointCloud hall(std::size_t n) {
+  PointCloud cloud;
+  cloud.setFields(kIntensity);
+  cloud.resize(n);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float a = u(rng), b = u(rng);
+    Eigen::Vector3f p;
+    switch (i % 6) {
+      case 0: p = {60 * a, 20 * b, 0}; break;         // floor
+      case 1: p = {60 * a, 20 * b, 3}; break;         // ceiling
+      case 2: p = {60 * a, 0, 3 * b}; break;          // long walls
+      case 3: p = {60 * a, 20, 3 * b}; break;
+      case 4: p = {60 * std::round(a), 20 * b, 3 * u(rng)}; break;  // end walls
+      default: p = {60 * a, 20 * b, 1.5f * u(rng)}; break;          // clutter
+    }
+    cloud.positions[i] = p;
+    cloud.intensity[i] = 20.0f + 200.0f * u(rng);
+  }
+  return cloud;
+}
+
+double medianFrame(gui::CloudView& view, int frames) {
+  std::vector<double> times;
+  for (int k = 0; k < frames; ++k) {
+    const auto t0 = Clock::now();
+    view.grabImage();  // renders and reads back: the frame is finished, not just queued
+    times.push_back(seconds(t0));
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gui::useVtkSurfaceFormat();
+  QApplication app(argc, argv);
+  std::vector<double> millions;
+  for (int i = 1; i < argc; ++i) millions.push_back(std::atof(argv[i]));
+  if (millions.empty()) millions = {1, 10, 30};
+  gui::CloudView view;
+  view.resize(1280, 800);
+  view.show();
+  if (!QTest::qWaitForWindowExposed(&view)) {
+    std::fprintf(stderr, "bench_gui_view: no window (is there an X display?)\n");
+    return 1;
+  }
+  std::printf("view 1280 x 800, level-of-detail subset %zu points\n", view.lodThreshold());
+  for (double m : millions) {
+    const auto n = static_cast<std::size_t>(m * 1e6);
+    PointCloud cloud = hall(n);
+    view.removeAll();
+    auto t0 = Clock::now();
+    view.addCloud(cloud);
+    const double add = seconds(t0);
+    cloud = PointCloud();  // the view holds its own copy
+    view.setInteracting(false);
+    const double still = medianFrame(view, 5);
+    view.setInteracting(true);
+    const double moving = medianFrame(view, 5);
+    const std::size_t drawn = view.drawnPointCount();
+    view.setInteracting(false);
+    t0 = Clock::now();
+    const auto hit = view.pick(QPoint(640, 400));
+    const double pick = seconds(t0);
+    std::printf("%5.1f M points: add %.2f s, still frame %.0f ms, moving frame %.0f ms "
+                "(%zu points drawn), pick %.0f ms%s\n",
+                m, add, still * 1e3, moving * 1e3, drawn, pick * 1e3, hit ? "" : " (no hit)");
+    std::fflush(stdout);
+  }
+  return 0;
+}
