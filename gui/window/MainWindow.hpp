@@ -1,8 +1,10 @@
 #pragma once
 // The Traverse main window: a 3-D CloudView in the centre, the Layers dock on the left, a
-// status bar with the point count and the last file, and the File / View / Help menus.
+// status bar with the point count and the last file, and the File / View / Tools / Help menus.
 // Files arrive through File > Open, drag-and-drop or openFiles(); CloudLoader reads them off
-// the UI thread. Threading: UI thread only.
+// the UI thread. A SLAM result (a folder holding posetree.json, or that file) goes to the
+// SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks).
+// Threading: UI thread only.
 #include <QMainWindow>
 #include <QStringList>
 
@@ -15,6 +17,7 @@ namespace traverse::gui {
 class CloudLoader;
 class CloudView;
 class LayersDock;
+class SlamWorkspace;
 struct LoadedFile;
 enum class ColourMode;
 
@@ -29,6 +32,7 @@ class MainWindow : public QMainWindow {
   CloudView* view() const { return view_; }
   LayersDock* layers() const { return layers_; }
   CloudLoader* loader() const { return loader_; }
+  SlamWorkspace* slam() const { return slam_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -40,6 +44,7 @@ class MainWindow : public QMainWindow {
  private:
   void createFileMenu();
   void createViewMenu();
+  void createToolsMenu();
   void createHelpMenu();
   QAction* addColourAction(QMenu* menu, const QString& text, ColourMode mode);
   void showOpenDialog();
@@ -52,6 +57,7 @@ class MainWindow : public QMainWindow {
   CloudView* view_;
   LayersDock* layers_;
   CloudLoader* loader_;
+  SlamWorkspace* slam_;
   QLabel* fileLabel_;
   QLabel* countLabel_;
   QActionGroup* colourGroup_ = nullptr;
