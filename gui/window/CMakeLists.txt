@@ -18,13 +18,23 @@ add_library(traverse_window STATIC
   measure/MeasurementsDock.cpp
   measure/SectionDialog.cpp
   measure/SectionDock.cpp
-  measure/SectionView.cpp)
+  measure/SectionView.cpp
+  slam/ImagePairDock.cpp
+  slam/PoseHighlight.cpp
+  slam/PoseTreeDock.cpp
+  slam/SlamDialog.cpp
+  slam/SlamReportText.cpp
+  slam/SlamResult.cpp
+  slam/SlamResultLoader.cpp
+  slam/SlamRunner.cpp
+  slam/SlamWorkspace.cpp
+  slam/TrajectoryActor.cpp)
 set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
 # Includes are rooted at gui/ ("window/Window.hpp") like the engine's are at engine/.
 target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
-  PRIVATE Qt5::Concurrent ${VTK_LIBRARIES})
+  PRIVATE Qt5::Concurrent traverse_slam ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)
 vtk_module_autoinit(TARGETS traverse_window MODULES ${VTK_LIBRARIES})

@@ -18,6 +18,7 @@
 #include "CloudLoader.hpp"
 #include "CloudView.hpp"
 #include "LayersDock.hpp"
+#include "window/slam/SlamWorkspace.hpp"
 #include "window/measure/MeasureFeature.hpp"
 
 namespace traverse::gui {
@@ -27,7 +28,8 @@ QStringList localFiles(const QMimeData* mime) {
   QStringList paths;
   if (mime == nullptr || !mime->hasUrls()) return paths;
   for (const QUrl& url : mime->urls()) {
-    if (url.isLocalFile() && QFileInfo(url.toLocalFile()).isFile()) paths << url.toLocalFile();
+    const QString path = url.toLocalFile();
+    if (url.isLocalFile() && (QFileInfo(path).isFile() || isSlamResult(path))) paths << path;
   }
   return paths;
 }
@@ -39,6 +41,7 @@ MainWindow::MainWindow(QWidget* parent)
       view_(new CloudView(this)),
       layers_(new LayersDock(this)),
       loader_(new CloudLoader(this)),
+      slam_(new SlamWorkspace(this, view_)),
       fileLabel_(new QLabel(this)),
       countLabel_(new QLabel(this)) {
   setWindowTitle(tr("Traverse"));
@@ -49,12 +52,18 @@ MainWindow::MainWindow(QWidget* parent)
   statusBar()->addPermanentWidget(countLabel_);
   createFileMenu();
   createViewMenu();
+  createToolsMenu();
   createHelpMenu();
   connect(loader_, &CloudLoader::loaded, this, &MainWindow::onLoaded);
   connect(loader_, &CloudLoader::cancelled, this, [this](const QString& path) {
     statusBar()->showMessage(tr("Opening %1 was cancelled").arg(QFileInfo(path).fileName()));
   });
   connect(layers_, &LayersDock::layerVisibilityChanged, this, &MainWindow::onLayerVisibility);
+  connect(slam_, &SlamWorkspace::resultShown, this, [this](const QString& folder) {
+    fileLabel_->setText(QFileInfo(folder).fileName());
+    updateColourActions();
+  });
+  connect(slam_, &SlamWorkspace::sceneChanged, this, &MainWindow::updateStatus);
   updateStatus();
   updateColourActions();
   installMeasuring(this);  // Edit, Measure menus; Measurements and Section docks
@@ -65,6 +74,7 @@ void MainWindow::createFileMenu() {
   QMenu* menu = menuBar()->addMenu(tr("&File"));
   QAction* open = menu->addAction(tr("&Open..."), this, &MainWindow::showOpenDialog);
   open->setShortcut(QKeySequence::Open);
+  menu->addAction(slam_->openResultAction());
   menu->addSeparator();
   QAction* quit = menu->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -101,6 +111,11 @@ void MainWindow::createViewMenu() {
   menu->addAction(layers_->toggleViewAction());
 }
 
+void MainWindow::createToolsMenu() {
+  QMenu* menu = menuBar()->addMenu(tr("&Tools"));
+  menu->addAction(slam_->processAction());
+}
+
 void MainWindow::createHelpMenu() {
   QMenu* menu = menuBar()->addMenu(tr("&Help"));
   menu->addAction(tr("&About Traverse"), this, &MainWindow::showAbout);
@@ -117,12 +132,21 @@ QAction* MainWindow::colourAction(ColourMode mode) const {
 }
 
 void MainWindow::openFiles(const QStringList& paths) {
-  if (!paths.isEmpty()) loader_->open(paths);
+  QStringList clouds;
+  for (const QString& path : paths) {
+    if (isSlamResult(path)) {
+      slam_->openResult(path);
+    } else {
+      clouds << path;
+    }
+  }
+  if (!clouds.isEmpty()) loader_->open(clouds);
 }
 
 void MainWindow::showOpenDialog() {
   const QStringList paths = QFileDialog::getOpenFileNames(
-      this, tr("Open point clouds or bags"), QString(), CloudLoader::fileDialogFilter());
+      this, tr("Open point clouds, bags or SLAM results"), QString(),
+      CloudLoader::fileDialogFilter() + tr(";;SLAM results (posetree.json)"));
   openFiles(paths);
 }
 
@@ -159,7 +183,11 @@ QString MainWindow::fileText() const { return fileLabel_->text(); }
 
 void MainWindow::updateStatus() {
   const auto count = static_cast<qulonglong>(view_->renderedPointCount());
-  countLabel_->setText(tr("%1 points").arg(QLocale().toString(count)));
+  QString text = tr("%1 points").arg(QLocale().toString(count));
+  if (const QString selected = slam_->selectionText(); !selected.isEmpty()) {
+    text += QStringLiteral(" · ") + selected;
+  }
+  countLabel_->setText(text);
 }
 
 void MainWindow::updateColourActions() {

@@ -46,6 +46,22 @@ set_tests_properties(gui.measure PROPERTIES
   TIMEOUT 300
   ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 
+# The SLAM Post-process dialog, composition tree and image pair on a simulated lab-13m walk.
+add_executable(gui_slam_tests SlamWindowTest.cpp ImageChecks.cpp)
+set_target_properties(gui_slam_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(gui_slam_tests PRIVATE traverse_window traverse_sim traverse_slam
+  traverse_cloudio Qt5::Test)
+target_include_directories(gui_slam_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gui_slam_tests PRIVATE
+  TRAVERSE_SHARED_DATA_DEFAULT="${TRAVERSE_SHARED_DATA}"
+  TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")
+traverse_warnings(gui_slam_tests)
+add_test(NAME gui.slam COMMAND ${gui_display} $<TARGET_FILE:gui_slam_tests>)
+set_tests_properties(gui.slam PROPERTIES
+  LABELS gui
+  TIMEOUT 300
+  ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=xcb")
+
 # `traverse simple.las` starts and shows the cloud: a screen grabber watches the X screen.
 add_executable(gui_screen_grab ScreenGrab.cpp ImageChecks.cpp)
 target_link_libraries(gui_screen_grab PRIVATE Qt5::Gui Qt5::Test)
