@@ -18,6 +18,9 @@ traverse_engine_module(traverse_slam
     rover/RoverInput.cpp
     rover/RoverSlam.cpp
     rover/RoverOutput.cpp
+    pantilt/PlanarIcp.cpp
+    pantilt/PanTiltInput.cpp
+    pantilt/PanTilt.cpp
   DEPS traverse_core traverse_images
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
                Threads::Threads)

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "slam/internal/SlamInternal.hpp"
+#include "slam/pantilt/PanTilt.hpp"
 #include "slam/rover/RoverSlam.hpp"
 
 namespace traverse::slam {
@@ -67,6 +68,7 @@ Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
                            const Progress& progress) {
   TRAVERSE_TRY(config.validate());
   if (config.profile == "rover-2d") return rover::run(config, outDir, progress);
+  if (config.profile == "static-pantilt") return pantilt::run(config, outDir, progress);
   if (config.profile != "backpack-vlp16") {
     return Error::unsupported("rig profile " + config.profile +
                               " is not implemented yet; only backpack-vlp16 is");

@@ -1,4 +1,4 @@
 add_subdirectory(core)
-foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim images slam measure)
+foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim images slam slam/pantilt measure)
   add_subdirectory(${dir})
 endforeach()
