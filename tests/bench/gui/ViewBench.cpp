@@ -28,8 +28,8 @@ double seconds(Clock::time_point since) {
 
 PointCloud hall(std::size_t n) {
   PointCloud cloud;
-  cloud.setFields(kIntensity);
-  cloud.resize(n);
+  cloud.positions.resize(n);
+  cloud.intensity.resize(n);
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (std::size_t i = 0; i < n; ++i) {
