@@ -8,6 +8,8 @@ traverse_engine_module(traverse_slam
     VoxelMap.cpp
     Features.cpp
     Icp.cpp
+    ImuTrack.cpp
+    Levelling.cpp
     Evaluation.cpp
     SlamInput.cpp
     Tracking.cpp

@@ -86,6 +86,30 @@ Accumulator accumulateAll(const SweepPoints& source, const VoxelMap& map,
   return parts[0];
 }
 
+// The Gauss-Newton step. Translation directions the planar matches do not constrain (an
+// eigenvalue of their mean n n^T below s.minConstraint) are removed from the unknowns.
+Vector6d solveStep(const Accumulator& acc, const IcpSettings& s, IcpResult& result) {
+  result.degenerateAxes = 0;
+  if (s.minConstraint <= 0 || acc.planar == 0) return acc.H.ldlt().solve(-acc.g);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(acc.Ht / static_cast<double>(acc.planar));
+  result.weakAxis = eig.eigenvectors().col(0);
+  int kept = 0;
+  Eigen::Matrix<double, 6, 6> B = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (eig.eigenvalues()(i) < s.minConstraint) continue;
+    B.block<3, 1>(0, kept++) = eig.eigenvectors().col(i);
+  }
+  result.degenerateAxes = 3 - kept;
+  if (kept == 3) return acc.H.ldlt().solve(-acc.g);
+  const int n = kept + 3;
+  B.block<3, 3>(3, kept).setIdentity();
+  const Eigen::MatrixXd Bn = B.leftCols(n);
+  const Eigen::MatrixXd Hr = Bn.transpose() * acc.H * Bn;
+  const Eigen::VectorXd gr = Bn.transpose() * acc.g;
+  return Bn * Hr.ldlt().solve(-gr);
+}
+
 }  // namespace
 
 Eigen::Isometry3d expTwist(const Vector6d& twist) {
@@ -103,17 +127,21 @@ IcpResult registerToMap(const SweepPoints& source, const VoxelMap& map,
   result.pose = initial;
   if (source.size() == 0 || map.empty()) return result;
   Accumulator acc;
+  bool converged = false;
   for (int it = 0; it < s.maxIterations; ++it) {
     acc = accumulateAll(source, map, result.pose, s);
     result.iterations = it + 1;
     if (acc.matches < 6) break;
-    const Vector6d dx = acc.H.ldlt().solve(-acc.g);
+    const Vector6d dx = solveStep(acc, s, result);
     if (!dx.allFinite()) break;
     // Left update: points are moved in the map frame (p' = p + w x p + t).
     result.pose = expTwist(dx) * result.pose;
-    if (dx.head<3>().norm() < s.convergence && dx.tail<3>().norm() < s.convergence) break;
+    converged = dx.head<3>().norm() < s.convergence && dx.tail<3>().norm() < s.convergence;
+    if (converged) break;
   }
-  acc = accumulateAll(source, map, result.pose, s);
+  // Statistics: a converged last step moved the points by less than `convergence`, so its
+  // matches stand for the final pose; otherwise match once more.
+  if (!converged) acc = accumulateAll(source, map, result.pose, s);
   result.correspondences = acc.matches;
   result.fitness = static_cast<double>(acc.matches) / static_cast<double>(source.size());
   if (acc.planar > 0) {

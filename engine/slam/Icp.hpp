@@ -20,6 +20,10 @@ struct IcpSettings {
   // nearest point of a sparse ring pattern is rarely the same surface point.
   double pointGate = 0.2;
   double convergence = 1e-4;       // [m or rad] of the last update
+  // Translation directions whose share of the planar matches' n n^T (an eigenvalue of their
+  // mean) is below this are not updated: along a featureless corridor the pose keeps the
+  // initial guess (the motion prediction) there instead of sliding. 0 solves every axis.
+  double minConstraint = 0.0;
   int threads = 2;
 };
 
@@ -33,6 +37,8 @@ struct IcpResult {
   // n n^T) divided by the planar matches: ~1/3 when planes face every direction, -> 0 along an unconstrained axis (a
   // featureless corridor's length).
   double constraint = 0.0;
+  int degenerateAxes = 0;   // translation directions held at the initial guess (last solve)
+  Eigen::Vector3d weakAxis = Eigen::Vector3d::Zero();  // least constrained direction (map)
 };
 
 IcpResult registerToMap(const SweepPoints& source, const VoxelMap& map,

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "slam/Levelling.hpp"
 #include "slam/internal/SlamInternal.hpp"
 #include "slam/pantilt/PanTilt.hpp"
 #include "slam/rover/RoverSlam.hpp"
@@ -25,12 +26,27 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-Trajectory toTrajectory(const internal::Input& in, const internal::TrackOutput& t) {
+Trajectory toTrajectory(const internal::Input& in, const internal::TrackOutput& t,
+                        const Eigen::Isometry3d& T = Eigen::Isometry3d::Identity()) {
   Trajectory out;
   for (std::size_t k = 0; k < in.sweeps.size(); ++k) {
-    if (t.tracked[k]) out.add(StampedPose::fromTransform(in.sweeps[k].stamp, t.poses[k]));
+    if (t.tracked[k]) out.add(StampedPose::fromTransform(in.sweeps[k].stamp, T * t.poses[k]));
   }
   return out;
+}
+
+// The levelled frame of the outputs (slam/Levelling.hpp), identity when levelling is off.
+internal::Levelling level(const internal::Input& in, const internal::TrackOutput& refine,
+                          const SlamConfig& config) {
+  if (!config.levelMap) return {};
+  std::vector<const SweepPoints*> sweeps;
+  std::vector<double> stamps;
+  for (const auto& s : in.sweeps) {
+    sweeps.push_back(&s.dense);
+    stamps.push_back(s.stamp);
+  }
+  return internal::levelMap(sweeps, refine.poses, stamps, in.period,
+                            in.imuTopic.empty() ? nullptr : &in.imu);
 }
 
 void summarise(const internal::Input& in, const internal::TrackOutput& refine,
@@ -100,7 +116,14 @@ Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
   auto refine = internal::trackRefine(*input, config, result.coarse, report.losses,
                                       progress.child(0.5, 0.75));
   if (!refine) return refine.error();
-  result.trajectory = toTrajectory(*input, *refine);
+  const auto levelling = level(*input, *refine, config);
+  result.trajectory = toTrajectory(*input, *refine, levelling.T_level_map);
+  result.coarse = toTrajectory(*input, *coarse, levelling.T_level_map);
+  report.levelling = levelling.method;
+  report.levelTiltDeg = levelling.tiltDeg;
+  report.imuToFloorDeg = levelling.imuToFloorDeg;
+  report.sensorHeight = levelling.sensorHeight;
+  report.imuTopic = input->imuTopic;
   report.windows = refine->windows;
   report.timings.push_back({"step 2 refine", since(t)});
   summarise(*input, *refine, report);

@@ -15,8 +15,11 @@
 // poorly matched sweeps. With `lossDetection` the sweep is re-registered against the trusted
 // map from several initial guesses after a passthrough filter; the report lists each loss.
 //
-// Frames: the map frame is the sensor frame of the first processed sweep. Poses are
-// T_map_sensor stamped with the PointCloud2 header times (sweep start). Single job per call;
+// Frames: the trackers work in the sensor frame of the first processed sweep; the outputs
+// (and SlamResult) are in the levelled map frame: z up, z = 0 on the floor under the start,
+// x and y zero at the first pose, its heading kept (slam/Levelling.hpp; with levelMap off,
+// the first sweep's frame). Poses are T_map_sensor stamped with the PointCloud2 header times
+// (sweep start). With an IMU in the bag its gyro predicts and de-skews the rotations. Single job per call;
 // uses up to 2 threads. Progress: report()/cancelled() between sweeps; a cancelled run
 // returns Error::cancelled() and writes nothing.
 #include <cstdint>
@@ -38,6 +41,7 @@ struct SlamLoss {
   std::string reason;     // one sentence: what was implausible
   bool recovered = false;
   double fitness = 0.0;   // of the final registration of that sweep
+  double duration = 0.0;  // [s] a stretch of consecutive degenerate sweeps (0: one sweep)
 };
 
 struct SlamStepTime {
@@ -82,6 +86,11 @@ struct SlamReport {
   std::vector<SlamWindow> windows;
   std::size_t cloudPoints = 0;
   std::vector<std::string> files;
+  std::string imuTopic;           // IMU used for prediction and de-skew (empty: none)
+  std::string levelling;          // how the outputs were levelled: floor, imu or none
+  double levelTiltDeg = 0.0;      // [deg] rotation that levelled the first sweep's frame
+  double imuToFloorDeg = 0.0;     // [deg] between the IMU's gravity and the floor's normal
+  double sensorHeight = 0.0;      // [m] first pose above the floor (levelling "floor")
 };
 
 struct SlamResult {

@@ -16,6 +16,8 @@ void visitFields(C& c, F&& f) {
   f("bagPath", c.bagPath);
   f("profile", c.profile);
   f("topic", c.topic);
+  f("useImu", c.useImu);
+  f("imuTopic", c.imuTopic);
   f("skipFirstInterval", c.skipFirstInterval);
   f("fixedInterval", c.fixedInterval);
   f("lossDetection", c.lossDetection);
@@ -49,6 +51,7 @@ void visitFields(C& c, F&& f) {
   f("minFitness", c.minFitness);
   f("recoveryMaxCorrespondence", c.recoveryMaxCorrespondence);
   f("recoveryMaxRange", c.recoveryMaxRange);
+  f("levelMap", c.levelMap);
   f("cloudVoxel", c.cloudVoxel);
   f("keyframeDistance", c.keyframeDistance);
   f("keyframeAngleDeg", c.keyframeAngleDeg);

@@ -24,6 +24,8 @@ struct SlamConfig {
   std::string bagPath;              // the recording (ROS bag v2.0)
   std::string profile = "backpack-vlp16";  // rig profile; only backpack-vlp16 is implemented
   std::string topic;                // PointCloud2 topic; empty: the bag's only one
+  bool useImu = true;               // gyro-aided prediction and de-skew when the bag has an IMU
+  std::string imuTopic;             // sensor_msgs/Imu topic; empty: the bag's only one
   std::vector<SlamInterval> intervals;  // empty: the whole recording
   bool skipFirstInterval = false;   // drop the first interval (after the fixed split)
   double fixedInterval = 0.0;       // [s] split the selection into parts of this length; 0 off
@@ -68,6 +70,7 @@ struct SlamConfig {
   double recoveryMaxRange = 25.0;    // [m] passthrough of the lost sweep before recovery
 
   // --- Outputs ---
+  bool levelMap = true;              // outputs in a levelled frame, z = 0 on the floor
   double cloudVoxel = 0.02;          // [m] voxel of cloud.ply (one point per voxel)
   double keyframeDistance = 1.0;     // [m] a new pose-tree node after this much motion
   double keyframeAngleDeg = 15.0;    // [deg] or after this much rotation

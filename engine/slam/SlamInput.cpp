@@ -84,6 +84,66 @@ SweepPoints refinePoints(const SweepFeatures& f, const SlamConfig& c) {
   return voxelDownsample(f.dense, c.refineVoxel);  // the map's planes give the normals
 }
 
+constexpr const char* kImuType = "sensor_msgs/Imu";
+
+// The IMU topic to use: the configured one, or the bag's only sensor_msgs/Imu topic; empty
+// when the IMU is off or the bag has none (or several and none is named: a warning).
+Result<std::string> chooseImuTopic(const BagReader& bag, const SlamConfig& c,
+                                   const Progress& progress) {
+  if (!c.useImu) return std::string();
+  std::vector<std::string> imus;
+  for (const auto& t : bag.info().topics) {
+    if (t.type == kImuType) imus.push_back(t.topic);
+    if (!c.imuTopic.empty() && t.topic == c.imuTopic && t.type != kImuType) {
+      return Error::unsupported(fileName(c.bagPath) + ": topic " + c.imuTopic + " holds " +
+                                t.type + ", not " + kImuType);
+    }
+  }
+  if (!c.imuTopic.empty()) {
+    if (std::find(imus.begin(), imus.end(), c.imuTopic) == imus.end()) {
+      return Error::invalid(fileName(c.bagPath) + " has no topic " + c.imuTopic);
+    }
+    return c.imuTopic;
+  }
+  if (imus.size() > 1) {
+    progress.warn(fileName(c.bagPath) + " has several IMU topics; none is used (name one "
+                  "with --imu-topic)");
+    return std::string();
+  }
+  return imus.empty() ? std::string() : imus.front();
+}
+
+Status readImu(Input& in, const SlamConfig& c, const Progress& progress) {
+  if (in.imuTopic.empty()) return {};
+  BagQuery query;
+  query.topics = {in.imuTopic};
+  std::vector<ImuSample> samples;
+  std::size_t bad = 0;
+  auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
+    if (progress.cancelled()) return Error::cancelled();
+    auto imu = ros::decode<msg::Imu>(m.data, m.size);
+    if (!imu) {
+      ++bad;
+      return {};
+    }
+    ImuSample s;
+    s.time = imu->header.stamp.toSec();
+    s.gyro = {imu->angularVelocity.x, imu->angularVelocity.y, imu->angularVelocity.z};
+    s.accel = {imu->linearAcceleration.x, imu->linearAcceleration.y,
+               imu->linearAcceleration.z};
+    if (s.gyro.allFinite() && s.accel.allFinite()) samples.push_back(s);
+    return {};
+  });
+  if (!st) return st;
+  if (bad > 0) {
+    progress.warn(fileName(c.bagPath) + ": " + std::to_string(bad) + " IMU message(s) on " +
+                  in.imuTopic + " could not be decoded and were skipped");
+  }
+  in.imu = ImuTrack(std::move(samples));
+  if (in.imu.size() < 2) in.imuTopic.clear();
+  return {};
+}
+
 }  // namespace
 
 FeatureSettings featureSettings(const SlamConfig& c) {
@@ -136,6 +196,9 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
   auto topic = chooseTopic(*in.reader, c);
   if (!topic) return topic.error();
   in.topic = *topic;
+  auto imuTopic = chooseImuTopic(*in.reader, c, progress);
+  if (!imuTopic) return imuTopic.error();
+  in.imuTopic = *imuTopic;
   in.recordingStart = in.reader->info().start.toSec();
   in.recordingDuration = in.reader->info().duration();
   auto intervals = resolveIntervals(c, in.recordingDuration);
@@ -197,6 +260,7 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
   }
   std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
   in.period = dts[dts.size() / 2];
+  TRAVERSE_TRY(readImu(in, c, progress));
   return in;
 }
 

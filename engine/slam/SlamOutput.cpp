@@ -148,7 +148,7 @@ Status writePoseTree(const std::string& path, const std::vector<SlamKeyframe>& k
     node["images"] = imagesJson(k.images);
     nodes.push_back(node);
   }
-  json j = {{"frame", "map (sensor frame of the first processed sweep)"},
+  json j = {{"frame", "map, levelled: z up, z = 0 on the floor under the start (report.json)"},
             {"cloud", "cloud.ply"},
             {"pose", "T_map_sensor, quaternion x y z w"},
             {"topic", in.topic},
@@ -194,7 +194,7 @@ std::string reportJson(const SlamReport& r, const SlamConfig& c) {
   for (const auto& l : r.losses) {
     losses.push_back({{"time", l.time}, {"stamp", l.stamp}, {"step", l.step},
                       {"reason", l.reason}, {"recovered", l.recovered},
-                      {"fitness", l.fitness}});
+                      {"fitness", l.fitness}, {"duration", l.duration}});
   }
   json windows = json::array();
   for (const auto& w : r.windows) {
@@ -223,6 +223,9 @@ std::string reportJson(const SlamReport& r, const SlamConfig& c) {
       {"residuals", {{"meanRmse", r.meanRmse}, {"maxRmse", r.maxRmse},
                      {"meanFitness", r.meanFitness}, {"minConstraint", r.minConstraint},
                      {"windows", windows}}},
+      {"imu", r.imuTopic},
+      {"levelling", {{"method", r.levelling}, {"tiltDeg", r.levelTiltDeg},
+                     {"imuToFloorDeg", r.imuToFloorDeg}, {"sensorHeight", r.sensorHeight}}},
       {"cloudPoints", r.cloudPoints},
       {"files", r.files},
       {"parameters", json::parse(toJson(c))}};

@@ -14,6 +14,13 @@ std::string fixed(double v, int digits) {
   return s.str();
 }
 
+// `motion` with its rotation replaced by the gyro's over [t0, t1] when the IMU covers it.
+Eigen::Isometry3d withGyro(const Input& in, Eigen::Isometry3d motion, double t0, double t1) {
+  if (in.imuTopic.empty() || !in.imu.covers(t0, t1)) return motion;
+  motion.linear() = in.imu.rotation(t0, t1).toRotationMatrix();
+  return motion;
+}
+
 struct StepParams {
   bool coarse = true;
   IcpSettings icp;
@@ -48,6 +55,7 @@ class Tracker {
                           bool withAcceleration) const;
   IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
                     std::string& reasonLeft) const;
+  void noteDegenerate(const Sweep& sweep, const IcpResult& icp);
 
   // ICP of mid-sweep points from a sweep-start guess; the result is the sweep-start pose.
   IcpResult registerFromStart(const SweepPoints& mid, const Eigen::Isometry3d& start,
@@ -67,6 +75,9 @@ class Tracker {
   static constexpr int kWarmUpSweeps = 5;  // a map of fewer sweeps is not judged degenerate
   int tracked_ = 0;
   bool started_ = false;
+  bool degenerateLoss_ = false;       // losses_[degenerateIndex_] is an open stretch
+  std::size_t degenerateIndex_ = 0;
+  double lastDegenerate_ = 0.0;
   Eigen::Isometry3d lastPose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d lastMotion_ = Eigen::Isometry3d::Identity();  // over one period
   Eigen::Vector3d lastVelocity_ = Eigen::Vector3d::Zero();          // [m/s]
@@ -87,9 +98,6 @@ std::string Tracker::implausible(const Eigen::Isometry3d& pose, double dt,
   }
   if (withAcceleration && (v - lastVelocity_).norm() / dt > c_.maxAcceleration) {
     return "acceleration of " + fixed((v - lastVelocity_).norm() / dt, 1) + " m/s^2";
-  }
-  if (icp.constraint < c_.minConstraint && tracked_ >= kWarmUpSweeps) {
-    return "degenerate match (constraint " + fixed(icp.constraint, 4) + ")";
   }
   if (icp.fitness < c_.minFitness) {
     return "only " + fixed(100 * icp.fitness, 0) + " % of the points matched the map";
@@ -136,6 +144,33 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
   return best;
 }
 
+// A match that leaves a translation axis unconstrained (a featureless corridor's length)
+// kept the motion prediction along it. Consecutive such sweeps form one reported stretch.
+void Tracker::noteDegenerate(const Sweep& sweep, const IcpResult& icp) {
+  const double t = sweep.stamp - in_.recordingStart;
+  if (degenerateLoss_ && losses_.size() == degenerateIndex_ + 1 &&
+      sweep.stamp - lastDegenerate_ < 1.5 * in_.period) {
+    auto& l = losses_[degenerateIndex_];
+    l.duration = t - l.time;
+    l.fitness = std::min(l.fitness, icp.fitness);
+  } else {
+    const Eigen::Vector3d a = icp.weakAxis;
+    SlamLoss loss;
+    loss.stamp = sweep.stamp;
+    loss.time = t;
+    loss.step = p_.coarse ? "coarse" : "refine";
+    loss.reason = "degenerate match: no constraint along (" + fixed(a.x(), 2) + ", " +
+                  fixed(a.y(), 2) + ", " + fixed(a.z(), 2) + ") (constraint " +
+                  fixed(icp.constraint, 4) + "), held to the motion prediction";
+    loss.recovered = true;
+    loss.fitness = icp.fitness;
+    losses_.push_back(loss);
+    degenerateIndex_ = losses_.size() - 1;
+    degenerateLoss_ = true;
+  }
+  lastDegenerate_ = sweep.stamp;
+}
+
 IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::Isometry3d& seed,
                          const Eigen::Isometry3d& deskewMotion) {
   const auto& sweep = in_.sweeps[k];
@@ -161,7 +196,9 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
     // Second pass: deskew again with the motion just measured (it ends at this sweep's
     // start, half a period from its middle, where the prediction was 1.5 periods old).
     for (int pass = 0; pass < p_.deskewPasses; ++pass) {
-      const auto motion = scaleMotion(lastPose_.inverse() * icp.pose, in_.period / dt);
+      const auto motion = withGyro(in_, scaleMotion(lastPose_.inverse() * icp.pose,
+                                                    in_.period / dt),
+                                   sweep.stamp, sweep.stamp + in_.period);
       mid_ = interpolateMotion(motion, 0.5);
       usedMotion_ = motion;
       icp = registerFromStart(deskew(source, motion, in_.period, 0.5), icp.pose, p_.icp);
@@ -184,6 +221,9 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
     }
     loss.fitness = icp.fitness;
     losses_.push_back(loss);
+    degenerateLoss_ = false;
+  } else if (icp.degenerateAxes > 0 && tracked_ >= kWarmUpSweeps) {
+    noteDegenerate(sweep, icp);
   }
   const Eigen::Isometry3d motion = lastPose_.inverse() * icp.pose;
   lastVelocity_ = (icp.pose.translation() - lastPose_.translation()) / dt;
@@ -228,6 +268,7 @@ Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
   p.icp.maxCorrespondence = c.coarseMaxCorrespondence;
   p.icp.maxIterations = c.coarseIterations;
   p.icp.kernel = c.robustKernel;
+  p.icp.minConstraint = c.minConstraint;
   p.mapVoxel = c.coarseMapVoxel;
   p.perVoxel = c.mapPointsPerVoxel;
   Tracker tracker(in, c, p, losses);
@@ -242,8 +283,10 @@ Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
     if (progress.cancelled()) return Error::cancelled();
     progress.report(static_cast<double>(k) / static_cast<double>(n), "step 1: coarse trajectory");
     const double dt = tracker.started() ? in.sweeps[k].stamp - tracker.lastStamp() : 0.0;
-    const auto seed = scaleMotion(tracker.lastMotion(), dt / in.period);
-    const auto skew = tracker.lastMotion();
+    const double t = in.sweeps[k].stamp;
+    const auto seed =
+        withGyro(in, scaleMotion(tracker.lastMotion(), dt / in.period), t - dt, t);
+    const auto skew = withGyro(in, tracker.lastMotion(), t, t + in.period);
     out.icp[k] = tracker.track(k, featurePoints(in.sweeps[k]), seed, skew);
     tracker.insertIntoMap(in.sweeps[k].dense);
     out.poses[k] = tracker.lastPose();
@@ -260,10 +303,11 @@ Result<TrackOutput> trackRefine(const Input& in, const SlamConfig& c, const Traj
                                 std::vector<SlamLoss>& losses, const Progress& progress) {
   StepParams p;
   p.coarse = false;
-  p.deskewPasses = 1;
+  p.deskewPasses = 0;  // the coarse trajectory (and the gyro) already give the sweep's motion
   p.icp.maxCorrespondence = c.refineMaxCorrespondence;
   p.icp.maxIterations = c.refineIterations;
   p.icp.kernel = c.robustKernel;
+  p.icp.minConstraint = c.minConstraint;
   p.mapVoxel = c.mapVoxel;
   p.perVoxel = c.mapPointsPerVoxel;
   Tracker tracker(in, c, p, losses);
@@ -304,6 +348,7 @@ Result<TrackOutput> trackRefine(const Input& in, const SlamConfig& c, const Traj
         !coarseMotion(coarse, s.stamp - in.period, s.stamp, skew)) {
       skew = tracker.lastMotion();
     }
+    skew = withGyro(in, skew, s.stamp, s.stamp + in.period);
     out.icp[k] = tracker.track(k, refineSource(s), seed, skew);
     tracker.insertIntoMap(s.dense);
     out.poses[k] = tracker.lastPose();

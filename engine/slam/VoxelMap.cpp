@@ -122,13 +122,17 @@ void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
 
 VoxelMap::Hit VoxelMap::nearest(const Eigen::Vector3f& q, float maxDistance) const {
   Hit hit;
-  const int cx = cellOf(q.x(), voxel_), cy = cellOf(q.y(), voxel_), cz = cellOf(q.z(), voxel_);
-  const int r = std::max(1, static_cast<int>(std::ceil(maxDistance / voxel_)));
+  // Only the cells the sphere of radius maxDistance touches: 2 per axis when the radius is
+  // up to half a voxel (8 lookups instead of a 27-cell cube).
+  const Eigen::Vector3f lo = q.array() - maxDistance, hi = q.array() + maxDistance;
+  const int x0 = cellOf(lo.x(), voxel_), x1 = cellOf(hi.x(), voxel_);
+  const int y0 = cellOf(lo.y(), voxel_), y1 = cellOf(hi.y(), voxel_);
+  const int z0 = cellOf(lo.z(), voxel_), z1 = cellOf(hi.z(), voxel_);
   float best = maxDistance * maxDistance;
-  for (int dx = -r; dx <= r; ++dx) {
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dz = -r; dz <= r; ++dz) {
-        auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
+  for (int x = x0; x <= x1; ++x) {
+    for (int y = y0; y <= y1; ++y) {
+      for (int z = z0; z <= z1; ++z) {
+        auto it = cells_.find(key(x, y, z));
         if (it == cells_.end()) continue;
         const auto& c = it->second;
         for (std::size_t i = 0; i < c.points.size(); ++i) {

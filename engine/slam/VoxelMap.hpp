@@ -52,7 +52,8 @@ class VoxelMap {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
     float distance = 0.0f;
   };
-  // Nearest map point within maxDistance, with its cell's plane normal (searches ceil(maxDistance/voxel) cells around).
+  // Nearest map point within maxDistance, with its cell's plane normal (searches the cells
+  // the sphere of radius maxDistance around q touches).
   Hit nearest(const Eigen::Vector3f& q, float maxDistance) const;
 
   std::size_t size() const { return count_; }

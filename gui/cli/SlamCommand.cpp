@@ -31,6 +31,8 @@ bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
   if (auto v = args.value("name")) c.processName = *v;
   if (auto v = args.value("profile")) c.profile = *v;
   if (auto v = args.value("topic")) c.topic = *v;
+  if (auto v = args.value("imu-topic")) c.imuTopic = *v;
+  if (args.has("no-imu")) c.useImu = false;
   if (args.has("skip-first")) c.skipFirstInterval = true;
   if (args.has("loss-detection")) c.lossDetection = true;
   if (!numberOption(args, "fixed-interval", c.fixedInterval, ctx, "slam")) return false;
@@ -64,7 +66,9 @@ void printReport(const slam::SlamResult& r, Context& ctx) {
   ctx.out << std::setprecision(2) << "  losses      " << rep.losses.size()
           << (rep.lostTrack ? " (the run LOST TRACK)" : "") << '\n';
   for (const auto& l : rep.losses) {
-    ctx.out << "    " << l.time << " s " << l.step << ": " << l.reason << " — "
+    ctx.out << "    " << l.time << " s ";
+    if (l.duration > 0) ctx.out << "(for " << l.duration << " s) ";
+    ctx.out << l.step << ": " << l.reason << " — "
             << (l.recovered ? "recovered" : "not recovered") << '\n';
   }
   for (const auto& f : rep.files) ctx.out << "  wrote       " << f << '\n';
@@ -91,10 +95,12 @@ std::vector<Command> slamCommands() {
   c.help =
       "Usage: traverse slam BAG --out DIR [--interval FROM:TO]... [--skip-first]\n"
       "       [--fixed-interval S] [--loss-detection] [--profile P] [--topic T]\n"
-      "       [--name NAME] [--config FILE]\n\n"
+      "       [--imu-topic T | --no-imu] [--name NAME] [--config FILE]\n\n"
       "Two-step SLAM of a backpack recording (seed 000): step 1 registers per-ring\n"
       "features sweep to local map with motion correction, step 2 refines with all points\n"
-      "by point-to-plane ICP in 5 s windows. Writes into DIR:\n"
+      "by point-to-plane ICP in 5 s windows; the bag's IMU (if any) predicts and\n"
+      "de-skews rotations. The map frame is levelled: z up, z = 0 on the floor under the\n"
+      "start. Writes into DIR:\n"
       "  trajectory.tum     sensor poses in the map frame, stamped with the sweeps' header\n"
       "                     times (TUM: t x y z qx qy qz qw)\n"
       "  cloud.ply          binary PLY, map frame, deskewed, 2 cm voxels, pose id per point\n"
@@ -105,12 +111,16 @@ std::vector<Command> slamCommands() {
       "  --skip-first       skip the first interval\n"
       "  --fixed-interval S split the selection into intervals of S seconds\n"
       "  --loss-detection   detect implausible motion and gaps, re-register and go on\n"
-      "  --profile P        rig profile (default backpack-vlp16, the only one implemented)\n"
+      "  --profile P        rig profile: backpack-vlp16 (default), rover-2d (horizontal +\n"
+      "                     vertical LaserScan and odometry), static-pantilt (stations)\n"
       "  --topic T          the sensor_msgs/PointCloud2 topic when the bag has several\n"
+      "  --imu-topic T      the sensor_msgs/Imu topic when the bag has several\n"
+      "  --no-imu           ignore the bag's IMU\n"
       "  --name NAME        process name kept in report.json\n"
       "  --config FILE      start from a saved configuration (report.json 'parameters')\n";
-  c.flags.switches = {"skip-first", "loss-detection"};
-  c.flags.options = {"out", "interval", "fixed-interval", "profile", "topic", "name", "config"};
+  c.flags.switches = {"skip-first", "loss-detection", "no-imu"};
+  c.flags.options = {"out",   "interval", "fixed-interval", "profile",
+                     "topic", "imu-topic", "name",          "config"};
   c.run = runSlamCommand;
   return {c};
 }

@@ -12,6 +12,7 @@
 #include "io/bag/BagReader.hpp"
 #include "slam/Features.hpp"
 #include "slam/Icp.hpp"
+#include "slam/ImuTrack.hpp"
 #include "slam/Slam.hpp"
 
 namespace traverse::slam::internal {
@@ -32,6 +33,8 @@ struct Input {
   std::vector<SlamInterval> intervals;  // processed, seconds from the recording start
   std::vector<Sweep> sweeps;            // time order
   double period = 0.1;                  // [s] median time between sweeps
+  std::string imuTopic;                 // empty: no IMU used
+  ImuTrack imu;                         // sensor frame
 };
 
 FeatureSettings featureSettings(const SlamConfig& c);

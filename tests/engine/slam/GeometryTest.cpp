@@ -6,6 +6,7 @@
 #include "slam/Evaluation.hpp"
 #include "slam/Features.hpp"
 #include "slam/Icp.hpp"
+#include "slam/ImuTrack.hpp"
 #include "slam/VoxelMap.hpp"
 
 namespace traverse::slam {
@@ -160,6 +161,42 @@ TEST(Icp, AFeaturelessCorridorIsReportedAsDegenerate) {
   map.insert(s, Eigen::Isometry3d::Identity());
   const auto r = registerToMap(s, map, pose(0.05, 0, 0, 0), IcpSettings{});
   EXPECT_LT(r.constraint, 0.01);
+
+  // With the degenerate axis held, the guess's 0.3 m along x stays and y, z are solved.
+  IcpSettings held;
+  held.minConstraint = 0.005;
+  const auto h = registerToMap(s, map, pose(0.3, 0.05, 0.04, 0), held);
+  EXPECT_EQ(h.degenerateAxes, 1);
+  EXPECT_GT(std::abs(h.weakAxis.x()), 0.99);
+  EXPECT_NEAR(h.pose.translation().x(), 0.3, 1e-3);
+  EXPECT_NEAR(h.pose.translation().y(), 0.0, 0.005);
+  EXPECT_NEAR(h.pose.translation().z(), 0.0, 0.005);
+}
+
+TEST(ImuTrack, GyroIntegratesToTheRotationTurned) {
+  // 200 Hz, 1 rad/s about z for 0.5 s, then 2 rad/s about x: rotations compose in the body.
+  std::vector<ImuSample> samples;
+  for (int i = 0; i <= 200; ++i) {
+    ImuSample s;
+    s.time = 100.0 + i * 0.005;
+    s.gyro = s.time < 100.5 ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(2, 0, 0);
+    samples.push_back(s);
+  }
+  std::swap(samples[3], samples[50]);  // any order in
+  const ImuTrack imu(samples);
+  EXPECT_TRUE(imu.covers(100.1, 100.9));
+  EXPECT_FALSE(imu.covers(99.0, 100.2));
+  const auto yaw = imu.rotation(100.0, 100.5);
+  EXPECT_NEAR(Eigen::AngleAxisd(yaw).angle(), 0.5, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(yaw).axis().z(), 1.0, 1e-9);
+  const Eigen::Quaterniond expected =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitZ())) *
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  EXPECT_LT(imu.rotation(100.25, 100.75).angularDistance(expected), 1e-9);
+  // A mounting rotation turns the rates into the sensor frame.
+  const ImuTrack mounted(samples, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2,
+                                                                        Eigen::Vector3d::UnitY())));
+  EXPECT_NEAR(Eigen::AngleAxisd(mounted.rotation(100.0, 100.5)).axis().x(), 1.0, 1e-9);
 }
 
 }  // namespace

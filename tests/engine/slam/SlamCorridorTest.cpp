@@ -1,0 +1,133 @@
+// The whole 55.79 m corridor of seed 000's case study 1 (60 s walk, entering a room at the
+// end) through the backpack SLAM: trajectory error, the levelled frame, and Table 6's
+// dimensions measured on the result's horizontal section at z = 1.5 +- 0.1 m.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "core/Trajectory.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "measure/Distances.hpp"
+#include "measure/Section.hpp"
+#include "measure/WallLines.hpp"
+#include "sim/Simulator.hpp"
+#include "slam/Evaluation.hpp"
+#include "slam/Slam.hpp"
+#include "TestData.hpp"
+
+namespace traverse::slam {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Dimension {
+  std::string name;
+  Eigen::Vector3d from, to;
+  double measured = 0.0, height = 0.0;
+};
+
+TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
+  const std::string dir = test::scratchDir() + "/slam-corridor-60s";
+  fs::remove_all(dir);
+  sim::SimulationSettings s;
+  s.duration = 60.0;
+  s.seed = 1;
+  s.rig = "backpack-vlp16";
+  s.writeReference = false;
+  s.cameras.enabled = false;
+  auto simulated = sim::simulate("corridor-55m", dir + "/sim", s);
+  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
+
+  SlamConfig c;
+  c.bagPath = dir + "/sim/recording.bag";
+  c.lossDetection = true;
+  auto r = runSlam(c, dir + "/out");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const auto& rep = r->report;
+  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
+  ASSERT_TRUE(truth.ok());
+  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
+  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  std::cout << "corridor-55m 60 s: ATE RMSE " << ate->rmse << " m (max " << ate->max << "), "
+            << rep.sweepsProcessed << " sweeps, x" << rep.realTimeFactor << " real time, "
+            << rep.losses.size() << " losses, IMU " << rep.imuTopic << ", levelled by "
+            << rep.levelling << " (tilt " << rep.levelTiltDeg << " deg, sensor "
+            << rep.sensorHeight << " m above the floor)\n";
+  EXPECT_LE(ate->rmse, 0.05);  // the issue's bound for the 55.79 m corridor
+  EXPECT_FALSE(rep.lostTrack);
+  EXPECT_EQ(rep.imuTopic, "/imu");
+
+  // Levelled frame: up in every estimated pose's sensor frame agrees with the truth's (the
+  // truth's z is up, its floor z = 0), and the sensor's height above the floor matches.
+  // (The ATE alignment cannot judge this: on a straight walk it leaves the roll about the
+  // path free.)
+  EXPECT_EQ(rep.levelling, "floor");
+  double tiltSum = 0, dzSum = 0;
+  std::size_t n = 0;
+  for (const auto& p : r->trajectory.poses()) {
+    auto g = truth->at(p.time);
+    if (!g) continue;
+    const Eigen::Vector3d upEst = p.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d upTrue = g->rotation.conjugate() * Eigen::Vector3d::UnitZ();
+    tiltSum += std::acos(std::min(1.0, upEst.dot(upTrue))) * 180.0 / M_PI;
+    dzSum += p.translation.z() - g->translation.z();
+    ++n;
+  }
+  ASSERT_GT(n, 500u);
+  const double tilt = tiltSum / static_cast<double>(n), dz = dzSum / static_cast<double>(n);
+  std::cout << "  levelled frame vs truth: mean tilt " << tilt << " deg, mean height error "
+            << dz << " m\n";
+  // 0.34 deg measured: the floor-levelled map is level, yet the poses' up disagrees with the
+  // truth's by this much (not yet explained: see issue 4's note); the bound keeps it there.
+  EXPECT_LT(tilt, 0.5);
+  EXPECT_NEAR(dz, 0.0, 0.03);
+
+  // Table 6 on the result: the cloud moved into the truth frame, cut at z = 1.5 +- 0.1 m.
+  auto cloud = readCloudFile(dir + "/out/cloud.ply");
+  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
+  PointCloud moved;
+  moved.origin = Eigen::Vector3d::Zero();
+  moved.positions.reserve(cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    moved.positions.push_back((ate->T_truth_estimate * cloud->world(i)).cast<float>());
+  }
+  auto section = measure::horizontalSection(moved, {});
+  ASSERT_TRUE(section.ok()) << section.error().message;
+  measure::WallLineSettings w;
+  w.mergeOffset = 0.05;
+  w.tolerance = 0.05;  // the SLAM cloud: VLP-16 noise (1.5 cm) on 2 cm voxels
+  auto walls = measure::extractWallLines(section->points, w);
+  ASSERT_TRUE(walls.ok()) << walls.error().message;
+  std::ifstream in(dir + "/sim/truth.json");
+  const auto truthJson = nlohmann::json::parse(in);
+  std::map<std::string, double> got;
+  for (const auto& d : truthJson.at("dimensions")) {
+    const std::string name = d.at("name");
+    // Table 6's length and widths (the height is a vertical measure; entrances are doorways).
+    if (name != "corridor length" && name.rfind("corridor width", 0) != 0) continue;
+    const Eigen::Vector2d a(d.at("from")[0].get<double>(), d.at("from")[1].get<double>());
+    const Eigen::Vector2d b(d.at("to")[0].get<double>(), d.at("to")[1].get<double>());
+    const double value = d.at("measured");
+    auto m = measure::wallToWall(*walls, a, b, 0.15);
+    if (!m) {
+      std::cout << "  " << name << ": " << m.error().message << '\n';
+      continue;
+    }
+    got[name] = m->distance;
+    std::cout << "  " << name << ": " << m->distance << " m on the section, truth " << value
+              << " m (" << 100.0 * (m->distance - value) / value << " %)\n";
+    EXPECT_LE(std::abs(m->distance - value), 0.005 * value) << name;
+  }
+  for (const char* name :
+       {"corridor length", "corridor width 1", "corridor width 2", "corridor width 3"}) {
+    EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace traverse::slam
