@@ -85,6 +85,7 @@ SweepPoints refinePoints(const SweepFeatures& f, const SlamConfig& c) {
 }
 
 constexpr const char* kImuType = "sensor_msgs/Imu";
+constexpr std::size_t kMinSweepPoints = 200;  // fewer (after the range cut): sensor covered
 
 // The IMU topic to use: the configured one, or the bag's only sensor_msgs/Imu topic; empty
 // when the IMU is off or the bag has none (or several and none is named: a warning).
@@ -210,7 +211,7 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
   const double total = static_cast<double>(std::max<std::uint64_t>(1, in.reader->count(query)));
   const auto features = featureSettings(c);
   const auto name = fileName(c.bagPath);
-  std::size_t message = 0;
+  std::size_t message = 0, covered = 0;
   auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
     const std::size_t index = message++;
     if (progress.cancelled()) return Error::cancelled();
@@ -237,6 +238,10 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     }
     if (!in.sweeps.empty() && stamp <= in.sweeps.back().stamp) return {};  // duplicate stamp
     const auto f = extractFeatures(*cloud, features);
+    if (f.dense.size() < kMinSweepPoints) {  // a covered sensor: nothing to register
+      ++covered;
+      return {};
+    }
     Sweep s;
     s.stamp = stamp;
     s.message = index;
@@ -249,6 +254,11 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     return {};
   });
   if (!st) return st.error();
+  if (covered > 0) {
+    progress.warn(name + ": " + std::to_string(covered) + " sweep(s) with fewer than " +
+                  std::to_string(kMinSweepPoints) + " points in range were skipped (sensor " +
+                  "covered?); the SLAM bridges them like a gap");
+  }
   if (in.sweeps.size() < 2) {
     return Error::invalid(name + ": the selected intervals hold " +
                           std::to_string(in.sweeps.size()) + " sweep(s) of " + in.topic +

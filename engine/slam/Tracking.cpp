@@ -56,6 +56,14 @@ class Tracker {
   IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
                     std::string& reasonLeft) const;
   void noteDegenerate(const Sweep& sweep, const IcpResult& icp);
+  // A fast turn the gyro measured too is real motion: the rotation from the last pose to
+  // `pose` is within 3 degrees of the gyro's over the same time.
+  bool gyroAgrees(const Eigen::Isometry3d& pose, double dt) const {
+    if (in_.imuTopic.empty() || !in_.imu.covers(lastStamp_, lastStamp_ + dt)) return false;
+    const Eigen::Quaterniond measured((lastPose_.inverse() * pose).linear());
+    return measured.angularDistance(in_.imu.rotation(lastStamp_, lastStamp_ + dt)) <
+           3.0 * M_PI / 180.0;
+  }
 
   // ICP of mid-sweep points from a sweep-start guess; the result is the sweep-start pose.
   IcpResult registerFromStart(const SweepPoints& mid, const Eigen::Isometry3d& start,
@@ -93,7 +101,8 @@ std::string Tracker::implausible(const Eigen::Isometry3d& pose, double dt,
     return "vertical jump of " + fixed(d.z(), 2) + " m between consecutive sweeps";
   }
   if (v.norm() > c_.maxSpeed) return "speed of " + fixed(v.norm(), 1) + " m/s";
-  if (angle / dt > c_.maxAngularSpeed) {
+  // The first check flags a fast turn; after re-registration, the gyro can confirm it.
+  if (angle / dt > c_.maxAngularSpeed && (withAcceleration || !gyroAgrees(pose, dt))) {
     return "rotation rate of " + fixed(angle / dt, 1) + " rad/s";
   }
   if (withAcceleration && (v - lastVelocity_).norm() / dt > c_.maxAcceleration) {
@@ -215,6 +224,10 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
       std::string left;
       icp = recover(deskewed, seed, dt, left);
       loss.recovered = left.empty();
+      if (loss.recovered && reason.rfind("rotation rate", 0) == 0 &&
+          gyroAgrees(icp.pose, dt)) {
+        loss.reason += " (the gyro measured the same turn)";
+      }
       if (!left.empty()) loss.reason += "; after re-registration: " + left;
     } else if (gap) {
       icp = registerFromStart(deskewed, lastPose_ * seed, p_.icp);

@@ -129,5 +129,46 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
   fs::remove_all(dir);
 }
 
+// The simulator's injected losses (sensor covered 3 s, a fast extra turn, a 1.2 s jump):
+// each is reported near its time; the spin and the jump are recovered. Recovering after the
+// covered sensor is not reached yet (the re-registration after 3 s lands 0.5 m high).
+TEST(SlamCorridor, InjectedLossesAreReported) {
+  const std::string dir = test::scratchDir() + "/slam-corridor-losses";
+  fs::remove_all(dir);
+  sim::SimulationSettings s;
+  s.duration = 40.0;
+  s.seed = 1;
+  s.rig = "backpack-vlp16";
+  s.writeReference = false;
+  s.cameras.enabled = false;
+  s.loss.kinds = {sim::LossKind::Occlusion, sim::LossKind::Spin, sim::LossKind::Jump};
+  auto simulated = sim::simulate("corridor-55m", dir + "/sim", s);
+  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
+  std::ifstream in(dir + "/sim/losses.json");
+  const auto events = nlohmann::json::parse(in).at("events");
+  ASSERT_EQ(events.size(), 3u);
+
+  SlamConfig c;
+  c.bagPath = dir + "/sim/recording.bag";
+  c.lossDetection = true;
+  auto r = runSlam(c, dir + "/out");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  for (const auto& e : events) {
+    const std::string kind = e.at("kind");
+    const double from = e.at("offset").get<double>(), to = from + e.at("duration").get<double>();
+    const SlamLoss* found = nullptr;
+    for (const auto& l : r->report.losses) {  // step 1's entry decides (step 2 follows it)
+      if (l.time < from - 0.2 || l.time > to + 0.5) continue;
+      if (found == nullptr || (l.step == "coarse" && found->step != "coarse")) found = &l;
+    }
+    ASSERT_NE(found, nullptr) << kind << " at " << from << " s is not reported";
+    std::cout << "  " << kind << " at " << from << " s: reported at " << found->time
+              << " s: " << found->reason << (found->recovered ? " — recovered" : " — NOT recovered")
+              << '\n';
+    if (kind != "occlusion") EXPECT_TRUE(found->recovered) << kind;
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace traverse::slam
