@@ -9,6 +9,7 @@ add_library(traverse_window STATIC
   CloudViewPick.cpp
   ColourRange.cpp
   LayersDock.cpp
+  RecentFiles.cpp
   MainWindow.cpp
   Window.cpp
   window.qrc

@@ -18,6 +18,7 @@
 #include "CloudLoader.hpp"
 #include "CloudView.hpp"
 #include "LayersDock.hpp"
+#include "RecentFiles.hpp"
 #include "window/slam/SlamWorkspace.hpp"
 #include "window/measure/MeasureFeature.hpp"
 
@@ -61,6 +62,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(layers_, &LayersDock::layerVisibilityChanged, this, &MainWindow::onLayerVisibility);
   connect(slam_, &SlamWorkspace::resultShown, this, [this](const QString& folder) {
     fileLabel_->setText(QFileInfo(folder).fileName());
+    recent_->add(folder);
     updateColourActions();
   });
   connect(slam_, &SlamWorkspace::sceneChanged, this, &MainWindow::updateStatus);
@@ -75,6 +77,9 @@ void MainWindow::createFileMenu() {
   QAction* open = menu->addAction(tr("&Open..."), this, &MainWindow::showOpenDialog);
   open->setShortcut(QKeySequence::Open);
   menu->addAction(slam_->openResultAction());
+  recent_ = new RecentFiles(menu->addMenu(tr("Open &Recent")), this);
+  connect(recent_, &RecentFiles::openRequested, this,
+          [this](const QString& path) { openFiles({path}); });
   menu->addSeparator();
   QAction* quit = menu->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -161,6 +166,7 @@ void MainWindow::onLoaded(const LoadedFile& file) {
   ids.reserve(file.clouds.size());
   for (const StampedCloud& cloud : file.clouds) ids.push_back(view_->addCloud(cloud.cloud));
   layers_->addFile(file, ids);
+  if (!file.clouds.empty()) recent_->add(file.path);
   fileLabel_->setText(QFileInfo(file.path).fileName());
   QStringList notes = file.warnings;
   if (file.moreInFile) {

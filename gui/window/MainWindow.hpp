@@ -17,6 +17,7 @@ namespace traverse::gui {
 class CloudLoader;
 class CloudView;
 class LayersDock;
+class RecentFiles;
 class SlamWorkspace;
 struct LoadedFile;
 enum class ColourMode;
@@ -31,6 +32,7 @@ class MainWindow : public QMainWindow {
 
   CloudView* view() const { return view_; }
   LayersDock* layers() const { return layers_; }
+  RecentFiles* recentFiles() const { return recent_; }
   CloudLoader* loader() const { return loader_; }
   SlamWorkspace* slam() const { return slam_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
@@ -56,6 +58,7 @@ class MainWindow : public QMainWindow {
 
   CloudView* view_;
   LayersDock* layers_;
+  RecentFiles* recent_ = nullptr;
   CloudLoader* loader_;
   SlamWorkspace* slam_;
   QLabel* fileLabel_;

@@ -2,6 +2,9 @@
 // Open menu uses, are rendered by VTK (under Xvfb with Mesa), and the tests look at the
 // pixels. Screenshots land in tests/gui/artifacts/ of the build folder.
 #include <QAction>
+#include <QDir>
+#include <QFileInfo>
+#include <QMenu>
 #include <QApplication>
 #include <QDropEvent>
 #include <QFile>
@@ -9,6 +12,7 @@
 #include <QMimeData>
 #include <QProgressDialog>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -24,6 +28,7 @@
 #include "window/CloudView.hpp"
 #include "window/LayersDock.hpp"
 #include "window/MainWindow.hpp"
+#include "window/RecentFiles.hpp"
 #include "window/Window.hpp"
 
 namespace traverse::gui::test {
@@ -57,6 +62,7 @@ class WindowTest : public QObject {
   void bagBeyondTheLimitSaysSo();
   void realBagWithoutCloudsSaysSo();
   void cancelStopsTheLoad();
+  void recentFilesRememberWhatWasOpened();
 
  private:
   bool openAndWait(const QStringList& paths);
@@ -267,10 +273,39 @@ void WindowTest::cancelStopsTheLoad() {
   QVERIFY(window_->statusBar()->currentMessage().contains(QStringLiteral("cancelled")));
 }
 
+void WindowTest::recentFilesRememberWhatWasOpened() {
+  QVERIFY(openAndWait({simpleLas()}));
+  const QString las = QDir::cleanPath(QFileInfo(simpleLas()).absoluteFilePath());
+  QStringList paths = window_->recentFiles()->paths();
+  QVERIFY(!paths.isEmpty());
+  QCOMPARE(paths.front(), las);
+  // A restart lists it under File > Open Recent, and choosing it opens it again.
+  window_ = std::make_unique<MainWindow>();
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  const QList<QAction*> actions = window_->recentFiles()->menu()->actions();
+  QVERIFY(!actions.isEmpty());
+  QCOMPARE(actions.front()->data().toString(), las);
+  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
+  actions.front()->trigger();
+  QVERIFY(idle.wait(60000));
+  QCOMPARE(window_->view()->layerCount(), std::size_t{1});
+  // Gone files are not offered; a file opened again moves to the top without duplicates.
+  window_->recentFiles()->add(scratch_.filePath(QStringLiteral("gone.ply")));
+  window_->recentFiles()->add(las);
+  paths = window_->recentFiles()->paths();
+  QCOMPARE(paths.count(las), 1);
+  QCOMPARE(paths.front(), las);
+  QVERIFY(!paths.join(QLatin1Char(' ')).contains(QStringLiteral("gone.ply")));
+}
+
 }  // namespace traverse::gui::test
 
 int main(int argc, char** argv) {
   traverse::gui::useVtkSurfaceFormat();
+  // The test's own settings folder: recent files must not touch the user's.
+  QTemporaryDir settings;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
   QApplication app(argc, argv);
   traverse::gui::test::WindowTest test;
   return QTest::qExec(&test, argc, argv);
