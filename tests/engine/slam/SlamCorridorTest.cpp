@@ -165,7 +165,9 @@ TEST(SlamCorridor, InjectedLossesAreReported) {
     std::cout << "  " << kind << " at " << from << " s: reported at " << found->time
               << " s: " << found->reason << (found->recovered ? " — recovered" : " — NOT recovered")
               << '\n';
-    if (kind != "occlusion") EXPECT_TRUE(found->recovered) << kind;
+    if (kind != "occlusion") {
+      EXPECT_TRUE(found->recovered) << kind;
+    }
   }
   fs::remove_all(dir);
 }
