@@ -34,8 +34,8 @@ struct IcpResult {
   double rmse = 0.0;        // [m] of the point-to-plane residuals (point-to-point if none)
   double fitness = 0.0;     // share of source points matched within maxCorrespondence
   // Smallest eigenvalue of the translation block of the point-to-plane Hessian (sum of
-  // n n^T) divided by the planar matches: ~1/3 when planes face every direction, -> 0 along an unconstrained axis (a
-  // featureless corridor's length).
+  // n n^T) divided by the planar matches: ~1/3 when planes face every direction, -> 0
+  // along an unconstrained axis (a featureless corridor's length).
   double constraint = 0.0;
   int degenerateAxes = 0;   // translation directions held at the initial guess (last solve)
   Eigen::Vector3d weakAxis = Eigen::Vector3d::Zero();  // least constrained direction (map)

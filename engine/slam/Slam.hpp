@@ -19,9 +19,9 @@
 // (and SlamResult) are in the levelled map frame: z up, z = 0 on the floor under the start,
 // x and y zero at the first pose, its heading kept (slam/Levelling.hpp; with levelMap off,
 // the first sweep's frame). Poses are T_map_sensor stamped with the PointCloud2 header times
-// (sweep start). With an IMU in the bag its gyro predicts and de-skews the rotations. Single job per call;
-// uses up to 2 threads. Progress: report()/cancelled() between sweeps; a cancelled run
-// returns Error::cancelled() and writes nothing.
+// (sweep start). With an IMU in the bag its gyro predicts and de-skews the rotations.
+// Single job per call; uses up to 2 threads. Progress: report()/cancelled() between sweeps;
+// a cancelled run returns Error::cancelled() and writes nothing.
 #include <cstdint>
 #include <string>
 #include <vector>

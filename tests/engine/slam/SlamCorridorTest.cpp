@@ -163,8 +163,8 @@ TEST(SlamCorridor, InjectedLossesAreReported) {
     }
     ASSERT_NE(found, nullptr) << kind << " at " << from << " s is not reported";
     std::cout << "  " << kind << " at " << from << " s: reported at " << found->time
-              << " s: " << found->reason << (found->recovered ? " — recovered" : " — NOT recovered")
-              << '\n';
+              << " s: " << found->reason
+              << (found->recovered ? " — recovered" : " — NOT recovered") << '\n';
     if (kind != "occlusion") {
       EXPECT_TRUE(found->recovered) << kind;
     }
