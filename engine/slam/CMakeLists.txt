@@ -15,6 +15,7 @@ traverse_engine_module(traverse_slam
     Tracking.cpp
     Slam.cpp
     SlamOutput.cpp
+    OutputFiles.cpp
     rover/SplitMerge.cpp
     rover/LineMap2d.cpp
     rover/RoverInput.cpp

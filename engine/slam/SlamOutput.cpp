@@ -6,35 +6,13 @@
 
 #include "images/ImageSelection.hpp"
 #include "io/cloud/CloudFile.hpp"
+#include "slam/internal/OutputFiles.hpp"
 #include "slam/internal/SlamInternal.hpp"
 
 namespace traverse::slam::internal {
 namespace {
 
 using nlohmann::json;
-
-// Pose-tree nodes: a new keyframe after keyframeDistance metres or keyframeAngleDeg degrees.
-std::vector<SlamKeyframe> keyframesOf(const Trajectory& trajectory, const SlamConfig& c) {
-  std::vector<SlamKeyframe> out;
-  for (std::size_t k = 0; k < trajectory.size(); ++k) {
-    const auto& p = trajectory[k];
-    if (!out.empty()) {
-      const auto& last = out.back().pose;
-      const double d = (p.translation - last.translation).norm();
-      const double a = p.rotation.angularDistance(last.rotation) * 180.0 / M_PI;
-      if (d < c.keyframeDistance && a < c.keyframeAngleDeg) {
-        out.back().lastSweep = k;
-        continue;
-      }
-    }
-    SlamKeyframe kf;
-    kf.id = static_cast<std::uint32_t>(out.size());
-    kf.pose = p;
-    kf.firstSweep = kf.lastSweep = k;
-    out.push_back(kf);
-  }
-  return out;
-}
 
 // Motion over one sweep period at sweep k, from the refined neighbours.
 Eigen::Isometry3d periodMotion(const Input& in, const Trajectory& tr, std::size_t k) {
@@ -96,12 +74,6 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
   return cloud;
 }
 
-json poseJson(const StampedPose& p) {
-  return {{"time", p.time},
-          {"position", {p.translation.x(), p.translation.y(), p.translation.z()}},
-          {"rotation", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}}};
-}
-
 // Each keyframe's least-blurred frame per camera; its span runs from its first sweep's stamp to
 // the end of its last sweep, so consecutive keyframes tile the recording.
 Status chooseKeyframeImages(const Input& in, const Trajectory& tr,
@@ -115,45 +87,6 @@ Status chooseKeyframeImages(const Input& in, const Trajectory& tr,
   if (!chosen) return chosen.error();
   for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
   return Status::success();
-}
-
-json imagesJson(const std::vector<images::ImageChoice>& choices) {
-  json out = json::object();
-  for (const auto& c : choices) {
-    json candidates = json::array();
-    for (const auto& k : c.candidates) {
-      candidates.push_back({{"stamp", k.stamp}, {"score", k.score}});
-    }
-    out[c.camera] = {{"topic", c.topic}, {"stamp", c.stamp}, {"file", c.file},
-                     {"score", c.score}, {"candidates", candidates}};
-  }
-  return out;
-}
-
-Status writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text << '\n';
-  if (!out) return Error::io(path + ": cannot be written");
-  return {};
-}
-
-Status writePoseTree(const std::string& path, const std::vector<SlamKeyframe>& keyframes,
-                     const Input& in) {
-  json nodes = json::array();
-  for (const auto& k : keyframes) {
-    json node = poseJson(k.pose);
-    node["id"] = k.id;
-    node["sweeps"] = {{"first", k.firstSweep}, {"last", k.lastSweep}};
-    node["points"] = {{"first", k.firstPoint}, {"count", k.pointCount}};
-    node["images"] = imagesJson(k.images);
-    nodes.push_back(node);
-  }
-  json j = {{"frame", "map, levelled: z up, z = 0 on the floor under the start (report.json)"},
-            {"cloud", "cloud.ply"},
-            {"pose", "T_map_sensor, quaternion x y z w"},
-            {"topic", in.topic},
-            {"keyframes", nodes}};
-  return writeText(path, j.dump(1));
 }
 
 }  // namespace
@@ -172,7 +105,10 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, trajectory));
   TRAVERSE_TRY(writeCloudFile(ply, *cloud, {}, progress.child(0.9, 1.0)));
-  TRAVERSE_TRY(writePoseTree(tree, keyframes, in));
+  TRAVERSE_TRY(writeText(
+      tree, poseTreeJson(keyframes, {"map, levelled: z up, z = 0 on the floor under the start "
+                                     "(report.json)",
+                                     "T_map_sensor", in.topic})));
   report.cloudPoints = cloud->size();
   report.files = {tum, ply, tree};
   return keyframes;

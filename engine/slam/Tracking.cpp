@@ -247,6 +247,21 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
   return icp;
 }
 
+// Step 1 (coarse) registers features against a coarse map with a second de-skew pass; step 2
+// registers all points against the dense map once, de-skewed by the coarse trajectory.
+StepParams stepParams(const SlamConfig& c, bool coarse) {
+  StepParams p;
+  p.coarse = coarse;
+  p.deskewPasses = coarse ? 1 : 0;
+  p.icp.maxCorrespondence = coarse ? c.coarseMaxCorrespondence : c.refineMaxCorrespondence;
+  p.icp.maxIterations = coarse ? c.coarseIterations : c.refineIterations;
+  p.icp.kernel = c.robustKernel;
+  p.icp.minConstraint = c.minConstraint;
+  p.mapVoxel = coarse ? c.coarseMapVoxel : c.mapVoxel;
+  p.perVoxel = c.mapPointsPerVoxel;
+  return p;
+}
+
 SweepPoints featurePoints(const Sweep& s) {
   SweepPoints out = s.planar;
   out.points.insert(out.points.end(), s.angular.points.begin(), s.angular.points.end());
@@ -276,15 +291,7 @@ bool coarseMotion(const Trajectory& coarse, double t0, double t1, Eigen::Isometr
 
 Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
                                 std::vector<SlamLoss>& losses, const Progress& progress) {
-  StepParams p;
-  p.coarse = true;
-  p.icp.maxCorrespondence = c.coarseMaxCorrespondence;
-  p.icp.maxIterations = c.coarseIterations;
-  p.icp.kernel = c.robustKernel;
-  p.icp.minConstraint = c.minConstraint;
-  p.mapVoxel = c.coarseMapVoxel;
-  p.perVoxel = c.mapPointsPerVoxel;
-  Tracker tracker(in, c, p, losses);
+  Tracker tracker(in, c, stepParams(c, true), losses);
   TrackOutput out;
   const std::size_t n = in.sweeps.size();
   out.poses.resize(n, Eigen::Isometry3d::Identity());
@@ -314,16 +321,7 @@ Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
 
 Result<TrackOutput> trackRefine(const Input& in, const SlamConfig& c, const Trajectory& coarse,
                                 std::vector<SlamLoss>& losses, const Progress& progress) {
-  StepParams p;
-  p.coarse = false;
-  p.deskewPasses = 0;  // the coarse trajectory (and the gyro) already give the sweep's motion
-  p.icp.maxCorrespondence = c.refineMaxCorrespondence;
-  p.icp.maxIterations = c.refineIterations;
-  p.icp.kernel = c.robustKernel;
-  p.icp.minConstraint = c.minConstraint;
-  p.mapVoxel = c.mapVoxel;
-  p.perVoxel = c.mapPointsPerVoxel;
-  Tracker tracker(in, c, p, losses);
+  Tracker tracker(in, c, stepParams(c, false), losses);
   TrackOutput out;
   const std::size_t n = in.sweeps.size();
   out.poses.resize(n);

@@ -9,10 +9,14 @@
 
 #include "io/cloud/CloudFile.hpp"
 #include "slam/VoxelMap.hpp"
+#include "slam/internal/OutputFiles.hpp"
 #include "slam/pantilt/PlanarIcp.hpp"
 
 namespace traverse::slam::pantilt {
 namespace {
+
+using internal::poseTreeJson;
+using internal::writeText;
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
@@ -120,33 +124,6 @@ PointCloud buildCloud(const StationInput& in, const std::vector<Eigen::Isometry3
   return cloud;
 }
 
-Status writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text << '\n';
-  if (!out) return Error::io(path + ": cannot be written");
-  return Status::success();
-}
-
-std::string poseTreeJson(const std::vector<SlamKeyframe>& keyframes, const StationInput& in) {
-  json nodes = json::array();
-  for (const auto& k : keyframes) {
-    const auto& p = k.pose;
-    nodes.push_back(
-        {{"id", k.id}, {"time", p.time},
-         {"position", {p.translation.x(), p.translation.y(), p.translation.z()}},
-         {"rotation", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}},
-         {"sweeps", {{"first", k.firstSweep}, {"last", k.lastSweep}}},
-         {"points", {{"first", k.firstPoint}, {"count", k.pointCount}}},
-         {"images", json::object()}});
-  }
-  return json{{"frame", "map (pantilt frame of the first station)"},
-              {"cloud", "cloud.ply"},
-              {"pose", "T_map_pantilt, quaternion x y z w"},
-              {"topic", in.topic},
-              {"keyframes", nodes}}
-      .dump(1);
-}
-
 }  // namespace
 
 Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
@@ -197,7 +174,9 @@ Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, result.trajectory));
   TRAVERSE_TRY(writeCloudFile(ply, cloud, {}, progress.child(0.8, 1.0)));
-  TRAVERSE_TRY(writeText(tree, poseTreeJson(result.keyframes, *in)));
+  TRAVERSE_TRY(writeText(tree, poseTreeJson(result.keyframes,
+                                             {"map (pantilt frame of the first station)",
+                                              "T_map_pantilt", in->topic})));
   report.timings.push_back({"outputs", since(t)});
 
   double rmse = 0, fitness = 0;

@@ -7,11 +7,16 @@
 #include <unordered_map>
 
 #include "io/cloud/CloudFile.hpp"
+#include "slam/internal/OutputFiles.hpp"
 #include "slam/rover/RoverInternal.hpp"
 #include "slam/rover/RoverSlam.hpp"
 
 namespace traverse::slam::rover::internal {
 namespace {
+
+using slam::internal::keyframesOf;
+using slam::internal::poseTreeJson;
+using slam::internal::writeText;
 
 using nlohmann::json;
 
@@ -122,40 +127,6 @@ double beamOf(const std::vector<double>& beams, double fractional) {
   return beams[i] + f * (beams[i + 1] - beams[i]);
 }
 
-std::vector<SlamKeyframe> keyframesOf(const Trajectory& tr, const SlamConfig& c) {
-  std::vector<SlamKeyframe> out;
-  for (std::size_t k = 0; k < tr.size(); ++k) {
-    if (!out.empty()) {
-      const auto& last = out.back().pose;
-      const double d = (tr[k].translation - last.translation).norm();
-      const double a = tr[k].rotation.angularDistance(last.rotation) * 180.0 / M_PI;
-      if (d < c.keyframeDistance && a < c.keyframeAngleDeg) {
-        out.back().lastSweep = k;
-        continue;
-      }
-    }
-    SlamKeyframe kf;
-    kf.id = static_cast<std::uint32_t>(out.size());
-    kf.pose = tr[k];
-    kf.firstSweep = kf.lastSweep = k;
-    out.push_back(kf);
-  }
-  return out;
-}
-
-Status writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text << '\n';
-  if (!out) return Error::io(path + ": cannot be written");
-  return {};
-}
-
-json poseJson(const StampedPose& p) {
-  return {{"time", p.time},
-          {"position", {p.translation.x(), p.translation.y(), p.translation.z()}},
-          {"rotation", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}}};
-}
-
 }  // namespace
 
 Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverSettings& s,
@@ -213,21 +184,10 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, result.trajectory));
   TRAVERSE_TRY(writeCloudFile(ply, cloud, {}, progress.child(0.8, 1.0)));
-  json nodes = json::array();
-  for (const auto& k : keyframes) {
-    json node = poseJson(k.pose);
-    node["id"] = k.id;
-    node["sweeps"] = {{"first", k.firstSweep}, {"last", k.lastSweep}};
-    node["points"] = {{"first", k.firstPoint}, {"count", k.pointCount}};
-    node["images"] = json::array();  // the rover has no cameras
-    nodes.push_back(node);
-  }
-  json j = {{"frame", "map (horizontal scanner frame at the first processed scan)"},
-            {"cloud", "cloud.ply"},
-            {"pose", "T_map_laser_horizontal, quaternion x y z w"},
-            {"topic", in.horizontalTopic},
-            {"keyframes", nodes}};
-  TRAVERSE_TRY(writeText(tree, j.dump(1)));
+  TRAVERSE_TRY(writeText(tree, poseTreeJson(keyframes, {"map (horizontal scanner frame at "
+                                                        "the first processed scan)",
+                                                        "T_map_laser_horizontal",
+                                                        in.horizontalTopic})));
   result.keyframes = std::move(keyframes);
   result.report.cloudPoints = cloud.size();
   result.report.files = {tum, ply, tree};

@@ -24,21 +24,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Dimension {
-  std::string name;
-  Eigen::Vector3d from, to;
-  double measured = 0.0, height = 0.0;
-};
-
-TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
-  const std::string dir = test::scratchDir() + "/slam-corridor-60s";
-  fs::remove_all(dir);
+// The walker of seed 1 with the VLP-16 backpack (no reference cloud, no cameras: not used).
+sim::SimulationSettings backpackWalk(double duration) {
   sim::SimulationSettings s;
-  s.duration = 60.0;
+  s.duration = duration;
   s.seed = 1;
   s.rig = "backpack-vlp16";
   s.writeReference = false;
   s.cameras.enabled = false;
+  return s;
+}
+
+TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
+  const std::string dir = test::scratchDir() + "/slam-corridor-60s";
+  fs::remove_all(dir);
+  const auto s = backpackWalk(60.0);
   auto simulated = sim::simulate("corridor-55m", dir + "/sim", s);
   ASSERT_TRUE(simulated.ok()) << simulated.error().message;
 
@@ -135,12 +135,7 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
 TEST(SlamCorridor, InjectedLossesAreReported) {
   const std::string dir = test::scratchDir() + "/slam-corridor-losses";
   fs::remove_all(dir);
-  sim::SimulationSettings s;
-  s.duration = 40.0;
-  s.seed = 1;
-  s.rig = "backpack-vlp16";
-  s.writeReference = false;
-  s.cameras.enabled = false;
+  auto s = backpackWalk(40.0);
   s.loss.kinds = {sim::LossKind::Occlusion, sim::LossKind::Spin, sim::LossKind::Jump};
   auto simulated = sim::simulate("corridor-55m", dir + "/sim", s);
   ASSERT_TRUE(simulated.ok()) << simulated.error().message;
