@@ -136,6 +136,9 @@ Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
                                           progress.child(0.75, 1.0));
   if (!keyframes) return keyframes.error();
   result.keyframes = std::move(*keyframes);
+  const std::string coarseTum = outDir + "/trajectory_coarse.tum";
+  TRAVERSE_TRY(writeTum(coarseTum, result.coarse));
+  report.files.push_back(coarseTum);
   report.timings.push_back({"outputs", since(t)});
 
   report.totalSeconds = since(start);

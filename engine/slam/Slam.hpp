@@ -10,7 +10,8 @@
 // 3. refine   step 2: all (downsampled) points, point-to-plane ICP against the local map in
 //             `refineWindow`-second windows, seeded by step 1's relative motion and deskew.
 // 4. output   every sweep re-read, deskewed with the refined trajectory, voxel-filtered
-//             into the map frame: trajectory.tum, cloud.ply, posetree.json, report.json.
+//             into the map frame: trajectory.tum, trajectory_coarse.tum (step 1), cloud.ply,
+//             posetree.json, report.json.
 // Loss detection (both steps): motion a walking operator cannot make, gaps, degenerate or
 // poorly matched sweeps. With `lossDetection` the sweep is re-registered against the trusted
 // map from several initial guesses after a passthrough filter; the report lists each loss.

@@ -1,5 +1,6 @@
 // Steps 1 and 2: sweep-to-local-map tracking with loss detection and recovery.
 #include <cmath>
+#include <deque>
 #include <iomanip>
 #include <sstream>
 
@@ -56,6 +57,11 @@ class Tracker {
   IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
                     std::string& reasonLeft) const;
   void noteDegenerate(const Sweep& sweep, const IcpResult& icp);
+  // Along a degenerate match's weak axis the pose follows the walking speed of the last
+  // trusted sweeps (kSpeedWindow seconds), not the last sweep's motion: one sweep's
+  // velocity is noisy (±0.4 m/s in a corridor) and holding it for seconds drifts metres.
+  void holdWeakAxis(IcpResult& icp, double dt) const;
+  void rememberTrusted(double stamp, const Eigen::Vector3d& position);
   // A fast turn the gyro measured too is real motion: the rotation from the last pose to
   // `pose` is within 3 degrees of the gyro's over the same time.
   bool gyroAgrees(const Eigen::Isometry3d& pose, double dt) const {
@@ -86,6 +92,8 @@ class Tracker {
   bool degenerateLoss_ = false;       // losses_[degenerateIndex_] is an open stretch
   std::size_t degenerateIndex_ = 0;
   double lastDegenerate_ = 0.0;
+  static constexpr double kSpeedWindow = 2.0;  // [s]
+  std::deque<std::pair<double, Eigen::Vector3d>> trusted_;  // stamp, position
   Eigen::Isometry3d lastPose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d lastMotion_ = Eigen::Isometry3d::Identity();  // over one period
   Eigen::Vector3d lastVelocity_ = Eigen::Vector3d::Zero();          // [m/s]
@@ -180,6 +188,22 @@ void Tracker::noteDegenerate(const Sweep& sweep, const IcpResult& icp) {
   lastDegenerate_ = sweep.stamp;
 }
 
+void Tracker::holdWeakAxis(IcpResult& icp, double dt) const {
+  if (trusted_.size() < 2) return;
+  const auto& [t0, p0] = trusted_.front();
+  const auto& [t1, p1] = trusted_.back();
+  if (t1 - t0 < 0.5 * kSpeedWindow) return;
+  const Eigen::Vector3d velocity = (p1 - p0) / (t1 - t0);
+  const Eigen::Vector3d predicted = lastPose_.translation() + velocity * dt;
+  const Eigen::Vector3d& a = icp.weakAxis;
+  icp.pose.translation() += a * a.dot(predicted - icp.pose.translation());
+}
+
+void Tracker::rememberTrusted(double stamp, const Eigen::Vector3d& position) {
+  trusted_.emplace_back(stamp, position);
+  while (trusted_.size() > 2 && stamp - trusted_[1].first > kSpeedWindow) trusted_.pop_front();
+}
+
 IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::Isometry3d& seed,
                          const Eigen::Isometry3d& deskewMotion) {
   const auto& sweep = in_.sweeps[k];
@@ -191,6 +215,7 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
   if (!started_) {
     started_ = true;
     lastStamp_ = sweep.stamp;
+    rememberTrusted(sweep.stamp, lastPose_.translation());
     icp.fitness = 1;
     icp.constraint = 1;
     return icp;
@@ -235,8 +260,12 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
     loss.fitness = icp.fitness;
     losses_.push_back(loss);
     degenerateLoss_ = false;
+    trusted_.clear();
   } else if (icp.degenerateAxes > 0 && tracked_ >= kWarmUpSweeps) {
+    holdWeakAxis(icp, dt);
     noteDegenerate(sweep, icp);
+  } else {
+    rememberTrusted(sweep.stamp, icp.pose.translation());
   }
   const Eigen::Isometry3d motion = lastPose_.inverse() * icp.pose;
   lastVelocity_ = (icp.pose.translation() - lastPose_.translation()) / dt;

@@ -1,8 +1,10 @@
-// The whole 55.79 m corridor of seed 000's case study 1 (60 s walk, entering a room at the
-// end) through the backpack SLAM: trajectory error, the levelled frame, and Table 6's
-// dimensions measured on the result's horizontal section at z = 1.5 +- 0.1 m.
+// Seed 000's long corridors through the backpack SLAM: the whole 55.79 m corridor of case
+// study 1 (60 s, entering a room at the end) and the 110.19 m glass corridor of case study 4:
+// trajectory error, the levelled frame, and Tables 6 and 9's dimensions measured on the
+// result's horizontal section at z = 1.5 +- 0.1 m.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,6 +35,48 @@ sim::SimulationSettings backpackWalk(double duration) {
   s.writeReference = false;
   s.cameras.enabled = false;
   return s;
+}
+
+// The named dimensions of truth.json measured on the SLAM result's horizontal section at
+// z = 1.5 +- 0.1 m (the cloud moved into the truth frame by the ATE alignment), each within
+// 0.5 % of the truth; every name must be measurable.
+void measureOnSection(const std::string& dir, const AteResult& ate,
+                      const std::vector<std::string>& names) {
+  auto cloud = readCloudFile(dir + "/out/cloud.ply");
+  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
+  PointCloud moved;
+  moved.origin = Eigen::Vector3d::Zero();
+  moved.positions.reserve(cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    moved.positions.push_back((ate.T_truth_estimate * cloud->world(i)).cast<float>());
+  }
+  auto section = measure::horizontalSection(moved, {});
+  ASSERT_TRUE(section.ok()) << section.error().message;
+  measure::WallLineSettings w;
+  w.mergeOffset = 0.05;
+  w.tolerance = 0.05;  // the SLAM cloud: VLP-16 noise (1.5 cm) on 2 cm voxels
+  auto walls = measure::extractWallLines(section->points, w);
+  ASSERT_TRUE(walls.ok()) << walls.error().message;
+  std::ifstream in(dir + "/sim/truth.json");
+  const auto truthJson = nlohmann::json::parse(in);
+  std::map<std::string, double> got;
+  for (const auto& d : truthJson.at("dimensions")) {
+    const std::string name = d.at("name");
+    if (std::find(names.begin(), names.end(), name) == names.end()) continue;
+    const Eigen::Vector2d a(d.at("from")[0].get<double>(), d.at("from")[1].get<double>());
+    const Eigen::Vector2d b(d.at("to")[0].get<double>(), d.at("to")[1].get<double>());
+    const double value = d.at("measured");
+    auto m = measure::wallToWall(*walls, a, b, 0.15);
+    if (!m) {
+      std::cout << "  " << name << ": " << m.error().message << '\n';
+      continue;
+    }
+    got[name] = m->distance;
+    std::cout << "  " << name << ": " << m->distance << " m on the section, truth " << value
+              << " m (" << 100.0 * (m->distance - value) / value << " %)\n";
+    EXPECT_LE(std::abs(m->distance - value), 0.005 * value) << name;
+  }
+  for (const auto& name : names) EXPECT_EQ(got.count(name), 1u) << name << " not measured";
 }
 
 TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
@@ -86,46 +130,39 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
   EXPECT_LT(tilt, 0.5);
   EXPECT_NEAR(dz, 0.0, 0.03);
 
-  // Table 6 on the result: the cloud moved into the truth frame, cut at z = 1.5 +- 0.1 m.
-  auto cloud = readCloudFile(dir + "/out/cloud.ply");
-  ASSERT_TRUE(cloud.ok()) << cloud.error().message;
-  PointCloud moved;
-  moved.origin = Eigen::Vector3d::Zero();
-  moved.positions.reserve(cloud->size());
-  for (std::size_t i = 0; i < cloud->size(); ++i) {
-    moved.positions.push_back((ate->T_truth_estimate * cloud->world(i)).cast<float>());
-  }
-  auto section = measure::horizontalSection(moved, {});
-  ASSERT_TRUE(section.ok()) << section.error().message;
-  measure::WallLineSettings w;
-  w.mergeOffset = 0.05;
-  w.tolerance = 0.05;  // the SLAM cloud: VLP-16 noise (1.5 cm) on 2 cm voxels
-  auto walls = measure::extractWallLines(section->points, w);
-  ASSERT_TRUE(walls.ok()) << walls.error().message;
-  std::ifstream in(dir + "/sim/truth.json");
-  const auto truthJson = nlohmann::json::parse(in);
-  std::map<std::string, double> got;
-  for (const auto& d : truthJson.at("dimensions")) {
-    const std::string name = d.at("name");
-    // Table 6's length and widths (the height is a vertical measure; entrances are doorways).
-    if (name != "corridor length" && name.rfind("corridor width", 0) != 0) continue;
-    const Eigen::Vector2d a(d.at("from")[0].get<double>(), d.at("from")[1].get<double>());
-    const Eigen::Vector2d b(d.at("to")[0].get<double>(), d.at("to")[1].get<double>());
-    const double value = d.at("measured");
-    auto m = measure::wallToWall(*walls, a, b, 0.15);
-    if (!m) {
-      std::cout << "  " << name << ": " << m.error().message << '\n';
-      continue;
-    }
-    got[name] = m->distance;
-    std::cout << "  " << name << ": " << m->distance << " m on the section, truth " << value
-              << " m (" << 100.0 * (m->distance - value) / value << " %)\n";
-    EXPECT_LE(std::abs(m->distance - value), 0.005 * value) << name;
-  }
-  for (const char* name :
-       {"corridor length", "corridor width 1", "corridor width 2", "corridor width 3"}) {
-    EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
-  }
+  // Table 6 on the result: the corridor's length and widths.
+  measureOnSection(dir, *ate,
+                   {"corridor length", "corridor width 1", "corridor width 2", "corridor width 3"});
+  fs::remove_all(dir);
+}
+
+// Seed 000's case study 4: 110.19 m with a glass side wall and closed doors every 5 m, where
+// the match has no constraint along the corridor for seconds at a time (the degenerate
+// stretches hold the walking speed of the last trusted sweeps), into the room and out.
+TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
+  const std::string dir = test::scratchDir() + "/slam-corridor-110m";
+  fs::remove_all(dir);
+  auto simulated = sim::simulate("corridor-110m", dir + "/sim", backpackWalk(100.0));
+  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
+  SlamConfig c;
+  c.bagPath = dir + "/sim/recording.bag";
+  c.lossDetection = true;
+  auto r = runSlam(c, dir + "/out");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
+  ASSERT_TRUE(truth.ok());
+  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
+  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  std::size_t degenerate = 0;
+  for (const auto& l : r->report.losses) degenerate += l.reason.rfind("degenerate", 0) == 0;
+  std::cout << "corridor-110m: ATE RMSE " << ate->rmse << " m (max " << ate->max << "), "
+            << r->report.sweepsProcessed << " sweeps, " << degenerate
+            << " degenerate stretches, x" << r->report.realTimeFactor << " real time\n";
+  EXPECT_LE(ate->rmse, 0.10);  // the issue's bound: 0.1 % of the path
+  EXPECT_GT(degenerate, 0u);   // the glass stretch is degenerate, and said so
+  EXPECT_FALSE(r->report.lostTrack);
+  measureOnSection(dir, *ate, {"corridor length", "corridor width 1", "corridor width 2",
+                               "room length", "room width"});
   fs::remove_all(dir);
 }
 
