@@ -19,7 +19,11 @@ add_library(traverse_window STATIC
   measure/MeasurementsDock.cpp
   measure/SectionDialog.cpp
   measure/SectionDock.cpp
+  measure/SectionRunner.cpp
   measure/SectionView.cpp
+  project/ProjectFeature.cpp
+  project/ViewStateIO.cpp
+  project/WindowSettings.cpp
   slam/ImagePairDock.cpp
   slam/PoseHighlight.cpp
   slam/PoseTreeDock.cpp
@@ -35,6 +39,7 @@ set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
+    traverse_project
   PRIVATE Qt5::Concurrent traverse_slam ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)

@@ -3,7 +3,9 @@
 #include <QFileInfo>
 #include <QHeaderView>
 #include <QLocale>
+#include <QSignalBlocker>
 #include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 
 namespace traverse::gui {
 namespace {
@@ -58,6 +60,28 @@ void LayersDock::addFile(const LoadedFile& file, const std::vector<int>& layerId
   }
   tree_->addTopLevelItem(top);
   top->setExpanded(layerIds.size() <= 10);
+}
+
+void LayersDock::addLayer(const QString& name, const QString& tip, int layerId,
+                          std::size_t points) {
+  const QString text = tr("%1  (%2 points)")
+                           .arg(name, QLocale().toString(static_cast<qulonglong>(points)));
+  tree_->addTopLevelItem(makeItem(text, tip, layerId));
+}
+
+void LayersDock::syncVisibility(const std::function<bool(int layerId)>& visible) {
+  const QSignalBlocker block(tree_);
+  for (QTreeWidgetItemIterator it(tree_); *it != nullptr; ++it) {
+    const int id = (*it)->data(0, kLayerRole).toInt();
+    if (id >= 0) (*it)->setCheckState(0, visible(id) ? Qt::Checked : Qt::Unchecked);
+  }
+}
+
+QTreeWidgetItem* LayersDock::itemForLayer(int layerId) const {
+  for (QTreeWidgetItemIterator it(tree_); *it != nullptr; ++it) {
+    if ((*it)->data(0, kLayerRole).toInt() == layerId) return *it;
+  }
+  return nullptr;
 }
 
 void LayersDock::clear() { tree_->clear(); }

@@ -1,7 +1,10 @@
 #pragma once
 // The "Layers" dock: one tree item per loaded file and, for a bag, one child per cloud.
 // Check boxes toggle visibility; every leaf carries the CloudView layer id it stands for.
+// A SLAM result's cloud is one more top-level item (addLayer).
 #include <QDockWidget>
+#include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "LoadedFile.hpp"
@@ -19,6 +22,11 @@ class LayersDock : public QDockWidget {
 
   // `layerIds[i]` is the view layer of file.clouds[i].
   void addFile(const LoadedFile& file, const std::vector<int>& layerIds);
+  // One top-level item for view layer `layerId` (e.g. a SLAM result's cloud.ply).
+  void addLayer(const QString& name, const QString& tip, int layerId, std::size_t points);
+  // Sets every item's check box to the view's visibility of its layer (no signals).
+  void syncVisibility(const std::function<bool(int layerId)>& visible);
+  QTreeWidgetItem* itemForLayer(int layerId) const;  // null when no item stands for it
   void clear();
   QTreeWidget* tree() const { return tree_; }
 

@@ -3,6 +3,8 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
@@ -21,6 +23,9 @@
 #include "RecentFiles.hpp"
 #include "window/slam/SlamWorkspace.hpp"
 #include "window/measure/MeasureFeature.hpp"
+#include "window/project/ProjectFeature.hpp"
+#include "window/project/WindowSettings.hpp"
+#include "window/slam/SlamResult.hpp"
 
 namespace traverse::gui {
 namespace {
@@ -30,7 +35,10 @@ QStringList localFiles(const QMimeData* mime) {
   if (mime == nullptr || !mime->hasUrls()) return paths;
   for (const QUrl& url : mime->urls()) {
     const QString path = url.toLocalFile();
-    if (url.isLocalFile() && (QFileInfo(path).isFile() || isSlamResult(path))) paths << path;
+    if (url.isLocalFile() && (QFileInfo(path).isFile() || isSlamResult(path) ||
+                              ProjectFeature::isProjectPath(path))) {
+      paths << path;
+    }
   }
   return paths;
 }
@@ -60,20 +68,24 @@ MainWindow::MainWindow(QWidget* parent)
     statusBar()->showMessage(tr("Opening %1 was cancelled").arg(QFileInfo(path).fileName()));
   });
   connect(layers_, &LayersDock::layerVisibilityChanged, this, &MainWindow::onLayerVisibility);
-  connect(slam_, &SlamWorkspace::resultShown, this, [this](const QString& folder) {
-    fileLabel_->setText(QFileInfo(folder).fileName());
-    recent_->add(folder);
-    updateColourActions();
+  connect(slam_, &SlamWorkspace::resultShown, this, &MainWindow::onSlamResultShown);
+  connect(slam_, &SlamWorkspace::sceneChanged, this, [this] {
+    layers_->syncVisibility([this](int id) { return view_->layerVisible(id); });
+    updateStatus();
   });
-  connect(slam_, &SlamWorkspace::sceneChanged, this, &MainWindow::updateStatus);
   updateStatus();
   updateColourActions();
-  installMeasuring(this);  // Edit, Measure menus; Measurements and Section docks
+  measure_ = installMeasuring(this);  // Edit, Measure menus; Measurements and Section docks
+  project_ = new ProjectFeature(this, measure_);
+  project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
+  restoreWindowSettings(*this);
 }
 
+MainWindow::~MainWindow() { measure_->stopJobs(); }
+
 void MainWindow::createFileMenu() {
-  QMenu* menu = menuBar()->addMenu(tr("&File"));
+  QMenu* menu = fileMenu_ = menuBar()->addMenu(tr("&File"));
   QAction* open = menu->addAction(tr("&Open..."), this, &MainWindow::showOpenDialog);
   open->setShortcut(QKeySequence::Open);
   menu->addAction(slam_->openResultAction());
@@ -98,6 +110,9 @@ void MainWindow::createViewMenu() {
   heightAction_ = addColourAction(menu, tr("Colour by &Height"), ColourMode::Height);
   intensityAction_ = addColourAction(menu, tr("Colour by &Intensity"), ColourMode::Intensity);
   ringAction_ = addColourAction(menu, tr("Colour by &Ring"), ColourMode::Ring);
+  heightAction_->setObjectName(QStringLiteral("colourHeight"));
+  intensityAction_->setObjectName(QStringLiteral("colourIntensity"));
+  ringAction_->setObjectName(QStringLiteral("colourRing"));
   heightAction_->setChecked(true);
   menu->addSeparator();
   QAction* reset = menu->addAction(tr("&Reset View"), view_, &CloudView::resetView);
@@ -139,6 +154,12 @@ QAction* MainWindow::colourAction(ColourMode mode) const {
 void MainWindow::openFiles(const QStringList& paths) {
   QStringList clouds;
   for (const QString& path : paths) {
+    if (ProjectFeature::isProjectPath(path)) {  // replaces what the window shows
+      if (project_->maybeSave()) project_->open(path);
+      return;
+    }
+  }
+  for (const QString& path : paths) {
     if (isSlamResult(path)) {
       slam_->openResult(path);
     } else {
@@ -179,6 +200,18 @@ void MainWindow::onLoaded(const LoadedFile& file) {
   updateColourActions();
 }
 
+void MainWindow::onSlamResultShown(const QString& folder) {
+  fileLabel_->setText(QFileInfo(folder).fileName());
+  recent_->add(folder);
+  const int layer = slam_->cloudLayer();
+  if (layers_->itemForLayer(layer) == nullptr && slam_->result() != nullptr) {
+    layers_->addLayer(tr("%1 (SLAM cloud.ply)").arg(slam_->result()->name),
+                      QDir(folder).filePath(QStringLiteral("cloud.ply")), layer,
+                      view_->layerPointCount(layer));
+  }
+  updateColourActions();
+}
+
 void MainWindow::onLayerVisibility(int layerId, bool visible) {
   view_->setLayerVisible(layerId, visible);
   updateStatus();
@@ -188,7 +221,9 @@ QString MainWindow::pointCountText() const { return countLabel_->text(); }
 QString MainWindow::fileText() const { return fileLabel_->text(); }
 
 void MainWindow::updateStatus() {
-  const auto count = static_cast<qulonglong>(view_->renderedPointCount());
+  // In show-selected-only mode the result's layer is hidden and the selection is an overlay.
+  const auto count =
+      static_cast<qulonglong>(view_->renderedPointCount() + slam_->alonePointCount());
   QString text = tr("%1 points").arg(QLocale().toString(count));
   if (const QString selected = slam_->selectionText(); !selected.isEmpty()) {
     text += QStringLiteral(" · ") + selected;
@@ -203,6 +238,15 @@ void MainWindow::updateColourActions() {
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   if (!localFiles(event->mimeData()).isEmpty()) event->acceptProposedAction();
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!project_->maybeSave()) {
+    event->ignore();
+    return;
+  }
+  saveWindowSettings(*this);
+  event->accept();
 }
 
 void MainWindow::dropEvent(QDropEvent* event) {

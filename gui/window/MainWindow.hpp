@@ -3,7 +3,10 @@
 // status bar with the point count and the last file, and the File / View / Tools / Help menus.
 // Files arrive through File > Open, drag-and-drop or openFiles(); CloudLoader reads them off
 // the UI thread. A SLAM result (a folder holding posetree.json, or that file) goes to the
-// SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks).
+// SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks), whose
+// cloud is listed in the Layers dock too; a project folder (or its project.json) to the
+// ProjectFeature (File > New/Open/Save Project). The window's geometry, docks and view
+// preferences are restored at start and saved on close (WindowSettings).
 // Threading: UI thread only.
 #include <QMainWindow>
 #include <QStringList>
@@ -17,6 +20,8 @@ namespace traverse::gui {
 class CloudLoader;
 class CloudView;
 class LayersDock;
+class MeasureFeature;
+class ProjectFeature;
 class RecentFiles;
 class SlamWorkspace;
 struct LoadedFile;
@@ -27,6 +32,7 @@ class MainWindow : public QMainWindow {
 
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;  // stops the background jobs that read the view's layers
 
   void openFiles(const QStringList& paths);  // queued; returns at once
 
@@ -35,6 +41,8 @@ class MainWindow : public QMainWindow {
   RecentFiles* recentFiles() const { return recent_; }
   CloudLoader* loader() const { return loader_; }
   SlamWorkspace* slam() const { return slam_; }
+  MeasureFeature* measure() const { return measure_; }
+  ProjectFeature* project() const { return project_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -42,6 +50,7 @@ class MainWindow : public QMainWindow {
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;  // asks to save; keeps the settings
 
  private:
   void createFileMenu();
@@ -53,6 +62,7 @@ class MainWindow : public QMainWindow {
   void showAbout();
   void onLoaded(const LoadedFile& file);
   void onLayerVisibility(int layerId, bool visible);
+  void onSlamResultShown(const QString& folder);
   void updateStatus();
   void updateColourActions();
 
@@ -61,6 +71,9 @@ class MainWindow : public QMainWindow {
   RecentFiles* recent_ = nullptr;
   CloudLoader* loader_;
   SlamWorkspace* slam_;
+  MeasureFeature* measure_ = nullptr;
+  ProjectFeature* project_ = nullptr;
+  QMenu* fileMenu_ = nullptr;
   QLabel* fileLabel_;
   QLabel* countLabel_;
   QActionGroup* colourGroup_ = nullptr;

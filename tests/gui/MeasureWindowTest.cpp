@@ -7,6 +7,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QFile>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSettings>
 #include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTableWidget>
@@ -27,6 +31,7 @@
 #include "window/measure/MeasurementStore.hpp"
 #include "window/measure/MeasurementsDock.hpp"
 #include "window/measure/SectionDock.hpp"
+#include "window/measure/SectionRunner.hpp"
 #include "window/measure/SectionView.hpp"
 
 namespace traverse::gui::test {
@@ -82,9 +87,11 @@ class MeasureWindowTest : public QObject {
   void distanceByTwoPicksMatchesTruth();
   void undoRedoAndRename();
   void heightDifferenceAndCsv();
+  void polylineByFourPicksMatchesTruth();
   void savedListLoadsBack();
   void horizontalSectionWidthMatchesTruth();
   void sectionExportsHoldWallsAndPoints();
+  void sectionCanBeCancelled();
   void verticalSectionAlongDrawnLine();
   void viewingOptionsChangeTheImage();
 
@@ -94,6 +101,7 @@ class MeasureWindowTest : public QObject {
   void clickSection(const Eigen::Vector2d& uv);
   void lookIntoTheRoom();
   void shot(const QString& name) { saveArtifact(window_->grab().toImage(), name); }
+  Status waitForSection();
 
   std::unique_ptr<MainWindow> window_;
   MeasureFeature* feature_ = nullptr;
@@ -243,6 +251,33 @@ void MeasureWindowTest::heightDifferenceAndCsv() {
   QVERIFY(std::abs(second[2].toDouble() - h.value) < 1e-6);
 }
 
+// A polyline zig-zagging across the room at x = 3 (near wall, far wall, near, far), closed by
+// Enter: its length is three times truth's width there.
+void MeasureWindowTest::polylineByFourPicksMatchesTruth() {
+  const auto& width = lab_.dimension("width");
+  auto* store = feature_->store();
+  const std::size_t before = store->list().size();
+  feature_->action(QStringLiteral("measurePolyline"))->trigger();
+  QCOMPARE(feature_->tool()->mode(), MeasureTool::Mode::Polyline);
+  for (const Eigen::Vector3d& at : {width.from, width.to, width.from, width.to}) click(at);
+  QCOMPARE(feature_->tool()->pending().size(), std::size_t{4});
+  QCOMPARE(store->list().size(), before);  // open until finished
+  shot(QStringLiteral("measure_polyline_pending"));
+  QTest::keyClick(window_->view()->renderWidget(), Qt::Key_Return);
+  QCOMPARE(store->list().size(), before + 1);
+  const auto& m = store->list().items().back();
+  QCOMPARE(m.kind, measure::MeasurementKind::Polyline);
+  QCOMPARE(m.points.size(), std::size_t{4});
+  double sum = 0.0;
+  for (std::size_t i = 1; i < m.points.size(); ++i) sum += (m.points[i] - m.points[i - 1]).norm();
+  QVERIFY(std::abs(m.value - sum) < 1e-9);
+  qInfo("polyline by four picks: %.4f m (truth %.4f m)", m.value, 3.0 * width.measured);
+  QVERIFY(std::abs(m.value - 3.0 * width.measured) < kCentimetre);
+  shot(QStringLiteral("measure_polyline_done"));
+  feature_->action(QStringLiteral("editUndo"))->trigger();  // the later tests count from here
+  QCOMPARE(store->list().size(), before);
+}
+
 void MeasureWindowTest::savedListLoadsBack() {
   auto* store = feature_->store();
   const auto before = store->list().items();
@@ -274,8 +309,18 @@ void MeasureWindowTest::savedListLoadsBack() {
   QCOMPARE(store->list().size(), before.size());
 }
 
+// The section is cut on a worker: waits for sectionFinished and returns its status.
+Status MeasureWindowTest::waitForSection() {
+  QSignalSpy finished(feature_, &MeasureFeature::sectionFinished);
+  if (!finished.wait(60000)) return Error::invalid("the section did not finish within 60 s");
+  return qvariant_cast<Status>(finished.front().front());
+}
+
 void MeasureWindowTest::horizontalSectionWidthMatchesTruth() {
-  const Status made = feature_->makeHorizontalSection(1.5, 0.1);
+  const Status started = feature_->makeHorizontalSection(1.5, 0.1);
+  QVERIFY2(started.ok(), started.ok() ? "" : started.error().message.c_str());
+  QVERIFY(feature_->sectionRunner()->busy());  // off the UI thread
+  const Status made = waitForSection();
   QVERIFY2(made.ok(), made.ok() ? "" : made.error().message.c_str());
   SectionDock* dock = feature_->sectionDock();
   QVERIFY(dock->isVisible());
@@ -345,14 +390,47 @@ void MeasureWindowTest::sectionExportsHoldWallsAndPoints() {
   QVERIFY(!bad.ok());
 }
 
+// Cancel on the progress dialog: the job stops, the dock keeps the section it had, no error.
+void MeasureWindowTest::sectionCanBeCancelled() {
+  SectionDock* dock = feature_->sectionDock();
+  const measure::Section* shown = dock->view()->section();
+  QVERIFY(shown != nullptr);
+  const QString summary = dock->summary();
+  QSignalSpy finished(feature_, &MeasureFeature::sectionFinished);
+  QVERIFY(feature_->makeHorizontalSection(1.0, 0.2).ok());
+  QVERIFY(!feature_->makeHorizontalSection(1.0, 0.2).ok());  // one at a time
+  auto* progress = window_->findChild<QProgressDialog*>(QStringLiteral("sectionProgress"));
+  QVERIFY(progress != nullptr);
+  auto* cancel = progress->findChild<QPushButton*>();
+  QVERIFY(cancel != nullptr);
+  cancel->click();  // what the user's click does
+  QVERIFY(finished.wait(60000));
+  const Status status = qvariant_cast<Status>(finished.front().front());
+  QVERIFY(!status.ok());
+  QCOMPARE(status.error().kind, ErrorKind::Cancelled);
+  QVERIFY(!feature_->sectionRunner()->busy());
+  QCOMPARE(dock->view()->section(), shown);
+  QCOMPARE(dock->summary(), summary);
+  QVERIFY(window_->findChild<QMessageBox*>() == nullptr);
+  QVERIFY(!progress->isVisible());
+  // The next section runs normally after a cancel.
+  QVERIFY(feature_->makeHorizontalSection(1.5, 0.1).ok());
+  const Status again = waitForSection();
+  QVERIFY2(again.ok(), again.ok() ? "" : again.error().message.c_str());
+  QVERIFY(dock->view()->section() != shown);
+}
+
 void MeasureWindowTest::verticalSectionAlongDrawnLine() {
   // The line across the room where truth measures the width, picked on both long walls.
   const auto& width = lab_.dimension("width");
   const auto& height = lab_.dimension("height");
   feature_->tool()->setMode(MeasureTool::Mode::SectionLine);
   click(width.from);
+  QSignalSpy finished(feature_, &MeasureFeature::sectionFinished);
   click(width.to);
   QCOMPARE(feature_->tool()->mode(), MeasureTool::Mode::None);
+  QVERIFY(finished.count() == 1 || finished.wait(60000));
+  QVERIFY(qvariant_cast<Status>(finished.front().front()).ok());
   SectionDock* dock = feature_->sectionDock();
   const measure::Section* section = dock->view()->section();
   QVERIFY(section != nullptr);
@@ -408,6 +486,9 @@ void MeasureWindowTest::viewingOptionsChangeTheImage() {
 
 int main(int argc, char** argv) {
   traverse::gui::useVtkSurfaceFormat();
+  // The test's own settings folder: the user's saved view must not change what is tested.
+  QTemporaryDir settings;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
   QApplication app(argc, argv);
   traverse::gui::test::MeasureWindowTest test;
   return QTest::qExec(&test, argc, argv);

@@ -13,6 +13,8 @@
 #include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
+#include <QLocale>
+#include <QSettings>
 #include <QListWidget>
 #include <QMenu>
 #include <QMenuBar>
@@ -30,7 +32,9 @@
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
 #include "window/CloudView.hpp"
+#include "window/LayersDock.hpp"
 #include "window/MainWindow.hpp"
+#include "window/project/ProjectFeature.hpp"
 #include "window/Window.hpp"
 #include "window/slam/ImagePairDock.hpp"
 #include "window/slam/PoseHighlight.hpp"
@@ -102,6 +106,7 @@ class SlamWindowTest : public QObject {
   void imagePairShowsBothFramesWithTheirScores();
   void cancelStopsTheRunAndWritesNothing();
   void badInputIsOneSentence();
+  void resultIsALayerAndReopensFromAProject();
 
  private:
   SlamDialog* openDialog();
@@ -321,6 +326,10 @@ void SlamWindowTest::dialogRunsSlamAndTheTreeShowsEveryKeyframe() {
   // Show selected only: the full cloud goes, the selection stays.
   window_->slam()->poseTree()->selectedOnlyBox()->setChecked(true);
   QVERIFY(!window_->view()->layerVisible(layer));
+  // The status bar counts the points shown: the selection's (was 0: the layer is hidden).
+  const QString shownCount = QLocale().toString(static_cast<qulonglong>(node.pointCount));
+  QVERIFY2(window_->pointCountText().startsWith(shownCount + QStringLiteral(" points")),
+           qPrintable(window_->pointCountText()));
   const QImage alone = grabView();
   const double drawn = nonBackgroundFraction(alone, CloudView::backgroundColour());
   QVERIFY(drawn > 0.005);
@@ -452,10 +461,103 @@ void SlamWindowTest::badInputIsOneSentence() {
   QCOMPARE(window_->slam()->cloudLayer(), -1);
 }
 
+// The result's cloud is a layer of the Layers dock; the result comes back with a saved project;
+// the overlays survive the view going first.
+void SlamWindowTest::resultIsALayerAndReopensFromAProject() {
+  QVERIFY(!result_.isEmpty());
+  QSignalSpy shown(window_->slam(), &SlamWorkspace::resultShown);
+  window_->openFiles({result_});
+  QVERIFY(shown.wait(60000));
+  const int layer = window_->slam()->cloudLayer();
+  const std::size_t points = window_->view()->layerPointCount(layer);
+  QTreeWidgetItem* item = window_->layers()->itemForLayer(layer);
+  QVERIFY(item != nullptr);
+  QVERIFY2(item->text(0).contains(QLocale().toString(static_cast<qulonglong>(points)) +
+                                  QStringLiteral(" points")),
+           qPrintable(item->text(0)));
+  item->setCheckState(0, Qt::Unchecked);
+  QVERIFY(!window_->view()->layerVisible(layer));
+  QVERIFY(window_->pointCountText().startsWith(QStringLiteral("0 points")));
+  item->setCheckState(0, Qt::Checked);
+  QVERIFY(window_->view()->layerVisible(layer));
+  // Show selected only hides the layer: its check box follows.
+  clickNode(0);
+  window_->slam()->poseTree()->selectedOnlyBox()->setChecked(true);
+  QCOMPARE(item->checkState(0), Qt::Unchecked);
+  window_->slam()->poseTree()->selectedOnlyBox()->setChecked(false);
+  QCOMPARE(item->checkState(0), Qt::Checked);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("slam_result_in_layers"));
+
+  // Saved in a project and reopened in a fresh window: the same result, tree and layer.
+  QVERIFY(window_->isWindowModified());
+  const QString folder = scratch_.filePath(QStringLiteral("slam.project"));
+  const Status saved = window_->project()->saveTo(folder);
+  QVERIFY2(saved.ok(), saved.ok() ? "" : saved.error().message.c_str());
+  const QJsonObject project = readJson(folder + QStringLiteral("/project.json"));
+  const QJsonArray runs = project[QStringLiteral("runs")].toArray();
+  QCOMPARE(runs.size(), 1);
+  const QJsonObject run = runs[0].toObject();
+  QCOMPARE(run[QStringLiteral("resultFolder")].toString(), QDir(result_).absolutePath());
+  const QJsonObject report = readJson(result_ + QStringLiteral("/report.json"));
+  QCOMPARE(run[QStringLiteral("parameters")].toObject(),
+           report[QStringLiteral("parameters")].toObject());
+  QCOMPARE(run[QStringLiteral("report")].toObject()[QStringLiteral("cloudPoints")],
+           report[QStringLiteral("cloudPoints")]);
+  const int nodes = window_->slam()->poseTree()->tree()->topLevelItemCount();
+  window_ = std::make_unique<MainWindow>();
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  QSignalSpy opened(window_->project(), &ProjectFeature::opened);
+  window_->openFiles({folder});
+  QVERIFY(opened.wait(60000));
+  QVERIFY(window_->slam()->result() != nullptr);
+  QCOMPARE(window_->slam()->result()->folder, QDir(result_).absolutePath());
+  QCOMPARE(window_->slam()->poseTree()->tree()->topLevelItemCount(), nodes);
+  QCOMPARE(window_->view()->layerPointCount(window_->slam()->cloudLayer()), points);
+  QVERIFY(window_->layers()->itemForLayer(window_->slam()->cloudLayer()) != nullptr);
+  QVERIFY(!window_->isWindowModified());
+  saveArtifact(window_->grab().toImage(), QStringLiteral("slam_project_reopened"));
+
+  // The overlays on a view of their own: taken out when they go first, harmless when the
+  // view goes first (they hold it weakly).
+  const auto data = std::make_shared<SlamResultData>(*window_->slam()->result());
+  window_.reset();
+  auto* view = new CloudView;
+  view->resize(640, 480);
+  view->show();
+  QVERIFY(QTest::qWaitForWindowExposed(view));
+  view->addCloud(data->cloud);
+  view->setViewDirection(ViewDirection::Top);
+  const QImage plain = view->grabImage();
+  auto highlight = std::make_unique<PoseHighlight>(view);
+  auto trajectory = std::make_unique<TrajectoryActor>(view);
+  highlight->show(*data, {0, 1}, false);
+  trajectory->show(*data);
+  const QImage overlaid = view->grabImage();
+  QVERIFY(differingFraction(plain, overlaid) > 0.002);
+  highlight.reset();
+  trajectory.reset();
+  QVERIFY(differingFraction(plain, view->grabImage()) < 0.0005);
+  highlight = std::make_unique<PoseHighlight>(view);
+  trajectory = std::make_unique<TrajectoryActor>(view);
+  highlight->show(*data, {0}, true);
+  trajectory->show(*data);
+  view->grabImage();
+  delete view;
+  highlight->show(*data, {1}, false);  // no view: nothing to draw into, no crash
+  trajectory->show(*data);
+  trajectory->setSelected({0});
+  highlight.reset();
+  trajectory.reset();
+}
+
 }  // namespace traverse::gui::test
 
 int main(int argc, char** argv) {
   traverse::gui::useVtkSurfaceFormat();
+  // The test's own settings folder: the user's saved view and recent files stay theirs.
+  QTemporaryDir settings;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
   QApplication app(argc, argv);
   traverse::gui::test::SlamWindowTest test;
   return QTest::qExec(&test, argc, argv);

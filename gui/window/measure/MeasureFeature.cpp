@@ -4,6 +4,7 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QInputDialog>
 #include <QMenu>
 #include <QMenuBar>
@@ -16,6 +17,7 @@
 #include "MeasurementsDock.hpp"
 #include "SectionDialog.hpp"
 #include "SectionDock.hpp"
+#include "SectionRunner.hpp"
 #include "SectionView.hpp"
 #include "measure/Measurements.hpp"
 #include "measure/WallLines.hpp"
@@ -52,10 +54,29 @@ MeasureFeature::MeasureFeature(MainWindow* window)
       store_(new MeasurementStore(this)),
       tool_(new MeasureTool(window->view(), store_, this)) {
   setObjectName(QStringLiteral("MeasureFeature"));
+  qRegisterMetaType<traverse::Status>();
   createMenus();
   sectionDock_ = new SectionDock(window);
   window->addDockWidget(Qt::BottomDockWidgetArea, sectionDock_);
   sectionDock_->hide();  // until there is a section
+  runner_ = new SectionRunner(window);
+  runner_->setParent(this);
+  connect(runner_, &SectionRunner::finished, this, [this](const SectionOutcome& outcome) {
+    sectionDock_->setSection(outcome.section, outcome.walls);
+    sectionDock_->show();
+    sectionDock_->raise();
+    emit sectionFinished(Status());
+  });
+  connect(runner_, &SectionRunner::failed, this, [this](const QString& message) {
+    const Status status = Error::invalid(message.toStdString());
+    report(status, tr("Section"));
+    emit sectionFinished(status);
+  });
+  connect(runner_, &SectionRunner::cancelled, this, [this] {
+    window_->statusBar()->showMessage(tr("The section was cancelled"), 5000);
+    emit sectionFinished(Error::cancelled());
+  });
+  connect(sectionDock_, &SectionDock::exported, this, &MeasureFeature::exported);
   connect(sectionDock_->view(), &SectionView::wallDistanceMeasured, this,
           [this](const measure::WallDistance& d) {
             const measure::Section* s = sectionDock_->view()->section();
@@ -230,41 +251,39 @@ Result<std::shared_ptr<const PointCloud>> MeasureFeature::visibleCloud() const {
   return std::shared_ptr<const PointCloud>(std::move(merged));
 }
 
-Status MeasureFeature::showSection(Result<measure::Section> section) {
-  if (!section) return section.error();
-  if (section->size() == 0) {
-    return Error::invalid("the section holds no points: try another height or line");
-  }
-  auto walls = measure::extractWallLines(section->points);
-  if (!walls) return walls.error();
-  sectionDock_->setSection(std::make_shared<const measure::Section>(std::move(*section)),
-                           std::move(*walls));
-  sectionDock_->show();
-  sectionDock_->raise();
+Status MeasureFeature::startSection(
+    const QString& label,
+    std::function<Result<measure::Section>(const PointCloud&, const Progress&)> cut) {
+  if (runner_->busy()) return Error::invalid("a section is being cut already");
+  auto cloud = visibleCloud();
+  if (!cloud) return cloud.error();
+  // The cloud is a view layer (or a merge of them): stopJobs() waits before layers go.
+  runner_->start(label, [cloud = *cloud, cut = std::move(cut)](const Progress& progress) {
+    return cut(*cloud, progress);
+  });
   return {};
 }
 
 Status MeasureFeature::makeHorizontalSection(double z, double dz) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  auto cloud = visibleCloud();
-  Status status = cloud ? showSection(measure::horizontalSection(**cloud, {z, dz}))
-                        : Status(cloud.error());
-  QApplication::restoreOverrideCursor();
-  return status;
+  const measure::HorizontalSectionSettings settings{z, dz};
+  return startSection(tr("Cutting at z = %1 ± %2 m").arg(z, 0, 'f', 2).arg(dz, 0, 'f', 2),
+                      [settings](const PointCloud& cloud, const Progress& progress) {
+                        return measure::horizontalSection(cloud, settings, progress);
+                      });
 }
 
 Status MeasureFeature::makeVerticalSection(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                            double halfWidth) {
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  auto cloud = visibleCloud();
   measure::VerticalSectionSettings settings;
   settings.polyline = {from, to};
   settings.halfWidth = halfWidth;
-  Status status = cloud ? showSection(measure::verticalSection(**cloud, settings))
-                        : Status(cloud.error());
-  QApplication::restoreOverrideCursor();
-  return status;
+  return startSection(tr("Cutting along the line"),
+                      [settings](const PointCloud& cloud, const Progress& progress) {
+                        return measure::verticalSection(cloud, settings, progress);
+                      });
 }
+
+void MeasureFeature::stopJobs() { runner_->cancelAndWait(); }
 
 void MeasureFeature::showSectionDialog() {
   SectionDialog dialog(window_);
@@ -279,14 +298,22 @@ void MeasureFeature::showSectionDialog() {
 }
 
 void MeasureFeature::report(const Status& status, const QString& title) {
-  if (!status) QMessageBox::warning(window_, title, QString::fromStdString(status.error().message));
+  if (status) return;
+  auto* box = new QMessageBox(QMessageBox::Warning, title,
+                              QString::fromStdString(status.error().message), QMessageBox::Ok,
+                              window_);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();  // not modal to the event loop: long jobs and tests go on
 }
 
 void MeasureFeature::exportCsvDialog() {
   const QString path = QFileDialog::getSaveFileName(window_, tr("Export measurements"),
                                                     QStringLiteral("measurements.csv"),
                                                     tr("CSV (*.csv)"));
-  if (!path.isEmpty()) report(store_->exportCsv(path), tr("Export measurements"));
+  if (path.isEmpty()) return;
+  const Status status = store_->exportCsv(path);
+  report(status, tr("Export measurements"));
+  if (status) emit exported(path, QStringLiteral("measurements-csv"));
 }
 
 void MeasureFeature::saveDialog() {

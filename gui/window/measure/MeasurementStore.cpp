@@ -92,10 +92,14 @@ Status MeasurementStore::save(const QString& path) const { return list_.save(pat
 Status MeasurementStore::load(const QString& path) {
   auto loaded = measure::MeasurementList::load(path.toStdString());
   if (!loaded) return loaded.error();
-  list_ = std::move(*loaded);
+  replaceAll(std::move(*loaded));
+  return {};
+}
+
+void MeasurementStore::replaceAll(measure::MeasurementList list) {
+  list_ = std::move(list);
   undo_->clear();
   emit changed();
-  return {};
 }
 
 }  // namespace traverse::gui

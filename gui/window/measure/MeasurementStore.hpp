@@ -33,6 +33,7 @@ class MeasurementStore : public QObject {
   Status exportCsv(const QString& path) const;
   Status save(const QString& path) const;  // JSON (MeasurementList::toJson)
   Status load(const QString& path);        // replaces the list; clears the undo history
+  void replaceAll(measure::MeasurementList list);  // the same, from a project
 
   // Internal to the undo commands.
   measure::MeasurementList& mutableList() { return list_; }

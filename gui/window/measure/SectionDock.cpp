@@ -64,11 +64,17 @@ void SectionDock::setSection(std::shared_ptr<const measure::Section> section,
 
 QString SectionDock::summary() const { return summary_->text(); }
 
-Result<measure::DrawingSummary> SectionDock::exportTo(const QString& path) const {
+Result<measure::DrawingSummary> SectionDock::exportTo(const QString& path) {
   if (view_->section() == nullptr) return Error::invalid("there is no section to export");
   measure::DrawingOptions options;
   options.cell = 0.005;  // one point per 5 mm square keeps a dense slice a usable drawing
-  return measure::writeSection(path.toStdString(), *view_->section(), view_->walls(), options);
+  auto written =
+      measure::writeSection(path.toStdString(), *view_->section(), view_->walls(), options);
+  if (written) {
+    emit exported(
+        path, QStringLiteral("section-") + QFileInfo(path).suffix().toLower());
+  }
+  return written;
 }
 
 void SectionDock::showExportDialog() {

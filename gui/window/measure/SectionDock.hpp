@@ -30,8 +30,12 @@ class SectionDock : public QDockWidget {
   QString summary() const;  // the dock's description line
 
   // Writes the section to `path` (.svg, .dxf, .ply); SVG and DXF include the wall lines.
-  Result<measure::DrawingSummary> exportTo(const QString& path) const;
+  // Emits exported() on success.
+  Result<measure::DrawingSummary> exportTo(const QString& path);
   void showExportDialog();
+
+ signals:
+  void exported(const QString& path, const QString& kind);  // kind "section-dxf" etc.
 
  private:
   SectionView* view_;

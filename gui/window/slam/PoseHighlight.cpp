@@ -13,6 +13,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
+#include <vtkWeakPointer.h>
 
 #include <numeric>
 
@@ -22,6 +23,7 @@
 namespace traverse::gui {
 
 struct PoseHighlight::Vtk {
+  vtkWeakPointer<vtkRenderer> renderer;  // the view's; null once the view is gone
   vtkNew<vtkPolyData> poly;
   vtkNew<vtkPolyDataMapper> mapper;
   vtkNew<vtkLookupTable> lut;
@@ -29,6 +31,7 @@ struct PoseHighlight::Vtk {
 };
 
 PoseHighlight::PoseHighlight(CloudView* view) : view_(view), vtk_(std::make_unique<Vtk>()) {
+  vtk_->renderer = view->renderer();
   vtkPolyData* poly_ = vtk_->poly;
   vtkPolyDataMapper* mapper_ = vtk_->mapper;
   vtkLookupTable* lut_ = vtk_->lut;
@@ -48,7 +51,9 @@ PoseHighlight::PoseHighlight(CloudView* view) : view_(view), vtk_(std::make_uniq
 }
 
 PoseHighlight::~PoseHighlight() {
-  if (view_ != nullptr) view_->renderer()->RemoveActor(vtk_->actor);  // else: window closed
+  // Not through view_: the view may be half destroyed (its renderer gone, the QPointer not yet
+  // cleared). The weak pointer is null once the renderer is deleted.
+  if (vtkRenderer* renderer = vtk_->renderer) renderer->RemoveActor(vtk_->actor);
 }
 
 void PoseHighlight::clear() {
@@ -58,6 +63,7 @@ void PoseHighlight::clear() {
 
 void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& nodes,
                          bool alone) {
+  if (view_ == nullptr || vtk_->renderer == nullptr) return;
   const PointCloud& cloud = result.cloud;
   std::size_t total = 0;
   for (int n : nodes) total += result.nodes[static_cast<std::size_t>(n)].pointCount;
@@ -104,7 +110,7 @@ void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& n
   actor_->GetProperty()->SetPointSize(alone ? 3.0f : 4.0f);
   actor_->SetPosition(shift.x(), shift.y(), shift.z());
   actor_->SetVisibility(true);
-  if (!view_->renderer()->HasViewProp(actor_)) view_->renderer()->AddActor(actor_);
+  if (!vtk_->renderer->HasViewProp(actor_)) vtk_->renderer->AddActor(actor_);
   points_ = total;
 }
 

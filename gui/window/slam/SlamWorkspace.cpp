@@ -63,9 +63,11 @@ void SlamWorkspace::chooseResultFolder() {
 bool SlamWorkspace::openResult(const QString& path) { return loader_->open(path); }
 
 void SlamWorkspace::show(std::shared_ptr<const SlamResultData> result) {
+  if (view_ == nullptr) return;
   if (layer_ >= 0) view_->setLayerVisible(layer_, false);  // the previous result
   result_ = std::move(result);
   selection_.clear();
+  alone_ = false;
   highlight_->clear();
   layer_ = view_->addCloud(result_->cloud);
   trajectory_->show(*result_);
@@ -83,6 +85,23 @@ void SlamWorkspace::show(std::shared_ptr<const SlamResultData> result) {
   emit sceneChanged();
 }
 
+void SlamWorkspace::clear() {
+  result_.reset();
+  selection_.clear();
+  layer_ = -1;
+  alone_ = false;
+  highlight_->clear();
+  trajectory_->clear();
+  poseTree_->hide();
+  imagePair_->hide();
+  imagePair_->showPose(nullptr, 0.0);
+  emit sceneChanged();
+}
+
+std::size_t SlamWorkspace::alonePointCount() const {
+  return alone_ ? highlight_->pointCount() : 0;
+}
+
 void SlamWorkspace::onSelection(const std::vector<int>& nodes, int current) {
   if (result_ == nullptr) return;
   selection_ = nodes;
@@ -93,8 +112,9 @@ void SlamWorkspace::onSelection(const std::vector<int>& nodes, int current) {
 }
 
 void SlamWorkspace::updateScene() {
-  if (result_ == nullptr) return;
+  if (result_ == nullptr || view_ == nullptr) return;
   const bool alone = poseTree_->selectedOnlyBox()->isChecked() && !selection_.empty();
+  alone_ = alone;
   highlight_->show(*result_, selection_, alone);
   trajectory_->setSelected(selection_);
   view_->setLayerVisible(layer_, !alone);  // renders

@@ -4,8 +4,11 @@
 // result shown in the CloudView: the cloud as a layer, the selected poses' points highlighted
 // (or shown alone), the trajectory as a line with a marker per keyframe. A finished run opens
 // its result; File > Open of a result folder or its posetree.json does too.
-// Opening a result hides the layer of the previous one. Threading: UI thread only.
+// Opening a result hides the layer of the previous one. The overlays (highlight, trajectory)
+// hold the view weakly: whichever of view and workspace goes first, nothing dangles.
+// Threading: UI thread only.
 #include <QObject>
+#include <QPointer>
 #include <memory>
 #include <vector>
 
@@ -35,6 +38,9 @@ class SlamWorkspace : public QObject {
   QAction* openResultAction() const { return openAction_; }   // File > Open SLAM Result…
 
   bool openResult(const QString& path);  // folder or posetree.json; false while one loads
+  // Forgets the shown result: docks hidden, overlays cleared. The caller removes the view's
+  // layers (the result's cloud is one of them).
+  void clear();
   SlamDialog* dialog();
   void showDialog();
 
@@ -46,6 +52,9 @@ class SlamWorkspace : public QObject {
   const PoseHighlight& highlight() const { return *highlight_; }
   const TrajectoryActor& trajectory() const { return *trajectory_; }
   QString selectionText() const;  // for the status bar, e.g. "2 poses, 51,230 points selected"
+  // Points drawn besides the view's visible layers: the selection's when shown alone (the
+  // result's layer is hidden then), else 0.
+  std::size_t alonePointCount() const;
 
  signals:
   void resultShown(const QString& folder);
@@ -58,7 +67,7 @@ class SlamWorkspace : public QObject {
   void chooseResultFolder();
 
   QMainWindow* window_;
-  CloudView* view_;
+  QPointer<CloudView> view_;
   PoseTreeDock* poseTree_;
   ImagePairDock* imagePair_;
   SlamResultLoader* loader_;
@@ -70,6 +79,7 @@ class SlamWorkspace : public QObject {
   std::shared_ptr<const SlamResultData> result_;
   std::vector<int> selection_;
   int layer_ = -1;
+  bool alone_ = false;
 };
 
 }  // namespace traverse::gui

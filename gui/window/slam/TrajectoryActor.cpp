@@ -12,6 +12,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkNew.h>
+#include <vtkWeakPointer.h>
 
 #include <algorithm>
 
@@ -42,6 +43,7 @@ struct TrajectoryActor::Vtk {
   vtkSmartPointer<vtkActor> lineActor = makeActor(line);
   vtkSmartPointer<vtkActor> markerActor = makeActor(markers);
   vtkNew<vtkRenderer> overlay;  // layer 1 of the view's window, sharing its camera
+  vtkWeakPointer<vtkRenderWindow> window;  // the view's; null once the view is gone
 };
 
 TrajectoryActor::TrajectoryActor(CloudView* view) : view_(view), vtk_(std::make_unique<Vtk>()) {
@@ -56,6 +58,7 @@ TrajectoryActor::TrajectoryActor(CloudView* view) : view_(view), vtk_(std::make_
   if (vtkRenderWindow* window = main->GetRenderWindow(); window != nullptr) {
     window->SetNumberOfLayers(std::max(2, window->GetNumberOfLayers()));
     window->AddRenderer(vtk_->overlay);
+    vtk_->window = window;
   }
   vtk_->lineActor->GetProperty()->SetColor(kLine[0] / 255.0, kLine[1] / 255.0, kLine[2] / 255.0);
   vtk_->lineActor->GetProperty()->SetLineWidth(3.0f);
@@ -67,13 +70,15 @@ TrajectoryActor::TrajectoryActor(CloudView* view) : view_(view), vtk_(std::make_
 }
 
 TrajectoryActor::~TrajectoryActor() {
-  if (view_ == nullptr) return;  // the window closed: its renderers are gone already
-  if (vtkRenderWindow* window = vtk_->overlay->GetRenderWindow(); window != nullptr) {
+  // Not through view_ (it may be half destroyed): the render window, held weakly, is null
+  // once the view deleted it.
+  if (vtkRenderWindow* window = vtk_->window; window != nullptr) {
     window->RemoveRenderer(vtk_->overlay);
   }
 }
 
 void TrajectoryActor::show(const SlamResultData& result) {
+  if (view_ == nullptr) return;
   const Eigen::Vector3d origin = view_->sceneOrigin();
   std::vector<Eigen::Vector3d> path;
   for (const StampedPose& pose : result.trajectory.poses()) path.push_back(pose.translation);
