@@ -3,6 +3,7 @@ traverse_engine_module(traverse_sensors
   SOURCES
     VelodyneCalibration.cpp
     Vlp16Decoder.cpp
+    Vlp16Encoder.cpp
     VelodynePosition.cpp
     PcapReader.cpp
     VelodynePcap.cpp

@@ -29,7 +29,9 @@ traverse_engine_module(traverse_sim
     Scene.cpp
     SceneMesh.cpp
     RayCaster.cpp
+    People.cpp
     Vlp16Model.cpp
+    VelodynePackets.cpp
     WalkingMotion.cpp
     ImuModel.cpp
     LossEvents.cpp
@@ -42,5 +44,5 @@ traverse_engine_module(traverse_sim
     Simulator.cpp
     ${traverse_embedded_scenes}
   DEPS traverse_core traverse_messages
-  PRIVATE_DEPS traverse_bag traverse_cloudio embree nlohmann_json::nlohmann_json
+  PRIVATE_DEPS traverse_bag traverse_cloudio traverse_sensors embree nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)

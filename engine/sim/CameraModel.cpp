@@ -163,6 +163,7 @@ CameraFrame CameraModel::render(const CameraMount& mount, std::size_t cameraInde
                         .normalized();
       r.minRange = 0.05f;
       r.maxRange = 100.0f;
+      r.time = out.stamp;  // people where they are at mid-exposure
     }
   }
   std::vector<Hit> hits(n);
@@ -172,7 +173,7 @@ CameraFrame CameraModel::render(const CameraMount& mount, std::size_t cameraInde
   for (std::size_t i = 0; i < n; ++i) {
     Eigen::Vector3f bgr(0.95f, 0.92f, 0.85f);  // daylight through an opening
     if (hits[i].hit()) {
-      const auto surface = caster_.mesh().surfaceOfTriangle(hits[i].triangle);
+      const auto surface = caster_.surfaceOf(hits[i]);
       const Eigen::Vector3f p = rays[i].origin + rays[i].direction * hits[i].distance;
       const float shade = 0.35f + 0.65f * std::abs(hits[i].normal.dot(rays[i].direction));
       const float fade = 1.0f / (1.0f + 0.02f * hits[i].distance);

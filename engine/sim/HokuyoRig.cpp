@@ -147,7 +147,7 @@ msg::LaserScan HokuyoModel::scan(std::size_t index) const {
     const Hit h = hits[b];
     float distance = h.distance;
     float cosine = std::abs(h.normal.dot(rays[b].direction));
-    if (h.hit() && isPaneSurface(caster_.mesh().surfaceOfTriangle(h.triangle)) &&
+    if (h.hit() && isPaneSurface(caster_.surfaceOf(h)) &&
         u01(rng) >= s.glassReturn) {
       const Hit beyond = castPastPanes(caster_, rays[b], h.distance);
       distance = beyond.distance;

@@ -176,6 +176,7 @@ float PanTiltModel::trueRange(const Station& station, std::size_t i) const {
   Ray r{station.worldFromScanner.translation().cast<float>(),
         (station.worldFromScanner.linear() * d).cast<float>(),
         static_cast<float>(settings_.maxRange), static_cast<float>(settings_.minRange)};
+  r.time = station.start + offset;
   const Hit h = caster_.cast(r);
   return h.hit() ? h.distance : std::numeric_limits<float>::infinity();
 }
@@ -197,6 +198,7 @@ StationScan PanTiltModel::scan(const Station& station) const {
     const Eigen::Vector3d d(std::cos(q) * std::cos(p), std::cos(q) * std::sin(p), std::sin(q));
     rays[i] = {station.worldFromScanner.translation().cast<float>(), (R * d).cast<float>(),
                static_cast<float>(s.maxRange), static_cast<float>(s.minRange)};
+    rays[i].time = station.start + offset;
   }
   const auto hits = caster_.cast(rays);
   StationScan out;
@@ -206,7 +208,7 @@ StationScan PanTiltModel::scan(const Station& station) const {
   for (std::size_t i = 0; i < n; ++i) {
     Hit h = hits[i];
     float distance = h.distance;
-    if (h.hit() && isPaneSurface(caster_.mesh().surfaceOfTriangle(h.triangle)) &&
+    if (h.hit() && isPaneSurface(caster_.surfaceOf(h)) &&
         u01(rng) >= s.glassReturn) {
       h = castPastPanes(caster_, rays[i], h.distance);
       distance = h.distance;

@@ -23,7 +23,7 @@ inline Hit castPastPanes(const RayCaster& caster, const Ray& ray, float distance
     Hit h = caster.cast(next);
     if (!h.hit()) break;
     distance += h.distance;
-    if (!isPaneSurface(caster.mesh().surfaceOfTriangle(h.triangle))) {
+    if (!isPaneSurface(caster.surfaceOf(h))) {
       h.distance = distance;
       return h;
     }

@@ -1,7 +1,8 @@
 #pragma once
 // One beam of a 2D scanner (RPLidar, Hokuyo): the ray at `angle` [rad] about the scanner's
 // z axis in its scan plane, cast from the platform pose at the beam's own time `t` [s].
-// Outside the trajectory the ray has no reach (maxRange = minRange), so it returns nothing.
+// The ray carries its time, so it meets the scene's people where they are then. Outside
+// the trajectory the ray has no reach (maxRange = minRange), so it returns nothing.
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
@@ -22,6 +23,7 @@ inline Ray planarBeamRay(const Trajectory& trajectory, double t,
   r.direction = (T.linear() * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0)).cast<float>();
   r.minRange = static_cast<float>(minRange);
   r.maxRange = pose ? static_cast<float>(maxRange) : r.minRange;
+  r.time = t;
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -103,6 +104,19 @@ void RayCaster::cast(const Ray* rays, Hit* hits, std::size_t count) const {
     for (std::size_t i = 0; i < n; ++i) toRtc(rays[begin + i], batch[i]);
     rtcIntersect1M(impl_->scene, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
     for (std::size_t i = 0; i < n; ++i) hits[begin + i] = fromRtc(batch[i]);
+  }
+  if (crowd_.empty()) return;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Ray& r = rays[i];
+    if (std::isnan(r.time)) continue;
+    Hit& h = hits[i];
+    const float far = h.hit() ? std::min(h.distance, r.maxRange) : r.maxRange;
+    const auto p = crowd_.intersect(r.origin, r.direction, r.minRange, far, r.time);
+    if (!p.hit() || (h.hit() && p.distance >= h.distance)) continue;
+    h.distance = p.distance;
+    h.person = p.person;
+    h.triangle = 0;
+    h.normal = p.normal;
   }
 }
 

@@ -142,7 +142,7 @@ msg::LaserScan RplidarModel::scan(std::size_t index, const std::string& frameId)
     }
     Hit h = hits[b];
     float distance = h.distance;
-    if (h.hit() && isPaneSurface(caster_.mesh().surfaceOfTriangle(h.triangle)) &&
+    if (h.hit() && isPaneSurface(caster_.surfaceOf(h)) &&
         u01(rng) >= s.glassReturn) {
       // Past the pane and its own back face (a pane is a thin box).
       const Hit beyond = castPastPanes(caster_, rays[b], h.distance);

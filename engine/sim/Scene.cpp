@@ -131,6 +131,33 @@ Block parseBlock(const json& j, const std::string& where) {
   return b;
 }
 
+Person parsePerson(const json& j, const std::string& where) {
+  Person p;
+  p.name = text(j, "name", where);
+  if (!j.contains("path") || !j["path"].is_array()) fail(where, "needs a 'path' of waypoints");
+  for (std::size_t i = 0; i < j["path"].size(); ++i) {
+    p.path.push_back(vec2(j["path"][i], where + ".path[" + std::to_string(i) + "]"));
+  }
+  double length = 0.0;
+  for (std::size_t i = 1; i < p.path.size(); ++i) length += (p.path[i] - p.path[i - 1]).norm();
+  if (p.path.size() < 2 || length < 0.1) fail(where + ".path", "needs two waypoints 0.1 m apart");
+  p.speed = number(j, "speed", where, p.speed);
+  p.width = number(j, "width", where, p.width);
+  p.depth = number(j, "depth", where, p.depth);
+  p.height = number(j, "height", where, p.height);
+  p.offset = number(j, "offset", where, p.offset);
+  const auto mode = text(j, "mode", "back-and-forth");
+  if (mode != "loop" && mode != "back-and-forth") {
+    fail(where + ".mode", "must be loop or back-and-forth, not '" + mode + "'");
+  }
+  p.loop = mode == "loop";
+  if (!(p.speed >= 0) || p.speed > 5) fail(where + ".speed", "must be in [0, 5] m/s");
+  if (!(p.width > 0) || !(p.depth > 0) || !(p.height > 0)) {
+    fail(where, "needs width, depth and height > 0");
+  }
+  return p;
+}
+
 TruthDimension parseTruth(const json& j, const std::string& where) {
   TruthDimension t;
   t.name = text(j, "name");
@@ -246,6 +273,7 @@ Scene parseSceneJson(const json& j) {
   s.walls = parseList<Wall>(j, "walls", parseWall);
   s.blocks = parseList<Block>(j, "blocks", parseBlock);
   s.truth = parseList<TruthDimension>(j, "truth", parseTruth);
+  s.people = parseList<Person>(j, "people", parsePerson);
   s.path = parseList<Eigen::Vector2d>(j, "path", vec2);
   if (s.walls.empty()) fail("walls", "must list at least one wall");
   if (s.path.size() < 2) fail("path", "needs at least two points");

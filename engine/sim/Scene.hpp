@@ -87,6 +87,24 @@ struct SceneChange {
   bool removes() const { return !opens.empty(); }
 };
 
+// A person walking through the scene while it is surveyed (seed 000's hall "with people").
+// The body is an upright elliptic cylinder on the floor, `depth` along the walking direction
+// and `width` across it, `height` tall. The person walks the waypoints at `speed` from
+// `offset` metres along them at the recording's first pose, then either loops (back to the
+// first waypoint and on) or turns back at either end. Moving people are seen by the
+// simulated sensors (RayCaster, rays with a time) but are not part of gt_cloud.ply or
+// truth.json: the reference is the empty building, as a FARO scan of it would be.
+struct Person {
+  std::string name;
+  std::vector<Eigen::Vector2d> path;  // waypoints in the floor plane [m], >= 2
+  double speed = 1.2;                 // [m/s]
+  double width = 0.5;                 // [m] shoulder width, across the walking direction
+  double depth = 0.3;                 // [m] along the walking direction
+  double height = 1.75;               // [m]
+  double offset = 0.0;                // [m] along the path at the recording's start
+  bool loop = false;                  // true: loop; false: back and forth
+};
+
 // A later epoch's walk (the robot also visits what was added).
 struct EpochPath {
   int epoch = 2;
@@ -103,6 +121,7 @@ struct Scene {
   double slabThickness = 0.3;     // [m]
   std::vector<Wall> walls;
   std::vector<Block> blocks;
+  std::vector<Person> people;         // walking while the scene is surveyed (may be empty)
   std::vector<Eigen::Vector2d> path;  // operator's walk, polyline in the floor plane [m]
   std::vector<std::size_t> stations;  // path vertices a stop-and-go rig scans at (empty: all)
   std::vector<TruthDimension> truth;

@@ -15,6 +15,7 @@
 #include "io/messages/PointCloudConversion.hpp"
 #include "io/messages/RosSerialization.hpp"
 #include "sim/SceneMesh.hpp"
+#include "sim/VelodynePackets.hpp"
 
 namespace traverse::sim {
 namespace {
@@ -78,7 +79,7 @@ std::vector<Sweep> sweepBatch(const Vlp16Model& lidar, std::size_t first, std::s
 
 struct BagOutput {
   std::size_t sweeps = 0, points = 0, rays = 0, imu = 0, images = 0, scans = 0, odometry = 0;
-  std::size_t skipped = 0, stations = 0;
+  std::size_t skipped = 0, stations = 0, packets = 0;
   double sweepSeconds = 0.0;
   std::vector<CameraFrame> frames;
 };
@@ -217,8 +218,10 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
   const auto& s = session.settings();
   const auto& losses = session.losses();
   BagOutput out;
-  const auto cloudConn =
-      session.hasVlp16() ? connect<msg::PointCloud2>(bag, "/velodyne_points") : 0u;
+  const bool points = session.hasVlp16() && s.velodynePoints;
+  const bool packets = session.hasVlp16() && s.velodynePackets;
+  const auto cloudConn = points ? connect<msg::PointCloud2>(bag, "/velodyne_points") : 0u;
+  const auto packetConn = packets ? connect<msg::VelodyneScan>(bag, "/velodyne_packets") : 0u;
   auto pending = sideStreams(session, bag, out);
   std::size_t next = 0;
   auto flushUntil = [&](double t) -> Status {
@@ -250,8 +253,16 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
       header.seq = static_cast<std::uint32_t>(sweep.index);
       header.stamp = rosTime(sweep.startTime);
       header.frameId = kLidarFrame;
-      const auto message = ros::toPointCloud2(sweep.cloud, header);
-      TRAVERSE_TRY(bag.write(cloudConn, rosTime(published), ros::encode(message)));
+      if (points) {
+        const auto message = ros::toPointCloud2(sweep.cloud, header);
+        TRAVERSE_TRY(bag.write(cloudConn, rosTime(published), ros::encode(message)));
+      }
+      if (packets) {
+        auto scan = sweepPackets(sweep, s.lidar, kLidarFrame);
+        if (!scan) return scan.error();
+        TRAVERSE_TRY(bag.write(packetConn, rosTime(published), ros::encode(*scan)));
+        out.packets += scan->packets.size();
+      }
       out.points += sweep.cloud.size();
       out.rays += sweep.rays;
       ++out.sweeps;
@@ -356,6 +367,9 @@ Status SimulationSettings::validate() const {
   TRAVERSE_TRY(hokuyo.validate());
   TRAVERSE_TRY(pantilt.validate());
   if (epoch < 1) return Error::invalid("the epoch must be 1 or more");
+  if (!velodynePoints && !velodynePackets) {
+    return Error::invalid("the VLP-16 needs points, packets or both written");
+  }
   return reference.validate();
 }
 
@@ -401,6 +415,10 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& base,
   auto caster = RayCaster::create(buildSceneMesh(session->scene_));
   if (!caster) return caster.error();
   session->caster_ = std::move(caster.value());
+  if (settings.people) {
+    session->caster_->setPeople(Crowd{session->scene_.people, session->scene_.floorZ,
+                                      settings.startTime});
+  }
   const bool rover = *rig == "rover-2d";
   auto walk = platformMotion(session->scene_, *rig, settings, session->plan_);
   if (!walk) return walk.error();
@@ -494,6 +512,7 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   report.odometryMessages = bag->odometry;
   report.stations = bag->stations;
   report.skippedMessages = bag->skipped;
+  report.packets = bag->packets;
   report.losses = losses_;
   report.files.push_back(bagPath);
   if (!mounts_.empty()) {

@@ -13,8 +13,12 @@
 // record(DIR) writes:
 //   recording.bag       ROS bag v2.0. backpack-vlp16: /velodyne_points (sensor_msgs/
 //                       PointCloud2, frame "velodyne", x y z intensity ring time, stamp =
-//                       sweep start, record time = sweep end), /imu (sensor_msgs/Imu, frame
-//                       "velodyne"), /camera/{front,back}/image_raw/compressed (JPEG).
+//                       sweep start, record time = sweep end) and/or /velodyne_packets
+//                       (velodyne_msgs/VelodyneScan: a sweep's 75 VLP-16 data packets,
+//                       Vlp16Encoder.hpp, each stamped with its first firing; the scan's
+//                       stamp is its last packet's, as the ROS driver does), /imu
+//                       (sensor_msgs/Imu, frame "velodyne"), /camera/{front,back}/
+//                       image_raw/compressed (JPEG).
 //                       rover-2d: /scan_horizontal, /scan_vertical (sensor_msgs/LaserScan),
 //                       /odom (nav_msgs/Odometry), /imu (frame "base_link").
 //                       hokuyo-3: /scan_front, /scan_left, /scan_right (LaserScan), /odom,
@@ -67,6 +71,11 @@ struct SimulationSettings {
   double startTime = 1486465301.0;  // [s] ROS time of the first pose (seed 000's bag start)
   int threads = 2;
   bool writeReference = true;       // gt_cloud.ply (the slowest output of a long session)
+  bool people = true;               // the scene's moving people walk (false: an empty building)
+  // backpack-vlp16's lidar topics: /velodyne_points (PointCloud2) and/or /velodyne_packets
+  // (velodyne_msgs/VelodyneScan, one per sweep, the VLP-16's raw data packets).
+  bool velodynePoints = true;
+  bool velodynePackets = false;
   Vlp16Settings lidar;
   WalkSettings walk;
   ImuSettings imu;
@@ -97,6 +106,7 @@ struct SimulationReport {
   std::size_t odometryMessages = 0;
   std::size_t stations = 0;          // static-pantilt station scans
   std::size_t skippedMessages = 0;   // dropped by jumps
+  std::size_t packets = 0;           // VLP-16 data packets on /velodyne_packets
   std::vector<LossEvent> losses;
   double sweepSeconds = 0.0;  // [s] wall time spent simulating sweeps
   std::vector<std::string> files;

@@ -31,7 +31,7 @@ float throughGlass(const RayCaster& caster, const Ray& ray, const Hit& pane, dou
   next.origin = at;
   answer = caster.cast(next);
   if (!answer.hit()) return -1.0f;
-  surface = caster.mesh().surfaceOfTriangle(answer.triangle);
+  surface = caster.surfaceOf(answer);
   if (isPane(surface)) return -1.0f;  // a second pane: too weak to come back
   return pane.distance + answer.distance;
 }
@@ -135,6 +135,7 @@ Sweep Vlp16Model::sweep(std::size_t index) const {
     rays[k].direction = (T.linear().cast<float>() * localDirs[k]).normalized();
     rays[k].minRange = static_cast<float>(s.minRange);
     rays[k].maxRange = static_cast<float>(s.maxRange);
+    rays[k].time = out.startTime + dt;
     if (!pose) rays[k].maxRange = rays[k].minRange;  // outside the trajectory: no return
   }
   const auto hits = caster_.cast(rays);
@@ -158,10 +159,11 @@ Sweep Vlp16Model::sweep(std::size_t index) const {
       out.cloud.intensity.push_back(std::clamp(std::round(90.0f + speckle(rng)), 0.0f, 255.0f));
       out.cloud.ring.push_back(vlp16Ring(static_cast<int>(k % 16)));
       out.cloud.time.push_back(times[k]);
+      out.surfaces.push_back(SurfaceClass::Unknown);
       continue;
     }
     if (!hits[k].hit()) continue;
-    auto surface = caster_.mesh().surfaceOfTriangle(hits[k].triangle);
+    auto surface = caster_.surfaceOf(hits[k]);
     Hit answer = hits[k];
     float distance = hits[k].distance;
     if (isPane(surface)) {
@@ -179,6 +181,7 @@ Sweep Vlp16Model::sweep(std::size_t index) const {
     out.cloud.intensity.push_back(std::clamp(std::round(intensity), 0.0f, 255.0f));
     out.cloud.ring.push_back(vlp16Ring(static_cast<int>(k % 16)));
     out.cloud.time.push_back(times[k]);
+    out.surfaces.push_back(surface);
   }
   return out;
 }

@@ -55,6 +55,8 @@ struct Sweep {
   std::size_t index = 0;
   double startTime = 0.0;  // [s] firing time of its first laser (the PointCloud2 stamp)
   PointCloud cloud;        // sensor frame; fields intensity, ring, time (from startTime)
+  std::vector<SurfaceClass> surfaces;  // per point: what it returned from (Person for people,
+                                       // Unknown for a covered sensor); not in the bag
   std::size_t rays = 0;    // rays fired (points + no-returns)
 };
 

@@ -27,6 +27,7 @@ void printReport(const sim::SimulationReport& r, Context& ctx) {
     ctx.out << "  sweeps      " << r.sweeps << " (" << r.points << " points of " << r.rays
             << " rays)\n";
   }
+  if (r.packets > 0) ctx.out << "  packets     " << r.packets << " VLP-16 data packets\n";
   if (r.imuMessages > 0) ctx.out << "  imu         " << r.imuMessages << " IMU messages\n";
   if (r.stations > 0) {
     ctx.out << "  stations    " << r.stations << " pan-tilt scans (" << r.points << " points of "
@@ -49,9 +50,25 @@ void printReport(const sim::SimulationReport& r, Context& ctx) {
   for (const auto& f : r.files) ctx.out << "  wrote       " << f << '\n';
 }
 
+// --packets [only|also]: the switch's optional word arrives as a positional argument.
+std::vector<std::string> sceneArguments(const Args& args, bool& packetsOnly) {
+  std::vector<std::string> rest;
+  packetsOnly = false;
+  for (const auto& p : args.positional()) {
+    if (args.has("packets") && (p == "only" || p == "also")) {
+      packetsOnly = packetsOnly || p == "only";
+      continue;
+    }
+    rest.push_back(p);
+  }
+  return rest;
+}
+
 int runSimulate(const Args& args, Context& ctx) {
   if (args.has("list")) return listScenes(ctx);
-  if (args.positional().size() != 1) {
+  bool packetsOnly = false;
+  const auto scenes = sceneArguments(args, packetsOnly);
+  if (scenes.size() != 1) {
     return fail(ctx, "simulate", "give one SCENE (a built-in name or a .json file)", kExitUsage);
   }
   const auto out = args.value("out");
@@ -74,6 +91,9 @@ int runSimulate(const Args& args, Context& ctx) {
   settings.threads = static_cast<int>(threads);
   settings.writeReference = !args.has("no-reference");
   settings.cameras.enabled = !args.has("no-cameras");
+  settings.people = !args.has("no-people");
+  settings.velodynePackets = args.has("packets");
+  settings.velodynePoints = !packetsOnly;
   if (const auto loss = args.value("loss")) {
     auto kinds = sim::parseLossKinds(*loss);
     if (!kinds) return fail(ctx, "simulate", kinds.error().message, kExitUsage);
@@ -82,7 +102,7 @@ int runSimulate(const Args& args, Context& ctx) {
   if (auto st = settings.validate(); !st) {
     return fail(ctx, "simulate", st.error().message, kExitUsage);
   }
-  auto report = sim::simulate(args.positional().front(), *out, settings, ctx.progress);
+  auto report = sim::simulate(scenes.front(), *out, settings, ctx.progress);
   if (!report) return fail(ctx, "simulate", report.error());
   printReport(*report, ctx);
   return kExitOk;
@@ -97,7 +117,8 @@ std::vector<Command> simulateCommands() {
   c.help =
       "Usage: traverse simulate SCENE --out DIR [--rig R] [--duration S] [--seed N]\n"
       "                         [--loss occlusion|spin|jump[,...]] [--no-cameras]\n"
-      "                         [--epoch E] [--pantilt-step DEG]\n"
+      "                         [--epoch E] [--pantilt-step DEG] [--no-people]\n"
+      "                         [--packets [only]]\n"
       "       traverse simulate --list\n\n"
       "Walks an operator through SCENE (a built-in name, see --list, or a scene .json\n"
       "file) and writes into DIR:\n"
@@ -134,8 +155,13 @@ std::vector<Command> simulateCommands() {
       "  --loss K[,K...]    inject what makes SLAM lose track: occlusion (lidar covered 3 s),\n"
       "                     spin (a full turn at ~3.3 rad/s in 2 s), jump (the recording skips\n"
       "                     while the platform moves 1.5 m); times go to losses.json\n"
-      "  --no-cameras       do not render the webcams (backpack-vlp16)\n";
-  c.flags.switches = {"list", "no-reference", "no-cameras"};
+      "  --no-cameras       do not render the webcams (backpack-vlp16)\n"
+      "  --packets [only]   backpack-vlp16: also (only: instead of /velodyne_points) write the\n"
+      "                     raw VLP-16 data packets on /velodyne_packets, one\n"
+      "                     velodyne_msgs/VelodyneScan of 75 packets per sweep\n"
+      "  --no-people        survey the scene without its walking people (hall-glass has four;\n"
+      "                     they are never part of gt_cloud.ply or truth.json)\n";
+  c.flags.switches = {"list", "no-reference", "no-cameras", "no-people", "packets"};
   c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss", "epoch", "pantilt-step"};
   c.run = runSimulate;
   return {c};

@@ -1,6 +1,7 @@
 traverse_add_test(sensors_tests
   SOURCES
     Vlp16DecoderTest.cpp
+    Vlp16EncoderTest.cpp
     VelodyneCalibrationTest.cpp
     PcapReaderTest.cpp
     NebulaVlp16Test.cpp
