@@ -76,3 +76,18 @@ if(XVFB_RUN AND TARGET traverse)
   set_tests_properties(gui.startup PROPERTIES LABELS gui TIMEOUT 120
     ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 endif()
+
+# Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
+add_executable(gui_project_tests ProjectWindowTest.cpp ImageChecks.cpp)
+set_target_properties(gui_project_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(gui_project_tests PRIVATE traverse_window Qt5::Test)
+target_include_directories(gui_project_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gui_project_tests PRIVATE
+  TRAVERSE_SHARED_DATA_DEFAULT="${TRAVERSE_SHARED_DATA}"
+  TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")
+traverse_warnings(gui_project_tests)
+add_test(NAME gui.project COMMAND ${gui_display} $<TARGET_FILE:gui_project_tests>)
+set_tests_properties(gui.project PROPERTIES
+  LABELS gui
+  TIMEOUT 300
+  ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=xcb")

@@ -228,7 +228,6 @@ bool ProjectFeature::open(const QString& path) {
     }
   }
   if (!files.isEmpty()) window_->loader()->open(files);
-  window_->recentFiles()->add(folder_);
   updateTitle();
   if (files.isEmpty() && !slamPending) QTimer::singleShot(0, this, [this] { finishRestore(); });
   return true;
@@ -240,6 +239,7 @@ void ProjectFeature::finishRestore() {
   restoring_ = false;
   window_->setWindowModified(false);
   updateTitle();
+  window_->recentFiles()->add(folder_);  // after its files: the project heads the list
   QString text = tr("Opened the project %1").arg(name());
   if (!restoreNotes_.isEmpty()) text += QStringLiteral(": ") + restoreNotes_.join(QStringLiteral("; "));
   window_->statusBar()->showMessage(text);
