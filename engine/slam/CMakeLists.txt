@@ -12,6 +12,7 @@ traverse_engine_module(traverse_slam
     Levelling.cpp
     Evaluation.cpp
     SlamInput.cpp
+    PacketSweeps.cpp
     Tracking.cpp
     Slam.cpp
     SlamOutput.cpp
@@ -26,4 +27,5 @@ traverse_engine_module(traverse_slam
     pantilt/PanTilt.cpp
   DEPS traverse_core traverse_images
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
+               traverse_sensors
                Threads::Threads)

@@ -5,6 +5,7 @@
 
 #include "io/messages/PointCloudConversion.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "slam/PacketSweeps.hpp"
 #include "slam/internal/SlamInternal.hpp"
 
 namespace traverse::slam::internal {
@@ -17,19 +18,20 @@ std::string fileName(const std::string& path) {
 }
 
 Result<std::string> chooseTopic(const BagReader& bag, const SlamConfig& c) {
-  std::vector<std::string> clouds;
-  bool hasPackets = false;
+  std::vector<std::string> clouds, packets;
   for (const auto& t : bag.info().topics) {
     if (t.type == kCloudType) clouds.push_back(t.topic);
-    hasPackets |= t.type == "velodyne_msgs/VelodyneScan";
+    if (t.type == kVelodyneScanType) packets.push_back(t.topic);
   }
+  if (clouds.empty()) clouds = packets;  // raw VLP-16 packets, decoded into sweeps
   const auto name = fileName(c.bagPath);
   if (!c.topic.empty()) {
     for (const auto& t : bag.info().topics) {
       if (t.topic != c.topic) continue;
-      if (t.type != kCloudType) {
+      if (!isSweepType(t.type)) {
         return Error::unsupported(name + ": topic " + c.topic + " holds " + t.type +
-                                  ", the SLAM reads " + kCloudType + " sweeps");
+                                  ", the SLAM reads " + kCloudType + " or " +
+                                  kVelodyneScanType + " sweeps");
       }
       return c.topic;
     }
@@ -37,10 +39,8 @@ Result<std::string> chooseTopic(const BagReader& bag, const SlamConfig& c) {
   }
   if (clouds.size() == 1) return clouds.front();
   if (clouds.empty()) {
-    return Error::unsupported(name + " has no " + kCloudType + " topic" +
-                              (hasPackets ? " (raw VelodyneScan packets are not read by the "
-                                            "SLAM yet: convert them to sweeps first)"
-                                          : ""));
+    return Error::unsupported(name + " has no " + kCloudType + " or " + kVelodyneScanType +
+                              " topic");
   }
   std::string list;
   for (const auto& t : clouds) list += (list.empty() ? "" : ", ") + t;
@@ -180,10 +180,9 @@ Status forEachSweepCloud(const Input& input,
     if (next >= input.sweeps.size()) return {};
     if (input.sweeps[next].message != index) return {};
     if (progress.cancelled()) return Error::cancelled();
-    auto decoded = ros::decode<msg::PointCloud2>(m.data, m.size);
-    if (!decoded) return decoded.error();
-    auto cloud = ros::toPointCloud(*decoded);
-    if (!cloud) return cloud.error();
+    auto sweep = decodeSweepMessage(m);
+    if (!sweep) return sweep.error();
+    const PointCloud* cloud = &sweep->cloud;
     progress.report(static_cast<double>(next) / static_cast<double>(input.sweeps.size()));
     return fn(next++, *cloud);
   });
@@ -216,21 +215,16 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     const std::size_t index = message++;
     if (progress.cancelled()) return Error::cancelled();
     progress.report(0.02 + 0.98 * static_cast<double>(index) / total, "reading sweeps");
-    auto decoded = ros::decode<msg::PointCloud2>(m.data, m.size);
-    if (!decoded) {
+    auto sweep = decodeSweepMessage(m);  // PointCloud2 or raw VelodyneScan packets
+    if (!sweep) {
       progress.warn(name + ": sweep " + std::to_string(index) + " skipped: " +
-                    decoded.error().message);
+                    sweep.error().message);
       return {};
     }
-    const double stamp = decoded->header.stamp.toSec();
+    const double stamp = sweep->stamp;
     const int interval = intervalOf(in.intervals, stamp - in.recordingStart);
     if (interval < 0) return {};
-    auto cloud = ros::toPointCloud(*decoded);
-    if (!cloud) {
-      progress.warn(name + ": sweep " + std::to_string(index) + " skipped: " +
-                    cloud.error().message);
-      return {};
-    }
+    const PointCloud* cloud = &sweep->cloud;
     if (!cloud->has(kRing) || !cloud->has(kTime)) {
       return Error::unsupported(name + ": topic " + in.topic +
                                 " has no ring and time fields (backpack-vlp16 needs the "
