@@ -204,6 +204,24 @@ void MeasureFeature::createViewEntries(QMenu* view) {
     sizes->addAction(a);
     connect(a, &QAction::triggered, this, [this, px] { view_->setPointSize(float(px)); });
   }
+  QMenu* lod = view->addMenu(tr("&Level of Detail While Moving"));
+  auto* lods = new QActionGroup(lod);
+  for (int points : {0, 100000, 300000, 1000000, 3000000}) {
+    QAction* a = lod->addAction(points == 0 ? tr("Off (always all points)")
+                                            : tr("%1 k points").arg(points / 1000));
+    a->setObjectName(QStringLiteral("lod%1").arg(points));
+    a->setCheckable(true);
+    lods->addAction(a);
+    connect(a, &QAction::triggered, this, [this, points] {
+      view_->setLodThreshold(static_cast<std::size_t>(points));
+      window_->statusBar()->showMessage(tr("Applies to the clouds opened from now on"), 5000);
+    });
+  }
+  connect(lod, &QMenu::aboutToShow, this, [this, lods] {
+    for (QAction* a : lods->actions()) {
+      a->setChecked(a->objectName() == QStringLiteral("lod%1").arg(view_->lodThreshold()));
+    }
+  });
   QAction* edl = view->addAction(tr("&Eye-Dome Lighting"));
   edl->setObjectName(QStringLiteral("viewEdl"));
   edl->setCheckable(true);

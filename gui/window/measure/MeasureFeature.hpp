@@ -3,8 +3,8 @@
 //   installMeasuring(mainWindow);
 // adds Edit > Undo/Redo (the measurement history), a Measure menu (Distance, Polyline,
 // Height Difference, New Section..., Export CSV..., Save/Open Measurements...), View entries
-// (colour by pose/plane/label, point size, eye-dome lighting, hide the ceiling), the
-// Measurements dock (right) and the Section dock (bottom).
+// (colour by pose/plane/label, point size, level of detail, eye-dome lighting, hide the
+// ceiling), the Measurements dock (right) and the Section dock (bottom).
 //
 // Sections cut the visible layers merged into one cloud (world frame) on a worker thread
 // (SectionRunner: a progress dialog with Cancel); the result replaces the Section dock's when

@@ -17,7 +17,9 @@ class CloudView;
 class PoseHighlight {
  public:
   explicit PoseHighlight(CloudView* view);
-  ~PoseHighlight();  // takes the overlay out of the view
+  // Takes the overlay out of the view's renderer if that still exists (held weakly: the view
+  // may go first). show() does nothing once the view is gone.
+  ~PoseHighlight();
   PoseHighlight(const PoseHighlight&) = delete;
   PoseHighlight& operator=(const PoseHighlight&) = delete;
 

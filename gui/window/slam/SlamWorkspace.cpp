@@ -92,6 +92,7 @@ void SlamWorkspace::clear() {
   alone_ = false;
   highlight_->clear();
   trajectory_->clear();
+  poseTree_->clear();
   poseTree_->hide();
   imagePair_->hide();
   imagePair_->showPose(nullptr, 0.0);

@@ -17,7 +17,9 @@ class CloudView;
 class TrajectoryActor {
  public:
   explicit TrajectoryActor(CloudView* view);
-  ~TrajectoryActor();  // takes the overlay out of the view
+  // Takes the overlay out of the view's render window if that still exists (held weakly: the
+  // view may go first). show() does nothing once the view is gone.
+  ~TrajectoryActor();
   TrajectoryActor(const TrajectoryActor&) = delete;
   TrajectoryActor& operator=(const TrajectoryActor&) = delete;
 

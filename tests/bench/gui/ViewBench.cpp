@@ -2,7 +2,9 @@
 // a full still frame, a frame while the camera moves (the level-of-detail subset), the time
 // to add the cloud and to pick a point. The cloud is a synthetic 60 x 20 x 3 m hall (floor,
 // ceiling, walls and scattered clutter) with intensity, seen from the iso view.
-//   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [MILLIONS...]
+//   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [--lod N] [--frames K] [MILLIONS...]
+// --lod sets the level-of-detail subset (the view's default otherwise; the window uses
+// 300 k), --frames the frames whose median is reported (5).
 #include <QApplication>
 #include <QTest>
 #include <algorithm>
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "core/PointCloud.hpp"
@@ -66,10 +69,22 @@ int main(int argc, char** argv) {
   gui::useVtkSurfaceFormat();
   QApplication app(argc, argv);
   std::vector<double> millions;
-  for (int i = 1; i < argc; ++i) millions.push_back(std::atof(argv[i]));
+  long lod = -1;
+  int frames = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--lod" && i + 1 < argc) {
+      lod = std::atol(argv[++i]);
+    } else if (arg == "--frames" && i + 1 < argc) {
+      frames = std::max(1, std::atoi(argv[++i]));
+    } else {
+      millions.push_back(std::atof(argv[i]));
+    }
+  }
   if (millions.empty()) millions = {1, 10, 30};
   gui::CloudView view;
   view.resize(1280, 800);
+  if (lod >= 0) view.setLodThreshold(static_cast<std::size_t>(lod));
   view.show();
   if (!QTest::qWaitForWindowExposed(&view)) {
     std::fprintf(stderr, "bench_gui_view: no window (is there an X display?)\n");
@@ -85,9 +100,9 @@ int main(int argc, char** argv) {
     const double add = seconds(t0);
     cloud = PointCloud();  // the view holds its own copy
     view.setInteracting(false);
-    const double still = medianFrame(view, 5);
+    const double still = medianFrame(view, frames);
     view.setInteracting(true);
-    const double moving = medianFrame(view, 5);
+    const double moving = medianFrame(view, frames);
     const std::size_t drawn = view.drawnPointCount();
     view.setInteracting(false);
     t0 = Clock::now();
