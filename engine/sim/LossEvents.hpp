@@ -10,6 +10,8 @@
 //              seconds while the platform keeps moving, so two consecutive sweeps are
 //              1-2 m apart (`magnitude` is that offset)
 // The ground truth (trajectory_gt.tum) includes the spin and is continuous over a jump.
+// Every rig takes all three except static-pantilt, which takes only occlusion: it is moved
+// into the station scanning at its placed time (a third into the scan, at most half of it).
 // Event times are ROS times [s] on the bag's clock; placement is deterministic per seed.
 #include <cstdint>
 #include <string>

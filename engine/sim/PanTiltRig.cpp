@@ -181,6 +181,13 @@ float PanTiltModel::trueRange(const Station& station, std::size_t i) const {
   return h.hit() ? h.distance : std::numeric_limits<float>::infinity();
 }
 
+bool PanTiltModel::isCovered(double t) const {
+  for (const auto& w : covered_) {
+    if (t >= w.first && t < w.second) return true;
+  }
+  return false;
+}
+
 StationScan PanTiltModel::scan(const Station& station) const {
   const auto& s = settings_;
   const std::size_t n = s.pointsPerStation();
@@ -189,10 +196,12 @@ StationScan PanTiltModel::scan(const Station& station) const {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::vector<Ray> rays(n);
   std::vector<Eigen::Vector3d> commanded(n);
+  std::vector<double> times(n);
   const Eigen::Matrix3d R = station.worldFromScanner.linear();
   for (std::size_t i = 0; i < n; ++i) {
     double pan = 0, tilt = 0, offset = 0;
     raster(i, pan, tilt, offset);
+    times[i] = station.start + offset;
     commanded[i] = {std::cos(tilt) * std::cos(pan), std::cos(tilt) * std::sin(pan), std::sin(tilt)};
     const double p = pan + s.jitterDeg * kDeg * n01(rng), q = tilt + s.jitterDeg * kDeg * n01(rng);
     const Eigen::Vector3d d(std::cos(q) * std::cos(p), std::cos(q) * std::sin(p), std::sin(q));
@@ -205,7 +214,15 @@ StationScan PanTiltModel::scan(const Station& station) const {
   out.rays = n;
   out.cloud.positions.reserve(n);
   out.cloud.intensity.reserve(n);
+  std::mt19937_64 coverRng(mixSeed(seed_ ^ 0xc07e5ull, station.index));
   for (std::size_t i = 0; i < n; ++i) {
+    if (!covered_.empty() && isCovered(times[i])) {  // a hand over the lens: 0.4-0.5 m
+      if (u01(coverRng) >= coverReturn_) continue;
+      const double range = 0.40 + 0.10 * u01(coverRng);
+      out.cloud.positions.push_back((commanded[i] * range).cast<float>());
+      out.cloud.intensity.push_back(240.0f);
+      continue;
+    }
     Hit h = hits[i];
     float distance = h.distance;
     if (h.hit() && isPaneSurface(caster_.surfaceOf(h)) &&

@@ -105,11 +105,21 @@ class PanTiltModel {
   void raster(std::size_t i, double& pan, double& tilt, double& offset) const;
   // The noise-free range of point `i` cast along the commanded angles (+inf: none).
   float trueRange(const Station& station, std::size_t i) const;
+  // Covers the scanner during [start, end) (ROS time [s], --loss occlusion): a point then
+  // returns from the cover at 0.40-0.50 m with probability `returnShare`, otherwise
+  // nothing. Call before scanning.
+  void setCovered(std::vector<std::pair<double, double>> windows, double returnShare) {
+    covered_ = std::move(windows);
+    coverReturn_ = returnShare;
+  }
 
  private:
+  bool isCovered(double t) const;
   const RayCaster& caster_;
   PanTiltSettings settings_;
   std::uint64_t seed_;
+  std::vector<std::pair<double, double>> covered_;
+  double coverReturn_ = 0.0;
 };
 
 // nav_msgs/Odometry (frame "odom", child "pantilt") dead-reckoned from the packets: one per

@@ -379,9 +379,12 @@ namespace {
 Result<Walk> platformMotion(const Scene& scene, const std::string& rig,
                             const SimulationSettings& s, StopAndGo& plan) {
   if (rig == "static-pantilt") {
-    if (!s.loss.kinds.empty()) {
-      return Error::invalid("--loss is not simulated for static-pantilt (it scans standing "
-                            "still)");
+    for (auto kind : s.loss.kinds) {
+      if (kind != LossKind::Occlusion) {
+        return Error::invalid(std::string("--loss ") + lossKindName(kind) +
+                              " is not simulated for static-pantilt (it scans standing still; "
+                              "occlusion is)");
+      }
     }
     auto planned = planStopAndGo(scene.path, scene.stations, scene.floorZ, s.pantilt, s.seed,
                                  s.startTime, s.duration);
@@ -397,6 +400,26 @@ Result<Walk> platformMotion(const Scene& scene, const std::string& rig,
                               : rig == "hokuyo-3" ? pioneerMotionSettings()
                                                   : s.walk;
   return walkPath(scene.path, scene.floorZ, motion, s.seed, s.startTime, s.duration);
+}
+
+// Stop-and-go: an occlusion only matters while a station scans, so each one is moved into
+// the station scanning at (or next after) its placed time, a third of the way into the scan
+// and for at most half of it.
+void occludeStations(std::vector<LossEvent>& events, const std::vector<Station>& stations) {
+  if (stations.empty()) return;
+  for (auto& e : events) {
+    if (e.kind != LossKind::Occlusion) continue;
+    const Station* at = &stations.back();
+    for (const auto& st : stations) {
+      if (st.end > e.time) {
+        at = &st;
+        break;
+      }
+    }
+    const double length = at->end - at->start;
+    e.time = at->start + length / 3;
+    e.duration = std::min(e.duration, length / 2);
+  }
 }
 
 }  // namespace
@@ -426,6 +449,7 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& base,
   auto losses = placeLosses(settings.loss, session->walk_.trajectory, settings.seed);
   if (!losses) return losses.error();
   session->losses_ = std::move(losses.value());
+  if (session->isPanTilt()) occludeStations(session->losses_, session->plan_.stations);
   session->walk_.trajectory = applySpins(session->walk_.trajectory, session->losses_);
   std::vector<std::pair<double, double>> covered;
   for (const auto& e : session->losses_) {
@@ -462,6 +486,7 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& base,
   if (session->isPanTilt()) {
     session->pantilt_ =
         std::make_unique<PanTiltModel>(*session->caster_, settings.pantilt, settings.seed);
+    session->pantilt_->setCovered(covered, settings.loss.occlusionReturn);
   }
   return session;
 }
