@@ -91,13 +91,17 @@ Result<Project> loadProject(const std::string& path) {
   }
   auto text = readText(file);
   if (!text) return text.error();
-  return projectFromJson(*text, folder, file);
+  auto project = projectFromJson(*text, folder, file);
+  if (project && project->name.empty()) project->name = fs::path(folder).filename().string();
+  return project;
 }
 
 Status saveProject(const std::string& folder, const Project& project) {
   std::error_code ec;
   fs::create_directories(folder, ec);
-  if (ec) return Error::io(folder + ": the project folder cannot be created (" + ec.message() + ")");
+  if (ec) {
+    return Error::io(folder + ": the project folder cannot be created (" + ec.message() + ")");
+  }
   return writeFileAtomically(projectFile(folder), toJson(project, folder));
 }
 

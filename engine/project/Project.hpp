@@ -66,7 +66,7 @@ struct ViewState {
 };
 
 struct Project {
-  std::string name;  // shown in the window title; defaults to the folder's name
+  std::string name;  // shown in the window title; loadProject gives the folder's name if empty
   std::vector<Recording> recordings;
   std::vector<ProcessingRun> runs;
   measure::MeasurementList measurements;

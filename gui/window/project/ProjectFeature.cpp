@@ -241,7 +241,9 @@ void ProjectFeature::finishRestore() {
   updateTitle();
   window_->recentFiles()->add(folder_);  // after its files: the project heads the list
   QString text = tr("Opened the project %1").arg(name());
-  if (!restoreNotes_.isEmpty()) text += QStringLiteral(": ") + restoreNotes_.join(QStringLiteral("; "));
+  if (!restoreNotes_.isEmpty()) {
+    text += QStringLiteral(": ") + restoreNotes_.join(QStringLiteral("; "));
+  }
   window_->statusBar()->showMessage(text);
   emit opened(folder_);
 }

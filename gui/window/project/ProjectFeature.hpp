@@ -84,7 +84,6 @@ class ProjectFeature : public QObject {
   project::ViewState pendingView_;
   QStringList restoreNotes_;
   bool restoring_ = false;
-  bool pendingSlam_ = false;
 };
 
 }  // namespace traverse::gui

@@ -2,7 +2,8 @@
 // The SLAM trajectory in the CloudView: every pose of trajectory.tum joined by a polyline, and
 // a marker (a round point) at each pose-tree keyframe; the selected keyframes' markers are
 // drawn in the highlight colour. Positions are map-frame metres; the overlay is placed
-// relative to the view's scene origin, in an overlay layer drawn over the cloud. Threading: UI thread only.
+// relative to the view's scene origin, in an overlay layer drawn over the cloud.
+// Threading: UI thread only.
 #include <QPointer>
 #include <cstddef>
 #include <memory>

@@ -206,6 +206,7 @@ TEST(Project, AnOlderMinimalFileReadsWithDefaults) {
   EXPECT_EQ(p->measurements.size(), 0u);
   EXPECT_EQ(p->view.colourMode, "height");
   EXPECT_FALSE(p->view.camera.has_value());
+  EXPECT_EQ(p->name, "min");  // no name: the folder's
 }
 
 TEST(Project, SlamRunFromAResultFolderSplitsParametersAndReport) {
