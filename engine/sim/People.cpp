@@ -5,28 +5,31 @@
 namespace traverse::sim {
 namespace {
 
-// The polyline walked: the waypoints, closed when looping.
-std::vector<Eigen::Vector2d> walkedLine(const Person& p) {
-  std::vector<Eigen::Vector2d> line = p.path;
-  if (p.loop && (line.back() - line.front()).norm() > 1e-9) line.push_back(line.front());
-  return line;
+// Waypoint i of the polyline walked: the path, closed back to its start when looping
+// (no copy: this runs for every ray and person).
+std::size_t walkedCount(const Person& p) {
+  const bool closes = p.loop && (p.path.back() - p.path.front()).norm() > 1e-9;
+  return p.path.size() + (closes ? 1 : 0);
+}
+const Eigen::Vector2d& walked(const Person& p, std::size_t i) {
+  return p.path[i % p.path.size()];
 }
 
-double lineLength(const std::vector<Eigen::Vector2d>& line) {
+double lineLength(const Person& p) {
   double length = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) length += (line[i] - line[i - 1]).norm();
+  for (std::size_t i = 1; i < walkedCount(p); ++i) length += (walked(p, i) - walked(p, i - 1)).norm();
   return length;
 }
 
-// Position and direction `s` metres along `line` (0 <= s <= its length).
-PersonPose along(const std::vector<Eigen::Vector2d>& line, double s) {
+// Position and direction `s` metres along the walked line (0 <= s <= its length).
+PersonPose along(const Person& p, double s) {
   PersonPose pose;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const Eigen::Vector2d d = line[i] - line[i - 1];
+  for (std::size_t i = 1; i < walkedCount(p); ++i) {
+    const Eigen::Vector2d d = walked(p, i) - walked(p, i - 1);
     const double length = d.norm();
     if (length < 1e-12) continue;
     pose.heading = d / length;
-    pose.position = line[i - 1] + pose.heading * std::min(s, length);
+    pose.position = walked(p, i - 1) + pose.heading * std::min(s, length);
     if (s <= length) return pose;
     s -= length;
   }
@@ -36,19 +39,18 @@ PersonPose along(const std::vector<Eigen::Vector2d>& line, double s) {
 }  // namespace
 
 double personPeriodLength(const Person& person) {
-  const double length = lineLength(walkedLine(person));
+  const double length = lineLength(person);
   return person.loop ? length : 2.0 * length;
 }
 
 PersonPose personPose(const Person& person, double t) {
-  const auto line = walkedLine(person);
-  const double length = lineLength(line);
+  const double length = lineLength(person);
   const double period = person.loop ? length : 2.0 * length;
-  if (!(period > 0)) return along(line, 0.0);
+  if (!(period > 0)) return along(person, 0.0);
   double s = std::fmod(person.offset + person.speed * t, period);
   if (s < 0) s += period;
-  if (person.loop || s <= length) return along(line, s);
-  PersonPose back = along(line, period - s);  // on the way back
+  if (person.loop || s <= length) return along(person, s);
+  PersonPose back = along(person, period - s);  // on the way back
   back.heading = -back.heading;
   return back;
 }
