@@ -1,4 +1,5 @@
 // Steps 1 and 2: sweep-to-local-map tracking with loss detection and recovery.
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <iomanip>
@@ -56,6 +57,10 @@ class Tracker {
                           bool withAcceleration) const;
   IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
                     std::string& reasonLeft) const;
+  std::vector<Eigen::Isometry3d> recoveryGuesses(const SweepPoints& probe,
+                                                 const Eigen::Isometry3d& seed,
+                                                 double dt) const;
+  double overlap(const SweepPoints& mid, const Eigen::Isometry3d& start, float gate) const;
   void noteDegenerate(const Sweep& sweep, const IcpResult& icp);
   // Along a degenerate match's weak axis the pose follows the walking speed of the last
   // trusted sweeps (kSpeedWindow seconds), not the last sweep's motion: one sweep's
@@ -93,6 +98,13 @@ class Tracker {
   std::size_t degenerateIndex_ = 0;
   double lastDegenerate_ = 0.0;
   static constexpr double kSpeedWindow = 2.0;  // [s]
+  // Re-registration search: how far a walker gets (plus a margin), on a grid of kSearchStep.
+  static constexpr double kWalkingSpeed = 1.6;      // [m/s]
+  static constexpr double kMaxSearchRadius = 6.0;   // [m]
+  static constexpr double kSearchStep = 0.5;        // [m]
+  static constexpr std::size_t kGridGuesses = 6;
+  static constexpr double kRecoveryGate = 0.25;     // [m]
+  static constexpr double kTurnRateDeg = 90.0;      // [deg/s] a walker's turn, at most
   std::deque<std::pair<double, Eigen::Vector3d>> trusted_;  // stamp, position
   Eigen::Isometry3d lastPose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d lastMotion_ = Eigen::Isometry3d::Identity();  // over one period
@@ -122,6 +134,76 @@ std::string Tracker::implausible(const Eigen::Isometry3d& pose, double dt,
   return {};
 }
 
+// Share of `mid` (points in the sweep-middle frame) within `gate` of the map when the
+// sweep starts at `start`.
+double Tracker::overlap(const SweepPoints& mid, const Eigen::Isometry3d& start,
+                        float gate) const {
+  if (mid.size() == 0) return 0.0;
+  const Eigen::Isometry3f T = (start * mid_).cast<float>();
+  std::size_t hits = 0;
+  for (const auto& p : mid.points) hits += map_.nearest(T * p, gate).found ? 1 : 0;
+  return static_cast<double>(hits) / static_cast<double>(mid.size());
+}
+
+// Initial guesses for re-registering a lost sweep. Extrapolating the last sweep's motion
+// over a gap multiplies its noise (the gait's bounce and sway become metres and tens of
+// degrees over a second), so the guesses are built from what a walker keeps: the floor (the
+// last height), the heading (the gyro's rotation, or the last heading with a fan of turns
+// without an IMU), and the walking speed of the last trusted seconds; plus every position
+// within reach on a horizontal grid, ranked by how many points land on the map. The step's
+// own seed comes first (step 2's is step 1's motion).
+std::vector<Eigen::Isometry3d> Tracker::recoveryGuesses(const SweepPoints& probe,
+                                                        const Eigen::Isometry3d& seed,
+                                                        double dt) const {
+  std::vector<Eigen::Isometry3d> guesses = {lastPose_ * seed};
+  std::vector<Eigen::Matrix3d> rotations;
+  if (!in_.imuTopic.empty() && in_.imu.covers(lastStamp_, lastStamp_ + dt)) {
+    rotations.push_back(lastPose_.linear() *
+                        in_.imu.rotation(lastStamp_, lastStamp_ + dt).toRotationMatrix());
+  } else {
+    // The turns a walker can make in dt (a corridor is symmetric: a turned-round pose can
+    // match as well as the true one, so no wider fan than needed).
+    const double maxTurn = kTurnRateDeg * dt + 15.0;
+    for (double yawDeg : {0.0, 15.0, -15.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0, 135.0,
+                          -135.0, 180.0}) {
+      if (std::abs(yawDeg) > maxTurn) continue;
+      const Eigen::AngleAxisd yaw(yawDeg * M_PI / 180, Eigen::Vector3d::UnitZ());
+      rotations.push_back(lastPose_.linear() * yaw.toRotationMatrix());
+    }
+  }
+  Eigen::Vector3d velocity = lastVelocity_;
+  if (trusted_.size() >= 2 && trusted_.back().first - trusted_.front().first > 0.5) {
+    velocity = (trusted_.back().second - trusted_.front().second) /
+               (trusted_.back().first - trusted_.front().first);
+  }
+  velocity.z() = 0.0;
+  auto at = [&](const Eigen::Vector3d& offset, const Eigen::Matrix3d& R) {
+    Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+    g.linear() = R;
+    g.translation() = lastPose_.translation() + offset;
+    return g;
+  };
+  for (const auto& R : rotations) {
+    for (double share : {1.0, 0.0, 0.5, 1.5}) guesses.push_back(at(share * dt * velocity, R));
+  }
+  const double reach = std::min(kWalkingSpeed * dt + 0.5, kMaxSearchRadius);
+  std::vector<std::pair<double, Eigen::Isometry3d>> ranked;
+  for (double dx = -reach; dx <= reach + 1e-9; dx += kSearchStep) {
+    for (double dy = -reach; dy <= reach + 1e-9; dy += kSearchStep) {
+      if (dx * dx + dy * dy > reach * reach) continue;
+      for (const auto& R : rotations) {
+        const auto g = at(Eigen::Vector3d(dx, dy, 0.0), R);
+        ranked.push_back({overlap(probe, g, static_cast<float>(kSearchStep)), g});
+      }
+    }
+  }
+  const std::size_t keep = std::min(kGridGuesses, ranked.size());
+  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(keep),
+                    ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < keep; ++i) guesses.push_back(ranked[i].second);
+  return guesses;
+}
+
 IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed,
                            double dt, std::string& reasonLeft) const {
   // Passthrough: far points are the least accurate and the most likely to alias.
@@ -132,22 +214,16 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
     near.points.push_back(deskewed.points[i]);
   }
   const SweepPoints coarse = voxelDownsample(near, 2 * p_.mapVoxel);
-  const double s = dt / in_.period;
-  std::vector<Eigen::Isometry3d> motions = {seed, scaleMotion(lastMotion_, s),
-                                            Eigen::Isometry3d::Identity(),
-                                            scaleMotion(lastMotion_, 0.5 * s),
-                                            scaleMotion(lastMotion_, 1.5 * s)};
   IcpSettings wide = p_.icp;
   wide.maxCorrespondence = c_.recoveryMaxCorrespondence;
   wide.maxIterations = 15;
   std::vector<std::pair<double, Eigen::Isometry3d>> ranked;
-  for (const auto& m : motions) {
-    for (double yawDeg : {0.0, 20.0, -20.0, 45.0, -45.0}) {
-      Eigen::Isometry3d yaw = Eigen::Isometry3d::Identity();
-      yaw.linear() = Eigen::AngleAxisd(yawDeg * M_PI / 180, Eigen::Vector3d::UnitZ()).matrix();
-      const auto r = registerFromStart(coarse, lastPose_ * m * yaw, wide);
-      ranked.push_back({r.fitness - r.rmse, r.pose});
-    }
+  for (const auto& guess : recoveryGuesses(coarse, seed, dt)) {
+    // Ranked by the share of points that land within a tight gate: the wide search's own
+    // fitness counts every pair within metres and cannot tell aliases apart.
+    const auto r = registerFromStart(coarse, guess, wide);
+    const double score = overlap(coarse, r.pose, static_cast<float>(kRecoveryGate));
+    ranked.push_back({score, r.pose});
   }
   std::sort(ranked.begin(), ranked.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });

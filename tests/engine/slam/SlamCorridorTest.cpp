@@ -167,8 +167,8 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
 }
 
 // The simulator's injected losses (sensor covered 3 s, a fast extra turn, a 1.2 s jump):
-// each is reported near its time; the spin and the jump are recovered. Recovering after the
-// covered sensor is not reached yet (the re-registration after 3 s lands 0.5 m high).
+// with loss detection each is reported near its time and recovered, and the whole walk stays
+// within the 5 cm bound; without it, the covered sensor leaves the run lost.
 TEST(SlamCorridor, InjectedLossesAreReported) {
   const std::string dir = test::scratchDir() + "/slam-corridor-losses";
   fs::remove_all(dir);
@@ -197,10 +197,21 @@ TEST(SlamCorridor, InjectedLossesAreReported) {
     std::cout << "  " << kind << " at " << from << " s: reported at " << found->time
               << " s: " << found->reason
               << (found->recovered ? " — recovered" : " — NOT recovered") << '\n';
-    if (kind != "occlusion") {
-      EXPECT_TRUE(found->recovered) << kind;
-    }
+    EXPECT_TRUE(found->recovered) << kind;
   }
+  EXPECT_FALSE(r->report.lostTrack);
+  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
+  ASSERT_TRUE(truth.ok());
+  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
+  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  std::cout << "  with detection: ATE RMSE " << ate->rmse << " m (max " << ate->max << ")\n";
+  EXPECT_LE(ate->rmse, 0.05);
+
+  c.lossDetection = false;
+  c.intervals = {{5.0, 20.0}};  // around the covered sensor
+  auto off = runSlam(c, dir + "/off");
+  ASSERT_TRUE(off.ok()) << off.error().message;
+  EXPECT_TRUE(off->report.lostTrack);
   fs::remove_all(dir);
 }
 
