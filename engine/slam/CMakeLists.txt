@@ -13,6 +13,7 @@ traverse_engine_module(traverse_slam
     Evaluation.cpp
     SlamInput.cpp
     PacketSweeps.cpp
+    RecoveryFilter.cpp
     Tracking.cpp
     Slam.cpp
     SlamOutput.cpp

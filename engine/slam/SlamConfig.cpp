@@ -51,6 +51,9 @@ void visitFields(C& c, F&& f) {
   f("minFitness", c.minFitness);
   f("recoveryMaxCorrespondence", c.recoveryMaxCorrespondence);
   f("recoveryMaxRange", c.recoveryMaxRange);
+  f("recoverySorNeighbours", c.recoverySorNeighbours);
+  f("recoverySorStdDev", c.recoverySorStdDev);
+  f("recoveryMlsRadius", c.recoveryMlsRadius);
   f("levelMap", c.levelMap);
   f("cloudVoxel", c.cloudVoxel);
   f("keyframeDistance", c.keyframeDistance);

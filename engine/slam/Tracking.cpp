@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "slam/RecoveryFilter.hpp"
 #include "slam/internal/SlamInternal.hpp"
 
 namespace traverse::slam::internal {
@@ -206,14 +207,14 @@ std::vector<Eigen::Isometry3d> Tracker::recoveryGuesses(const SweepPoints& probe
 
 IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed,
                            double dt, std::string& reasonLeft) const {
-  // Passthrough: far points are the least accurate and the most likely to alias.
-  SweepPoints near;
-  const float max2 = static_cast<float>(c_.recoveryMaxRange * c_.recoveryMaxRange);
-  for (std::size_t i = 0; i < deskewed.size(); ++i) {
-    if (deskewed.points[i].squaredNorm() > max2) continue;
-    near.points.push_back(deskewed.points[i]);
-  }
-  const SweepPoints coarse = voxelDownsample(near, 2 * p_.mapVoxel);
+  // Passthrough, SOR and MLS: the search must not lock onto far, stray or noisy points.
+  RecoveryFilterSettings f;
+  f.maxRange = c_.recoveryMaxRange;
+  f.sorNeighbours = c_.recoverySorNeighbours;
+  f.sorStdDev = c_.recoverySorStdDev;
+  f.mlsRadius = c_.recoveryMlsRadius;
+  const SweepPoints filtered = filterForRecovery(deskewed, f);
+  const SweepPoints coarse = voxelDownsample(filtered, 2 * p_.mapVoxel);
   IcpSettings wide = p_.icp;
   wide.maxCorrespondence = c_.recoveryMaxCorrespondence;
   wide.maxIterations = 15;
@@ -230,6 +231,7 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
   IcpResult best;
   best.fitness = -1;
   for (std::size_t i = 0; i < std::min<std::size_t>(3, ranked.size()); ++i) {
+    // The final fit uses every point: the filters served the search, not the accuracy.
     const auto r = registerFromStart(deskewed, ranked[i].second, p_.icp);
     if (r.fitness - r.rmse > best.fitness - best.rmse) best = r;
   }
