@@ -205,7 +205,7 @@ void MainWindow::onSlamResultShown(const QString& folder) {
   recent_->add(folder);
   const int layer = slam_->cloudLayer();
   if (layers_->itemForLayer(layer) == nullptr && slam_->result() != nullptr) {
-    layers_->addLayer(tr("%1 (SLAM cloud.ply)").arg(slam_->result()->name),
+    layers_->addLayer(tr("%1 — SLAM cloud").arg(slam_->result()->name),
                       QDir(folder).filePath(QStringLiteral("cloud.ply")), layer,
                       view_->layerPointCount(layer));
   }
