@@ -1,7 +1,9 @@
 // Reading the recording: topic choice, intervals, decoding and per-sweep features.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "io/messages/PointCloudConversion.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -86,6 +88,7 @@ SweepPoints refinePoints(const SweepFeatures& f, const SlamConfig& c) {
 
 constexpr const char* kImuType = "sensor_msgs/Imu";
 constexpr std::size_t kMinSweepPoints = 200;  // fewer (after the range cut): sensor covered
+constexpr std::size_t kBatch = 8;              // sweeps whose features are extracted together
 
 // The IMU topic to use: the configured one, or the bag's only sensor_msgs/Imu topic; empty
 // when the IMU is off or the bag has none (or several and none is named: a warning).
@@ -161,6 +164,23 @@ FeatureSettings featureSettings(const SlamConfig& c) {
   return s;
 }
 
+void parallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int workers) {
+  const std::size_t threads =
+      std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, workers)));
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t i = next++; i < n; i = next++) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
 Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& m, double s) {
   const Eigen::AngleAxisd aa(m.linear());
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -210,7 +230,45 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
   const double total = static_cast<double>(std::max<std::uint64_t>(1, in.reader->count(query)));
   const auto features = featureSettings(c);
   const auto name = fileName(c.bagPath);
+  // Decoding follows the bag; the features of a batch of sweeps are extracted in parallel
+  // and appended in order.
+  struct Pending {
+    std::size_t message = 0;
+    double stamp = 0.0;
+    int interval = 0;
+    PointCloud cloud;
+    Sweep sweep;
+    bool covered = false;
+  };
+  std::vector<Pending> batch;
   std::size_t message = 0, covered = 0;
+  double lastStamp = -1e300;
+  auto flush = [&]() {
+    parallelFor(batch.size(), [&](std::size_t i) {
+      auto& p = batch[i];
+      const auto f = extractFeatures(p.cloud, features);
+      p.cloud = PointCloud();
+      if (f.dense.size() < kMinSweepPoints) {  // a covered sensor: nothing to register
+        p.covered = true;
+        return;
+      }
+      p.sweep.stamp = p.stamp;
+      p.sweep.message = p.message;
+      p.sweep.interval = p.interval;
+      p.sweep.planar = f.planar;
+      p.sweep.angular = f.angular;
+      p.sweep.refine = refinePoints(f, c);
+      p.sweep.dense = f.dense;
+    });
+    for (auto& p : batch) {
+      if (p.covered) {
+        ++covered;
+      } else {
+        in.sweeps.push_back(std::move(p.sweep));
+      }
+    }
+    batch.clear();
+  };
   auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
     const std::size_t index = message++;
     if (progress.cancelled()) return Error::cancelled();
@@ -224,29 +282,18 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     const double stamp = sweep->stamp;
     const int interval = intervalOf(in.intervals, stamp - in.recordingStart);
     if (interval < 0) return {};
-    const PointCloud* cloud = &sweep->cloud;
-    if (!cloud->has(kRing) || !cloud->has(kTime)) {
+    if (!sweep->cloud.has(kRing) || !sweep->cloud.has(kTime)) {
       return Error::unsupported(name + ": topic " + in.topic +
                                 " has no ring and time fields (backpack-vlp16 needs the "
                                 "velodyne driver's x y z intensity ring time sweeps)");
     }
-    if (!in.sweeps.empty() && stamp <= in.sweeps.back().stamp) return {};  // duplicate stamp
-    const auto f = extractFeatures(*cloud, features);
-    if (f.dense.size() < kMinSweepPoints) {  // a covered sensor: nothing to register
-      ++covered;
-      return {};
-    }
-    Sweep s;
-    s.stamp = stamp;
-    s.message = index;
-    s.interval = interval;
-    s.planar = f.planar;
-    s.angular = f.angular;
-    s.refine = refinePoints(f, c);
-    s.dense = f.dense;
-    in.sweeps.push_back(std::move(s));
+    if (stamp <= lastStamp) return {};  // duplicate stamp
+    lastStamp = stamp;
+    batch.push_back({index, stamp, interval, std::move(sweep->cloud), {}, false});
+    if (batch.size() >= kBatch) flush();
     return {};
   });
+  if (st) flush();
   if (!st) return st.error();
   if (covered > 0) {
     progress.warn(name + ": " + std::to_string(covered) + " sweep(s) with fewer than " +

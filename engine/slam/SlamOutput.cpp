@@ -40,35 +40,57 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
   const float min2 = static_cast<float>(c.minRange * c.minRange);
   const float max2 = static_cast<float>(c.maxRange * c.maxRange);
   const double v = c.cloudVoxel;
-  std::size_t kf = 0;
-  auto st = forEachSweepCloud(in, [&](std::size_t k, const PointCloud& raw) -> Status {
-    while (kf + 1 < keyframes.size() && keyframes[kf + 1].firstSweep <= k) {
-      keyframes[kf].pointCount = cloud.size() - keyframes[kf].firstPoint;
-      keyframes[++kf].firstPoint = cloud.size();
-    }
-    SweepPoints s;
+  // Sweeps are deskewed and moved into the map frame in parallel batches; the voxel filter
+  // (first point per voxel wins) and the keyframe ranges then run in sweep order.
+  struct Moved {
+    std::size_t k = 0;
+    PointCloud raw;
+    std::vector<Eigen::Vector3f> points;
     std::vector<float> intensity;
-    for (std::size_t i = 0; i < raw.size(); ++i) {
-      const float r2 = raw.positions[i].squaredNorm();
-      if (r2 < min2 || r2 > max2) continue;
-      s.points.push_back(raw.positions[i]);
-      s.time.push_back(raw.time.empty() ? 0.0f : raw.time[i]);
-      intensity.push_back(raw.intensity.empty() ? 0.0f : raw.intensity[i]);
+  };
+  std::vector<Moved> batch;
+  std::size_t kf = 0;
+  auto flush = [&]() {
+    parallelFor(batch.size(), [&](std::size_t b) {
+      auto& m = batch[b];
+      SweepPoints s;
+      for (std::size_t i = 0; i < m.raw.size(); ++i) {
+        const float r2 = m.raw.positions[i].squaredNorm();
+        if (r2 < min2 || r2 > max2) continue;
+        s.points.push_back(m.raw.positions[i]);
+        s.time.push_back(m.raw.time.empty() ? 0.0f : m.raw.time[i]);
+        m.intensity.push_back(m.raw.intensity.empty() ? 0.0f : m.raw.intensity[i]);
+      }
+      m.raw = PointCloud();
+      const auto deskewed = deskew(s, periodMotion(in, tr, m.k), in.period);
+      const Eigen::Isometry3f T = tr[m.k].transform().cast<float>();
+      m.points.reserve(deskewed.size());
+      for (const auto& p : deskewed.points) m.points.push_back(T * p);
+    });
+    for (const auto& m : batch) {
+      while (kf + 1 < keyframes.size() && keyframes[kf + 1].firstSweep <= m.k) {
+        keyframes[kf].pointCount = cloud.size() - keyframes[kf].firstPoint;
+        keyframes[++kf].firstPoint = cloud.size();
+      }
+      for (std::size_t i = 0; i < m.points.size(); ++i) {
+        const Eigen::Vector3f& p = m.points[i];
+        const auto key = packVoxel(static_cast<int>(std::floor(p.x() / v)),
+                                   static_cast<int>(std::floor(p.y() / v)),
+                                   static_cast<int>(std::floor(p.z() / v)));
+        if (!occupied.insert(key).second) continue;
+        cloud.positions.push_back(p);
+        cloud.intensity.push_back(m.intensity[i]);
+        cloud.poseId.push_back(keyframes[kf].id);
+      }
     }
-    const auto deskewed = deskew(s, periodMotion(in, tr, k), in.period);
-    const Eigen::Isometry3f T = tr[k].transform().cast<float>();
-    for (std::size_t i = 0; i < deskewed.size(); ++i) {
-      const Eigen::Vector3f p = T * deskewed.points[i];
-      const auto key = packVoxel(static_cast<int>(std::floor(p.x() / v)),
-                                 static_cast<int>(std::floor(p.y() / v)),
-                                 static_cast<int>(std::floor(p.z() / v)));
-      if (!occupied.insert(key).second) continue;
-      cloud.positions.push_back(p);
-      cloud.intensity.push_back(intensity[i]);
-      cloud.poseId.push_back(keyframes[kf].id);
-    }
+    batch.clear();
+  };
+  auto st = forEachSweepCloud(in, [&](std::size_t k, const PointCloud& raw) -> Status {
+    batch.push_back({k, raw, {}, {}});
+    if (batch.size() >= 8) flush();
     return {};
   }, progress.child(0.0, 0.8));
+  if (st) flush();
   if (!st) return st.error();
   if (!keyframes.empty()) keyframes[kf].pointCount = cloud.size() - keyframes[kf].firstPoint;
   return cloud;
