@@ -104,6 +104,75 @@ class VoxelCloud {
   std::vector<std::uint32_t> keyframes_;
 };
 
+// Seed 003's 2D floor plan: the horizontal scanner's beams placed with the tracked poses on a
+// grid of `kPlanCell`, each beam weighted by 1 / sigma^2 of its range (sigma = the A1's 1 %).
+// A cell is drawn (at its weighted mean) when its weight is at least kPlanKeep of the largest
+// within kPlanRadius: the near views of a wall win over the far, noisy ones, and where only
+// far views exist the ridge of their band is kept. The 1 % noise makes a wall seen from up
+// to 6 m a 25 cm band in cloud.ply's scan plane; on the plan it is a few centimetres wide.
+class FloorPlan {
+ public:
+  void add(const Eigen::Vector2d& p, double range, const MatchSettings& m) {
+    const double sigma = std::max(m.minSigma, m.rangeNoise * range);
+    points_.push_back({p, 1.0 / (sigma * sigma)});
+  }
+  PointCloud cloud() const {
+    PointCloud c;
+    c.setFields(kScalar);
+    c.scalarName = "weight";
+    if (points_.empty()) return c;
+    Eigen::Vector2d lo = points_.front().p, hi = lo;
+    for (const auto& q : points_) lo = lo.cwiseMin(q.p), hi = hi.cwiseMax(q.p);
+    const int nx = static_cast<int>((hi.x() - lo.x()) / kPlanCell) + 1;
+    const int ny = static_cast<int>((hi.y() - lo.y()) / kPlanCell) + 1;
+    std::vector<Eigen::Vector3d> cells(static_cast<std::size_t>(nx) * ny,
+                                       Eigen::Vector3d::Zero());
+    auto at = [&](int x, int y) -> Eigen::Vector3d& { return cells[std::size_t(y) * nx + x]; };
+    for (const auto& q : points_) {
+      const int x = static_cast<int>((q.p.x() - lo.x()) / kPlanCell);
+      const int y = static_cast<int>((q.p.y() - lo.y()) / kPlanCell);
+      at(x, y) += Eigen::Vector3d(q.w * q.p.x(), q.w * q.p.y(), q.w);
+    }
+    // Largest weight within the square window (separable: rows, then columns).
+    const int r = static_cast<int>(std::ceil(kPlanRadius / kPlanCell));
+    std::vector<double> rows(cells.size(), 0.0), window(cells.size(), 0.0);
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        double m = 0;
+        for (int d = std::max(0, x - r); d <= std::min(nx - 1, x + r); ++d) {
+          m = std::max(m, at(d, y).z());
+        }
+        rows[std::size_t(y) * nx + x] = m;
+      }
+    }
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        double m = 0;
+        for (int d = std::max(0, y - r); d <= std::min(ny - 1, y + r); ++d) {
+          m = std::max(m, rows[std::size_t(d) * nx + x]);
+        }
+        window[std::size_t(y) * nx + x] = m;
+      }
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const auto& s = cells[i];
+      if (s.z() <= 0 || s.z() < kPlanKeep * window[i]) continue;
+      c.positions.emplace_back(static_cast<float>(s.x() / s.z()),
+                               static_cast<float>(s.y() / s.z()), 0.0f);
+      c.scalar.push_back(static_cast<float>(s.z()));
+    }
+    return c;
+  }
+
+ private:
+  static constexpr double kPlanCell = 0.02, kPlanRadius = 0.15, kPlanKeep = 0.3;
+  struct Weighted {
+    Eigen::Vector2d p;
+    double w;
+  };
+  std::vector<Weighted> points_;
+};
+
 // The profile's valid beams (scanner 2D frame, raw) with their beam indices.
 void profile(const Scan& scan, const RoverSettings& s, std::vector<Eigen::Vector2d>& pts,
              std::vector<double>& beams) {
@@ -143,6 +212,7 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
   }
   const PoseAtTime poseAt(in, poses);
   VoxelCloud voxels(c.cloudVoxel);
+  FloorPlan plan;
   std::vector<Eigen::Vector2d> pts;
   std::vector<double> beams;
   stats = {};
@@ -169,6 +239,7 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
           planar(poseAt(time)) * (scanner * Eigen::Vector3d(d.position.x(), d.position.y(), 0));
       const std::size_t k = std::min(poseAt.scanAt(time), poses.size() - 1);
       voxels.add(p, keyframeOfScan[k]);
+      if (horizontal && !d.inserted) plan.add(p.head<2>(), d.position.norm(), s.match);
       ++(d.inserted ? stats.densified : stats.measured);
     }
   }
@@ -183,14 +254,16 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
   const std::string tum = outDir + "/trajectory.tum", ply = outDir + "/cloud.ply",
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, result.trajectory));
-  TRAVERSE_TRY(writeCloudFile(ply, cloud, {}, progress.child(0.8, 1.0)));
+  TRAVERSE_TRY(writeCloudFile(ply, cloud, {}, progress.child(0.8, 0.95)));
+  const std::string planPly = outDir + "/floorplan.ply";
+  TRAVERSE_TRY(writeCloudFile(planPly, plan.cloud(), {}, progress.child(0.95, 1.0)));
   TRAVERSE_TRY(writeText(tree, poseTreeJson(keyframes, {"map (horizontal scanner frame at "
                                                         "the first processed scan)",
                                                         "T_map_laser_horizontal",
                                                         in.horizontalTopic})));
   result.keyframes = std::move(keyframes);
   result.report.cloudPoints = cloud.size();
-  result.report.files = {tum, ply, tree};
+  result.report.files = {tum, ply, planPly, tree};
   return {};
 }
 

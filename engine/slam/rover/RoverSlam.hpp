@@ -18,7 +18,9 @@
 //             poses interpolated through the odometry; the horizontal scans likewise.
 // 4. output   trajectory.tum (T_map_h at the horizontal scans' header stamps [s]), cloud.ply
 //             (beams within cloudMaxRange; voxel centroids at config.cloudVoxel; poseId =
-//             keyframe), posetree.json,
+//             keyframe), floorplan.ply (seed 003's 2D floor plan: the horizontal beams,
+//             inverse-variance weighted on a 2 cm grid, the near views of a wall kept over
+//             the far ones; z = 0, scalar "weight"), posetree.json,
 //             report.json (reportJson plus a "rover" object with this profile's settings).
 //
 // Frames: map = the horizontal scanner at the first processed scan (z up; z = 0 is the scan

@@ -1,10 +1,14 @@
 // The rover-2d SLAM profile on simulated seed-003 surveys (lab-13m, corridor-37m) with exact
 // ground truth: the horizontal scanner's trajectory against trajectory_gt.tum, and seed 003's
-// Tables 2-3 dimensions measured on the resulting 3D cloud (wall lines on sections) against
-// truth.json. Plus split-and-merge on a synthetic profile and bad input.
+// Tables 2-3 dimensions measured on the result (wall lines on sections of cloud.ply at the
+// truth's height, or vertical for heights; walls only the horizontal scanner sees on its 2D
+// floor plan, floorplan.ply) against truth.json, each within 0.5 %. Plus split-and-merge on a
+// synthetic profile and bad input. ROVER_DEBUG=1 prints the candidate lines of a dimension
+// that could not be measured.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -117,7 +121,7 @@ class RoverSlamTest : public ::testing::Test {
   struct Run {
     SlamResult result;
     AteResult ate;
-    PointCloud cloud;
+    PointCloud cloud, plan;  // cloud.ply, floorplan.ply
     Eigen::Isometry3d world_from_map = Eigen::Isometry3d::Identity();
   };
   static Run run(const std::string& scene) {
@@ -145,6 +149,9 @@ class RoverSlamTest : public ::testing::Test {
     auto cloud = readCloudFile(*root_ + "/" + scene + "/cloud.ply");
     EXPECT_TRUE(cloud.ok());
     if (cloud) r.cloud = std::move(*cloud);
+    auto plan = readCloudFile(*root_ + "/" + scene + "/floorplan.ply");
+    EXPECT_TRUE(plan.ok());
+    if (plan) r.plan = std::move(*plan);
     const auto& rep = r.result.report;
     std::cout << scene << ": " << rep.sweepsProcessed << " horizontal scans, ATE RMSE "
               << r.ate.rmse << " m (max " << r.ate.max << "), odometry alone "
@@ -187,14 +194,15 @@ class RoverSlamTest : public ::testing::Test {
         if (w) got = w->distance, how = "vertical section";
       } else {
         // At the truth's height; x-facing walls are only seen by the horizontal scanner, so
-        // the scan plane (the 2D map, z = 0) is tried next.
+        // its 2D floor plan (floorplan.ply, z = 0) is tried next.
         for (double z : {a.z(), 0.0}) {
-          auto s = measure::horizontalSection(r.cloud, {z, z == 0.0 ? 0.04 : 0.1});
+          auto s = measure::horizontalSection(z == 0.0 ? r.plan : r.cloud, {z, 0.1});
           if (!s) continue;
-          // The scan plane holds the horizontal scanner's beams at every range: wider bands.
-          measure::WallLineSettings wz = ws;
-          if (z == 0.0) wz.tolerance = 0.06;
-          auto all = measure::extractWallLines(s->points, wz);
+          // The plan's bands are a few centimetres wide: tighter lines, smaller seeds (a
+          // pillar's 0.4 m face between two walls).
+          measure::WallLineSettings wp = ws;
+          if (z == 0.0) wp.tolerance = 0.03, wp.neighbourRadius = 0.08, wp.mergeOffset = 0.03;
+          auto all = measure::extractWallLines(s->points, wp);
           if (!all) continue;
           // A surveyor picks the walls facing along the dimension: lines across its axis.
           const Eigen::Vector2d axis = (b - a).head<2>().normalized();
@@ -203,9 +211,21 @@ class RoverSlamTest : public ::testing::Test {
             if (std::abs(l.normal.dot(axis)) > 0.95) lines->push_back(l);
           }
           auto w = crossWalls(*lines, a.head<2>(), b.head<2>());
+          if (!w && std::getenv("ROVER_DEBUG")) {
+            for (const auto& l : *lines) {
+              const double da = std::abs(l.signedDistance(a.head<2>()));
+              const double db = std::abs(l.signedDistance(b.head<2>()));
+              if (std::min(da, db) > 1.0) continue;
+              std::cout << "    z " << z << " line " << l.from.transpose() << " -> "
+                        << l.to.transpose() << " n " << l.pointCount << " spread "
+                        << l.spread << " da " << da << " db " << db << " sega "
+                        << l.segmentDistance(a.head<2>()) << " segb "
+                        << l.segmentDistance(b.head<2>()) << "\n";
+            }
+          }
           if (w) {
             got = w->distance;
-            how = z == 0.0 ? "scan-plane section" : "section at the truth height";
+            how = z == 0.0 ? "2D floor plan" : "section at the truth height";
             break;
           }
         }
@@ -239,9 +259,11 @@ TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
     if (!got.count(d.name)) continue;
     EXPECT_LE(std::abs(got.at(d.name) - d.measured), 0.005 * d.measured) << d.name;
   }
-  // "left wall length" needs the pillar's 0.4 m face in the scan plane (found only at times)
-  // and "pillar displacement" the pillar's far face, which looks away from the rover's path.
-  for (const char* name : {"length", "width", "height"}) {
+  // "pillar displacement" (wall y = 0 to the free pillar's face y = 1.8) is not asserted: that
+  // face looks away from the rover's path (y = 3.0), so neither scanner ever sees it. The
+  // left wall length ends at the window pillar's 0.4 m face, seen only by the horizontal
+  // scanner: measured on the 2D floor plan.
+  for (const char* name : {"length", "width", "height", "left wall length"}) {
     EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
   }
 }
@@ -251,9 +273,10 @@ TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
   EXPECT_LE(r.ate.rmse, 0.06);
   const auto dims = truth("corridor-37m");
   const auto got = measure(r, dims);
-  // "length" is not measured yet: the start wall's band in the scan plane is not drawn as a
-  // wall line (see the report).
-  for (const char* name : {"width", "height", "width after the turn"}) {
+  // "length" joins the two end walls, seen only by the horizontal scanner: the start wall
+  // from 0.8-6 m behind the rover (a 25 cm band in cloud.ply's scan plane at the A1's 1 %
+  // noise, a few cm on the floor plan).
+  for (const char* name : {"length", "width", "height", "width after the turn"}) {
     EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
   }
   for (const auto& d : dims) {
