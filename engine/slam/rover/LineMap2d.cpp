@@ -152,6 +152,15 @@ bool LineMap2d::nearest(const Eigen::Vector2d& p, double gate, Line& out) const 
   return out.valid;
 }
 
+double LineMap2d::overlap(const std::vector<Eigen::Vector2d>& scan, const Pose2& pose,
+                          double gate) const {
+  if (scan.empty()) return 0.0;
+  std::size_t hits = 0;
+  Line line;
+  for (const auto& p : scan) hits += nearest(pose.apply(p), gate, line) ? 1 : 0;
+  return static_cast<double>(hits) / static_cast<double>(scan.size());
+}
+
 MatchResult LineMap2d::match(const std::vector<Eigen::Vector2d>& scan,
                              const std::vector<double>& ranges, const Pose2& guess,
                              const Pose2& prior, double moved) const {

@@ -53,6 +53,8 @@ class LineMap2d {
   // odometry prior pulling toward `prior` (moved `moved` metres since the last pose).
   MatchResult match(const std::vector<Eigen::Vector2d>& scan, const std::vector<double>& ranges,
                     const Pose2& guess, const Pose2& prior, double moved) const;
+  // Share of `scan` (scanner frame) that lands within `gate` [m] of a map cell from `pose`.
+  double overlap(const std::vector<Eigen::Vector2d>& scan, const Pose2& pose, double gate) const;
 
  private:
   struct Cell {

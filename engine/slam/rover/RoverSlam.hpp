@@ -25,8 +25,18 @@
 //
 // Frames: map = the horizontal scanner at the first processed scan (z up; z = 0 is the scan
 // plane). Config fields used: bagPath, topic, intervals, cloudVoxel, keyframeDistance,
-// keyframeAngleDeg (range limits come from the scans' own range_min/range_max); loss
-// detection is not implemented for this profile (a warning says so). Single-threaded;
+// keyframeAngleDeg, lossDetection, maxGap, maxAngularSpeed, minFitness (range limits come
+// from the scans' own range_min/range_max).
+// Loss detection: a scan is flagged for a gap > maxGap since the last, fewer than 20 beams,
+// a speed > 1 m/s or yaw rate > min(2 rad/s, maxAngularSpeed) since the last trusted scan, a
+// fitness < minFitness, or a match more than 0.15 m (+ 5 % of the motion) or 10 deg from the
+// odometry-propagated pose. Consecutive flagged scans are one SlamLoss (step "track", time
+// from the recording start, duration to the next plausible scan). With lossDetection the scan
+// is re-registered against the trusted map from the odometry-propagated pose and then turns
+// and positions within reach ranked by map overlap; if still implausible (the yaw rate is
+// accepted when the odometry measured the same turn) it keeps the odometry's pose and stays
+// out of the map until a scan re-registers. Without it the match stands, the loss is not
+// recovered and report.lostTrack is set. Single-threaded;
 // progress reported and cancel checked between scans; a cancelled run writes nothing.
 #include <string>
 

@@ -21,6 +21,7 @@
 #include "measure/Distances.hpp"
 #include "measure/Section.hpp"
 #include "measure/WallLines.hpp"
+#include "sim/LossEvents.hpp"
 #include "sim/Simulator.hpp"
 #include "slam/Evaluation.hpp"
 #include "slam/Slam.hpp"
@@ -73,7 +74,7 @@ class RoverSlamTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const fs::path base = fs::temp_directory_path() / "traverse-tests";
-    data_ = new std::string(base / "RoverSlamTest.sessions.v1");
+    data_ = new std::string(base / "RoverSlamTest.sessions.v2");
     root_ = new std::string(base / ("RoverSlamTest." + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
@@ -86,6 +87,18 @@ class RoverSlamTest : public ::testing::Test {
       s.seed = 3;
       s.writeReference = false;
       auto r = sim::simulate(scene, building + "/" + scene, s);
+      ASSERT_TRUE(r.ok()) << r.error().message;
+    }
+    {  // 60 s of the corridor with a 3 s cover, an extra spin and a 1.5 m jump.
+      sim::SimulationSettings s;
+      s.rig = "rover-2d";
+      s.seed = 3;
+      s.duration = 60.0;
+      s.writeReference = false;
+      auto kinds = sim::parseLossKinds("occlusion,spin,jump");
+      ASSERT_TRUE(kinds.ok());
+      s.loss.kinds = *kinds;
+      auto r = sim::simulate("corridor-37m", building + "/losses", s);
       ASSERT_TRUE(r.ok()) << r.error().message;
     }
     std::ofstream(building + "/complete") << "ok\n";
@@ -129,6 +142,7 @@ class RoverSlamTest : public ::testing::Test {
     c.processName = scene;
     c.profile = "rover-2d";
     c.bagPath = *data_ + "/" + scene + "/recording.bag";
+    c.lossDetection = true;
     Run r;
     auto res = runSlam(c, *root_ + "/" + scene);
     EXPECT_TRUE(res.ok()) << (res ? "" : res.error().message);
@@ -253,6 +267,7 @@ std::string* RoverSlamTest::data_ = nullptr;
 TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
   const auto r = run("lab-13m");
   EXPECT_LE(r.ate.rmse, 0.03);
+  EXPECT_TRUE(r.result.report.losses.empty());  // the detector does not cry wolf
   const auto dims = truth("lab-13m");
   const auto got = measure(r, dims);
   for (const auto& d : dims) {
@@ -271,6 +286,7 @@ TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
 TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
   const auto r = run("corridor-37m");
   EXPECT_LE(r.ate.rmse, 0.06);
+  EXPECT_TRUE(r.result.report.losses.empty());
   const auto dims = truth("corridor-37m");
   const auto got = measure(r, dims);
   // "length" joins the two end walls, seen only by the horizontal scanner: the start wall
@@ -282,6 +298,49 @@ TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
   for (const auto& d : dims) {
     if (!got.count(d.name)) continue;
     EXPECT_LE(std::abs(got.at(d.name) - d.measured), 0.005 * d.measured) << d.name;
+  }
+}
+
+// Every injected loss is reported near its time; with detection each is recovered and the
+// corridor's ATE bound holds; without it the report says the run lost track.
+TEST_F(RoverSlamTest, InjectedLossesAreReportedAndRecovered) {
+  std::ifstream in(*data_ + "/losses/losses.json");
+  const auto events = nlohmann::json::parse(in)["events"];
+  ASSERT_EQ(events.size(), 3u);
+  auto gt = readTum(*data_ + "/losses/trajectory_gt.tum");
+  ASSERT_TRUE(gt.ok());
+  for (bool detection : {true, false}) {
+    SlamConfig c;
+    c.profile = "rover-2d";
+    c.lossDetection = detection;
+    c.bagPath = *data_ + "/losses/recording.bag";
+    auto r = runSlam(c, *root_ + (detection ? "/losses-on" : "/losses-off"));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const auto& rep = r->report;
+    auto ate = absoluteTrajectoryError(r->trajectory, *gt);
+    ASSERT_TRUE(ate.ok());
+    std::cout << "loss detection " << (detection ? "on" : "off") << ": ATE RMSE " << ate->rmse
+              << " m (max " << ate->max << "), lost track " << rep.lostTrack << "\n";
+    for (const auto& l : rep.losses) {
+      std::cout << "  " << l.time << " s (" << l.duration << " s): " << l.reason
+                << (l.recovered ? ", recovered" : ", not recovered") << "\n";
+    }
+    for (const auto& e : events) {
+      const double from = e["time"].get<double>(), to = from + e["duration"].get<double>();
+      const SlamLoss* found = nullptr;
+      for (const auto& l : rep.losses) {
+        if (l.stamp >= from - 0.5 && l.stamp <= to + 1.0) found = &l;
+      }
+      ASSERT_NE(found, nullptr) << e["kind"] << " at " << e["offset"] << " s not reported";
+      EXPECT_EQ(found->recovered, detection) << e["kind"];
+    }
+    EXPECT_EQ(rep.lostTrack, !detection);
+    if (detection) {
+      EXPECT_LE(ate->rmse, 0.06);  // the corridor's bound without losses
+      EXPECT_LE(rep.losses.size(), 4u);  // no false alarms beyond the three
+    } else {
+      EXPECT_GT(ate->rmse, 0.2);  // the cover's returns were matched and mapped
+    }
   }
 }
 
@@ -344,7 +403,8 @@ TEST(RoverSplitMerge, CornerProfileGivesTwoLinesAndQuarterDegreeInserts) {
   for (const auto& d : dense) {
     if (!d.inserted) continue;
     ++inserted;
-    const bool onWall = std::abs(d.position.x() - 2.0) < 1e-6 || std::abs(d.position.y() - 1.5) < 1e-6;
+    const bool onWall =
+        std::abs(d.position.x() - 2.0) < 1e-6 || std::abs(d.position.y() - 1.5) < 1e-6;
     EXPECT_TRUE(onWall) << d.position.transpose();
   }
   const std::size_t pairs = (segs[0].last - segs[0].first) + (segs[1].last - segs[1].first);
