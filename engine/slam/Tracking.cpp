@@ -106,6 +106,7 @@ class Tracker {
   static constexpr std::size_t kGridGuesses = 6;
   static constexpr double kRecoveryGate = 0.25;     // [m]
   static constexpr double kTurnRateDeg = 90.0;      // [deg/s] a walker's turn, at most
+  static constexpr std::size_t kFinalFits = 5;      // full ICPs from the best-ranked guesses
   std::deque<std::pair<double, Eigen::Vector3d>> trusted_;  // stamp, position
   Eigen::Isometry3d lastPose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d lastMotion_ = Eigen::Isometry3d::Identity();  // over one period
@@ -228,12 +229,19 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
   }
   std::sort(ranked.begin(), ranked.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
+  // The final fit uses every point (the filters served the search, not the accuracy); a
+  // plausible result beats a better-fitting implausible one.
   IcpResult best;
   best.fitness = -1;
-  for (std::size_t i = 0; i < std::min<std::size_t>(3, ranked.size()); ++i) {
-    // The final fit uses every point: the filters served the search, not the accuracy.
+  bool bestPlausible = false;
+  for (std::size_t i = 0; i < std::min<std::size_t>(kFinalFits, ranked.size()); ++i) {
     const auto r = registerFromStart(deskewed, ranked[i].second, p_.icp);
-    if (r.fitness - r.rmse > best.fitness - best.rmse) best = r;
+    const bool plausible = implausible(r.pose, dt, r, false).empty();
+    if ((plausible && !bestPlausible) ||
+        (plausible == bestPlausible && r.fitness - r.rmse > best.fitness - best.rmse)) {
+      best = r;
+      bestPlausible = plausible;
+    }
   }
   reasonLeft = implausible(best.pose, dt, best, false);
   return best;
