@@ -166,6 +166,33 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
   fs::remove_all(dir);
 }
 
+// Seed 000's case study 2: the 24.57 x 14.94 m hall with glass walls (partial transmission,
+// mirrored ghosts) and four people walking through it, out along the corridor and back with a
+// fast U-turn (4 rad/s, beyond a walker's limit: reported).
+TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
+  const std::string dir = test::scratchDir() + "/slam-hall-glass";
+  fs::remove_all(dir);
+  auto s = backpackWalk(40.0);
+  s.seed = 2;
+  auto simulated = sim::simulate("hall-glass", dir + "/sim", s);
+  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
+  SlamConfig c;
+  c.bagPath = dir + "/sim/recording.bag";
+  c.lossDetection = true;
+  auto r = runSlam(c, dir + "/out");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
+  ASSERT_TRUE(truth.ok());
+  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
+  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  std::cout << "hall-glass 40 s with people: ATE RMSE " << ate->rmse << " m (max " << ate->max
+            << "), " << r->report.losses.size() << " losses"
+            << (r->report.lostTrack ? " (lost track once)" : "") << '\n';
+  EXPECT_LE(ate->rmse, 0.05);
+  measureOnSection(dir, *ate, {"hall length", "hall width", "corridor width 2"});
+  fs::remove_all(dir);
+}
+
 // The simulator's injected losses (sensor covered 3 s, a fast extra turn, a 1.2 s jump):
 // with loss detection each is reported near its time and recovered, and the whole walk stays
 // within the 5 cm bound; without it, the covered sensor leaves the run lost.
