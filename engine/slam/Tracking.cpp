@@ -221,9 +221,12 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
   wide.maxIterations = 15;
   std::vector<std::pair<double, Eigen::Isometry3d>> ranked;
   for (const auto& guess : recoveryGuesses(coarse, seed, dt)) {
-    // Ranked by the share of points that land within a tight gate: the wide search's own
-    // fitness counts every pair within metres and cannot tell aliases apart.
-    const auto r = registerFromStart(coarse, guess, wide);
+    // The wide search's metre-wide pairs let floor points pair with the ceiling: the height
+    // stays the guess's (the walker's floor) and is left to the final fit. Results are ranked
+    // by the share of points within a tight gate: the wide fitness counts every pair within
+    // metres and cannot tell aliases apart.
+    auto r = registerFromStart(coarse, guess, wide);
+    r.pose.translation().z() = guess.translation().z();
     const double score = overlap(coarse, r.pose, static_cast<float>(kRecoveryGate));
     ranked.push_back({score, r.pose});
   }

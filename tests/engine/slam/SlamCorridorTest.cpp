@@ -168,7 +168,7 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
 
 // Seed 000's case study 2: the 24.57 x 14.94 m hall with glass walls (partial transmission,
 // mirrored ghosts) and four people walking through it, out along the corridor and back with a
-// fast U-turn (4 rad/s, beyond a walker's limit: reported).
+// fast U-turn (4 rad/s, beyond the walker's limit: reported, confirmed by the gyro).
 TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
   const std::string dir = test::scratchDir() + "/slam-hall-glass";
   fs::remove_all(dir);
@@ -187,8 +187,9 @@ TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
   ASSERT_TRUE(ate.ok()) << ate.error().message;
   std::cout << "hall-glass 40 s with people: ATE RMSE " << ate->rmse << " m (max " << ate->max
             << "), " << r->report.losses.size() << " losses"
-            << (r->report.lostTrack ? " (lost track once)" : "") << '\n';
+            << (r->report.lostTrack ? ", LOST TRACK" : "") << '\n';
   EXPECT_LE(ate->rmse, 0.05);
+  EXPECT_FALSE(r->report.lostTrack);  // the U-turn is reported, the gyro confirms it
   measureOnSection(dir, *ate, {"hall length", "hall width", "corridor width 2"});
   fs::remove_all(dir);
 }
