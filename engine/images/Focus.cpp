@@ -74,19 +74,32 @@ GreyImage toGreyImage(const cv::Mat& m) {
   return out;
 }
 
-// Mean squared second difference along 0, 90, 45 and 135 deg; the smallest of the four.
+// Mean squared directional second derivative, minimised over the direction.
+// With the Hessian entries a = Ixx, b = Ixy, d = Iyy (central differences), the second
+// derivative along u = (cos p, sin p) is c^2 a + 2 c s b + s^2 d, so its mean square is a
+// quartic form in (c, s) of the six moments <aa> <bb> <dd> <ab> <ad> <bd>: one filtering pass
+// per entry, then the form is evaluated every degree (a motion blur at 20 deg is seen at
+// 20 deg, not at the nearest of a few fixed kernels).
 double minDirectionalEnergy(const cv::Mat& grey) {
-  const cv::Mat kernels[] = {(cv::Mat_<float>(1, 3) << 1, -2, 1),
-                             (cv::Mat_<float>(3, 1) << 1, -2, 1),
-                             (cv::Mat_<float>(3, 3) << 0.5f, 0, 0, 0, -1, 0, 0, 0, 0.5f),
-                             (cv::Mat_<float>(3, 3) << 0, 0, 0.5f, 0, -1, 0, 0.5f, 0, 0)};
+  const cv::Mat kxx = (cv::Mat_<float>(1, 3) << 1, -2, 1);
+  const cv::Mat kyy = (cv::Mat_<float>(3, 1) << 1, -2, 1);
+  const cv::Mat kxy = (cv::Mat_<float>(3, 3) << 0.25f, 0, -0.25f, 0, 0, 0, -0.25f, 0, 0.25f);
+  cv::Mat a, b, d;
+  cv::filter2D(grey, a, CV_32F, kxx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(grey, b, CV_32F, kxy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(grey, d, CV_32F, kyy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  const double aa = cv::mean(a.mul(a))[0], bb = cv::mean(b.mul(b))[0];
+  const double dd = cv::mean(d.mul(d))[0], ab = cv::mean(a.mul(b))[0];
+  const double ad = cv::mean(a.mul(d))[0], bd = cv::mean(b.mul(d))[0];
   double best = std::numeric_limits<double>::infinity();
-  cv::Mat d;
-  for (const auto& k : kernels) {
-    cv::filter2D(grey, d, CV_32F, k, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-    best = std::min(best, cv::mean(d.mul(d))[0]);
+  for (int deg = 0; deg < 180; ++deg) {
+    const double p = deg * CV_PI / 180.0, c = std::cos(p), s = std::sin(p);
+    const double c2 = c * c, s2 = s * s;
+    const double e = c2 * c2 * aa + s2 * s2 * dd + c2 * s2 * (4 * bb + 2 * ad) +
+                     4 * c * s * (c2 * ab + s2 * bd);
+    best = std::min(best, e);
   }
-  return best;
+  return std::max(best, 0.0);
 }
 
 }  // namespace

@@ -6,17 +6,20 @@
 //   2. frames whose longer side exceeds `maxSide` are reduced by the smallest integer factor
 //      that fits (area averaging), for speed on large photographs;
 //   3. the central `crop` fraction of each side is kept (borders, vignetting, overlays out);
-//   4. the grey image is smoothed by a Gaussian of `denoiseSigma` px (sensor noise and JPEG
-//      ringing would otherwise count as detail);
-//   5. the second difference along four directions (0, 45, 90, 135 deg: [1 -2 1] on the row,
-//      the column and the diagonals, the diagonal ones divided by 2 for their sqrt(2) step)
-//      is squared and averaged over the image;
-//   score = the smallest of the four means, in grey levels^2 / px^4.
+//   4. the grey image is smoothed by a Gaussian of `denoiseSigma` px (isolated-pixel noise
+//      and JPEG ringing; kept small: a camera's noise floor is the same in all its frames, so
+//      it does not change their order, while stronger smoothing removes the very band that
+//      tells a 1.5 px motion blur from a 1.7 px one);
+//   5. the directional second derivative along u = (cos p, sin p), i.e. c^2 Ixx + 2cs Ixy +
+//      s^2 Iyy with central differences, is squared and averaged over the image for p = 0,
+//      1, ..., 179 deg (exactly, from the six moments of the Hessian entries);
+//   score = the smallest of these means, in grey levels^2 / px^4.
 // Higher is sharper. Any blur lowers it; a motion blur (a walking operator's camera smears
 // along one direction) removes the detail along its direction first, which the minimum over
-// directions sees even when the other directions keep their texture. Like every focus
-// measure it also grows with scene texture, so scores compare frames of similar content
-// (the frames taken near one pose by one camera), not different scenes.
+// directions sees even when the other directions keep their texture, at whatever angle the
+// smear runs. Like every focus measure it also grows with scene texture and contrast, so
+// scores compare frames of similar content (the frames taken near one pose by one camera),
+// not different scenes.
 // Pure functions, thread-safe, deterministic.
 #include <cstddef>
 #include <cstdint>
@@ -29,9 +32,9 @@
 namespace traverse::images {
 
 struct FocusSettings {
-  double crop = 0.8;  // (0, 1] fraction of width and height kept, centred
+  double crop = 0.9;  // (0, 1] fraction of width and height kept, centred
   int maxSide = 2000;  // [px] larger frames are reduced first; 0 = never
-  double denoiseSigma = 0.7;  // [px] >= 0; 0 = no smoothing
+  double denoiseSigma = 0.3;  // [px] >= 0; 0 = no smoothing
   Status validate() const;
 };
 
