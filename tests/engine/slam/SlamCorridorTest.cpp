@@ -79,23 +79,42 @@ void measureOnSection(const std::string& dir, const AteResult& ate,
   for (const auto& name : names) EXPECT_EQ(got.count(name), 1u) << name << " not measured";
 }
 
-TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
-  const std::string dir = test::scratchDir() + "/slam-corridor-60s";
-  fs::remove_all(dir);
-  const auto s = backpackWalk(60.0);
-  auto simulated = sim::simulate("corridor-55m", dir + "/sim", s);
-  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
+// One simulated walk through the backpack SLAM (loss detection on), scored against its truth.
+struct WalkRun {
+  SlamResult result;
+  Trajectory truth;
+  AteResult ate;
+};
 
+// Simulates `scene` into dir/sim, runs the SLAM into dir/out and measures the ATE; call it
+// through ASSERT_NO_FATAL_FAILURE.
+void runWalk(const std::string& scene, const std::string& dir,
+             const sim::SimulationSettings& settings, WalkRun& run) {
+  fs::remove_all(dir);
+  auto simulated = sim::simulate(scene, dir + "/sim", settings);
+  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
   SlamConfig c;
   c.bagPath = dir + "/sim/recording.bag";
   c.lossDetection = true;
   auto r = runSlam(c, dir + "/out");
   ASSERT_TRUE(r.ok()) << r.error().message;
-  const auto& rep = r->report;
+  run.result = std::move(*r);
   auto truth = readTum(dir + "/sim/trajectory_gt.tum");
-  ASSERT_TRUE(truth.ok());
-  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
+  ASSERT_TRUE(truth.ok()) << truth.error().message;
+  run.truth = std::move(*truth);
+  auto ate = absoluteTrajectoryError(run.result.trajectory, run.truth);
   ASSERT_TRUE(ate.ok()) << ate.error().message;
+  run.ate = *ate;
+}
+
+TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
+  const std::string dir = test::scratchDir() + "/slam-corridor-60s";
+  WalkRun run;
+  ASSERT_NO_FATAL_FAILURE(runWalk("corridor-55m", dir, backpackWalk(60.0), run));
+  const auto& r = run.result;
+  const auto& rep = r.report;
+  const auto* truth = &run.truth;
+  const auto* ate = &run.ate;
   std::cout << "corridor-55m 60 s: ATE RMSE " << ate->rmse << " m (max " << ate->max << "), "
             << rep.sweepsProcessed << " sweeps, x" << rep.realTimeFactor << " real time, "
             << rep.losses.size() << " losses, IMU " << rep.imuTopic << ", levelled by "
@@ -112,7 +131,7 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
   EXPECT_EQ(rep.levelling, "floor");
   double tiltSum = 0, dzSum = 0;
   std::size_t n = 0;
-  for (const auto& p : r->trajectory.poses()) {
+  for (const auto& p : r.trajectory.poses()) {
     auto g = truth->at(p.time);
     if (!g) continue;
     const Eigen::Vector3d upEst = p.rotation.conjugate() * Eigen::Vector3d::UnitZ();
@@ -141,18 +160,10 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
 // stretches hold the walking speed of the last trusted sweeps), into the room and out.
 TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
   const std::string dir = test::scratchDir() + "/slam-corridor-110m";
-  fs::remove_all(dir);
-  auto simulated = sim::simulate("corridor-110m", dir + "/sim", backpackWalk(100.0));
-  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
-  SlamConfig c;
-  c.bagPath = dir + "/sim/recording.bag";
-  c.lossDetection = true;
-  auto r = runSlam(c, dir + "/out");
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
-  ASSERT_TRUE(truth.ok());
-  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
-  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  WalkRun run;
+  ASSERT_NO_FATAL_FAILURE(runWalk("corridor-110m", dir, backpackWalk(100.0), run));
+  const auto* r = &run.result;
+  const auto* ate = &run.ate;
   std::size_t degenerate = 0;
   for (const auto& l : r->report.losses) degenerate += l.reason.rfind("degenerate", 0) == 0;
   std::cout << "corridor-110m: ATE RMSE " << ate->rmse << " m (max " << ate->max << "), "
@@ -171,20 +182,12 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
 // fast U-turn (4 rad/s, beyond the walker's limit: reported, confirmed by the gyro).
 TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
   const std::string dir = test::scratchDir() + "/slam-hall-glass";
-  fs::remove_all(dir);
   auto s = backpackWalk(40.0);
   s.seed = 2;
-  auto simulated = sim::simulate("hall-glass", dir + "/sim", s);
-  ASSERT_TRUE(simulated.ok()) << simulated.error().message;
-  SlamConfig c;
-  c.bagPath = dir + "/sim/recording.bag";
-  c.lossDetection = true;
-  auto r = runSlam(c, dir + "/out");
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  auto truth = readTum(dir + "/sim/trajectory_gt.tum");
-  ASSERT_TRUE(truth.ok());
-  auto ate = absoluteTrajectoryError(r->trajectory, *truth);
-  ASSERT_TRUE(ate.ok()) << ate.error().message;
+  WalkRun run;
+  ASSERT_NO_FATAL_FAILURE(runWalk("hall-glass", dir, s, run));
+  const auto* r = &run.result;
+  const auto* ate = &run.ate;
   std::cout << "hall-glass 40 s with people: ATE RMSE " << ate->rmse << " m (max " << ate->max
             << "), " << r->report.losses.size() << " losses"
             << (r->report.lostTrack ? ", LOST TRACK" : "") << '\n';
