@@ -82,15 +82,11 @@ void summarise(const internal::Input& in, const internal::TrackOutput& refine,
 
 Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
                            const Progress& progress) {
-  TRAVERSE_TRY(config.validate());
-  if (config.profile == "rover-2d") return rover::run(config, outDir, progress);
-  if (config.profile == "static-pantilt") return pantilt::run(config, outDir, progress);
-  if (config.profile != "backpack-vlp16") {
-    return Error::unsupported("rig profile " + config.profile +
-                              " is not implemented yet; only backpack-vlp16 is");
-  }
+  TRAVERSE_TRY(config.validate());  // also rejects an unknown profile
   if (config.bagPath.empty()) return Error::invalid("no recording given to the SLAM");
   if (outDir.empty()) return Error::invalid("no output folder given to the SLAM");
+  if (config.profile == "rover-2d") return rover::run(config, outDir, progress);
+  if (config.profile == "static-pantilt") return pantilt::run(config, outDir, progress);
   const auto start = Clock::now();
   SlamResult result;
   SlamReport& report = result.report;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <deque>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "slam/RecoveryFilter.hpp"
@@ -68,6 +69,8 @@ class Tracker {
   // velocity is noisy (±0.4 m/s in a corridor) and holding it for seconds drifts metres.
   void holdWeakAxis(IcpResult& icp, double dt) const;
   void rememberTrusted(double stamp, const Eigen::Vector3d& position);
+  // Mean velocity over the trusted window; none while it spans less than minSpan [s].
+  std::optional<Eigen::Vector3d> trustedVelocity(double minSpan) const;
   // A fast turn the gyro measured too is real motion: the rotation from the last pose to
   // `pose` is within 3 degrees of the gyro's over the same time.
   bool gyroAgrees(const Eigen::Isometry3d& pose, double dt) const {
@@ -173,11 +176,7 @@ std::vector<Eigen::Isometry3d> Tracker::recoveryGuesses(const SweepPoints& probe
       rotations.push_back(lastPose_.linear() * yaw.toRotationMatrix());
     }
   }
-  Eigen::Vector3d velocity = lastVelocity_;
-  if (trusted_.size() >= 2 && trusted_.back().first - trusted_.front().first > 0.5) {
-    velocity = (trusted_.back().second - trusted_.front().second) /
-               (trusted_.back().first - trusted_.front().first);
-  }
+  Eigen::Vector3d velocity = trustedVelocity(0.5).value_or(lastVelocity_);
   velocity.z() = 0.0;
   auto at = [&](const Eigen::Vector3d& offset, const Eigen::Matrix3d& R) {
     Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
@@ -277,13 +276,18 @@ void Tracker::noteDegenerate(const Sweep& sweep, const IcpResult& icp) {
   lastDegenerate_ = sweep.stamp;
 }
 
-void Tracker::holdWeakAxis(IcpResult& icp, double dt) const {
-  if (trusted_.size() < 2) return;
+std::optional<Eigen::Vector3d> Tracker::trustedVelocity(double minSpan) const {
+  if (trusted_.size() < 2) return std::nullopt;
   const auto& [t0, p0] = trusted_.front();
   const auto& [t1, p1] = trusted_.back();
-  if (t1 - t0 < 0.5 * kSpeedWindow) return;
-  const Eigen::Vector3d velocity = (p1 - p0) / (t1 - t0);
-  const Eigen::Vector3d predicted = lastPose_.translation() + velocity * dt;
+  if (t1 - t0 < minSpan) return std::nullopt;
+  return Eigen::Vector3d((p1 - p0) / (t1 - t0));
+}
+
+void Tracker::holdWeakAxis(IcpResult& icp, double dt) const {
+  const auto velocity = trustedVelocity(0.5 * kSpeedWindow);
+  if (!velocity) return;
+  const Eigen::Vector3d predicted = lastPose_.translation() + *velocity * dt;
   const Eigen::Vector3d& a = icp.weakAxis;
   icp.pose.translation() += a * a.dot(predicted - icp.pose.translation());
 }

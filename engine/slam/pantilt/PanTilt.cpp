@@ -128,9 +128,7 @@ PointCloud buildCloud(const StationInput& in, const std::vector<Eigen::Isometry3
 
 Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
                        const Progress& progress) {
-  TRAVERSE_TRY(config.validate());
-  if (config.bagPath.empty()) return Error::invalid("no recording given to the SLAM");
-  if (outDir.empty()) return Error::invalid("no output folder given to the SLAM");
+  // runSlam validated the configuration and checked the recording and output folder.
   const auto start = Clock::now();
   SlamResult result;
   SlamReport& report = result.report;

@@ -118,9 +118,7 @@ MatchResult reRegister(const LineMap2d& map, const std::vector<Eigen::Vector2d>&
 
 Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
                        const Progress& progress, const RoverSettings& s) {
-  TRAVERSE_TRY(config.validate());
-  if (config.bagPath.empty()) return Error::invalid("no recording given to the SLAM");
-  if (outDir.empty()) return Error::invalid("no output folder given to the SLAM");
+  // runSlam validated the configuration and checked the recording and output folder.
   const auto start = Clock::now();
   SlamResult result;
   SlamReport& report = result.report;
