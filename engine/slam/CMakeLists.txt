@@ -20,6 +20,7 @@ traverse_engine_module(traverse_slam
     OutputFiles.cpp
     rover/SplitMerge.cpp
     rover/LineMap2d.cpp
+    rover/PoseGraph2d.cpp
     rover/RoverInput.cpp
     rover/RoverSlam.cpp
     rover/RoverOutput.cpp

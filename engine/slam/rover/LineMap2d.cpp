@@ -63,6 +63,7 @@ void LineMap2d::insert(const std::vector<Eigen::Vector2d>& scan,
     const double sigma = std::max(s_.minSigma, s_.rangeNoise * ranges[i]);
     const double w = 1.0 / (sigma * sigma);
     Cell& c = cells_[static_cast<std::size_t>(index(ix, iy))];
+    if (c.w >= s_.settledWeight) continue;
     if (c.w == 0) ++used_;
     c.w += w;
     c.sx += w * p.x();
@@ -163,11 +164,12 @@ double LineMap2d::overlap(const std::vector<Eigen::Vector2d>& scan, const Pose2&
 
 MatchResult LineMap2d::match(const std::vector<Eigen::Vector2d>& scan,
                              const std::vector<double>& ranges, const Pose2& guess,
-                             const Pose2& prior, double moved) const {
+                             const Pose2& prior, double moved, double yawSigma) const {
   MatchResult res;
   res.pose = guess;
   const double st = s_.priorTranslation * moved + 0.005;
-  const double wt = 1.0 / (st * st), wy = 1.0 / (s_.priorYaw * s_.priorYaw);
+  const double sy = yawSigma > 0 ? yawSigma : s_.priorYaw;
+  const double wt = 1.0 / (st * st), wy = 1.0 / (sy * sy);
   for (int it = 0; it < s_.iterations; ++it) {
     const double f = s_.iterations > 1 ? std::min(1.0, it / (0.5 * s_.iterations)) : 1.0;
     const double gate = s_.gateStart + (s_.gateEnd - s_.gateStart) * f;
@@ -196,7 +198,7 @@ MatchResult LineMap2d::match(const std::vector<Eigen::Vector2d>& scan,
       };
       if (line.linear) {
         add(line.normal, 1.0);
-      } else {
+      } else if (!s_.linesOnly) {
         add(Eigen::Vector2d::UnitX(), 0.5);
         add(Eigen::Vector2d::UnitY(), 0.5);
       }
@@ -217,6 +219,7 @@ MatchResult LineMap2d::match(const std::vector<Eigen::Vector2d>& scan,
     res.iterations = it + 1;
     res.rmse = wsum > 0 ? std::sqrt(sq / wsum) : 0.0;
     res.fitness = scan.empty() ? 0.0 : static_cast<double>(matched) / scan.size();
+    res.information = Hs;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Hs.topLeftCorner<2, 2>());
     res.constraint = matched ? es.eigenvalues()(0) / static_cast<double>(matched) : 0.0;
     if (f >= 1.0 && delta.head<2>().norm() < 1e-4 && std::abs(delta(2)) < 1e-5) break;

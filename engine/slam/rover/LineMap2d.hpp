@@ -30,7 +30,13 @@ struct MatchSettings {
   double minSigma = 0.01;        // [m]
   double huber = 2.0;            // in sigmas
   double priorTranslation = 0.3;   // [m/m] odometry prior sigma per metre moved (+ 5 mm)
-  double priorYaw = 0.003;       // [rad] odometry prior sigma per scan
+  double priorYaw = 0.03;        // [rad] odometry prior sigma per scan
+  // [1/m^2] a cell whose mean is known this well (1/sigma^2 of the mean: 7 mm) is settled and
+  // takes no more points, so later (drifted) scans cannot bend the map they are matched on.
+  double settledWeight = 2e4;
+  // Only cells on a line pull a beam (corners and sparse cells, whose mean is not where the
+  // beam hit, are skipped): for matches without an odometry prior.
+  bool linesOnly = false;
 };
 
 struct MatchResult {
@@ -38,6 +44,9 @@ struct MatchResult {
   double rmse = 0.0;       // [m] point-to-line residual of the inliers
   double fitness = 0.0;    // share of scan points matched inside the final gate
   double constraint = 0.0; // smallest eigenvalue of the translation block of the Hessian
+  // The point-to-line Hessian of the last iteration without the prior (x, y, yaw of the pose
+  // in the map frame; every beam counted as independent).
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   int iterations = 0;
 };
 
@@ -50,9 +59,11 @@ class LineMap2d {
   void insert(const std::vector<Eigen::Vector2d>& scan, const std::vector<double>& ranges,
               const Pose2& pose);
   // Aligns `scan` (scanner frame, ranges for the weights) starting from `guess`, with the
-  // odometry prior pulling toward `prior` (moved `moved` metres since the last pose).
+  // odometry prior pulling toward `prior` (moved `moved` metres since the last pose; the yaw
+  // prior's sigma is `yawSigma` [rad], settings' priorYaw when 0).
   MatchResult match(const std::vector<Eigen::Vector2d>& scan, const std::vector<double>& ranges,
-                    const Pose2& guess, const Pose2& prior, double moved) const;
+                    const Pose2& guess, const Pose2& prior, double moved,
+                    double yawSigma = 0.0) const;
   // Share of `scan` (scanner frame) that lands within `gate` [m] of a map cell from `pose`.
   double overlap(const std::vector<Eigen::Vector2d>& scan, const Pose2& pose, double gate) const;
 

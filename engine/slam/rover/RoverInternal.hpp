@@ -8,6 +8,7 @@
 #include "core/Result.hpp"
 #include "slam/SlamConfig.hpp"
 #include "slam/rover/LineMap2d.hpp"
+#include "slam/rover/PoseGraph2d.hpp"
 
 namespace traverse::slam::rover::internal {
 
@@ -35,6 +36,7 @@ struct RoverInput {
 
 struct AssemblyStats {
   std::size_t measured = 0, densified = 0;  // cloud points before the voxel filter
+  LoopStats loop;                           // the loop-closing pass over the track
 };
 
 Result<RoverInput> readRoverInput(const SlamConfig& config, const Progress& progress);

@@ -173,6 +173,42 @@ class FloorPlan {
   std::vector<Weighted> points_;
 };
 
+// cloud.ply keeps the near views of a surface: a beam is dropped when a beam at most
+// 1 / kKeepRatio of its range (less kKeepMargin) landed within a kCell of it. The A1's 1 %
+// noise makes a wall seen from 4 m a +-4 cm band beside the +-2.5 cm of its view from 2.5 m
+// (a survey driven out and back sees most walls from both), which would blur its line.
+class NearestViews {
+ public:
+  void add(const Eigen::Vector3d& p, double range) {
+    auto [it, added] = nearest_.try_emplace(key(cellOf(p)), static_cast<float>(range));
+    if (!added) it->second = std::min(it->second, static_cast<float>(range));
+  }
+  bool keeps(const Eigen::Vector3d& p, double range) const {
+    const Eigen::Vector3i c = cellOf(p);
+    float best = static_cast<float>(range);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = nearest_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it != nearest_.end()) best = std::min(best, it->second);
+        }
+      }
+    }
+    return range <= best / kKeepRatio + kKeepMargin;
+  }
+
+ private:
+  static constexpr double kCell = 0.1, kKeepRatio = 0.7, kKeepMargin = 0.1;
+  static Eigen::Vector3i cellOf(const Eigen::Vector3d& p) {
+    return (p / kCell).array().floor().cast<int>();
+  }
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
+    return u(c.x()) | (u(c.y()) << 21) | (u(c.z()) << 42);
+  }
+  std::unordered_map<std::uint64_t, float> nearest_;
+};
+
 // The profile's valid beams (scanner 2D frame, raw) with their beam indices.
 void profile(const Scan& scan, const RoverSettings& s, std::vector<Eigen::Vector2d>& pts,
              std::vector<double>& beams) {
@@ -212,10 +248,17 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
   }
   const PoseAtTime poseAt(in, poses);
   VoxelCloud voxels(c.cloudVoxel);
+  NearestViews near;
+  struct Placed {
+    Eigen::Vector3d p;
+    float range;
+    std::uint32_t keyframe;
+  };
+  std::vector<Placed> beamsOut;
   FloorPlan plan;
   std::vector<Eigen::Vector2d> pts;
   std::vector<double> beams;
-  stats = {};
+  stats.measured = stats.densified = 0;
   // Both scanners in time order so each keyframe's voxels come out contiguous.
   std::size_t h = 0, v = 0;
   const std::size_t total = in.horizontal.size() + in.vertical.size();
@@ -238,10 +281,15 @@ Status writeRoverOutputs(const RoverInput& in, const SlamConfig& c, const RoverS
       const Eigen::Vector3d p =
           planar(poseAt(time)) * (scanner * Eigen::Vector3d(d.position.x(), d.position.y(), 0));
       const std::size_t k = std::min(poseAt.scanAt(time), poses.size() - 1);
-      voxels.add(p, keyframeOfScan[k]);
-      if (horizontal && !d.inserted) plan.add(p.head<2>(), d.position.norm(), s.match);
+      const double range = d.position.norm();
+      near.add(p, range);
+      beamsOut.push_back({p, static_cast<float>(range), keyframeOfScan[k]});
+      if (horizontal && !d.inserted) plan.add(p.head<2>(), range, s.match);
       ++(d.inserted ? stats.densified : stats.measured);
     }
+  }
+  for (const auto& b : beamsOut) {
+    if (near.keeps(b.p, b.range)) voxels.add(b.p, b.keyframe);
   }
   PointCloud cloud = voxels.cloud();
   // Keyframe point ranges (voxels are in first-touch order: ids never decrease).
@@ -287,6 +335,12 @@ Status writeRoverReport(const RoverInput& in, const SlamConfig& c, const RoverSe
                                          T.translation().z()}},
                         {"quaternion", {q.x(), q.y(), q.z(), q.w()}}}}}},
       {"points", {{"measured", stats.measured}, {"densified", stats.densified}}},
+      {"loops", {{"enabled", s.closeLoops}, {"keyframes", stats.loop.keyframes},
+                 {"links", stats.loop.links}, {"rejected", stats.loop.rejected},
+                 {"maxShift", stats.loop.maxShift},
+                 {"maxYawShiftDeg", stats.loop.maxYawShift * 180 / M_PI},
+                 {"keyframeDistance", s.loop.keyframeDistance},
+                 {"linkRadius", s.loop.linkRadius}, {"minFitness", s.loop.minFitness}}},
       {"match", {{"cell", m.cell}, {"normalRadius", m.normalRadius},
                  {"gateStart", m.gateStart}, {"gateEnd", m.gateEnd},
                  {"iterations", m.iterations}, {"rangeNoise", m.rangeNoise},

@@ -141,6 +141,7 @@ Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
   bool lossOpen = false;  // report.losses.back() is a stretch still going on
   std::size_t matchedScans = 0;
   Pose2 odomFrame = previousOdom.inverse();  // map_from_odom of dead reckoning alone
+  std::vector<TrackedScan> tracked(in.horizontal.size());
   for (std::size_t k = 0; k < in.horizontal.size(); ++k) {
     if (k % 16 == 0) {
       if (progress.cancelled()) return Error::cancelled();
@@ -226,6 +227,7 @@ Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
     }
     pose.yaw = wrap(pose.yaw);
     poses.push_back(pose);
+    tracked[k] = {scan.stamp, trusted, pts, ranges};
     previousOdom = odom;
     if (trusted) {
       trustedPose = pose;
@@ -235,6 +237,13 @@ Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
     }
   }
   report.timings.push_back({"track", since(t)});
+  AssemblyStats stats;
+  if (s.closeLoops) {
+    t = Clock::now();
+    poses = closeLoops(tracked, poses, s.match, s.loop, stats.loop);
+    report.timings.push_back({"close loops", since(t)});
+  }
+  tracked = {};
   for (const auto& l : report.losses) report.lostTrack |= !l.recovered;
   const std::size_t matched = std::max<std::size_t>(1, matchedScans);
   report.meanRmse = sumRmse / static_cast<double>(matched);
@@ -253,7 +262,6 @@ Result<SlamResult> run(const SlamConfig& config, const std::string& outDir,
   std::error_code ec;
   std::filesystem::create_directories(outDir, ec);
   if (ec) return Error::io(outDir + ": cannot create the output folder (" + ec.message() + ")");
-  AssemblyStats stats;
   TRAVERSE_TRY(writeRoverOutputs(in, config, s, poses, outDir, result, stats,
                                  progress.child(0.6, 1.0)));
   report.timings.push_back({"assemble+outputs", since(t)});

@@ -11,17 +11,23 @@
 //             seed-003 build's values (a warning says so).
 // 2. track    every horizontal scan de-skewed with the odometry (beam i at stamp + i *
 //             time_increment), then point-to-line ICP against the 2D map (LineMap2d), seeded
-//             and weakly pulled by the odometry increment; the scan is then added to the map.
+//             and weakly pulled by the odometry increment; the scan is then added to the map
+//             (settled cells take no more points: MatchSettings::settledWeight).
+// 2b. loops   with closeLoops, the track is corrected by a pose graph whose links re-match
+//             revisited places against the first visit's submaps (PoseGraph2d.hpp): a
+//             survey driven out and back in seed 003's lab keeps its heading (0.7 deg, was 2.9).
 // 3. assemble every vertical profile segmented by split-and-merge and densified (3 points
 //             between neighbouring beams of a segment: 0.25 deg, seed 003 Eq. 3), each beam
 //             placed by Eq. 5-7: P = T_map_h(t_beam) T_h_v P_v, with T_map_h(t) the tracked
 //             poses interpolated through the odometry; the horizontal scans likewise.
 // 4. output   trajectory.tum (T_map_h at the horizontal scans' header stamps [s]), cloud.ply
-//             (beams within cloudMaxRange; voxel centroids at config.cloudVoxel; poseId =
+//             (beams within cloudMaxRange and, of a surface seen from several places, only the
+//             near views; voxel centroids at config.cloudVoxel; poseId =
 //             keyframe), floorplan.ply (seed 003's 2D floor plan: the horizontal beams,
 //             inverse-variance weighted on a 2 cm grid, the near views of a wall kept over
 //             the far ones; z = 0, scalar "weight"), posetree.json,
-//             report.json (reportJson plus a "rover" object with this profile's settings).
+//             report.json (reportJson plus a "rover" object with this profile's settings and
+//             "loops": keyframes, links, rejected links, largest correction).
 //
 // Frames: map = the horizontal scanner at the first processed scan (z up; z = 0 is the scan
 // plane). Config fields used: bagPath, topic, intervals, cloudVoxel, keyframeDistance,
@@ -45,12 +51,15 @@
 #include "slam/Slam.hpp"
 #include "slam/SlamConfig.hpp"
 #include "slam/rover/LineMap2d.hpp"
+#include "slam/rover/PoseGraph2d.hpp"
 #include "slam/rover/SplitMerge.hpp"
 
 namespace traverse::slam::rover {
 
 struct RoverSettings {
   MatchSettings match;
+  LoopSettings loop;
+  bool closeLoops = true;      // the pose-graph pass after tracking (PoseGraph2d.hpp)
   SplitMergeSettings splitMerge;
   int inserts = 3;             // densification points between neighbouring beams
   double minRange = 0.15;      // [m] at least the scans' own range_min

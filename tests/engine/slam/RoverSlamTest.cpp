@@ -3,8 +3,8 @@
 // Tables 2-3 dimensions measured on the result (wall lines on sections of cloud.ply at the
 // truth's height, or vertical for heights; walls only the horizontal scanner sees on its 2D
 // floor plan, floorplan.ply) against truth.json, each within 0.5 %. Plus split-and-merge on a
-// synthetic profile and bad input. ROVER_DEBUG=1 prints the candidate lines of a dimension
-// that could not be measured.
+// synthetic profile and bad input. ROVER_DEBUG=1 prints the candidate lines of every
+// dimension; ROVER_KEEP=1 keeps the SLAM outputs (the scratch folder printed by the errors).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,7 +74,7 @@ class RoverSlamTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const fs::path base = fs::temp_directory_path() / "traverse-tests";
-    data_ = new std::string(base / "RoverSlamTest.sessions.v2");
+    data_ = new std::string(base / "RoverSlamTest.sessions.v3");
     root_ = new std::string(base / ("RoverSlamTest." + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
@@ -108,7 +108,7 @@ class RoverSlamTest : public ::testing::Test {
     if (ec) fs::remove_all(building);
   }
   static void TearDownTestSuite() {
-    if (root_) fs::remove_all(*root_);
+    if (root_ && !std::getenv("ROVER_KEEP")) fs::remove_all(*root_);
     delete root_;
     delete data_;
   }
@@ -225,8 +225,9 @@ class RoverSlamTest : public ::testing::Test {
             if (std::abs(l.normal.dot(axis)) > 0.95) lines->push_back(l);
           }
           auto w = crossWalls(*lines, a.head<2>(), b.head<2>());
-          if (!w && std::getenv("ROVER_DEBUG")) {
-            for (const auto& l : *lines) {
+          if (std::getenv("ROVER_DEBUG")) {
+            std::cout << "  " << d.name << " at z " << z << ":\n";
+            for (const auto& l : *all) {
               const double da = std::abs(l.signedDistance(a.head<2>()));
               const double db = std::abs(l.signedDistance(b.head<2>()));
               if (std::min(da, db) > 1.0) continue;
@@ -274,13 +275,34 @@ TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
     if (!got.count(d.name)) continue;
     EXPECT_LE(std::abs(got.at(d.name) - d.measured), 0.005 * d.measured) << d.name;
   }
-  // "pillar displacement" (wall y = 0 to the free pillar's face y = 1.8) is not asserted: that
-  // face looks away from the rover's path (y = 3.0), so neither scanner ever sees it. The
-  // left wall length ends at the window pillar's 0.4 m face, seen only by the horizontal
-  // scanner: measured on the 2D floor plan.
-  for (const char* name : {"length", "width", "height", "left wall length"}) {
+  // The survey drives out along y = 3.0 and back along y = 1.4, between the free pillars and
+  // the wall y = 0, so "pillar displacement" (wall y = 0 to the pillar's face y = 1.8, which
+  // looks away from the outward leg) is seen; the return leg is matched against the outward
+  // leg's map by the loop-closing pass. The left wall length ends at the window pillar's
+  // 0.4 m face, seen only by the horizontal scanner: measured on the 2D floor plan.
+  for (const char* name :
+       {"length", "width", "height", "left wall length", "pillar displacement"}) {
     EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
   }
+  // Heading against the truth along the whole loop (without loop closure: 2.9 deg at the end).
+  auto gt = readTum(*data_ + "/lab-13m/trajectory_gt.tum");
+  ASSERT_TRUE(gt.ok());
+  const double yaw0 = std::atan2(r.world_from_map.linear()(1, 0), r.world_from_map.linear()(0, 0));
+  double worstYaw = 0;
+  for (const auto& p : r.result.trajectory.poses()) {
+    const auto truthPose = gt->at(p.time);
+    if (!truthPose) continue;
+    const Eigen::Matrix3d R = truthPose->rotation.toRotationMatrix();
+    const Eigen::Matrix3d E = p.rotation.toRotationMatrix();
+    const double d = yaw0 + std::atan2(E(1, 0), E(0, 0)) - std::atan2(R(1, 0), R(0, 0));
+    worstYaw = std::max(worstYaw, std::abs(std::atan2(std::sin(d), std::cos(d))));
+  }
+  std::cout << "  largest heading error " << worstYaw * 180 / M_PI << " deg\n";
+  EXPECT_LE(worstYaw, 1.0 * M_PI / 180);
+  std::ifstream reportFile(*root_ + "/lab-13m/report.json");
+  const auto loops = nlohmann::json::parse(reportFile)["rover"]["loops"];
+  std::cout << "  loops: " << loops.dump() << "\n";
+  EXPECT_GT(loops["links"].get<int>(), 50);  // the return leg re-matched on the outward one
 }
 
 TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
