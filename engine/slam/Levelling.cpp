@@ -3,7 +3,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
+#include <random>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace traverse::slam::internal {
 namespace {
@@ -60,6 +63,130 @@ Plane refit(const std::vector<Eigen::Vector3d>& pts, const Plane& plane, double 
   return out;
 }
 
+
+// Planes within kMaxFloorTiltDeg of `up`, found greedily by RANSAC on a subsample of `pts`
+// (fixed seed: the same map levels the same way), largest first, each removed before the next.
+constexpr double kMaxFloorTiltDeg = 5.0;
+constexpr double kPlaneBand = 0.03;       // [m] inlier distance of a horizontal plane
+constexpr double kExtentCell = 0.5;       // [m] grid of a plane's horizontal extent
+constexpr std::size_t kMaxPlanes = 6;
+
+struct Candidate {
+  Plane plane;
+  std::size_t cells = 0;  // kExtentCell cells of the horizontal grid holding its inliers
+};
+
+std::size_t extentCells(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>& in,
+                        const Eigen::Vector3d& up) {
+  const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u);
+  std::unordered_set<std::int64_t> cells;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!in[i]) continue;
+    const auto a = static_cast<std::int64_t>(std::floor(u.dot(pts[i]) / kExtentCell));
+    const auto b = static_cast<std::int64_t>(std::floor(v.dot(pts[i]) / kExtentCell));
+    cells.insert(a * 2000003 + b);
+  }
+  return cells.size();
+}
+
+std::vector<Candidate> horizontalPlanes(std::vector<Eigen::Vector3d> pts,
+                                        const Eigen::Vector3d& up) {
+  std::vector<Candidate> out;
+  std::mt19937 rng(7);
+  const double cosMax = std::cos(kMaxFloorTiltDeg / kRadToDeg);
+  while (out.size() < kMaxPlanes && pts.size() > 1000) {
+    std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+    // Hypotheses scored on a fixed random subset; the best refitted on all points.
+    std::vector<std::size_t> subset(2000);
+    for (auto& i : subset) i = pick(rng);
+    Plane best;
+    std::size_t bestCount = 0;
+    for (int it = 0; it < 300; ++it) {
+      const Eigen::Vector3d &a = pts[pick(rng)], &b = pts[pick(rng)], &c = pts[pick(rng)];
+      Eigen::Vector3d n = (b - a).cross(c - a);
+      if (n.norm() < 1e-6) continue;
+      n.normalize();
+      if (n.dot(up) < 0) n = -n;
+      if (n.dot(up) < cosMax) continue;
+      const double d = n.dot(a);
+      std::size_t count = 0;
+      for (std::size_t i : subset) count += std::abs(n.dot(pts[i]) - d) < kPlaneBand;
+      if (count > bestCount) bestCount = count, best.normal = n, best.offset = d;
+    }
+    if (bestCount < 20) break;
+    Plane plane = refit(pts, best, kPlaneBand);
+    if (plane.inliers < 500 || plane.normal.dot(up) < cosMax) break;
+    std::vector<char> in(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      in[i] = std::abs(plane.normal.dot(pts[i]) - plane.offset) < kPlaneBand;
+    }
+    out.push_back({plane, extentCells(pts, in, up)});
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!in[i]) pts[kept++] = pts[i];
+    }
+    pts.resize(kept);
+  }
+  return out;
+}
+
+// The points lying on locally horizontal surfaces: per kSurfaceCell voxel, a covariance that
+// is flat (thin along its normal), two-dimensional (a laser ring crossing a wall is a line
+// at one height: it must not make a horizontal plane) and facing within kMaxFloorTiltDeg of
+// `up`.
+constexpr double kSurfaceCell = 0.3;  // [m]
+
+std::vector<Eigen::Vector3d> horizontalSurfacePoints(const std::vector<Eigen::Vector3d>& pts,
+                                                     const Eigen::Vector3d& up) {
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d c = (pts[i] / kSurfaceCell).array().floor();
+    const auto key = (static_cast<std::int64_t>(c.x()) * 73856093) ^
+                     (static_cast<std::int64_t>(c.y()) * 19349663) ^
+                     (static_cast<std::int64_t>(c.z()) * 83492791);
+    cells[key].push_back(i);
+  }
+  const double cosMax = std::cos(kMaxFloorTiltDeg / kRadToDeg);
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& [key, idx] : cells) {
+    if (idx.size() < 8) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i : idx) mean += pts[i];
+    mean /= static_cast<double>(idx.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i : idx) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
+    cov /= static_cast<double>(idx.size());
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov);
+    const Eigen::Vector3d l = eig.eigenvalues();  // ascending
+    const bool flat = l(0) < 0.02 * 0.02 && l(0) < 0.1 * l(1);
+    const bool spread = l(1) > 0.05 * 0.05;
+    if (!flat || !spread || std::abs(eig.eigenvectors().col(0).dot(up)) < cosMax) continue;
+    for (std::size_t i : idx) out.push_back(pts[i]);
+  }
+  return out;
+}
+
+// The floor: the lowest horizontal plane under `sensor` whose horizontal extent is at least
+// 30 % of the widest one's. Table tops and counters can hold more points than a floor the
+// lowest laser only reaches far away, but they are higher and rarely wider; a density
+// criterion alone picked them. Without a plane the result has no inliers.
+Plane lowestLargeFloor(const std::vector<Eigen::Vector3d>& below, const Eigen::Vector3d& up,
+                       const Eigen::Vector3d& sensor) {
+  const auto planes = horizontalPlanes(below, up);
+  std::size_t widest = 0;
+  for (const auto& c : planes) widest = std::max(widest, c.cells);
+  Plane floor;
+  floor.normal = up;
+  floor.inliers = 0;
+  double depth = -1e300;
+  for (const auto& c : planes) {
+    if (10 * c.cells < 3 * widest) continue;
+    const double under = c.plane.normal.dot(sensor) - c.plane.offset;
+    if (under > depth) depth = under, floor = c.plane;
+  }
+  return floor;
+}
 }  // namespace
 
 Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
@@ -83,22 +210,11 @@ Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
   Eigen::Vector3d up = up0;
   Plane floor;
   if (below.size() > 1000) {
-    // 10 cm bins of height: the floor is the lowest well-filled one (a table top or a
-    // step can be denser in a narrow bin, and a residual tilt spreads the floor over a few).
-    std::map<long, std::size_t> bins;
-    for (const auto& q : below) ++bins[std::lround(std::floor(up0.dot(q) / 0.1))];
-    std::size_t most = 0;
-    for (const auto& [bin, count] : bins) most = std::max(most, count);
-    long floorBin = bins.begin()->first;
-    for (const auto& [bin, count] : bins) {
-      if (count >= most * 3 / 10) {
-        floorBin = bin;
-        break;
-      }
+    const auto surface = horizontalSurfacePoints(below, up0);
+    floor = lowestLargeFloor(surface, up0, poses.front().translation());
+    if (floor.inliers > 0) {
+      for (double band : {0.10, 0.05, 0.03, 0.03}) floor = refit(surface, floor, band);
     }
-    floor.normal = up0;
-    floor.offset = (floorBin + 0.5) * 0.1;
-    for (double band : {0.30, 0.10, 0.05, 0.03, 0.03}) floor = refit(below, floor, band);
     if (floor.inliers > 1000 && angleDeg(floor.normal, up0) < 5.0) {
       up = floor.normal;
       out.method = "floor";

@@ -6,8 +6,8 @@
 //
 // Up is found in two stages: the IMU's mean specific force rotated into the map (walking
 // accelerations average out; the accelerometer's bias limits it to a few tenths of a degree),
-// then the floor: the densest height below the sensor, refined by least-squares plane fits
-// within a shrinking band. Buildings' floors are level to better than that bias.
+// then the floor: the lowest of the near-horizontal planes (RANSAC) below the sensor that is
+// about as wide as the widest, refined by least-squares plane fits within a shrinking band. Buildings' floors are level to better than that bias.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>

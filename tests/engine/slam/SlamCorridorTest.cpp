@@ -1,7 +1,7 @@
 // Seed 000's long corridors through the backpack SLAM: the whole 55.79 m corridor of case
 // study 1 (60 s, entering a room at the end) and the 110.19 m glass corridor of case study 4:
 // trajectory error, the levelled frame, and Tables 6 and 9's dimensions measured on the
-// result's horizontal section at z = 1.5 +- 0.1 m.
+// result's horizontal section at z = 1.5 +- 0.1 m; and the levelled frame on a short lab walk.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -107,6 +107,34 @@ void runWalk(const std::string& scene, const std::string& dir,
   run.ate = *ate;
 }
 
+// Levelled frame: up in every estimated pose's sensor frame against the truth's (the truth's
+// z is up, its floor z = 0), and the mean height error. (The ATE alignment cannot judge this:
+// on a straight walk it leaves the roll about the path free.)
+struct LevelCheck {
+  double tiltDeg = 0, dz = 0;
+  std::size_t poses = 0;
+};
+
+LevelCheck levelledAgainstTruth(const Trajectory& estimate, const Trajectory& truth) {
+  LevelCheck out;
+  for (const auto& p : estimate.poses()) {
+    auto g = truth.at(p.time);
+    if (!g) continue;
+    const Eigen::Vector3d upEst = p.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d upTrue = g->rotation.conjugate() * Eigen::Vector3d::UnitZ();
+    out.tiltDeg += std::acos(std::min(1.0, upEst.dot(upTrue))) * 180.0 / M_PI;
+    out.dz += p.translation.z() - g->translation.z();
+    ++out.poses;
+  }
+  if (out.poses > 0) {
+    out.tiltDeg /= static_cast<double>(out.poses);
+    out.dz /= static_cast<double>(out.poses);
+  }
+  std::cout << "  levelled frame vs truth: mean tilt " << out.tiltDeg
+            << " deg, mean height error " << out.dz << " m over " << out.poses << " poses\n";
+  return out;
+}
+
 TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
   const std::string dir = test::scratchDir() + "/slam-corridor-60s";
   WalkRun run;
@@ -124,34 +152,40 @@ TEST(SlamCorridor, WholeCorridorWithinTheIssueBounds) {
   EXPECT_FALSE(rep.lostTrack);
   EXPECT_EQ(rep.imuTopic, "/imu");
 
-  // Levelled frame: up in every estimated pose's sensor frame agrees with the truth's (the
-  // truth's z is up, its floor z = 0), and the sensor's height above the floor matches.
-  // (The ATE alignment cannot judge this: on a straight walk it leaves the roll about the
-  // path free.)
   EXPECT_EQ(rep.levelling, "floor");
-  double tiltSum = 0, dzSum = 0;
-  std::size_t n = 0;
-  for (const auto& p : r.trajectory.poses()) {
-    auto g = truth->at(p.time);
-    if (!g) continue;
-    const Eigen::Vector3d upEst = p.rotation.conjugate() * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d upTrue = g->rotation.conjugate() * Eigen::Vector3d::UnitZ();
-    tiltSum += std::acos(std::min(1.0, upEst.dot(upTrue))) * 180.0 / M_PI;
-    dzSum += p.translation.z() - g->translation.z();
-    ++n;
-  }
-  ASSERT_GT(n, 500u);
-  const double tilt = tiltSum / static_cast<double>(n), dz = dzSum / static_cast<double>(n);
-  std::cout << "  levelled frame vs truth: mean tilt " << tilt << " deg, mean height error "
-            << dz << " m\n";
-  // 0.34 deg measured: the floor-levelled map is level, yet the poses' up disagrees with the
-  // truth's by this much (not yet explained: see issue 4's note); the bound keeps it there.
-  EXPECT_LT(tilt, 0.5);
-  EXPECT_NEAR(dz, 0.0, 0.03);
+  const auto level = levelledAgainstTruth(r.trajectory, *truth);
+  ASSERT_GT(level.poses, 500u);
+  // 0.34 deg with the floor found as the lowest well-filled height bin; 0.13 deg with it
+  // found as the lowest wide horizontal plane.
+  EXPECT_LT(level.tiltDeg, 0.3);
+  EXPECT_NEAR(level.dz, 0.0, 0.03);
 
   // Table 6 on the result: the corridor's length and widths.
   measureOnSection(dir, *ate,
                    {"corridor length", "corridor width 1", "corridor width 2", "corridor width 3"});
+  fs::remove_all(dir);
+}
+
+// The seed-003 lab walked with the backpack for 8 s: the VLP-16 2 m up sees the floor only
+// beyond 7.5 m (its lowest laser is 15 deg down), while table tops 0.75 m high fill the view
+// nearer. The floor must still be the floor: the sensor 2 m above it, level with the truth.
+TEST(SlamCorridor, ShortLabWalkIsLevelledOnTheFloorNotTheTableTops) {
+  const std::string dir = test::scratchDir() + "/slam-lab-8s";
+  WalkRun run;
+  ASSERT_NO_FATAL_FAILURE(runWalk("lab-13m", dir, backpackWalk(8.0), run));
+  const auto& rep = run.result.report;
+  const auto start = run.truth.at(run.result.trajectory.poses().front().time);
+  ASSERT_TRUE(start.ok());
+  std::cout << "lab-13m 8 s: levelled by " << rep.levelling << " (tilt " << rep.levelTiltDeg
+            << " deg), sensor " << rep.sensorHeight << " m above the floor, truth "
+            << start->translation.z() << " m\n";
+  EXPECT_EQ(rep.levelling, "floor");
+  // The tables' tops are 1.25 m under the sensor: 0.75 m off.
+  EXPECT_NEAR(rep.sensorHeight, start->translation.z(), 0.05);
+  const auto level = levelledAgainstTruth(run.result.trajectory, run.truth);
+  ASSERT_GT(level.poses, 60u);
+  EXPECT_LT(level.tiltDeg, 0.35);
+  EXPECT_NEAR(level.dz, 0.0, 0.05);
   fs::remove_all(dir);
 }
 
