@@ -28,6 +28,7 @@ constexpr std::size_t kMinPairs = 200;
 constexpr double kMinConstraint = 0.02;      // see PlanarIcpResult::constraint
 constexpr double kMaxCorrection = 1.0;       // [m] beyond: the match is not trusted
 constexpr double kMaxCorrectionDeg = 15.0;
+constexpr int kJointPasses = 2;
 
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -53,17 +54,44 @@ struct Placement {
   std::vector<SlamWindow> rows;             // per station: its registration
 };
 
+struct Fit {
+  Eigen::Isometry3d pose;
+  bool trusted = false;
+  std::string why;  // when not trusted
+};
+
+// One station against `map` from `initial`; trusted when the match is well paired and
+// constrained and moves the station less than the bounds from `prior`.
+Fit registerStation(const OrientedPoints& station, const OrientedPoints& map,
+                    const Eigen::Isometry3d& initial, const Eigen::Isometry3d& prior,
+                    SlamWindow& row) {
+  const PointGrid grid(map.points, kGridCell);
+  const auto fit = registerPlanar(station, map, grid, initial);
+  const Eigen::Isometry3d correction = prior.inverse() * fit.pose;
+  const double moveDeg = Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / M_PI;
+  row.meanRmse = fit.rmse;
+  row.meanFitness = fit.fitness;
+  row.minConstraint = fit.constraint;
+  Fit out{fit.pose, fit.correspondences >= kMinPairs && fit.constraint >= kMinConstraint &&
+                        correction.translation().norm() <= kMaxCorrection &&
+                        moveDeg <= kMaxCorrectionDeg, ""};
+  if (!out.trusted) {
+    out.why = std::to_string(fit.correspondences) + " ICP pairs, constraint " +
+              std::to_string(fit.constraint) + ", correction " +
+              std::to_string(correction.translation().norm()) + " m";
+  }
+  return out;
+}
+
 // Dead reckoning from the previous refined pose, then ICP against all stations placed.
-Result<Placement> place(const StationInput& in, const Progress& progress) {
-  Placement out;
+Status placeInOrder(const StationInput& in, const std::vector<OrientedPoints>& oriented,
+                    Placement& out, const Progress& progress) {
   OrientedPoints map;
   for (std::size_t k = 0; k < in.stations.size(); ++k) {
     if (progress.cancelled()) return Error::cancelled();
     progress.report(static_cast<double>(k) / static_cast<double>(in.stations.size()),
                     "registering station " + std::to_string(k + 1));
     const auto& s = in.stations[k];
-    const auto oriented = estimateNormals(downsample(s.points), kNormalRadius,
-                                          Eigen::Vector3f::Zero());
     SlamWindow row;
     row.from = s.start - in.recordingStart;
     row.to = s.end - in.recordingStart;
@@ -73,30 +101,55 @@ Result<Placement> place(const StationInput& in, const Progress& progress) {
       out.reckoned.push_back(Eigen::Isometry3d::Identity());
     } else {
       const auto& prev = in.stations[k - 1];
-      const Eigen::Isometry3d prior =
-          out.poses.back() * prev.odomPose.inverse() * s.odomPose;
+      const Eigen::Isometry3d prior = out.poses.back() * prev.odomPose.inverse() * s.odomPose;
       out.reckoned.push_back(prior);
-      const PointGrid grid(map.points, kGridCell);
-      const auto fit = registerPlanar(oriented, map, grid, prior);
-      const Eigen::Isometry3d correction = prior.inverse() * fit.pose;
-      const double moveDeg = Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / M_PI;
-      row.meanRmse = fit.rmse;
-      row.meanFitness = fit.fitness;
-      row.minConstraint = fit.constraint;
-      const bool trusted = fit.correspondences >= kMinPairs && fit.constraint >= kMinConstraint &&
-                           correction.translation().norm() <= kMaxCorrection &&
-                           moveDeg <= kMaxCorrectionDeg;
-      if (!trusted) {
-        progress.warn("station " + std::to_string(k + 1) + " keeps its dead-reckoned pose: " +
-                      std::to_string(fit.correspondences) + " ICP pairs, constraint " +
-                      std::to_string(fit.constraint) + ", correction " +
-                      std::to_string(correction.translation().norm()) + " m");
+      const Fit fit = registerStation(oriented[k], map, prior, prior, row);
+      if (!fit.trusted) {
+        progress.warn("station " + std::to_string(k + 1) +
+                      " keeps its dead-reckoned pose: " + fit.why);
       }
-      out.poses.push_back(trusted ? fit.pose : prior);
+      out.poses.push_back(fit.trusted ? fit.pose : prior);
     }
-    append(map, oriented, out.poses.back());
+    append(map, oriented[k], out.poses.back());
     out.rows.push_back(row);
   }
+  return Status::success();
+}
+
+// Joint passes: every station but the first (the map frame) again, against all the others
+// at their current poses, so an early station also sees the stations placed after it.
+Status placeJointly(const std::vector<OrientedPoints>& oriented, Placement& out,
+                    const Progress& progress) {
+  for (int pass = 0; pass < kJointPasses; ++pass) {
+    for (std::size_t k = 1; k < oriented.size(); ++k) {
+      if (progress.cancelled()) return Error::cancelled();
+      progress.report((pass * oriented.size() + k) /
+                          static_cast<double>(kJointPasses * oriented.size()),
+                      "joint pass " + std::to_string(pass + 1) + ", station " +
+                          std::to_string(k + 1));
+      OrientedPoints map;
+      for (std::size_t j = 0; j < oriented.size(); ++j) {
+        if (j != k) append(map, oriented[j], out.poses[j]);
+      }
+      SlamWindow row = out.rows[k];
+      const Fit fit = registerStation(oriented[k], map, out.poses[k], out.reckoned[k], row);
+      if (!fit.trusted) continue;  // keeps its pose (warned in order when never placed)
+      out.poses[k] = fit.pose;
+      out.rows[k] = row;
+    }
+  }
+  return Status::success();
+}
+
+Result<Placement> place(const StationInput& in, const Progress& progress) {
+  std::vector<OrientedPoints> oriented;
+  for (const auto& s : in.stations) {
+    oriented.push_back(estimateNormals(downsample(s.points), kNormalRadius,
+                                       Eigen::Vector3f::Zero()));
+  }
+  Placement out;
+  TRAVERSE_TRY(placeInOrder(in, oriented, out, progress.child(0.0, 0.5)));
+  TRAVERSE_TRY(placeJointly(oriented, out, progress.child(0.5, 1.0)));
   return out;
 }
 

@@ -151,8 +151,13 @@ PlanarIcpResult registerPlanar(const OrientedPoints& source, const OrientedPoint
   Eigen::Isometry3d T = initial;
   Pairing last;
   for (const double gate : s.gates) {
+    // A grid of gate-sized cells answers each look-up from 27 cells: most source points of a
+    // station have no partner at all, and a fine grid would search every ring for them.
+    const bool own = gate > 2.0 * targetGrid.cell();
+    const PointGrid coarse(own ? target.points : std::vector<Eigen::Vector3f>{}, gate);
+    const PointGrid& grid = own ? coarse : targetGrid;
     for (int it = 0; it < s.iterationsPerGate; ++it) {
-      last = pairUp(source, target, targetGrid, T, gate, s);
+      last = pairUp(source, target, grid, T, gate, s);
       ++out.iterations;
       if (last.pairs < 10) break;
       const Eigen::Vector3d step = last.H.ldlt().solve(-last.g);

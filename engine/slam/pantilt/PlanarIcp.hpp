@@ -26,6 +26,7 @@ class PointGrid {
   // Indices of all points within `radius`.
   void within(const Eigen::Vector3f& q, float radius, std::vector<std::size_t>& out) const;
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
+  double cell() const { return cell_; }
 
  private:
   std::uint64_t keyOf(const Eigen::Vector3f& p, int dx, int dy, int dz) const;

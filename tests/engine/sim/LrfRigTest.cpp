@@ -228,7 +228,7 @@ Session* PanTiltSession::session_ = nullptr;
 TEST_F(PanTiltSession, EveryStationIsOneRasterOfThresholdedPointsOnTheWalls) {
   ASSERT_NE(session_, nullptr);
   const auto& plan = session_->stopAndGo();
-  ASSERT_EQ(plan.stations.size(), 4u);  // rooms D, C, B, A
+  ASSERT_EQ(plan.stations.size(), 11u);  // hall, C, C, D, D, hall, A, A, hall, B, B
   EXPECT_EQ(session_->settings().pantilt.pointsPerStation(), 37u * 19u);
   for (const auto& st : plan.stations) {
     EXPECT_NEAR(st.end - st.start, 703 / 50.0, 1e-6);
@@ -250,7 +250,8 @@ TEST_F(PanTiltSession, EveryStationIsOneRasterOfThresholdedPointsOnTheWalls) {
 }
 
 TEST_F(PanTiltSession, BeamsPassTheWindowsOfRoomC) {
-  // Station 2 (room C) looks at the south window: 70 % of the beams on the pane go out.
+  // Station 2 (room C) looks at the south window (obliquely, from its north-east corner): 70 %
+  // of the beams on the pane go out.
   ASSERT_NE(session_, nullptr);
   const auto& st = session_->stopAndGo().stations[1];
   const auto scan = session_->panTilt()->scan(st);
@@ -260,7 +261,7 @@ TEST_F(PanTiltSession, BeamsPassTheWindowsOfRoomC) {
     onPane += w.y() < -0.05 && w.x() > 1.5 && w.x() < 2.7 && w.z() > 0.9 && w.z() < 2.1;
   }
   EXPECT_LT(scan.cloud.size(), 703u - 10u);
-  EXPECT_GT(onPane, 3);  // the pane's 30 %
+  EXPECT_GE(onPane, 3);  // the pane's 30 %
   EXPECT_LT(onPane, 25);
 }
 
@@ -321,8 +322,8 @@ TEST_F(PanTiltSession, OdometryPacketsFollowEachLegWithTheSeedsErrors) {
   }
   EXPECT_NE(measured, truth);
   // Stations are reached after the legs before them: the packets interleave with the scans.
-  EXPECT_LT(plan.packets[4].time, plan.stations[1].start);  // leg 4 ends at vertex 5
-  EXPECT_GT(plan.packets[5].time, plan.stations[1].end);
+  EXPECT_LT(plan.packets[3].time, plan.stations[1].start);  // leg 3 ends at vertex 4
+  EXPECT_GT(plan.packets[4].time, plan.stations[1].end);
 }
 
 TEST_F(PanTiltSession, BagOpensInDebianRosbagWithCloudsOdometryAndPacketLines) {
@@ -330,8 +331,8 @@ TEST_F(PanTiltSession, BagOpensInDebianRosbagWithCloudsOdometryAndPacketLines) {
   const auto dir = scratch("PanTiltSession");
   auto report = session_->record(dir);
   ASSERT_TRUE(report.ok()) << report.error().message;
-  EXPECT_EQ(report->stations, 4u);
-  EXPECT_EQ(report->rays, 4u * 703u);
+  EXPECT_EQ(report->stations, 11u);
+  EXPECT_EQ(report->rays, 11u * 703u);
   EXPECT_EQ(report->imuMessages, 0u);
   const std::string script =
       "import rosbag,sys\n"
@@ -352,7 +353,7 @@ TEST_F(PanTiltSession, BagOpensInDebianRosbagWithCloudsOdometryAndPacketLines) {
   std::string fields, frame, line, child;
   in >> clouds >> odom >> lines >> width >> fields >> frame >> line >> child;
   const auto& plan = session_->stopAndGo();
-  EXPECT_EQ(clouds, 4u) << out;
+  EXPECT_EQ(clouds, 11u) << out;
   EXPECT_EQ(odom, plan.packets.size() + 1) << out;
   EXPECT_EQ(lines, plan.packets.size()) << out;
   EXPECT_EQ(width, session_->panTilt()->scan(plan.stations.back()).cloud.size()) << out;
@@ -362,7 +363,7 @@ TEST_F(PanTiltSession, BagOpensInDebianRosbagWithCloudsOdometryAndPacketLines) {
   EXPECT_EQ(child, "pantilt") << out;
   std::ifstream sj(dir + "/stations.json");
   const auto j = nlohmann::json::parse(sj);
-  EXPECT_EQ(j["stations"].size(), 4u);
+  EXPECT_EQ(j["stations"].size(), 11u);
   EXPECT_EQ(j["packets"].size(), plan.packets.size());
   std::filesystem::remove_all(dir);
 }

@@ -127,7 +127,7 @@ TEST(SceneTest, PublishedCaseStudyDimensionsArePresent) {
     EXPECT_GT(value(*flat, room), 0.0) << room;
   }
   EXPECT_EQ(flat->rigs.front(), "static-pantilt");
-  EXPECT_EQ(flat->stations.size(), 4u);
+  EXPECT_EQ(flat->stations.size(), 11u);  // two per room, three in the hall
   auto seminar = loadScene("seminar-epochs");
   ASSERT_TRUE(seminar.ok());
   EXPECT_EQ(seminar->rigs.front(), "hokuyo-3");
