@@ -12,7 +12,8 @@
 // 3. refine   point-to-plane ICP in (x, y, yaw) of the station's cloud against every station
 //             placed before it (PlanarIcp.hpp); a match with too few pairs, an unconstrained
 //             direction or an implausible correction keeps the dead-reckoned pose, with a
-//             Progress warning and a row in the report.
+//             Progress warning and a row in the report. Then two joint passes: every station
+//             but the first again against all the others at their current poses (same checks).
 // 4. output   trajectory.tum (one pose per station, stamped with the scan's first header
 //             time), cloud.ply (all stations, cloudVoxel filter, poseId = station),
 //             posetree.json (one node per station), report.json.
