@@ -1,5 +1,7 @@
 #include "images/Focus.hpp"
 
+#include "images/internal/FocusMoments.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -74,34 +76,6 @@ GreyImage toGreyImage(const cv::Mat& m) {
   return out;
 }
 
-// Mean squared directional second derivative, minimised over the direction.
-// With the Hessian entries a = Ixx, b = Ixy, d = Iyy (central differences), the second
-// derivative along u = (cos p, sin p) is c^2 a + 2 c s b + s^2 d, so its mean square is a
-// quartic form in (c, s) of the six moments <aa> <bb> <dd> <ab> <ad> <bd>: one filtering pass
-// per entry, then the form is evaluated every degree (a motion blur at 20 deg is seen at
-// 20 deg, not at the nearest of a few fixed kernels).
-double minDirectionalEnergy(const cv::Mat& grey) {
-  const cv::Mat kxx = (cv::Mat_<float>(1, 3) << 1, -2, 1);
-  const cv::Mat kyy = (cv::Mat_<float>(3, 1) << 1, -2, 1);
-  const cv::Mat kxy = (cv::Mat_<float>(3, 3) << 0.25f, 0, -0.25f, 0, 0, 0, -0.25f, 0, 0.25f);
-  cv::Mat a, b, d;
-  cv::filter2D(grey, a, CV_32F, kxx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(grey, b, CV_32F, kxy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(grey, d, CV_32F, kyy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  const double aa = cv::mean(a.mul(a))[0], bb = cv::mean(b.mul(b))[0];
-  const double dd = cv::mean(d.mul(d))[0], ab = cv::mean(a.mul(b))[0];
-  const double ad = cv::mean(a.mul(d))[0], bd = cv::mean(b.mul(d))[0];
-  double best = std::numeric_limits<double>::infinity();
-  for (int deg = 0; deg < 180; ++deg) {
-    const double p = deg * CV_PI / 180.0, c = std::cos(p), s = std::sin(p);
-    const double c2 = c * c, s2 = s * s;
-    const double e = c2 * c2 * aa + s2 * s2 * dd + c2 * s2 * (4 * bb + 2 * ad) +
-                     4 * c * s * (c2 * ab + s2 * bd);
-    best = std::min(best, e);
-  }
-  return std::max(best, 0.0);
-}
-
 }  // namespace
 
 Status FocusSettings::validate() const {
@@ -119,26 +93,11 @@ Result<double> focusScore(const GreyImage& grey, const FocusSettings& settings) 
       grey.pixels.size() != static_cast<std::size_t>(grey.width) * grey.height) {
     return Error::invalid("the focus score needs a non-empty grey image");
   }
-  cv::Mat m(grey.height, grey.width, CV_8UC1, const_cast<std::uint8_t*>(grey.pixels.data()));
-  const int side = std::max(grey.width, grey.height);
-  if (settings.maxSide > 0 && side > settings.maxSide) {
-    const int factor = (side + settings.maxSide - 1) / settings.maxSide;
-    cv::Mat small;
-    cv::resize(m, small, cv::Size(std::max(1, m.cols / factor), std::max(1, m.rows / factor)), 0,
-               0, cv::INTER_AREA);
-    m = small;
-  }
-  const int w = static_cast<int>(std::lround(m.cols * settings.crop));
-  const int h = static_cast<int>(std::lround(m.rows * settings.crop));
-  if (w < 3 || h < 3) return Error::invalid("the focus score needs at least 3x3 pixels");
-  const cv::Mat centre = m(cv::Rect((m.cols - w) / 2, (m.rows - h) / 2, w, h));
-  cv::Mat smooth;
-  centre.convertTo(smooth, CV_32F);
-  if (settings.denoiseSigma > 0) {
-    cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), settings.denoiseSigma, 0,
-                     cv::BORDER_REPLICATE);
-  }
-  return minDirectionalEnergy(smooth);
+  const cv::Mat m = internal::reducedFrame(grey, settings.maxSide);
+  const cv::Rect crop = internal::focusCrop(m.size(), settings.crop);
+  if (crop.empty()) return Error::invalid("the focus score needs at least 3x3 pixels");
+  const auto products = internal::hessianProducts(m(crop), settings.denoiseSigma);
+  return internal::minDirectionalEnergy(internal::meanProducts(products));
 }
 
 Result<GreyImage> decodeGrey(const std::uint8_t* data, std::size_t size,
@@ -194,3 +153,68 @@ Result<std::vector<std::uint8_t>> encodeJpeg(const msg::Image& image, const std:
 }
 
 }  // namespace traverse::images
+
+namespace traverse::images::internal {
+
+cv::Mat reducedFrame(const GreyImage& grey, int maxSide) {
+  const cv::Mat m(grey.height, grey.width, CV_8UC1, const_cast<std::uint8_t*>(grey.pixels.data()));
+  const int side = std::max(grey.width, grey.height);
+  if (maxSide <= 0 || side <= maxSide) return m;
+  const int factor = (side + maxSide - 1) / maxSide;
+  cv::Mat small;
+  cv::resize(m, small, cv::Size(std::max(1, m.cols / factor), std::max(1, m.rows / factor)), 0, 0,
+             cv::INTER_AREA);
+  return small;
+}
+
+cv::Rect focusCrop(const cv::Size& size, double crop) {
+  const int w = static_cast<int>(std::lround(size.width * crop));
+  const int h = static_cast<int>(std::lround(size.height * crop));
+  if (w < 3 || h < 3) return {};
+  return {(size.width - w) / 2, (size.height - h) / 2, w, h};
+}
+
+std::array<cv::Mat, 6> hessianProducts(const cv::Mat& cropped, double denoiseSigma) {
+  cv::Mat smooth;
+  cropped.convertTo(smooth, CV_32F);
+  if (denoiseSigma > 0) {
+    cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), denoiseSigma, 0, cv::BORDER_REPLICATE);
+  }
+  const cv::Mat kxx = (cv::Mat_<float>(1, 3) << 1, -2, 1);
+  const cv::Mat kyy = (cv::Mat_<float>(3, 1) << 1, -2, 1);
+  const cv::Mat kxy = (cv::Mat_<float>(3, 3) << 0.25f, 0, -0.25f, 0, 0, 0, -0.25f, 0, 0.25f);
+  cv::Mat a, b, d;
+  cv::filter2D(smooth, a, CV_32F, kxx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(smooth, b, CV_32F, kxy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(smooth, d, CV_32F, kyy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  return {a.mul(a), b.mul(b), d.mul(d), a.mul(b), a.mul(d), b.mul(d)};
+}
+
+std::array<double, 6> meanProducts(const std::array<cv::Mat, 6>& products, const cv::Mat& mask) {
+  std::array<double, 6> out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = cv::mean(products[i], mask)[0];
+  return out;
+}
+
+// With the Hessian entries a = Ixx, b = Ixy, d = Iyy (central differences), the second
+// derivative along u = (cos p, sin p) is c^2 a + 2 c s b + s^2 d, so its mean square is a
+// quartic form in (c, s) of the six moments <aa> <bb> <dd> <ab> <ad> <bd>, evaluated every
+// degree (a motion blur at 20 deg is seen at 20 deg, not at the nearest of a few kernels).
+std::array<double, 180> directionalEnergy(const std::array<double, 6>& m) {
+  const double aa = m[0], bb = m[1], dd = m[2], ab = m[3], ad = m[4], bd = m[5];
+  std::array<double, 180> e{};
+  for (int deg = 0; deg < 180; ++deg) {
+    const double p = deg * CV_PI / 180.0, c = std::cos(p), s = std::sin(p);
+    const double c2 = c * c, s2 = s * s;
+    e[deg] = c2 * c2 * aa + s2 * s2 * dd + c2 * s2 * (4 * bb + 2 * ad) +
+             4 * c * s * (c2 * ab + s2 * bd);
+  }
+  return e;
+}
+
+double minDirectionalEnergy(const std::array<double, 6>& means) {
+  const auto e = directionalEnergy(means);
+  return std::max(*std::min_element(e.begin(), e.end()), 0.0);
+}
+
+}  // namespace traverse::images::internal

@@ -1,10 +1,13 @@
 #include "images/ImageSelection.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -35,26 +38,19 @@ std::string stampText(double stamp) {
   return buf;
 }
 
-// A frame that is the best so far of one (span, camera) candidate set, ready to be written.
-struct Best {
-  double stamp = 0.0, score = -1.0;
-  std::vector<std::uint8_t> bytes;
-  std::string extension = ".jpg";
-};
+constexpr const char* kImu = "sensor_msgs/Imu";
 
-struct CandidateSet {
-  std::vector<ImageCandidate> candidates;
-  Best best;
+// One candidate frame of a (span, camera), held until the span is decided.
+struct Candidate {
+  double stamp = 0.0, score = 0.0;
+  double gyro = std::numeric_limits<double>::quiet_NaN();  // [rad/s] mean |w|, NaN: no IMU
+  std::vector<std::uint8_t> bytes;  // encoded, as it will be written
+  std::string extension;
+  GreyImage raw;                    // the grey frame of a raw Image (its bytes are re-encoded)
 };
 
 struct Slot {  // one (span, camera)
-  CandidateSet inSpan, near;
-};
-
-struct Frame {
-  double stamp = 0.0, score = 0.0;
-  std::vector<std::uint8_t> bytes;  // encoded, as it will be written
-  std::string extension;
+  std::vector<Candidate> inSpan, near;
 };
 
 bool startsWith(const std::vector<std::uint8_t>& b, std::initializer_list<std::uint8_t> magic) {
@@ -62,10 +58,10 @@ bool startsWith(const std::vector<std::uint8_t>& b, std::initializer_list<std::u
 }
 
 // Decodes and scores one message; the bytes it would be written as come with it.
-Result<Frame> scoreMessage(const BagMessageView& m, const CameraTopic& cam, double stamp,
-                           const SelectionSettings& s) {
+Result<Candidate> scoreMessage(const BagMessageView& m, const CameraTopic& cam, double stamp,
+                               const SelectionSettings& s) {
   const std::string name = cam.topic + " frame at " + stampText(stamp) + " s";
-  Frame f;
+  Candidate f;
   f.stamp = stamp;
   if (cam.type == kCompressed) {
     auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
@@ -79,19 +75,84 @@ Result<Frame> scoreMessage(const BagMessageView& m, const CameraTopic& cam, doub
   }
   auto image = ros::decode<msg::Image>(m.data, m.size);
   if (!image) return Error::format(name + ": " + image.error().message);
-  auto score = focusScore(*image, name, s.focus);
-  if (!score) return score.error();
+  auto grey = imageToGrey(*image, name);
+  if (!grey) return grey.error();
+  auto score = focusScore(*grey, s.focus);
+  if (!score) return Error::invalid(name + ": " + score.error().message);
   f.score = *score;
   auto jpeg = encodeJpeg(*image, name, s.jpegQuality);
   if (!jpeg) return jpeg.error();
   f.bytes = std::move(*jpeg);
   f.extension = ".jpg";
+  if (s.sharedView) f.raw = std::move(*grey);
   return f;
 }
 
-void offer(CandidateSet& set, const Frame& f) {
-  set.candidates.push_back({f.stamp, f.score});
-  if (f.score > set.best.score) set.best = {f.stamp, f.score, f.bytes, f.extension};
+// (header stamp, |angular velocity|) of the bag's first Imu topic, in stamp order.
+Result<std::vector<std::pair<double, double>>> gyroRates(const BagReader& bag,
+                                                         const Progress& progress) {
+  std::vector<std::pair<double, double>> out;
+  BagQuery query;
+  for (const auto& t : bag.info().topics) {
+    if (t.type == kImu) {
+      query.topics.insert(t.topic);
+      break;
+    }
+  }
+  if (query.topics.empty()) return out;
+  auto st = bag.read(query, [&](const BagMessageView& m) -> Status {
+    if (progress.cancelled()) return Error::cancelled();
+    auto imu = ros::decode<msg::Imu>(m.data, m.size);
+    if (!imu) return Status::success();  // a damaged IMU message only loses its tie-break
+    const auto& w = imu->angularVelocity;
+    const double rate = std::sqrt(w.x * w.x + w.y * w.y + w.z * w.z);
+    if (std::isfinite(rate)) out.emplace_back(imu->header.stamp.toSec(), rate);
+    return Status::success();
+  });
+  if (!st) return st.error();
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double meanRate(const std::vector<std::pair<double, double>>& rates, double stamp, double half) {
+  auto it = std::lower_bound(rates.begin(), rates.end(), std::make_pair(stamp - half, -1.0));
+  double sum = 0.0;
+  int n = 0;
+  for (; it != rates.end() && it->first <= stamp + half; ++it, ++n) sum += it->second;
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The view of a candidate for the shared-region comparison; nullopt when it cannot be made.
+std::optional<FocusView> viewOf(const Candidate& c, const SelectionSettings& s) {
+  GreyImage decoded;
+  const GreyImage* grey = &c.raw;
+  if (c.raw.pixels.empty()) {
+    auto d = decodeGrey(c.bytes.data(), c.bytes.size(), "candidate");
+    if (!d) return std::nullopt;
+    decoded = std::move(*d);
+    grey = &decoded;
+  }
+  auto view = FocusView::make(*grey, s.focus, s.shared);
+  if (!view) return std::nullopt;
+  return std::move(*view);
+}
+
+// The index of the chosen candidate (see the header: pairwise, in time order).
+std::size_t decide(const std::vector<Candidate>& c, const SelectionSettings& s) {
+  if (c.size() < 2) return 0;
+  std::vector<std::optional<FocusView>> views(c.size());
+  if (s.sharedView) {
+    for (std::size_t i = 0; i < c.size(); ++i) views[i] = viewOf(c[i], s);
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < c.size(); ++k) {
+    double d = std::log(std::max(c[k].score, 1e-12) / std::max(c[best].score, 1e-12));
+    if (views[best] && views[k]) d = compareShared(*views[best], *views[k], s.shared).logRatio;
+    const double dg = c[k].gyro - c[best].gyro;
+    if (std::isfinite(dg)) d -= s.gyroWeight * dg;
+    if (d > 0) best = k;
+  }
+  return best;
 }
 
 Status writeBytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
@@ -136,6 +197,10 @@ std::vector<CameraTopic> cameraTopics(const BagReader& bag) {
 
 Status SelectionSettings::validate() const {
   if (!(nearWindow >= 0.0)) return Error::invalid("the image near window must be >= 0 s");
+  if (!(gyroWeight >= 0.0) || !(gyroWindow > 0.0)) {
+    return Error::invalid("the image gyro weight must be >= 0 and its window > 0 s");
+  }
+  TRAVERSE_TRY(shared.validate());
   if (jpegQuality < 1 || jpegQuality > 100) {
     return Error::invalid("the image JPEG quality must be 1..100");
   }
@@ -158,6 +223,17 @@ Result<std::vector<std::vector<ImageChoice>>> chooseImages(
   }
   std::vector<std::vector<ImageChoice>> out(spans.size());
   if (cams.empty() || spans.empty()) return out;
+  if (!outDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(outDir + "/images", ec);
+    if (ec) return Error::io(outDir + "/images: cannot be created (" + ec.message() + ")");
+  }
+  std::vector<std::pair<double, double>> rates;
+  if (settings.gyroWeight > 0) {
+    auto r = gyroRates(bag, progress);
+    if (!r) return r.error();
+    rates = std::move(*r);
+  }
 
   BagQuery query;
   std::map<std::string, std::size_t> camOf;
@@ -168,6 +244,38 @@ Result<std::vector<std::vector<ImageChoice>>> chooseImages(
   const double total = std::max<double>(1.0, static_cast<double>(bag.count(query)));
   const double w = settings.nearWindow;
   std::vector<std::vector<Slot>> slots(spans.size(), std::vector<Slot>(cams.size()));
+  std::vector<bool> decided(spans.size(), false);
+  std::vector<std::size_t> byEnd(spans.size());
+  for (std::size_t k = 0; k < spans.size(); ++k) byEnd[k] = k;
+  std::sort(byEnd.begin(), byEnd.end(),
+            [&](std::size_t a, std::size_t b) { return spans[a].to < spans[b].to; });
+  std::size_t nextToDecide = 0;
+
+  auto finish = [&](std::size_t k) -> Status {
+    decided[k] = true;
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      auto& slot = slots[k][c];
+      std::vector<Candidate>& set = slot.inSpan.empty() ? slot.near : slot.inSpan;
+      if (set.empty()) continue;
+      std::sort(set.begin(), set.end(),
+                [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
+      const std::size_t pick = decide(set, settings);
+      ImageChoice choice;
+      choice.camera = cams[c].camera;
+      choice.topic = cams[c].topic;
+      choice.stamp = set[pick].stamp;
+      choice.score = set[pick].score;
+      for (const auto& f : set) choice.candidates.push_back({f.stamp, f.score});
+      if (!outDir.empty()) {
+        choice.file = fileName(spans[k].id, choice.camera, set[pick].extension);
+        TRAVERSE_TRY(writeBytes(outDir + "/" + choice.file, set[pick].bytes));
+      }
+      out[k].push_back(std::move(choice));
+    }
+    slots[k] = std::vector<Slot>(cams.size());
+    return Status::success();
+  };
+
   std::size_t seen = 0;
   auto st = bag.read(query, [&](const BagMessageView& m) -> Status {
     if (progress.cancelled()) return Error::cancelled();
@@ -179,9 +287,17 @@ Result<std::vector<std::vector<ImageChoice>>> chooseImages(
       return Status::success();
     }
     const double stamp = header->stamp.toSec();
+    // Spans the stream has passed (by more than the near window and 1 s) are decided now.
+    while (nextToDecide < byEnd.size() &&
+           spans[byEnd[nextToDecide]].to + w + 1.0 < stamp) {
+      TRAVERSE_TRY(finish(byEnd[nextToDecide++]));
+    }
     std::vector<std::size_t> relevant;
     for (std::size_t k = 0; k < spans.size(); ++k) {
-      if (stamp >= spans[k].from - w && stamp <= spans[k].to + w) relevant.push_back(k);
+      if (decided[k]) continue;
+      const bool inside = stamp >= spans[k].from && stamp <= spans[k].to;
+      const bool near = stamp >= spans[k].from - w && stamp <= spans[k].to + w;
+      if (inside || (near && slots[k][c].inSpan.empty())) relevant.push_back(k);
     }
     if (relevant.empty()) return Status::success();
     auto frame = scoreMessage(m, cams[c], stamp, settings);
@@ -189,39 +305,21 @@ Result<std::vector<std::vector<ImageChoice>>> chooseImages(
       progress.warn(frame.error().message + "; the frame is skipped");
       return Status::success();
     }
+    frame->gyro = meanRate(rates, stamp, settings.gyroWindow);
     for (std::size_t k : relevant) {
-      const bool inside = stamp >= spans[k].from && stamp <= spans[k].to;
-      offer(inside ? slots[k][c].inSpan : slots[k][c].near, *frame);
+      auto& slot = slots[k][c];
+      if (stamp >= spans[k].from && stamp <= spans[k].to) {
+        slot.near.clear();  // a frame inside the span: the near ones are not candidates
+        slot.inSpan.push_back(*frame);
+      } else {
+        slot.near.push_back(*frame);
+      }
     }
     return Status::success();
   });
   if (!st) return st.error();
-
-  if (!outDir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(outDir + "/images", ec);
-    if (ec) return Error::io(outDir + "/images: cannot be created (" + ec.message() + ")");
-  }
-  for (std::size_t k = 0; k < spans.size(); ++k) {
-    for (std::size_t c = 0; c < cams.size(); ++c) {
-      auto& slot = slots[k][c];
-      CandidateSet& set = slot.inSpan.candidates.empty() ? slot.near : slot.inSpan;
-      if (set.candidates.empty()) continue;
-      ImageChoice choice;
-      choice.camera = cams[c].camera;
-      choice.topic = cams[c].topic;
-      choice.stamp = set.best.stamp;
-      choice.score = set.best.score;
-      choice.candidates = std::move(set.candidates);
-      std::sort(choice.candidates.begin(), choice.candidates.end(),
-                [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
-      if (!outDir.empty()) {
-        choice.file = fileName(spans[k].id, choice.camera, set.best.extension);
-        TRAVERSE_TRY(writeBytes(outDir + "/" + choice.file, set.best.bytes));
-      }
-      set.best.bytes.clear();
-      out[k].push_back(std::move(choice));
-    }
+  for (; nextToDecide < byEnd.size(); ++nextToDecide) {
+    TRAVERSE_TRY(finish(byEnd[nextToDecide]));
   }
   return out;
 }

@@ -289,9 +289,13 @@ TEST(ImageSelection, RunSlamWritesAFrontAndBackImagePerPoseTreeNode) {
       EXPECT_EQ(im["topic"], std::string("/camera/") + cam + "/image_raw/compressed");
       EXPECT_TRUE(fs::exists(out + "/" + im["file"].get<std::string>())) << im["file"];
       EXPECT_FALSE(im["candidates"].empty());
-      double best = 0;
-      for (const auto& c : im["candidates"]) best = std::max(best, c["score"].get<double>());
-      EXPECT_DOUBLE_EQ(im["score"].get<double>(), best);
+      // The chosen frame is one of the candidates, with its whole-frame score.
+      int same = 0;
+      for (const auto& c : im["candidates"]) {
+        same += std::abs(c["stamp"].get<double>() - im["stamp"].get<double>()) < 1e-6 &&
+                c["score"].get<double>() == im["score"].get<double>();
+      }
+      EXPECT_EQ(same, 1) << "node " << node["id"] << " " << cam;
       EXPECT_GT(im["score"].get<double>(), 0.0);
     }
   }
