@@ -50,6 +50,7 @@ void visitFields(C& c, F&& f) {
   f("minConstraint", c.minConstraint);
   f("minFitness", c.minFitness);
   f("recoveryMaxCorrespondence", c.recoveryMaxCorrespondence);
+  f("recoveryBufferSweeps", c.recoveryBufferSweeps);
   f("recoveryMaxRange", c.recoveryMaxRange);
   f("recoverySorNeighbours", c.recoverySorNeighbours);
   f("recoverySorStdDev", c.recoverySorStdDev);

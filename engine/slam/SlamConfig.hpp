@@ -67,8 +67,9 @@ struct SlamConfig {
   double minConstraint = 0.005;      // smallest eigenvalue of the translation Hessian per match
   double minFitness = 0.5;           // share of points matched within the correspondence gate
   double recoveryMaxCorrespondence = 2.0;  // [m] wider search when re-registering
-  double recoveryMaxRange = 25.0;    // [m] passthrough of the lost sweep before recovery
-  int recoverySorNeighbours = 8;     // SOR of the lost sweep: neighbours per point
+  int recoveryBufferSweeps = 5;      // lost sweep + the next ones registered together (1: alone)
+  double recoveryMaxRange = 25.0;    // [m] passthrough of the lost buffer before recovery
+  int recoverySorNeighbours = 8;     // SOR of the lost buffer: neighbours per point
   double recoverySorStdDev = 1.0;    // SOR: drop beyond mean + this many std devs
   double recoveryMlsRadius = 0.3;    // [m] MLS: project onto the plane of neighbours within
 

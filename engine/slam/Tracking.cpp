@@ -36,8 +36,13 @@ struct StepParams {
 // One step's state: the local map, the poses so far and the last motion per sweep period.
 class Tracker {
  public:
-  Tracker(const Input& in, const SlamConfig& c, StepParams p, std::vector<SlamLoss>& losses)
-      : in_(in), c_(c), p_(p), losses_(losses), map_(p.mapVoxel, p.perVoxel) {}
+  // `source` gives the points this step registers of a sweep (the lost buffer is made of
+  // the same points as the tracked sweeps).
+  using Source = std::function<SweepPoints(const Sweep&)>;
+  Tracker(const Input& in, const SlamConfig& c, StepParams p, Source source,
+          std::vector<SlamLoss>& losses)
+      : in_(in), c_(c), p_(p), source_(std::move(source)), losses_(losses),
+        map_(p.mapVoxel, p.perVoxel) {}
 
   // Registers sweep k (raw points `source`) seeded by `seed` (motion from the last tracked
   // sweep) and deskewed with `deskewMotion` (motion over one sweep period).
@@ -57,8 +62,11 @@ class Tracker {
  private:
   std::string implausible(const Eigen::Isometry3d& pose, double dt, const IcpResult& icp,
                           bool withAcceleration) const;
-  IcpResult recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed, double dt,
-                    std::string& reasonLeft) const;
+  IcpResult recover(std::size_t k, const SweepPoints& deskewed, const Eigen::Isometry3d& seed,
+                    double dt, std::string& reasonLeft, std::size_t& buffered) const;
+  // The lost sweep k (`deskewed`, its middle frame) and the sweeps after it, registered to
+  // one another, as one cloud in sweep k's middle frame; `count` sweeps went in.
+  SweepPoints lostBuffer(std::size_t k, const SweepPoints& deskewed, std::size_t& count) const;
   std::vector<Eigen::Isometry3d> recoveryGuesses(const SweepPoints& probe,
                                                  const Eigen::Isometry3d& seed,
                                                  double dt) const;
@@ -93,6 +101,7 @@ class Tracker {
   Eigen::Isometry3d mid_ = Eigen::Isometry3d::Identity();  // sweep start -> middle
   Eigen::Isometry3d usedMotion_ = Eigen::Isometry3d::Identity();  // last deskew motion
   StepParams p_;
+  Source source_;
   std::vector<SlamLoss>& losses_;
   VoxelMap map_;
   static constexpr int kWarmUpSweeps = 5;  // a map of fewer sweeps is not judged degenerate
@@ -205,15 +214,56 @@ std::vector<Eigen::Isometry3d> Tracker::recoveryGuesses(const SweepPoints& probe
   return guesses;
 }
 
-IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d& seed,
-                           double dt, std::string& reasonLeft) const {
-  // Passthrough, SOR and MLS: the search must not lock onto far, stray or noisy points.
+SweepPoints Tracker::lostBuffer(std::size_t k, const SweepPoints& deskewed,
+                                std::size_t& count) const {
+  SweepPoints merged = deskewed;
+  merged.time.clear();
+  count = 1;
+  if (c_.recoveryBufferSweeps <= 1) return merged;
+  VoxelMap local(p_.mapVoxel, p_.perVoxel);
+  local.insert(deskewed, Eigen::Isometry3d::Identity());
+  // Each next sweep is seeded by the previous one's pose turned by the gyro (no translation:
+  // after a loss the last motion is not to be trusted) and must match the buffer so far.
+  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();  // sweep middle in sweep k's middle
+  double previous = in_.sweeps[k].stamp;
+  for (std::size_t j = k + 1; j < in_.sweeps.size() &&
+                              count < static_cast<std::size_t>(c_.recoveryBufferSweeps);
+       ++j) {
+    const Sweep& s = in_.sweeps[j];
+    if (s.stamp - previous > 1.5 * in_.period) break;  // a gap ends the buffer
+    const Eigen::Isometry3d spin =
+        withGyro(in_, Eigen::Isometry3d::Identity(), s.stamp, s.stamp + in_.period);
+    const SweepPoints mid = deskew(source_(s), spin, in_.period, 0.5);
+    const Eigen::Isometry3d turn =
+        withGyro(in_, Eigen::Isometry3d::Identity(), previous, s.stamp);
+    const auto r = registerToMap(mid, local, M * turn, p_.icp);
+    if (r.fitness < c_.minFitness) break;
+    M = r.pose;
+    local.insert(mid, M);
+    const Eigen::Isometry3f Mf = M.cast<float>();
+    for (std::size_t i = 0; i < mid.size(); ++i) {
+      merged.points.push_back(Mf * mid.points[i]);
+      if (!mid.normals.empty()) merged.normals.push_back(Mf.linear() * mid.normals[i]);
+    }
+    if (merged.normals.size() != merged.points.size()) merged.normals.clear();
+    previous = s.stamp;
+    ++count;
+  }
+  return merged;
+}
+
+IcpResult Tracker::recover(std::size_t k, const SweepPoints& deskewed,
+                           const Eigen::Isometry3d& seed, double dt, std::string& reasonLeft,
+                           std::size_t& buffered) const {
+  // The lost poses' buffer, filtered (passthrough, SOR and MLS: the search must not lock onto
+  // far, stray or noisy points), is searched for against the map of the trusted sweeps.
+  const SweepPoints buffer = lostBuffer(k, deskewed, buffered);
   RecoveryFilterSettings f;
   f.maxRange = c_.recoveryMaxRange;
   f.sorNeighbours = c_.recoverySorNeighbours;
   f.sorStdDev = c_.recoverySorStdDev;
   f.mlsRadius = c_.recoveryMlsRadius;
-  const SweepPoints filtered = filterForRecovery(deskewed, f);
+  const SweepPoints filtered = filterForRecovery(buffer, f);
   const SweepPoints coarse = voxelDownsample(filtered, 2 * p_.mapVoxel);
   IcpSettings wide = p_.icp;
   wide.maxCorrespondence = c_.recoveryMaxCorrespondence;
@@ -231,13 +281,16 @@ IcpResult Tracker::recover(const SweepPoints& deskewed, const Eigen::Isometry3d&
   }
   std::sort(ranked.begin(), ranked.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
-  // The final fit uses every point (the filters served the search, not the accuracy); a
-  // plausible result beats a better-fitting implausible one.
+  // The final fit uses every point of the buffer, then of the lost sweep alone (the filters
+  // served the search, the buffer the constraint; the pose is the sweep's own); a plausible
+  // result beats a better-fitting implausible one.
   IcpResult best;
   best.fitness = -1;
   bool bestPlausible = false;
   for (std::size_t i = 0; i < std::min<std::size_t>(kFinalFits, ranked.size()); ++i) {
-    const auto r = registerFromStart(deskewed, ranked[i].second, p_.icp);
+    Eigen::Isometry3d start = ranked[i].second;
+    if (buffered > 1) start = registerFromStart(buffer, start, p_.icp).pose;
+    const auto r = registerFromStart(deskewed, start, p_.icp);
     const bool plausible = implausible(r.pose, dt, r, false).empty();
     if ((plausible && !bestPlausible) ||
         (plausible == bestPlausible && r.fitness - r.rmse > best.fitness - best.rmse)) {
@@ -340,8 +393,11 @@ IcpResult Tracker::track(std::size_t k, const SweepPoints& source, const Eigen::
     loss.reason = reason;
     if (c_.lossDetection) {
       std::string left;
-      icp = recover(deskewed, seed, dt, left);
+      std::size_t buffered = 0;
+      icp = recover(k, deskewed, seed, dt, left, buffered);
       loss.recovered = left.empty();
+      loss.reason += "; re-registered a buffer of " + std::to_string(buffered) + " sweep" +
+                     (buffered == 1 ? "" : "s") + " against the trusted map";
       if (loss.recovered && reason.rfind("rotation rate", 0) == 0 &&
           gyroAgrees(icp.pose, dt)) {
         loss.reason += " (the gyro measured the same turn)";
@@ -413,7 +469,7 @@ bool coarseMotion(const Trajectory& coarse, double t0, double t1, Eigen::Isometr
 
 Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
                                 std::vector<SlamLoss>& losses, const Progress& progress) {
-  Tracker tracker(in, c, stepParams(c, true), losses);
+  Tracker tracker(in, c, stepParams(c, true), featurePoints, losses);
   TrackOutput out;
   const std::size_t n = in.sweeps.size();
   out.poses.resize(n, Eigen::Isometry3d::Identity());
@@ -443,7 +499,7 @@ Result<TrackOutput> trackCoarse(const Input& in, const SlamConfig& c,
 
 Result<TrackOutput> trackRefine(const Input& in, const SlamConfig& c, const Trajectory& coarse,
                                 std::vector<SlamLoss>& losses, const Progress& progress) {
-  Tracker tracker(in, c, stepParams(c, false), losses);
+  Tracker tracker(in, c, stepParams(c, false), refineSource, losses);
   TrackOutput out;
   const std::size_t n = in.sweeps.size();
   out.poses.resize(n);
