@@ -130,10 +130,10 @@ TEST(PanTilt, StationPosesMatchTheTruthWithinAFewCentimetres) {
   EXPECT_LT(worstYaw * 180 / M_PI, 1.2);
 }
 
-// The rooms' widths on the section at z = 1.5 within 1 % (every one must be measured). The
-// lengths end on the 0.1 m partitions between the rooms (x = 4.5-4.8), whose two faces the
-// wall-line extraction at this band's tolerance does not yet separate into lines, so a
-// length is checked only when its walls are found (see the helper's report).
+// Every plan dimension of truth.json on the section (z = 1.5; the hall's length above the
+// flat door, z = 2.3) within 1 % (seed 001 reached 1.538 %), each one measured: the four
+// rooms' lengths, which end on the 0.1 m partitions, their widths and the hall's. Measured:
+// all within 0.21 % but room B's width, +0.95 % (its far station is the weakest, 0.9 deg).
 TEST(PanTilt, RoomDimensionsOnTheSectionWithinOnePercent) {
   const FlatRun& r = flatRun();
   ASSERT_FALSE(r.truth.empty());
@@ -158,12 +158,14 @@ TEST(PanTilt, RoomDimensionsOnTheSectionWithinOnePercent) {
     if (!wallsAt.count(z)) {
       auto s = measure::horizontalSection(*cloud, {z, 0.1});
       ASSERT_TRUE(s.ok()) << s.error().message;
-      // The LiDAR-Lite's +-2.5 cm noise and 1 deg raster leave a wide, sparse band.
+      // The LiDAR-Lite's +-2.5 cm noise and 1 deg raster leave a wide, sparse band; the two
+      // faces of a 0.1 m partition are 12 cm apart: a seed neighbourhood wider than that (or a
+      // tolerance above 5 cm) fits one line between them and neither room length is found.
       measure::WallLineSettings ws;
-      ws.tolerance = 0.06;
-      ws.neighbourRadius = 0.25;
+      ws.tolerance = 0.04;
+      ws.neighbourRadius = 0.12;
       ws.maxGap = 0.3;
-      ws.mergeOffset = 0.08;
+      ws.mergeOffset = 0.05;
       ws.mergeGap = 0.5;
       auto w = measure::extractWallLines(s->points, ws);
       ASSERT_TRUE(w.ok()) << w.error().message;
@@ -171,22 +173,20 @@ TEST(PanTilt, RoomDimensionsOnTheSectionWithinOnePercent) {
       std::cout << "section at z " << z << ": " << s->size() << " points, " << w->size()
                 << " wall lines\n";
     }
-    const bool room = name.rfind("room ", 0) == 0;
-    const bool width = room && name.find("width") != std::string::npos;
     auto dist = measure::wallToWall(wallsAt[z], from.head<2>(), to.head<2>(), 0.1);
     const double value = d["measured"];
     if (!dist) {
       std::cout << "  " << name << ": " << dist.error().message << "\n";
-      EXPECT_FALSE(width) << name << " must be measured";
+      ADD_FAILURE() << name << " must be measured";
       continue;
     }
-    measured += room ? 1 : 0;
+    ++measured;
     const double rel = (dist->distance - value) / value;
     std::cout << "  " << name << ": " << dist->distance << " m, truth " << value << " m ("
               << 100 * rel << " %)\n";
-    if (room) EXPECT_LT(std::abs(rel), 0.01) << name;
+    EXPECT_LT(std::abs(rel), 0.01) << name;
   }
-  EXPECT_GE(measured, 4u) << "the four rooms' widths at least";
+  EXPECT_EQ(measured, 10u) << "four rooms' lengths and widths, the hall's width and length";
 }
 
 // The planar ICP where there is overlap: a station's own cloud, moved by a known planar
