@@ -20,6 +20,7 @@
 #include <memory>
 
 #include "ImageChecks.hpp"
+#include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
 #include "window/CloudLoader.hpp"
@@ -484,14 +485,6 @@ void MeasureWindowTest::viewingOptionsChangeTheImage() {
 
 }  // namespace traverse::gui::test
 
-int main(int argc, char** argv) {
-  traverse::gui::useVtkSurfaceFormat();
-  // The test's own settings folder: the user's saved view must not change what is tested.
-  QTemporaryDir settings;
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
-  QApplication app(argc, argv);
-  traverse::gui::test::MeasureWindowTest test;
-  return QTest::qExec(&test, argc, argv);
-}
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::MeasureWindowTest)
 
 #include "MeasureWindowTest.moc"

@@ -26,6 +26,7 @@
 #include <memory>
 
 #include "ImageChecks.hpp"
+#include "WindowTestMain.hpp"
 #include "core/PointCloud.hpp"
 #include "window/CloudLoader.hpp"
 #include "window/CloudView.hpp"
@@ -40,15 +41,6 @@
 
 namespace traverse::gui::test {
 namespace {
-
-QString realData(const QString& relative) {
-  const QByteArray env = qgetenv("TRAVERSE_SHARED_DATA");
-  const QString root = env.isEmpty() ? QStringLiteral(TRAVERSE_SHARED_DATA_DEFAULT)
-                                     : QString::fromLocal8Bit(env);
-  return root + QLatin1Char('/') + relative;
-}
-
-QString simpleLas() { return realData(QStringLiteral("pointcloud/las/simple.las")); }
 
 QStringList layerTexts(const MainWindow& window) {
   QStringList texts;
@@ -336,14 +328,6 @@ void ProjectWindowTest::settingsSurviveARestart() {
 
 }  // namespace traverse::gui::test
 
-int main(int argc, char** argv) {
-  traverse::gui::useVtkSurfaceFormat();
-  // The test's own settings folder: the user's settings and recent files stay theirs.
-  QTemporaryDir settings;
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
-  QApplication app(argc, argv);
-  traverse::gui::test::ProjectWindowTest test;
-  return QTest::qExec(&test, argc, argv);
-}
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::ProjectWindowTest)
 
 #include "ProjectWindowTest.moc"

@@ -29,6 +29,7 @@
 #include <memory>
 
 #include "ImageChecks.hpp"
+#include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
 #include "window/CloudView.hpp"
@@ -47,13 +48,6 @@
 
 namespace traverse::gui::test {
 namespace {
-
-QString realData(const QString& relative) {
-  const QByteArray env = qgetenv("TRAVERSE_SHARED_DATA");
-  const QString root = env.isEmpty() ? QStringLiteral(TRAVERSE_SHARED_DATA_DEFAULT)
-                                     : QString::fromLocal8Bit(env);
-  return root + QLatin1Char('/') + relative;
-}
 
 QJsonObject readJson(const QString& path) {
   QFile file(path);
@@ -553,14 +547,6 @@ void SlamWindowTest::resultIsALayerAndReopensFromAProject() {
 
 }  // namespace traverse::gui::test
 
-int main(int argc, char** argv) {
-  traverse::gui::useVtkSurfaceFormat();
-  // The test's own settings folder: the user's saved view and recent files stay theirs.
-  QTemporaryDir settings;
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
-  QApplication app(argc, argv);
-  traverse::gui::test::SlamWindowTest test;
-  return QTest::qExec(&test, argc, argv);
-}
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::SlamWindowTest)
 
 #include "SlamWindowTest.moc"

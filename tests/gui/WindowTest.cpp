@@ -23,6 +23,7 @@
 
 #include "BagFixture.hpp"
 #include "ImageChecks.hpp"
+#include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "window/CloudLoader.hpp"
 #include "window/CloudView.hpp"
@@ -32,19 +33,6 @@
 #include "window/Window.hpp"
 
 namespace traverse::gui::test {
-namespace {
-
-QString realData(const QString& relative) {
-  const QByteArray env = qgetenv("TRAVERSE_SHARED_DATA");
-  const QString root = env.isEmpty() ? QStringLiteral(TRAVERSE_SHARED_DATA_DEFAULT)
-                                     : QString::fromLocal8Bit(env);
-  return root + QLatin1Char('/') + relative;
-}
-
-QString simpleLas() { return realData(QStringLiteral("pointcloud/las/simple.las")); }
-
-}  // namespace
-
 class WindowTest : public QObject {
   Q_OBJECT
 
@@ -301,14 +289,6 @@ void WindowTest::recentFilesRememberWhatWasOpened() {
 
 }  // namespace traverse::gui::test
 
-int main(int argc, char** argv) {
-  traverse::gui::useVtkSurfaceFormat();
-  // The test's own settings folder: recent files must not touch the user's.
-  QTemporaryDir settings;
-  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
-  QApplication app(argc, argv);
-  traverse::gui::test::WindowTest test;
-  return QTest::qExec(&test, argc, argv);
-}
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::WindowTest)
 
 #include "WindowTest.moc"
