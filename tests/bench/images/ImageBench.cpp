@@ -87,8 +87,12 @@ std::vector<images::KeyframeSpan> truthKeyframes(const BagReader& bag, const Tra
 
 double effectiveBlur(double b) { return b < 0.5 ? 0.0 : b; }
 
+// Whole blur as a standard deviation [px]: the optics' 0.5 px Gaussian and the motion box
+// (variance L^2 / 12); frames within 1 % of each other are indistinguishable (ties).
+double wholeBlur(double motion) { return std::sqrt(0.25 + motion * motion / 12.0); }
+
 struct Count {
-  int pairs = 0, hits = 0, close = 0;
+  int pairs = 0, hits = 0, ties = 0, close = 0;
 };
 
 Count evaluate(const std::string& dir, const images::SelectionSettings& settings) {
@@ -123,6 +127,7 @@ Count evaluate(const std::string& dir, const images::SelectionSettings& settings
       const double picked = blurOf(c.topic, c.stamp);
       ++n.pairs;
       n.hits += picked - least < 1e-9;
+      n.ties += wholeBlur(picked) <= 1.01 * wholeBlur(least);
       n.close += picked - least <= 0.1 * least + 1e-9;
     }
   }
@@ -130,9 +135,11 @@ Count evaluate(const std::string& dir, const images::SelectionSettings& settings
 }
 
 void print(const std::string& name, const Count& n, double seconds) {
-  std::printf("%-22s %4d / %4d = %5.1f %%  (within 10 %% of the least blur: %5.1f %%)  %.1f s\n",
+  std::printf("%-22s %4d / %4d = %5.1f %%  (with ties: %5.1f %%; within 10 %% of the least "
+              "blur: %5.1f %%)  %.1f s\n",
               name.c_str(), n.hits, n.pairs, 100.0 * n.hits / std::max(1, n.pairs),
-              100.0 * n.close / std::max(1, n.pairs), seconds);
+              100.0 * n.ties / std::max(1, n.pairs), 100.0 * n.close / std::max(1, n.pairs),
+              seconds);
 }
 
 }  // namespace
@@ -182,6 +189,7 @@ int main(int argc, char** argv) {
     print(name, n, secs);
     all.pairs += n.pairs;
     all.hits += n.hits;
+    all.ties += n.ties;
     all.close += n.close;
   }
   print("all sessions", all, 0.0);

@@ -96,6 +96,16 @@ struct TruthFrame {
 // Below half a pixel the simulator applies no motion kernel: such frames are equally sharp.
 double effectiveBlur(double blurLength) { return blurLength < 0.5 ? 0.0 : blurLength; }
 
+// The whole blur of a simulated frame as a standard deviation [px]: the optics' 0.5 px
+// Gaussian and the motion kernel, a box of blurLength px (variance L^2 / 12). Frames whose
+// whole blur differs by under 1 % (e.g. motion kernels of 1.394 and 1.396 px: 0.03 %) are
+// the same image up to JPEG noise: either is the least-blurred one.
+double wholeBlur(double blurLength) {
+  const double motion = effectiveBlur(blurLength);
+  return std::sqrt(0.25 + motion * motion / 12.0);
+}
+constexpr double kIndistinguishable = 0.01;
+
 // 40 s of the seed-000 corridor walked with the backpack: ~120 (pose, camera) pairs.
 TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
   const std::string dir = session("corridor-55m", 40.0, 2);
@@ -116,7 +126,7 @@ TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
   auto chosen = chooseImages(*bag, spans, out);
   ASSERT_TRUE(chosen.ok()) << chosen.error().message;
   ASSERT_EQ(chosen->size(), spans.size());
-  std::size_t pairs = 0, right = 0, close = 0, candidates = 0;
+  std::size_t pairs = 0, right = 0, tied = 0, close = 0, candidates = 0;
   double lostBlur = 0.0;
   for (std::size_t k = 0; k < spans.size(); ++k) {
     ASSERT_EQ((*chosen)[k].size(), 2u) << "keyframe " << k << " lacks a camera";
@@ -145,6 +155,7 @@ TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
       ++pairs;
       candidates += near.size();
       right += loss < 1e-9;
+      tied += wholeBlur(picked->blur) <= (1 + kIndistinguishable) * wholeBlur(best->blur);
       close += loss <= 0.1 * effectiveBlur(best->blur) + 1e-9;
       lostBlur = std::max(lostBlur, loss);
       if (loss >= 1e-9) {
@@ -156,12 +167,16 @@ TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
   }
   const double rate = static_cast<double>(right) / static_cast<double>(pairs);
   const double closeRate = static_cast<double>(close) / static_cast<double>(pairs);
+  const double tiedRate = static_cast<double>(tied) / static_cast<double>(pairs);
   std::cout << "least-blurred frame chosen for " << right << " of " << pairs
-            << " (pose, camera) pairs = " << 100.0 * rate << " %; within 10 % of the least "
+            << " (pose, camera) pairs = " << 100.0 * rate << " %; " << tied
+            << " counting frames of indistinguishable blur (whole blur within 1 %) = "
+            << 100.0 * tiedRate << " %; within 10 % of the least "
             << "blur: " << 100.0 * closeRate << " %; "
             << static_cast<double>(candidates) / static_cast<double>(pairs)
             << " candidates per pair, worst extra blur " << lostBlur << " px\n";
   EXPECT_GE(rate, 0.90);
+  EXPECT_GE(tiedRate, 0.95);  // the bar
   EXPECT_GE(closeRate, 0.95);
 }
 
