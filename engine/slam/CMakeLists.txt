@@ -15,6 +15,8 @@ traverse_engine_module(traverse_slam
     PacketSweeps.cpp
     RecoveryFilter.cpp
     Tracking.cpp
+    Tracker.cpp
+    TrackerRecovery.cpp
     Slam.cpp
     SlamOutput.cpp
     OutputFiles.cpp
