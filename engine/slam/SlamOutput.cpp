@@ -1,6 +1,9 @@
 // The outputs of a SLAM run: trajectory.tum, cloud.ply, posetree.json, report.json.
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 
@@ -98,18 +101,65 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
 
 // Each keyframe's least-blurred frame per camera; its span runs from its first sweep's stamp to
 // the end of its last sweep, so consecutive keyframes tile the recording.
-Status chooseKeyframeImages(const Input& in, const Trajectory& tr,
-                            std::vector<SlamKeyframe>& keyframes, const std::string& outDir,
-                            const Progress& progress) {
+Result<std::vector<std::vector<images::ImageChoice>>> chooseKeyframeImages(
+    const BagReader& bag, double period, const Trajectory& tr,
+    const std::vector<SlamKeyframe>& keyframes, const std::string& outDir,
+    const Progress& progress) {
   std::vector<images::KeyframeSpan> spans;
   for (const auto& k : keyframes) {
-    spans.push_back({k.id, tr[k.firstSweep].time, tr[k.lastSweep].time + in.period});
+    spans.push_back({k.id, tr[k.firstSweep].time, tr[k.lastSweep].time + period});
   }
-  auto chosen = images::chooseImages(*in.reader, spans, outDir, {}, progress);
-  if (!chosen) return chosen.error();
-  for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
-  return Status::success();
+  return images::chooseImages(bag, spans, outDir, {}, progress);
 }
+
+// The image choice on a thread of its own, with a bag reader of its own, while the cloud is
+// built: both are a pass over the bag and neither needs the other (the choice reads the
+// keyframes' sweep ranges, the cloud writes their point ranges). Its progress shows once the
+// cloud is done (one bar, not two interleaved); the caller's cancel reaches it in finish().
+class ImageJob {
+ public:
+  ImageJob(const SlamConfig& c, const Input& in, const Trajectory& tr,
+           const std::vector<SlamKeyframe>& keyframes, const std::string& outDir,
+           const Progress& progress)
+      : bar_(progress.child(0.8, 0.9)),
+        own_([this](double f, const std::string& stage) {
+               if (cloudDone_) bar_.report(f, stage);
+             },
+             [progress](const std::string& w) { progress.warn(w); }) {
+    job_ = std::async(std::launch::async, [this, &c, &in, &tr, &keyframes, outDir] {
+      return run(c, in, tr, keyframes, outDir);
+    });
+  }
+  ~ImageJob() {
+    if (job_.valid()) {
+      own_.cancel();
+      job_.wait();
+    }
+  }
+
+  // Waits for the choice, passing on a cancel of `progress`.
+  Result<std::vector<std::vector<images::ImageChoice>>> finish(const Progress& progress) {
+    cloudDone_ = true;
+    while (job_.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (progress.cancelled()) own_.cancel();
+    }
+    return job_.get();
+  }
+
+ private:
+  Result<std::vector<std::vector<images::ImageChoice>>> run(
+      const SlamConfig& c, const Input& in, const Trajectory& tr,
+      const std::vector<SlamKeyframe>& keyframes, const std::string& outDir) {
+    auto bag = BagReader::open(c.bagPath);
+    if (!bag) return bag.error();
+    return chooseKeyframeImages(*bag, in.period, tr, keyframes, outDir, own_);
+  }
+
+  Progress bar_;
+  Progress own_;
+  std::atomic<bool> cloudDone_{false};
+  std::future<Result<std::vector<std::vector<images::ImageChoice>>>> job_;
+};
 
 }  // namespace
 
@@ -118,11 +168,13 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
                                                const std::string& outDir, SlamReport& report,
                                                const Progress& progress) {
   auto keyframes = keyframesOf(trajectory, c);
+  ImageJob images(c, in, trajectory, keyframes, outDir, progress);
   auto cloud = buildCloud(in, c, trajectory, keyframes, progress);
   if (!cloud) return cloud.error();
   if (progress.cancelled()) return Error::cancelled();
-  TRAVERSE_TRY(
-      chooseKeyframeImages(in, trajectory, keyframes, outDir, progress.child(0.8, 0.9)));
+  auto chosen = images.finish(progress);
+  if (!chosen) return chosen.error();
+  for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
   const std::string tum = outDir + "/trajectory.tum", ply = outDir + "/cloud.ply",
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, trajectory));
