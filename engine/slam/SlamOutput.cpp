@@ -5,7 +5,6 @@
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
-#include <unordered_set>
 
 #include "images/ImageSelection.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -38,11 +37,10 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
                               std::vector<SlamKeyframe>& keyframes, const Progress& progress) {
   PointCloud cloud;
   cloud.setFields(kIntensity | kPoseId);
-  std::unordered_set<std::uint64_t> occupied;
-  occupied.reserve(1 << 20);
+  FirstPerVoxel thinning(c.cloudVoxel);
+  thinning.reserve(1 << 20);
   const float min2 = static_cast<float>(c.minRange * c.minRange);
   const float max2 = static_cast<float>(c.maxRange * c.maxRange);
-  const double v = c.cloudVoxel;
   // Sweeps are deskewed and moved into the map frame in parallel batches; the voxel filter
   // (first point per voxel wins) and the keyframe ranges then run in sweep order.
   struct Moved {
@@ -77,10 +75,7 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
       }
       for (std::size_t i = 0; i < m.points.size(); ++i) {
         const Eigen::Vector3f& p = m.points[i];
-        const auto key = packVoxel(static_cast<int>(std::floor(p.x() / v)),
-                                   static_cast<int>(std::floor(p.y() / v)),
-                                   static_cast<int>(std::floor(p.z() / v)));
-        if (!occupied.insert(key).second) continue;
+        if (!thinning.take(p)) continue;
         cloud.positions.push_back(p);
         cloud.intensity.push_back(m.intensity[i]);
         cloud.poseId.push_back(keyframes[kf].id);

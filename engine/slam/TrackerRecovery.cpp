@@ -89,11 +89,8 @@ SweepPoints Tracker::lostBuffer(std::size_t k, const SweepPoints& deskewed,
     M = r.pose;
     local.insert(mid, M);
     const Eigen::Isometry3f Mf = M.cast<float>();
-    for (std::size_t i = 0; i < mid.size(); ++i) {
-      merged.points.push_back(Mf * mid.points[i]);
-      if (!mid.normals.empty()) merged.normals.push_back(Mf.linear() * mid.normals[i]);
-    }
-    if (merged.normals.size() != merged.points.size()) merged.normals.clear();
+    for (const auto& q : mid.points) merged.points.push_back(Mf * q);
+    for (const auto& n : mid.normals) merged.normals.push_back(Mf.linear() * n);
     previous = s.stamp;
     ++count;
   }

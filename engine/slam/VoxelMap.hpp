@@ -6,7 +6,9 @@
 // const queries may run concurrently.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace traverse::slam {
@@ -81,5 +83,21 @@ inline std::uint64_t packVoxel(int x, int y, int z) {
   const auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
   return (u(x) << 42) | (u(y) << 21) | u(z);
 }
+
+// One point per `voxel`-sized cell of the map, the first offered (the thinning of cloud.ply).
+class FirstPerVoxel {
+ public:
+  explicit FirstPerVoxel(double voxel) : voxel_(voxel) {}
+  // True when p's cell had no point yet (p is then its point).
+  bool take(const Eigen::Vector3f& p) {
+    const auto cell = [&](float c) { return static_cast<int>(std::floor(c / voxel_)); };
+    return occupied_.insert(packVoxel(cell(p.x()), cell(p.y()), cell(p.z()))).second;
+  }
+  void reserve(std::size_t cells) { occupied_.reserve(cells); }
+
+ private:
+  double voxel_;
+  std::unordered_set<std::uint64_t> occupied_;
+};
 
 }  // namespace traverse::slam

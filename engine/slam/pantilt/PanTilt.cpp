@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <unordered_set>
 
 #include "io/cloud/CloudFile.hpp"
 #include "slam/VoxelMap.hpp"
@@ -157,17 +156,14 @@ PointCloud buildCloud(const StationInput& in, const std::vector<Eigen::Isometry3
                       double voxel, std::vector<SlamKeyframe>& keyframes) {
   PointCloud cloud;
   cloud.setFields(kIntensity | kPoseId);
-  std::unordered_set<std::uint64_t> occupied;
+  FirstPerVoxel thinning(voxel);
   for (std::size_t k = 0; k < in.stations.size(); ++k) {
     const auto& s = in.stations[k];
     keyframes[k].firstPoint = cloud.size();
     const Eigen::Isometry3f T = poses[k].cast<float>();
     for (std::size_t i = 0; i < s.points.size(); ++i) {
       const Eigen::Vector3f p = T * s.points[i];
-      const auto key = packVoxel(static_cast<int>(std::floor(p.x() / voxel)),
-                                 static_cast<int>(std::floor(p.y() / voxel)),
-                                 static_cast<int>(std::floor(p.z() / voxel)));
-      if (!occupied.insert(key).second) continue;
+      if (!thinning.take(p)) continue;
       cloud.positions.push_back(p);
       cloud.intensity.push_back(s.intensity[i]);
       cloud.poseId.push_back(static_cast<std::uint32_t>(k));
