@@ -79,12 +79,12 @@ struct Candidate {
 std::size_t extentCells(const std::vector<Eigen::Vector3d>& pts, const std::vector<char>& in,
                         const Eigen::Vector3d& up) {
   const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u);
-  std::unordered_set<std::int64_t> cells;
+  std::unordered_set<std::uint64_t> cells;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!in[i]) continue;
-    const auto a = static_cast<std::int64_t>(std::floor(u.dot(pts[i]) / kExtentCell));
-    const auto b = static_cast<std::int64_t>(std::floor(v.dot(pts[i]) / kExtentCell));
-    cells.insert(a * 2000003 + b);
+    const auto a = static_cast<int>(std::floor(u.dot(pts[i]) / kExtentCell));
+    const auto b = static_cast<int>(std::floor(v.dot(pts[i]) / kExtentCell));
+    cells.insert(packVoxel(a, b, 0));
   }
   return cells.size();
 }
@@ -138,16 +138,14 @@ constexpr double kSurfaceCell = 0.3;  // [m]
 
 std::vector<Eigen::Vector3d> horizontalSurfacePoints(const std::vector<Eigen::Vector3d>& pts,
                                                      const Eigen::Vector3d& up) {
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3d c = (pts[i] / kSurfaceCell).array().floor();
-    const auto key = (static_cast<std::int64_t>(c.x()) * 73856093) ^
-                     (static_cast<std::int64_t>(c.y()) * 19349663) ^
-                     (static_cast<std::int64_t>(c.z()) * 83492791);
-    cells[key].push_back(i);
+    cells[packVoxel(static_cast<int>(c.x()), static_cast<int>(c.y()), static_cast<int>(c.z()))]
+        .push_back(i);
   }
   const double cosMax = std::cos(kMaxFloorTiltDeg / kRadToDeg);
-  std::vector<Eigen::Vector3d> out;
+  std::vector<char> keep(pts.size(), 0);
   for (const auto& [key, idx] : cells) {
     if (idx.size() < 8) continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -162,7 +160,12 @@ std::vector<Eigen::Vector3d> horizontalSurfacePoints(const std::vector<Eigen::Ve
     const bool flat = l(0) < 0.02 * 0.02 && l(0) < 0.1 * l(1);
     const bool spread = l(1) > 0.05 * 0.05;
     if (!flat || !spread || std::abs(eig.eigenvectors().col(0).dot(up)) < cosMax) continue;
-    for (std::size_t i : idx) out.push_back(pts[i]);
+    for (std::size_t i : idx) keep[i] = 1;
+  }
+  // In the input's order, not the hash table's: the RANSAC after it samples by index.
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (keep[i]) out.push_back(pts[i]);
   }
   return out;
 }
