@@ -42,6 +42,7 @@ traverse_engine_module(traverse_sim
     ReferenceCloud.cpp
     Truth.cpp
     Simulator.cpp
+    SettingsJson.cpp
     ${traverse_embedded_scenes}
   DEPS traverse_core traverse_messages
   PRIVATE_DEPS traverse_bag traverse_cloudio traverse_sensors embree nlohmann_json::nlohmann_json

@@ -3,6 +3,8 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +13,8 @@ namespace traverse::sim {
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
+  // Per quad: unit normal (xyz) and offset (w) of its plane, n . x = w, in double.
+  std::vector<Eigen::Vector4d> planes;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -58,12 +62,21 @@ void toRtc(const Ray& r, RTCRayHit& rh) {
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
-Hit fromRtc(const RTCRayHit& rh) {
+// Embree's kernels differ by instruction set (SSE2, AVX2, AVX-512 round differently), so its
+// distance and normal are only used to know which triangle was hit: both are recomputed from
+// the quad's plane in double, the same on every x86-64 CPU. Otherwise a texel boundary or a
+// range quantum flips with the CPU (whole simulated images differed between AVX2 and AVX-512).
+Hit fromRtc(const RTCRayHit& rh, const Ray& ray, const std::vector<Eigen::Vector4d>& planes) {
   Hit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
-  h.distance = rh.ray.tfar;
   h.triangle = rh.hit.primID;
-  h.normal = Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  const Eigen::Vector4d& plane = planes[rh.hit.primID / 2];
+  const Eigen::Vector3d n = plane.head<3>();
+  const double along = n.dot(ray.direction.cast<double>());
+  const double t = (plane.w() - n.dot(ray.origin.cast<double>())) / along;
+  // A ray grazing the plane: the division is ill-conditioned; keep Embree's distance.
+  h.distance = std::abs(along) > 1e-6 && t >= 0 ? static_cast<float>(t) : rh.ray.tfar;
+  h.normal = n.cast<float>();
   return h;
 }
 
@@ -77,12 +90,21 @@ Result<std::unique_ptr<RayCaster>> RayCaster::create(const SceneMesh& mesh) {
   std::unique_ptr<RayCaster> caster(new RayCaster(mesh));
   auto& impl = *caster->impl_;
   // Embree's own threads are not used: callers cast from their own workers.
-  impl.device = rtcNewDevice("threads=1");
+  std::string config = "threads=1";
+  if (const char* isa = std::getenv("TRAVERSE_EMBREE_ISA"); isa && *isa) {
+    config += std::string(",isa=") + isa;
+  }
+  impl.device = rtcNewDevice(config.c_str());
   if (!impl.device) return Error::unsupported("the Embree ray tracer could not start on this CPU");
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneBuildQuality(impl.scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geometry = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
   fillGeometry(geometry, caster->mesh_);
+  impl.planes.reserve(caster->mesh_.quads.size());
+  for (const auto& q : caster->mesh_.quads) {
+    const Eigen::Vector3d n = q.normal();
+    impl.planes.emplace_back(n.x(), n.y(), n.z(), n.dot(q.corner));
+  }
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl.scene, geometry);
   rtcReleaseGeometry(geometry);
@@ -103,7 +125,9 @@ void RayCaster::cast(const Ray* rays, Hit* hits, std::size_t count) const {
     const std::size_t n = std::min(kBatch, count - begin);
     for (std::size_t i = 0; i < n; ++i) toRtc(rays[begin + i], batch[i]);
     rtcIntersect1M(impl_->scene, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
-    for (std::size_t i = 0; i < n; ++i) hits[begin + i] = fromRtc(batch[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      hits[begin + i] = fromRtc(batch[i], rays[begin + i], impl_->planes);
+    }
   }
   if (crowd_.empty()) return;
   for (std::size_t i = 0; i < count; ++i) {

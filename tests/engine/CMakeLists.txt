@@ -3,3 +3,10 @@ foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim images slam slam/
     project)
   add_subdirectory(${dir})
 endforeach()
+
+# The CPU-independence check (issue: figures that held on one CPU only).
+add_test(NAME isa.same_figures_with_sse2_kernels
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isa/same_figures.sh $<TARGET_FILE:images_tests>
+          $<TARGET_FILE:slam_tests>)
+set_tests_properties(isa.same_figures_with_sse2_kernels PROPERTIES LABELS "isa;images;slam"
+  ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA}")

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "io/rosbag2/CdrMessages.hpp"
 #include "io/rosbag2/Rosbag2Reader.hpp"
@@ -21,7 +22,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)decodeLaserScan(data, size);
   (void)decodeImu(data, size);
   if (size > 16 && std::memcmp(data, "SQLite format 3", 15) == 0) {
-    const auto path = std::filesystem::temp_directory_path() / "traverse_rosbag2_fuzz.db3";
+    // One file per process: two fuzz runs (or replays) at once must not share it.
+    static const auto path = std::filesystem::temp_directory_path() /
+                             ("traverse_rosbag2_fuzz." + std::to_string(::getpid()) + ".db3");
     {
       std::ofstream f(path, std::ios::binary);
       f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
+
+#include <unistd.h>
 
 namespace traverse::test {
 
@@ -16,13 +19,37 @@ std::string realData(const std::string& relative) {
   return root + "/" + relative;
 }
 
-std::string scratchDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "misc";
-  const auto dir = std::filesystem::temp_directory_path() / "traverse-tests" / name;
+std::string workDir() { return TRAVERSE_TEST_WORK_DIR; }
+
+std::string scratchDir(const std::string& name) {
+  const auto dir = std::filesystem::path(workDir()) / "scratch" / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
+}
+
+namespace {
+std::vector<std::string>& processFolders() {
+  static std::vector<std::string> folders;
+  return folders;
+}
+void removeProcessFolders() {
+  if (const char* keep = std::getenv("TRAVERSE_KEEP_SCRATCH"); keep && *keep) return;
+  std::error_code ec;
+  for (const auto& f : processFolders()) std::filesystem::remove_all(f, ec);
+}
+}  // namespace
+
+std::string processScratchDir(const std::string& name) {
+  const std::string dir = scratchDir(name + "." + std::to_string(::getpid()));
+  if (processFolders().empty()) std::atexit(removeProcessFolders);
+  processFolders().push_back(dir);
+  return dir;
+}
+
+std::string scratchDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return scratchDir(info ? std::string(info->test_suite_name()) + "." + info->name() : "misc");
 }
 
 std::string sourceDir() { return TRAVERSE_SOURCE_DIR; }

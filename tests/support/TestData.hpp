@@ -8,8 +8,20 @@ namespace traverse::test {
 // Honours the TRAVERSE_SHARED_DATA environment variable.
 std::string realData(const std::string& relative);
 
-// A fresh empty folder for the running test, removed at the start of the next run.
+// The tests' own folder inside the build tree (<build>/tests/work): scratch folders and the
+// cache of simulated sessions live there, so two build folders never share or clobber files
+// and nothing is left in the machine's temporary folder.
+std::string workDir();
+
+// A fresh empty folder for the running test (<work>/scratch/<suite>.<test>), removed at the
+// start of the next run of the same test; `name` replaces the test's name (outside a test).
 std::string scratchDir();
+std::string scratchDir(const std::string& name);
+
+// A folder of this process only (<work>/scratch/<name>.<pid>), removed when the process
+// exits (kept with TRAVERSE_KEEP_SCRATCH=1): for suite fixtures that several test processes
+// set up at once.
+std::string processScratchDir(const std::string& name);
 
 // Source tree root (for resources/ and tests/ fixtures).
 std::string sourceDir();

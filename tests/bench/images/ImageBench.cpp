@@ -3,8 +3,8 @@
 //   bench_images [--dir DIR] [--whole-frame] [--gyro W] [--exponent E] [--session NAME]
 //
 // Four simulated backpack-vlp16 sessions (corridor-55m seeds 2 and 3 and corridor-room seed 4
-// for 40 s, hall-glass seed 7 for 60 s), simulated once into DIR (default: the folder the
-// images tests use, so they share the data). Keyframes as the SLAM makes them (a node after
+// for 40 s, hall-glass seed 7 for 60 s), simulated once into DIR (default:
+// $TMPDIR/traverse-bench-images; delete it after a simulator change). Keyframes as the SLAM makes them (a node after
 // 1 m or 15 deg) on the true poses; a (keyframe, camera) pair is a hit when the chosen frame's
 // blur (images.json blurLength; below 0.5 px the simulator applies none) is the least of the
 // candidates'. Prints per session and in all: hits, pairs, within 10 % of the least blur.
@@ -36,7 +36,7 @@ struct Session {
 };
 
 std::optional<std::string> ensureSession(const std::string& base, const Session& s) {
-  const std::string dir = base + "/ImageSelectionTest." + s.scene + "." +
+  const std::string dir = base + "/" + s.scene + "." +
                           std::to_string(s.seed) + ".v2";
   if (fs::exists(dir + "/complete")) return dir;
   std::fprintf(stderr, "simulating %s seed %llu (%.0f s) into %s\n", s.scene.c_str(),
@@ -145,7 +145,7 @@ void print(const std::string& name, const Count& n, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string base = (fs::temp_directory_path() / "traverse-tests").string();
+  std::string base = (fs::temp_directory_path() / "traverse-bench-images").string();
   std::string only;
   images::SelectionSettings settings;
   for (int i = 1; i < argc; ++i) {
@@ -159,12 +159,14 @@ int main(int argc, char** argv) {
       settings.gyroWeight = std::atof(argv[++i]);
     } else if (a == "--exponent" && more) {
       settings.shared.magnificationExponent = std::atof(argv[++i]);
+    } else if (a == "--denoise" && more) {
+      settings.focus.denoiseSigma = std::atof(argv[++i]);
     } else if (a == "--session" && more) {
       only = argv[++i];
     } else {
       std::fprintf(stderr,
                    "usage: bench_images [--dir DIR] [--whole-frame] [--gyro W] "
-                   "[--exponent E] [--session corridor-55m.2]\n");
+                   "[--exponent E] [--denoise SIGMA] [--session corridor-55m.2]\n");
       return 2;
     }
   }
@@ -173,9 +175,10 @@ int main(int argc, char** argv) {
                                          {"corridor-55m", 40.0, 3},
                                          {"hall-glass", 60.0, 7},
                                          {"corridor-room", 40.0, 4}};
-  std::printf("shared view %s, gyro weight %.3g per rad/s, magnification exponent %.3g\n",
+  std::printf("shared view %s, gyro weight %.3g per rad/s, magnification exponent %.3g, "
+              "denoise %.3g px\n",
               settings.sharedView ? "on" : "off", settings.gyroWeight,
-              settings.shared.magnificationExponent);
+              settings.shared.magnificationExponent, settings.focus.denoiseSigma);
   Count all;
   for (const auto& s : sessions) {
     const std::string name = s.scene + "." + std::to_string(s.seed);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <unistd.h>
 
+#include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "core/Trajectory.hpp"
 #include "images/ImageSelection.hpp"
@@ -28,31 +29,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Simulated sessions shared by the tests of this file (each runs in its own process under
-// ctest): built once into a folder with a completion marker.
+// Simulated sessions shared by the tests of this file, made once per simulator build.
 std::string session(const std::string& scene, double seconds, std::uint64_t seed) {
-  const fs::path base = fs::temp_directory_path() / "traverse-tests";
-  const std::string data =
-      (base / ("ImageSelectionTest." + scene + "." + std::to_string(seed) + ".v2")).string();
-  if (fs::exists(data + "/complete")) return data;
-  const std::string building = data + ".building." + std::to_string(::getpid());
-  fs::remove_all(building);
   sim::SimulationSettings s;
   s.rig = "backpack-vlp16";
   s.duration = seconds;
   s.seed = seed;
   s.writeReference = false;
-  auto r = sim::simulate(scene, building, s);
-  if (!r) {
-    ADD_FAILURE() << r.error().message;
-    return building;
-  }
-  std::ofstream(building + "/complete") << "ok\n";
-  std::error_code ec;
-  if (!fs::exists(data + "/complete")) fs::remove_all(data, ec);
-  fs::rename(building, data, ec);  // another process may have won the race: fine
-  if (ec) fs::remove_all(building);
-  return data;
+  return test::simulatedSession(scene, s);
 }
 
 json readJson(const std::string& path) {
@@ -106,9 +90,13 @@ double wholeBlur(double blurLength) {
 }
 constexpr double kIndistinguishable = 0.01;
 
-// 40 s of the seed-000 corridor walked with the backpack: ~120 (pose, camera) pairs.
-TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
-  const std::string dir = session("corridor-55m", 40.0, 2);
+struct ChoiceCount {
+  std::size_t pairs = 0, right = 0, tied = 0, close = 0, candidates = 0;
+  double lostBlur = 0.0;
+};
+
+// The choices on one simulated session against its known blur (images.json).
+void countChoices(const std::string& dir, const std::string& out, ChoiceCount& n) {
   auto bag = BagReader::open(dir + "/recording.bag");
   ASSERT_TRUE(bag.ok()) << bag.error().message;
   auto truth = readTum(dir + "/trajectory_gt.tum");
@@ -121,13 +109,9 @@ TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
     frames[f["topic"].get<std::string>()].push_back({f["stamp"], f["blurLength"], f["sharpness"]});
   }
   ASSERT_EQ(frames.size(), 2u);
-
-  const std::string out = test::scratchDir();
   auto chosen = chooseImages(*bag, spans, out);
   ASSERT_TRUE(chosen.ok()) << chosen.error().message;
   ASSERT_EQ(chosen->size(), spans.size());
-  std::size_t pairs = 0, right = 0, tied = 0, close = 0, candidates = 0;
-  double lostBlur = 0.0;
   for (std::size_t k = 0; k < spans.size(); ++k) {
     ASSERT_EQ((*chosen)[k].size(), 2u) << "keyframe " << k << " lacks a camera";
     for (const auto& c : (*chosen)[k]) {
@@ -152,32 +136,57 @@ TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnTheSimulatedCorridor) {
       });
       ASSERT_NE(picked, near.end()) << "the chosen stamp is not a frame of " << c.topic;
       const double loss = effectiveBlur(picked->blur) - effectiveBlur(best->blur);
-      ++pairs;
-      candidates += near.size();
-      right += loss < 1e-9;
-      tied += wholeBlur(picked->blur) <= (1 + kIndistinguishable) * wholeBlur(best->blur);
-      close += loss <= 0.1 * effectiveBlur(best->blur) + 1e-9;
-      lostBlur = std::max(lostBlur, loss);
+      ++n.pairs;
+      n.candidates += near.size();
+      n.right += loss < 1e-9;
+      n.tied += wholeBlur(picked->blur) <= (1 + kIndistinguishable) * wholeBlur(best->blur);
+      n.close += loss <= 0.1 * effectiveBlur(best->blur) + 1e-9;
+      n.lostBlur = std::max(n.lostBlur, loss);
       if (loss >= 1e-9) {
-        std::cout << "miss: keyframe " << k << " " << c.camera << " picked blur "
-                  << picked->blur << " px (score " << c.score << "), best " << best->blur
-                  << " px\n";
+        std::cout << "miss: " << fs::path(dir).filename().string() << " keyframe " << k << " "
+                  << c.camera << " picked blur " << picked->blur << " px (score " << c.score
+                  << "), best " << best->blur << " px\n";
       }
     }
   }
-  const double rate = static_cast<double>(right) / static_cast<double>(pairs);
-  const double closeRate = static_cast<double>(close) / static_cast<double>(pairs);
-  const double tiedRate = static_cast<double>(tied) / static_cast<double>(pairs);
-  std::cout << "least-blurred frame chosen for " << right << " of " << pairs
-            << " (pose, camera) pairs = " << 100.0 * rate << " %; " << tied
+}
+
+// Four simulated backpack sessions (those of bench_images): corridor-55m seeds 2 and 3 and
+// corridor-room seed 4 for 40 s, hall-glass seed 7 with its walking people for 60 s, ~560
+// (pose, camera) pairs. The images, and so these counts, are the same on every x86-64 CPU
+// (sim/RayCaster.cpp; the "isa" ctest entries re-run this test with Embree's SSE2 and AVX2
+// kernels). Measured: 531 of 556 strictly least-blurred (95.5 %), 533 counting frames of
+// indistinguishable blur (95.9 %), 546 within 10 % of the least blur (98.2 %). The focus
+// score resolves blurs about 5 % apart; nearer ones are a coin toss (docs/images.md). Each
+// bound sits 1.5 to 2.5 points (8 to 14 pairs) below the figure, so a change that loses a
+// handful of near-ties still passes and one that loses real choices does not.
+TEST(ImageSelection, ChoosesTheKnownLeastBlurredFrameOnFourSimulatedSessions) {
+  struct Walk {
+    const char* scene;
+    double seconds;
+    std::uint64_t seed;
+  };
+  ChoiceCount n;
+  const std::string out = test::scratchDir();
+  for (const Walk& w : {Walk{"corridor-55m", 40.0, 2}, Walk{"corridor-55m", 40.0, 3},
+                        Walk{"hall-glass", 60.0, 7}, Walk{"corridor-room", 40.0, 4}}) {
+    const std::string images = out + "/" + w.scene + "." + std::to_string(w.seed);
+    countChoices(session(w.scene, w.seconds, w.seed), images, n);
+  }
+  const auto share = [&](std::size_t k) {
+    return static_cast<double>(k) / static_cast<double>(n.pairs);
+  };
+  std::cout << "least-blurred frame chosen for " << n.right << " of " << n.pairs
+            << " (pose, camera) pairs = " << 100.0 * share(n.right) << " %; " << n.tied
             << " counting frames of indistinguishable blur (whole blur within 1 %) = "
-            << 100.0 * tiedRate << " %; within 10 % of the least "
-            << "blur: " << 100.0 * closeRate << " %; "
-            << static_cast<double>(candidates) / static_cast<double>(pairs)
-            << " candidates per pair, worst extra blur " << lostBlur << " px\n";
-  EXPECT_GE(rate, 0.90);
-  EXPECT_GE(tiedRate, 0.95);  // the bar
-  EXPECT_GE(closeRate, 0.95);
+            << 100.0 * share(n.tied) << " %; within 10 % of the least blur: "
+            << 100.0 * share(n.close) << " %; "
+            << static_cast<double>(n.candidates) / static_cast<double>(n.pairs)
+            << " candidates per pair, worst extra blur " << n.lostBlur << " px\n";
+  ASSERT_GE(n.pairs, 500u);
+  EXPECT_GE(share(n.right), 0.93);   // measured 95.5 %
+  EXPECT_GE(share(n.tied), 0.94);    // measured 95.9 %
+  EXPECT_GE(share(n.close), 0.965);  // measured 98.2 %
 }
 
 // A two-camera bag made by hand: a JPEG topic with a corrupt frame and a raw topic with a

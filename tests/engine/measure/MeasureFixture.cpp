@@ -1,3 +1,4 @@
+#include "TestData.hpp"
 #include "MeasureFixture.hpp"
 
 #include <gtest/gtest.h>
@@ -21,8 +22,7 @@ Eigen::Vector3d vec3(const nlohmann::json& j) {
 
 std::unique_ptr<Corridor> simulateCorridor() {
   auto c = std::make_unique<Corridor>();
-  c->dir = std::filesystem::temp_directory_path() / "traverse-tests" /
-           ("measure.corridor." + std::to_string(::getpid()));
+  c->dir = traverse::test::processScratchDir("measure.corridor");
   std::filesystem::remove_all(c->dir);
   sim::SimulationSettings settings;
   settings.rig = "backpack-vlp16";

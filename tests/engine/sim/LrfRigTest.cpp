@@ -31,10 +31,9 @@ std::unique_ptr<Session> makeSession(const std::string& scene, SimulationSetting
 std::string run(const std::string& command) { return traverse::test::commandOutput(command); }
 
 std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "traverse-tests" /
-                   (name + "." + std::to_string(::getpid()));
+  const auto dir = traverse::test::processScratchDir(name);
   std::filesystem::remove_all(dir);
-  return dir.string();
+  return dir;
 }
 
 // The world point of beam `b` of `scan` taken by `mount`, from the true per-beam pose.

@@ -71,8 +71,7 @@ TEST(PacketTest, EveryFiringSurvivesTheRoundTrip) {
 }
 
 TEST(PacketTest, PacketsOnlyBagOpensInRosbagAndTraverseInfo) {
-  const std::string dir = std::filesystem::temp_directory_path() / "traverse-tests" /
-                          ("PacketTest." + std::to_string(::getpid()));
+  const std::string dir = traverse::test::processScratchDir("PacketTest");
   std::filesystem::remove_all(dir);
   SimulationSettings settings;
   settings.duration = 2.0;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "TestData.hpp"
 #include "io/bag/BagReader.hpp"
 #include "sim/Simulator.hpp"
 
@@ -105,8 +106,7 @@ TEST(HokuyoLossTest, ThreeLrfsAreCoveredSpunAndSkipped) {
   const double turned = Eigen::AngleAxisd(a->rotation.conjugate() * b->rotation).angle();
   EXPECT_GT(turned / 0.1, 3.0);
   // Skipped: the bag holds no message recorded during the jump.
-  const std::string dir = std::filesystem::temp_directory_path() / "traverse-tests" /
-                          ("HokuyoLossTest." + std::to_string(::getpid()));
+  const std::string dir = traverse::test::processScratchDir("HokuyoLossTest");
   std::filesystem::remove_all(dir);
   auto report = session->record(dir);
   ASSERT_TRUE(report.ok()) << report.error().message;

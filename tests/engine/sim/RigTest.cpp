@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
+#include "TestData.hpp"
 #include "io/bag/BagClouds.hpp"
 #include "sim/Simulator.hpp"
 
@@ -107,9 +108,8 @@ TEST_F(LossTest, OccludedSweepsReturnOnlyTheCoverWithinHalfAMetre) {
 
 TEST_F(LossTest, JumpSkipsTheRecordingAndLossesJsonListsTheEvents) {
   ASSERT_NE(session_, nullptr);
-  const std::string dir = (std::filesystem::temp_directory_path() / "traverse-tests" /
-                           ("LossTest." + std::to_string(::getpid())))
-                              .string();
+  const std::string dir =
+      traverse::test::processScratchDir("LossTest");
   std::filesystem::remove_all(dir);
   auto report = session_->record(dir);
   ASSERT_TRUE(report.ok()) << report.error().message;

@@ -24,8 +24,7 @@ std::string run(const std::string& command) { return traverse::test::commandOutp
 class SessionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(std::filesystem::temp_directory_path() / "traverse-tests" /
-                           ("SessionTest.lab." + std::to_string(::getpid())));
+    dir_ = new std::string(traverse::test::processScratchDir("SessionTest.lab"));
     std::filesystem::remove_all(*dir_);
     SimulationSettings settings;
     settings.duration = 3.0;

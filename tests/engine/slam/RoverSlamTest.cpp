@@ -4,18 +4,23 @@
 // truth's height, or vertical for heights; walls only the horizontal scanner sees on its 2D
 // floor plan, floorplan.ply) against truth.json, each within 0.5 %. Plus split-and-merge on a
 // synthetic profile and bad input. ROVER_DEBUG=1 prints the candidate lines of every
-// dimension; ROVER_KEEP=1 keeps the SLAM outputs (the scratch folder printed by the errors).
+// dimension; TRAVERSE_KEEP_SCRATCH=1 keeps the SLAM outputs (the scratch folder printed by
+// the errors).
 #include <gtest/gtest.h>
+
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <unistd.h>
 
+#include "SimSessions.hpp"
+#include "TestData.hpp"
 #include "core/Trajectory.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "measure/Distances.hpp"
@@ -72,22 +77,16 @@ struct TruthDim {
 
 class RoverSlamTest : public ::testing::Test {
  protected:
+  // The simulated sessions are made once per simulator build (SimSessions.hpp); outputs go
+  // to this test's scratch folder.
   static void SetUpTestSuite() {
-    const fs::path base = fs::temp_directory_path() / "traverse-tests";
-    data_ = new std::string(base / "RoverSlamTest.sessions.v3");
-    root_ = new std::string(base / ("RoverSlamTest." + std::to_string(::getpid())));
-    fs::remove_all(*root_);
-    fs::create_directories(*root_);
-    if (fs::exists(*data_ + "/complete")) return;
-    const std::string building = *data_ + ".building." + std::to_string(::getpid());
-    fs::remove_all(building);
+    sessions_ = new std::map<std::string, std::string>;
     for (const char* scene : {"lab-13m", "corridor-37m"}) {
       sim::SimulationSettings s;
       s.rig = "rover-2d";
       s.seed = 3;
       s.writeReference = false;
-      auto r = sim::simulate(scene, building + "/" + scene, s);
-      ASSERT_TRUE(r.ok()) << r.error().message;
+      (*sessions_)[scene] = test::simulatedSession(scene, s);
     }
     {  // 60 s of the corridor with a 3 s cover, an extra spin and a 1.5 m jump.
       sim::SimulationSettings s;
@@ -98,22 +97,17 @@ class RoverSlamTest : public ::testing::Test {
       auto kinds = sim::parseLossKinds("occlusion,spin,jump");
       ASSERT_TRUE(kinds.ok());
       s.loss.kinds = *kinds;
-      auto r = sim::simulate("corridor-37m", building + "/losses", s);
-      ASSERT_TRUE(r.ok()) << r.error().message;
+      (*sessions_)["losses"] = test::simulatedSession("corridor-37m", s);
     }
-    std::ofstream(building + "/complete") << "ok\n";
-    std::error_code ec;
-    if (!fs::exists(*data_ + "/complete")) fs::remove_all(*data_, ec);
-    fs::rename(building, *data_, ec);
-    if (ec) fs::remove_all(building);
+    root_ = new std::string(test::processScratchDir("RoverSlamTest"));
   }
   static void TearDownTestSuite() {
-    if (root_ && !std::getenv("ROVER_KEEP")) fs::remove_all(*root_);
-    delete root_;
-    delete data_;
+    delete root_;  // the folder goes when the process exits (TestData.hpp)
+    delete sessions_;
   }
+  static std::string input(const std::string& name) { return sessions_->at(name); }
   static std::vector<TruthDim> truth(const std::string& scene) {
-    std::ifstream in(*data_ + "/" + scene + "/truth.json");
+    std::ifstream in(input(scene) + "/truth.json");
     const auto j = nlohmann::json::parse(in);
     std::vector<TruthDim> out;
     for (const auto& d : j["dimensions"]) {
@@ -141,14 +135,14 @@ class RoverSlamTest : public ::testing::Test {
     SlamConfig c;
     c.processName = scene;
     c.profile = "rover-2d";
-    c.bagPath = *data_ + "/" + scene + "/recording.bag";
+    c.bagPath = input(scene) + "/recording.bag";
     c.lossDetection = true;
     Run r;
     auto res = runSlam(c, *root_ + "/" + scene);
     EXPECT_TRUE(res.ok()) << (res ? "" : res.error().message);
     if (!res) return r;
     r.result = std::move(*res);
-    auto gt = readTum(*data_ + "/" + scene + "/trajectory_gt.tum");
+    auto gt = readTum(input(scene) + "/trajectory_gt.tum");
     EXPECT_TRUE(gt.ok());
     auto ate = absoluteTrajectoryError(r.result.trajectory, *gt);
     EXPECT_TRUE(ate.ok());
@@ -259,11 +253,11 @@ class RoverSlamTest : public ::testing::Test {
   }
 
   static std::string* root_;
-  static std::string* data_;
+  static std::map<std::string, std::string>* sessions_;
 };
 
 std::string* RoverSlamTest::root_ = nullptr;
-std::string* RoverSlamTest::data_ = nullptr;
+std::map<std::string, std::string>* RoverSlamTest::sessions_ = nullptr;
 
 TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
   const auto r = run("lab-13m");
@@ -285,7 +279,7 @@ TEST_F(RoverSlamTest, LabTrajectoryAndTable2Dimensions) {
     EXPECT_EQ(got.count(name), 1u) << name << " could not be measured";
   }
   // Heading against the truth along the whole loop (without loop closure: 2.9 deg at the end).
-  auto gt = readTum(*data_ + "/lab-13m/trajectory_gt.tum");
+  auto gt = readTum(input("lab-13m") + "/trajectory_gt.tum");
   ASSERT_TRUE(gt.ok());
   const double yaw0 = std::atan2(r.world_from_map.linear()(1, 0), r.world_from_map.linear()(0, 0));
   double worstYaw = 0;
@@ -326,16 +320,16 @@ TEST_F(RoverSlamTest, CorridorTrajectoryAndTable3Dimensions) {
 // Every injected loss is reported near its time; with detection each is recovered and the
 // corridor's ATE bound holds; without it the report says the run lost track.
 TEST_F(RoverSlamTest, InjectedLossesAreReportedAndRecovered) {
-  std::ifstream in(*data_ + "/losses/losses.json");
+  std::ifstream in(input("losses") + "/losses.json");
   const auto events = nlohmann::json::parse(in)["events"];
   ASSERT_EQ(events.size(), 3u);
-  auto gt = readTum(*data_ + "/losses/trajectory_gt.tum");
+  auto gt = readTum(input("losses") + "/trajectory_gt.tum");
   ASSERT_TRUE(gt.ok());
   for (bool detection : {true, false}) {
     SlamConfig c;
     c.profile = "rover-2d";
     c.lossDetection = detection;
-    c.bagPath = *data_ + "/losses/recording.bag";
+    c.bagPath = input("losses") + "/recording.bag";
     auto r = runSlam(c, *root_ + (detection ? "/losses-on" : "/losses-off"));
     ASSERT_TRUE(r.ok()) << r.error().message;
     const auto& rep = r->report;
@@ -399,7 +393,7 @@ TEST_F(RoverSlamTest, WrongRecordingIsAOneSentenceError) {
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.error().message.find("missing.bag"), std::string::npos) << a.error().message;
   // A bag without LaserScans (the truth file is no bag at all; write a tiny empty one).
-  c.bagPath = *data_ + "/lab-13m/truth.json";
+  c.bagPath = input("lab-13m") + "/truth.json";
   auto b = runSlam(c, *root_ + "/foreign-out");
   ASSERT_FALSE(b.ok());
   std::cout << "errors: " << a.error().message << " | " << b.error().message << "\n";

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "SimSessions.hpp"
+#include "TestData.hpp"
 #include "cli/Cli.hpp"
 #include "core/Trajectory.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -25,45 +27,31 @@ namespace fs = std::filesystem;
 
 class SlamRunTest : public ::testing::Test {
  protected:
-  // ctest runs every TEST in its own process: the simulated sessions are made once and
-  // shared through a folder with a completion marker; outputs go to a per-process folder.
+  // ctest runs every TEST in its own process: the simulated sessions are made once per
+  // simulator build (SimSessions.hpp); outputs go to this test's scratch folder.
   static void SetUpTestSuite() {
-    const fs::path base = fs::temp_directory_path() / "traverse-tests";
-    data_ = new std::string(base / "SlamRunTest.sessions.v1");
-    root_ = new std::string(base / ("SlamRunTest." + std::to_string(::getpid())));
-    fs::remove_all(*root_);
-    fs::create_directories(*root_);
-    if (fs::exists(*data_ + "/complete")) return;
-    const std::string building = *data_ + ".building." + std::to_string(::getpid());
-    fs::remove_all(building);
     sim::SimulationSettings corridor;
     corridor.duration = 24.0;
     corridor.seed = 1;  // seed 7 (1.39 m/s) still loses track at 13 s: see the report
     corridor.rig = "backpack-vlp16";
-    auto a = sim::simulate("corridor-55m", building + "/corridor", corridor);
-    ASSERT_TRUE(a.ok()) << a.error().message;
+    corridor_ = new std::string(test::simulatedSession("corridor-55m", corridor));
     sim::SimulationSettings lab;
     lab.duration = 10.0;
     lab.seed = 5;
     lab.rig = "backpack-vlp16";
     lab.writeReference = false;
-    auto b = sim::simulate("lab-13m", building + "/lab", lab);
-    ASSERT_TRUE(b.ok()) << b.error().message;
-    std::ofstream(building + "/complete") << "ok\n";
-    std::error_code ec;
-    if (!fs::exists(*data_ + "/complete")) fs::remove_all(*data_, ec);  // a crashed run's
-    fs::rename(building, *data_, ec);  // another process may have won the race: fine
-    if (ec) fs::remove_all(building);
+    lab_ = new std::string(test::simulatedSession("lab-13m", lab));
   }
   static void TearDownTestSuite() {
-    if (root_) fs::remove_all(*root_);
-    delete root_;
-    delete data_;
+    delete corridor_;
+    delete lab_;
   }
-  // Inputs (corridor/..., lab/...) come from the shared sessions, outputs from this process.
+  // Inputs (corridor/..., lab/...) come from the shared sessions, outputs from this test.
   static std::string path(const std::string& p) {
-    const bool input = p.rfind("corridor/", 0) == 0 || p.rfind("lab/", 0) == 0;
-    return (input ? *data_ : *root_) + "/" + p;
+    if (p.rfind("corridor/", 0) == 0) return *corridor_ + p.substr(8);
+    if (p.rfind("lab/", 0) == 0) return *lab_ + p.substr(3);
+    static const std::string out = test::scratchDir();
+    return out + "/" + p;
   }
   static SlamConfig config(const std::string& scene) {
     SlamConfig c;
@@ -80,12 +68,12 @@ class SlamRunTest : public ::testing::Test {
     std::ifstream in(p);
     return nlohmann::json::parse(in, nullptr, false);
   }
-  static std::string* root_;
-  static std::string* data_;
+  static std::string* corridor_;
+  static std::string* lab_;
 };
 
-std::string* SlamRunTest::root_ = nullptr;
-std::string* SlamRunTest::data_ = nullptr;
+std::string* SlamRunTest::corridor_ = nullptr;
+std::string* SlamRunTest::lab_ = nullptr;
 
 TEST_F(SlamRunTest, CorridorTrajectoryAndCloudMatchTheTruth) {
   const std::string out = path("corridor-out");

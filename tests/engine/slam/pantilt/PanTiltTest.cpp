@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "measure/Distances.hpp"
@@ -28,28 +29,14 @@ using nlohmann::json;
 
 constexpr double kStepDeg = 1.0;
 
+// The stop-and-go survey of flat-4-rooms, made once per simulator build (SimSessions.hpp).
 std::string session() {
-  const fs::path base = fs::temp_directory_path() / "traverse-tests";
-  const std::string data = (base / "PanTiltTest.flat.v5").string();
-  if (fs::exists(data + "/complete")) return data;
-  const std::string building = data + ".building." + std::to_string(::getpid());
-  fs::remove_all(building);
   sim::SimulationSettings s;
   s.rig = "static-pantilt";
   s.seed = 1;
   s.pantilt.stepDeg = kStepDeg;
   s.writeReference = false;
-  auto r = sim::simulate("flat-4-rooms", building, s);
-  if (!r) {
-    ADD_FAILURE() << r.error().message;
-    return building;
-  }
-  std::ofstream(building + "/complete") << "ok\n";
-  std::error_code ec;
-  if (!fs::exists(data + "/complete")) fs::remove_all(data, ec);
-  fs::rename(building, data, ec);
-  if (ec) fs::remove_all(building);
-  return data;
+  return test::simulatedSession("flat-4-rooms", s);
 }
 
 json readJson(const std::string& path) {

@@ -1,0 +1,98 @@
+#include "SimSessions.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "TestData.hpp"
+#include "sim/SettingsJson.hpp"
+
+namespace traverse::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a, 64 bits: a cache key, not a security boundary.
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const char* data, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= static_cast<unsigned char>(data[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  void add(const std::string& s) { add(s.data(), s.size()); }
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+  }
+};
+
+void addFile(Fnv& f, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    f.add("missing:" + path);
+    return;
+  }
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0)
+    f.add(buf, static_cast<std::size_t>(in.gcount()));
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string p; std::getline(in, p, '|');) {
+    if (!p.empty()) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::string& simulatorBuildId() {
+  static const std::string id = [] {
+    Fnv f;
+    for (const auto& lib : split(TRAVERSE_SIM_LIBRARIES)) addFile(f, lib);
+    return f.hex();
+  }();
+  return id;
+}
+
+std::string simulatedSession(const std::string& scene, const sim::SimulationSettings& settings) {
+  Fnv f;
+  f.add(simulatorBuildId());
+  f.add(scene);
+  if (fs::is_regular_file(scene)) addFile(f, scene);  // a scene file, not a built-in name
+  f.add(sim::settingsJson(settings));
+  // The CPU-independence check (tests/engine/images, ctest label "isa") forces Embree's
+  // kernels; such sessions must be simulated anew, not taken from the default run's cache.
+  if (const char* isa = std::getenv("TRAVERSE_EMBREE_ISA"); isa && *isa) f.add(isa);
+  std::string name = fs::path(scene).stem().string();
+  const fs::path base = fs::path(workDir()) / "sessions";
+  const std::string data = (base / (name + "-" + f.hex())).string();
+  if (fs::exists(data + "/complete")) return data;
+  fs::create_directories(base);
+  const std::string building = data + ".building." + std::to_string(::getpid());
+  fs::remove_all(building);
+  auto r = sim::simulate(scene, building, settings);
+  if (!r) {
+    ADD_FAILURE() << scene << ": " << r.error().message;
+    return building;
+  }
+  std::ofstream(building + "/settings.json") << sim::settingsJson(settings) << "\n";
+  std::ofstream(building + "/complete") << "ok\n";
+  std::error_code ec;
+  fs::rename(building, data, ec);  // another process may have won the race: its copy is equal
+  if (ec) fs::remove_all(building, ec);
+  return data;
+}
+
+}  // namespace traverse::test
