@@ -18,6 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (type == "sensor_msgs/Imu") (void)ros::decode<msg::Imu>(m.data, m.size);
     if (type == "sensor_msgs/LaserScan") (void)ros::decode<msg::LaserScan>(m.data, m.size);
     if (type == "sensor_msgs/PointCloud2") (void)ros::decode<msg::PointCloud2>(m.data, m.size);
+    if (type == "tf2_msgs/TFMessage") (void)ros::decode<msg::TFMessage>(m.data, m.size);
     (void)ros::decodeHeader(m.data, m.size);
     return Status{};
   });

@@ -1,8 +1,9 @@
 // Command-line helper for the python3-rosbag interop tests (driven by interop_driver.py):
-//   write OUT none|bz2|lz4   record 3 s of several sensor topics with BagWriter
+//   write OUT none|bz2|lz4   record 3 s of several sensor topics (and /tf_static) with BagWriter
 //   dump BAG                 JSON: topics (type, md5, count) and every message's stamp + crc32
 //   info BAG                 formatBagInfo (run under TZ=UTC for stable dates)
 //   reindex IN OUT           reindexBag
+//   tf BAG                   JSON: every transform of /tf_static, decoded
 //   types                    JSON: ROS type name, md5sum and definition per Messages.hpp type
 #include <zlib.h>
 
@@ -53,7 +54,20 @@ int write(const std::string& out, const std::string& compression) {
   const auto scan = add<msg::LaserScan>(*w, "/scan");
   const auto odom = add<msg::Odometry>(*w, "/odom");
   const auto velo = add<msg::VelodyneScan>(*w, "/velodyne_packets");
+  const auto& tfType = ros::typeInfo<msg::TFMessage>();
+  const auto tf = w->addConnection("/tf_static", tfType.type, tfType.md5sum, tfType.definition,
+                                   "/traverse_interop", true);
   const std::uint64_t t0 = 1650000000ull * 1000000000ull + 123456789ull;
+  {  // latched once at the start, as a static_transform_publisher does
+    const msg::Time t = msg::Time::fromNsec(t0);
+    msg::TFMessage m;
+    m.transforms.push_back({{0, t, "base_link"}, "laser_vertical",
+                            {{0.1, 0.0, -0.05}, {0.0, -0.70710678118654752, 0.0,
+                                                 0.70710678118654752}}});
+    m.transforms.push_back({{0, t, "base_link"}, "laser_horizontal", {}});
+    Status s = w->write(tf, t, ros::encode(m));
+    if (!s.ok()) { std::cerr << s.error().message << "\n"; return 1; }
+  }
   for (int tick = 0; tick < 300; ++tick) {  // 3 s in 10 ms ticks
     const msg::Time t = msg::Time::fromNsec(t0 + tick * 10'000'000ull);
     const msg::Header h{static_cast<std::uint32_t>(tick), t, "base_link"};
@@ -130,6 +144,31 @@ int dump(const std::string& path) {
   return 0;
 }
 
+int tf(const std::string& path) {
+  auto r = BagReader::open(path);
+  if (!r.ok()) { std::cerr << r.error().message << "\n"; return 1; }
+  std::cout << "[";
+  bool first = true;
+  BagQuery q;
+  q.topics = {"/tf_static"};
+  Status s = r->read(q, [&](const BagMessageView& m) -> Status {
+    auto decoded = ros::decode<msg::TFMessage>(m.data, m.size);
+    if (!decoded) return decoded.error();
+    for (const auto& t : decoded->transforms) {
+      const auto& p = t.transform.translation;
+      const auto& o = t.transform.rotation;
+      std::cout << (first ? "" : ", ") << "[" << jsonString(t.header.frameId) << ", "
+                << jsonString(t.childFrameId) << ", [" << p.x << ", " << p.y << ", " << p.z
+                << "], [" << o.x << ", " << o.y << ", " << o.z << ", " << o.w << "]]";
+      first = false;
+    }
+    return Status{};
+  });
+  std::cout << "]\n";
+  if (!s.ok()) { std::cerr << s.error().message << "\n"; return 1; }
+  return 0;
+}
+
 template <class M>
 void typeJson(const char* name, bool& first) {
   const auto& t = ros::typeInfo<M>();
@@ -148,6 +187,7 @@ int types() {
   typeJson<msg::Imu>("Imu", first);
   typeJson<msg::Odometry>("Odometry", first);
   typeJson<msg::VelodyneScan>("VelodyneScan", first);
+  typeJson<msg::TFMessage>("TFMessage", first);
   std::cout << "}\n";
   return 0;
 }
@@ -159,6 +199,7 @@ int main(int argc, char** argv) {
   if (cmd == "write" && argc == 4) return write(argv[2], argv[3]);
   if (cmd == "dump" && argc == 3) return dump(argv[2]);
   if (cmd == "types") return types();
+  if (cmd == "tf" && argc == 3) return tf(argv[2]);
   if (cmd == "info" && argc == 3) {
     auto r = BagReader::open(argv[2]);
     if (!r.ok()) { std::cerr << r.error().message << "\n"; return 1; }
@@ -170,6 +211,6 @@ int main(int argc, char** argv) {
     if (!s.ok()) { std::cerr << s.error().message << "\n"; return 1; }
     return 0;
   }
-  std::cerr << "usage: bag_interop_tool write|dump|info|reindex|types ...\n";
+  std::cerr << "usage: bag_interop_tool write|dump|info|reindex|tf|types ...\n";
   return 2;
 }

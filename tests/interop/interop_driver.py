@@ -5,10 +5,12 @@ failure prints what differs. Must run with /usr/bin/python3 (the Debian python).
 import json, math, os, shutil, subprocess, sys, zlib
 
 import genpy
+import geometry_msgs.msg
 import rosbag
 import nav_msgs.msg
 import sensor_msgs.msg
 import std_msgs.msg
+import tf2_msgs.msg
 
 
 def tool(*args):
@@ -61,6 +63,7 @@ def rosbag_writes_traverse_reads():
         path = os.path.join(WORK, "py_%s.bag" % comp)
         with rosbag.Bag(path, "w", compression=comp, chunk_threshold=200 * 1024) as bag:
             t0 = genpy.Time(1600000000, 5)
+            bag.write("/tf_static", tf_static(t0), t0)
             for i in range(400):
                 t = t0 + genpy.Duration(0, i * 5000000)
                 imu = sensor_msgs.msg.Imu(header=header(i, t))
@@ -91,9 +94,21 @@ def rosbag_writes_traverse_reads():
                               t, raw=True)
         ours = json.loads(tool("dump", path))
         ok &= compare("rosbag(%s) -> traverse" % comp, ours, py_dump(path))
+        want = [["base_link", "laser_vertical", [0.12, 0.01, -0.07], [0.0, -0.6, 0.0, 0.8]]]
+        if json.loads(tool("tf", path)) != want:
+            print("traverse decoded /tf_static as", tool("tf", path))
+            ok = False
         # Decoded values survive (the C++ side decodes every message in its own unit tests;
         # here we check the bytes are what genpy serialised).
     return ok
+
+
+def tf_static(t):
+    tr = geometry_msgs.msg.TransformStamped(header=std_msgs.msg.Header(stamp=t, frame_id="base_link"),
+                                            child_frame_id="laser_vertical")
+    tr.transform.translation = geometry_msgs.msg.Vector3(0.12, 0.01, -0.07)
+    tr.transform.rotation = geometry_msgs.msg.Quaternion(0.0, -0.6, 0.0, 0.8)
+    return tf2_msgs.msg.TFMessage(transforms=[tr])
 
 
 def header_bytes(seq, t):
@@ -107,7 +122,7 @@ def traverse_writes_rosbag_reads():
     ok = True
     types = {"/points": sensor_msgs.msg.PointCloud2, "/imu": sensor_msgs.msg.Imu,
              "/camera/image_raw": sensor_msgs.msg.Image, "/scan": sensor_msgs.msg.LaserScan,
-             "/odom": nav_msgs.msg.Odometry}
+             "/odom": nav_msgs.msg.Odometry, "/tf_static": tf2_msgs.msg.TFMessage}
     for comp in ("none", "bz2", "lz4"):
         path = os.path.join(WORK, "traverse_%s.bag" % comp)
         tool("write", path, comp)
@@ -129,11 +144,27 @@ def traverse_writes_rosbag_reads():
                 if topic == "/points" and (msg.width != 2000 or msg.point_step != 22):
                     print("cloud layout wrong", msg.width, msg.point_step)
                     ok = False
-                if msg.header.stamp != t:
+                if topic == "/tf_static":
+                    ok &= check_tf_static(msg, t, bag)
+                elif msg.header.stamp != t:
                     print("header stamp differs from record time on", topic)
                     ok = False
             print("traverse(%s): rosbag deserialised %d messages with genpy" % (comp, n))
     return ok
+
+
+def check_tf_static(msg, t, bag):
+    """The latched /tf_static message bag_interop_tool writes: two base_link children."""
+    latched = [c.header.get("latching") for c in bag._connections.values()
+               if c.topic == "/tf_static"]
+    got = [(x.header.frame_id, x.child_frame_id, x.transform.translation.z,
+            round(x.transform.rotation.y, 6), x.header.stamp == t) for x in msg.transforms]
+    want = [("base_link", "laser_vertical", -0.05, -0.707107, True),
+            ("base_link", "laser_horizontal", 0.0, 0.0, True)]
+    if got != want or latched not in (["1"], [b"1"]):
+        print("/tf_static read back as", got, "latching", latched)
+        return False
+    return True
 
 
 def info_matches_rosbag(folder):
@@ -190,7 +221,8 @@ def definitions_match_genpy():
     ok = True
     classes = {"PointCloud2": sensor_msgs.msg.PointCloud2, "LaserScan": sensor_msgs.msg.LaserScan,
                "Image": sensor_msgs.msg.Image, "CompressedImage": sensor_msgs.msg.CompressedImage,
-               "Imu": sensor_msgs.msg.Imu, "Odometry": nav_msgs.msg.Odometry}
+               "Imu": sensor_msgs.msg.Imu, "Odometry": nav_msgs.msg.Odometry,
+               "TFMessage": tf2_msgs.msg.TFMessage}
     for name, cls in classes.items():
         if ours[name] != [cls._type, cls._md5sum, cls._full_text]:
             print(name, "differs from genpy")

@@ -105,6 +105,25 @@ struct Odometry {
   std::array<double, 36> twistCovariance{};
 };
 
+// geometry_msgs/Transform: a rigid transform, translation [m] then unit quaternion (x y z w).
+struct Transform {
+  Vector3 translation;
+  Quaternion rotation;
+};
+
+// geometry_msgs/TransformStamped: T_parent_child with parent = header.frameId and child =
+// childFrameId (a point in the child frame, mapped into the parent frame).
+struct TransformStamped {
+  Header header;
+  std::string childFrameId;
+  Transform transform;
+};
+
+// tf2_msgs/TFMessage: what /tf and /tf_static carry (tf/tfMessage has the same layout).
+struct TFMessage {
+  std::vector<TransformStamped> transforms;
+};
+
 // velodyne_msgs/VelodynePacket: one 1206-byte UDP payload with its receive time.
 struct VelodynePacket {
   Time stamp;

@@ -299,4 +299,40 @@ Result<msg::VelodyneScan> decode(const std::uint8_t* data, std::size_t size) {
   return finish(r, std::move(m));
 }
 
+// --- TFMessage (tf2_msgs): geometry_msgs/TransformStamped[] {header, child_frame_id,
+// Transform {Vector3 translation, Quaternion rotation}}
+template <>
+std::vector<std::uint8_t> encode(const msg::TFMessage& m) {
+  std::vector<std::uint8_t> out;
+  Writer w(out);
+  w.u32(static_cast<std::uint32_t>(m.transforms.size()));
+  for (const auto& t : m.transforms) {
+    writeHeader(w, t.header);
+    w.string(t.childFrameId);
+    writeVec3(w, t.transform.translation);
+    writeQuat(w, t.transform.rotation);
+  }
+  return out;
+}
+template <>
+Result<msg::TFMessage> decode(const std::uint8_t* data, std::size_t size) {
+  Reader r(data, size);
+  msg::TFMessage m;
+  const std::uint32_t n = r.u32();
+  // A transform takes at least 76 bytes (two empty strings), which bounds the reservation.
+  constexpr std::size_t kMinTransformBytes = 4 + 8 + 4 + 4 + 7 * 8;
+  if (n > r.remaining() / kMinTransformBytes) {
+    return Error::format("tf2_msgs/TFMessage message declares " + std::to_string(n) +
+                         " transforms but holds fewer");
+  }
+  m.transforms.resize(n);
+  for (auto& t : m.transforms) {
+    readHeader(r, t.header);
+    t.childFrameId = r.string();
+    readVec3(r, t.transform.translation);
+    readQuat(r, t.transform.rotation);
+  }
+  return finish(r, std::move(m));
+}
+
 }  // namespace traverse::ros

@@ -24,7 +24,8 @@ struct TypeInfo {
   std::string definition;  // message_definition text with dependencies, as genpy emits it
 };
 
-// Specialised for every struct in Messages.hpp except Header/VelodynePacket.
+// Specialised for every struct in Messages.hpp except Header, VelodynePacket, Transform and
+// TransformStamped (parts of the messages that hold them).
 template <class M>
 const TypeInfo& typeInfo();
 

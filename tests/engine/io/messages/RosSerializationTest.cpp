@@ -122,6 +122,22 @@ TEST(RosSerialization, RoundTripsEveryType) {
   EXPECT_EQ(im2->data, im.data);
   EXPECT_EQ(im2->encoding, "rgb8");
 
+  msg::TFMessage tf;
+  tf.transforms.push_back({{0, {7, 8}, "base_link"}, "laser_vertical", {{0.1, 0, -0.05},
+                                                                         {0, -0.7071, 0, 0.7071}}});
+  tf.transforms.push_back({{0, {7, 8}, "base_link"}, "laser_horizontal", {}});
+  const auto tfBytes = encode(tf);
+  // A count, then per transform: seq, stamp, frame_id, child_frame_id, 7 float64.
+  EXPECT_EQ(tfBytes.size(), 4u + (4 + 8 + 13 + 18 + 56) + (4 + 8 + 13 + 20 + 56));
+  auto tf2 = decode<msg::TFMessage>(tfBytes);
+  ASSERT_TRUE(tf2.ok());
+  ASSERT_EQ(tf2->transforms.size(), 2u);
+  EXPECT_EQ(tf2->transforms[0].header.frameId, "base_link");
+  EXPECT_EQ(tf2->transforms[0].childFrameId, "laser_vertical");
+  EXPECT_EQ(tf2->transforms[0].transform.rotation.y, -0.7071);
+  EXPECT_EQ(tf2->transforms[1].transform.rotation.w, 1.0);
+  EXPECT_EQ(encode(*tf2), tfBytes);
+
   const auto scan = makeScan();
   const auto bytes = encode(scan);
   EXPECT_EQ(bytes.size(), 4 + 8 + 4 + 8 + 4 + 3 * (8 + 1206u));
@@ -158,7 +174,14 @@ TEST(RosSerialization, CorruptDataGivesErrorsNotCrashes) {
     (void)decode<msg::PointCloud2>(junk);
     (void)decode<msg::Odometry>(junk);
     (void)decode<msg::Image>(junk);
+    (void)decode<msg::TFMessage>(junk);
   }
+  // A TFMessage declaring more transforms than its bytes can hold.
+  auto tfBytes = encode(msg::TFMessage{{msg::TransformStamped{}}});
+  tfBytes[3] = 0x40;
+  auto badTf = decode<msg::TFMessage>(tfBytes);
+  ASSERT_FALSE(badTf.ok());
+  EXPECT_NE(badTf.error().message.find("tf2_msgs/TFMessage"), std::string::npos);
 }
 
 TEST(RosSerialization, TypeInfoIsWellFormed) {
@@ -168,6 +191,7 @@ TEST(RosSerialization, TypeInfoIsWellFormed) {
   EXPECT_NE(pc.definition.find("MSG: sensor_msgs/PointField"), std::string::npos);
   EXPECT_NE(ros::typeInfo<msg::VelodyneScan>().definition.find("MSG: velodyne_msgs/VelodynePacket"),
             std::string::npos);
+  EXPECT_EQ(ros::typeInfo<msg::TFMessage>().md5sum, "94810edda583a504dfda3829e70d7eec");
 }
 
 }  // namespace
