@@ -45,12 +45,40 @@ Status OdometrySettings::validate() const {
   return Status::success();
 }
 
-Eigen::Isometry3d roverVerticalExtrinsics() {
+Status RoverMountSettings::validate() const {
+  for (double v : {x, y, z, yawDeg, pitchDeg}) {
+    if (!std::isfinite(v)) return Error::invalid("the rover's vertical mount must be finite");
+  }
+  if (Eigen::Vector3d(x, y, z).norm() > 1.0) {
+    return Error::invalid("the rover's vertical scanner must be mounted within 1 m of base_link");
+  }
+  return Status::success();
+}
+
+Eigen::Isometry3d RoverMountSettings::baseFromVertical() const {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(Eigen::Vector3d(0.10, 0.0, -0.05));
-  T.rotate(Eigen::AngleAxisd(0.0, Eigen::Vector3d::UnitZ()));
-  T.rotate(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  T.translate(Eigen::Vector3d(x, y, z));
+  T.rotate(Eigen::AngleAxisd(yawDeg * kPi / 180, Eigen::Vector3d::UnitZ()));
+  T.rotate(Eigen::AngleAxisd(pitchDeg * kPi / 180, Eigen::Vector3d::UnitY()));
   return T;
+}
+
+Eigen::Isometry3d roverVerticalExtrinsics() { return RoverMountSettings{}.baseFromVertical(); }
+
+std::vector<std::pair<std::string, Eigen::Isometry3d>> roverFrames(const RoverMountSettings& m) {
+  return {{"laser_horizontal", Eigen::Isometry3d::Identity()},
+          {"laser_vertical", m.baseFromVertical()}};
+}
+
+msg::TFMessage roverTfStatic(const RoverMountSettings& m, double stamp) {
+  msg::TFMessage tf;
+  for (const auto& [frame, T] : roverFrames(m)) {
+    const Eigen::Quaterniond q(T.linear());
+    const Eigen::Vector3d& p = T.translation();
+    tf.transforms.push_back({{0, rosTime(stamp), "base_link"}, frame,
+                             {{p.x(), p.y(), p.z()}, {q.x(), q.y(), q.z(), q.w()}}});
+  }
+  return tf;
 }
 
 WalkSettings roverMotionSettings() {

@@ -49,8 +49,25 @@ struct OdometrySettings {
   Status validate() const;
 };
 
-// T_base_vertical of seed 003 Eq. 5 with this build's values (see above).
+// The vertical scanner's mount in seed 003 Eq. 5's form, T_base_vertical = Trans(x, y, z)
+// Rot(Z, thVz) Rot(Y, thVy); the defaults are this simulated build's (see above). Another
+// mount simulates a rover whose extrinsics differ from the build's (a re-mounted bracket).
+struct RoverMountSettings {
+  double x = 0.10, y = 0.0, z = -0.05;  // [m] in base_link
+  double yawDeg = 0.0;                  // thVz [deg]
+  double pitchDeg = -90.0;              // thVy [deg]
+  Status validate() const;              // finite, within 1 m of base_link
+  Eigen::Isometry3d baseFromVertical() const;
+};
+
+// T_base_vertical of this build: RoverMountSettings{}.baseFromVertical().
 Eigen::Isometry3d roverVerticalExtrinsics();
+
+// The rover's scanner frames as (frame, T_base_link_frame), as rig.json and /tf_static carry
+// them: laser_horizontal (the identity: base_link is that scanner's frame), laser_vertical.
+std::vector<std::pair<std::string, Eigen::Isometry3d>> roverFrames(const RoverMountSettings& m);
+// The same frames as the /tf_static message of a rover bag: parent base_link, stamp [s].
+msg::TFMessage roverTfStatic(const RoverMountSettings& m, double stamp);
 constexpr double kRoverScannerHeight = 0.25;  // [m] horizontal scanner above the floor
 
 // The rover's motion: the walk generator with rover speeds, no gait, small vibrations.

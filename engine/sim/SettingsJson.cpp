@@ -81,6 +81,10 @@ ordered_json rplidarJson(const RplidarSettings& s) {
           {"glassReturn", s.glassReturn}};
 }
 
+ordered_json roverMountJson(const RoverMountSettings& s) {
+  return {{"x", s.x}, {"y", s.y}, {"z", s.z}, {"yawDeg", s.yawDeg}, {"pitchDeg", s.pitchDeg}};
+}
+
 ordered_json odometryJson(const OdometrySettings& s) {
   return {{"rate", s.rate},
           {"scaleError", s.scaleError},
@@ -137,6 +141,7 @@ std::string settingsJson(const SimulationSettings& s) {
                           {"loss", lossJson(s.loss)},
                           {"cameras", camerasJson(s.cameras)},
                           {"rplidar", rplidarJson(s.rplidar)},
+                          {"roverMount", roverMountJson(s.roverMount)},
                           {"odometry", odometryJson(s.odometry)},
                           {"hokuyo", hokuyoJson(s.hokuyo)},
                           {"pantilt", pantiltJson(s.pantilt)}};

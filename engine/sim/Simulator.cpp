@@ -56,9 +56,19 @@ std::vector<std::uint8_t> encodeString(const std::string& text) {
 }
 
 template <class M>
-std::uint32_t connect(BagWriter& bag, const std::string& topic) {
+std::uint32_t connect(BagWriter& bag, const std::string& topic, bool latching = false) {
   const auto& info = ros::typeInfo<M>();
-  return bag.addConnection(topic, info.type, info.md5sum, info.definition, "/traverse_sim");
+  return bag.addConnection(topic, info.type, info.md5sum, info.definition, "/traverse_sim",
+                           latching);
+}
+
+// rover-2d's /tf_static: latched, one message at the recording start (as a
+// static_transform_publisher recorded by rosbag).
+Status writeTfStatic(const Session& session, BagWriter& bag) {
+  const double start = session.groundTruth().startTime();
+  const auto tf = roverTfStatic(session.settings().roverMount, start);
+  return bag.write(connect<msg::TFMessage>(bag, "/tf_static", true), rosTime(start),
+                   ros::encode(tf));
 }
 
 // Simulates sweeps [first, first + count) on `threads` workers, in index order.
@@ -222,6 +232,7 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
   const bool packets = session.hasVlp16() && s.velodynePackets;
   const auto cloudConn = points ? connect<msg::PointCloud2>(bag, "/velodyne_points") : 0u;
   const auto packetConn = packets ? connect<msg::VelodyneScan>(bag, "/velodyne_packets") : 0u;
+  if (session.isRover()) TRAVERSE_TRY(writeTfStatic(session, bag));
   auto pending = sideStreams(session, bag, out);
   std::size_t next = 0;
   auto flushUntil = [&](double t) -> Status {
@@ -283,7 +294,7 @@ std::string isometryJson(const Eigen::Isometry3d& T) {
   return out.str();
 }
 
-// rig.json: the rig's frames, each with its parent and T_parent_frame.
+// rig.json: the rig's frames, each with its parent and T_parent_frame (docs/rig.md).
 std::string rigJson(const Session& session) {
   std::ostringstream out;
   out << "{\n  \"rig\": \"" << session.rig() << "\",\n  \"trajectoryFrame\": \""
@@ -293,10 +304,7 @@ std::string rigJson(const Session& session) {
   for (const auto& lrf : session.lrfs()) {
     frames.emplace_back(lrf->mount().frameId, lrf->mount().baseFromScanner);
   }
-  if (session.isRover()) {
-    frames.emplace_back("laser_horizontal", Eigen::Isometry3d::Identity());
-    frames.emplace_back("laser_vertical", roverVerticalExtrinsics());
-  }
+  if (session.isRover()) frames = roverFrames(session.settings().roverMount);
   for (const auto& m : session.cameraMounts()) frames.emplace_back(m.frameId, m.sensorFromCamera);
   for (std::size_t i = 0; i < frames.size(); ++i) {
     out << (i ? ",\n" : "\n") << "    {\"frame\": \"" << frames[i].first << "\", \"parent\": \""
@@ -363,6 +371,7 @@ Status SimulationSettings::validate() const {
   TRAVERSE_TRY(loss.validate());
   TRAVERSE_TRY(cameras.validate());
   TRAVERSE_TRY(rplidar.validate());
+  TRAVERSE_TRY(roverMount.validate());
   TRAVERSE_TRY(odometry.validate());
   TRAVERSE_TRY(hokuyo.validate());
   TRAVERSE_TRY(pantilt.validate());
@@ -467,7 +476,7 @@ Result<std::unique_ptr<Session>> Session::create(const Scene& base,
         *session->caster_, gt, Eigen::Isometry3d::Identity(), settings.rplidar, settings.seed,
         1, settings.startTime);
     session->vertical_ = std::make_unique<RplidarModel>(*session->caster_, gt,
-                                                        roverVerticalExtrinsics(),
+                                                        settings.roverMount.baseFromVertical(),
                                                         settings.rplidar, settings.seed, 2,
                                                         settings.startTime);
     session->horizontal_->setCovered(covered, settings.loss.occlusionReturn);

@@ -19,8 +19,10 @@
 //                       stamp is its last packet's, as the ROS driver does), /imu
 //                       (sensor_msgs/Imu, frame "velodyne"), /camera/{front,back}/
 //                       image_raw/compressed (JPEG).
-//                       rover-2d: /scan_horizontal, /scan_vertical (sensor_msgs/LaserScan),
-//                       /odom (nav_msgs/Odometry), /imu (frame "base_link").
+//                       rover-2d: /scan_horizontal, /scan_vertical (sensor_msgs/LaserScan,
+//                       frames laser_horizontal, laser_vertical), /odom (nav_msgs/Odometry),
+//                       /imu (frame "base_link"), /tf_static (tf2_msgs/TFMessage, latched,
+//                       one message at the recording start: rig.json's two scanner frames).
 //                       hokuyo-3: /scan_front, /scan_left, /scan_right (LaserScan), /odom,
 //                       /imu (frame "base_link"). static-pantilt: /pantilt/points (one
 //                       PointCloud2 per station, frame "pantilt", x y z intensity, stamp =
@@ -28,7 +30,7 @@
 //                       the packets) and /odometry_packets (std_msgs/String "O,cm,deg")
 //   images.json         per camera frame: topic, stamp, blurLength [px], sharpness
 //   losses.json         injected loss events (LossEvents.hpp); an empty list without --loss
-//   rig.json            the rig's sensor frames and extrinsics
+//   rig.json            the rig's sensor frames and extrinsics (docs/rig.md)
 //   trajectory_gt.tum   T_world_sensor (rover, hokuyo-3: base_link; static-pantilt: pantilt)
 //                       at the walk's sample rate (TUM: t x y z qx qy qz qw)
 //   truth.json          the scene's named dimensions and epoch changes (see Truth.hpp)
@@ -83,6 +85,7 @@ struct SimulationSettings {
   LossSettings loss;            // kinds empty: no loss injected
   CameraSettings cameras;       // backpack-vlp16 only
   RplidarSettings rplidar;      // rover-2d
+  RoverMountSettings roverMount;  // rover-2d: the vertical scanner's extrinsics
   OdometrySettings odometry;    // rover-2d, hokuyo-3
   HokuyoSettings hokuyo;        // hokuyo-3
   PanTiltSettings pantilt;      // static-pantilt (stepDeg: 1 deg as seed 001; coarser is quicker)

@@ -12,6 +12,8 @@
 
 #include "TestData.hpp"
 #include "io/bag/BagClouds.hpp"
+#include "io/bag/BagReader.hpp"
+#include "io/messages/RosSerialization.hpp"
 #include "sim/Simulator.hpp"
 
 namespace traverse::sim {
@@ -300,6 +302,80 @@ TEST_F(RoverTest, WheelOdometryDriftsInScaleAndHeading) {
   EXPECT_LT(std::abs(length / truth - 1), 0.1);
   EXPECT_EQ(odom.front().header.frameId, "odom");
   EXPECT_EQ(odom.front().childFrameId, "base_link");
+}
+
+// A rover bag carries its extrinsics like a real ROS recording: one latched /tf_static
+// message at the recording start with rig.json's frames, which python3-rosbag reads.
+TEST(RoverBagTest, TfStaticHoldsRigJsonsFramesAndDebianRosbagReadsIt) {
+  SimulationSettings settings;  // lab-13m defaults to the seed's rover
+  settings.duration = 2.0;
+  settings.writeReference = false;
+  settings.roverMount = {0.12, 0.01, -0.07, 2.0, -88.0};  // not the build's mount
+  auto session = makeSession("lab-13m", settings);
+  ASSERT_NE(session, nullptr);
+  const auto dir = test::scratchDir();
+  ASSERT_TRUE(session->record(dir).ok());
+  const std::string script =
+      "import rosbag,sys\n"
+      "b=rosbag.Bag(sys.argv[1])\n"
+      "c=[x for x in b._connections.values() if x.topic=='/tf_static'][0]\n"
+      "ms=list(b.read_messages(topics=['/tf_static']))\n"
+      "m=ms[0][1]\n"
+      "print(len(ms),c.header['latching'].decode(),c.datatype,ms[0][2]==ms[0][1].transforms[0]"
+      ".header.stamp,abs(ms[0][2].to_sec()-b.get_start_time())<1e-9)\n"
+      "for x in m.transforms:\n"
+      "  t=x.transform.translation; q=x.transform.rotation\n"
+      "  print(x.header.frame_id,x.child_frame_id,'%.12f %.12f %.12f %.12f %.12f %.12f %.12f'%"
+      "(t.x,t.y,t.z,q.x,q.y,q.z,q.w))\n";
+  std::ofstream(dir + "/check.py") << script;
+  const auto out = test::commandOutput("/usr/bin/python3 " + dir + "/check.py " + dir +
+                                       "/recording.bag 2>&1");
+  std::istringstream in(out);
+  std::size_t count = 0;
+  std::string latching, type, stampIsRecordTime, atStart;
+  in >> count >> latching >> type >> stampIsRecordTime >> atStart;
+  EXPECT_EQ(count, 1u) << out;
+  EXPECT_EQ(latching, "1") << out;
+  EXPECT_EQ(type, "tf2_msgs/TFMessage") << out;
+  EXPECT_EQ(stampIsRecordTime, "True") << out;
+  EXPECT_EQ(atStart, "True") << out;
+  std::ifstream rj(dir + "/rig.json");
+  const auto rig = nlohmann::json::parse(rj);
+  ASSERT_EQ(rig["frames"].size(), 2u);
+  for (const auto& f : rig["frames"]) {
+    std::string parent, child;
+    std::vector<double> v(7);
+    in >> parent >> child;
+    for (double& x : v) in >> x;
+    EXPECT_EQ(parent, f["parent"]) << out;
+    EXPECT_EQ(child, f["frame"]) << out;
+    const auto t = f["parentFromFrame"]["translation"].get<std::vector<double>>();
+    const auto q = f["parentFromFrame"]["quaternion"].get<std::vector<double>>();
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(v[i], t[i], 1e-9) << child;
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(v[3 + i], q[i], 1e-9) << child;
+  }
+  // Our reader decodes the same message; the vertical frame is the simulated mount.
+  auto bag = BagReader::open(dir + "/recording.bag");
+  ASSERT_TRUE(bag.ok());
+  BagQuery q;
+  q.topics = {"/tf_static"};
+  std::vector<msg::TFMessage> read;
+  ASSERT_TRUE(bag->read(q, [&](const BagMessageView& m) -> Status {
+                   auto tf = ros::decode<msg::TFMessage>(m.data, m.size);
+                   if (tf) read.push_back(*tf);
+                   return tf ? Status{} : Status(tf.error());
+                 }).ok());
+  ASSERT_EQ(read.size(), 1u);
+  ASSERT_EQ(read[0].transforms.size(), 2u);
+  const auto& v = read[0].transforms[1];
+  EXPECT_EQ(v.childFrameId, "laser_vertical");
+  const Eigen::Isometry3d T = settings.roverMount.baseFromVertical();
+  EXPECT_NEAR(v.transform.translation.x, 0.12, 1e-12);
+  EXPECT_NEAR(v.transform.translation.z, -0.07, 1e-12);
+  const Eigen::Quaterniond qv(v.transform.rotation.w, v.transform.rotation.x,
+                              v.transform.rotation.y, v.transform.rotation.z);
+  EXPECT_LT(qv.angularDistance(Eigen::Quaterniond(T.linear())), 1e-12);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
