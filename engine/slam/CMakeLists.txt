@@ -24,6 +24,7 @@ traverse_engine_module(traverse_slam
     rover/LineMap2d.cpp
     rover/PoseGraph2d.cpp
     rover/RoverInput.cpp
+    rover/RoverExtrinsics.cpp
     rover/RoverSlam.cpp
     rover/RoverOutput.cpp
     pantilt/PlanarIcp.cpp

@@ -85,6 +85,9 @@ Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
   TRAVERSE_TRY(config.validate());  // also rejects an unknown profile
   if (config.bagPath.empty()) return Error::invalid("no recording given to the SLAM");
   if (outDir.empty()) return Error::invalid("no output folder given to the SLAM");
+  if (!config.rigPath.empty() && config.profile != "rover-2d") {
+    progress.warn("the rig file " + config.rigPath + " is only read by the rover-2d profile");
+  }
   if (config.profile == "rover-2d") return rover::run(config, outDir, progress);
   if (config.profile == "static-pantilt") return pantilt::run(config, outDir, progress);
   const auto start = Clock::now();

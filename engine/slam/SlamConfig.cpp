@@ -14,6 +14,7 @@ template <class C, class F>
 void visitFields(C& c, F&& f) {
   f("processName", c.processName);
   f("bagPath", c.bagPath);
+  f("rigPath", c.rigPath);
   f("profile", c.profile);
   f("topic", c.topic);
   f("useImu", c.useImu);

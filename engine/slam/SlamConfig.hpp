@@ -22,6 +22,9 @@ struct SlamConfig {
   // --- The window's fields (Figure 4) ---
   std::string processName;          // free text, shown in reports
   std::string bagPath;              // the recording (ROS bag v2.0)
+  std::string rigPath;              // rover-2d: rig file naming the scanners' extrinsics
+                                    // (docs/rig.md); empty: the bag's /tf_static, else
+                                    // rig.json beside the bag, else the seed-003 build's
   std::string profile = "backpack-vlp16";  // rig profile; only backpack-vlp16 is implemented
   std::string topic;                // PointCloud2 topic; empty: the bag's only one
   bool useImu = true;               // gyro-aided prediction and de-skew when the bag has an IMU

@@ -1,12 +1,14 @@
-// Reading a rover-2d recording: the two LaserScan topics, the odometry and rig.json.
+// Reading a rover-2d recording: the two LaserScan topics, the odometry and the vertical
+// scanner's extrinsics (RoverExtrinsics.hpp).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "slam/rover/RoverExtrinsics.hpp"
 #include "slam/rover/RoverInternal.hpp"
 
 namespace traverse::slam::rover::internal {
@@ -33,61 +35,95 @@ Result<std::string> topicNamed(const BagReader& bag, const std::string& name,
   return Error::invalid(name + " has several " + what + " topics: choose one with --topic");
 }
 
-Eigen::Isometry3d defaultVertical() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(Eigen::Vector3d(0.10, 0.0, -0.05));
-  T.rotate(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()));
-  return T;
-}
-
-Result<Eigen::Isometry3d> frameOf(const nlohmann::json& rig, const std::string& frame,
-                                  const std::string& path) {
-  for (const auto& f : rig.at("frames")) {
-    if (f.at("frame").get<std::string>() != frame) continue;
-    const auto& p = f.at("parentFromFrame");
-    const auto t = p.at("translation").get<std::vector<double>>();
-    const auto q = p.at("quaternion").get<std::vector<double>>();
-    if (t.size() != 3 || q.size() != 4) break;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translate(Eigen::Vector3d(t[0], t[1], t[2]));
-    T.rotate(Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized());
-    return T;
-  }
-  return Error::format(path + ": no valid frame " + frame + " in its frames list");
-}
-
-Status readExtrinsics(const SlamConfig& c, RoverInput& in, const Progress& progress) {
-  const auto path = (std::filesystem::path(c.bagPath).parent_path() / "rig.json").string();
-  if (!std::filesystem::exists(path)) {
-    progress.warn(fileName(c.bagPath) + " has no rig.json beside it: the vertical scanner's "
-                  "extrinsics are the seed-003 build's (0.10, 0, -0.05) m, -90 deg about y");
-    in.horizontalFromVertical = defaultVertical();
-    in.extrinsicsSource = "seed-003 build default";
-    return {};
-  }
-  std::ifstream f(path);
-  const auto rig = nlohmann::json::parse(f, nullptr, false);
-  if (rig.is_discarded() || !rig.contains("frames")) {
-    return Error::format(path + ": not a rig description (JSON with a frames list)");
-  }
-  try {
-    auto h = frameOf(rig, "laser_horizontal", path);
-    auto v = frameOf(rig, "laser_vertical", path);
-    if (!v) return v.error();
-    in.horizontalFromVertical = (h ? *h : Eigen::Isometry3d::Identity()).inverse() * *v;
-  } catch (const nlohmann::json::exception&) {
-    return Error::format(path + ": a frame's translation or quaternion is malformed");
-  }
-  in.extrinsicsSource = path;
-  return {};
-}
-
 bool selected(const std::vector<SlamInterval>& intervals, double t) {
   if (intervals.empty()) return true;
   for (const auto& i : intervals) {
     if (t >= i.from && t < i.to) return true;
   }
   return false;
+}
+
+// The topics of tf2_msgs/TFMessage (or ROS1 tf's tf/tfMessage, the same layout).
+std::set<std::string> tfTopics(const BagReader& bag) {
+  std::set<std::string> out;
+  for (const auto& t : bag.info().topics) {
+    if (t.type == "tf2_msgs/TFMessage" || t.type == "tf/tfMessage") out.insert(t.topic);
+  }
+  return out;
+}
+
+bool isTfStatic(const std::string& topic) {
+  const std::string suffix = "tf_static";
+  return topic.size() >= suffix.size() &&
+         topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// What one pass over the bag gathers besides the scans and the odometry.
+struct Gathered {
+  std::set<std::string> tfTopics;
+  StaticTransforms tf;
+  std::size_t badTf = 0;
+  std::optional<std::string> horizontalFrame, verticalFrame;  // the first scans' frame_ids
+};
+
+Status addScan(const BagMessageView& m, const SlamConfig& c, const std::string& name,
+               RoverInput& in, Gathered& g) {
+  const auto& topic = m.connection->topic;
+  auto ls = ros::decode<msg::LaserScan>(m.data, m.size);
+  if (!ls) return Error::format(name + ": a LaserScan on " + topic + " is malformed");
+  const bool horizontal = topic == in.horizontalTopic;
+  auto& frame = horizontal ? g.horizontalFrame : g.verticalFrame;
+  if (!frame && !ls->header.frameId.empty()) frame = ls->header.frameId;
+  Scan s;
+  s.stamp = ls->header.stamp.toSec();
+  if (!selected(c.intervals, s.stamp - in.recordingStart)) return {};
+  s.angleMin = ls->angleMin;
+  s.angleIncrement = ls->angleIncrement;
+  s.timeIncrement = ls->timeIncrement;
+  s.rangeMin = ls->rangeMin;
+  s.rangeMax = ls->rangeMax;
+  s.ranges = std::move(ls->ranges);
+  (horizontal ? in.horizontal : in.vertical).push_back(std::move(s));
+  return {};
+}
+
+Status addMessage(const BagMessageView& m, const SlamConfig& c, const std::string& name,
+                  RoverInput& in, Gathered& g) {
+  const auto& topic = m.connection->topic;
+  if (g.tfTopics.count(topic)) {
+    auto tf = ros::decode<msg::TFMessage>(m.data, m.size);
+    if (tf) g.tf.add(*tf, isTfStatic(topic));
+    g.badTf += tf ? 0 : 1;
+    return {};
+  }
+  if (topic != in.odometryTopic) return addScan(m, c, name, in, g);
+  auto od = ros::decode<msg::Odometry>(m.data, m.size);
+  if (!od) return Error::format(name + ": an odometry message is malformed");
+  const auto& qo = od->orientation;
+  const double yaw =
+      std::atan2(2 * (qo.w * qo.z + qo.x * qo.y), 1 - 2 * (qo.y * qo.y + qo.z * qo.z));
+  in.odometry.push_back({od->header.stamp.toSec(), {od->position.x, od->position.y, yaw}});
+  return {};
+}
+
+// The extrinsics once the bag has been read: the scans' frames, then chooseExtrinsics.
+Status setExtrinsics(const SlamConfig& c, const std::optional<std::vector<FrameLink>>& rig,
+                     const Gathered& g, RoverInput& in, const Progress& progress) {
+  const std::string name = fileName(c.bagPath);
+  if (g.badTf > 0) {
+    progress.warn(name + ": " + std::to_string(g.badTf) + " malformed tf message(s) ignored");
+  }
+  ScannerFrames frames;
+  if (g.horizontalFrame) frames.horizontal = *g.horizontalFrame;
+  if (g.verticalFrame) frames.vertical = *g.verticalFrame;
+  auto e = chooseExtrinsics(c, rig, frames, g.tf, progress);
+  if (!e) return e.error();
+  in.horizontalFrame = frames.horizontal;
+  in.verticalFrame = frames.vertical;
+  in.horizontalFromVertical = e->horizontalFromVertical;
+  in.extrinsicsSource = e->source;
+  in.extrinsicsWarnings = e->warnings;
+  return {};
 }
 
 }  // namespace
@@ -109,6 +145,12 @@ Pose2 odometryAt(const std::vector<OdomSample>& odom, double t) {
 
 Result<RoverInput> readRoverInput(const SlamConfig& c, const Progress& progress) {
   const auto name = fileName(c.bagPath);
+  std::optional<std::vector<FrameLink>> rig;  // an explicit rig file fails before the bag
+  if (!c.rigPath.empty()) {
+    auto links = readRigFile(c.rigPath);
+    if (!links) return links.error();
+    rig = std::move(*links);
+  }
   auto opened = BagReader::open(c.bagPath, progress.child(0.0, 0.1));
   if (!opened) return opened.error();
   const BagReader& bag = *opened;
@@ -126,41 +168,22 @@ Result<RoverInput> readRoverInput(const SlamConfig& c, const Progress& progress)
   in.recordingStart = bag.info().start.toSec();
   in.recordingDuration = bag.info().duration();
   in.intervals = c.intervals;
-  TRAVERSE_TRY(readExtrinsics(c, in, progress));
   for (const auto& i : c.intervals) {
     if (i.from > in.recordingDuration) {
       return Error::invalid("interval " + std::to_string(i.from) + ":" + std::to_string(i.to) +
                             " starts after the end of " + name);
     }
   }
+  Gathered g;
+  if (!rig) g.tfTopics = tfTopics(bag);  // an explicit rig file needs no tf
   BagQuery q;
   q.topics = {in.horizontalTopic, in.verticalTopic, in.odometryTopic};
-  auto st = bag.read(q, [&](const BagMessageView& m) -> Status {
-    const auto& topic = m.connection->topic;
-    if (topic == in.odometryTopic) {
-      auto od = ros::decode<msg::Odometry>(m.data, m.size);
-      if (!od) return Error::format(name + ": an odometry message is malformed");
-      const auto& qo = od->orientation;
-      const double yaw = std::atan2(2 * (qo.w * qo.z + qo.x * qo.y),
-                                    1 - 2 * (qo.y * qo.y + qo.z * qo.z));
-      in.odometry.push_back({od->header.stamp.toSec(), {od->position.x, od->position.y, yaw}});
-      return {};
-    }
-    auto ls = ros::decode<msg::LaserScan>(m.data, m.size);
-    if (!ls) return Error::format(name + ": a LaserScan on " + topic + " is malformed");
-    Scan s;
-    s.stamp = ls->header.stamp.toSec();
-    if (!selected(c.intervals, s.stamp - in.recordingStart)) return {};
-    s.angleMin = ls->angleMin;
-    s.angleIncrement = ls->angleIncrement;
-    s.timeIncrement = ls->timeIncrement;
-    s.rangeMin = ls->rangeMin;
-    s.rangeMax = ls->rangeMax;
-    s.ranges = std::move(ls->ranges);
-    (topic == in.horizontalTopic ? in.horizontal : in.vertical).push_back(std::move(s));
-    return {};
-  }, progress.child(0.1, 1.0));
+  q.topics.insert(g.tfTopics.begin(), g.tfTopics.end());
+  auto st = bag.read(
+      q, [&](const BagMessageView& m) { return addMessage(m, c, name, in, g); },
+      progress.child(0.1, 1.0));
   if (!st) return st.error();
+  TRAVERSE_TRY(setExtrinsics(c, rig, g, in, progress));
   auto byStamp = [](const auto& a, const auto& b) { return a.stamp < b.stamp; };
   std::stable_sort(in.horizontal.begin(), in.horizontal.end(), byStamp);
   std::stable_sort(in.vertical.begin(), in.vertical.end(), byStamp);

@@ -30,8 +30,13 @@ struct RoverInput {
   std::vector<SlamInterval> intervals;
   std::vector<Scan> horizontal, vertical;
   std::vector<OdomSample> odometry;
+  // The vertical scanner's extrinsics T_h_v between the scans' frame_ids, where they came
+  // from ("--rig PATH", "/tf_static in the bag", ...) and why a rig.json or the bag's tf
+  // were not used (RoverExtrinsics.hpp).
+  std::string horizontalFrame, verticalFrame;
   Eigen::Isometry3d horizontalFromVertical = Eigen::Isometry3d::Identity();
-  std::string extrinsicsSource;  // the rig.json read, or "seed-003 build default"
+  std::string extrinsicsSource;
+  std::vector<std::string> extrinsicsWarnings;
 };
 
 struct AssemblyStats {

@@ -6,9 +6,10 @@
 //
 // 1. read     the horizontal and vertical sensor_msgs/LaserScan topics (by type; the names
 //             containing "horizontal" / "vertical", or config.topic for the horizontal one)
-//             and the nav_msgs/Odometry topic; the vertical scanner's extrinsics T_h_v from
-//             rig.json beside the bag (frames laser_horizontal and laser_vertical), else the
-//             seed-003 build's values (a warning says so).
+//             and the nav_msgs/Odometry topic; the vertical scanner's extrinsics T_h_v
+//             between the scans' frames from config.rigPath, else the bag's /tf_static (and
+//             unchanging /tf), else rig.json beside the bag, else the seed-003 build's values
+//             (a warning says so; RoverExtrinsics.hpp, docs/rig.md).
 // 2. track    every horizontal scan de-skewed with the odometry (beam i at stamp + i *
 //             time_increment), then point-to-line ICP against the 2D map (LineMap2d), seeded
 //             and weakly pulled by the odometry increment; the scan is then added to the map
@@ -30,7 +31,7 @@
 //             "loops": keyframes, links, rejected links, largest correction).
 //
 // Frames: map = the horizontal scanner at the first processed scan (z up; z = 0 is the scan
-// plane). Config fields used: bagPath, topic, intervals, cloudVoxel, keyframeDistance,
+// plane). Config fields used: bagPath, rigPath, topic, intervals, cloudVoxel, keyframeDistance,
 // keyframeAngleDeg, lossDetection, maxGap, maxAngularSpeed, minFitness (range limits come
 // from the scans' own range_min/range_max).
 // Loss detection: a scan is flagged for a gap > maxGap since the last, fewer than 20 beams,

@@ -378,8 +378,22 @@ TEST_F(RoverSlamTest, OutputsHoldThePoseTreeAndTheRoverReport) {
   EXPECT_EQ(rep["rover"]["verticalTopic"], "/scan_vertical");
   EXPECT_GT(rep["rover"]["points"]["densified"].get<double>(),
             2.0 * rep["rover"]["points"]["measured"].get<double>());
-  EXPECT_NEAR(rep["rover"]["extrinsics"]["horizontalFromVertical"]["translation"][0].get<double>(),
-              0.10, 1e-9);
+  // The simulated bag carries its extrinsics on /tf_static (rig.json beside it agrees): the
+  // report says where they came from and what they are (0.10 m is also the build default, so
+  // the translation alone would not show that anything was read).
+  const auto& ex = rep["rover"]["extrinsics"];
+  EXPECT_EQ(ex["source"], "/tf_static in the bag");
+  EXPECT_EQ(ex["horizontalFrame"], "laser_horizontal");
+  EXPECT_EQ(ex["verticalFrame"], "laser_vertical");
+  EXPECT_TRUE(ex["warnings"].empty()) << ex.dump();
+  const Eigen::Isometry3d T_h_v = sim::roverVerticalExtrinsics();
+  const auto t = ex["horizontalFromVertical"]["translation"].get<std::vector<double>>();
+  const auto q = ex["horizontalFromVertical"]["quaternion"].get<std::vector<double>>();
+  ASSERT_EQ(t.size(), 3u);
+  ASSERT_EQ(q.size(), 4u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i], T_h_v.translation()[i], 1e-9) << i;
+  const Eigen::Quaterniond qr(q[3], q[0], q[1], q[2]);
+  EXPECT_LT(qr.angularDistance(Eigen::Quaterniond(T_h_v.linear())), 1e-9);
   auto tum = readTum(out + "/trajectory.tum");
   ASSERT_TRUE(tum.ok());
   EXPECT_EQ(tum->size(), r.result.report.sweepsProcessed);

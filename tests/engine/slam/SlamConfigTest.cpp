@@ -35,6 +35,7 @@ TEST(SlamConfig, JsonRoundTripKeepsEveryField) {
   SlamConfig c;
   c.processName = "office";
   c.bagPath = "/data/ofi_vacia.bag";
+  c.rigPath = "/data/rover rig.json";
   c.intervals = {{1.5, 20}, {25, 40}};
   c.skipFirstInterval = true;
   c.fixedInterval = 10;
@@ -47,6 +48,9 @@ TEST(SlamConfig, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(back->intervals.size(), 2u);
   EXPECT_EQ(back->coarseStride, 3);
   EXPECT_TRUE(back->lossDetection);
+  EXPECT_EQ(back->rigPath, "/data/rover rig.json");
+  EXPECT_EQ(slamConfigFromJson(R"({"rigPath": 3})").error().message,
+            "SLAM configuration key 'rigPath' has the wrong type");
 }
 
 TEST(SlamConfig, JsonErrorsAreClear) {
