@@ -30,6 +30,7 @@ bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
   c.bagPath = args.positional().front();
   if (auto v = args.value("name")) c.processName = *v;
   if (auto v = args.value("profile")) c.profile = *v;
+  if (auto v = args.value("rig")) c.rigPath = *v;
   if (auto v = args.value("topic")) c.topic = *v;
   if (auto v = args.value("imu-topic")) c.imuTopic = *v;
   if (args.has("no-imu")) c.useImu = false;
@@ -94,8 +95,8 @@ std::vector<Command> slamCommands() {
   c.summary = "SLAM Post-process: trajectory, point cloud and pose tree of a recording";
   c.help =
       "Usage: traverse slam BAG --out DIR [--interval FROM:TO]... [--skip-first]\n"
-      "       [--fixed-interval S] [--loss-detection] [--profile P] [--topic T]\n"
-      "       [--imu-topic T | --no-imu] [--name NAME] [--config FILE]\n\n"
+      "       [--fixed-interval S] [--loss-detection] [--profile P] [--rig FILE]\n"
+      "       [--topic T] [--imu-topic T | --no-imu] [--name NAME] [--config FILE]\n\n"
       "Two-step SLAM of a backpack recording (seed 000): step 1 registers per-ring\n"
       "features sweep to local map with motion correction, step 2 refines with all points\n"
       "by point-to-plane ICP in 5 s windows; the bag's IMU (if any) predicts and\n"
@@ -108,7 +109,8 @@ std::vector<Command> slamCommands() {
       "  cloud.ply          binary PLY, map frame, deskewed, 2 cm voxels, pose id per point\n"
       "  posetree.json      keyframes with pose, time, their point range in cloud.ply and\n"
       "                     the least-blurred front/back image (files in images/)\n"
-      "  report.json        timing, sweeps/s, losses, residuals and every parameter\n"
+      "  report.json        timing, sweeps/s, losses, residuals and every parameter;\n"
+      "                     rover-2d: the extrinsics used and where they came from\n"
       "  floorplan.ply      rover-2d only: the horizontal scanner's 2-D floor plan\n"
       "  --interval FROM:TO process this part (seconds from the recording start); repeat\n"
       "                     for several, in time order (default: the whole recording)\n"
@@ -119,6 +121,11 @@ std::vector<Command> slamCommands() {
       "                     backpack-vlp16 and rover-2d\n"
       "  --profile P        rig profile: backpack-vlp16 (default), rover-2d (horizontal +\n"
       "                     vertical LaserScan and odometry), static-pantilt (stations)\n"
+      "  --rig FILE         rover-2d: a Traverse rig file (docs/rig.md) with the\n"
+      "                     scanners' extrinsics; it overrides the bag's /tf_static and a\n"
+      "                     rig.json beside the bag (without --rig: /tf_static, else\n"
+      "                     rig.json beside the bag, else the seed-003 build's mount, with a\n"
+      "                     warning); a missing or malformed FILE fails the run\n"
       "  --topic T          the sweep topic (PointCloud2 or VelodyneScan) when the bag\n"
       "                     has several\n"
       "  --imu-topic T      the sensor_msgs/Imu topic when the bag has several\n"
@@ -126,8 +133,8 @@ std::vector<Command> slamCommands() {
       "  --name NAME        process name kept in report.json\n"
       "  --config FILE      start from a saved configuration (report.json 'parameters')\n";
   c.flags.switches = {"skip-first", "loss-detection", "no-imu"};
-  c.flags.options = {"out",   "interval", "fixed-interval", "profile",
-                     "topic", "imu-topic", "name",          "config"};
+  c.flags.options = {"out",       "interval", "fixed-interval", "profile", "rig",
+                     "topic",     "imu-topic", "name",          "config"};
   c.run = runSlamCommand;
   return {c};
 }

@@ -64,6 +64,20 @@ TEST(Cli, InfoOnAMissingOrForeignFileFailsWithOneSentence) {
   EXPECT_NE(r.err.find("is not a bag, pcap or point-cloud file"), std::string::npos) << r.err;
 }
 
+// An explicit rig file is the user's word: a missing one fails the run (exit 1) in one
+// sentence, before the recording is read and before anything is written.
+TEST(Cli, SlamWithAMissingRigFileFailsWithOneSentence) {
+  const std::string dir = test::scratchDir();
+  const std::string rig = dir + "/missing.json";
+  const CliRun r = traverseCli({"slam", test::realData("rosbag/psenscan_laserscan_pilz.bag"),
+                                "--profile", "rover-2d", "--rig", rig, "--out", dir + "/out"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.err, "traverse slam: rig file " + rig + " does not exist\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+  const CliRun help = traverseCli({"slam", "--help"});
+  EXPECT_NE(help.out.find("--rig FILE"), std::string::npos) << help.out;
+}
+
 TEST(Cli, InfoOnRealBagsCountsLikePythonRosbag) {
   for (const char* name : {"turtlesim_uncompressed_rosbagjs.bag", "turtlesim_lz4_rosbagjs.bag",
                            "psenscan_laserscan_pilz.bag", "imu_stationary_serpent.bag"}) {

@@ -39,6 +39,9 @@ with tempfile.TemporaryDirectory() as d:
     check(["info", os.path.join(d, "fixed.bag")], 0, "/turtle1/pose", "out")
     check(["convert", os.path.join(data, "pointcloud/las/simple.laz"), os.path.join(d, "x.ply")],
           1, "LAZ-compressed")
-passed = 10 - failures
+    check(["slam", os.path.join(data, "rosbag/psenscan_laserscan_pilz.bag"), "--profile",
+           "rover-2d", "--rig", os.path.join(d, "missing.json"), "--out", os.path.join(d, "out")],
+          1, "missing.json does not exist")
+passed = 11 - failures
 print(f"{passed} passed, {failures} failed")
 sys.exit(1 if failures else 0)
