@@ -435,6 +435,15 @@ void SlamWindowTest::badInputIsOneSentence() {
   field<QPushButton>(dialog, "addInterval")->click();
   QVERIFY2(dialog->errorText().contains(QStringLiteral("FROM:TO")), qPrintable(dialog->errorText()));
   QCOMPARE(field<QListWidget>(dialog, "intervalList")->count(), 0);
+  // The rig file (rover-2d's extrinsics) goes into the configuration as typed.
+  auto* rig = field<QLineEdit>(dialog, "rigFile");
+  QVERIFY(rig != nullptr && field<QPushButton>(dialog, "chooseRig") != nullptr);
+  rig->setText(QStringLiteral("  /survey/rover/rig.json "));
+  QVERIFY(dialog->config().ok());
+  QCOMPARE(QString::fromStdString(dialog->config()->rigPath),
+           QStringLiteral("/survey/rover/rig.json"));
+  rig->clear();
+  QVERIFY(dialog->config()->rigPath.empty());
   field<QCheckBox>(dialog, "useFixed")->setChecked(true);  // USE with 0 s
   QVERIFY(!dialog->config().ok());
 

@@ -95,6 +95,12 @@ void SlamDialog::buildForm() {
   bagSummary_->setPlaceholderText(tr("No recording loaded"));
   bagSummary_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
   loadBag_ = named(new QPushButton(tr("Load file from Backpack"), this), "loadBag");
+  rigFile_ = named(new QLineEdit(this), "rigFile");
+  rigFile_->setPlaceholderText(
+      tr("rover-2d only; empty: the bag's /tf_static or rig.json beside it"));
+  rigFile_->setToolTip(tr("A Traverse rig file (docs/rig.md) with the rover's scanner extrinsics; "
+                          "it overrides the recording's own. Other profiles ignore it."));
+  chooseRig_ = named(new QPushButton(tr("Choose Rig…"), this), "chooseRig");
   seconds_ = named(new QLineEdit(this), "secondsFromInit");
   seconds_->setPlaceholderText(tr("FROM:TO, e.g. 12.5:40 (or FROM to the end)"));
   addInterval_ = named(new QPushButton(tr("Add Interval"), this), "addInterval");
@@ -117,25 +123,29 @@ void SlamDialog::buildForm() {
   grid->addWidget(new QLabel(tr("BackPack File"), this), 1, 0, Qt::AlignTop);
   grid->addWidget(bagSummary_, 1, 1);
   grid->addWidget(loadBag_, 1, 2, Qt::AlignTop);
-  grid->addWidget(new QLabel(tr("Seconds from Init"), this), 2, 0);
-  grid->addWidget(seconds_, 2, 1);
-  grid->addWidget(addInterval_, 2, 2);
-  grid->addWidget(new QLabel(tr("List Intervals"), this), 3, 0, Qt::AlignTop);
-  grid->addWidget(intervalList_, 3, 1);
+  grid->addWidget(new QLabel(tr("Rig File"), this), 2, 0);
+  grid->addWidget(rigFile_, 2, 1);
+  grid->addWidget(chooseRig_, 2, 2);
+  grid->addWidget(new QLabel(tr("Seconds from Init"), this), 3, 0);
+  grid->addWidget(seconds_, 3, 1);
+  grid->addWidget(addInterval_, 3, 2);
+  grid->addWidget(new QLabel(tr("List Intervals"), this), 4, 0, Qt::AlignTop);
+  grid->addWidget(intervalList_, 4, 1);
   auto* listButtons = new QVBoxLayout;
   listButtons->addWidget(skipFirst_);
   listButtons->addWidget(removeInterval_);
   listButtons->addStretch(1);
-  grid->addLayout(listButtons, 3, 2);
-  grid->addWidget(new QLabel(tr("Time Fixed Interval"), this), 4, 0);
-  grid->addWidget(fixedInterval_, 4, 1);
-  grid->addWidget(useFixed_, 4, 2);
-  grid->addWidget(lossDetection_, 5, 1);
-  grid->addWidget(processButton_, 6, 1);
+  grid->addLayout(listButtons, 4, 2);
+  grid->addWidget(new QLabel(tr("Time Fixed Interval"), this), 5, 0);
+  grid->addWidget(fixedInterval_, 5, 1);
+  grid->addWidget(useFixed_, 5, 2);
+  grid->addWidget(lossDetection_, 6, 1);
+  grid->addWidget(processButton_, 7, 1);
   grid->setColumnStretch(1, 1);
   static_cast<QVBoxLayout*>(layout())->addLayout(grid);
 
   connect(loadBag_, &QPushButton::clicked, this, &SlamDialog::chooseBag);
+  connect(chooseRig_, &QPushButton::clicked, this, &SlamDialog::chooseRig);
   connect(addInterval_, &QPushButton::clicked, this, &SlamDialog::addInterval);
   connect(seconds_, &QLineEdit::returnPressed, this, &SlamDialog::addInterval);
   connect(removeInterval_, &QPushButton::clicked, this, &SlamDialog::removeIntervals);
@@ -177,6 +187,14 @@ void SlamDialog::chooseBag() {
       this, tr("Load file from Backpack"), QFileInfo(bagPath_).absolutePath(),
       tr("ROS bags (*.bag);;All files (*)"));
   if (!path.isEmpty()) setBagFile(path);
+}
+
+void SlamDialog::chooseRig() {
+  const QString start = rigFile_->text().isEmpty() ? QFileInfo(bagPath_).absolutePath()
+                                                   : QFileInfo(rigFile_->text()).absolutePath();
+  const QString path = QFileDialog::getOpenFileName(this, tr("Choose Rig File"), start,
+                                                    tr("Rig files (*.json);;All files (*)"));
+  if (!path.isEmpty()) rigFile_->setText(path);
 }
 
 void SlamDialog::setBagFile(const QString& path) {
@@ -275,6 +293,7 @@ Result<slam::SlamConfig> SlamDialog::config() const {
   slam::SlamConfig c;
   c.processName = processName_->text().trimmed().toStdString();
   c.bagPath = bagPath_.toStdString();
+  c.rigPath = rigFile_->text().trimmed().toStdString();
   c.intervals = intervals_;
   c.skipFirstInterval = skipFirst_->isChecked();
   c.fixedInterval = useFixed_->isChecked() ? fixedInterval_->value() : 0.0;
@@ -301,8 +320,8 @@ void SlamDialog::process() {
 
 void SlamDialog::setRunning(bool running) {
   for (QWidget* w : std::initializer_list<QWidget*>{
-           processName_, loadBag_, seconds_, addInterval_, intervalList_, removeInterval_,
-           skipFirst_, useFixed_, lossDetection_, processButton_}) {
+           processName_, loadBag_, rigFile_, chooseRig_, seconds_, addInterval_, intervalList_,
+           removeInterval_, skipFirst_, useFixed_, lossDetection_, processButton_}) {
     w->setEnabled(!running);
   }
   fixedInterval_->setEnabled(!running && useFixed_->isChecked());

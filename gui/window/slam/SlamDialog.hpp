@@ -1,6 +1,7 @@
 #pragma once
-// The SLAM Post-process dialog, with exactly the fields of seed 000 Figure 4:
+// The SLAM Post-process dialog, with the fields of seed 000 Figure 4:
 //   Process Name; BackPack File (the bag's summary) with "Load file from Backpack";
+//   Rig File with "Choose Rig…" (not in the figure: rover-2d's extrinsics, docs/rig.md);
 //   Seconds from Init with "Add Interval" ("FROM:TO" seconds from the recording start, or
 //   "FROM" for FROM to the end); List Intervals (select and Remove); Skip First Interval;
 //   Time Fixed Interval with USE; Automatic Lost Detection; Process.
@@ -73,6 +74,7 @@ class SlamDialog : public QDialog {
   void buildForm();
   void buildProgress();
   void chooseBag();
+  void chooseRig();
   void onSummary();
   void removeIntervals();
   void showIntervals();
@@ -84,6 +86,8 @@ class SlamDialog : public QDialog {
   QLineEdit* processName_;
   QPlainTextEdit* bagSummary_;
   QPushButton* loadBag_;
+  QLineEdit* rigFile_;
+  QPushButton* chooseRig_;
   QLineEdit* seconds_;
   QPushButton* addInterval_;
   QListWidget* intervalList_;
