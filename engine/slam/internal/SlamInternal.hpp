@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/Parallel.hpp"
 #include "core/PointCloud.hpp"
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
@@ -47,9 +48,7 @@ Status forEachSweepCloud(const Input& input,
                          const std::function<Status(std::size_t, const PointCloud&)>& fn,
                          const Progress& progress);
 
-// Runs fn(0) ... fn(n - 1) on up to `workers` threads (the calling one included); fn must be
-// safe to run concurrently for different indices. Returns when all are done.
-void parallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int workers = 2);
+using traverse::parallelFor;  // core/Parallel.hpp
 
 // Motion `m` scaled by s (rotation angle and translation), s may exceed 1.
 Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& m, double s);
