@@ -22,7 +22,11 @@ std::string realData(const std::string& relative) {
 std::string workDir() { return TRAVERSE_TEST_WORK_DIR; }
 
 std::string scratchDir(const std::string& name) {
-  const auto dir = std::filesystem::path(workDir()) / "scratch" / name;
+  // A second run of the same test beside the first (the CPU-independence check) tags its
+  // folders so the two never clear each other's.
+  const char* tag = std::getenv("TRAVERSE_SCRATCH_TAG");
+  const std::string folder = tag && *tag ? name + "." + tag : name;
+  const auto dir = std::filesystem::path(workDir()) / "scratch" / folder;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -5,6 +5,7 @@
 # the printed digit. OpenCV's dispatch is narrowed the same way (OPENCV_CPU_DISABLE).
 # Usage: same_figures.sh IMAGES_TESTS SLAM_TESTS
 set -euo pipefail
+export TRAVERSE_SCRATCH_TAG=isa  # own scratch folders: the same tests may run beside this one
 images="$1"
 slam="$2"
 figures() {  # the CPU-independent lines of both tests' output
