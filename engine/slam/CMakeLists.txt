@@ -30,7 +30,7 @@ traverse_engine_module(traverse_slam
     pantilt/PlanarIcp.cpp
     pantilt/PanTiltInput.cpp
     pantilt/PanTilt.cpp
-  DEPS traverse_core traverse_images
+  DEPS traverse_core traverse_images traverse_filters
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
                traverse_sensors
                Threads::Threads)

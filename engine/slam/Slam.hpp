@@ -11,7 +11,10 @@
 //             `refineWindow`-second windows, seeded by step 1's relative motion and deskew.
 // 4. output   every sweep re-read, deskewed with the refined trajectory, voxel-filtered
 //             into the map frame: trajectory.tum, trajectory_coarse.tum (step 1), cloud.ply,
-//             posetree.json, report.json.
+//             posetree.json, report.json; reflection ghosts behind glass found and moved
+//             into reflections.ply and the traces of people walking through into
+//             moving.ply (removeReflections; filters/Reflections.hpp), the panes and the
+//             counts in report.json.
 // Loss detection (both steps): motion a walking operator cannot make, gaps, degenerate or
 // poorly matched sweeps. With `lossDetection` the sweep is re-registered against the trusted
 // map from several initial guesses after a passthrough filter; the report lists each loss.
@@ -30,6 +33,7 @@
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
 #include "core/Trajectory.hpp"
+#include "filters/Reflections.hpp"
 #include "images/ImageChoice.hpp"
 #include "slam/SlamConfig.hpp"
 
@@ -86,6 +90,9 @@ struct SlamReport {
   double meanRmse = 0.0, maxRmse = 0.0, meanFitness = 0.0, minConstraint = 0.0;  // step 2
   std::vector<SlamWindow> windows;
   std::size_t cloudPoints = 0;
+  std::size_t reflectionPoints = 0;  // reflection ghosts moved to reflections.ply
+  std::size_t movingPoints = 0;      // people walking through, moved to moving.ply
+  std::vector<filters::GlassPane> glass;  // the panes behind which they were found
   std::vector<std::string> files;
   std::string imuTopic;           // IMU used for prediction and de-skew (empty: none)
   std::string levelling;          // how the outputs were levelled: floor, imu or none

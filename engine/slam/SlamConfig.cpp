@@ -58,6 +58,8 @@ void visitFields(C& c, F&& f) {
   f("recoveryMlsRadius", c.recoveryMlsRadius);
   f("levelMap", c.levelMap);
   f("cloudVoxel", c.cloudVoxel);
+  f("removeReflections", c.removeReflections);
+  f("reflectionTolerance", c.reflectionTolerance);
   f("keyframeDistance", c.keyframeDistance);
   f("keyframeAngleDeg", c.keyframeAngleDeg);
 }

@@ -79,6 +79,11 @@ struct SlamConfig {
   // --- Outputs ---
   bool levelMap = true;              // outputs in a levelled frame, z = 0 on the floor
   double cloudVoxel = 0.02;          // [m] voxel of cloud.ply (one point per voxel)
+  // Reflection ghosts (filters/Reflections.hpp): points that are only the mirror image of a
+  // surface seen directly, behind glass, go to reflections.ply instead of cloud.ply. Off:
+  // cloud.ply keeps every point (the raw cloud).
+  bool removeReflections = true;
+  double reflectionTolerance = 0.08;  // [m] mirror image to a directly seen point
   double keyframeDistance = 1.0;     // [m] a new pose-tree node after this much motion
   double keyframeAngleDeg = 15.0;    // [deg] or after this much rotation
 

@@ -6,6 +6,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 
+#include "filters/Reflections.hpp"
 #include "images/ImageSelection.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "slam/internal/OutputFiles.hpp"
@@ -33,8 +34,10 @@ Eigen::Isometry3d periodMotion(const Input& in, const Trajectory& tr, std::size_
   return Eigen::Isometry3d::Identity();
 }
 
+// The map cloud, one point per cloudVoxel; sweepOf[i] is the sweep point i was measured in.
 Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajectory& tr,
-                              std::vector<SlamKeyframe>& keyframes, const Progress& progress) {
+                              std::vector<SlamKeyframe>& keyframes,
+                              std::vector<std::uint32_t>& sweepOf, const Progress& progress) {
   PointCloud cloud;
   cloud.setFields(kIntensity | kPoseId);
   FirstPerVoxel thinning(c.cloudVoxel);
@@ -79,6 +82,7 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
         cloud.positions.push_back(p);
         cloud.intensity.push_back(m.intensity[i]);
         cloud.poseId.push_back(keyframes[kf].id);
+        sweepOf.push_back(static_cast<std::uint32_t>(m.k));
       }
     }
     batch.clear();
@@ -92,6 +96,54 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
   if (!st) return st.error();
   if (!keyframes.empty()) keyframes[kf].pointCount = cloud.size() - keyframes[kf].firstPoint;
   return cloud;
+}
+
+// What reflections.ply and moving.ply hold.
+struct Ghosts {
+  PointCloud reflections, moving;
+};
+
+// Reflection ghosts and moving people (filters/Reflections.hpp) moved out of `cloud`; the
+// keyframes' point ranges follow the points that stay.
+Ghosts moveReflections(const SlamConfig& c, const Trajectory& tr,
+                       const std::vector<std::uint32_t>& sweepOf, PointCloud& cloud,
+                       std::vector<SlamKeyframe>& keyframes, SlamReport& report,
+                       const Progress& progress) {
+  Ghosts out;
+  out.reflections.setFields(kIntensity | kPoseId);
+  out.moving.setFields(kIntensity | kPoseId);
+  std::vector<Eigen::Vector3f> origins;
+  origins.reserve(tr.size());
+  for (std::size_t k = 0; k < tr.size(); ++k) origins.push_back(tr[k].translation.cast<float>());
+  filters::ReflectionSettings rs;
+  rs.mirrorTolerance = static_cast<float>(c.reflectionTolerance);
+  auto found = filters::findReflections(cloud.positions, origins, sweepOf, rs, progress);
+  if (!found) {
+    progress.warn("reflection filter: " + found.error().message + "; cloud.ply keeps every point");
+    return out;
+  }
+  report.glass = found->panes;
+  report.reflectionPoints = found->reflections;
+  report.movingPoints = found->movingPoints;
+  PointCloud kept;
+  kept.setFields(kIntensity | kPoseId);
+  kept.positions.reserve(cloud.size() - found->reflections - found->movingPoints);
+  std::vector<std::size_t> keptBefore(cloud.size() + 1, 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const bool stays = !found->reflection[i] && !found->moving[i];
+    PointCloud& dst = stays ? kept : (found->reflection[i] ? out.reflections : out.moving);
+    dst.positions.push_back(cloud.positions[i]);
+    dst.intensity.push_back(cloud.intensity[i]);
+    dst.poseId.push_back(cloud.poseId[i]);
+    keptBefore[i + 1] = keptBefore[i] + (stays ? 1 : 0);
+  }
+  for (auto& kf : keyframes) {
+    const std::size_t first = keptBefore[kf.firstPoint];
+    kf.pointCount = keptBefore[kf.firstPoint + kf.pointCount] - first;
+    kf.firstPoint = first;
+  }
+  cloud = std::move(kept);
+  return out;
 }
 
 // Each keyframe's least-blurred frame per camera; its span runs from its first sweep's stamp to
@@ -164,9 +216,16 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
                                                const Progress& progress) {
   auto keyframes = keyframesOf(trajectory, c);
   ImageJob images(c, in, trajectory, keyframes, outDir, progress);
-  auto cloud = buildCloud(in, c, trajectory, keyframes, progress);
+  std::vector<std::uint32_t> sweepOf;
+  auto cloud = buildCloud(in, c, trajectory, keyframes, sweepOf, progress);
   if (!cloud) return cloud.error();
   if (progress.cancelled()) return Error::cancelled();
+  Ghosts ghosts;
+  if (c.removeReflections) {
+    ghosts = moveReflections(c, trajectory, sweepOf, *cloud, keyframes, report,
+                             progress.child(0.8, 0.85));
+    if (progress.cancelled()) return Error::cancelled();
+  }
   auto chosen = images.finish(progress);
   if (!chosen) return chosen.error();
   for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
@@ -174,12 +233,20 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
                     tree = outDir + "/posetree.json";
   TRAVERSE_TRY(writeTum(tum, trajectory));
   TRAVERSE_TRY(writeCloudFile(ply, *cloud, {}, progress.child(0.9, 1.0)));
+  if (c.removeReflections) {
+    TRAVERSE_TRY(writeCloudFile(outDir + "/reflections.ply", ghosts.reflections));
+    TRAVERSE_TRY(writeCloudFile(outDir + "/moving.ply", ghosts.moving));
+  }
   TRAVERSE_TRY(writeText(
       tree, poseTreeJson(keyframes, {"map, levelled: z up, z = 0 on the floor under the start "
                                      "(report.json)",
                                      "T_map_sensor", in.topic})));
   report.cloudPoints = cloud->size();
   report.files = {tum, ply, tree};
+  if (c.removeReflections) {
+    report.files.push_back(outDir + "/reflections.ply");
+    report.files.push_back(outDir + "/moving.ply");
+  }
   return keyframes;
 }
 
@@ -190,6 +257,27 @@ Status writeReport(const std::string& outDir, const SlamReport& report, const Sl
 }  // namespace traverse::slam::internal
 
 namespace traverse::slam {
+namespace {
+
+nlohmann::json reflectionsJson(const SlamReport& r, const SlamConfig& c) {
+  using nlohmann::json;
+  json panes = json::array();
+  for (const auto& g : r.glass) {
+    panes.push_back({{"normal", {g.normal.x(), g.normal.y(), g.normal.z()}},
+                     {"d", g.d},
+                     {"min", {g.min.x(), g.min.y(), g.min.z()}},
+                     {"max", {g.max.x(), g.max.y(), g.max.z()}},
+                     {"area", g.area},
+                     {"seenThrough", g.seenThrough},
+                     {"reflections", g.reflections}});
+  }
+  return {{"removed", c.removeReflections}, {"moved", r.reflectionPoints},
+          {"file", c.removeReflections ? "reflections.ply" : ""}, {"panes", panes},
+          {"moving", {{"moved", r.movingPoints},
+                      {"file", c.removeReflections ? "moving.ply" : ""}}}};
+}
+
+}  // namespace
 
 std::string reportJson(const SlamReport& r, const SlamConfig& c) {
   using nlohmann::json;
@@ -232,6 +320,7 @@ std::string reportJson(const SlamReport& r, const SlamConfig& c) {
       {"levelling", {{"method", r.levelling}, {"tiltDeg", r.levelTiltDeg},
                      {"imuToFloorDeg", r.imuToFloorDeg}, {"sensorHeight", r.sensorHeight}}},
       {"cloudPoints", r.cloudPoints},
+      {"reflections", reflectionsJson(r, c)},
       {"files", r.files},
       {"parameters", json::parse(toJson(c))}};
   return j.dump(2);

@@ -11,7 +11,7 @@ traverse_add_test(rover_slam_tests
   LABELS slam)
 traverse_add_test(slam_corridor_tests
   SOURCES SlamCorridorTest.cpp
-  LIBS traverse_slam traverse_sim traverse_measure traverse_cloudio nlohmann_json::nlohmann_json
+  LIBS traverse_slam traverse_spatial traverse_sim traverse_measure traverse_cloudio nlohmann_json::nlohmann_json
   LABELS slam)
 traverse_add_test(slam_packet_tests
   SOURCES PacketInputTest.cpp
