@@ -49,5 +49,6 @@ std::vector<Command> convertCommands();
 std::vector<Command> simulateCommands();
 std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
+std::vector<Command> filterCommands();
 
 }  // namespace traverse::cli

@@ -36,6 +36,7 @@ bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
   if (args.has("no-imu")) c.useImu = false;
   if (args.has("skip-first")) c.skipFirstInterval = true;
   if (args.has("loss-detection")) c.lossDetection = true;
+  if (args.has("keep-reflections")) c.removeReflections = false;
   if (!numberOption(args, "fixed-interval", c.fixedInterval, ctx, "slam")) return false;
   if (args.has("interval")) c.intervals.clear();
   for (const auto& text : args.values("interval")) {
@@ -64,6 +65,11 @@ void printReport(const slam::SlamResult& r, Context& ctx) {
   ctx.out << std::setprecision(4) << "  residuals   mean " << rep.meanRmse << " m, max "
           << rep.maxRmse << " m, fitness " << rep.meanFitness << '\n';
   ctx.out << "  cloud       " << rep.cloudPoints << " points\n";
+  if (rep.reflectionPoints > 0 || rep.movingPoints > 0 || !rep.glass.empty()) {
+    ctx.out << "  ghosts      " << rep.reflectionPoints << " reflection points behind "
+            << rep.glass.size() << " glass panes, " << rep.movingPoints
+            << " points of people walking through: moved out of cloud.ply\n";
+  }
   ctx.out << std::setprecision(2) << "  losses      " << rep.losses.size()
           << (rep.lostTrack ? " (the run LOST TRACK)" : "") << '\n';
   for (const auto& l : rep.losses) {
@@ -96,6 +102,7 @@ std::vector<Command> slamCommands() {
   c.help =
       "Usage: traverse slam BAG --out DIR [--interval FROM:TO]... [--skip-first]\n"
       "       [--fixed-interval S] [--loss-detection] [--profile P] [--rig FILE]\n"
+      "       [--keep-reflections]\n"
       "       [--topic T] [--imu-topic T | --no-imu] [--name NAME] [--config FILE]\n\n"
       "Two-step SLAM of a backpack recording (seed 000): step 1 registers per-ring\n"
       "features sweep to local map with motion correction, step 2 refines with all points\n"
@@ -107,6 +114,9 @@ std::vector<Command> slamCommands() {
       "                     times (TUM: t x y z qx qy qz qw)\n"
       "  trajectory_coarse.tum  step 1's poses, same frame\n"
       "  cloud.ply          binary PLY, map frame, deskewed, 2 cm voxels, pose id per point\n"
+      "  reflections.ply    backpack-vlp16: the reflection ghosts moved out of cloud.ply\n"
+      "                     (mirror images of surfaces seen directly, behind glass); the\n"
+      "                     panes and the count are in report.json\n"
       "  posetree.json      keyframes with pose, time, their point range in cloud.ply and\n"
       "                     the least-blurred front/back image (files in images/)\n"
       "  report.json        timing, sweeps/s, losses, residuals and every parameter;\n"
@@ -130,9 +140,10 @@ std::vector<Command> slamCommands() {
       "                     has several\n"
       "  --imu-topic T      the sensor_msgs/Imu topic when the bag has several\n"
       "  --no-imu           ignore the bag's IMU\n"
+      "  --keep-reflections leave reflection ghosts in cloud.ply (the raw cloud)\n"
       "  --name NAME        process name kept in report.json\n"
       "  --config FILE      start from a saved configuration (report.json 'parameters')\n";
-  c.flags.switches = {"skip-first", "loss-detection", "no-imu"};
+  c.flags.switches = {"skip-first", "loss-detection", "no-imu", "keep-reflections"};
   c.flags.options = {"out",       "interval", "fixed-interval", "profile", "rig",
                      "topic",     "imu-topic", "name",          "config"};
   c.run = runSlamCommand;

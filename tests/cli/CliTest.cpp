@@ -5,13 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <regex>
 #include <sstream>
 
 #include "CliRun.hpp"
+#include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "cli/Cli.hpp"
+#include "io/cloud/CloudFile.hpp"
 
 namespace traverse {
 namespace {
@@ -76,6 +79,55 @@ TEST(Cli, SlamWithAMissingRigFileFailsWithOneSentence) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
   const CliRun help = traverseCli({"slam", "--help"});
   EXPECT_NE(help.out.find("--rig FILE"), std::string::npos) << help.out;
+}
+
+// traverse filter --reflections on a cloud without the pose of each point, and wrong flags.
+TEST(Cli, FilterReflectionsNeedsPosesAndSaysSo) {
+  const std::string dir = test::scratchDir();
+  const std::string las = test::realData("pointcloud/las/simple.las");
+  CliRun r = traverseCli({"filter", las, "--out", dir + "/out.ply", "--reflections"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("has no pose_id field"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = traverseCli({"filter", las, "--reflections"});
+  EXPECT_EQ(r.code, 2);
+  r = traverseCli({"filter", las, "--out", dir + "/out.ply"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--reflections"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.ply"));
+}
+
+// The same filter on a SLAM result of the glass hall kept raw (--keep-reflections): the
+// mirror images behind the glass walls move to a file of their own, nothing is lost.
+TEST(Cli, FilterReflectionsMovesTheMirrorImagesOfAGlassHall) {
+  const std::string dir = test::scratchDir();
+  sim::SimulationSettings s;
+  s.rig = "backpack-vlp16";
+  s.duration = 12.0;
+  s.seed = 2;
+  s.writeReference = false;
+  s.cameras.enabled = false;
+  const std::string session = test::simulatedSession("hall-glass", s);
+  CliRun r = traverseCli({"slam", session + "/recording.bag", "--out", dir + "/result",
+                          "--keep-reflections"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/result/reflections.ply"));
+  auto raw = readCloudFile(dir + "/result/cloud.ply");
+  ASSERT_TRUE(raw.ok()) << raw.error().message;
+  r = traverseCli({"filter", dir + "/result/cloud.ply", "--out", dir + "/clean.ply",
+                   "--reflections"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::cout << r.out;
+  auto kept = readCloudFile(dir + "/clean.ply");
+  auto moved = readCloudFile(dir + "/clean_reflections.ply");
+  ASSERT_TRUE(kept.ok() && moved.ok());
+  EXPECT_EQ(kept->size() + moved->size(), raw->size());
+  EXPECT_TRUE(moved->has(kPoseId));
+  // The glass walls' ghosts are a sixth of the raw cloud or more on this walk (measured
+  // 21 %); the filter keeps at least three quarters of the points.
+  EXPECT_GT(moved->size(), raw->size() / 10);
+  EXPECT_GT(kept->size(), raw->size() * 3 / 4);
+  EXPECT_NE(r.out.find("glass panes"), std::string::npos) << r.out;
 }
 
 TEST(Cli, InfoOnRealBagsCountsLikePythonRosbag) {
