@@ -96,8 +96,8 @@ Result<double> focusScore(const GreyImage& grey, const FocusSettings& settings) 
   const cv::Mat m = internal::reducedFrame(grey, settings.maxSide);
   const cv::Rect crop = internal::focusCrop(m.size(), settings.crop);
   if (crop.empty()) return Error::invalid("the focus score needs at least 3x3 pixels");
-  const auto products = internal::hessianProducts(m(crop), settings.denoiseSigma);
-  return internal::minDirectionalEnergy(internal::meanProducts(products));
+  return internal::minDirectionalEnergy(
+      internal::meanProducts(internal::hessianOf(m(crop), settings.denoiseSigma)));
 }
 
 Result<GreyImage> decodeGrey(const std::uint8_t* data, std::size_t size,
@@ -174,26 +174,56 @@ cv::Rect focusCrop(const cv::Size& size, double crop) {
   return {(size.width - w) / 2, (size.height - h) / 2, w, h};
 }
 
-std::array<cv::Mat, 6> hessianProducts(const cv::Mat& cropped, double denoiseSigma) {
+Hessian hessianOf(const cv::Mat& cropped, double denoiseSigma) {
   cv::Mat smooth;
   cropped.convertTo(smooth, CV_32F);
   if (denoiseSigma > 0) {
     cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), denoiseSigma, 0, cv::BORDER_REPLICATE);
   }
-  const cv::Mat kxx = (cv::Mat_<float>(1, 3) << 1, -2, 1);
-  const cv::Mat kyy = (cv::Mat_<float>(3, 1) << 1, -2, 1);
-  const cv::Mat kxy = (cv::Mat_<float>(3, 3) << 0.25f, 0, -0.25f, 0, 0, 0, -0.25f, 0, 0.25f);
-  cv::Mat a, b, d;
-  cv::filter2D(smooth, a, CV_32F, kxx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(smooth, b, CV_32F, kxy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(smooth, d, CV_32F, kyy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  return {a.mul(a), b.mul(b), d.mul(d), a.mul(b), a.mul(d), b.mul(d)};
+  static const cv::Mat kxx = (cv::Mat_<float>(1, 3) << 1, -2, 1);
+  static const cv::Mat kyy = (cv::Mat_<float>(3, 1) << 1, -2, 1);
+  static const cv::Mat kxy =
+      (cv::Mat_<float>(3, 3) << 0.25f, 0, -0.25f, 0, 0, 0, -0.25f, 0, 0.25f);
+  Hessian h;
+  cv::filter2D(smooth, h.a, CV_32F, kxx, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(smooth, h.b, CV_32F, kxy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(smooth, h.d, CV_32F, kyy, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  return h;
 }
 
-std::array<double, 6> meanProducts(const std::array<cv::Mat, 6>& products, const cv::Mat& mask) {
-  std::array<double, 6> out{};
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = cv::mean(products[i], mask)[0];
-  return out;
+std::array<double, 6> meanProducts(const Hessian& h, const cv::Mat& mask) {
+  std::array<double, 6> sum{};
+  std::size_t n = 0;
+  for (int r = 0; r < h.a.rows; ++r) {
+    const float* a = h.a.ptr<float>(r);
+    const float* b = h.b.ptr<float>(r);
+    const float* d = h.d.ptr<float>(r);
+    const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(r);
+    double aa = 0, bb = 0, dd = 0, ab = 0, ad = 0, bd = 0;
+    int count = 0;
+    for (int c = 0; c < h.a.cols; ++c) {
+      if (m != nullptr && m[c] == 0) continue;
+      const double x = a[c], y = b[c], z = d[c];
+      aa += x * x;
+      bb += y * y;
+      dd += z * z;
+      ab += x * y;
+      ad += x * z;
+      bd += y * z;
+      ++count;
+    }
+    sum[0] += aa;
+    sum[1] += bb;
+    sum[2] += dd;
+    sum[3] += ab;
+    sum[4] += ad;
+    sum[5] += bd;
+    n += static_cast<std::size_t>(count);
+  }
+  if (n > 0) {
+    for (double& v : sum) v /= static_cast<double>(n);
+  }
+  return sum;
 }
 
 // With the Hessian entries a = Ixx, b = Ixy, d = Iyy (central differences), the second

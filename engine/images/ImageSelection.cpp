@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -46,7 +47,9 @@ struct Candidate {
   double gyro = std::numeric_limits<double>::quiet_NaN();  // [rad/s] mean |w|, NaN: no IMU
   std::vector<std::uint8_t> bytes;  // encoded, as it will be written
   std::string extension;
-  GreyImage raw;                    // the grey frame of a raw Image (its bytes are re-encoded)
+  // The frame prepared for the shared-view comparison (sharedView on), made once while the
+  // frame is decoded for its score and shared by every span it is a candidate of.
+  std::shared_ptr<const FocusView> view;
 };
 
 struct Slot {  // one (span, camera)
@@ -55,6 +58,23 @@ struct Slot {  // one (span, camera)
 
 bool startsWith(const std::vector<std::uint8_t>& b, std::initializer_list<std::uint8_t> magic) {
   return b.size() >= magic.size() && std::equal(magic.begin(), magic.end(), b.begin());
+}
+
+// The focus score of a grey frame, and with sharedView its FocusView (whose score is the
+// same number), so that no frame is decoded or filtered twice.
+Status scoreGrey(const GreyImage& grey, const std::string& name, const SelectionSettings& s,
+                 Candidate& f) {
+  if (!s.sharedView) {
+    auto score = focusScore(grey, s.focus);
+    if (!score) return Error::invalid(name + ": " + score.error().message);
+    f.score = *score;
+    return {};
+  }
+  auto view = FocusView::make(grey, s.focus, s.shared);
+  if (!view) return Error::invalid(name + ": " + view.error().message);
+  f.score = view->score();
+  f.view = std::make_shared<const FocusView>(std::move(*view));
+  return {};
 }
 
 // Decodes and scores one message; the bytes it would be written as come with it.
@@ -66,9 +86,9 @@ Result<Candidate> scoreMessage(const BagMessageView& m, const CameraTopic& cam, 
   if (cam.type == kCompressed) {
     auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
     if (!image) return Error::format(name + ": " + image.error().message);
-    auto score = focusScore(*image, name, s.focus);
-    if (!score) return score.error();
-    f.score = *score;
+    auto grey = decodeGrey(image->data.data(), image->data.size(), name);
+    if (!grey) return grey.error();
+    TRAVERSE_TRY(scoreGrey(*grey, name, s, f));
     f.bytes = std::move(image->data);
     f.extension = startsWith(f.bytes, {0x89, 'P', 'N', 'G'}) ? ".png" : ".jpg";
     return f;
@@ -77,14 +97,11 @@ Result<Candidate> scoreMessage(const BagMessageView& m, const CameraTopic& cam, 
   if (!image) return Error::format(name + ": " + image.error().message);
   auto grey = imageToGrey(*image, name);
   if (!grey) return grey.error();
-  auto score = focusScore(*grey, s.focus);
-  if (!score) return Error::invalid(name + ": " + score.error().message);
-  f.score = *score;
+  TRAVERSE_TRY(scoreGrey(*grey, name, s, f));
   auto jpeg = encodeJpeg(*image, name, s.jpegQuality);
   if (!jpeg) return jpeg.error();
   f.bytes = std::move(*jpeg);
   f.extension = ".jpg";
-  if (s.sharedView) f.raw = std::move(*grey);
   return f;
 }
 
@@ -122,32 +139,15 @@ double meanRate(const std::vector<std::pair<double, double>>& rates, double stam
   return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
-// The view of a candidate for the shared-region comparison; nullopt when it cannot be made.
-std::optional<FocusView> viewOf(const Candidate& c, const SelectionSettings& s) {
-  GreyImage decoded;
-  const GreyImage* grey = &c.raw;
-  if (c.raw.pixels.empty()) {
-    auto d = decodeGrey(c.bytes.data(), c.bytes.size(), "candidate");
-    if (!d) return std::nullopt;
-    decoded = std::move(*d);
-    grey = &decoded;
-  }
-  auto view = FocusView::make(*grey, s.focus, s.shared);
-  if (!view) return std::nullopt;
-  return std::move(*view);
-}
-
 // The index of the chosen candidate (see the header: pairwise, in time order).
 std::size_t decide(const std::vector<Candidate>& c, const SelectionSettings& s) {
   if (c.size() < 2) return 0;
-  std::vector<std::optional<FocusView>> views(c.size());
-  if (s.sharedView) {
-    for (std::size_t i = 0; i < c.size(); ++i) views[i] = viewOf(c[i], s);
-  }
   std::size_t best = 0;
   for (std::size_t k = 1; k < c.size(); ++k) {
     double d = std::log(std::max(c[k].score, 1e-12) / std::max(c[best].score, 1e-12));
-    if (views[best] && views[k]) d = compareShared(*views[best], *views[k], s.shared).logRatio;
+    if (c[best].view && c[k].view) {
+      d = compareShared(*c[best].view, *c[k].view, s.shared).logRatio;
+    }
     const double dg = c[k].gyro - c[best].gyro;
     if (std::isfinite(dg)) d -= s.gyroWeight * dg;
     if (d > 0) best = k;

@@ -11,7 +11,7 @@ namespace traverse::images {
 struct FocusView::Impl {
   cv::Size frame;                     // the reduced frame (Focus.hpp step 2)
   cv::Rect crop;                      // its focus crop
-  std::array<cv::Mat, 6> products;    // over the crop
+  internal::Hessian hessian;          // over the crop
   cv::Mat small;                      // CV_32F, reduced by alignScale, for ECC
   int alignScale = 1;
   double score = 0.0;
@@ -85,8 +85,8 @@ Result<FocusView> FocusView::make(const GreyImage& grey, const FocusSettings& fo
   impl->frame = m.size();
   impl->crop = internal::focusCrop(m.size(), focus.crop);
   if (impl->crop.empty()) return Error::invalid("the focus score needs at least 3x3 pixels");
-  impl->products = internal::hessianProducts(m(impl->crop), focus.denoiseSigma);
-  impl->score = internal::minDirectionalEnergy(internal::meanProducts(impl->products));
+  impl->hessian = internal::hessianOf(m(impl->crop), focus.denoiseSigma);
+  impl->score = internal::minDirectionalEnergy(internal::meanProducts(impl->hessian));
   impl->alignScale = shared.alignScale;
   const cv::Size small(std::max(1, m.cols / shared.alignScale),
                        std::max(1, m.rows / shared.alignScale));
@@ -128,8 +128,8 @@ SharedFocus compareShared(const FocusView& fa, const FocusView& fb,
   out.overlap = na / area;
   if (na < shared.minOverlap * area || nb < shared.minOverlap * area) return wholeFrames(a, b);
   using internal::meanProducts;
-  const double ea = internal::minDirectionalEnergy(meanProducts(a.products, sharedA(a.crop)));
-  const double eb = internal::minDirectionalEnergy(meanProducts(b.products, sharedB(b.crop)));
+  const double ea = internal::minDirectionalEnergy(meanProducts(a.hessian, sharedA(a.crop)));
+  const double eb = internal::minDirectionalEnergy(meanProducts(b.hessian, sharedB(b.crop)));
   out.aligned = true;
   out.logRatio = std::log(std::max(eb, 1e-12) / std::max(ea, 1e-12)) +
                  shared.magnificationExponent * std::log(out.magnification);
