@@ -9,6 +9,12 @@ namespace {
 
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
+// A line is one-sided when its cells' views lean on average this far (the cosine to its
+// normal) to one side; a beam faces away from it when its view leans past grazing by more
+// than kGrazing to the other (noise at grazing incidence must not reject a true match).
+constexpr double kOneSided = 0.3;
+constexpr double kGrazing = 0.2;
+
 }  // namespace
 
 Eigen::Vector2d Pose2::apply(const Eigen::Vector2d& p) const {
@@ -56,6 +62,7 @@ void LineMap2d::insert(const std::vector<Eigen::Vector2d>& scan,
   const int ring = static_cast<int>(std::ceil(s_.normalRadius / s_.cell));
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const Eigen::Vector2d p = pose.apply(scan[i]);
+    const Eigen::Vector2d view = (Eigen::Vector2d(pose.x, pose.y) - p).normalized();
     const int ix = static_cast<int>(std::floor(p.x() / s_.cell));
     const int iy = static_cast<int>(std::floor(p.y() / s_.cell));
     grow(ix - ring - 1, iy - ring - 1);
@@ -71,6 +78,8 @@ void LineMap2d::insert(const std::vector<Eigen::Vector2d>& scan,
     c.sxx += w * p.x() * p.x();
     c.sxy += w * p.x() * p.y();
     c.syy += w * p.y() * p.y();
+    c.vx += view.x();
+    c.vy += view.y();
     for (int dy = -ring; dy <= ring; ++dy) {
       for (int dx = -ring; dx <= ring; ++dx) lineReady_[index(ix + dx, iy + dy)] = 0;
     }
@@ -89,6 +98,7 @@ const LineMap2d::Line& LineMap2d::lineOf(int ix, int iy) const {
   line.point = {own.sx / own.w, own.sy / own.w};
   const int ring = static_cast<int>(std::ceil(s_.normalRadius / s_.cell));
   Cell sum;
+  Eigen::Vector2d views = Eigen::Vector2d::Zero();  // one unit vector per seen cell
   int occupied = 0;
   for (int dy = -ring; dy <= ring; ++dy) {
     for (int dx = -ring; dx <= ring; ++dx) {
@@ -103,6 +113,7 @@ const LineMap2d::Line& LineMap2d::lineOf(int ix, int iy) const {
       sum.sxx += mx * mx;
       sum.sxy += mx * my;
       sum.syy += my * my;
+      if (c.vx != 0 || c.vy != 0) views += Eigen::Vector2d(c.vx, c.vy).normalized();
       ++occupied;
     }
   }
@@ -114,10 +125,21 @@ const LineMap2d::Line& LineMap2d::lineOf(int ix, int iy) const {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   line.normal = es.eigenvectors().col(0).normalized();
   line.linear = es.eigenvalues()(0) < 0.1 * es.eigenvalues()(1);
+  // One-sided when the cells were seen, on average, well off grazing from one side; a thin
+  // panel scanned from both sides stays two-sided (matched from either).
+  const double side = line.normal.dot(views) / occupied;
+  if (side < 0) line.normal = -line.normal;
+  line.sided = line.linear && std::abs(side) > kOneSided;
   return line;
 }
 
-bool LineMap2d::nearest(const Eigen::Vector2d& p, double gate, Line& out) const {
+bool LineMap2d::facesAway(int ix, int iy, const Eigen::Vector2d& view) const {
+  const Line& line = lineOf(ix, iy);
+  return line.sided && line.normal.dot(view) < -kGrazing;
+}
+
+bool LineMap2d::nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& view, double gate,
+                        Line& out) const {
   const int ix = static_cast<int>(std::floor(p.x() / s_.cell));
   const int iy = static_cast<int>(std::floor(p.y() / s_.cell));
   const int rings = static_cast<int>(std::ceil(gate / s_.cell));
@@ -136,7 +158,7 @@ bool LineMap2d::nearest(const Eigen::Vector2d& p, double gate, Line& out) const 
         const Cell& c = cells_[static_cast<std::size_t>(index(cx, cy))];
         if (c.w > 0) {
           const double d2 = (Eigen::Vector2d(c.sx / c.w, c.sy / c.w) - p).squaredNorm();
-          if (d2 < best) {
+          if (d2 < best && !facesAway(cx, cy, view)) {
             best = d2;
             bx = cx;
             by = cy;
@@ -158,7 +180,10 @@ double LineMap2d::overlap(const std::vector<Eigen::Vector2d>& scan, const Pose2&
   if (scan.empty()) return 0.0;
   std::size_t hits = 0;
   Line line;
-  for (const auto& p : scan) hits += nearest(pose.apply(p), gate, line) ? 1 : 0;
+  for (const auto& p : scan) {
+    const Eigen::Vector2d q = pose.apply(p);
+    hits += nearest(q, (Eigen::Vector2d(pose.x, pose.y) - q).normalized(), gate, line) ? 1 : 0;
+  }
   return static_cast<double>(hits) / static_cast<double>(scan.size());
 }
 
@@ -180,8 +205,9 @@ MatchResult LineMap2d::match(const std::vector<Eigen::Vector2d>& scan,
     std::size_t matched = 0;
     for (std::size_t i = 0; i < scan.size(); ++i) {
       const Eigen::Vector2d q = res.pose.apply(scan[i]);
+      const Eigen::Vector2d view = (Eigen::Vector2d(res.pose.x, res.pose.y) - q).normalized();
       Line line;
-      if (!nearest(q, gate, line)) continue;
+      if (!nearest(q, view, gate, line)) continue;
       ++matched;
       const Eigen::Vector2d dq(-s * scan[i].x() - c * scan[i].y(),
                                c * scan[i].x() - s * scan[i].y());

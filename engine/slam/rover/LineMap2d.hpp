@@ -3,6 +3,11 @@
 // to fit what is inserted), each holding the weighted sums of the points that fell in it;
 // a cell's point is their weighted mean and its line the PCA of the cells within
 // `normalRadius`. Scan-to-map point-to-line ICP on (x, y, yaw) with an odometry prior.
+// Each cell also keeps the side its surface was seen from (the sum of the unit directions
+// from its points to the scanner), and a line's normal points to that side: a beam does not
+// match a line whose surface faces away from it, so the two faces of a thin object (the lab's
+// 0.4 m pillars, a wall seen through a door) are not taken for one another when a guess is
+// off by about their thickness.
 //
 // Frames: map points are in the map frame (the horizontal scanner at the first scan);
 // scan points in the scanner frame at the scan's stamp (already de-skewed). Units: metres,
@@ -70,13 +75,19 @@ class LineMap2d {
  private:
   struct Cell {
     double w = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    double vx = 0, vy = 0;  // sum of the unit directions from the points to the scanner
   };
   struct Line {
     bool valid = false, linear = false;
+    bool sided = false;  // linear, seen from one side only: `normal` points to it
     Eigen::Vector2d point = Eigen::Vector2d::Zero(), normal = Eigen::Vector2d::UnitX();
   };
-  bool nearest(const Eigen::Vector2d& p, double gate, Line& out) const;
+  // The line of the nearest cell within `gate` of `p` (map frame) seen from the side of
+  // `view` (the unit direction from p to the scanner).
+  bool nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& view, double gate,
+               Line& out) const;
   const Line& lineOf(int ix, int iy) const;
+  bool facesAway(int ix, int iy, const Eigen::Vector2d& view) const;
   void grow(int ix, int iy);
   int index(int ix, int iy) const { return (iy - y0_) * nx_ + (ix - x0_); }
   bool inside(int ix, int iy) const {

@@ -5,7 +5,7 @@ traverse_add_test(slam_tests
   LIBS traverse_slam traverse_sim traverse_cloudio traverse_cli nlohmann_json::nlohmann_json
   LABELS slam)
 traverse_add_test(rover_slam_tests
-  SOURCES RoverSlamTest.cpp RoverExtrinsicsTest.cpp
+  SOURCES RoverSlamTest.cpp RoverExtrinsicsTest.cpp LineMap2dTest.cpp
   LIBS traverse_slam traverse_sim traverse_measure traverse_cloudio traverse_bag traverse_messages
        nlohmann_json::nlohmann_json
   LABELS slam)
