@@ -193,19 +193,23 @@ Plane lowestLargeFloor(const std::vector<Eigen::Vector3d>& below, const Eigen::V
 }  // namespace
 
 Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
-                   const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& stamps,
+                   const std::vector<Eigen::Isometry3d>& poses,
+                   const std::vector<Eigen::Isometry3d>& motions, const std::vector<double>& stamps,
                    double period, const ImuTrack* imu) {
   Levelling out;
   if (poses.empty()) return out;
   bool hasImu = false;
   const Eigen::Vector3d up0 = imuUp(poses, stamps, period, imu, hasImu);
-  // Candidate floor points: below the lowest sensor position by more than half a metre.
+  // Candidate floor points: below the lowest sensor position by more than half a metre. Each
+  // sweep is de-skewed first (its points are raw, each at its own time): a carried sensor
+  // pitches by a degree or more within one sweep, and the floor, seen from 7.5 m on, moved
+  // by centimetres in its raw points (a thick, tilted floor that few patches passed as flat).
   double lowest = 1e300;
   for (const auto& T : poses) lowest = std::min(lowest, up0.dot(T.translation()));
   std::vector<Eigen::Vector3d> below;
   const std::size_t step = std::max<std::size_t>(1, sweeps.size() / 200);
   for (std::size_t k = 0; k < sweeps.size(); k += step) {
-    for (const auto& p : sweeps[k]->points) {
+    for (const auto& p : deskew(*sweeps[k], motions[k], period).points) {
       const Eigen::Vector3d q = poses[k] * p.cast<double>();
       if (up0.dot(q) < lowest - 0.5) below.push_back(q);
     }

@@ -26,10 +26,12 @@ struct Levelling {
   std::size_t floorPoints = 0;
 };
 
-// `sweeps[k]` (sensor frame) is placed by `poses[k]` (T_map_sensor); `stamps` are their
-// header times and `period` the sweep period for the IMU averages.
+// `sweeps[k]` (sensor frame, raw: each point at its own time) is de-skewed with `motions[k]`
+// (T_start_next over `period`, VoxelMap.hpp deskew) and placed by `poses[k]` (T_map_sensor at
+// the sweep start); `stamps` are their header times and `period` the sweep period.
 Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
-                   const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& stamps,
+                   const std::vector<Eigen::Isometry3d>& poses,
+                   const std::vector<Eigen::Isometry3d>& motions, const std::vector<double>& stamps,
                    double period, const ImuTrack* imu);
 
 }  // namespace traverse::slam::internal

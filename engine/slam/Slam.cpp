@@ -41,11 +41,14 @@ internal::Levelling level(const internal::Input& in, const internal::TrackOutput
   if (!config.levelMap) return {};
   std::vector<const SweepPoints*> sweeps;
   std::vector<double> stamps;
-  for (const auto& s : in.sweeps) {
-    sweeps.push_back(&s.dense);
-    stamps.push_back(s.stamp);
+  std::vector<Eigen::Isometry3d> motions;
+  const Trajectory tr = toTrajectory(in, refine);
+  for (std::size_t k = 0; k < in.sweeps.size(); ++k) {
+    sweeps.push_back(&in.sweeps[k].dense);
+    stamps.push_back(in.sweeps[k].stamp);
+    motions.push_back(internal::periodMotion(in, tr, k));
   }
-  return internal::levelMap(sweeps, refine.poses, stamps, in.period,
+  return internal::levelMap(sweeps, refine.poses, motions, stamps, in.period,
                             in.imuTopic.empty() ? nullptr : &in.imu);
 }
 

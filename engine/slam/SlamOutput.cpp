@@ -12,11 +12,7 @@
 #include "slam/internal/SlamInternal.hpp"
 
 namespace traverse::slam::internal {
-namespace {
 
-using nlohmann::json;
-
-// Motion over one sweep period at sweep k, from the refined neighbours.
 Eigen::Isometry3d periodMotion(const Input& in, const Trajectory& tr, std::size_t k) {
   const auto n = tr.size();
   auto motion = [&](std::size_t a) -> std::optional<Eigen::Isometry3d> {
@@ -32,6 +28,10 @@ Eigen::Isometry3d periodMotion(const Input& in, const Trajectory& tr, std::size_
   }
   return Eigen::Isometry3d::Identity();
 }
+
+namespace {
+
+using nlohmann::json;
 
 Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajectory& tr,
                               std::vector<SlamKeyframe>& keyframes, const Progress& progress) {

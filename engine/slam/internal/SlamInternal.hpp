@@ -9,6 +9,7 @@
 #include "core/PointCloud.hpp"
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
+#include "core/Trajectory.hpp"
 #include "io/bag/BagReader.hpp"
 #include "slam/Features.hpp"
 #include "slam/Icp.hpp"
@@ -53,6 +54,11 @@ void parallelFor(std::size_t n, const std::function<void(std::size_t)>& fn, int 
 
 // Motion `m` scaled by s (rotation angle and translation), s may exceed 1.
 Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& m, double s);
+
+// The sensor's motion over one sweep period at sweep k (T_start_next, for deskew()), from
+// `tr`'s poses at sweeps k and k + 1 (else k - 1 and k; identity across a gap); `tr` holds
+// one pose per sweep of `in`. What the cloud and the levelling de-skew with (SlamOutput.cpp).
+Eigen::Isometry3d periodMotion(const Input& in, const Trajectory& tr, std::size_t k);
 
 // Step 1 (coarse = true) or step 2 over `input.sweeps`; appends losses to `losses`.
 struct TrackOutput {
