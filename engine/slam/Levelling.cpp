@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -65,11 +66,17 @@ Plane refit(const std::vector<Eigen::Vector3d>& pts, const Plane& plane, double 
 
 
 // Planes within kMaxFloorTiltDeg of `up`, found greedily by RANSAC on a subsample of `pts`
-// (fixed seed: the same map levels the same way), largest first, each removed before the next.
+// (seeded: the same map levels the same way), largest first, each removed before the next.
+// A plane needs kMinPlanePoints inliers; the floor also needs kMinFloorCells of extent. Both
+// are far below what a floor seen for a few seconds holds (the 8 s lab walk: ~2,500 points
+// over ~160 cells), so the decision does not sit at the count a recording happens to give.
 constexpr double kMaxFloorTiltDeg = 5.0;
 constexpr double kPlaneBand = 0.03;       // [m] inlier distance of a horizontal plane
 constexpr double kExtentCell = 0.5;       // [m] grid of a plane's horizontal extent
 constexpr std::size_t kMaxPlanes = 6;
+constexpr std::size_t kMinPlanePoints = 200;
+constexpr std::size_t kMinFloorCells = 8;  // 2 m^2
+constexpr unsigned kTrials = 3;            // independent RANSAC runs (sample sets)
 
 struct Candidate {
   Plane plane;
@@ -90,11 +97,11 @@ std::size_t extentCells(const std::vector<Eigen::Vector3d>& pts, const std::vect
 }
 
 std::vector<Candidate> horizontalPlanes(std::vector<Eigen::Vector3d> pts,
-                                        const Eigen::Vector3d& up) {
+                                        const Eigen::Vector3d& up, unsigned seed) {
   std::vector<Candidate> out;
-  std::mt19937 rng(7);
+  std::mt19937 rng(seed);
   const double cosMax = std::cos(kMaxFloorTiltDeg / kRadToDeg);
-  while (out.size() < kMaxPlanes && pts.size() > 1000) {
+  while (out.size() < kMaxPlanes && pts.size() >= kMinPlanePoints) {
     std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
     // Hypotheses scored on a fixed random subset; the best refitted on all points.
     std::vector<std::size_t> subset(2000);
@@ -115,7 +122,7 @@ std::vector<Candidate> horizontalPlanes(std::vector<Eigen::Vector3d> pts,
     }
     if (bestCount < 20) break;
     Plane plane = refit(pts, best, kPlaneBand);
-    if (plane.inliers < 500 || plane.normal.dot(up) < cosMax) break;
+    if (plane.inliers < kMinPlanePoints || plane.normal.dot(up) < cosMax) break;
     std::vector<char> in(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       in[i] = std::abs(plane.normal.dot(pts[i]) - plane.offset) < kPlaneBand;
@@ -170,26 +177,60 @@ std::vector<Eigen::Vector3d> horizontalSurfacePoints(const std::vector<Eigen::Ve
   return out;
 }
 
-// The floor: the lowest horizontal plane under `sensor` whose horizontal extent is at least
-// 30 % of the widest one's. Table tops and counters can hold more points than a floor the
-// lowest laser only reaches far away, but they are higher and rarely wider; a density
-// criterion alone picked them. Without a plane the result has no inliers.
-Plane lowestLargeFloor(const std::vector<Eigen::Vector3d>& below, const Eigen::Vector3d& up,
-                       const Eigen::Vector3d& sensor) {
-  const auto planes = horizontalPlanes(below, up);
+// The floor of one RANSAC run: the lowest horizontal plane under `sensor` whose horizontal
+// extent is at least 30 % of the widest one's. Table tops and counters can hold more points
+// than a floor the lowest laser only reaches far away, but they are higher and rarely wider;
+// a density criterion alone picked them. Without a plane the result has no cells.
+Candidate lowestLargeFloor(const std::vector<Candidate>& planes, const Eigen::Vector3d& sensor) {
   std::size_t widest = 0;
   for (const auto& c : planes) widest = std::max(widest, c.cells);
-  Plane floor;
-  floor.normal = up;
-  floor.inliers = 0;
+  Candidate floor;
   double depth = -1e300;
   for (const auto& c : planes) {
     if (10 * c.cells < 3 * widest) continue;
     const double under = c.plane.normal.dot(sensor) - c.plane.offset;
-    if (under > depth) depth = under, floor = c.plane;
+    if (under > depth) depth = under, floor = c;
   }
   return floor;
 }
+
+// The floor of kTrials RANSAC runs on other sample sets, when most of them find one: the
+// median by depth under `sensor`, so one unlucky sample set neither loses nor moves it.
+Candidate floorOf(const std::vector<Eigen::Vector3d>& surface, const Eigen::Vector3d& up,
+                  const Eigen::Vector3d& sensor) {
+  std::vector<std::pair<double, Candidate>> floors;
+  for (unsigned trial = 0; trial < kTrials; ++trial) {
+    const Candidate c = lowestLargeFloor(horizontalPlanes(surface, up, 7 + trial), sensor);
+    if (c.cells < kMinFloorCells) continue;
+    floors.push_back({c.plane.normal.dot(sensor) - c.plane.offset, c});
+  }
+  if (2 * floors.size() <= kTrials) return {};
+  std::sort(floors.begin(), floors.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  return floors[floors.size() / 2].second;
+}
+// Candidate floor points: below the lowest sensor position by more than half a metre, from
+// up to 200 sweeps. Each sweep is de-skewed first (its points are raw, each at its own time):
+// a carried sensor pitches by a degree or more within one sweep, and the floor, seen from
+// 7.5 m on, moved by centimetres in its raw points (a thick, tilted floor that few patches
+// passed as flat).
+std::vector<Eigen::Vector3d> pointsBelow(const std::vector<const SweepPoints*>& sweeps,
+                                         const std::vector<Eigen::Isometry3d>& poses,
+                                         const std::vector<Eigen::Isometry3d>& motions,
+                                         double period, const Eigen::Vector3d& up) {
+  double lowest = 1e300;
+  for (const auto& T : poses) lowest = std::min(lowest, up.dot(T.translation()));
+  std::vector<Eigen::Vector3d> below;
+  const std::size_t step = std::max<std::size_t>(1, sweeps.size() / 200);
+  for (std::size_t k = 0; k < sweeps.size(); k += step) {
+    for (const auto& p : deskew(*sweeps[k], motions[k], period).points) {
+      const Eigen::Vector3d q = poses[k] * p.cast<double>();
+      if (up.dot(q) < lowest - 0.5) below.push_back(q);
+    }
+  }
+  return below;
+}
+
 }  // namespace
 
 Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
@@ -200,29 +241,17 @@ Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
   if (poses.empty()) return out;
   bool hasImu = false;
   const Eigen::Vector3d up0 = imuUp(poses, stamps, period, imu, hasImu);
-  // Candidate floor points: below the lowest sensor position by more than half a metre. Each
-  // sweep is de-skewed first (its points are raw, each at its own time): a carried sensor
-  // pitches by a degree or more within one sweep, and the floor, seen from 7.5 m on, moved
-  // by centimetres in its raw points (a thick, tilted floor that few patches passed as flat).
-  double lowest = 1e300;
-  for (const auto& T : poses) lowest = std::min(lowest, up0.dot(T.translation()));
-  std::vector<Eigen::Vector3d> below;
-  const std::size_t step = std::max<std::size_t>(1, sweeps.size() / 200);
-  for (std::size_t k = 0; k < sweeps.size(); k += step) {
-    for (const auto& p : deskew(*sweeps[k], motions[k], period).points) {
-      const Eigen::Vector3d q = poses[k] * p.cast<double>();
-      if (up0.dot(q) < lowest - 0.5) below.push_back(q);
-    }
-  }
+  const auto below = pointsBelow(sweeps, poses, motions, period, up0);
   Eigen::Vector3d up = up0;
   Plane floor;
-  if (below.size() > 1000) {
+  if (below.size() >= kMinPlanePoints) {
     const auto surface = horizontalSurfacePoints(below, up0);
-    floor = lowestLargeFloor(surface, up0, poses.front().translation());
-    if (floor.inliers > 0) {
+    const Candidate found = floorOf(surface, up0, poses.front().translation());
+    if (found.cells > 0) {
+      floor = found.plane;
       for (double band : {0.10, 0.05, 0.03, 0.03}) floor = refit(surface, floor, band);
     }
-    if (floor.inliers > 1000 && angleDeg(floor.normal, up0) < 5.0) {
+    if (floor.inliers >= kMinPlanePoints && angleDeg(floor.normal, up0) < kMaxFloorTiltDeg) {
       up = floor.normal;
       out.method = "floor";
       out.floorPoints = floor.inliers;

@@ -7,7 +7,9 @@
 // Up is found in two stages: the IMU's mean specific force rotated into the map (walking
 // accelerations average out; the accelerometer's bias limits it to a few tenths of a degree),
 // then the floor: the lowest of the near-horizontal planes (RANSAC) below the sensor that is
-// about as wide as the widest, refined by least-squares plane fits within a shrinking band. Buildings' floors are level to better than that bias.
+// at least 30 % as wide as the widest, the median of three RANSAC runs on other sample sets,
+// refined by least-squares plane fits within a shrinking band. Buildings' floors are level
+// to better than that bias. The points are the de-skewed sweeps placed by the poses.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 traverse_add_test(slam_tests
   SOURCES SlamConfigTest.cpp GeometryTest.cpp SlamRunTest.cpp RecoveryFilterTest.cpp
+          LevellingTest.cpp
           ../sim/NearestNeighbour.cpp
   LIBS traverse_slam traverse_sim traverse_cloudio traverse_cli nlohmann_json::nlohmann_json
   LABELS slam)
