@@ -180,12 +180,16 @@ TEST(SlamCorridor, ShortLabWalkIsLevelledOnTheFloorNotTheTableTops) {
             << " deg), sensor " << rep.sensorHeight << " m above the floor, truth "
             << start->translation.z() << " m\n";
   EXPECT_EQ(rep.levelling, "floor");
-  // The tables' tops are 1.25 m under the sensor: 0.75 m off.
-  EXPECT_NEAR(rep.sensorHeight, start->translation.z(), 0.05);
+  // The tables' tops are 1.25 m under the sensor: 0.75 m off. Measured on the de-skewed
+  // sweeps: 1.9925 m against the truth's 1.9985 (-0.6 cm; -0.45 to -0.76 cm on seeds 2 and 3
+  // and with the simulator before 085d6c8; +3.1 cm before the de-skew): within 2 cm.
+  EXPECT_NEAR(rep.sensorHeight, start->translation.z(), 0.02);
   const auto level = levelledAgainstTruth(run.result.trajectory, run.truth);
   ASSERT_GT(level.poses, 60u);
-  EXPECT_LT(level.tiltDeg, 0.35);
-  EXPECT_NEAR(level.dz, 0.0, 0.05);
+  // Measured 0.155 deg and -0.71 cm (0.143-0.158 deg, -0.45 to -0.71 cm on the other five
+  // sessions; 0.189 deg, +1.45 cm before the de-skew): within 0.25 deg and 2 cm.
+  EXPECT_LT(level.tiltDeg, 0.25);
+  EXPECT_NEAR(level.dz, 0.0, 0.02);
   fs::remove_all(dir);
 }
 
