@@ -7,7 +7,9 @@
 // Up is found in two stages: the IMU's mean specific force rotated into the map (walking
 // accelerations average out; the accelerometer's bias limits it to a few tenths of a degree),
 // then the floor: the lowest of the near-horizontal planes (RANSAC) below the sensor that is
-// about as wide as the widest, refined by least-squares plane fits within a shrinking band. Buildings' floors are level to better than that bias.
+// at least 30 % as wide as the widest, the median of three RANSAC runs on other sample sets,
+// refined by least-squares plane fits within a shrinking band. Buildings' floors are level
+// to better than that bias. The points are the de-skewed sweeps placed by the poses.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
@@ -26,10 +28,12 @@ struct Levelling {
   std::size_t floorPoints = 0;
 };
 
-// `sweeps[k]` (sensor frame) is placed by `poses[k]` (T_map_sensor); `stamps` are their
-// header times and `period` the sweep period for the IMU averages.
+// `sweeps[k]` (sensor frame, raw: each point at its own time) is de-skewed with `motions[k]`
+// (T_start_next over `period`, VoxelMap.hpp deskew) and placed by `poses[k]` (T_map_sensor at
+// the sweep start); `stamps` are their header times and `period` the sweep period.
 Levelling levelMap(const std::vector<const SweepPoints*>& sweeps,
-                   const std::vector<Eigen::Isometry3d>& poses, const std::vector<double>& stamps,
+                   const std::vector<Eigen::Isometry3d>& poses,
+                   const std::vector<Eigen::Isometry3d>& motions, const std::vector<double>& stamps,
                    double period, const ImuTrack* imu);
 
 }  // namespace traverse::slam::internal
