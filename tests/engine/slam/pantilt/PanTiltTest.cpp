@@ -105,23 +105,30 @@ TEST(PanTilt, StationPosesMatchTheTruthWithinAFewCentimetres) {
     worstYaw = std::max(worstYaw, yaw);
     sum += e;
   }
-  // Eleven stations placed as an operator does (two per room on a diagonal, facing each
-  // other's corner; three in the hall linking the rooms through the doors): consecutive
-  // hemispheres overlap. Dead reckoning (seed 001's 1.5 % potentiometer scale, 1 deg heading
-  // noise) drifts to 17 cm; ICP brings 10 stations within 1.5 cm and the last (room B, seen
-  // from the hall through one door) within 4.4 cm, 0.9 deg (measured).
+  // Eleven stations placed as an operator does (two per room on a diagonal, each room's far
+  // station facing the walls its near one saw; three in the hall linking the rooms through
+  // the doors): consecutive hemispheres overlap. Dead reckoning (seed 001's 1.5 %
+  // potentiometer scale, 1 deg heading noise) drifts to 12.9 cm; ICP brings every station
+  // within 1.46 cm (mean 0.68 cm) and 0.15 deg of the truth. Measured with Embree's best
+  // kernels here and with its SSE2 kernels (TRAVERSE_EMBREE_ISA=sse2, which every x86-64 CPU
+  // runs; the scans then differ in a few edge rays): worst 1.453 / 1.456 cm, mean 0.68 / 0.68
+  // cm, yaw 0.150 / 0.151 deg, drift 12.86 / 12.84 cm. The bounds leave about 2x: worst 3 cm,
+  // mean 1.5 cm, yaw 0.4 deg; the drift bound (10 cm) only checks that the survey gives the
+  // ICP something to correct. (Before room B's far station faced the near one's walls it
+  // kept its dead-reckoned pose, 4.4 cm and 0.9 deg off, and room B's width was +0.92 %.)
   EXPECT_GE(worstDr, 0.10) << "the survey must give dead reckoning something to correct";
-  EXPECT_LE(worst, 0.06);
-  EXPECT_LE(sum / static_cast<double>(r.truth.size()), 0.02);
+  EXPECT_LE(worst, 0.03);
+  EXPECT_LE(sum / static_cast<double>(r.truth.size()), 0.015);
   EXPECT_LE(worst, worstDr / 3);
-  EXPECT_LT(worstYaw * 180 / M_PI, 1.2);
+  EXPECT_LT(worstYaw * 180 / M_PI, 0.4);
 }
 
 // Every plan dimension of truth.json on the section (z = 1.5; the hall's length above the
-// flat door, z = 2.3) within 1 % (seed 001 reached 1.538 %), each one measured: the four
-// rooms' lengths, which end on the 0.1 m partitions, their widths and the hall's. Measured:
-// all within 0.21 % but room B's width, +0.95 % (its far station is the weakest, 0.9 deg).
-TEST(PanTilt, RoomDimensionsOnTheSectionWithinOnePercent) {
+// flat door, z = 2.3), each one measured: the four rooms' lengths, which end on the 0.1 m
+// partitions, their widths and the hall's. Seed 001 reached 1.538 %. Measured: all within
+// 0.209 % (the hall's width; room B's width -0.18 %) with Embree's best kernels and within
+// 0.209 % with its SSE2 kernels; the bound, 0.5 %, leaves 2.4x that.
+TEST(PanTilt, RoomDimensionsOnTheSectionWithinHalfAPercent) {
   const FlatRun& r = flatRun();
   ASSERT_FALSE(r.truth.empty());
   auto cloud = readCloudFile(r.out + "/cloud.ply");
@@ -171,7 +178,7 @@ TEST(PanTilt, RoomDimensionsOnTheSectionWithinOnePercent) {
     const double rel = (dist->distance - value) / value;
     std::cout << "  " << name << ": " << dist->distance << " m, truth " << value << " m ("
               << 100 * rel << " %)\n";
-    EXPECT_LT(std::abs(rel), 0.01) << name;
+    EXPECT_LT(std::abs(rel), 0.005) << name;
   }
   EXPECT_EQ(measured, 10u) << "four rooms' lengths and widths, the hall's width and length";
 }
@@ -214,8 +221,24 @@ TEST(PanTilt, BadInputIsRefusedInOneSentence) {
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.error().message.find("recording.bag"), std::string::npos);
   // A backpack recording has no pan-tilt scans with odometry: its one PointCloud2 topic is
-  // read, but a missing odometry must not crash; an empty output folder is refused.
-  c.bagPath = flatRun().dir + "/recording.bag";
+  // read, but a missing odometry must not crash.
+  sim::SimulationSettings backpack;
+  backpack.rig = "backpack-vlp16";
+  backpack.duration = 2.0;
+  backpack.cameras.enabled = false;
+  backpack.writeReference = false;
+  c.bagPath = test::simulatedSession("lab-13m", backpack) + "/recording.bag";
+  std::vector<std::string> warnings;
+  Progress progress({}, [&](const std::string& w) { warnings.push_back(w); });
+  auto backpackRun = runSlam(c, test::scratchDir(), progress);
+  ASSERT_TRUE(backpackRun.ok()) << backpackRun.error().message;
+  // Measured: its 20 sweeps are one station (nothing moved between them by the odometry it
+  // lacks) on /velodyne_points, and the run says why in one warning.
+  EXPECT_EQ(backpackRun->report.topic, "/velodyne_points");
+  EXPECT_EQ(backpackRun->trajectory.size(), 1u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("has no odometry"), std::string::npos) << warnings[0];
+  // An empty output folder is refused.
   auto b = runSlam(c, "");
   ASSERT_FALSE(b.ok());
   EXPECT_EQ(b.error().kind, ErrorKind::Invalid);
