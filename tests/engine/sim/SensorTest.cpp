@@ -92,7 +92,14 @@ TEST(Vlp16ModelTest, PointCountIsFiringsMinusNoReturns) {
   }
   EXPECT_LT(hits, 16u * 1800u - 500u);  // rays leave through the open spaces
   EXPECT_GT(hits, 16u * 1800u / 2);
-  EXPECT_EQ(sweep.cloud.size(), hits);
+  // The simulator's rays are float and these are recomputed in double with another pi, so
+  // they differ by ~1e-7 rad: a ray grazing an opening's edge could then hit in one and miss
+  // in the other (and which one may change with the compiler or Embree's kernels). Measured
+  // on this sweep: 24408 hits both ways; turning every ray by 1e-5 or 1e-4 rad still gives
+  // 24408, 1e-3 rad gives 24403-24405. So a flip is a rare edge case and 3 rays (0.01 % of
+  // the firings) of tolerance leave a wide margin, while a lost or invented point per
+  // no-return (hundreds here) still fails.
+  EXPECT_NEAR(static_cast<double>(sweep.cloud.size()), static_cast<double>(hits), 3.0);
   EXPECT_EQ(sweep.rays, 16u * 1800u);
 }
 
@@ -163,8 +170,11 @@ TEST_F(CorridorWalkTest, MotionDistortsTheSweep) {
   const auto raw = test::nnStats(*index_, toWorld(*session_, sweep, false), kCell);
   std::cout << "[ figures  ] NN mean with per-point poses " << deskewed.mean
             << " m, with the sweep-start pose " << raw.mean << " m\n";
+  // Measured (Embree's best and SSE2 kernels alike): 0.0307 m with the sweep-start pose,
+  // 0.0116 m with per-point poses, 2.65x. The claim is the ratio (bound 2x); the absolute
+  // bound, 2.5 cm, only says the smear is centimetres and leaves ~20 % below the figure.
   EXPECT_GT(raw.mean, 2.0 * deskewed.mean) << raw.mean << " vs " << deskewed.mean;
-  EXPECT_GT(raw.mean, 0.03);
+  EXPECT_GT(raw.mean, 0.025);
 }
 
 TEST_F(CorridorWalkTest, ReferenceHoldsOnlyVisibleSurfaces) {
