@@ -203,7 +203,12 @@ TEST(NebulaVlp16, ReproducesNebulasGroundTruthCloud) {
   EXPECT_GE(sameType, static_cast<std::size_t>(0.999 * matched));
   // Range, elevation and frame agree to 1 cm for every matched point once turned to nebula's
   // azimuth; as decoded, 99 % of the points off the last block pairs agree to 1 cm and 97 %
-  // of all points agree to 2 cm.
+  // of all points agree to 2 cm. Measured: 14454 of 14831 within 2 cm (97.46 %), the bound
+  // is 14386, 68 points below. That margin is right as it is: the figure comes from fixed
+  // packets through a deterministic decoder, so only the last bits of float trigonometry
+  // can move between CPUs (libm's FMA and non-FMA paths), and they can only move a point
+  // whose error lies within a few micrometres of 2 cm; 2 points lie within 0.1 mm of it and
+  // 27 within 1 mm.
   EXPECT_GE(alignedWithin1cm, static_cast<std::size_t>(0.995 * matched));
   EXPECT_GE(notLastPairWithin1cm, static_cast<std::size_t>(0.99 * notLastPair));
   EXPECT_GE(within2cm, static_cast<std::size_t>(0.97 * gt.size()));
