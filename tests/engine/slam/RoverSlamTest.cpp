@@ -400,17 +400,36 @@ TEST_F(RoverSlamTest, OutputsHoldThePoseTreeAndTheRoverReport) {
 }
 
 TEST_F(RoverSlamTest, WrongRecordingIsAOneSentenceError) {
+  // One sentence: a single line, no second sentence after a full stop, naming the file and
+  // what is wrong with it.
+  auto expectOneSentence = [](const Result<SlamResult>& r, const std::string& file,
+                              const std::string& problem) {
+    ASSERT_FALSE(r.ok());
+    const std::string& m = r.error().message;
+    std::cout << "error: " << m << "\n";
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    for (std::size_t at = m.find(". "); at != std::string::npos; at = m.find(". ", at + 1)) {
+      EXPECT_FALSE(at + 2 < m.size() && m[at + 2] >= 'A' && m[at + 2] <= 'Z')
+          << "a second sentence: " << m;
+    }
+    EXPECT_NE(m.find(file), std::string::npos) << m;
+    EXPECT_NE(m.find(problem), std::string::npos) << m;
+  };
   SlamConfig c;
   c.profile = "rover-2d";
   c.bagPath = *root_ + "/missing.bag";
-  auto a = runSlam(c, *root_ + "/missing-out");
-  ASSERT_FALSE(a.ok());
-  EXPECT_NE(a.error().message.find("missing.bag"), std::string::npos) << a.error().message;
-  // A bag without LaserScans (the truth file is no bag at all; write a tiny empty one).
+  expectOneSentence(runSlam(c, *root_ + "/missing-out"), "missing.bag", "cannot open");
+  // Not a bag at all: the truth file.
   c.bagPath = input("lab-13m") + "/truth.json";
-  auto b = runSlam(c, *root_ + "/foreign-out");
-  ASSERT_FALSE(b.ok());
-  std::cout << "errors: " << a.error().message << " | " << b.error().message << "\n";
+  expectOneSentence(runSlam(c, *root_ + "/foreign-out"), "truth.json", "is not a ROS bag");
+  // A bag without LaserScans: a backpack recording (PointCloud2 and Imu).
+  sim::SimulationSettings backpack;
+  backpack.rig = "backpack-vlp16";
+  backpack.duration = 2.0;
+  backpack.cameras.enabled = false;
+  backpack.writeReference = false;
+  c.bagPath = test::simulatedSession("lab-13m", backpack) + "/recording.bag";
+  expectOneSentence(runSlam(c, *root_ + "/backpack-out"), "recording.bag", "LaserScan");
 }
 
 TEST(RoverSplitMerge, CornerProfileGivesTwoLinesAndQuarterDegreeInserts) {
