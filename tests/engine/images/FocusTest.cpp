@@ -166,14 +166,20 @@ TEST(Focus, BadInputGivesOneSentenceErrors) {
   ASSERT_FALSE(empty.ok());
   EXPECT_EQ(empty.error().kind, ErrorKind::Format);
 
-  // A JPEG cut in half, or with its header trashed: an error or a score, never a crash.
+  // A JPEG cut in half decodes (libjpeg fills the blocks it lacks flat, without detail), so
+  // it has a score, lower than the whole frame's: measured 43.6 against 71.7 (0.61 of it);
+  // the bounds, 0.4-0.8 of it, leave room for a change of the score's arithmetic.
   auto jpeg = readBytes(test::realData("images/stereo_mrpt/1_left.jpg"));
+  auto whole = focusScore(msg::CompressedImage{{}, "jpeg", jpeg}, name);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
   auto cut = jpeg;
   cut.resize(cut.size() / 2);
   auto b = focusScore(msg::CompressedImage{{}, "jpeg", cut}, name);
-  if (b.ok()) {
-    EXPECT_TRUE(std::isfinite(*b) && *b >= 0);
-  }
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_TRUE(std::isfinite(*b));
+  EXPECT_GT(*b, 0.4 * *whole);
+  EXPECT_LT(*b, 0.8 * *whole);
+  // With its header trashed: an error in one sentence.
   auto trashed = jpeg;
   for (std::size_t i = 2; i < 600; ++i) trashed[i] = 0xff;
   auto c = focusScore(msg::CompressedImage{{}, "jpeg", trashed}, name);
