@@ -5,6 +5,7 @@ add_executable(measure_tests
   CorridorSectionTest.cpp MeasurementsTest.cpp ExportTest.cpp MeasureFixture.cpp)
 target_link_libraries(measure_tests PRIVATE traverse_measure traverse_sim traverse_cloudio
   traverse_cli nlohmann_json::nlohmann_json traverse_testsupport GTest::gtest_main)
+target_include_directories(measure_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/interop)
 traverse_warnings(measure_tests)
 add_test(NAME measure.all COMMAND measure_tests)
 set_tests_properties(measure.all PROPERTIES LABELS measure TIMEOUT 900

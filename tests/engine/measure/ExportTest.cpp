@@ -14,6 +14,7 @@
 
 #include "CliRun.hpp"
 #include "MeasureFixture.hpp"
+#include "NpmReaders.hpp"
 #include "TestData.hpp"
 #include "cli/Cli.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -78,10 +79,8 @@ TEST(SectionExport, SvgIsWellFormedWithOneElementPerPointAndWall) {
 }
 
 TEST(SectionExport, DxfParsesInDxfParserWithPointsAndLinesOnLayerSection) {
-  if (std::system("NODE_PATH=$(npm root -g) node -e \"require('dxf-parser')\" >/dev/null 2>&1") !=
-      0) {
-    GTEST_FAIL() << "npm's dxf-parser is not installed (npm install -g dxf-parser)";
-  }
+  const std::string modules = traverse::test::npmRootWith({"dxf-parser"});
+  if (modules.empty()) GTEST_FAIL() << traverse::test::npmReaderMissing("npm's dxf-parser");
   auto s = horizontalSection(corridor().cloud, {});
   ASSERT_TRUE(s.ok());
   auto walls = extractWallLines(s->points);
@@ -104,7 +103,7 @@ TEST(SectionExport, DxfParsesInDxfParserWithPointsAndLinesOnLayerSection) {
       "            Object.keys(dxf.tables.layer.layers).includes('SECTION') ? 1 : 0,\n"
       "            p.position.z, dxf.header['$ACADVER']);\n");
   std::istringstream out(
-      shell("NODE_PATH=$(npm root -g) node " + script + " " + dxf + " 2>&1"));
+      shell("NODE_PATH='" + modules + "' node " + script + " " + dxf + " 2>&1"));
   std::size_t points = 0, lines = 0, total = 0, layer = 0;
   double z = 0;
   std::string version;

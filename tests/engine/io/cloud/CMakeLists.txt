@@ -7,8 +7,10 @@ traverse_add_test(cloudio_tests
   LIBS traverse_cloudio traverse_cloud_testutil
   LABELS unit)
 
-# Third-party readers on our files (CloudCompare, loaders.gl); skipped when a tool is missing.
+# Third-party readers on our files (CloudCompare, loaders.gl). A missing CloudCompare skips
+# its test; missing loaders.gl fails (tests/interop/NpmReaders.hpp, installer/install-deps.sh).
 traverse_add_test(cloudio_interop_tests
   SOURCES CloudInteropTest.cpp
   LIBS traverse_cloudio traverse_cloud_testutil
   LABELS interop)
+target_include_directories(cloudio_interop_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/interop)

@@ -4,7 +4,8 @@
 //   (Debian's CloudCompare 2.11 has no LAS or PCD plugin.)
 // - LAS 1.2 and PCD binary/ascii: loaders.gl (npm, global: @loaders.gl/core,
 //   @loaders.gl/las, @loaders.gl/pcd) run by node; point count and first point must match.
-// A missing tool skips the test with the reason.
+// A missing CloudCompare skips its test with the reason; missing loaders.gl fails its test
+// (NpmReaders.hpp: installer/install-deps.sh installs it, as it does every npm reader).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "CloudTestUtil.hpp"
+#include "NpmReaders.hpp"
 #include "TestData.hpp"
 #include "io/cloud/CloudFile.hpp"
 
@@ -21,13 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 
 bool haveCloudCompare() { return test::runCommand("command -v CloudCompare") == 0; }
-
-std::string nodeModules() {
-  std::string out;
-  if (test::runCommand("npm root -g", &out) != 0) return {};
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return fs::exists(out + "/@loaders.gl/las") && fs::exists(out + "/@loaders.gl/pcd") ? out : "";
-}
 
 // Reads the .asc CloudCompare exported: "x y z [r g b] [scalar...]" per line.
 std::vector<Eigen::Vector3d> readAsc(const std::string& path) {
@@ -67,11 +62,9 @@ TEST(Interop, CloudCompareReadsOurPly) {
 }
 
 TEST(Interop, LoadersGlReadsOurLasAndPcd) {
-  const std::string modules = nodeModules();
-  if (modules.empty()) {
-    GTEST_SKIP() << "loaders.gl not installed (npm install -g @loaders.gl/core @loaders.gl/las "
-                    "@loaders.gl/pcd)";
-  }
+  const std::string modules =
+      test::npmRootWith({"@loaders.gl/core", "@loaders.gl/las", "@loaders.gl/pcd"});
+  if (modules.empty()) GTEST_FAIL() << test::npmReaderMissing("loaders.gl");
   const std::string dir = test::scratchDir();
   // loaders.gl hands out float32 positions, so keep coordinates where a float has 0.1 mm.
   const PointCloud cloud = test::makeRoomCloud(4000, Eigen::Vector3d(812.0, -433.0, 12.0));
