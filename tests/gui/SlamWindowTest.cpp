@@ -213,23 +213,31 @@ void SlamWindowTest::dialogRunsSlamAndTheTreeShowsEveryKeyframe() {
   QCOMPARE(config->processName, std::string("lab walk"));
   saveArtifact(dialog->grab().toImage(), QStringLiteral("slam_dialog_filled"));
 
-  // Process: progress with a stage, elapsed time and an enabled Cancel, then the report.
+  // Process: progress with a stage, elapsed time and an enabled Cancel, then the report. The
+  // run is held at 10 % so the running state is checked on a machine of any speed.
   SlamRunner* runner = dialog->runner();
   QSignalSpy progressed(runner, &SlamRunner::progressed);
+  QSignalSpy paused(runner, &SlamRunner::paused);
   QSignalSpy ready(dialog, &SlamDialog::resultReady);
   QSignalSpy shown(window_->slam(), &SlamWorkspace::resultShown);
+  runner->pauseAt(0.1);
   field<QPushButton>(dialog, "process")->click();
   QVERIFY(runner->busy());
   QVERIFY(field<QPushButton>(dialog, "cancel")->isEnabled());
   QVERIFY(!field<QPushButton>(dialog, "process")->isEnabled());
-  QTRY_VERIFY_WITH_TIMEOUT(runner->fraction() > 0.1 || !runner->busy(), 60000);
-  if (runner->busy()) {
-    QTest::qWait(300);  // a tick of the elapsed/remaining label
-    const QString times = field<QLabel>(dialog, "times")->text();
-    QVERIFY2(times.contains(QStringLiteral("elapsed")), qPrintable(times));
-    QVERIFY(!field<QLabel>(dialog, "stage")->text().isEmpty());
-    saveArtifact(dialog->grab().toImage(), QStringLiteral("slam_dialog_running"));
-  }
+  QVERIFY(paused.count() == 1 || paused.wait(60000));
+  QVERIFY(runner->busy() && runner->isPaused());
+  QVERIFY(runner->fraction() >= 0.1);
+  QTest::qWait(300);  // a tick of the elapsed/remaining label
+  const QString times = field<QLabel>(dialog, "times")->text();
+  QVERIFY2(times.contains(QStringLiteral("elapsed")), qPrintable(times));
+  QVERIFY(!field<QLabel>(dialog, "stage")->text().isEmpty());
+  auto* bar = field<QProgressBar>(dialog, "progress");
+  QVERIFY(bar->value() > bar->minimum() && bar->value() < bar->maximum());
+  QVERIFY(field<QPushButton>(dialog, "cancel")->isEnabled());
+  QCOMPARE(ready.count(), 0);
+  saveArtifact(dialog->grab().toImage(), QStringLiteral("slam_dialog_running"));
+  runner->resume();
   QVERIFY(ready.wait(120000) || ready.count() == 1);
   QVERIFY(progressed.count() > 3);
   QCOMPARE(field<QProgressBar>(dialog, "progress")->value(),
@@ -302,19 +310,23 @@ void SlamWindowTest::dialogRunsSlamAndTheTreeShowsEveryKeyframe() {
   QVERIFY(window_->pointCountText().contains(QStringLiteral("selected")));
   ImagePairDock* pair = window_->slam()->imagePair();
   const QJsonObject images = keyframes[pick].toObject()[QStringLiteral("images")].toObject();
-  int files = 0;
-  for (const QString& camera : images.keys()) {
-    files += images[camera].toObject()[QStringLiteral("file")].toString().isEmpty() ? 0 : 1;
+  // The walk recorded both webcams, so every pose has a front and a back frame (as
+  // ImageSelection.RunSlamWritesAFrontAndBackImagePerPoseTreeNode requires of the engine),
+  // and the dock shows both with their scores.
+  for (const char* camera : {"front", "back"}) {
+    QVERIFY2(!images[QLatin1String(camera)].toObject()[QStringLiteral("file")].toString().isEmpty(),
+             camera);
   }
-  if (files == 0) {
-    QVERIFY2(pair->messageText().contains(QStringLiteral("no images for this pose")),
-             qPrintable(pair->messageText()));
-  } else {  // the images output of engine/images: every saved frame is shown with its score
-    QCOMPARE(pair->shownImageCount(), files);
-    const double score = images[QStringLiteral("front")].toObject()[QStringLiteral("score")].toDouble();
-    QVERIFY2(pair->captionText(0).contains(QString::number(score, 'f', 1)),
-             qPrintable(pair->captionText(0)));
-  }
+  QCOMPARE(pair->shownImageCount(), 2);
+  const double score = images[QStringLiteral("front")].toObject()[QStringLiteral("score")].toDouble();
+  QVERIFY2(pair->captionText(0).startsWith(QStringLiteral("front")) &&
+               pair->captionText(0).contains(QString::number(score, 'f', 1)),
+           qPrintable(pair->captionText(0)));
+  const double backScore =
+      images[QStringLiteral("back")].toObject()[QStringLiteral("score")].toDouble();
+  QVERIFY2(pair->captionText(1).startsWith(QStringLiteral("back")) &&
+               pair->captionText(1).contains(QString::number(backScore, 'f', 1)),
+           qPrintable(pair->captionText(1)));
   saveArtifact(window_->grab().toImage(), QStringLiteral("slam_result_pose_selected"));
 
   // Show selected only: the full cloud goes, the selection stays.
@@ -401,8 +413,11 @@ void SlamWindowTest::cancelStopsTheRunAndWritesNothing() {
   QVERIFY(loadBag(dialog, bag_));
   field<QLineEdit>(dialog, "processName")->setText(QStringLiteral("cancelled run"));
   QSignalSpy cancelled(dialog->runner(), &SlamRunner::cancelled);
+  QSignalSpy paused(dialog->runner(), &SlamRunner::paused);
+  dialog->runner()->pauseAt(0.05);  // cancelled mid-run, and a held run still cancels
   field<QPushButton>(dialog, "process")->click();
   QVERIFY(dialog->runner()->busy());
+  QVERIFY(paused.count() == 1 || paused.wait(60000));
   field<QPushButton>(dialog, "cancel")->click();
   QVERIFY(cancelled.wait(60000));
   QVERIFY(dialog->errorText().contains(QStringLiteral("cancelled")));

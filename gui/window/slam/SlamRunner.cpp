@@ -2,16 +2,48 @@
 
 #include <QPointer>
 #include <QtConcurrent/QtConcurrentRun>
+#include <algorithm>
+#include <condition_variable>
 #include <exception>
+#include <limits>
+#include <mutex>
 
 namespace traverse::gui {
 
-SlamRunner::SlamRunner(QObject* parent) : QObject(parent) {
+// Where the job is held: the progress callback waits while the fraction it reports is at
+// least `at` (infinity: no hold).
+struct SlamRunner::Hold {
+  std::mutex mutex;
+  std::condition_variable released;
+  double at = std::numeric_limits<double>::infinity();
+  bool waiting = false;
+
+  // Called on the job's thread; returns once the hold is off. `onHeld` runs once, locked.
+  template <class F>
+  void wait(double fraction, F onHeld) {
+    std::unique_lock<std::mutex> lock(mutex);
+    if (fraction < at) return;
+    waiting = true;
+    onHeld();
+    released.wait(lock, [&] { return fraction < at; });
+    waiting = false;
+  }
+  void set(double fraction) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      at = fraction;
+    }
+    released.notify_all();
+  }
+};
+
+SlamRunner::SlamRunner(QObject* parent) : QObject(parent), hold_(std::make_shared<Hold>()) {
   connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &SlamRunner::finish);
 }
 
 SlamRunner::~SlamRunner() {
   progress_.cancel();
+  resume();
   watcher_.waitForFinished();
 }
 
@@ -23,11 +55,17 @@ bool SlamRunner::start(const slam::SlamConfig& config, const QString& outDir) {
   stage_ = tr("starting");
   clock_.start();
   QPointer<SlamRunner> self(this);
-  progress_ = Progress([self](double fraction, const std::string& stage) {
+  const std::shared_ptr<Hold> hold = hold_;
+  progress_ = Progress([self, hold](double fraction, const std::string& stage) {
     const QString text = QString::fromStdString(stage);
     QMetaObject::invokeMethod(self, [self, fraction, text] {
       if (self != nullptr) self->onProgress(fraction, text);
     }, Qt::QueuedConnection);
+    hold->wait(fraction, [self, fraction] {
+      QMetaObject::invokeMethod(self, [self, fraction] {
+        if (self != nullptr) emit self->paused(fraction);
+      }, Qt::QueuedConnection);
+    });
   });
   const Progress progress = progress_;
   const std::string dir = outDir.toStdString();
@@ -44,7 +82,18 @@ bool SlamRunner::start(const slam::SlamConfig& config, const QString& outDir) {
 }
 
 void SlamRunner::cancel() {
-  if (busy_) progress_.cancel();
+  if (!busy_) return;
+  progress_.cancel();
+  resume();  // a held job must get to its next cancel check
+}
+
+void SlamRunner::pauseAt(double fraction) { hold_->set(std::max(fraction, 0.0)); }
+
+void SlamRunner::resume() { hold_->set(std::numeric_limits<double>::infinity()); }
+
+bool SlamRunner::isPaused() const {
+  const std::lock_guard<std::mutex> lock(hold_->mutex);
+  return hold_->waiting;
 }
 
 void SlamRunner::onProgress(double fraction, const QString& stage) {
@@ -64,6 +113,7 @@ std::optional<qint64> SlamRunner::remainingMs() const {
 void SlamRunner::finish() {
   const Outcome outcome = watcher_.result();
   busy_ = false;
+  resume();  // a hold the run never reached does not carry over to the next one
   if (progress_.cancelled() ||
       (!outcome->ok() && outcome->error().kind == ErrorKind::Cancelled)) {
     emit cancelled();
