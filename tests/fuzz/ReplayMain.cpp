@@ -1,6 +1,11 @@
 // Replays seed inputs and deterministic mutations of them through LLVMFuzzerTestOneInput,
 // so that the ordinary test run exercises every parser on damaged data without libFuzzer.
 // Usage: NAME_replay [--mutations N] FILE_OR_DIR...
+// Seeds are taken in argument order, a folder's files sorted by name, so the mutations are
+// the same on every filesystem. Only a crash fails a plain build; installer/test.sh also
+// runs the replays built with ASan + UBSan (build-sanitize/), where an overread, a leak or
+// undefined behaviour fails them too.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -71,9 +76,12 @@ int main(int argc, char** argv) {
     }
     const std::filesystem::path p(argv[i]);
     if (std::filesystem::is_directory(p)) {
+      std::vector<std::filesystem::path> files;  // directory order differs by filesystem
       for (const auto& e : std::filesystem::directory_iterator(p)) {
-        if (e.is_regular_file()) seeds.push_back(readFile(e.path()));
+        if (e.is_regular_file()) files.push_back(e.path());
       }
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) seeds.push_back(readFile(f));
     } else if (std::filesystem::is_regular_file(p)) {
       seeds.push_back(readFile(p));
     } else {

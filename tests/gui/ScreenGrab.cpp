@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     if (coloured > 0.005) break;
   }
   traverse::gui::test::saveArtifact(screen, name);
-  QTextStream(stdout) << "coloured points cover " << coloured * 100.0 << " % of the screen\n";
+  QTextStream(stdout) << "coloured points cover " << coloured * 100.0 << " % of the screen after "
+                      << clock.elapsed() / 1000.0 << " s\n";
   return coloured > 0.005 ? 0 : 1;
 }
