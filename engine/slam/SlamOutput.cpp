@@ -214,20 +214,32 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
                                                const Trajectory& trajectory,
                                                const std::string& outDir, SlamReport& report,
                                                const Progress& progress) {
+  // The parts' wall times go into the report beside the steps' ("outputs: ..."): the image
+  // choice runs beside the cloud and the filter, so "image wait" is only the wait after them.
+  auto start = std::chrono::steady_clock::now();
+  auto lap = [&](const char* part) {
+    const auto now = std::chrono::steady_clock::now();
+    report.timings.push_back(
+        {std::string("outputs: ") + part, std::chrono::duration<double>(now - start).count()});
+    start = now;
+  };
   auto keyframes = keyframesOf(trajectory, c);
   ImageJob images(c, in, trajectory, keyframes, outDir, progress);
   std::vector<std::uint32_t> sweepOf;
   auto cloud = buildCloud(in, c, trajectory, keyframes, sweepOf, progress);
   if (!cloud) return cloud.error();
   if (progress.cancelled()) return Error::cancelled();
+  lap("cloud");
   Ghosts ghosts;
   if (c.removeReflections) {
     ghosts = moveReflections(c, trajectory, sweepOf, *cloud, keyframes, report,
                              progress.child(0.8, 0.85));
     if (progress.cancelled()) return Error::cancelled();
+    lap("reflection filter");
   }
   auto chosen = images.finish(progress);
   if (!chosen) return chosen.error();
+  lap("image wait");
   for (std::size_t i = 0; i < keyframes.size(); ++i) keyframes[i].images = (*chosen)[i];
   const std::string tum = outDir + "/trajectory.tum", ply = outDir + "/cloud.ply",
                     tree = outDir + "/posetree.json";
@@ -241,6 +253,7 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
       tree, poseTreeJson(keyframes, {"map, levelled: z up, z = 0 on the floor under the start "
                                      "(report.json)",
                                      "T_map_sensor", in.topic})));
+  lap("files");
   report.cloudPoints = cloud->size();
   report.files = {tum, ply, tree};
   if (c.removeReflections) {
