@@ -25,6 +25,10 @@ else()
   message(STATUS "xvfb-run not found: the GUI tests need a running X display")
   set(gui_display)
 endif()
+# The GUI tests' TIMEOUT 300 is a hang guard, not a speed bound: measured in a full ctest -j2
+# run on this 2-core machine (Mesa llvmpipe), gui.window 6.9 s, gui.measure 29.6 s,
+# gui.slam 29.8 s, gui.project 6.5 s (issue 15 saw 102-108 s on a loaded machine), so a
+# machine 3 times slower than that still passes.
 add_test(NAME gui.window COMMAND ${gui_display} $<TARGET_FILE:gui_tests>)
 set_tests_properties(gui.window PROPERTIES
   LABELS gui
@@ -63,6 +67,8 @@ set_tests_properties(gui.slam PROPERTIES
   ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=xcb")
 
 # `traverse simple.las` starts and shows the cloud: a screen grabber watches the X screen.
+# Its 30 s wait for the first software-GL frame: measured 1.9 s for the whole test (the
+# grabber prints when the points appeared), a margin of 15 times.
 add_executable(gui_screen_grab ScreenGrab.cpp ImageChecks.cpp)
 target_link_libraries(gui_screen_grab PRIVATE Qt5::Gui Qt5::Test)
 target_compile_definitions(gui_screen_grab PRIVATE
