@@ -17,7 +17,11 @@ VELODYNE_SCAN = ("# Velodyne LIDAR scan packets.\n\nHeader           header     
 
 
 def velodyne():
-    root = tempfile.mkdtemp()
+    with tempfile.TemporaryDirectory() as root:  # removed again: nothing left in the temp folder
+        return _velodyne(root)
+
+
+def _velodyne(root):
     for pkg, name, text in [("velodyne_msgs", "VelodynePacket", VELODYNE_PACKET),
                             ("velodyne_msgs", "VelodyneScan", VELODYNE_SCAN),
                             ("std_msgs", "Header", std_msgs.msg.Header._full_text)]:
