@@ -511,9 +511,9 @@ void markMoving(const std::vector<Eigen::Vector3f>& points,
           const Eigen::Vector3f& p = points[i];
           const Eigen::Vector3f& o = origins[originOf[i]];
           const float length = (p - o).norm();
-          if (length <= 2 * s.beyond) continue;
+          if (length <= 2 * s.movingBeyond) continue;
           const Eigen::Vector3f dir = (p - o) / length;
-          walkCells(o, p - dir * s.beyond, inverse, [&](const Eigen::Vector3i& v) {
+          walkCells(o, p - dir * s.movingBeyond, inverse, [&](const Eigen::Vector3i& v) {
             const auto c = fine.findCell(v.x(), v.y(), v.z());
             if (c < 0 || span[static_cast<std::size_t>(c)] >= s.minOriginSpan) return;
             const Eigen::Vector3i k = coarse.grid.cellOf(fine.point(*fine.cellBegin(c)));
@@ -608,7 +608,8 @@ void summarise(const std::vector<Eigen::Vector3f>& points,
 }  // namespace
 
 Status ReflectionSettings::validate() const {
-  if (!(glassCell > 0) || !(beyond > 0) || !(mirrorTolerance > 0) || !(movingCell > 0)) {
+  if (!(glassCell > 0) || !(beyond > 0) || !(mirrorTolerance > 0) || !(movingCell > 0) ||
+      !(movingBeyond > 0)) {
     return Error::invalid(
         "the reflection filter's cell, beyond and mirror tolerance must be > 0 m");
   }

@@ -61,6 +61,10 @@ struct ReflectionSettings {
   // later beams passed (people walking through), see ReflectionResult::moving.
   bool moving = true;
   float movingCell = 0.05f;       // [m] > 0, the spots of step 3
+  // [m] > 0, a beam passed a spot of step 3 when it ended this much further on: a person
+  // stands well in front of what is behind them, a corner's or an edge's spots lie within
+  // centimetres of the surface the beams that pass them meet.
+  float movingBeyond = 0.3f;
   float mirrorTolerance = 0.08f;  // [m] > 0, see step 2 (noise of both copies + registration)
   float minMirrorShare = 0.3f;    // a pane behind which fewer points are mirror images is none
   int threads = 2;
