@@ -80,21 +80,7 @@ std::int64_t PointGrid::nearest(const Eigen::Vector3f& q, float maxDistance) con
 }
 
 bool PointGrid::anyWithin(const Eigen::Vector3f& q, float radius) const {
-  const Eigen::Vector3i lo = voxelOf(q - Eigen::Vector3f::Constant(radius), inverse_);
-  const Eigen::Vector3i hi = voxelOf(q + Eigen::Vector3f::Constant(radius), inverse_);
-  const float r2 = radius * radius;
-  for (int x = lo.x(); x <= hi.x(); ++x) {
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      for (int z = lo.z(); z <= hi.z(); ++z) {
-        const std::int64_t c = findCell(x, y, z);
-        if (c < 0) continue;
-        for (const std::uint32_t* i = cellBegin(c); i != cellEnd(c); ++i) {
-          if ((points_[*i] - q).squaredNorm() <= r2) return true;
-        }
-      }
-    }
-  }
-  return false;
+  return visitWithin(q, radius, [](std::uint32_t, float) { return true; });
 }
 
 }  // namespace traverse::spatial

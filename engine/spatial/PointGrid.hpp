@@ -48,6 +48,10 @@ class PointGrid {
 
  private:
   void build();
+  // fn(index, squaredDistance) for the points within `radius` of q until fn returns true;
+  // true when it did.
+  template <class Fn>
+  bool visitWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) const;
   const Eigen::Vector3f* points_;
   std::size_t count_;
   float cell_, inverse_;
@@ -59,7 +63,7 @@ class PointGrid {
 };
 
 template <class Fn>
-void PointGrid::forEachWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) const {
+bool PointGrid::visitWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) const {
   const Eigen::Vector3i lo = voxelOf(q - Eigen::Vector3f::Constant(radius), inverse_);
   const Eigen::Vector3i hi = voxelOf(q + Eigen::Vector3f::Constant(radius), inverse_);
   const float r2 = radius * radius;
@@ -70,11 +74,20 @@ void PointGrid::forEachWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) c
         if (c < 0) continue;
         for (const std::uint32_t* i = cellBegin(c); i != cellEnd(c); ++i) {
           const float d2 = (points_[*i] - q).squaredNorm();
-          if (d2 <= r2) fn(*i, d2);
+          if (d2 <= r2 && fn(*i, d2)) return true;
         }
       }
     }
   }
+  return false;
+}
+
+template <class Fn>
+void PointGrid::forEachWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) const {
+  visitWithin(q, radius, [&](std::uint32_t i, float d2) {
+    fn(i, d2);
+    return false;
+  });
 }
 
 }  // namespace traverse::spatial

@@ -1,0 +1,4 @@
+traverse_add_test(spatial_tests
+  SOURCES PointGridTest.cpp PlaneFitTest.cpp
+  LIBS traverse_spatial
+  LABELS unit)
