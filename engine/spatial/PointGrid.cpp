@@ -32,7 +32,14 @@ PointGrid::PointGrid(const Eigen::Vector3f* points, std::size_t count, float cel
 
 void PointGrid::build() {
   std::vector<std::uint64_t> keys(count_);
-  for (std::size_t i = 0; i < count_; ++i) keys[i] = voxelKey(points_[i], inverse_);
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+  for (std::size_t i = 0; i < count_; ++i) {
+    const Eigen::Vector3i v = voxelOf(points_[i], inverse_);
+    keys[i] = packVoxel(v.x(), v.y(), v.z());
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
   order_.resize(count_);
   std::iota(order_.begin(), order_.end(), 0u);
   std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -55,9 +62,37 @@ void PointGrid::build() {
     while (table_[h] != 0) h = (h + 1) & mask_;
     table_[h] = static_cast<std::uint32_t>(c + 1);
   }
+  // A bit per cell of the points' bounding box, when that is small (up to 64 bits a point,
+  // 32 MB at most): most queries of a beam walk are empty air, answered here without a
+  // probe of the table.
+  if (count_ == 0) return;
+  const Eigen::Array3d dims = (hi - lo).cast<double>().array() + 1.0;
+  const double bits = dims.prod();
+  if (bits > std::max(double(1 << 24), 64.0 * double(count_)) || bits > double(1u << 28)) return;
+  lo_ = lo;
+  dims_ = dims.cast<int>().matrix();
+  occupied_.assign((static_cast<std::size_t>(bits) + 63) / 64, 0);
+  for (const std::uint32_t i : order_) {
+    const Eigen::Vector3i v = voxelOf(points_[i], inverse_) - lo_;
+    const std::size_t bit =
+        (static_cast<std::size_t>(v.x()) * dims_.y() + v.y()) * dims_.z() + v.z();
+    occupied_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+  }
 }
 
 std::int64_t PointGrid::findCell(int x, int y, int z) const {
+  if (!occupied_.empty()) {
+    const auto ux = static_cast<std::uint32_t>(x - lo_.x());
+    const auto uy = static_cast<std::uint32_t>(y - lo_.y());
+    const auto uz = static_cast<std::uint32_t>(z - lo_.z());
+    if (ux >= static_cast<std::uint32_t>(dims_.x()) ||
+        uy >= static_cast<std::uint32_t>(dims_.y()) ||
+        uz >= static_cast<std::uint32_t>(dims_.z())) {
+      return -1;
+    }
+    const std::size_t bit = (static_cast<std::size_t>(ux) * dims_.y() + uy) * dims_.z() + uz;
+    if (!((occupied_[bit >> 6] >> (bit & 63)) & 1)) return -1;
+  }
   const std::uint64_t key = packVoxel(x, y, z);
   for (std::uint64_t h = mix(key) & mask_;; h = (h + 1) & mask_) {
     const std::uint32_t e = table_[h];

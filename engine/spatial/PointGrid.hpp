@@ -60,6 +60,8 @@ class PointGrid {
   std::vector<std::uint64_t> cellKeys_;   // per cell, ascending
   std::vector<std::uint32_t> table_;      // open addressing: cell index + 1, 0 = empty
   std::uint64_t mask_ = 0;
+  Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), dims_ = Eigen::Vector3i::Zero();
+  std::vector<std::uint64_t> occupied_;  // a bit per cell of the box lo_ + dims_, or empty
 };
 
 template <class Fn>
