@@ -6,12 +6,13 @@ add_library(traverse_cli STATIC
   ConvertCommand.cpp
   FilterCommand.cpp
   InfoCommand.cpp
+  PlanesCommand.cpp
   SectionCommand.cpp
   SimulateCommand.cpp
   SlamCommand.cpp)
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_slam traverse_measure
-  traverse_filters PRIVATE nlohmann_json::nlohmann_json)
+  traverse_filters traverse_segment PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

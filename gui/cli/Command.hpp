@@ -50,5 +50,6 @@ std::vector<Command> simulateCommands();
 std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
+std::vector<Command> planesCommands();
 
 }  // namespace traverse::cli

@@ -1,0 +1,345 @@
+#include "segment/Planes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/Parallel.hpp"
+#include "segment/internal/PlanePieces.hpp"
+#include "spatial/PlaneFit.hpp"
+#include "spatial/PointGrid.hpp"
+
+namespace traverse::segment {
+namespace {
+
+using internal::PlaneBasis;
+using spatial::PlaneFit;
+using spatial::PlaneMoments;
+using spatial::PointGrid;
+using Points = std::vector<Eigen::Vector3f>;
+using Indices = std::vector<std::uint32_t>;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Horizontal planes point up; others get their largest component positive (see the header).
+void orient(PlaneFit& f) {
+  Eigen::Index axis = 0;
+  f.normal.cwiseAbs().maxCoeff(&axis);
+  if (f.normal[axis] < 0) {
+    f.normal = -f.normal;
+    f.d = -f.d;
+  }
+}
+
+PlaneFit fitIndices(const Points& points, const Indices& idx) {
+  PlaneMoments m;
+  for (const std::uint32_t i : idx) m.add(points[i]);
+  PlaneFit f = m.fit();
+  if (f.valid()) orient(f);
+  return f;
+}
+
+// The points' noise from their absolute distances: 1.4826 x the median (the standard
+// deviation of Gaussian noise), which a pane or clutter 10 cm off a minority of the points
+// hardly moves, unlike the rms; and unlike an rms inside a band it is not truncated.
+double robustSigma(std::vector<double>& absDist) {
+  const auto mid = absDist.begin() + std::ptrdiff_t(absDist.size() / 2);
+  std::nth_element(absDist.begin(), mid, absDist.end());
+  return 1.4826 * *mid;
+}
+
+// A candidate plane: its fit and points, before the split into pieces.
+struct Candidate {
+  PlaneFit fit;
+  Indices points;
+  double band = 0.0;  // [m] of the last refit: its points lie this close to the plane
+};
+
+class Extractor {
+ public:
+  Extractor(const Points& points, const PlaneSettings& s)
+      : points_(points), s_(s), grid_(points, static_cast<float>(s.seedCell)) {}
+
+  Result<std::vector<Candidate>> candidates(const Progress& progress) {
+    fitCells();
+    progress.report(0.2, "seed cells");
+    std::vector<Candidate> out;
+    const std::vector<std::size_t> order = seedOrder();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (progress.cancelled()) return Error::cancelled();
+      if (used_[order[k]]) continue;
+      Candidate c = grow(cells_[order[k]]);
+      used_[order[k]] = 1;
+      if (c.fit.valid() && c.points.size() >= s_.minCellPoints) out.push_back(std::move(c));
+      if (k % 64 == 0) progress.report(0.2 + 0.6 * double(k) / double(order.size()), "planes");
+    }
+    return out;
+  }
+
+ private:
+  void fitCells() {
+    cells_.assign(grid_.cellCount(), {});
+    flat_.assign(grid_.cellCount(), 0);
+    used_.assign(grid_.cellCount(), 0);
+    parallelFor(
+        grid_.cellCount(),
+        [&](std::size_t c) {
+          if (std::size_t(grid_.cellEnd(c) - grid_.cellBegin(c)) < s_.minCellPoints) return;
+          PlaneMoments m;
+          for (const std::uint32_t* i = grid_.cellBegin(c); i != grid_.cellEnd(c); ++i) {
+            m.add(points_[*i]);
+          }
+          PlaneFit f = m.fit();
+          if (!f.valid() || !f.planar() || f.rms() > s_.threshold / 3) return;
+          orient(f);
+          cells_[c] = f;
+          flat_[c] = 1;
+        },
+        s_.threads);
+  }
+
+  // The hypotheses and the cells a plane may take: flat cells no rougher than seedRmsFactor x
+  // the cloud's noise (the median flat cell's rms), so that a cell holding a wall's face and
+  // a pane behind it neither seeds nor tilts a plane between them; most points first, then
+  // lowest rms, then cell order.
+  std::vector<std::size_t> seedOrder() {
+    std::vector<double> rms;
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      if (flat_[c]) rms.push_back(cells_[c].rms());
+    }
+    if (rms.empty()) return {};
+    std::nth_element(rms.begin(), rms.begin() + std::ptrdiff_t(rms.size() / 2), rms.end());
+    const double noise = rms[rms.size() / 2];
+    const double limit = std::max(s_.seedRmsFactor * noise, s_.minBand / s_.bandSigmas);
+    std::vector<std::size_t> order;
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      flat_[c] = flat_[c] && cells_[c].rms() <= limit;
+      if (flat_[c]) order.push_back(c);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (cells_[a].count != cells_[b].count) return cells_[a].count > cells_[b].count;
+      return cells_[a].rms() < cells_[b].rms();
+    });
+    return order;
+  }
+
+  // The consensus of a hypothesis, refitted with a narrowing band; marks the cells it took.
+  Candidate grow(const PlaneFit& seed) {
+    const double cosAngle = std::cos(s_.angleDeg * kDeg);
+    Candidate c{seed, {}};
+    Indices near;
+    std::vector<double> dist;
+    for (int pass = 0; pass < 3; ++pass) {
+      // Cells join within `threshold`; their points within the threshold give the noise.
+      near.clear();
+      dist.clear();
+      for (std::size_t k = 0; k < cells_.size(); ++k) {
+        if (!flat_[k] || used_[k]) continue;
+        if (std::abs(cells_[k].normal.dot(c.fit.normal)) < cosAngle) continue;
+        if (std::abs(c.fit.distance(cells_[k].centroid)) > s_.threshold) continue;
+        for (const std::uint32_t* i = grid_.cellBegin(k); i != grid_.cellEnd(k); ++i) {
+          const double e = std::abs(c.fit.distance(points_[*i].cast<double>()));
+          if (e <= s_.threshold) {
+            near.push_back(*i);
+            dist.push_back(e);
+          }
+        }
+      }
+      if (near.size() < 3) break;
+      c.band = std::clamp(s_.bandSigmas * robustSigma(dist), s_.minBand, s_.threshold);
+      c.points.clear();
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        if (std::abs(c.fit.distance(points_[near[k]].cast<double>())) <= c.band) {
+          c.points.push_back(near[k]);
+        }
+      }
+      const PlaneFit refit = fitIndices(points_, c.points);
+      if (!refit.valid()) break;
+      c.fit = refit;
+    }
+    // A cell is used up when it lies on the plane; a pane behind a wall's face stays free.
+    for (std::size_t k = 0; k < cells_.size(); ++k) {
+      if (flat_[k] && !used_[k] && std::abs(cells_[k].normal.dot(c.fit.normal)) >= cosAngle &&
+          std::abs(c.fit.distance(cells_[k].centroid)) <= c.band) {
+        used_[k] = 1;
+      }
+    }
+    std::sort(c.points.begin(), c.points.end());
+    return c;
+  }
+
+  const Points& points_;
+  const PlaneSettings& s_;
+  PointGrid grid_;
+  std::vector<PlaneFit> cells_;
+  std::vector<std::uint8_t> flat_, used_;
+};
+
+// Same plane: normals within mergeAngleDeg and each centroid within the wider of the two
+// refit bands of the other (a ghost lies within the noise; a window pane 10 cm behind the
+// wall's face is a surface of its own).
+bool coplanar(const Candidate& a, const Candidate& b, const PlaneSettings& s) {
+  const double band = std::max(a.band, b.band);
+  return std::abs(a.fit.normal.dot(b.fit.normal)) >= std::cos(s.mergeAngleDeg * kDeg) &&
+         std::abs(a.fit.distance(b.fit.centroid)) <= band &&
+         std::abs(b.fit.distance(a.fit.centroid)) <= band;
+}
+
+void mergeCoplanar(const Points& points, std::vector<Candidate>& cands, const PlaneSettings& s) {
+  for (std::size_t a = 0; a < cands.size(); ++a) {
+    for (std::size_t b = a + 1; b < cands.size();) {
+      if (!coplanar(cands[a], cands[b], s)) {
+        ++b;
+        continue;
+      }
+      auto& pa = cands[a].points;
+      pa.insert(pa.end(), cands[b].points.begin(), cands[b].points.end());
+      std::sort(pa.begin(), pa.end());
+      cands[a].fit = fitIndices(points, pa);
+      cands[a].band = std::max(cands[a].band, cands[b].band);
+      cands.erase(cands.begin() + static_cast<std::ptrdiff_t>(b));
+      b = a + 1;  // the refit may now take an earlier-skipped one
+    }
+  }
+}
+
+Plane describe(const Points& points, const internal::Piece& piece, const PlaneSettings& s) {
+  const PlaneFit f = fitIndices(points, piece.points);
+  Plane p;
+  p.normal = f.normal;
+  p.d = f.d;
+  p.centroid = f.centroid;
+  p.inliers = piece.points.size();
+  p.rms = f.rms();
+  p.area = double(piece.cells) * s.occupancyCell * s.occupancyCell;
+  const PlaneBasis basis(f.normal, f.centroid);
+  std::vector<Eigen::Vector2d> flat;
+  flat.reserve(piece.points.size());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+  for (const std::uint32_t i : piece.points) {
+    flat.push_back(basis.project(points[i].cast<double>()));
+    lo = lo.cwiseMin(flat.back());
+    hi = hi.cwiseMax(flat.back());
+  }
+  p.width = hi.x() - lo.x();
+  p.height = hi.y() - lo.y();
+  for (const auto& q : internal::convexHull(std::move(flat))) p.hull.push_back(basis.lift(q));
+  return p;
+}
+
+// Floor and ceiling levels from the large horizontal planes, then every plane's class.
+void classify(std::vector<Plane>& planes, const PlaneSettings& s, double medianZ) {
+  const double sinH = std::sin(s.horizontalDeg * kDeg);
+  const auto horizontal = [&](const Plane& p) { return std::abs(p.normal.z()) > std::cos(s.horizontalDeg * kDeg); };
+  double largest = 0;
+  for (const auto& p : planes) {
+    if (horizontal(p)) largest = std::max(largest, p.area);
+  }
+  double lowest = 1e300, highest = -1e300;
+  for (const auto& p : planes) {
+    if (!horizontal(p) || p.area < 0.1 * largest) continue;
+    lowest = std::min(lowest, p.centroid.z());
+    highest = std::max(highest, p.centroid.z());
+  }
+  // One level only: below the cloud's median height it is the floor, above it the ceiling.
+  const bool hasFloor = lowest < 1e299 && (lowest < highest || lowest <= medianZ);
+  const bool hasCeiling = highest > -1e299 && (lowest < highest || highest > medianZ);
+  const double minHeight = hasFloor && hasCeiling && highest - lowest > s.threshold
+                               ? s.minWallHeightShare * (highest - lowest)
+                               : s.minWallHeight;
+  for (auto& p : planes) {
+    if (horizontal(p)) {
+      const double z = p.centroid.z();
+      p.planeClass = hasFloor && std::abs(z - lowest) <= s.threshold     ? PlaneClass::Floor
+                     : hasCeiling && std::abs(z - highest) <= s.threshold ? PlaneClass::Ceiling
+                                                                          : PlaneClass::Other;
+    } else if (std::abs(p.normal.z()) < sinH && p.height >= minHeight) {
+      p.planeClass = p.width < s.pillarMaxWidth ? PlaneClass::Pillar : PlaneClass::Wall;
+    } else {
+      p.planeClass = PlaneClass::Other;
+    }
+  }
+}
+
+double medianHeight(const Points& points) {
+  std::vector<float> z(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) z[i] = points[i].z();
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
+}
+
+}  // namespace
+
+const char* planeClassName(PlaneClass c) {
+  switch (c) {
+    case PlaneClass::Floor: return "floor";
+    case PlaneClass::Ceiling: return "ceiling";
+    case PlaneClass::Wall: return "wall";
+    case PlaneClass::Pillar: return "pillar";
+    case PlaneClass::Other: break;
+  }
+  return "other";
+}
+
+Status PlaneSettings::validate() const {
+  if (!(threshold > 0) || !(seedCell > 0) || !(occupancyCell > 0) || !(minBand > 0) ||
+      !(bandSigmas > 0) || !(pillarMaxWidth > 0) || !(minWallHeight > 0)) {
+    return Error::invalid("the plane threshold, cells, bands and widths must be > 0");
+  }
+  if (!(minArea >= 0)) return Error::invalid("the planes' least area must be >= 0 m2");
+  if (!(angleDeg > 0 && angleDeg < 90) || !(mergeAngleDeg > 0 && mergeAngleDeg < 90) ||
+      !(horizontalDeg > 0 && horizontalDeg < 45)) {
+    return Error::invalid("the plane angles must lie in (0, 90) deg (horizontal: (0, 45))");
+  }
+  if (!(seedRmsFactor >= 1)) return Error::invalid("the seed cells' rms factor must be >= 1");
+  if (minCellPoints < 3 || threads < 1 || !(minWallHeightShare > 0 && minWallHeightShare <= 1)) {
+    return Error::invalid("planes need >= 3 points a cell, >= 1 thread and a share in (0, 1]");
+  }
+  return Status::success();
+}
+
+Result<PlaneResult> extractPlanes(const Points& points, const PlaneSettings& settings,
+                                  const Progress& progress) {
+  TRAVERSE_TRY(settings.validate());
+  if (points.empty()) return Error::invalid("the cloud has no points to find planes in");
+  Extractor extractor(points, settings);
+  auto cands = extractor.candidates(progress);
+  if (!cands) return cands.error();
+  mergeCoplanar(points, *cands, settings);
+  progress.report(0.85, "pieces");
+  std::vector<std::pair<Plane, Indices>> pieces;
+  for (const auto& c : *cands) {
+    const PlaneBasis basis(c.fit.normal, c.fit.centroid);
+    for (auto& piece : internal::splitPieces(points, c.points, basis, settings.occupancyCell)) {
+      const double area = double(piece.cells) * settings.occupancyCell * settings.occupancyCell;
+      if (area < settings.minArea || piece.points.size() < 3) continue;
+      Plane p = describe(points, piece, settings);
+      pieces.emplace_back(std::move(p), std::move(piece.points));
+    }
+  }
+  if (progress.cancelled()) return Error::cancelled();
+  PlaneResult r;
+  for (const auto& [p, idx] : pieces) r.planes.push_back(p);
+  classify(r.planes, settings, medianHeight(points));
+  std::vector<std::size_t> order(pieces.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (r.planes[a].planeClass != r.planes[b].planeClass) {
+      return r.planes[a].planeClass < r.planes[b].planeClass;
+    }
+    return r.planes[a].area > r.planes[b].area;
+  });
+  std::vector<Plane> sorted;
+  r.planeId.assign(points.size(), -1);
+  for (const std::size_t k : order) {
+    sorted.push_back(r.planes[k]);
+    sorted.back().id = static_cast<int>(sorted.size() - 1);
+    for (const std::uint32_t i : pieces[k].second) r.planeId[i] = sorted.back().id;
+    r.assigned += pieces[k].second.size();
+  }
+  r.planes = std::move(sorted);
+  progress.report(1.0, "planes");
+  return r;
+}
+
+}  // namespace traverse::segment

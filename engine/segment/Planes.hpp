@@ -1,0 +1,99 @@
+#pragma once
+// Plane extraction (seeds 001 and 003): the planes of a building's cloud with a class each
+// (floor, ceiling, wall, pillar, other), their least-squares plane, area and outline.
+//
+//   auto r = segment::extractPlanes(cloud.positions, settings, progress);
+//   // r->planes[k]: normal . x = d; r->planeId[i]: the plane of point i, -1 for none
+//
+// 1. seeds: the points are bucketed into `seedCell` cubes (spatial::PointGrid), each with
+//    its least-squares plane (spatial::PlaneFit); flat cells (planar(), rms below a third
+//    of `threshold`) no rougher than `seedRmsFactor` x the median flat cell (the cloud's
+//    noise: a cell holding a wall's face and a window pane behind it is rougher) are the
+//    hypotheses, largest first: a deterministic RANSAC whose samples are the cells' planes
+//    instead of random point triples.
+// 2. consensus: a hypothesis collects every unused flat cell in the whole cloud whose normal
+//    is within `angleDeg` of its own and whose centroid lies within `threshold` of it (so
+//    coplanar pieces anywhere are one plane before they are split), and those cells' points
+//    within the band; the plane is refitted by least squares on them, twice, the band
+//    narrowing to `bandSigmas` x rms (at least `minBand`, at most `threshold`): the 10 cm of
+//    seed 001 finds the plane, the narrow band keeps furniture and clutter a few
+//    centimetres off the surface out of its fit.
+// 3. merge: planes whose normals lie within `mergeAngleDeg` and whose offsets differ by less
+//    than `threshold` where they overlap are one plane (no "ghost" a band-width apart).
+// 4. split: a plane's points are binned on its in-plane grid of `occupancyCell`; 8-connected
+//    occupied cells are one piece; pieces of at least `minArea` are planes (refitted), the
+//    points of smaller ones are left without a plane. Area = occupied cells x cell^2.
+// 5. class by expected normal (seed 003): |n.z| > cos(horizontalDeg) is horizontal: floor
+//    (at the lowest large horizontal level), ceiling (the highest), other (tables, sills);
+//    |n.z| < sin(horizontalDeg) is vertical: wall when it is tall (at least
+//    `minWallHeightShare` of floor-to-ceiling, or `minWallHeight` without both), pillar
+//    when such a face is narrower than `pillarMaxWidth`; everything else is other.
+// Normals: horizontal planes point up (+z, as seed 003's [0 0 1]); the others have their
+// largest component positive, so opposite walls share a normal and their distance is the
+// difference of their offsets.
+// Outline: the convex hull of the piece's points on its plane (a first cut: a concave
+// outline is next), counter-clockwise about the normal.
+//
+// Units: metres, the points' frame. Cost: O(n log n) for the grid and the outlines plus
+// O(cells x planes) for the consensus. Threads: the cell fits run on `threads` workers;
+// everything else is sequential. Deterministic: equal inputs and settings give equal
+// results whatever the thread count. Progress: report()/cancelled() between planes; a
+// cancel returns Error::cancelled().
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+
+namespace traverse::segment {
+
+enum class PlaneClass { Floor, Ceiling, Wall, Pillar, Other };
+const char* planeClassName(PlaneClass c);  // "floor", "ceiling", "wall", "pillar", "other"
+
+struct PlaneSettings {
+  double threshold = 0.10;       // [m] > 0, the consensus band (seed 001: 10 cm)
+  double minArea = 0.5;          // [m^2] >= 0, smaller pieces are no plane
+  double seedCell = 0.25;        // [m] > 0, cubes whose planes are the hypotheses
+  std::size_t minCellPoints = 12;  // >= 3, points a seed cell needs
+  double seedRmsFactor = 2.0;    // >= 1, a seed's rms at most this x the median cell's
+  double angleDeg = 10.0;        // [deg] (0, 90), a cell joins a plane this close in normal
+  double bandSigmas = 3.0;       // > 0, the refit band in rms of the previous fit
+  double minBand = 0.02;         // [m] > 0, narrowest refit band (for noise-free clouds)
+  double mergeAngleDeg = 3.0;    // [deg] (0, 90), coplanar planes merge within this angle
+  double occupancyCell = 0.2;    // [m] > 0, in-plane grid of the split and the area
+  double horizontalDeg = 10.0;   // [deg] (0, 45), tilt of a horizontal / vertical plane
+  double pillarMaxWidth = 1.0;   // [m] > 0, a tall vertical face narrower than this: pillar
+  double minWallHeightShare = 0.6;  // (0, 1], of floor-to-ceiling, a wall's least height
+  double minWallHeight = 1.5;    // [m] > 0, a wall's least height without floor and ceiling
+  int threads = 2;               // >= 1
+  Status validate() const;
+};
+
+struct Plane {
+  int id = 0;  // index in PlaneResult::planes, the value of planeId
+  PlaneClass planeClass = PlaneClass::Other;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, see the header's orientation
+  double d = 0.0;                                     // [m] normal . x = d
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // [m] of its points
+  std::size_t inliers = 0;
+  double rms = 0.0;    // [m] of its points from the plane
+  double area = 0.0;   // [m^2] occupied in-plane cells
+  double width = 0.0;  // [m] extent along its horizontal in-plane axis (x-ish when flat)
+  double height = 0.0;  // [m] extent along the other in-plane axis (up for vertical planes)
+  std::vector<Eigen::Vector3d> hull;  // [m] outline on the plane, convex, counter-clockwise
+};
+
+struct PlaneResult {
+  std::vector<Plane> planes;          // by class, then by decreasing area
+  std::vector<std::int32_t> planeId;  // per point: index into planes, -1 for none
+  std::size_t assigned = 0;           // points with a plane
+};
+
+// Error::invalid for bad settings or an empty cloud.
+Result<PlaneResult> extractPlanes(const std::vector<Eigen::Vector3f>& points,
+                                  const PlaneSettings& settings = {},
+                                  const Progress& progress = Progress::none());
+
+}  // namespace traverse::segment

@@ -1,0 +1,104 @@
+// traverse planes IN --out planes.json [--threshold M] [--min-area M2] [--cloud OUT.ply]
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "cli/Command.hpp"
+#include "core/AtomicFile.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "segment/Planes.hpp"
+
+namespace traverse::cli {
+namespace {
+
+constexpr const char* kName = "planes";
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// planes.json, in the cloud's world frame (the engine works on offsets from its origin).
+std::string planesJson(const segment::PlaneResult& r, const PointCloud& cloud,
+                       const segment::PlaneSettings& s) {
+  nlohmann::json planes = nlohmann::json::array();
+  for (const auto& p : r.planes) {
+    nlohmann::json hull = nlohmann::json::array();
+    for (const auto& q : p.hull) hull.push_back(vec(q + cloud.origin));
+    planes.push_back({{"id", p.id},
+                      {"class", segment::planeClassName(p.planeClass)},
+                      {"normal", vec(p.normal)},
+                      {"d", p.d + p.normal.dot(cloud.origin)},
+                      {"centroid", vec(p.centroid + cloud.origin)},
+                      {"inliers", p.inliers},
+                      {"rms", p.rms},
+                      {"area", p.area},
+                      {"width", p.width},
+                      {"height", p.height},
+                      {"hull", hull}});
+  }
+  nlohmann::json j = {{"points", cloud.size()},
+                      {"assigned", r.assigned},
+                      {"threshold", s.threshold},
+                      {"min_area", s.minArea},
+                      {"hull_kind", "convex"},
+                      {"planes", planes}};
+  return j.dump(1) + "\n";
+}
+
+void summarise(const segment::PlaneResult& r, std::size_t points, std::ostream& out) {
+  std::size_t count[5] = {};
+  for (const auto& p : r.planes) ++count[static_cast<int>(p.planeClass)];
+  out << "planes: " << r.planes.size() << " (" << count[0] << " floor, " << count[1]
+      << " ceiling, " << count[2] << " wall, " << count[3] << " pillar, " << count[4]
+      << " other), " << r.assigned << " of " << points << " points on a plane\n";
+}
+
+int runPlanes(const Args& args, Context& ctx) {
+  if (args.positional().size() != 1) return fail(ctx, kName, "give one cloud file IN", kExitUsage);
+  const auto out = args.value("out");
+  if (!out || out->empty()) return fail(ctx, kName, "give --out planes.json", kExitUsage);
+  segment::PlaneSettings s;
+  if (!numberOption(args, "threshold", s.threshold, ctx, kName) ||
+      !numberOption(args, "min-area", s.minArea, ctx, kName)) {
+    return kExitUsage;
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
+  auto cloud = readCloudFile(args.positional().front(), ctx.progress);
+  if (!cloud) return fail(ctx, kName, cloud.error().message);
+  if (cloud->empty()) {
+    return fail(ctx, kName, args.positional().front() + " holds no points to find planes in");
+  }
+  auto r = segment::extractPlanes(cloud->positions, s, ctx.progress);
+  if (!r) return fail(ctx, kName, r.error().message);
+  if (auto st = writeFileAtomically(*out, planesJson(*r, *cloud, s)); !st) {
+    return fail(ctx, kName, st.error().message);
+  }
+  if (const auto cloudOut = args.value("cloud")) {
+    PointCloud labelled = std::move(*cloud);
+    labelled.setFields(labelled.fields() | kPlaneId);
+    labelled.planeId = r->planeId;
+    if (auto st = writeCloudFile(*cloudOut, labelled, {}, ctx.progress); !st) {
+      return fail(ctx, kName, st.error().message);
+    }
+  }
+  summarise(*r, r->planeId.size(), ctx.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+std::vector<Command> planesCommands() {
+  Command c;
+  c.name = kName;
+  c.summary = "extract planes with classes (floor, ceiling, wall, pillar, other)";
+  c.help =
+      "Usage: traverse planes IN --out planes.json [--threshold M] [--min-area M2]\n"
+      "                       [--cloud OUT.ply]\n\n"
+      "  --out FILE       the planes: id, class, unit normal and offset d (normal . x = d),\n"
+      "                   inliers, rms [m], area [m2] and outline (hull, 3-D points)\n"
+      "  --threshold M    the consensus band [m] (default 0.10, seed 001's 10 cm)\n"
+      "  --min-area M2    smaller pieces are no plane [m2] (default 0.5)\n"
+      "  --cloud OUT      IN with each point's plane (plane_id, -1 for none)\n";
+  c.flags.options = {"out", "threshold", "min-area", "cloud"};
+  c.run = runPlanes;
+  return {c};
+}
+
+}  // namespace traverse::cli

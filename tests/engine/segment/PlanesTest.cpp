@@ -1,0 +1,212 @@
+// Plane extraction: synthetic pieces, then the lab-13m scene's reference cloud (13.0 x 5.5 x
+// 2.3 m, pillars, windows, furniture) scored against the scene's walls, floor and ceiling, as
+// sampled (the reference) and with 1.5 cm of Gaussian noise (what a SLAM cloud looks like).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "segment/Planes.hpp"
+#include "sim/Simulator.hpp"
+
+namespace traverse {
+namespace {
+
+using segment::Plane;
+using segment::PlaneClass;
+using segment::PlaneResult;
+
+// A w x h patch of points `step` apart on the plane through `corner` spanned by a and b.
+void patch(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3f& corner,
+           const Eigen::Vector3f& a, const Eigen::Vector3f& b, float w, float h, float step) {
+  for (float s = 0; s <= w; s += step) {
+    for (float t = 0; t <= h; t += step) out.push_back(corner + a * s + b * t);
+  }
+}
+
+TEST(Planes, EmptyCloudAndBadSettingsAreInvalid) {
+  auto r = segment::extractPlanes({});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::Invalid);
+  segment::PlaneSettings s;
+  s.threshold = 0;
+  r = segment::extractPlanes({Eigen::Vector3f::Zero()}, s);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::Invalid);
+}
+
+TEST(Planes, CoplanarPiecesAreSplitAndSmallOnesDropped) {
+  std::vector<Eigen::Vector3f> pts;
+  const Eigen::Vector3f x = Eigen::Vector3f::UnitX(), y = Eigen::Vector3f::UnitY();
+  patch(pts, {0, 0, 0.5f}, x, y, 2, 2, 0.02f);     // 4 m2
+  patch(pts, {3, 0, 0.5f}, x, y, 1.5f, 2, 0.02f);  // 3 m2, 1 m away, same plane
+  const std::size_t small = pts.size();
+  patch(pts, {6, 0, 0.5f}, x, y, 0.3f, 0.3f, 0.02f);  // 0.09 m2 < minArea
+  auto r = segment::extractPlanes(pts);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->planes.size(), 2u);
+  for (const Plane& p : r->planes) {
+    EXPECT_NEAR(p.normal.z(), 1.0, 1e-6);
+    EXPECT_NEAR(p.d, 0.5, 1e-4);
+  }
+  EXPECT_GT(r->planes[0].area, r->planes[1].area);
+  // 4 m2 on 0.2 m cells: 10 to 11 cells a side, as the edges fall (4.0 .. 4.84 m2)
+  EXPECT_NEAR(r->planes[0].area, 4.42, 0.43);
+  EXPECT_EQ(r->planeId[small], -1);
+  EXPECT_NE(r->planeId[0], r->planeId[small - 1]);
+}
+
+// The lab's reference cloud (no people: the empty building), once per process.
+const PointCloud& labReference() {
+  static const PointCloud cloud = [] {
+    auto scene = sim::loadScene("lab-13m");
+    EXPECT_TRUE(scene.ok());
+    sim::SimulationSettings s;
+    s.rig = "backpack-vlp16";
+    s.seed = 3;
+    s.cameras.enabled = false;
+    s.people = false;
+    auto session = sim::Session::create(*scene, s);
+    EXPECT_TRUE(session.ok()) << session.error().message;
+    auto ref = (*session)->referenceCloud();
+    EXPECT_TRUE(ref.ok()) << ref.error().message;
+    return std::move(*ref);
+  }();
+  return cloud;
+}
+
+const sim::Scene& labScene() {
+  static const sim::Scene scene = *sim::loadScene("lab-13m");
+  return scene;
+}
+
+// The plane of class c whose normal is within 2 deg of `axis` and offset nearest `d`.
+const Plane* nearest(const PlaneResult& r, PlaneClass c, const Eigen::Vector3d& axis, double d) {
+  const Plane* best = nullptr;
+  for (const auto& p : r.planes) {
+    if (p.planeClass != c || std::abs(p.normal.dot(axis)) < std::cos(2.0 * M_PI / 180)) continue;
+    if (!best || std::abs(p.d - d) < std::abs(best->d - d)) best = &p;
+  }
+  return best;
+}
+
+// Two planes of one class, parallel within 5 deg, 0.2 m or less apart, with overlapping boxes.
+int ghosts(const PlaneResult& r) {
+  int count = 0;
+  for (std::size_t a = 0; a < r.planes.size(); ++a) {
+    for (std::size_t b = a + 1; b < r.planes.size(); ++b) {
+      const Plane &p = r.planes[a], &q = r.planes[b];
+      if (p.planeClass != q.planeClass || p.normal.dot(q.normal) < std::cos(5 * M_PI / 180))
+        continue;
+      if (std::abs(p.d - q.d) > 0.2) continue;
+      Eigen::AlignedBox3d bp, bq;
+      for (const auto& h : p.hull) bp.extend(h);
+      for (const auto& h : q.hull) bq.extend(h);
+      // Boxes of coplanar planes are flat: widen them across the normal by the gap.
+      const Eigen::Vector3d pad = p.normal.cwiseAbs() * 0.21;
+      bp.min() -= pad;
+      bp.max() += pad;
+      if (bp.intersects(bq)) {
+        ADD_FAILURE() << "ghost: planes " << p.id << " and " << q.id << " (" << p.d << ", "
+                      << q.d << " m, " << p.area << " and " << q.area << " m2, boxes "
+                      << bp.min().transpose() << " .. " << bp.max().transpose() << " and "
+                      << bq.min().transpose() << " .. " << bq.max().transpose() << ")";
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
+// The lab's wall faces inside the room: x = 0, x = 13, y = 0, y = 5.5 (the scene's walls are
+// 0.2 m thick around centre lines at -0.1, 13.1, -0.1 and 5.6).
+struct Face {
+  Eigen::Vector3d axis;
+  double d;
+};
+std::vector<Face> labFaces() {
+  std::vector<Face> faces;
+  const Eigen::Vector2d centre = labScene().footprint().center();
+  for (const auto& w : labScene().walls) {
+    const bool alongX = std::abs(w.from.y() - w.to.y()) < 1e-9;
+    const double c = alongX ? w.from.y() : w.from.x();
+    const double inside = alongX ? centre.y() : centre.x();
+    const double face = c + (inside > c ? 0.5 : -0.5) * w.thickness;
+    faces.push_back({alongX ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX(), face});
+  }
+  return faces;
+}
+
+void print(const PlaneResult& r, std::size_t points) {
+  int count[5] = {};
+  for (const auto& p : r.planes) ++count[static_cast<int>(p.planeClass)];
+  std::cout << r.planes.size() << " planes (" << count[0] << " floor, " << count[1]
+            << " ceiling, " << count[2] << " wall, " << count[3] << " pillar, " << count[4]
+            << " other), " << r.assigned << " of " << points << " points\n";
+  for (const auto& p : r.planes) {
+    std::cout << "  " << p.id << " " << segment::planeClassName(p.planeClass) << " n ("
+              << p.normal.transpose() << ") d " << p.d << " area " << p.area << " rms "
+              << p.rms << " w " << p.width << " h " << p.height << "\n";
+  }
+}
+
+// Scores r against the lab: `level` [m] bounds the floor's and the ceiling's offsets, `wall`
+// [m] the walls' offsets and the distances between opposite walls.
+void expectLab(const PlaneResult& r, double level, double wall) {
+  const sim::Scene& scene = labScene();
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  const Plane* floor = nearest(r, PlaneClass::Floor, z, scene.floorZ);
+  const Plane* ceiling = nearest(r, PlaneClass::Ceiling, z, scene.floorZ + scene.ceilingHeight);
+  ASSERT_TRUE(floor && ceiling);
+  std::cout << "floor d " << floor->d << ", ceiling d " << ceiling->d << "\n";
+  EXPECT_NEAR(floor->d, scene.floorZ, level);
+  EXPECT_NEAR(ceiling->d, scene.floorZ + scene.ceilingHeight, level);
+  std::vector<double> found;
+  for (const Face& f : labFaces()) {
+    const Plane* w = nearest(r, PlaneClass::Wall, f.axis, f.d);
+    ASSERT_TRUE(w) << "no wall near " << f.d;
+    std::cout << "wall face " << f.d << ": d " << w->d << " (" << w->area << " m2)\n";
+    EXPECT_NEAR(w->d, f.d, wall);
+    found.push_back(w->d);
+  }
+  // Opposite walls: the lab's truth length 13.0 and width 5.5 (Table 2).
+  std::cout << "length " << found[3] - found[2] << ", width " << found[1] - found[0] << "\n";
+  EXPECT_NEAR(found[3] - found[2], 13.0, wall);
+  EXPECT_NEAR(found[1] - found[0], 5.5, wall);
+  EXPECT_EQ(ghosts(r), 0);
+  int count[5] = {};
+  for (const auto& p : r.planes) ++count[static_cast<int>(p.planeClass)];
+  EXPECT_GE(count[0], 1);
+  EXPECT_LE(count[0], 3);  // the floor, perhaps a piece cut off behind furniture
+  EXPECT_GE(count[1], 1);
+  EXPECT_LE(count[1], 3);
+  EXPECT_GE(count[2], 4);
+  EXPECT_GE(count[3], 4);  // 4 pillars, 2-3 visible faces each
+}
+
+TEST(PlanesLab, ReferenceCloudGivesTheSceneGeometry) {
+  const PointCloud& cloud = labReference();
+  ASSERT_GT(cloud.size(), 100000u);
+  auto r = segment::extractPlanes(cloud.positions);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  print(*r, cloud.size());
+  // Measured: floor 0, ceiling 2.3000, walls within 0.1 mm, 13.000 x 5.500 m; 5 mm bounds.
+  expectLab(*r, 0.005, 0.005);
+}
+
+TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
+  std::vector<Eigen::Vector3f> noisy = labReference().positions;
+  std::mt19937 rng(13);
+  std::normal_distribution<float> noise(0.0f, 0.015f);
+  for (auto& p : noisy) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+  auto r = segment::extractPlanes(noisy);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  print(*r, noisy.size());
+  // Measured: floor -0.9 mm, ceiling -0.4 mm; walls -5.9, +4.1 (and +2.6), -2.3, +3.6 mm;
+  // 13.006 x 5.508 m. Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls.
+  expectLab(*r, 0.01, 0.015);
+}
+
+}  // namespace
+}  // namespace traverse
