@@ -208,5 +208,26 @@ TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
   expectLab(*r, 0.01, 0.015);
 }
 
+TEST(PlanesLab, SameResultOnOneOrTwoThreadsAndACancelStops) {
+  segment::PlaneSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  auto a = segment::extractPlanes(labReference().positions, one);
+  auto b = segment::extractPlanes(labReference().positions, two);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->planeId, b->planeId);
+  ASSERT_EQ(a->planes.size(), b->planes.size());
+  for (std::size_t k = 0; k < a->planes.size(); ++k) {
+    EXPECT_EQ(a->planes[k].normal, b->planes[k].normal);
+    EXPECT_EQ(a->planes[k].d, b->planes[k].d);
+    EXPECT_EQ(a->planes[k].hull, b->planes[k].hull);
+  }
+  Progress progress;
+  progress.cancel();
+  auto c = segment::extractPlanes(labReference().positions, {}, progress);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().kind, ErrorKind::Cancelled);
+}
+
 }  // namespace
 }  // namespace traverse
