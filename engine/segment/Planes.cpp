@@ -109,8 +109,8 @@ class Extractor {
     }
     if (rms.empty()) return {};
     std::nth_element(rms.begin(), rms.begin() + std::ptrdiff_t(rms.size() / 2), rms.end());
-    const double noise = rms[rms.size() / 2];
-    const double limit = std::max(s_.seedRmsFactor * noise, s_.minBand / s_.bandSigmas);
+    noise_ = rms[rms.size() / 2];
+    const double limit = std::max(s_.seedRmsFactor * noise_, s_.minBand / s_.bandSigmas);
     std::vector<std::size_t> order;
     for (std::size_t c = 0; c < cells_.size(); ++c) {
       flat_[c] = flat_[c] && cells_[c].rms() <= limit;
@@ -127,31 +127,31 @@ class Extractor {
   Candidate grow(const PlaneFit& seed) {
     const double cosAngle = std::cos(s_.angleDeg * kDeg);
     Candidate c{seed, {}};
-    Indices near;
+    c.band = std::clamp(s_.bandSigmas * std::max(seed.rms(), noise_), s_.minBand, s_.threshold);
     std::vector<double> dist;
     for (int pass = 0; pass < 3; ++pass) {
-      // Cells join within `threshold`; their points within the threshold give the noise.
-      near.clear();
+      // Cells join within `threshold`; the noise comes from the cells on the plane (centroid
+      // within the last band): the other face of a 10 cm wall or a pane behind a wall joins
+      // but neither widens the band nor pulls the fit.
+      Indices near;
       dist.clear();
       for (std::size_t k = 0; k < cells_.size(); ++k) {
         if (!flat_[k] || used_[k]) continue;
         if (std::abs(cells_[k].normal.dot(c.fit.normal)) < cosAngle) continue;
-        if (std::abs(c.fit.distance(cells_[k].centroid)) > s_.threshold) continue;
+        const double e = std::abs(c.fit.distance(cells_[k].centroid));
+        if (e > s_.threshold) continue;
         for (const std::uint32_t* i = grid_.cellBegin(k); i != grid_.cellEnd(k); ++i) {
-          const double e = std::abs(c.fit.distance(points_[*i].cast<double>()));
-          if (e <= s_.threshold) {
-            near.push_back(*i);
-            dist.push_back(e);
-          }
+          const double ei = std::abs(c.fit.distance(points_[*i].cast<double>()));
+          if (ei > s_.threshold) continue;
+          near.push_back(*i);
+          if (e <= c.band) dist.push_back(ei);
         }
       }
-      if (near.size() < 3) break;
+      if (dist.size() < 3) break;
       c.band = std::clamp(s_.bandSigmas * robustSigma(dist), s_.minBand, s_.threshold);
       c.points.clear();
-      for (std::size_t k = 0; k < near.size(); ++k) {
-        if (std::abs(c.fit.distance(points_[near[k]].cast<double>())) <= c.band) {
-          c.points.push_back(near[k]);
-        }
+      for (const std::uint32_t i : near) {
+        if (std::abs(c.fit.distance(points_[i].cast<double>())) <= c.band) c.points.push_back(i);
       }
       const PlaneFit refit = fitIndices(points_, c.points);
       if (!refit.valid()) break;
@@ -173,6 +173,7 @@ class Extractor {
   PointGrid grid_;
   std::vector<PlaneFit> cells_;
   std::vector<std::uint8_t> flat_, used_;
+  double noise_ = 0.0;  // [m] the median flat cell's rms
 };
 
 // Same plane: normals within mergeAngleDeg and each centroid within the wider of the two

@@ -91,7 +91,8 @@ const Plane* nearest(const PlaneResult& r, PlaneClass c, const Eigen::Vector3d& 
   return best;
 }
 
-// Two planes of one class, parallel within 5 deg, 0.2 m or less apart, with overlapping boxes.
+// Two planes of one class, parallel within 5 deg, 1 cm to 0.2 m apart (not pieces of one
+// surface), with overlapping boxes: a ghost. For scenes without walls thinner than 0.2 m.
 int ghosts(const PlaneResult& r) {
   int count = 0;
   for (std::size_t a = 0; a < r.planes.size(); ++a) {
@@ -99,7 +100,7 @@ int ghosts(const PlaneResult& r) {
       const Plane &p = r.planes[a], &q = r.planes[b];
       if (p.planeClass != q.planeClass || p.normal.dot(q.normal) < std::cos(5 * M_PI / 180))
         continue;
-      if (std::abs(p.d - q.d) > 0.2) continue;
+      if (std::abs(p.d - q.d) > 0.2 || std::abs(p.d - q.d) < 0.01) continue;
       Eigen::AlignedBox3d bp, bq;
       for (const auto& h : p.hull) bp.extend(h);
       for (const auto& h : q.hull) bq.extend(h);
@@ -206,6 +207,99 @@ TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
   // Measured: floor -0.9 mm, ceiling -0.4 mm; walls -5.9, +4.1 (and +2.6), -2.3, +3.6 mm;
   // 13.006 x 5.508 m. Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls.
   expectLab(*r, 0.01, 0.015);
+}
+
+// A scene's reference cloud and its truth dimensions (no people).
+struct SceneCloud {
+  PointCloud cloud;
+  std::vector<sim::MeasuredDimension> truth;
+  sim::Scene scene;
+};
+
+// Both faces of every axis-aligned wall and the vertical faces of every block.
+std::vector<Face> faces(const sim::Scene& scene) {
+  std::vector<Face> out;
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
+  for (const auto& w : scene.walls) {
+    const bool alongX = std::abs(w.from.y() - w.to.y()) < 1e-9;
+    const double c = alongX ? w.from.y() : w.from.x();
+    for (const double side : {-0.5, 0.5}) out.push_back({alongX ? y : x, c + side * w.thickness});
+  }
+  for (const auto& b : scene.blocks) {
+    for (const double v : {b.min.x(), b.max.x()}) out.push_back({x, v});
+    for (const double v : {b.min.y(), b.max.y()}) out.push_back({y, v});
+  }
+  return out;
+}
+SceneCloud sceneCloud(const std::string& name) {
+  auto scene = sim::loadScene(name);
+  EXPECT_TRUE(scene.ok());
+  sim::SimulationSettings s;
+  s.rig = "backpack-vlp16";
+  s.cameras.enabled = false;
+  s.people = false;
+  auto session = sim::Session::create(*scene, s);
+  EXPECT_TRUE(session.ok()) << session.error().message;
+  auto ref = (*session)->referenceCloud();
+  EXPECT_TRUE(ref.ok());
+  return {std::move(*ref), (*session)->truth(), *scene};
+}
+
+// The offset of the vertical plane (along z: the floor or ceiling) through `end` [m] with
+// its normal along `axis`: the plane nearest to it within 5 cm, or NaN. Any vertical class:
+// the hall's walls are seen in a band about 1 m high only (the reference keeps what a
+// sensor in the 1.2 m hall sees within 20 deg of level), too low for the class wall.
+double surfaceAt(const PlaneResult& r, const Eigen::Vector3d& end, const Eigen::Vector3d& axis) {
+  double best = std::nan(""), bestGap = 0.05;
+  for (const auto& p : r.planes) {
+    const bool level = axis.z() > 0.5;
+    const bool right = level ? (p.planeClass == PlaneClass::Floor ||
+                                p.planeClass == PlaneClass::Ceiling)
+                             : (p.planeClass != PlaneClass::Floor &&
+                                p.planeClass != PlaneClass::Ceiling);
+    if (!right || std::abs(p.normal.dot(axis)) < std::cos(2.0 * M_PI / 180)) continue;
+    const double gap = std::abs(p.normal.dot(end) - p.d);
+    if (gap < bestGap) {
+      bestGap = gap;
+      best = p.d * (p.normal.dot(axis) < 0 ? -1 : 1);
+    }
+  }
+  return best;
+}
+
+// Every truth dimension of flat-4-rooms (four rooms off a hall) between two found planes.
+TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
+  const SceneCloud flat = sceneCloud("flat-4-rooms");
+  auto r = segment::extractPlanes(flat.cloud.positions);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  print(*r, flat.cloud.size());
+  int found = 0, missing = 0;
+  for (const auto& m : flat.truth) {
+    if (!m.complete) continue;
+    const Eigen::Vector3d axis = m.truth.axis;
+    const double a = surfaceAt(*r, m.from, axis), b = surfaceAt(*r, m.to, axis);
+    std::cout << m.truth.name << ": truth " << m.truth.value << ", planes " << std::abs(b - a)
+              << "\n";
+    if (std::isnan(a) || std::isnan(b)) {
+      ++missing;
+      continue;
+    }
+    ++found;
+    EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
+  }
+  // Measured: 10 of 11 within 3.7 mm (room C's length: its face at x = 4.5 is not found).
+  EXPECT_GE(found, 10);
+  EXPECT_LE(missing, 1);
+  // No ghosts: the flat has 10 cm walls (both faces are real), so each wall plane must lie
+  // on a face of the scene's walls or blocks. Measured: all within 3.7 mm.
+  for (const auto& p : r->planes) {
+    if (p.planeClass != PlaneClass::Wall) continue;
+    double gap = 1e9;
+    for (const auto& f : faces(flat.scene)) {
+      if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
+    }
+    EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
+  }
 }
 
 TEST(PlanesLab, SameResultOnOneOrTwoThreadsAndACancelStops) {
