@@ -204,7 +204,10 @@ void mergeCoplanar(const Points& points, std::vector<Candidate>& cands, const Pl
   }
 }
 
-Plane describe(const Points& points, const internal::Piece& piece, const PlaneSettings& s) {
+// A piece as a plane: its own refit, extents and outline (the split's cell outline, lifted
+// from the candidate's basis `split` and put onto the refitted plane).
+Plane describe(const Points& points, const internal::Piece& piece, const PlaneBasis& split,
+               const PlaneSettings& s) {
   const PlaneFit f = fitIndices(points, piece.points);
   Plane p;
   p.normal = f.normal;
@@ -214,17 +217,18 @@ Plane describe(const Points& points, const internal::Piece& piece, const PlaneSe
   p.rms = f.rms();
   p.area = double(piece.cells) * s.occupancyCell * s.occupancyCell;
   const PlaneBasis basis(f.normal, f.centroid);
-  std::vector<Eigen::Vector2d> flat;
-  flat.reserve(piece.points.size());
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
   for (const std::uint32_t i : piece.points) {
-    flat.push_back(basis.project(points[i].cast<double>()));
-    lo = lo.cwiseMin(flat.back());
-    hi = hi.cwiseMax(flat.back());
+    const Eigen::Vector2d q = basis.project(points[i].cast<double>());
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
   }
   p.width = hi.x() - lo.x();
   p.height = hi.y() - lo.y();
-  for (const auto& q : internal::convexHull(std::move(flat))) p.hull.push_back(basis.lift(q));
+  for (const auto& q : piece.outline) {
+    const Eigen::Vector3d x = split.lift(q);
+    p.hull.push_back(x - f.normal * f.distance(x));
+  }
   return p;
 }
 
@@ -314,7 +318,7 @@ Result<PlaneResult> extractPlanes(const Points& points, const PlaneSettings& set
     for (auto& piece : internal::splitPieces(points, c.points, basis, settings.occupancyCell)) {
       const double area = double(piece.cells) * settings.occupancyCell * settings.occupancyCell;
       if (area < settings.minArea || piece.points.size() < 3) continue;
-      Plane p = describe(points, piece, settings);
+      Plane p = describe(points, piece, basis, settings);
       pieces.emplace_back(std::move(p), std::move(piece.points));
     }
   }

@@ -31,8 +31,9 @@
 // Normals: horizontal planes point up (+z, as seed 003's [0 0 1]); the others have their
 // largest component positive, so opposite walls share a normal and their distance is the
 // difference of their offsets.
-// Outline: the convex hull of the piece's points on its plane (a first cut: a concave
-// outline is next), counter-clockwise about the normal.
+// Outline: the outer boundary of the piece's occupied in-plane cells (concave: an L-shaped
+// room gives six corners; up to one cell outside its points; holes not outlined), its corners
+// on the refitted plane, counter-clockwise about the split's normal.
 //
 // Units: metres, the points' frame. Cost: O(n log n) for the grid and the outlines plus
 // O(cells x planes) for the consensus. Threads: the cell fits run on `threads` workers;
@@ -82,7 +83,7 @@ struct Plane {
   double area = 0.0;   // [m^2] occupied in-plane cells
   double width = 0.0;  // [m] extent along its horizontal in-plane axis (x-ish when flat)
   double height = 0.0;  // [m] extent along the other in-plane axis (up for vertical planes)
-  std::vector<Eigen::Vector3d> hull;  // [m] outline on the plane, convex, counter-clockwise
+  std::vector<Eigen::Vector3d> hull;  // [m] outline on the plane (cell boundary, concave)
 };
 
 struct PlaneResult {

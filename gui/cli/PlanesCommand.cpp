@@ -37,7 +37,7 @@ std::string planesJson(const segment::PlaneResult& r, const PointCloud& cloud,
                       {"assigned", r.assigned},
                       {"threshold", s.threshold},
                       {"min_area", s.minArea},
-                      {"hull_kind", "convex"},
+                      {"hull_kind", "cells"},
                       {"planes", planes}};
   return j.dump(1) + "\n";
 }

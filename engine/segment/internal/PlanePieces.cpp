@@ -13,9 +13,9 @@ std::uint64_t packCell(std::int64_t a, std::int64_t b) {
          static_cast<std::uint64_t>(b + (1ll << 31));
 }
 
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
+struct Edge {
+  Eigen::Vector2i a, b;
+};
 
 }  // namespace
 
@@ -70,7 +70,12 @@ std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
     }
   }
   std::vector<Piece> pieces(cellsOf.size());
-  for (std::size_t p = 0; p < pieces.size(); ++p) pieces[p].cells = cellsOf[p];
+  std::vector<std::vector<Eigen::Vector2i>> cellsIn(cellsOf.size());
+  for (std::uint32_t c = 0; c < coords.size(); ++c) cellsIn[component[c]].push_back(coords[c]);
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    pieces[p].cells = cellsOf[p];
+    pieces[p].outline = cellOutline(cellsIn[p], cell);
+  }
   for (std::size_t k = 0; k < indices.size(); ++k) {
     pieces[component[pointCell[k]]].points.push_back(indices[k]);
   }
@@ -79,24 +84,67 @@ std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
   return pieces;
 }
 
-std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> hull(2 * p.size());
-  std::size_t k = 0;
-  for (const auto& q : p) {  // lower chain
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q) <= 0) --k;
-    hull[k++] = q;
+std::vector<Eigen::Vector2d> cellOutline(const std::vector<Eigen::Vector2i>& cells, double cell) {
+  std::unordered_map<std::uint64_t, char> occupied;
+  for (const auto& c : cells) occupied[packCell(c.x(), c.y())] = 1;
+  const auto empty = [&](int a, int b) { return occupied.count(packCell(a, b)) == 0; };
+  // Directed boundary edges, interior on the left, keyed by their start vertex.
+  std::vector<Edge> edges;
+  for (const auto& c : cells) {
+    const int a = c.x(), b = c.y();
+    if (empty(a, b - 1)) edges.push_back({{a, b}, {a + 1, b}});
+    if (empty(a + 1, b)) edges.push_back({{a + 1, b}, {a + 1, b + 1}});
+    if (empty(a, b + 1)) edges.push_back({{a + 1, b + 1}, {a, b + 1}});
+    if (empty(a - 1, b)) edges.push_back({{a, b + 1}, {a, b}});
   }
-  for (std::size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> out;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    out[packCell(edges[e].a.x(), edges[e].a.y())].push_back(e);
   }
-  hull.resize(k - 1);
-  return hull;
+  std::vector<char> used(edges.size(), 0);
+  std::vector<Eigen::Vector2i> best;
+  double bestArea = 0;
+  for (std::size_t first = 0; first < edges.size(); ++first) {
+    if (used[first]) continue;
+    std::vector<Eigen::Vector2i> loop;
+    std::size_t e = first;
+    while (!used[e]) {
+      used[e] = 1;
+      loop.push_back(edges[e].a);
+      const Eigen::Vector2i dir = edges[e].b - edges[e].a;
+      // Where two cells touch at a corner, turn left first: each cell keeps its own corner.
+      std::size_t next = e;
+      int bestTurn = -2;
+      for (const std::size_t f : out[packCell(edges[e].b.x(), edges[e].b.y())]) {
+        if (used[f]) continue;
+        const Eigen::Vector2i d = edges[f].b - edges[f].a;
+        const int turn = dir.x() * d.y() - dir.y() * d.x();  // +1 left, 0 straight, -1 right
+        if (turn > bestTurn) {
+          bestTurn = turn;
+          next = f;
+        }
+      }
+      e = next;
+    }
+    double area = 0;
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const auto& p = loop[k];
+      const auto& q = loop[(k + 1) % loop.size()];
+      area += double(p.x()) * q.y() - double(q.x()) * p.y();
+    }
+    if (area > bestArea) {
+      bestArea = area;
+      best = std::move(loop);
+    }
+  }
+  std::vector<Eigen::Vector2d> corners;
+  for (std::size_t k = 0; k < best.size(); ++k) {
+    const auto& prev = best[(k + best.size() - 1) % best.size()];
+    const auto& next = best[(k + 1) % best.size()];
+    const Eigen::Vector2i d0 = best[k] - prev, d1 = next - best[k];
+    if (d0.x() * d1.y() - d0.y() * d1.x() != 0) corners.push_back(best[k].cast<double>() * cell);
+  }
+  return corners;
 }
 
 }  // namespace traverse::segment::internal

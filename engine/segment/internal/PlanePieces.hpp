@@ -22,15 +22,20 @@ struct PlaneBasis {
 struct Piece {
   std::vector<std::uint32_t> points;  // indices into the caller's list
   std::size_t cells = 0;              // occupied in-plane cells
+  std::vector<Eigen::Vector2d> outline;  // [m] on the basis: see cellOutline
 };
 
 // Splits `indices` (points of one plane) into the 8-connected pieces of their occupied
-// `cell` grid on `basis`, largest first (ties: the piece holding the lower index first).
+// `cell` grid on `basis`, largest first (ties: the piece holding the lower index first),
+// each with its outline.
 std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
                                const std::vector<std::uint32_t>& indices,
                                const PlaneBasis& basis, double cell);
 
-// Convex hull (Andrew's monotone chain) of 2-D points, counter-clockwise, no repeated end.
-std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> points);
+// The outer boundary of a set of occupied grid cells (integer coordinates, cells of `cell`
+// metres): the longest counter-clockwise loop of cell edges with an empty cell on their
+// outside, corners only (collinear vertices dropped), no repeated end. Holes are not
+// outlined. Concave: an L-shaped room gives six corners.
+std::vector<Eigen::Vector2d> cellOutline(const std::vector<Eigen::Vector2i>& cells, double cell);
 
 }  // namespace traverse::segment::internal

@@ -57,6 +57,31 @@ TEST(Planes, CoplanarPiecesAreSplitAndSmallOnesDropped) {
   EXPECT_NE(r->planeId[0], r->planeId[small - 1]);
 }
 
+// An L-shaped floor: its outline is concave (six corners), counter-clockwise, on the plane, and
+// encloses exactly the occupied cells' area (no holes).
+TEST(Planes, AnLShapedFloorHasASixCornerOutline) {
+  std::vector<Eigen::Vector3f> pts;
+  const Eigen::Vector3f x = Eigen::Vector3f::UnitX(), y = Eigen::Vector3f::UnitY();
+  patch(pts, {0.01f, 0.01f, 0}, x, y, 3.97f, 1.97f, 0.02f);  // 4 x 2 m
+  patch(pts, {0.01f, 2.01f, 0}, x, y, 1.97f, 1.97f, 0.02f);  // 2 x 2 m on its left end
+  auto r = segment::extractPlanes(pts);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->planes.size(), 1u);
+  const Plane& p = r->planes[0];
+  EXPECT_EQ(p.hull.size(), 6u);
+  double area = 0;
+  for (std::size_t k = 0; k < p.hull.size(); ++k) {
+    const auto& a = p.hull[k];
+    const auto& b = p.hull[(k + 1) % p.hull.size()];
+    area += 0.5 * (a.x() * b.y() - b.x() * a.y());
+    EXPECT_NEAR(a.z(), 0.0, 1e-6);
+  }
+  EXPECT_NEAR(area, p.area, 1e-6);  // counter-clockwise about +z: positive
+  // 8 + 4 m2 plus the cells straddling the edges: about half a cell (0.1 m) times the 16 m
+  // perimeter on the grid through the centroid. Measured 13.64 m2.
+  EXPECT_NEAR(p.area, 12.0 + 16 * 0.1, 0.3);
+}
+
 // The lab's reference cloud (no people: the empty building), once per process.
 const PointCloud& labReference() {
   static const PointCloud cloud = [] {
