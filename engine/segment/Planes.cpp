@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <unordered_map>
 
 #include "core/Parallel.hpp"
 #include "segment/internal/PlanePieces.hpp"
@@ -204,6 +205,51 @@ void mergeCoplanar(const Points& points, std::vector<Candidate>& cands, const Pl
   }
 }
 
+// A piece kept as a plane, with the candidate it was split from.
+struct Kept {
+  internal::Piece piece;
+  std::size_t candidate = 0;
+};
+
+// Points in no piece (rough cells: edges, corners, a cell with two surfaces) join the kept
+// piece whose candidate's band they lie in and whose occupied in-plane cell they fall in; the
+// nearest plane wins (ties: the first). Per point on `threads` workers: deterministic.
+void fillGaps(const Points& points, const std::vector<Candidate>& cands, std::vector<Kept>& kept,
+              const PlaneSettings& s) {
+  std::vector<PlaneBasis> bases;
+  for (const auto& c : cands) bases.emplace_back(c.fit.normal, c.fit.centroid);
+  std::vector<std::unordered_map<std::uint64_t, std::uint32_t>> pieceOf(cands.size());
+  std::vector<std::uint8_t> taken(points.size(), 0);
+  for (std::uint32_t k = 0; k < kept.size(); ++k) {
+    const PlaneBasis& b = bases[kept[k].candidate];
+    for (const std::uint32_t i : kept[k].piece.points) {
+      taken[i] = 1;
+      pieceOf[kept[k].candidate][internal::planeCellKey(b.project(points[i].cast<double>()),
+                                                         s.occupancyCell)] = k;
+    }
+  }
+  std::vector<std::int32_t> to(points.size(), -1);
+  parallelFor(
+      points.size(),
+      [&](std::size_t i) {
+        if (taken[i]) return;
+        const Eigen::Vector3d p = points[i].cast<double>();
+        double best = 1e300;
+        for (std::size_t c = 0; c < cands.size(); ++c) {
+          const double e = std::abs(cands[c].fit.distance(p));
+          if (e > cands[c].band || e >= best || pieceOf[c].empty()) continue;
+          const auto it = pieceOf[c].find(internal::planeCellKey(bases[c].project(p), s.occupancyCell));
+          if (it == pieceOf[c].end()) continue;
+          best = e;
+          to[i] = static_cast<std::int32_t>(it->second);
+        }
+      },
+      s.threads);
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (to[i] >= 0) kept[to[i]].piece.points.push_back(i);
+  }
+}
+
 // A piece as a plane: its own refit, extents and outline (the split's cell outline, lifted
 // from the candidate's basis `split` and put onto the refitted plane).
 Plane describe(const Points& points, const internal::Piece& piece, const PlaneBasis& split,
@@ -312,15 +358,23 @@ Result<PlaneResult> extractPlanes(const Points& points, const PlaneSettings& set
   if (!cands) return cands.error();
   mergeCoplanar(points, *cands, settings);
   progress.report(0.85, "pieces");
-  std::vector<std::pair<Plane, Indices>> pieces;
-  for (const auto& c : *cands) {
-    const PlaneBasis basis(c.fit.normal, c.fit.centroid);
-    for (auto& piece : internal::splitPieces(points, c.points, basis, settings.occupancyCell)) {
+  std::vector<Kept> kept;
+  for (std::size_t c = 0; c < cands->size(); ++c) {
+    const PlaneBasis basis((*cands)[c].fit.normal, (*cands)[c].fit.centroid);
+    for (auto& piece :
+         internal::splitPieces(points, (*cands)[c].points, basis, settings.occupancyCell)) {
       const double area = double(piece.cells) * settings.occupancyCell * settings.occupancyCell;
-      if (area < settings.minArea || piece.points.size() < 3) continue;
-      Plane p = describe(points, piece, basis, settings);
-      pieces.emplace_back(std::move(p), std::move(piece.points));
+      if (area >= settings.minArea && piece.points.size() >= 3) kept.push_back({piece, c});
     }
+  }
+  if (progress.cancelled()) return Error::cancelled();
+  fillGaps(points, *cands, kept, settings);
+  std::vector<std::pair<Plane, Indices>> pieces;
+  for (auto& k : kept) {
+    std::sort(k.piece.points.begin(), k.piece.points.end());
+    const PlaneBasis basis((*cands)[k.candidate].fit.normal, (*cands)[k.candidate].fit.centroid);
+    Plane p = describe(points, k.piece, basis, settings);
+    pieces.emplace_back(std::move(p), std::move(k.piece.points));
   }
   if (progress.cancelled()) return Error::cancelled();
   PlaneResult r;

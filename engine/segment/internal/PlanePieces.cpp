@@ -19,6 +19,11 @@ struct Edge {
 
 }  // namespace
 
+std::uint64_t planeCellKey(const Eigen::Vector2d& q, double cell) {
+  return packCell(static_cast<std::int64_t>(std::floor(q.x() / cell)),
+                  static_cast<std::int64_t>(std::floor(q.y() / cell)));
+}
+
 PlaneBasis::PlaneBasis(const Eigen::Vector3d& n, const Eigen::Vector3d& pointOnPlane)
     : normal(n.normalized()) {
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
@@ -42,7 +47,7 @@ std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
     const Eigen::Vector2d q = basis.project(points[indices[k]].cast<double>());
     const std::int64_t a = static_cast<std::int64_t>(std::floor(q.x() / cell));
     const std::int64_t b = static_cast<std::int64_t>(std::floor(q.y() / cell));
-    const auto [it, added] = cellOf.emplace(packCell(a, b), coords.size());
+    const auto [it, added] = cellOf.emplace(planeCellKey(q, cell), coords.size());
     if (added) coords.emplace_back(static_cast<int>(a), static_cast<int>(b));
     pointCell[k] = it->second;
   }

@@ -19,6 +19,9 @@ struct PlaneBasis {
   Eigen::Vector3d lift(const Eigen::Vector2d& q) const { return origin + u * q.x() + v * q.y(); }
 };
 
+// The key of the in-plane cell of `cell` metres holding q (the one splitPieces bins by).
+std::uint64_t planeCellKey(const Eigen::Vector2d& q, double cell);
+
 struct Piece {
   std::vector<std::uint32_t> points;  // indices into the caller's list
   std::size_t cells = 0;              // occupied in-plane cells

@@ -217,7 +217,7 @@ TEST(PlanesLab, ReferenceCloudGivesTheSceneGeometry) {
   auto r = segment::extractPlanes(cloud.positions);
   ASSERT_TRUE(r.ok()) << r.error().message;
   print(*r, cloud.size());
-  // Measured: floor 0, ceiling 2.3000, walls within 0.1 mm, 13.000 x 5.500 m; 5 mm bounds.
+  // Measured: floor 0, ceiling 2.3000, walls within 0.2 mm, 12.9999 x 5.5003 m; 5 mm bounds.
   expectLab(*r, 0.005, 0.005);
 }
 
@@ -229,8 +229,8 @@ TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
   auto r = segment::extractPlanes(noisy);
   ASSERT_TRUE(r.ok()) << r.error().message;
   print(*r, noisy.size());
-  // Measured: floor -0.9 mm, ceiling -0.4 mm; walls -5.9, +4.1 (and +2.6), -2.3, +3.6 mm;
-  // 13.006 x 5.508 m. Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls.
+  // Measured: floor +0.2 mm, ceiling -0.4 mm; walls +0.6, +0.7, +0.1, +0.5 mm; 13.0004 x
+  // 5.5001 m. Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls.
   expectLab(*r, 0.01, 0.015);
 }
 
@@ -312,11 +312,12 @@ TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
     ++found;
     EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
   }
-  // Measured: 10 of 11 within 3.7 mm (room C's length: its face at x = 4.5 is not found).
+  // Measured: 10 of 11 within 2.8 mm (room C's length: its face at x = 4.5 is not found).
   EXPECT_GE(found, 10);
   EXPECT_LE(missing, 1);
   // No ghosts: the flat has 10 cm walls (both faces are real), so each wall plane must lie
-  // on a face of the scene's walls or blocks. Measured: all within 3.7 mm.
+  // on a face of the scene's walls or blocks. Measured: all within 2.9 mm.
+  double worst = 0;
   for (const auto& p : r->planes) {
     if (p.planeClass != PlaneClass::Wall) continue;
     double gap = 1e9;
@@ -324,7 +325,9 @@ TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
       if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
     }
     EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
+    worst = std::max(worst, gap);
   }
+  std::cout << "wall planes: at most " << worst << " m off a face\n";
 }
 
 TEST(PlanesLab, SameResultOnOneOrTwoThreadsAndACancelStops) {
