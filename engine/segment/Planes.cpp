@@ -224,8 +224,8 @@ void fillGaps(const Points& points, const std::vector<Candidate>& cands, std::ve
     const PlaneBasis& b = bases[kept[k].candidate];
     for (const std::uint32_t i : kept[k].piece.points) {
       taken[i] = 1;
-      pieceOf[kept[k].candidate][internal::planeCellKey(b.project(points[i].cast<double>()),
-                                                         s.occupancyCell)] = k;
+      pieceOf[kept[k].candidate]
+             [internal::planeCellKey(b.project(points[i].cast<double>()), s.occupancyCell)] = k;
     }
   }
   std::vector<std::int32_t> to(points.size(), -1);
@@ -238,7 +238,8 @@ void fillGaps(const Points& points, const std::vector<Candidate>& cands, std::ve
         for (std::size_t c = 0; c < cands.size(); ++c) {
           const double e = std::abs(cands[c].fit.distance(p));
           if (e > cands[c].band || e >= best || pieceOf[c].empty()) continue;
-          const auto it = pieceOf[c].find(internal::planeCellKey(bases[c].project(p), s.occupancyCell));
+          const auto it =
+              pieceOf[c].find(internal::planeCellKey(bases[c].project(p), s.occupancyCell));
           if (it == pieceOf[c].end()) continue;
           best = e;
           to[i] = static_cast<std::int32_t>(it->second);
@@ -281,7 +282,9 @@ Plane describe(const Points& points, const internal::Piece& piece, const PlaneBa
 // Floor and ceiling levels from the large horizontal planes, then every plane's class.
 void classify(std::vector<Plane>& planes, const PlaneSettings& s, double medianZ) {
   const double sinH = std::sin(s.horizontalDeg * kDeg);
-  const auto horizontal = [&](const Plane& p) { return std::abs(p.normal.z()) > std::cos(s.horizontalDeg * kDeg); };
+  const auto horizontal = [&](const Plane& p) {
+    return std::abs(p.normal.z()) > std::cos(s.horizontalDeg * kDeg);
+  };
   double largest = 0;
   for (const auto& p : planes) {
     if (horizontal(p)) largest = std::max(largest, p.area);
@@ -301,7 +304,7 @@ void classify(std::vector<Plane>& planes, const PlaneSettings& s, double medianZ
   for (auto& p : planes) {
     if (horizontal(p)) {
       const double z = p.centroid.z();
-      p.planeClass = hasFloor && std::abs(z - lowest) <= s.threshold     ? PlaneClass::Floor
+      p.planeClass = hasFloor && std::abs(z - lowest) <= s.threshold      ? PlaneClass::Floor
                      : hasCeiling && std::abs(z - highest) <= s.threshold ? PlaneClass::Ceiling
                                                                           : PlaneClass::Other;
     } else if (std::abs(p.normal.z()) < sinH && p.height >= minHeight) {
@@ -323,11 +326,16 @@ double medianHeight(const Points& points) {
 
 const char* planeClassName(PlaneClass c) {
   switch (c) {
-    case PlaneClass::Floor: return "floor";
-    case PlaneClass::Ceiling: return "ceiling";
-    case PlaneClass::Wall: return "wall";
-    case PlaneClass::Pillar: return "pillar";
-    case PlaneClass::Other: break;
+    case PlaneClass::Floor:
+      return "floor";
+    case PlaneClass::Ceiling:
+      return "ceiling";
+    case PlaneClass::Wall:
+      return "wall";
+    case PlaneClass::Pillar:
+      return "pillar";
+    case PlaneClass::Other:
+      break;
   }
   return "other";
 }

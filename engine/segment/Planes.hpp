@@ -14,12 +14,15 @@
 // 2. consensus: a hypothesis collects every unused flat cell in the whole cloud whose normal
 //    is within `angleDeg` of its own and whose centroid lies within `threshold` of it (so
 //    coplanar pieces anywhere are one plane before they are split), and those cells' points
-//    within the band; the plane is refitted by least squares on them, twice, the band
-//    narrowing to `bandSigmas` x rms (at least `minBand`, at most `threshold`): the 10 cm of
-//    seed 001 finds the plane, the narrow band keeps furniture and clutter a few
-//    centimetres off the surface out of its fit.
-// 3. merge: planes whose normals lie within `mergeAngleDeg` and whose offsets differ by less
-//    than `threshold` where they overlap are one plane (no "ghost" a band-width apart).
+//    within the band; the plane is refitted by least squares on them, three times. The band
+//    is `bandSigmas` robust sigmas (1.4826 x the median distance) of the points of the cells
+//    on the plane (centroid within the last band; at least `minBand`, at most `threshold`):
+//    the 10 cm of seed 001 finds the plane, the narrow band keeps a window pane 9.5 cm
+//    behind a wall's face, the other face of a 10 cm wall and clutter out of its fit. A cell
+//    is used up only when its centroid lies within the final band.
+// 3. merge: planes whose normals lie within `mergeAngleDeg` and whose centroids lie within
+//    the wider of their two bands of each other are one plane (no "ghost" a band-width
+//    apart).
 // 4. split: a plane's points are binned on its in-plane grid of `occupancyCell`; 8-connected
 //    occupied cells are one piece; pieces of at least `minArea` are planes (refitted), the
 //    points of smaller ones are left without a plane. Area = occupied cells x cell^2.
@@ -56,34 +59,34 @@ enum class PlaneClass { Floor, Ceiling, Wall, Pillar, Other };
 const char* planeClassName(PlaneClass c);  // "floor", "ceiling", "wall", "pillar", "other"
 
 struct PlaneSettings {
-  double threshold = 0.10;       // [m] > 0, the consensus band (seed 001: 10 cm)
-  double minArea = 0.5;          // [m^2] >= 0, smaller pieces are no plane
-  double seedCell = 0.25;        // [m] > 0, cubes whose planes are the hypotheses
-  std::size_t minCellPoints = 12;  // >= 3, points a seed cell needs
-  double seedRmsFactor = 2.0;    // >= 1, a seed's rms at most this x the median cell's
-  double angleDeg = 10.0;        // [deg] (0, 90), a cell joins a plane this close in normal
-  double bandSigmas = 3.0;       // > 0, the refit band in rms of the previous fit
-  double minBand = 0.02;         // [m] > 0, narrowest refit band (for noise-free clouds)
-  double mergeAngleDeg = 3.0;    // [deg] (0, 90), coplanar planes merge within this angle
-  double occupancyCell = 0.2;    // [m] > 0, in-plane grid of the split and the area
-  double horizontalDeg = 10.0;   // [deg] (0, 45), tilt of a horizontal / vertical plane
-  double pillarMaxWidth = 1.0;   // [m] > 0, a tall vertical face narrower than this: pillar
+  double threshold = 0.10;          // [m] > 0, the consensus band (seed 001: 10 cm)
+  double minArea = 0.5;             // [m^2] >= 0, smaller pieces are no plane
+  double seedCell = 0.25;           // [m] > 0, cubes whose planes are the hypotheses
+  std::size_t minCellPoints = 12;   // >= 3, points a seed cell needs
+  double seedRmsFactor = 2.0;       // >= 1, a seed's rms at most this x the median cell's
+  double angleDeg = 10.0;           // [deg] (0, 90), a cell joins a plane this close in normal
+  double bandSigmas = 3.0;          // > 0, the refit band in robust sigmas (see step 2)
+  double minBand = 0.02;            // [m] > 0, narrowest refit band (for noise-free clouds)
+  double mergeAngleDeg = 3.0;       // [deg] (0, 90), coplanar planes merge within this angle
+  double occupancyCell = 0.2;       // [m] > 0, in-plane grid of the split and the area
+  double horizontalDeg = 10.0;      // [deg] (0, 45), tilt of a horizontal / vertical plane
+  double pillarMaxWidth = 1.0;      // [m] > 0, a tall vertical face narrower than this: pillar
   double minWallHeightShare = 0.6;  // (0, 1], of floor-to-ceiling, a wall's least height
-  double minWallHeight = 1.5;    // [m] > 0, a wall's least height without floor and ceiling
-  int threads = 2;               // >= 1
+  double minWallHeight = 1.5;       // [m] > 0, a wall's least height without floor and ceiling
+  int threads = 2;                  // >= 1
   Status validate() const;
 };
 
 struct Plane {
   int id = 0;  // index in PlaneResult::planes, the value of planeId
   PlaneClass planeClass = PlaneClass::Other;
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, see the header's orientation
-  double d = 0.0;                                     // [m] normal . x = d
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // unit, see the header's orientation
+  double d = 0.0;                                      // [m] normal . x = d
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // [m] of its points
   std::size_t inliers = 0;
-  double rms = 0.0;    // [m] of its points from the plane
-  double area = 0.0;   // [m^2] occupied in-plane cells
-  double width = 0.0;  // [m] extent along its horizontal in-plane axis (x-ish when flat)
+  double rms = 0.0;     // [m] of its points from the plane
+  double area = 0.0;    // [m^2] occupied in-plane cells
+  double width = 0.0;   // [m] extent along its horizontal in-plane axis (x-ish when flat)
   double height = 0.0;  // [m] extent along the other in-plane axis (up for vertical planes)
   std::vector<Eigen::Vector3d> hull;  // [m] outline on the plane (cell boundary, concave)
 };

@@ -12,7 +12,9 @@ namespace {
 
 constexpr const char* kName = "planes";
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 // planes.json, in the cloud's world frame (the engine works on offsets from its origin).
 std::string planesJson(const segment::PlaneResult& r, const PointCloud& cloud,
@@ -33,21 +35,18 @@ std::string planesJson(const segment::PlaneResult& r, const PointCloud& cloud,
                       {"height", p.height},
                       {"hull", hull}});
   }
-  nlohmann::json j = {{"points", cloud.size()},
-                      {"assigned", r.assigned},
-                      {"threshold", s.threshold},
-                      {"min_area", s.minArea},
-                      {"hull_kind", "cells"},
-                      {"planes", planes}};
+  nlohmann::json j = {{"points", cloud.size()},   {"assigned", r.assigned},
+                      {"threshold", s.threshold}, {"min_area", s.minArea},
+                      {"hull_kind", "cells"},     {"planes", planes}};
   return j.dump(1) + "\n";
 }
 
 void summarise(const segment::PlaneResult& r, std::size_t points, std::ostream& out) {
   std::size_t count[5] = {};
   for (const auto& p : r.planes) ++count[static_cast<int>(p.planeClass)];
-  out << "planes: " << r.planes.size() << " (" << count[0] << " floor, " << count[1]
-      << " ceiling, " << count[2] << " wall, " << count[3] << " pillar, " << count[4]
-      << " other), " << r.assigned << " of " << points << " points on a plane\n";
+  out << "planes: " << r.planes.size() << " (" << count[0] << " floor, " << count[1] << " ceiling, "
+      << count[2] << " wall, " << count[3] << " pillar, " << count[4] << " other), " << r.assigned
+      << " of " << points << " points on a plane\n";
 }
 
 int runPlanes(const Args& args, Context& ctx) {

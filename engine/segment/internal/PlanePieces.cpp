@@ -37,8 +37,8 @@ PlaneBasis::PlaneBasis(const Eigen::Vector3d& n, const Eigen::Vector3d& pointOnP
 }
 
 std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
-                               const std::vector<std::uint32_t>& indices,
-                               const PlaneBasis& basis, double cell) {
+                               const std::vector<std::uint32_t>& indices, const PlaneBasis& basis,
+                               double cell) {
   // Cells in order of first appearance, so the labelling follows the index order.
   std::unordered_map<std::uint64_t, std::uint32_t> cellOf;
   std::vector<Eigen::Vector2i> coords;

@@ -23,8 +23,8 @@ struct PlaneBasis {
 std::uint64_t planeCellKey(const Eigen::Vector2d& q, double cell);
 
 struct Piece {
-  std::vector<std::uint32_t> points;  // indices into the caller's list
-  std::size_t cells = 0;              // occupied in-plane cells
+  std::vector<std::uint32_t> points;     // indices into the caller's list
+  std::size_t cells = 0;                 // occupied in-plane cells
   std::vector<Eigen::Vector2d> outline;  // [m] on the basis: see cellOutline
 };
 
@@ -32,8 +32,8 @@ struct Piece {
 // `cell` grid on `basis`, largest first (ties: the piece holding the lower index first),
 // each with its outline.
 std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
-                               const std::vector<std::uint32_t>& indices,
-                               const PlaneBasis& basis, double cell);
+                               const std::vector<std::uint32_t>& indices, const PlaneBasis& basis,
+                               double cell);
 
 // The outer boundary of a set of occupied grid cells (integer coordinates, cells of `cell`
 // metres): the longest counter-clockwise loop of cell edges with an empty cell on their

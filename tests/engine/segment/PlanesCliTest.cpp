@@ -78,8 +78,8 @@ TEST(PlanesCli, WritesPlanesJsonAndACloudWithPlaneIds) {
 TEST(PlanesCli, WrongFlagsExitTwoAndBadFilesOne) {
   const std::string dir = test::scratchDir();
   const std::string out = dir + "/p.json";
-  EXPECT_EQ(traverseCli({"planes", labPly()}).code, 2);                        // no --out
-  EXPECT_EQ(traverseCli({"planes", "--out", out}).code, 2);                     // no IN
+  EXPECT_EQ(traverseCli({"planes", labPly()}).code, 2);      // no --out
+  EXPECT_EQ(traverseCli({"planes", "--out", out}).code, 2);  // no IN
   EXPECT_EQ(traverseCli({"planes", labPly(), "--out", out, "--threshold", "x"}).code, 2);
   EXPECT_EQ(traverseCli({"planes", labPly(), "--out", out, "--threshold", "0"}).code, 2);
   EXPECT_EQ(traverseCli({"planes", labPly(), "--out", out, "--min-area", "-1"}).code, 2);

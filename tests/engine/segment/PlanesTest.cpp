@@ -134,8 +134,8 @@ int ghosts(const PlaneResult& r) {
       bp.min() -= pad;
       bp.max() += pad;
       if (bp.intersects(bq)) {
-        ADD_FAILURE() << "ghost: planes " << p.id << " and " << q.id << " (" << p.d << ", "
-                      << q.d << " m, " << p.area << " and " << q.area << " m2, boxes "
+        ADD_FAILURE() << "ghost: planes " << p.id << " and " << q.id << " (" << p.d << ", " << q.d
+                      << " m, " << p.area << " and " << q.area << " m2, boxes "
                       << bp.min().transpose() << " .. " << bp.max().transpose() << " and "
                       << bq.min().transpose() << " .. " << bq.max().transpose() << ")";
         ++count;
@@ -167,13 +167,13 @@ std::vector<Face> labFaces() {
 void print(const PlaneResult& r, std::size_t points) {
   int count[5] = {};
   for (const auto& p : r.planes) ++count[static_cast<int>(p.planeClass)];
-  std::cout << r.planes.size() << " planes (" << count[0] << " floor, " << count[1]
-            << " ceiling, " << count[2] << " wall, " << count[3] << " pillar, " << count[4]
-            << " other), " << r.assigned << " of " << points << " points\n";
+  std::cout << r.planes.size() << " planes (" << count[0] << " floor, " << count[1] << " ceiling, "
+            << count[2] << " wall, " << count[3] << " pillar, " << count[4] << " other), "
+            << r.assigned << " of " << points << " points\n";
   for (const auto& p : r.planes) {
     std::cout << "  " << p.id << " " << segment::planeClassName(p.planeClass) << " n ("
-              << p.normal.transpose() << ") d " << p.d << " area " << p.area << " rms "
-              << p.rms << " w " << p.width << " h " << p.height << "\n";
+              << p.normal.transpose() << ") d " << p.d << " area " << p.area << " rms " << p.rms
+              << " w " << p.width << " h " << p.height << "\n";
   }
 }
 
@@ -278,10 +278,9 @@ double surfaceAt(const PlaneResult& r, const Eigen::Vector3d& end, const Eigen::
   double best = std::nan(""), bestGap = 0.05;
   for (const auto& p : r.planes) {
     const bool level = axis.z() > 0.5;
-    const bool right = level ? (p.planeClass == PlaneClass::Floor ||
-                                p.planeClass == PlaneClass::Ceiling)
-                             : (p.planeClass != PlaneClass::Floor &&
-                                p.planeClass != PlaneClass::Ceiling);
+    const bool right =
+        level ? (p.planeClass == PlaneClass::Floor || p.planeClass == PlaneClass::Ceiling)
+              : (p.planeClass != PlaneClass::Floor && p.planeClass != PlaneClass::Ceiling);
     if (!right || std::abs(p.normal.dot(axis)) < std::cos(2.0 * M_PI / 180)) continue;
     const double gap = std::abs(p.normal.dot(end) - p.d);
     if (gap < bestGap) {
