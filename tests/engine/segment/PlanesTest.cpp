@@ -291,6 +291,39 @@ double surfaceAt(const PlaneResult& r, const Eigen::Vector3d& end, const Eigen::
   return best;
 }
 
+// corridor-55m (seed 000's 55.79 m corridor, rooms off it, 12 s with the reference): every
+// truth dimension between two found planes except the entrances, whose reveals (0.2 x 2.1 m)
+// are under the 0.5 m2 least area.
+TEST(PlanesScenes, Corridor55mGivesItsTruthDimensions) {
+  const SceneCloud corridor = sceneCloud("corridor-55m");
+  auto r = segment::extractPlanes(corridor.cloud.positions);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  print(*r, corridor.cloud.size());
+  int found = 0;
+  for (const auto& m : corridor.truth) {
+    if (!m.complete || m.truth.name.rfind("entrance", 0) == 0) continue;
+    const double a = surfaceAt(*r, m.from, m.truth.axis), b = surfaceAt(*r, m.to, m.truth.axis);
+    std::cout << m.truth.name << ": truth " << m.truth.value << ", planes " << std::abs(b - a)
+              << "\n";
+    ASSERT_FALSE(std::isnan(a) || std::isnan(b)) << m.truth.name << ": a surface is missing";
+    // Measured: all within 0.1 mm but corridor width 3 (4.523 for 4.53 m: 7 mm).
+    EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
+    ++found;
+  }
+  EXPECT_GE(found, 8);
+  double worst = 0;
+  for (const auto& p : r->planes) {
+    if (p.planeClass != PlaneClass::Wall) continue;
+    double gap = 1e9;
+    for (const auto& f : faces(corridor.scene)) {
+      if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
+    }
+    EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
+    worst = std::max(worst, gap);
+  }
+  std::cout << "wall planes: at most " << worst << " m off a face\n";  // measured 7.0 mm
+}
+
 // Every truth dimension of flat-4-rooms (four rooms off a hall) between two found planes.
 TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
   const SceneCloud flat = sceneCloud("flat-4-rooms");
