@@ -217,6 +217,7 @@ struct Kept {
 void fillGaps(const Points& points, const std::vector<Candidate>& cands, std::vector<Kept>& kept,
               const PlaneSettings& s) {
   std::vector<PlaneBasis> bases;
+  bases.reserve(cands.size());
   for (const auto& c : cands) bases.emplace_back(c.fit.normal, c.fit.centroid);
   std::vector<std::unordered_map<std::uint64_t, std::uint32_t>> pieceOf(cands.size());
   std::vector<std::uint8_t> taken(points.size(), 0);
@@ -274,7 +275,7 @@ Plane describe(const Points& points, const internal::Piece& piece, const PlaneBa
   p.height = hi.y() - lo.y();
   for (const auto& q : piece.outline) {
     const Eigen::Vector3d x = split.lift(q);
-    p.hull.push_back(x - f.normal * f.distance(x));
+    p.hull.emplace_back(x - f.normal * f.distance(x));
   }
   return p;
 }

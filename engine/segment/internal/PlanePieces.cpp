@@ -45,8 +45,8 @@ std::vector<Piece> splitPieces(const std::vector<Eigen::Vector3f>& points,
   std::vector<std::uint32_t> pointCell(indices.size());
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const Eigen::Vector2d q = basis.project(points[indices[k]].cast<double>());
-    const std::int64_t a = static_cast<std::int64_t>(std::floor(q.x() / cell));
-    const std::int64_t b = static_cast<std::int64_t>(std::floor(q.y() / cell));
+    const auto a = static_cast<std::int64_t>(std::floor(q.x() / cell));
+    const auto b = static_cast<std::int64_t>(std::floor(q.y() / cell));
     const auto [it, added] = cellOf.emplace(planeCellKey(q, cell), coords.size());
     if (added) coords.emplace_back(static_cast<int>(a), static_cast<int>(b));
     pointCell[k] = it->second;
@@ -147,7 +147,7 @@ std::vector<Eigen::Vector2d> cellOutline(const std::vector<Eigen::Vector2i>& cel
     const auto& prev = best[(k + best.size() - 1) % best.size()];
     const auto& next = best[(k + 1) % best.size()];
     const Eigen::Vector2i d0 = best[k] - prev, d1 = next - best[k];
-    if (d0.x() * d1.y() - d0.y() * d1.x() != 0) corners.push_back(best[k].cast<double>() * cell);
+    if (d0.x() * d1.y() - d0.y() * d1.x() != 0) corners.emplace_back(best[k].cast<double>() * cell);
   }
   return corners;
 }

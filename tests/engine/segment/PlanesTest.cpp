@@ -3,6 +3,7 @@
 // sampled (the reference) and with 1.5 cm of Gaussian noise (what a SLAM cloud looks like).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -362,7 +363,7 @@ TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
   std::cout << "wall planes: at most " << worst << " m off a face\n";
 }
 
-TEST(PlanesLab, SameResultOnOneOrTwoThreadsAndACancelStops) {
+TEST(PlanesLab, SameResultOnOneOrTwoThreadsProgressAndCancel) {
   segment::PlaneSettings one, two;
   one.threads = 1;
   two.threads = 2;
@@ -376,6 +377,12 @@ TEST(PlanesLab, SameResultOnOneOrTwoThreadsAndACancelStops) {
     EXPECT_EQ(a->planes[k].d, b->planes[k].d);
     EXPECT_EQ(a->planes[k].hull, b->planes[k].hull);
   }
+  std::vector<double> fractions;
+  const Progress reporting([&](double f, const std::string&) { fractions.push_back(f); });
+  ASSERT_TRUE(segment::extractPlanes(labReference().positions, two, reporting).ok());
+  ASSERT_GE(fractions.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+  EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
   Progress progress;
   progress.cancel();
   auto c = segment::extractPlanes(labReference().positions, {}, progress);
