@@ -209,6 +209,7 @@ void mergeCoplanar(const Points& points, std::vector<Candidate>& cands, const Pl
 struct Kept {
   internal::Piece piece;
   std::size_t candidate = 0;
+  PlaneFit fit;  // of the piece's own points, before fillGaps
 };
 
 // Points in no piece (rough cells: edges, corners, a cell with two surfaces) join the kept
@@ -252,17 +253,22 @@ void fillGaps(const Points& points, const std::vector<Candidate>& cands, std::ve
   }
 }
 
-// A piece as a plane: its own refit, extents and outline (the split's cell outline, lifted
-// from the candidate's basis `split` and put onto the refitted plane).
-Plane describe(const Points& points, const internal::Piece& piece, const PlaneBasis& split,
-               const PlaneSettings& s) {
-  const PlaneFit f = fitIndices(points, piece.points);
+// A piece as a plane: `f`, its refit on its own points (not on the points fillGaps added: at
+// a narrow pillar face those are mostly the next face's corner strip, all on one side, and
+// pulled the plane 1-1.5 cm off with 1.5 cm noise), its rms over all its points, extents and
+// outline (the split's cell outline, lifted from the candidate's basis `split` onto f).
+Plane describe(const Points& points, const internal::Piece& piece, const PlaneFit& f,
+               const PlaneBasis& split, const PlaneSettings& s) {
   Plane p;
   p.normal = f.normal;
   p.d = f.d;
   p.centroid = f.centroid;
   p.inliers = piece.points.size();
-  p.rms = f.rms();
+  double sum2 = 0;
+  for (const std::uint32_t i : piece.points) {
+    sum2 += f.distance(points[i].cast<double>()) * f.distance(points[i].cast<double>());
+  }
+  p.rms = std::sqrt(sum2 / double(std::max<std::size_t>(piece.points.size(), 1)));
   p.area = double(piece.cells) * s.occupancyCell * s.occupancyCell;
   const PlaneBasis basis(f.normal, f.centroid);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
@@ -373,7 +379,8 @@ Result<PlaneResult> extractPlanes(const Points& points, const PlaneSettings& set
     for (auto& piece :
          internal::splitPieces(points, (*cands)[c].points, basis, settings.occupancyCell)) {
       const double area = double(piece.cells) * settings.occupancyCell * settings.occupancyCell;
-      if (area >= settings.minArea && piece.points.size() >= 3) kept.push_back({piece, c});
+      if (area >= settings.minArea && piece.points.size() >= 3)
+        kept.push_back({piece, c, fitIndices(points, piece.points)});
     }
   }
   if (progress.cancelled()) return Error::cancelled();
@@ -382,7 +389,7 @@ Result<PlaneResult> extractPlanes(const Points& points, const PlaneSettings& set
   for (auto& k : kept) {
     std::sort(k.piece.points.begin(), k.piece.points.end());
     const PlaneBasis basis((*cands)[k.candidate].fit.normal, (*cands)[k.candidate].fit.centroid);
-    Plane p = describe(points, k.piece, basis, settings);
+    Plane p = describe(points, k.piece, k.fit, basis, settings);
     pieces.emplace_back(std::move(p), std::move(k.piece.points));
   }
   if (progress.cancelled()) return Error::cancelled();

@@ -27,7 +27,8 @@
 //    occupied cells are one piece; pieces of at least `minArea` are planes (refitted), the
 //    points of smaller ones are left without a plane. Area = occupied cells x cell^2.
 //    Points in no piece (rough cells: edges, corners) then join the piece whose band and
-//    occupied cell they fall in (the nearest plane), and each piece is refitted on all.
+//    occupied cell they fall in (the nearest plane): they count in its inliers and rms but
+//    not in its fit (at a narrow face they lie on one side: the next face's corner strip).
 // 5. class by expected normal (seed 003): |n.z| > cos(horizontalDeg) is horizontal: floor
 //    (at the lowest large horizontal level), ceiling (the highest), other (tables, sills);
 //    |n.z| < sin(horizontalDeg) is vertical: wall when it is tall (at least

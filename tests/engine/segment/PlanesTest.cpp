@@ -179,8 +179,9 @@ void print(const PlaneResult& r, std::size_t points) {
 }
 
 // Scores r against the lab: `level` [m] bounds the floor's and the ceiling's offsets, `wall`
-// [m] the walls' offsets and the distances between opposite walls.
-void expectLab(const PlaneResult& r, double level, double wall) {
+// [m] the walls' offsets, the distances between opposite walls and the free-standing
+// pillars' faces, of which at least `minPillarFaces` of 8 must be pillar planes.
+void expectLab(const PlaneResult& r, double level, double wall, int minPillarFaces) {
   const sim::Scene& scene = labScene();
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   const Plane* floor = nearest(r, PlaneClass::Floor, z, scene.floorZ);
@@ -210,6 +211,20 @@ void expectLab(const PlaneResult& r, double level, double wall) {
   EXPECT_LE(count[1], 3);
   EXPECT_GE(count[2], 4);
   EXPECT_GE(count[3], 4);  // 4 pillars, 2-3 visible faces each
+  // The free-standing pillars' faces (scene blocks of class pillar clear of the walls).
+  int pillarFaces = 0, onPillar = 0;
+  for (const auto& b : scene.blocks) {
+    if (b.surface != sim::SurfaceClass::Pillar || b.max.y() > 5.4) continue;
+    for (const Face& f :
+         {Face{Eigen::Vector3d::UnitX(), b.min.x()}, Face{Eigen::Vector3d::UnitX(), b.max.x()},
+          Face{Eigen::Vector3d::UnitY(), b.min.y()}, Face{Eigen::Vector3d::UnitY(), b.max.y()}}) {
+      ++pillarFaces;
+      const Plane* p = nearest(r, PlaneClass::Pillar, f.axis, f.d);
+      if (p && std::abs(p->d - f.d) <= wall) ++onPillar;
+    }
+  }
+  std::cout << onPillar << " of " << pillarFaces << " free-standing pillar faces found\n";
+  EXPECT_GE(onPillar, minPillarFaces);
 }
 
 TEST(PlanesLab, ReferenceCloudGivesTheSceneGeometry) {
@@ -218,8 +233,9 @@ TEST(PlanesLab, ReferenceCloudGivesTheSceneGeometry) {
   auto r = segment::extractPlanes(cloud.positions);
   ASSERT_TRUE(r.ok()) << r.error().message;
   print(*r, cloud.size());
-  // Measured: floor 0, ceiling 2.3000, walls within 0.2 mm, 12.9999 x 5.5003 m; 5 mm bounds.
-  expectLab(*r, 0.005, 0.005);
+  // Measured: floor 0, ceiling 2.3000, walls within 0.1 mm, 13.000 x 5.500 m, the pillars'
+  // 8 faces; 5 mm bounds.
+  expectLab(*r, 0.005, 0.005, 8);
 }
 
 TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
@@ -230,9 +246,10 @@ TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
   auto r = segment::extractPlanes(noisy);
   ASSERT_TRUE(r.ok()) << r.error().message;
   print(*r, noisy.size());
-  // Measured: floor +0.2 mm, ceiling -0.4 mm; walls +0.6, +0.7, +0.1, +0.5 mm; 13.0004 x
-  // 5.5001 m. Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls.
-  expectLab(*r, 0.01, 0.015);
+  // Measured: floor -0.9 mm, ceiling -0.4 mm; walls -5.9, +2.5, -2.3, +3.6 mm; 13.0059 x
+  // 5.5084 m; 6 of the pillars' 8 faces within 1.5 cm (0.4 m wide faces: few flat cells).
+  // Bounds: 1 cm on the levels, 1.5 cm (the noise's sigma) on the walls, 5 pillar faces.
+  expectLab(*r, 0.01, 0.015, 5);
 }
 
 // A scene's reference cloud and its truth dimensions (no people).
@@ -307,7 +324,7 @@ TEST(PlanesScenes, Corridor55mGivesItsTruthDimensions) {
     std::cout << m.truth.name << ": truth " << m.truth.value << ", planes " << std::abs(b - a)
               << "\n";
     ASSERT_FALSE(std::isnan(a) || std::isnan(b)) << m.truth.name << ": a surface is missing";
-    // Measured: all within 0.1 mm but corridor width 3 (4.523 for 4.53 m: 7 mm).
+    // Measured: all within 0.1 mm but corridor width 3 (4.5216 for 4.53 m: 8.4 mm).
     EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
     ++found;
   }
@@ -322,7 +339,7 @@ TEST(PlanesScenes, Corridor55mGivesItsTruthDimensions) {
     EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
     worst = std::max(worst, gap);
   }
-  std::cout << "wall planes: at most " << worst << " m off a face\n";  // measured 7.0 mm
+  std::cout << "wall planes: at most " << worst << " m off a face\n";  // measured 8.4 mm
 }
 
 // Every truth dimension of flat-4-rooms (four rooms off a hall) between two found planes.
@@ -345,11 +362,11 @@ TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
     ++found;
     EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
   }
-  // Measured: 10 of 11 within 2.8 mm (room C's length: its face at x = 4.5 is not found).
+  // Measured: 10 of 11 within 3.7 mm (room C's length: its face at x = 4.5 is not found).
   EXPECT_GE(found, 10);
   EXPECT_LE(missing, 1);
   // No ghosts: the flat has 10 cm walls (both faces are real), so each wall plane must lie
-  // on a face of the scene's walls or blocks. Measured: all within 2.9 mm.
+  // on a face of the scene's walls or blocks. Measured: all within 3.7 mm.
   double worst = 0;
   for (const auto& p : r->planes) {
     if (p.planeClass != PlaneClass::Wall) continue;
