@@ -1,8 +1,9 @@
 add_subdirectory(core)
-foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim images slam slam/pantilt measure segment
+foreach(dir io/bag io/cloud io/rosbag2 io/messages sensors sim images slam slam/pantilt measure
     project)
   add_subdirectory(${dir})
 endforeach()
+add_subdirectory(segment)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
 add_test(NAME isa.same_figures_with_sse2_kernels
