@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
+#include <utility>
 
 namespace traverse::spatial {
 namespace {
@@ -40,13 +40,15 @@ void PointGrid::build() {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
+  // (key, index) pairs sort in place, by key then index: no indirection per comparison.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(count_);
+  for (std::size_t i = 0; i < count_; ++i) keyed[i] = {keys[i], static_cast<std::uint32_t>(i)};
+  std::vector<std::uint64_t>().swap(keys);
+  std::sort(keyed.begin(), keyed.end());
   order_.resize(count_);
-  std::iota(order_.begin(), order_.end(), 0u);
-  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-  });
   for (std::size_t k = 0; k < count_; ++k) {
-    const std::uint64_t key = keys[order_[k]];
+    order_[k] = keyed[k].second;
+    const std::uint64_t key = keyed[k].first;
     if (cellKeys_.empty() || cellKeys_.back() != key) {
       cellKeys_.push_back(key);
       cellStart_.push_back(static_cast<std::uint32_t>(k));
