@@ -7,9 +7,9 @@
 #include <set>
 
 #include "CliRun.hpp"
+#include "SceneReference.hpp"
 #include "TestData.hpp"
 #include "io/cloud/CloudFile.hpp"
-#include "sim/Simulator.hpp"
 
 namespace traverse {
 namespace {
@@ -20,16 +20,7 @@ using test::traverseCli;
 const std::string& labPly() {
   static const std::string path = [] {
     const std::string file = test::processScratchDir("planes_cli") + "/lab.ply";
-    auto scene = sim::loadScene("lab-13m");
-    sim::SimulationSettings s;
-    s.rig = "backpack-vlp16";
-    s.seed = 3;
-    s.cameras.enabled = false;
-    s.people = false;
-    auto session = sim::Session::create(*scene, s);
-    auto ref = (*session)->referenceCloud();
-    EXPECT_TRUE(ref.ok());
-    EXPECT_TRUE(writeCloudFile(file, *ref).ok());
+    EXPECT_TRUE(writeCloudFile(file, test::sceneReference("lab-13m", 3).cloud).ok());
     return file;
   }();
   return path;

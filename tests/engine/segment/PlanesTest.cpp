@@ -8,6 +8,7 @@
 #include <iostream>
 #include <random>
 
+#include "SceneReference.hpp"
 #include "segment/Planes.hpp"
 #include "sim/Simulator.hpp"
 
@@ -85,20 +86,7 @@ TEST(Planes, AnLShapedFloorHasASixCornerOutline) {
 
 // The lab's reference cloud (no people: the empty building), once per process.
 const PointCloud& labReference() {
-  static const PointCloud cloud = [] {
-    auto scene = sim::loadScene("lab-13m");
-    EXPECT_TRUE(scene.ok());
-    sim::SimulationSettings s;
-    s.rig = "backpack-vlp16";
-    s.seed = 3;
-    s.cameras.enabled = false;
-    s.people = false;
-    auto session = sim::Session::create(*scene, s);
-    EXPECT_TRUE(session.ok()) << session.error().message;
-    auto ref = (*session)->referenceCloud();
-    EXPECT_TRUE(ref.ok()) << ref.error().message;
-    return std::move(*ref);
-  }();
+  static const PointCloud cloud = test::sceneReference("lab-13m", 3).cloud;
   return cloud;
 }
 
@@ -253,11 +241,7 @@ TEST(PlanesLab, NoisyCloudGivesTheSceneGeometry) {
 }
 
 // A scene's reference cloud and its truth dimensions (no people).
-struct SceneCloud {
-  PointCloud cloud;
-  std::vector<sim::MeasuredDimension> truth;
-  sim::Scene scene;
-};
+using SceneCloud = test::SceneReference;
 
 // Both faces of every axis-aligned wall and the vertical faces of every block.
 std::vector<Face> faces(const sim::Scene& scene) {
@@ -275,17 +259,24 @@ std::vector<Face> faces(const sim::Scene& scene) {
   return out;
 }
 SceneCloud sceneCloud(const std::string& name) {
-  auto scene = sim::loadScene(name);
-  EXPECT_TRUE(scene.ok());
-  sim::SimulationSettings s;
-  s.rig = "backpack-vlp16";
-  s.cameras.enabled = false;
-  s.people = false;
-  auto session = sim::Session::create(*scene, s);
-  EXPECT_TRUE(session.ok()) << session.error().message;
-  auto ref = (*session)->referenceCloud();
-  EXPECT_TRUE(ref.ok());
-  return {std::move(*ref), (*session)->truth(), *scene};
+  return test::sceneReference(name);
+}
+
+// The largest distance of a wall plane from the nearest parallel face of the scene's walls
+// and blocks; each wall plane must lie within 1 cm of one (else it is a ghost).
+double worstWallGap(const PlaneResult& r, const sim::Scene& scene) {
+  const auto sceneFaces = faces(scene);
+  double worst = 0;
+  for (const auto& p : r.planes) {
+    if (p.planeClass != PlaneClass::Wall) continue;
+    double gap = 1e9;
+    for (const auto& f : sceneFaces) {
+      if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
+    }
+    EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
+    worst = std::max(worst, gap);
+  }
+  return worst;
 }
 
 // The offset of the vertical plane (along z: the floor or ceiling) through `end` [m] with
@@ -324,21 +315,14 @@ TEST(PlanesScenes, Corridor55mGivesItsTruthDimensions) {
     std::cout << m.truth.name << ": truth " << m.truth.value << ", planes " << std::abs(b - a)
               << "\n";
     ASSERT_FALSE(std::isnan(a) || std::isnan(b)) << m.truth.name << ": a surface is missing";
-    // Measured: all within 0.1 mm but corridor width 3 (4.5216 for 4.53 m: 8.4 mm).
+    // Measured: all within 0.1 mm but corridor width 3 (4.5216 for 4.53 m: 8.4 mm). Bound
+    // 1 cm, 1.6 mm above it: the reference is the same on every CPU (ray distances in
+    // double) and the extraction has no run-time kernel choice, so the figure does not move.
     EXPECT_NEAR(std::abs(b - a), m.truth.value, 0.01) << m.truth.name;
     ++found;
   }
   EXPECT_GE(found, 8);
-  double worst = 0;
-  for (const auto& p : r->planes) {
-    if (p.planeClass != PlaneClass::Wall) continue;
-    double gap = 1e9;
-    for (const auto& f : faces(corridor.scene)) {
-      if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
-    }
-    EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
-    worst = std::max(worst, gap);
-  }
+  const double worst = worstWallGap(*r, corridor.scene);
   std::cout << "wall planes: at most " << worst << " m off a face\n";  // measured 8.4 mm
 }
 
@@ -367,16 +351,7 @@ TEST(PlanesScenes, FlatOfFourRoomsGivesItsTruthDimensions) {
   EXPECT_LE(missing, 1);
   // No ghosts: the flat has 10 cm walls (both faces are real), so each wall plane must lie
   // on a face of the scene's walls or blocks. Measured: all within 3.7 mm.
-  double worst = 0;
-  for (const auto& p : r->planes) {
-    if (p.planeClass != PlaneClass::Wall) continue;
-    double gap = 1e9;
-    for (const auto& f : faces(flat.scene)) {
-      if (std::abs(p.normal.dot(f.axis)) > 0.999) gap = std::min(gap, std::abs(p.d - f.d));
-    }
-    EXPECT_LT(gap, 0.01) << "wall plane " << p.id << " at d " << p.d << " is on no face";
-    worst = std::max(worst, gap);
-  }
+  const double worst = worstWallGap(*r, flat.scene);
   std::cout << "wall planes: at most " << worst << " m off a face\n";
 }
 
