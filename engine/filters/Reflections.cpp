@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -376,23 +377,29 @@ struct Detected {
 };
 
 // Panes among the candidate points (steps 1 of the header); every point's beam counts.
+// `allCells` are the cells of all points (fitted): used as they are when every point is a
+// candidate, instead of building the same grid again.
 Result<Detected> detectPanes(const std::vector<Eigen::Vector3f>& points,
-                             const std::vector<std::uint8_t>& candidate,
+                             const std::vector<std::uint8_t>& candidate, const Cells& allCells,
                              const std::vector<Eigen::Vector3f>& origins,
                              const std::vector<std::uint32_t>& originOf,
                              const ReflectionSettings& s, const Progress& progress) {
+  const bool all =
+      std::all_of(candidate.begin(), candidate.end(), [](std::uint8_t c) { return c; });
   std::vector<Eigen::Vector3f> surface;
   std::vector<std::uint32_t> surfaceOrigin;
-  std::vector<std::size_t> surfaceIndex;
-  surface.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!candidate[i]) continue;
-    surface.push_back(points[i]);
-    surfaceOrigin.push_back(originOf[i]);
-    surfaceIndex.push_back(i);
+  std::optional<Cells> own;
+  if (!all) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!candidate[i]) continue;
+      surface.push_back(points[i]);
+      surfaceOrigin.push_back(originOf[i]);
+    }
+    own.emplace(surface, s.glassCell);
+    fitCells(*own, s.threads);
   }
-  Cells cells(surface, s.glassCell);
-  fitCells(cells, s.threads);
+  const Cells& cells = all ? allCells : *own;
+  const std::vector<std::uint32_t>& cellOrigin = all ? originOf : surfaceOrigin;
   if (progress.cancelled()) return Error::cancelled();
   const BeamCounts beams = countBeams(cells, points, origins, originOf, s);
   Detected out;
@@ -401,7 +408,7 @@ Result<Detected> detectPanes(const std::vector<Eigen::Vector3f>& points,
     const bool passed = beams.through[c] >= static_cast<std::uint32_t>(s.minThrough) &&
                         beams.through[c] >= s.minThroughShare * static_cast<float>(beams.ends[c]);
     if (!passed) continue;
-    glass[c] = originSpan(cells, surfaceOrigin, c) >= s.minOriginSpan;
+    glass[c] = originSpan(cells, cellOrigin, c) >= s.minOriginSpan;
   }
   for (const auto& pc : mergeCoplanar(cells, glassComponents(cells, glass))) {
     if (!pc.plane.valid()) continue;
@@ -649,7 +656,7 @@ Result<ReflectionResult> findReflections(const std::vector<Eigen::Vector3f>& poi
   Cells orientation(points, s.glassCell);  // every point's cell plane, for sameOrientation
   fitCells(orientation, s.threads);
   for (int round = 0; round < 2; ++round) {
-    auto found = detectPanes(points, candidate, origins, originOf, s, progress);
+    auto found = detectPanes(points, candidate, orientation, origins, originOf, s, progress);
     if (!found) return found.error();
     panes = std::move(found->panes);
     if (panes.empty()) break;
