@@ -23,7 +23,7 @@ target_compile_definitions(traverse_testsupport PUBLIC
   TRAVERSE_TEST_WORK_DIR="${CMAKE_BINARY_DIR}/tests/work")
 
 # Simulated sessions cached in the build tree, keyed by the simulator's libraries and settings.
-add_library(traverse_testsim STATIC support/SimSessions.cpp)
+add_library(traverse_testsim STATIC support/SimSessions.cpp support/SceneReference.cpp)
 target_link_libraries(traverse_testsim PUBLIC traverse_testsupport traverse_sim)
 set(traverse_sim_libraries)
 foreach(lib traverse_sim traverse_core traverse_messages traverse_bag traverse_cloudio

@@ -112,6 +112,25 @@ void PointCloud::pushFrom(const PointCloud& src, std::size_t i) {
   if (scalarName.empty()) scalarName = src.scalarName;
 }
 
+PointCloud selectPoints(const PointCloud& src, const std::vector<std::uint32_t>& indices) {
+  PointCloud out;
+  out.origin = src.origin;
+  out.scalarName = src.scalarName;
+  out.positions.resize(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k) out.positions[k] = src.positions[indices[k]];
+  forEachField(src, [&](CloudField bit, const auto& from) {
+    if (from.empty()) return;
+    forEachField(out, [&](CloudField b2, auto& to) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(to)>, std::decay_t<decltype(from)>>) {
+        if (b2 != bit) return;
+        to.resize(indices.size());
+        for (std::size_t k = 0; k < indices.size(); ++k) to[k] = from[indices[k]];
+      }
+    });
+  });
+  return out;
+}
+
 const char* cloudFieldName(CloudField field) {
   switch (field) {
     case kIntensity: return "intensity";

@@ -85,6 +85,9 @@ struct PointCloud {
   }
 };
 
+// The points `indices` of src (in that order) with all of src's fields and its origin.
+PointCloud selectPoints(const PointCloud& src, const std::vector<std::uint32_t>& indices);
+
 // A cloud arriving in pieces (streaming readers hand out chunks of at most a few MB so that
 // reading 30 M points never needs the whole file in memory twice). Return an error to stop.
 using CloudChunkSink = std::function<Status(const PointCloud& chunk)>;

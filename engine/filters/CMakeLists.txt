@@ -1,6 +1,7 @@
-# engine/filters: point-cloud filters (reflection ghosts; range, box, voxel, outliers, MLS
-# next). Eigen and the spatial core only.
+# engine/filters: point-cloud filters (range, box, voxel, statistical and radius outliers, MLS,
+# spacing and random subsampling; reflection ghosts). Eigen and the spatial core only.
 traverse_engine_module(traverse_filters
   SOURCES
+    CloudFilters.cpp
     Reflections.cpp
   DEPS traverse_core traverse_spatial)

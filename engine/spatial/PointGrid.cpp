@@ -1,6 +1,7 @@
 #include "spatial/PointGrid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -68,6 +69,8 @@ void PointGrid::build() {
   // 32 MB at most): most queries of a beam walk are empty air, answered here without a
   // probe of the table.
   if (count_ == 0) return;
+  boxLo_ = lo;
+  boxHi_ = hi;
   const Eigen::Array3d dims = (hi - lo).cast<double>().array() + 1.0;
   const double bits = dims.prod();
   if (bits > std::max(double(1 << 24), 64.0 * double(count_)) || bits > double(1u << 28)) return;
@@ -114,6 +117,77 @@ std::int64_t PointGrid::nearest(const Eigen::Vector3f& q, float maxDistance) con
     }
   });
   return best;
+}
+
+void PointGrid::kNearest(const Eigen::Vector3f& q, std::size_t k, float maxDistance,
+                         std::vector<std::pair<float, std::uint32_t>>& out) const {
+  out.clear();
+  if (k == 0 || count_ == 0) return;
+  const float max2 = maxDistance * maxDistance;
+  // A max-heap on (d2, index): its top is the farthest kept, dropped first.
+  const auto consider = [&](std::uint32_t i) {
+    const float d2 = (points_[i] - q).squaredNorm();
+    if (d2 > max2) return;
+    const std::pair<float, std::uint32_t> e{d2, i};
+    if (out.size() < k) {
+      out.push_back(e);
+      std::push_heap(out.begin(), out.end());
+    } else if (e < out.front()) {
+      std::pop_heap(out.begin(), out.end());
+      out.back() = e;
+      std::push_heap(out.begin(), out.end());
+    }
+  };
+  const auto visitCell = [&](int x, int y, int z) {
+    const std::int64_t c = findCell(x, y, z);
+    if (c < 0) return;
+    for (const std::uint32_t* i = cellBegin(c); i != cellEnd(c); ++i) consider(*i);
+  };
+  const Eigen::Vector3i c0 = cellOf(q);
+  // Distance from q to the nearest face of its own cell.
+  const Eigen::Array3f inCell = q.array() - c0.cast<float>().array() * cell_;
+  const float toFace = std::max(0.0f, std::min(inCell.minCoeff(), (cell_ - inCell).minCoeff()));
+  // Shells nearer than the points' box of cells are empty; shells past it hold nothing new.
+  const Eigen::Vector3i below = (boxLo_ - c0).cwiseMax(0), above = (c0 - boxHi_).cwiseMax(0);
+  const int firstShell = below.cwiseMax(above).maxCoeff();
+  const int lastShell = (boxHi_ - c0).cwiseAbs().cwiseMax((boxLo_ - c0).cwiseAbs()).maxCoeff();
+  const auto clip = [](int from, int to, int lo, int hi) {
+    return std::pair<int, int>{std::max(from, lo), std::min(to, hi)};
+  };
+  for (int s = firstShell; s <= lastShell; ++s) {
+    if (static_cast<float>(s - 1) * cell_ + toFace > maxDistance) break;
+    const double shellCells = std::pow(2.0 * s + 1.0, 3.0) - std::pow(2.0 * s - 1.0, 3.0);
+    if (shellCells > static_cast<double>(cellKeys_.size())) {
+      // Sparse far cells (an outlier far away): the occupied cells are fewer than a shell's,
+      // so the rest are scanned once instead of shell by shell.
+      for (std::size_t c = 0; c < cellKeys_.size(); ++c) {
+        const Eigen::Vector3i v = unpackVoxel(cellKeys_[c]);
+        if ((v - c0).cwiseAbs().maxCoeff() < s) continue;  // visited in an earlier shell
+        for (const std::uint32_t* i = cellBegin(c); i != cellEnd(c); ++i) consider(*i);
+      }
+      break;
+    }
+    const auto [x0, x1] = clip(c0.x() - s, c0.x() + s, boxLo_.x(), boxHi_.x());
+    const auto [y0, y1] = clip(c0.y() - s, c0.y() + s, boxLo_.y(), boxHi_.y());
+    const auto [z0, z1] = clip(c0.z() - s, c0.z() + s, boxLo_.z(), boxHi_.z());
+    for (int x = x0; x <= x1; ++x) {
+      for (int y = y0; y <= y1; ++y) {
+        const bool side = x == c0.x() - s || x == c0.x() + s || y == c0.y() - s ||
+                          y == c0.y() + s;
+        if (side) {
+          for (int z = z0; z <= z1; ++z) visitCell(x, y, z);
+        } else {  // inside the shell's x/y square only its top and bottom cells are new
+          if (c0.z() - s >= z0) visitCell(x, y, c0.z() - s);
+          if (s > 0 && c0.z() + s <= z1) visitCell(x, y, c0.z() + s);
+        }
+      }
+    }
+    // Every unvisited point lies at least this far from q.
+    const float reach = static_cast<float>(s) * cell_ + toFace;
+    if (reach >= maxDistance) break;
+    if (out.size() == k && out.front().first <= reach * reach) break;
+  }
+  std::sort_heap(out.begin(), out.end());
 }
 
 bool PointGrid::anyWithin(const Eigen::Vector3f& q, float radius) const {

@@ -14,6 +14,7 @@
 // give equal answers (ties go to the lower index).
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "spatial/VoxelKey.hpp"
@@ -33,6 +34,18 @@ class PointGrid {
   std::int64_t nearest(const Eigen::Vector3f& q, float maxDistance) const;
   // True when some point lies within `radius` of q.
   bool anyWithin(const Eigen::Vector3f& q, float radius) const;
+  // How many points lie within `radius` of q, counting up to `limit` (then it stops).
+  std::size_t countWithin(const Eigen::Vector3f& q, float radius, std::size_t limit) const {
+    std::size_t n = 0;
+    visitWithin(q, radius, [&](std::uint32_t, float) { return ++n >= limit; });
+    return n;
+  }
+  // The k nearest points to q within maxDistance as (squared distance, index) pairs, nearest
+  // first (ties to the lower index); fewer when fewer lie that close. Cells are visited in
+  // shells around q's own, stopping once no unvisited cell can hold a nearer point. `out` is
+  // reused so a loop of queries allocates nothing.
+  void kNearest(const Eigen::Vector3f& q, std::size_t k, float maxDistance,
+                std::vector<std::pair<float, std::uint32_t>>& out) const;
   // fn(index, squaredDistance) for every point within `radius` of q, cell by cell.
   template <class Fn>
   void forEachWithin(const Eigen::Vector3f& q, float radius, Fn&& fn) const;
@@ -62,6 +75,7 @@ class PointGrid {
   std::uint64_t mask_ = 0;
   Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), dims_ = Eigen::Vector3i::Zero();
   std::vector<std::uint64_t> occupied_;  // a bit per cell of the box lo_ + dims_, or empty
+  Eigen::Vector3i boxLo_ = Eigen::Vector3i::Zero(), boxHi_ = Eigen::Vector3i::Constant(-1);
 };
 
 template <class Fn>

@@ -13,6 +13,11 @@ inline std::uint64_t packVoxel(int x, int y, int z) {
   return (u(x) << 42) | (u(y) << 21) | u(z);
 }
 
+inline Eigen::Vector3i unpackVoxel(std::uint64_t key) {
+  const auto v = [](std::uint64_t bits) { return static_cast<int>(bits & 0x1fffff) - (1 << 20); };
+  return {v(key >> 42), v(key >> 21), v(key)};
+}
+
 // The integer cell of p for cells of `inverseSize` = 1 / size [1/m].
 inline Eigen::Vector3i voxelOf(const Eigen::Vector3f& p, float inverseSize) {
   return {static_cast<int>(std::floor(p.x() * inverseSize)),

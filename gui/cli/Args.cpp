@@ -42,12 +42,14 @@ Result<Args> Args::parse(const std::vector<std::string>& argv, const FlagSpec& s
     if (spec.switches.count(key)) {
       if (inlineValue) return Error::invalid("flag '--" + key + "' takes no value");
       a.values_[key].push_back("");
+      a.ordered_.emplace_back(key, "");
     } else if (spec.options.count(key)) {
       if (!inlineValue) {
         if (i + 1 >= argv.size()) return Error::invalid("flag '--" + key + "' needs a value");
         inlineValue = argv[++i];
       }
       a.values_[key].push_back(*inlineValue);
+      a.ordered_.emplace_back(key, *inlineValue);
     } else {
       return Error::invalid("unknown flag '--" + key + "' (see --help)");
     }

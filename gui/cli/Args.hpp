@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/Result.hpp"
@@ -28,11 +29,14 @@ class Args {
   bool has(const std::string& flag) const { return values_.count(flag) > 0; }
   std::optional<std::string> value(const std::string& flag) const;
   std::vector<std::string> values(const std::string& flag) const;  // every occurrence
+  // Every flag with its value ("" for a switch) in the order given on the command line.
+  const std::vector<std::pair<std::string, std::string>>& ordered() const { return ordered_; }
   bool helpRequested() const { return help_; }
 
  private:
   std::vector<std::string> positional_;
   std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::pair<std::string, std::string>> ordered_;
   bool help_ = false;
 };
 

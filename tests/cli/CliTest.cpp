@@ -97,6 +97,47 @@ TEST(Cli, FilterReflectionsNeedsPosesAndSaysSo) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out.ply"));
 }
 
+// Filter steps on a real VLP-16 capture run in the order given, each reporting its count.
+TEST(Cli, FilterStepsRunInTheOrderGiven) {
+  const std::string dir = test::scratchDir();
+  const std::string ply = dir + "/sweeps.ply";
+  CliRun r = traverseCli({"convert", test::realData("velodyne/vlp16_gps_mrpt.pcap"), ply});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = traverseCli({"filter", ply, "--out", dir + "/a.ply", "--range", "0.5,20", "--voxel", "0.1",
+                   "--random", "500"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto range = r.out.find("range 0.5-20 m: kept ");
+  const auto voxel = r.out.find("voxel 0.1 m (centroid): kept ");
+  const auto random = r.out.find("random 500 points: kept 500 of ");
+  ASSERT_NE(range, std::string::npos) << r.out;
+  ASSERT_NE(voxel, std::string::npos) << r.out;
+  ASSERT_NE(random, std::string::npos) << r.out;
+  EXPECT_LT(range, voxel);
+  EXPECT_LT(voxel, random);
+  auto a = readCloudFile(dir + "/a.ply");
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->size(), 500u);
+  // The other order: voxels of 500 random points are fewer than 500.
+  r = traverseCli({"filter", ply, "--out", dir + "/b.ply", "--random", "500", "--voxel", "0.1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(r.out.find("random 500 points"), r.out.find("voxel 0.1 m"));
+  auto b = readCloudFile(dir + "/b.ply");
+  ASSERT_TRUE(b.ok());
+  EXPECT_LT(b->size(), 500u);
+  EXPECT_GT(b->size(), 100u);
+  // Absurd settings: a one-line usage error, nothing written.
+  for (const auto& bad :
+       std::vector<std::vector<std::string>>{{"--sor", "0,1"}, {"--radius", "-1,3"}, {"--voxel", "fine"},
+        {"--box", "1,2,3"}, {"--mls", "0.1,cubic"}, {"--voxel", "0.1", "--reflections"}}) {
+    std::vector<std::string> argv = {"filter", ply, "--out", dir + "/c.ply"};
+    argv.insert(argv.end(), bad.begin(), bad.end());
+    r = traverseCli(argv);
+    EXPECT_EQ(r.code, 2) << bad[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/c.ply"));
+  }
+}
+
 // The same filter on a SLAM result of the glass hall kept raw (--keep-reflections): the
 // mirror images behind the glass walls move to a file of their own, nothing is lost.
 TEST(Cli, FilterReflectionsMovesTheMirrorImagesOfAGlassHall) {

@@ -2,6 +2,7 @@
 // clusters finer than a cell, points on cell borders and far outliers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -63,6 +64,39 @@ TEST(PointGrid, QueriesAgreeWithABruteForceSearch) {
           EXPECT_FLOAT_EQ(d2, (points[i] - q).squaredNorm());
         });
         EXPECT_EQ(visited, inside);
+      }
+    }
+  }
+}
+
+TEST(PointGrid, KNearestAgreesWithABruteForceSort) {
+  const auto points = roomCloud();
+  std::vector<std::pair<float, std::uint32_t>> got, want;
+  for (float cell : {0.05f, 0.3f}) {
+    const PointGrid grid(points, cell);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> room(-5.5f, 5.5f);
+    for (int n = 0; n < 200; ++n) {
+      // Half the queries at a cloud point (as a filter asks), half anywhere, one far away.
+      Eigen::Vector3f q(room(rng), room(rng), 0.3f * room(rng));
+      if (n % 2 == 0) q = points[rng() % points.size()];
+      if (n == 199) q = {-290.0f, 110.0f, 30.0f};
+      for (std::size_t k : {1u, 8u, 17u}) {
+        for (float maxDistance : {0.15f, 50.0f}) {
+          want.clear();
+          for (std::size_t i = 0; i < points.size(); ++i) {
+            const float d2 = (points[i] - q).squaredNorm();
+            if (d2 <= maxDistance * maxDistance) want.emplace_back(d2, std::uint32_t(i));
+          }
+          const std::size_t keep = std::min(k, want.size());
+          std::partial_sort(want.begin(), want.begin() + static_cast<long>(keep), want.end());
+          want.resize(keep);
+          grid.kNearest(q, k, maxDistance, got);
+          ASSERT_EQ(got.size(), want.size()) << "cell " << cell << " k " << k;
+          for (std::size_t i = 0; i < got.size(); ++i) {
+            EXPECT_EQ(got[i], want[i]) << "cell " << cell << " k " << k << " #" << i;
+          }
+        }
       }
     }
   }

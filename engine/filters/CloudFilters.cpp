@@ -1,0 +1,536 @@
+#include "filters/CloudFilters.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include "core/Parallel.hpp"
+#include "spatial/PointGrid.hpp"
+#include "spatial/VoxelKey.hpp"
+
+namespace traverse::filters {
+namespace {
+
+using Index = std::uint32_t;
+
+// Runs fn(begin, end) over [0, n) in blocks on both cores; fn writes per index only.
+template <class Fn>
+void forBlocks(std::size_t n, Fn&& fn, std::size_t block = 1 << 14) {
+  const std::size_t blocks = (n + block - 1) / block;
+  parallelFor(blocks, [&](std::size_t b) { fn(b * block, std::min(n, (b + 1) * block)); });
+}
+
+// The grid's points in cell order, so neighbouring queries touch neighbouring memory.
+std::vector<Index> cellOrder(const spatial::PointGrid& grid) {
+  std::vector<Index> order;
+  order.reserve(grid.size());
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    order.insert(order.end(), grid.cellBegin(c), grid.cellEnd(c));
+  }
+  return order;
+}
+
+// A cell size near the distance of the k-th neighbour, from a sample of k-nearest queries on a
+// first grid: then most queries end after the 27 cells around their own.
+float knnCell(const std::vector<Eigen::Vector3f>& p, std::size_t k) {
+  Eigen::Vector3f lo = p.front(), hi = p.front();
+  for (const auto& q : p) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector3f e = (hi - lo).cwiseMax(1e-3f);
+  // As if the points covered the box's faces evenly: an area per point, times k.
+  const double area = 2.0 * (double(e.x()) * e.y() + double(e.y()) * e.z() + double(e.z()) * e.x());
+  const float guess = static_cast<float>(std::sqrt(area / double(p.size()) * double(k)));
+  const spatial::PointGrid probe(p, std::max(guess, 1e-3f));
+  std::vector<float> kth;
+  std::vector<std::pair<float, Index>> nn;
+  const std::size_t step = std::max<std::size_t>(1, p.size() / 1000);
+  for (std::size_t i = 0; i < p.size(); i += step) {
+    probe.kNearest(p[i], k + 1, std::numeric_limits<float>::max(), nn);
+    if (nn.size() == k + 1) kth.push_back(std::sqrt(nn.back().first));
+  }
+  if (kth.empty()) return std::max(guess, 1e-3f);
+  std::nth_element(kth.begin(), kth.begin() + static_cast<long>(kth.size() / 2), kth.end());
+  return std::max(kth[kth.size() / 2], 1e-4f);
+}
+
+}  // namespace
+
+std::string FilterStep::describe() const {
+  std::ostringstream os;
+  const auto v = [&](std::size_t i) { return i < values.size() ? values[i] : 0.0; };
+  switch (kind) {
+    case Kind::kRange: os << "range " << v(0) << "-" << v(1) << " m"; break;
+    case Kind::kBox:
+      os << "box (" << v(0) << ", " << v(1) << ", " << v(2) << ")-(" << v(3) << ", " << v(4)
+         << ", " << v(5) << ")";
+      break;
+    case Kind::kVoxel:
+      os << "voxel " << v(0) << " m ("
+         << (voxelPoint == VoxelPoint::kCentroid ? "centroid" : "nearest real point") << ")";
+      break;
+    case Kind::kStatistical: os << "statistical outliers k " << v(0) << ", sigma " << v(1); break;
+    case Kind::kRadius: os << "radius outliers " << v(0) << " m, " << v(1) << " neighbours"; break;
+    case Kind::kMls: os << "mls " << v(0) << " m (" << (quadric ? "quadric" : "plane") << ")"; break;
+    case Kind::kSpacing: os << "spacing " << v(0) << " m"; break;
+    case Kind::kRandom:
+      if (v(0) < 1.0) {
+        os << "random " << v(0) * 100.0 << " %";
+      } else {
+        os << "random " << static_cast<std::uint64_t>(v(0)) << " points";
+      }
+      break;
+  }
+  return os.str();
+}
+
+Status FilterStep::validate() const {
+  const auto need = [&](std::size_t n, const char* what) -> Status {
+    if (values.size() != n) return Error::invalid(std::string(what));
+    for (double x : values) {
+      if (!std::isfinite(x)) return Error::invalid(std::string(what));
+    }
+    return {};
+  };
+  switch (kind) {
+    case Kind::kRange:
+      if (auto st = need(2, "the range filter takes MIN,MAX in metres"); !st) return st;
+      if (values[0] < 0 || values[1] <= values[0])
+        return Error::invalid("the range filter needs 0 <= MIN < MAX");
+      return {};
+    case Kind::kBox:
+      if (auto st = need(6, "the box filter takes X0,Y0,Z0,X1,Y1,Z1 in metres"); !st) return st;
+      if (values[3] < values[0] || values[4] < values[1] || values[5] < values[2])
+        return Error::invalid("the box's second corner must not be below its first on any axis");
+      return {};
+    case Kind::kVoxel:
+      if (auto st = need(1, "the voxel filter takes a cell size in metres"); !st) return st;
+      if (values[0] <= 0) return Error::invalid("the voxel size must be greater than 0");
+      return {};
+    case Kind::kStatistical:
+      if (auto st = need(2, "the statistical outlier filter takes K,SIGMA"); !st) return st;
+      if (values[0] < 1 || values[0] > 1000 || values[0] != std::floor(values[0]))
+        return Error::invalid("the statistical outlier filter's K must be a whole number 1-1000");
+      if (values[1] < 0) return Error::invalid("the statistical outlier filter's SIGMA must be >= 0");
+      return {};
+    case Kind::kRadius:
+      if (auto st = need(2, "the radius outlier filter takes RADIUS,MIN"); !st) return st;
+      if (values[0] <= 0) return Error::invalid("the radius outlier filter's RADIUS must be > 0");
+      if (values[1] < 1 || values[1] != std::floor(values[1]) || values[1] > 100000)
+        return Error::invalid("the radius outlier filter's MIN must be a whole number >= 1");
+      return {};
+    case Kind::kMls:
+      if (auto st = need(1, "the MLS filter takes a radius in metres"); !st) return st;
+      if (values[0] <= 0) return Error::invalid("the MLS radius must be greater than 0");
+      return {};
+    case Kind::kSpacing:
+      if (auto st = need(1, "the spacing filter takes a distance in metres"); !st) return st;
+      if (values[0] <= 0) return Error::invalid("the minimum spacing must be greater than 0");
+      return {};
+    case Kind::kRandom:
+      if (auto st = need(1, "the random filter takes a count or a fraction"); !st) return st;
+      if (values[0] <= 0 || (values[0] >= 1 && values[0] != std::floor(values[0])))
+        return Error::invalid("the random filter keeps a whole count >= 1 or a fraction in (0, 1)");
+      return {};
+  }
+  return {};
+}
+
+PointCloud rangeFilter(const PointCloud& cloud, double minRange, double maxRange,
+                       const SensorOrigins& sensors) {
+  const double lo2 = minRange * minRange, hi2 = maxRange * maxRange;
+  // Sensor positions in the cloud's frame, by pose id (dense: ids are small).
+  std::vector<Eigen::Vector3d> at;
+  if (!sensors.byPose.empty()) {
+    at.assign(sensors.byPose.rbegin()->first + 1, Eigen::Vector3d::Zero());
+    for (const auto& [id, w] : sensors.byPose) at[id] = w - cloud.origin;
+  }
+  const Eigen::Vector3d worldOrigin = -cloud.origin;
+  std::vector<std::uint8_t> keep(cloud.size());
+  forBlocks(cloud.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d s = at.empty() ? worldOrigin : at[cloud.poseId[i]];
+      const double d2 = (cloud.positions[i].cast<double>() - s).squaredNorm();
+      keep[i] = d2 >= lo2 && d2 <= hi2;
+    }
+  });
+  std::vector<Index> idx;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (keep[i]) idx.push_back(static_cast<Index>(i));
+  }
+  return selectPoints(cloud, idx);
+}
+
+PointCloud boxFilter(const PointCloud& cloud, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::vector<Index> idx;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d w = cloud.world(i);
+    if ((w.array() >= lo.array()).all() && (w.array() <= hi.array()).all()) {
+      idx.push_back(static_cast<Index>(i));
+    }
+  }
+  return selectPoints(cloud, idx);
+}
+
+PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
+                       const Eigen::Vector3d& gridOrigin) {
+  const std::size_t n = cloud.size();
+  // A point's cell, counted from the grid origin in double (floor(world - origin) / size) so
+  // that a cloud far from its origin and the same cloud re-based give the same cells. Keys
+  // pack the cell relative to the cloud's lowest cell, so only the cloud's extent (not its
+  // distance from the grid origin) is bounded: 2^21 cells per axis.
+  const Eigen::Vector3d shift = cloud.origin - gridOrigin;
+  const auto cellOfPoint = [&](std::size_t i) -> Eigen::Array3d {
+    return ((cloud.positions[i].cast<double>() + shift) / size).array().floor();
+  };
+  Eigen::Array3d lowest = Eigen::Array3d::Constant(std::numeric_limits<double>::max());
+  for (std::size_t i = 0; i < n; ++i) lowest = lowest.min(cellOfPoint(i));
+  std::vector<std::uint64_t> keys(n);
+  forBlocks(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Array3d c = cellOfPoint(i) - lowest;
+      keys[i] = (static_cast<std::uint64_t>(c.x()) << 42) |
+                (static_cast<std::uint64_t>(c.y()) << 21) | static_cast<std::uint64_t>(c.z());
+    }
+  });
+  // Cells in order of their first point (so the output keeps the input's order), found
+  // through an open-addressing table; consecutive points mostly share a cell.
+  struct Cell {
+    std::uint64_t key;
+    Eigen::Vector3d sum;
+    std::uint32_t count;
+  };
+  std::vector<Cell> cells;
+  std::vector<Index> cellOf(n);
+  std::vector<std::uint32_t> table(64, 0);
+  std::uint64_t mask = table.size() - 1;
+  const auto hash = [](std::uint64_t k) {
+    k ^= k >> 31;
+    k *= 0x7fb5d329728ea185ull;
+    return k ^ (k >> 27);
+  };
+  const auto grow = [&] {
+    table.assign(table.size() * 2, 0);
+    mask = table.size() - 1;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      std::uint64_t h = hash(cells[c].key) & mask;
+      while (table[h] != 0) h = (h + 1) & mask;
+      table[h] = static_cast<std::uint32_t>(c + 1);
+    }
+  };
+  std::uint64_t lastKey = ~std::uint64_t{0};
+  Index lastCell = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t key = keys[i];
+    if (key != lastKey) {
+      std::uint64_t h = hash(key) & mask;
+      for (;; h = (h + 1) & mask) {
+        const std::uint32_t e = table[h];
+        if (e == 0) {
+          cells.push_back({key, Eigen::Vector3d::Zero(), 0});
+          table[h] = static_cast<std::uint32_t>(cells.size());
+          lastCell = static_cast<Index>(cells.size() - 1);
+          if (2 * cells.size() > table.size()) grow();
+          break;
+        }
+        if (cells[e - 1].key == key) {
+          lastCell = e - 1;
+          break;
+        }
+      }
+      lastKey = key;
+    }
+    cellOf[i] = lastCell;
+    cells[lastCell].sum += cloud.positions[i].cast<double>();
+    ++cells[lastCell].count;
+  }
+  std::vector<std::uint64_t>().swap(keys);
+  std::vector<std::uint32_t>().swap(table);
+  // The real point nearest each centroid carries the cell's fields (ties: the lower index).
+  std::vector<Eigen::Vector3f> centroid(cells.size());
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    centroid[c] = (cells[c].sum / cells[c].count).cast<float>();
+  }
+  std::vector<Index> nearest(cells.size(), std::numeric_limits<Index>::max());
+  std::vector<float> best(cells.size(), std::numeric_limits<float>::max());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Index c = cellOf[i];
+    const float d2 = (cloud.positions[i] - centroid[c]).squaredNorm();
+    if (d2 < best[c]) {
+      best[c] = d2;
+      nearest[c] = static_cast<Index>(i);
+    }
+  }
+  PointCloud out = selectPoints(cloud, nearest);
+  if (point == VoxelPoint::kCentroid) out.positions = std::move(centroid);
+  return out;
+}
+
+PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma) {
+  const std::size_t n = cloud.size();
+  if (n <= static_cast<std::size_t>(k)) return cloud;  // too few points to judge any
+  const auto& p = cloud.positions;
+  const spatial::PointGrid grid(p, knnCell(p, static_cast<std::size_t>(k)));
+  const std::vector<Index> order = cellOrder(grid);
+  std::vector<float> mean(n);
+  forBlocks(n, [&](std::size_t b, std::size_t e) {
+    std::vector<std::pair<float, Index>> nn;
+    for (std::size_t j = b; j < e; ++j) {
+      const Index i = order[j];
+      grid.kNearest(p[i], static_cast<std::size_t>(k) + 1, std::numeric_limits<float>::max(), nn);
+      double sum = 0;
+      int used = 0;
+      for (const auto& [d2, other] : nn) {
+        if (other == i || used == k) continue;  // the point itself is not its neighbour
+        sum += std::sqrt(static_cast<double>(d2));
+        ++used;
+      }
+      mean[i] = used > 0 ? static_cast<float>(sum / used) : 0.0f;
+    }
+  });
+  double s = 0, s2 = 0;
+  for (float m : mean) {
+    s += m;
+    s2 += double(m) * m;
+  }
+  const double mu = s / double(n);
+  const double sd = std::sqrt(std::max(0.0, (s2 - s * mu) / double(n - 1)));
+  const double limit = mu + sigma * sd;
+  std::vector<Index> idx;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mean[i] <= limit) idx.push_back(static_cast<Index>(i));
+  }
+  return selectPoints(cloud, idx);
+}
+
+PointCloud radiusOutlierFilter(const PointCloud& cloud, double radius, int minNeighbours) {
+  const std::size_t n = cloud.size();
+  const auto& p = cloud.positions;
+  const float r = static_cast<float>(radius);
+  const spatial::PointGrid grid(p, r);
+  const std::vector<Index> order = cellOrder(grid);
+  std::vector<std::uint8_t> keep(n, 0);
+  const std::size_t need = static_cast<std::size_t>(minNeighbours) + 1;  // itself included
+  forBlocks(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) {
+      const Index i = order[j];
+      keep[i] = grid.countWithin(p[i], r, need) >= need;
+    }
+  });
+  std::vector<Index> idx;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i]) idx.push_back(static_cast<Index>(i));
+  }
+  return selectPoints(cloud, idx);
+}
+
+PointCloud mlsFilter(const PointCloud& cloud, double radius, bool quadric) {
+  const std::size_t n = cloud.size();
+  const auto& p = cloud.positions;
+  const float r = static_cast<float>(radius);
+  const spatial::PointGrid grid(p, r);
+  const std::vector<Index> order = cellOrder(grid);
+  // Gaussian weights with a spread of half the radius: a neighbour at the radius weighs e^-4.
+  const double invH2 = 4.0 / (radius * radius);
+  std::vector<Eigen::Vector3f> moved(p);
+  forBlocks(n, [&](std::size_t b, std::size_t e) {
+    std::vector<std::pair<Eigen::Vector3d, double>> nb;  // offset from the point, weight
+    for (std::size_t j = b; j < e; ++j) {
+      const Index i = order[j];
+      const Eigen::Vector3f q = p[i];
+      nb.clear();
+      grid.forEachWithin(q, r, [&](Index o, float d2) {
+        nb.emplace_back((p[o] - q).cast<double>(), std::exp(-double(d2) * invH2));
+      });
+      if (nb.size() < 3) continue;  // too few neighbours: the point stays where it is
+      double wsum = 0;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& [o, w] : nb) {
+        c += w * o;
+        wsum += w;
+      }
+      c /= wsum;
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (const auto& [o, w] : nb) cov += w * (o - c) * (o - c).transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      const Eigen::Vector3d normal = eig.eigenvectors().col(0);
+      // The point (at offset 0) in the plane's frame: u, v along it, h off it.
+      double height = -c.dot(normal);
+      Eigen::Vector3d along = -c - height * normal;  // in-plane offset from the centroid
+      if (quadric && nb.size() >= 6) {
+        const Eigen::Vector3d e1 = eig.eigenvectors().col(2), e2 = eig.eigenvectors().col(1);
+        Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+        Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+        for (const auto& [o, w] : nb) {
+          const Eigen::Vector3d d = o - c;
+          const double u = d.dot(e1), v = d.dot(e2);
+          Eigen::Matrix<double, 6, 1> f;
+          f << 1.0, u, v, u * u, u * v, v * v;
+          A += w * f * f.transpose();
+          rhs += w * f * d.dot(normal);
+        }
+        const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(A);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+          const Eigen::Matrix<double, 6, 1> a = ldlt.solve(rhs);
+          const double u = along.dot(e1), v = along.dot(e2);
+          height = a[0] + a[1] * u + a[2] * v + a[3] * u * u + a[4] * u * v + a[5] * v * v;
+          if (std::isfinite(height) && std::abs(height) < radius) {
+            moved[i] = (q.cast<double>() + c + along + height * normal).cast<float>();
+            continue;
+          }
+        }
+      }
+      height = 0.0;  // the plane's projection (also when the quadric is ill-posed)
+      moved[i] = (q.cast<double>() + c + along + height * normal).cast<float>();
+    }
+  });
+  PointCloud out = cloud;
+  out.positions = std::move(moved);
+  return out;
+}
+
+PointCloud spacingFilter(const PointCloud& cloud, double spacing) {
+  const std::size_t n = cloud.size();
+  const auto& p = cloud.positions;
+  const float inv = static_cast<float>(1.0 / spacing);
+  const float s2 = static_cast<float>(spacing * spacing);
+  // Kept points by cell (cells of the spacing: a conflict lies in the 27 around a point),
+  // as linked lists through `next`.
+  std::unordered_map<std::uint64_t, Index> head;
+  head.reserve(n / 4 + 16);
+  std::vector<Index> next;
+  std::vector<Index> kept;
+  constexpr Index kNone = std::numeric_limits<Index>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3i c = spatial::voxelOf(p[i], inv);
+    bool clash = false;
+    for (int dx = -1; dx <= 1 && !clash; ++dx) {
+      for (int dy = -1; dy <= 1 && !clash; ++dy) {
+        for (int dz = -1; dz <= 1 && !clash; ++dz) {
+          const auto it = head.find(spatial::packVoxel(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it == head.end()) continue;
+          for (Index k = it->second; k != kNone; k = next[k]) {
+            if ((p[kept[k]] - p[i]).squaredNorm() < s2) {
+              clash = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (clash) continue;
+    const std::uint64_t key = spatial::packVoxel(c.x(), c.y(), c.z());
+    const auto it = head.find(key);
+    next.push_back(it == head.end() ? kNone : it->second);
+    head[key] = static_cast<Index>(kept.size());
+    kept.push_back(static_cast<Index>(i));
+  }
+  return selectPoints(cloud, kept);
+}
+
+PointCloud randomFilter(const PointCloud& cloud, std::size_t count, std::uint64_t seed) {
+  const std::size_t n = cloud.size();
+  if (count >= n) return cloud;
+  // Selection sampling: each point kept with probability (still needed) / (still left), so
+  // exactly `count` are kept, in order. Raw 53-bit draws: the same on every standard library.
+  std::mt19937_64 rng(seed);
+  std::vector<Index> idx;
+  idx.reserve(count);
+  std::size_t needed = count;
+  for (std::size_t i = 0; i < n && needed > 0; ++i) {
+    const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+    if (u * static_cast<double>(n - i) < static_cast<double>(needed)) {
+      idx.push_back(static_cast<Index>(i));
+      --needed;
+    }
+  }
+  return selectPoints(cloud, idx);
+}
+
+Result<PointCloud> runFilters(PointCloud cloud, const std::vector<FilterStep>& steps,
+                              const SensorOrigins& sensors, std::vector<StepReport>* report,
+                              const Progress& progress) {
+  for (const auto& s : steps) {
+    if (auto st = s.validate(); !st) return st.error();
+  }
+  if (auto st = cloud.validate(); !st) return st.error();
+  std::vector<Index> finite;
+  finite.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.positions[i].allFinite()) finite.push_back(static_cast<Index>(i));
+  }
+  if (finite.size() != cloud.size()) {
+    const std::size_t in = cloud.size();
+    progress.warn(std::to_string(in - finite.size()) +
+                  " points with non-finite coordinates were dropped before filtering");
+    cloud = selectPoints(cloud, finite);
+    if (report) report->push_back({"finite coordinates", in, cloud.size()});
+  }
+  std::vector<Index>().swap(finite);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (progress.cancelled()) return Error::cancelled();
+    const FilterStep& s = steps[k];
+    progress.report(double(k) / double(steps.size()), s.describe());
+    const std::size_t in = cloud.size();
+    const auto& v = s.values;
+    switch (s.kind) {
+      case FilterStep::Kind::kRange:
+        if (!sensors.byPose.empty()) {
+          if (!cloud.has(kPoseId)) {
+            return Error::invalid("the range filter from the poses needs each point's pose id");
+          }
+          for (std::uint32_t id : cloud.poseId) {
+            if (!sensors.byPose.count(id)) {
+              return Error::invalid("a point names pose " + std::to_string(id) +
+                                    ", which the pose list lacks");
+            }
+          }
+        }
+        cloud = rangeFilter(cloud, v[0], v[1], sensors);
+        break;
+      case FilterStep::Kind::kBox:
+        cloud = boxFilter(cloud, {v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+        break;
+      case FilterStep::Kind::kVoxel: {
+        if (!cloud.empty()) {
+          const Bounds b = cloud.bounds();
+          const double extent = (b.max - b.min).maxCoeff();
+          if (extent / v[0] >= double(1 << 21) - 2) {
+            std::ostringstream os;
+            os << "the voxel size " << v[0] << " m is too small for a cloud " << extent
+               << " m across (at most 2^21 cells along an axis)";
+            return Error::invalid(os.str());
+          }
+        }
+        cloud = voxelFilter(cloud, v[0], s.voxelPoint, s.gridOrigin);
+        break;
+      }
+      case FilterStep::Kind::kStatistical:
+        cloud = statisticalOutlierFilter(cloud, static_cast<int>(v[0]), v[1]);
+        break;
+      case FilterStep::Kind::kRadius:
+        cloud = radiusOutlierFilter(cloud, v[0], static_cast<int>(v[1]));
+        break;
+      case FilterStep::Kind::kMls: cloud = mlsFilter(cloud, v[0], s.quadric); break;
+      case FilterStep::Kind::kSpacing: cloud = spacingFilter(cloud, v[0]); break;
+      case FilterStep::Kind::kRandom: {
+        const std::size_t count =
+            v[0] < 1.0 ? static_cast<std::size_t>(std::llround(v[0] * double(cloud.size())))
+                       : static_cast<std::size_t>(v[0]);
+        cloud = randomFilter(cloud, count, s.seed);
+        break;
+      }
+    }
+    if (report) report->push_back({s.describe(), in, cloud.size()});
+  }
+  progress.report(1.0, "filtered");
+  return cloud;
+}
+
+}  // namespace traverse::filters
