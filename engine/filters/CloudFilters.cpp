@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -11,6 +12,7 @@
 
 #include "core/Parallel.hpp"
 #include "spatial/PointGrid.hpp"
+#include "spatial/RadixSort.hpp"
 #include "spatial/VoxelKey.hpp"
 
 namespace traverse::filters {
@@ -181,91 +183,130 @@ PointCloud boxFilter(const PointCloud& cloud, const Eigen::Vector3d& lo, const E
 PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
                        const Eigen::Vector3d& gridOrigin) {
   const std::size_t n = cloud.size();
+  if (n == 0) return cloud;
   // A point's cell, counted from the grid origin in double (floor(world - origin) / size) so
-  // that a cloud far from its origin and the same cloud re-based give the same cells. Keys
-  // pack the cell relative to the cloud's lowest cell, so only the cloud's extent (not its
-  // distance from the grid origin) is bounded: 2^21 cells per axis.
+  // that a cloud far from its origin and the same cloud re-based give the same cells.
   const Eigen::Vector3d shift = cloud.origin - gridOrigin;
-  const auto cellOfPoint = [&](std::size_t i) -> Eigen::Array3d {
-    return ((cloud.positions[i].cast<double>() + shift) / size).array().floor();
+  const auto cellOf = [&](const Eigen::Vector3f& p) -> Eigen::Array3d {
+    return ((p.cast<double>() + shift) / size).array().floor();
   };
-  Eigen::Array3d lowest = Eigen::Array3d::Constant(std::numeric_limits<double>::max());
-  for (std::size_t i = 0; i < n; ++i) lowest = lowest.min(cellOfPoint(i));
-  std::vector<std::uint64_t> keys(n);
-  forBlocks(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const Eigen::Array3d c = cellOfPoint(i) - lowest;
-      keys[i] = (static_cast<std::uint64_t>(c.x()) << 42) |
-                (static_cast<std::uint64_t>(c.y()) << 21) | static_cast<std::uint64_t>(c.z());
+  constexpr std::size_t kHalves = 2;
+  const std::size_t half = (n + 1) / 2;
+  std::array<Eigen::Array3d, kHalves> lo, hi;
+  parallelFor(kHalves, [&](std::size_t t) {
+    lo[t] = Eigen::Array3d::Constant(std::numeric_limits<double>::max());
+    hi[t] = -lo[t];
+    for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
+      const Eigen::Array3d c = cellOf(cloud.positions[i]);
+      lo[t] = lo[t].min(c);
+      hi[t] = hi[t].max(c);
     }
   });
-  // Cells in order of their first point (so the output keeps the input's order), found
-  // through an open-addressing table; consecutive points mostly share a cell.
-  struct Cell {
-    std::uint64_t key;
-    Eigen::Vector3d sum;
-    std::uint32_t count;
+  const Eigen::Array3d lowest = lo[0].min(lo[1]), span = hi[0].max(hi[1]) - lowest + 1.0;
+  // Cells are numbered with the longest axis major; slabs across that axis split the points
+  // so that each slab's cells are sorted and summed in cache, both cores taking slabs. The
+  // output comes in cell-number order, each cell's points in index order (ties of the
+  // nearest real point go to the lower index).
+  int major = 0;
+  span.maxCoeff(&major);
+  const int mid = (major + 1) % 3, minor = (major + 2) % 3;
+  const auto slabsOf = static_cast<std::size_t>(std::min(span[major], 1024.0));
+  const double perSlab = span[major] / double(slabsOf);
+  struct Record {
+    Eigen::Vector3f p;
+    Index index;
   };
-  std::vector<Cell> cells;
-  std::vector<Index> cellOf(n);
-  std::vector<std::uint32_t> table(64, 0);
-  std::uint64_t mask = table.size() - 1;
-  const auto hash = [](std::uint64_t k) {
-    k ^= k >> 31;
-    k *= 0x7fb5d329728ea185ull;
-    return k ^ (k >> 27);
+  // Counting sort of the points into slabs: each half counts, then writes its part.
+  std::vector<std::array<std::size_t, kHalves>> count(slabsOf + 1, {0, 0});
+  const auto slabOf = [&](const Eigen::Vector3f& p) {
+    const double c = cellOf(p)[major] - lowest[major];
+    return std::min(slabsOf - 1, static_cast<std::size_t>(c / perSlab));
   };
-  const auto grow = [&] {
-    table.assign(table.size() * 2, 0);
-    mask = table.size() - 1;
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      std::uint64_t h = hash(cells[c].key) & mask;
-      while (table[h] != 0) h = (h + 1) & mask;
-      table[h] = static_cast<std::uint32_t>(c + 1);
+  parallelFor(kHalves, [&](std::size_t t) {
+    for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
+      ++count[slabOf(cloud.positions[i])][t];
     }
-  };
-  std::uint64_t lastKey = ~std::uint64_t{0};
-  Index lastCell = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t key = keys[i];
-    if (key != lastKey) {
-      std::uint64_t h = hash(key) & mask;
-      for (;; h = (h + 1) & mask) {
-        const std::uint32_t e = table[h];
-        if (e == 0) {
-          cells.push_back({key, Eigen::Vector3d::Zero(), 0});
-          table[h] = static_cast<std::uint32_t>(cells.size());
-          lastCell = static_cast<Index>(cells.size() - 1);
-          if (2 * cells.size() > table.size()) grow();
-          break;
-        }
-        if (cells[e - 1].key == key) {
-          lastCell = e - 1;
-          break;
+  });
+  std::vector<std::size_t> slabStart(slabsOf + 1, 0);
+  std::vector<std::array<std::size_t, kHalves>> cursor(slabsOf);
+  std::size_t at = 0;
+  for (std::size_t sl = 0; sl < slabsOf; ++sl) {
+    slabStart[sl] = at;
+    for (std::size_t t = 0; t < kHalves; ++t) {
+      cursor[sl][t] = at;
+      at += count[sl][t];
+    }
+  }
+  slabStart[slabsOf] = n;
+  std::vector<Record> records(n);
+  parallelFor(kHalves, [&](std::size_t t) {
+    for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
+      const Eigen::Vector3f& p = cloud.positions[i];
+      records[cursor[slabOf(p)][t]++] = {p, static_cast<Index>(i)};
+    }
+  });
+  // Per slab: its points sorted by cell (radix sort of cell << 32 | record), then per cell
+  // the centroid and the real point nearest it.
+  std::vector<std::vector<Eigen::Vector3f>> centroids(slabsOf);
+  std::vector<std::vector<Index>> nearests(slabsOf);
+  parallelFor(slabsOf, [&](std::size_t sl) {
+    const std::size_t b = slabStart[sl], e = slabStart[sl + 1];
+    if (b == e) return;
+    const double first = std::floor(double(sl) * perSlab);
+    const double width = std::ceil(double(sl + 1) * perSlab) - first + 1.0;
+    const double cellsHere = width * span[mid] * span[minor];
+    // Each record's cell number within the slab, and the records in cell order (stable: a
+    // cell's records stay in index order).
+    std::vector<std::uint64_t> number(e - b);
+    for (std::size_t k = b; k < e; ++k) {
+      const Eigen::Array3d c = cellOf(records[k].p) - lowest;
+      number[k - b] = static_cast<std::uint64_t>(((c[major] - first) * span[mid] + c[mid]) *
+                                                     span[minor] + c[minor]);
+    }
+    std::vector<std::uint32_t> sorted(e - b);
+    if (cellsHere < 4294967295.0) {
+      std::vector<std::uint64_t> words(e - b);
+      for (std::size_t k = 0; k < words.size(); ++k) words[k] = number[k] << 32 | k;
+      const int bits = std::max(1, static_cast<int>(std::ceil(std::log2(cellsHere + 1.0))));
+      spatial::radixSortBits(words, 32, bits);
+      for (std::size_t k = 0; k < words.size(); ++k) sorted[k] = words[k] & 0xffffffffu;
+    } else {  // a huge sparse box: numbers beyond 32 bits
+      for (std::size_t k = 0; k < sorted.size(); ++k) sorted[k] = static_cast<std::uint32_t>(k);
+      std::stable_sort(sorted.begin(), sorted.end(),
+                       [&](std::uint32_t x, std::uint32_t y) { return number[x] < number[y]; });
+    }
+    const Record* rec = records.data() + b;
+    for (std::size_t r = 0; r < sorted.size();) {
+      std::size_t end = r + 1;
+      while (end < sorted.size() && number[sorted[end]] == number[sorted[r]]) ++end;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (std::size_t k = r; k < end; ++k) sum += rec[sorted[k]].p.cast<double>();
+      const Eigen::Vector3f c = (sum / double(end - r)).cast<float>();
+      float best = std::numeric_limits<float>::max();
+      Index bestIndex = 0;
+      for (std::size_t k = r; k < end; ++k) {
+        const Record& x = rec[sorted[k]];
+        const float d2 = (x.p - c).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          bestIndex = x.index;
         }
       }
-      lastKey = key;
+      centroids[sl].push_back(c);
+      nearests[sl].push_back(bestIndex);
+      r = end;
     }
-    cellOf[i] = lastCell;
-    cells[lastCell].sum += cloud.positions[i].cast<double>();
-    ++cells[lastCell].count;
-  }
-  std::vector<std::uint64_t>().swap(keys);
-  std::vector<std::uint32_t>().swap(table);
-  // The real point nearest each centroid carries the cell's fields (ties: the lower index).
-  std::vector<Eigen::Vector3f> centroid(cells.size());
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    centroid[c] = (cells[c].sum / cells[c].count).cast<float>();
-  }
-  std::vector<Index> nearest(cells.size(), std::numeric_limits<Index>::max());
-  std::vector<float> best(cells.size(), std::numeric_limits<float>::max());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Index c = cellOf[i];
-    const float d2 = (cloud.positions[i] - centroid[c]).squaredNorm();
-    if (d2 < best[c]) {
-      best[c] = d2;
-      nearest[c] = static_cast<Index>(i);
-    }
+  });
+  std::vector<Record>().swap(records);
+  std::size_t cells = 0;
+  for (const auto& c : centroids) cells += c.size();
+  std::vector<Eigen::Vector3f> centroid;
+  std::vector<Index> nearest;
+  centroid.reserve(cells);
+  nearest.reserve(cells);
+  for (std::size_t sl = 0; sl < slabsOf; ++sl) {
+    centroid.insert(centroid.end(), centroids[sl].begin(), centroids[sl].end());
+    nearest.insert(nearest.end(), nearests[sl].begin(), nearests[sl].end());
   }
   PointCloud out = selectPoints(cloud, nearest);
   if (point == VoxelPoint::kCentroid) out.positions = std::move(centroid);
@@ -500,11 +541,11 @@ Result<PointCloud> runFilters(PointCloud cloud, const std::vector<FilterStep>& s
       case FilterStep::Kind::kVoxel: {
         if (!cloud.empty()) {
           const Bounds b = cloud.bounds();
-          const double extent = (b.max - b.min).maxCoeff();
-          if (extent / v[0] >= double(1 << 21) - 2) {
+          const Eigen::Array3d across = (b.max - b.min).array();
+          if (((across / v[0]) + 2.0).prod() >= 9e18) {
             std::ostringstream os;
-            os << "the voxel size " << v[0] << " m is too small for a cloud " << extent
-               << " m across (at most 2^21 cells along an axis)";
+            os << "the voxel size " << v[0] << " m is too small for a cloud " << across.maxCoeff()
+               << " m across (its box would hold more than 9e18 cells)";
             return Error::invalid(os.str());
           }
         }

@@ -7,7 +7,7 @@
 //   box          keep points inside an axis-aligned box (world coordinates, inclusive)
 //   voxel        one point per cubic cell: the centroid of the cell's points, or the real point
 //                nearest that centroid; cells counted from a stated grid origin so counts are
-//                reproducible whatever the cloud's local origin
+//                reproducible whatever the cloud's local origin; output in cell order (x, y, z)
 //   statistical  (SOR) drop points whose mean distance to their k nearest neighbours is more
 //                than sigma standard deviations above the cloud's mean of that figure
 //   radius       drop points with fewer than `minNeighbours` others within `radius`

@@ -4,4 +4,5 @@ traverse_engine_module(traverse_spatial
   SOURCES
     PlaneFit.cpp
     PointGrid.cpp
+    RadixSort.cpp
   DEPS Eigen3::Eigen)

@@ -4,7 +4,7 @@
 // smaller cloud: it is slow). The points: a floor of noisy rooms (walls every 5 m, floor and
 // ceiling, 1.5 cm noise), like a SLAM cloud of an office floor.
 //
-//   filter_bench [--points N] [--mls-points N] [--write FILE]
+//   filter_bench [--points N] [--mls-points N] [--write FILE] [--only voxel|sor|radius|mls]
 //
 // --write FILE also writes the cloud as binary PLY, for CloudCompare's command line
 // (tests/bench/filters/run.sh times it on the same file). Prints one row per filter: our
@@ -15,6 +15,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -31,9 +32,22 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using traverse::PointCloud;
 
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double lastCpu = 0;  // CPU seconds (both threads, user + system) of the last seconds() call
+
+// Wall seconds of f; its CPU seconds go to lastCpu (on a busy machine the wall figure of the
+// two-threaded side suffers more than the single-threaded one's; the CPU figure shows that).
 double seconds(const std::function<void()>& f) {
+  const double c0 = cpuSeconds();
   const auto t0 = Clock::now();
   f();
+  lastCpu = cpuSeconds() - c0;
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -75,9 +89,11 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& c) {
   return pc;
 }
 
-void row(const char* what, double ours, std::size_t oursKept, double pcl, std::size_t pclKept) {
-  std::printf("%-34s ours %7.2f s (%9zu kept) | PCL %7.2f s (%9zu kept) | ours/PCL %5.2f\n", what,
-              ours, oursKept, pcl, pclKept, ours / pcl);
+void row(const char* what, double ours, double oursCpu, std::size_t oursKept, double pcl,
+         double pclCpu, std::size_t pclKept) {
+  std::printf("%-28s ours %6.2f s (cpu %6.2f, %9zu kept) | PCL %6.2f s (cpu %6.2f, %9zu kept)"
+              " | ours/PCL %5.2f\n",
+              what, ours, oursCpu, oursKept, pcl, pclCpu, pclKept, ours / pcl);
   std::fflush(stdout);
 }
 
@@ -85,11 +101,12 @@ void row(const char* what, double ours, std::size_t oursKept, double pcl, std::s
 
 int main(int argc, char** argv) {
   std::size_t n = 10'000'000, mlsN = 200'000;
-  std::string write;
+  std::string write, only;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--points")) n = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--mls-points")) mlsN = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
+    if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
   }
   std::printf("filter_bench: %zu points (noisy office floor), MLS on %zu; both cores for ours,\n"
               "PCL as it ships (single-threaded filters)\n",
@@ -103,9 +120,11 @@ int main(int argc, char** argv) {
   }
   const auto pc = toPcl(cloud);
   namespace f = traverse::filters;
-  {
+  const auto run = [&](const char* name) { return only.empty() || only == name; };
+  if (run("voxel")) {
     PointCloud out;
     const double ours = seconds([&] { out = f::voxelFilter(cloud, 0.05); });
+    const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
     const double theirs = seconds([&] {
       pcl::VoxelGrid<pcl::PointXYZ> vg;
@@ -113,11 +132,13 @@ int main(int argc, char** argv) {
       vg.setLeafSize(0.05f, 0.05f, 0.05f);
       vg.filter(pout);
     });
-    row("voxel 5 cm (centroid)", ours, out.size(), theirs, pout.size());
+    const double theirsCpu = lastCpu;
+    row("voxel 5 cm (centroid)", ours, oursCpu, out.size(), theirs, theirsCpu, pout.size());
   }
-  {
+  if (run("sor")) {
     PointCloud out;
     const double ours = seconds([&] { out = f::statisticalOutlierFilter(cloud, 16, 1.0); });
+    const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
     const double theirs = seconds([&] {
       pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
@@ -126,11 +147,13 @@ int main(int argc, char** argv) {
       sor.setStddevMulThresh(1.0);
       sor.filter(pout);
     });
-    row("SOR k 16, sigma 1", ours, out.size(), theirs, pout.size());
+    const double theirsCpu = lastCpu;
+    row("SOR k 16, sigma 1", ours, oursCpu, out.size(), theirs, theirsCpu, pout.size());
   }
-  {
+  if (run("radius")) {
     PointCloud out;
     const double ours = seconds([&] { out = f::radiusOutlierFilter(cloud, 0.05, 8); });
+    const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
     const double theirs = seconds([&] {
       pcl::RadiusOutlierRemoval<pcl::PointXYZ> ror;
@@ -139,13 +162,15 @@ int main(int argc, char** argv) {
       ror.setMinNeighborsInRadius(8);
       ror.filter(pout);
     });
-    row("radius 5 cm, 8 neighbours", ours, out.size(), theirs, pout.size());
+    const double theirsCpu = lastCpu;
+    row("radius 5 cm, 8 neighbours", ours, oursCpu, out.size(), theirs, theirsCpu, pout.size());
   }
-  {
+  if (run("mls")) {
     const PointCloud small = f::randomFilter(cloud, mlsN);
     const auto psmall = toPcl(small);
     PointCloud out;
     const double ours = seconds([&] { out = f::mlsFilter(small, 0.1); });
+    const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
     const double theirs = seconds([&] {
       pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> mls;
@@ -155,7 +180,8 @@ int main(int argc, char** argv) {
       mls.setPolynomialOrder(1);
       mls.process(pout);
     });
-    row("MLS 10 cm (plane)", ours, out.size(), theirs, pout.size());
+    const double theirsCpu = lastCpu;
+    row("MLS 10 cm (plane)", ours, oursCpu, out.size(), theirs, theirsCpu, pout.size());
   }
   return 0;
 }

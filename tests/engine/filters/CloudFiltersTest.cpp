@@ -134,6 +134,19 @@ TEST(CloudFilters, VoxelCellsAreTheBruteForceCellsFromTheStatedGridOrigin) {
   const double a = double(voxelFilter(moved, 0.05, VoxelPoint::kCentroid, gridOrigin).size());
   const double b = double(voxelFilter(c, 0.05, VoxelPoint::kCentroid, gridOrigin).size());
   EXPECT_NEAR(a / b, 1.0, 0.01);
+  // Two sites 3 km apart at 1 mm cells (a box of 10^17 cells, past the 32-bit cell numbers):
+  // the brute-force count of cells.
+  PointCloud sites = corner();
+  PointCloud siteB = sites;
+  siteB.origin += Eigen::Vector3d(3000.0, 2000.0, 0.0);
+  sites.append(siteB);
+  std::set<std::tuple<long, long, long>> siteCells;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const Eigen::Vector3d w = ((sites.positions[i].cast<double>() + (sites.origin - gridOrigin)) /
+                               0.001).array().floor();
+    siteCells.emplace(long(w.x()), long(w.y()), long(w.z()));
+  }
+  EXPECT_EQ(voxelFilter(sites, 0.001, VoxelPoint::kCentroid, gridOrigin).size(), siteCells.size());
   // A grid origin half a cell off gives other cells (measured 1.5 % more or fewer).
   const double shifted = double(
       voxelFilter(c, 0.05, VoxelPoint::kCentroid, gridOrigin + Eigen::Vector3d::Constant(0.025))
