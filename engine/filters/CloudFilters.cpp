@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <unordered_map>
@@ -36,6 +37,25 @@ std::vector<Index> cellOrder(const spatial::PointGrid& grid) {
   }
   return order;
 }
+
+// The points copied in a grid's cell order, with a grid over the copy: a cell's points sit
+// side by side in memory, so neighbour queries read memory in runs instead of a cache line per
+// candidate. original[j] is the input index of points[j].
+struct CellSorted {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Index> original;
+  std::unique_ptr<spatial::PointGrid> grid;
+
+  CellSorted(const std::vector<Eigen::Vector3f>& p, float cell) {
+    {
+      const spatial::PointGrid first(p, cell);
+      original = cellOrder(first);
+    }
+    points.resize(p.size());
+    for (std::size_t j = 0; j < p.size(); ++j) points[j] = p[original[j]];
+    grid = std::make_unique<spatial::PointGrid>(points, cell);
+  }
+};
 
 // A cell size near the distance of the k-th neighbour, from a sample of k-nearest queries on a
 // first grid: then most queries end after the 27 cells around their own.
@@ -316,23 +336,22 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
 PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma) {
   const std::size_t n = cloud.size();
   if (n <= static_cast<std::size_t>(k)) return cloud;  // too few points to judge any
-  const auto& p = cloud.positions;
-  const spatial::PointGrid grid(p, knnCell(p, static_cast<std::size_t>(k)));
-  const std::vector<Index> order = cellOrder(grid);
+  const CellSorted sorted(cloud.positions, knnCell(cloud.positions, static_cast<std::size_t>(k)));
+  const auto& p = sorted.points;
   std::vector<float> mean(n);
   forBlocks(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::pair<float, Index>> nn;
     for (std::size_t j = b; j < e; ++j) {
-      const Index i = order[j];
-      grid.kNearest(p[i], static_cast<std::size_t>(k) + 1, std::numeric_limits<float>::max(), nn);
+      sorted.grid->kNearest(p[j], static_cast<std::size_t>(k) + 1,
+                            std::numeric_limits<float>::max(), nn);
       double sum = 0;
       int used = 0;
       for (const auto& [d2, other] : nn) {
-        if (other == i || used == k) continue;  // the point itself is not its neighbour
+        if (other == j || used == k) continue;  // the point itself is not its neighbour
         sum += std::sqrt(static_cast<double>(d2));
         ++used;
       }
-      mean[i] = used > 0 ? static_cast<float>(sum / used) : 0.0f;
+      mean[sorted.original[j]] = used > 0 ? static_cast<float>(sum / used) : 0.0f;
     }
   });
   double s = 0, s2 = 0;
@@ -352,16 +371,13 @@ PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma
 
 PointCloud radiusOutlierFilter(const PointCloud& cloud, double radius, int minNeighbours) {
   const std::size_t n = cloud.size();
-  const auto& p = cloud.positions;
   const float r = static_cast<float>(radius);
-  const spatial::PointGrid grid(p, r);
-  const std::vector<Index> order = cellOrder(grid);
+  const CellSorted sorted(cloud.positions, r);
   std::vector<std::uint8_t> keep(n, 0);
   const std::size_t need = static_cast<std::size_t>(minNeighbours) + 1;  // itself included
   forBlocks(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j) {
-      const Index i = order[j];
-      keep[i] = grid.countWithin(p[i], r, need) >= need;
+      keep[sorted.original[j]] = sorted.grid->countWithin(sorted.points[j], r, need) >= need;
     }
   });
   std::vector<Index> idx;
@@ -373,20 +389,19 @@ PointCloud radiusOutlierFilter(const PointCloud& cloud, double radius, int minNe
 
 PointCloud mlsFilter(const PointCloud& cloud, double radius, bool quadric) {
   const std::size_t n = cloud.size();
-  const auto& p = cloud.positions;
   const float r = static_cast<float>(radius);
-  const spatial::PointGrid grid(p, r);
-  const std::vector<Index> order = cellOrder(grid);
+  const CellSorted sorted(cloud.positions, r);
+  const auto& p = sorted.points;
   // Gaussian weights with a spread of half the radius: a neighbour at the radius weighs e^-4.
   const double invH2 = 4.0 / (radius * radius);
-  std::vector<Eigen::Vector3f> moved(p);
+  std::vector<Eigen::Vector3f> moved(cloud.positions);
   forBlocks(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::pair<Eigen::Vector3d, double>> nb;  // offset from the point, weight
     for (std::size_t j = b; j < e; ++j) {
-      const Index i = order[j];
-      const Eigen::Vector3f q = p[i];
+      const Index i = sorted.original[j];
+      const Eigen::Vector3f q = p[j];
       nb.clear();
-      grid.forEachWithin(q, r, [&](Index o, float d2) {
+      sorted.grid->forEachWithin(q, r, [&](Index o, float d2) {
         nb.emplace_back((p[o] - q).cast<double>(), std::exp(-double(d2) * invH2));
       });
       if (nb.size() < 3) continue;  // too few neighbours: the point stays where it is

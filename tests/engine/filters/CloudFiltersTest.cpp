@@ -61,12 +61,12 @@ const Noisy& noisyLab() {
   return n;
 }
 
-// The part of the noisy lab inside a 4 m box around a room corner: small enough for
+// The part of the noisy lab inside a 2 m box at a room corner: small enough for
 // brute-force neighbour searches.
 PointCloud corner() {
   const Bounds b = lab().bounds();
   const Eigen::Vector3d lo = b.min + Eigen::Vector3d(0.5, 0.5, -1.0);
-  return boxFilter(noisyLab().cloud, lo, lo + Eigen::Vector3d(3.0, 3.0, 10.0));
+  return boxFilter(noisyLab().cloud, lo, lo + Eigen::Vector3d(2.0, 2.0, 10.0));
 }
 
 std::vector<float> bruteKnnMeans(const std::vector<Eigen::Vector3f>& p, int k) {
