@@ -124,19 +124,22 @@ void PointGrid::kNearest(const Eigen::Vector3f& q, std::size_t k, float maxDista
   out.clear();
   if (k == 0 || count_ == 0) return;
   const float max2 = maxDistance * maxDistance;
-  // A max-heap on (d2, index): its top is the farthest kept, dropped first.
+  // `out` kept sorted, nearest first: a new entry slides in from the back (k is small).
   const auto consider = [&](std::uint32_t i) {
     const float d2 = (points_[i] - q).squaredNorm();
     if (d2 > max2) return;
     const std::pair<float, std::uint32_t> e{d2, i};
-    if (out.size() < k) {
-      out.push_back(e);
-      std::push_heap(out.begin(), out.end());
-    } else if (e < out.front()) {
-      std::pop_heap(out.begin(), out.end());
-      out.back() = e;
-      std::push_heap(out.begin(), out.end());
+    if (out.size() == k) {
+      if (!(e < out.back())) return;
+      out.pop_back();
     }
+    std::size_t at = out.size();
+    out.push_back(e);
+    while (at > 0 && e < out[at - 1]) {
+      out[at] = out[at - 1];
+      --at;
+    }
+    out[at] = e;
   };
   const auto visitCell = [&](int x, int y, int z) {
     const std::int64_t c = findCell(x, y, z);
@@ -185,9 +188,8 @@ void PointGrid::kNearest(const Eigen::Vector3f& q, std::size_t k, float maxDista
     // Every unvisited point lies at least this far from q.
     const float reach = static_cast<float>(s) * cell_ + toFace;
     if (reach >= maxDistance) break;
-    if (out.size() == k && out.front().first <= reach * reach) break;
+    if (out.size() == k && out.back().first <= reach * reach) break;
   }
-  std::sort_heap(out.begin(), out.end());
 }
 
 bool PointGrid::anyWithin(const Eigen::Vector3f& q, float radius) const {
