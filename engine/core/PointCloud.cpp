@@ -15,6 +15,7 @@ void forEachField(PointCloud& c, F&& f) {
   f(kPlaneId, c.planeId);
   f(kScalar, c.scalar);
   f(kColor, c.color);
+  f(kNormal, c.normal);
 }
 
 template <class F>
@@ -141,6 +142,7 @@ const char* cloudFieldName(CloudField field) {
     case kPlaneId: return "planeId";
     case kScalar: return "scalar";
     case kColor: return "color";
+    case kNormal: return "normal";
   }
   return "unknown";
 }

@@ -33,6 +33,7 @@ enum CloudField : std::uint32_t {
   kPlaneId = 1u << 5,    // int32, plane the point belongs to, -1 for none
   kScalar = 1u << 6,     // float, a named per-point value (e.g. C2C distance)
   kColor = 1u << 7,      // Rgb, 8 bit per channel
+  kNormal = 1u << 8,     // Vector3f, unit surface normal (files: nx ny nz)
 };
 
 const char* cloudFieldName(CloudField field);  // "intensity", "ring", ...
@@ -55,6 +56,7 @@ struct PointCloud {
   std::vector<float> scalar;
   std::string scalarName;  // what `scalar` holds, e.g. "distance"
   std::vector<Rgb> color;
+  std::vector<Eigen::Vector3f> normal;
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }

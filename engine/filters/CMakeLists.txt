@@ -3,5 +3,6 @@
 traverse_engine_module(traverse_filters
   SOURCES
     CloudFilters.cpp
+    Normals.cpp
     Reflections.cpp
   DEPS traverse_core traverse_spatial)

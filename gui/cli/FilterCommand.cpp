@@ -13,6 +13,7 @@
 
 #include "cli/Command.hpp"
 #include "filters/CloudFilters.hpp"
+#include "filters/Normals.hpp"
 #include "filters/Reflections.hpp"
 #include "io/cloud/CloudFile.hpp"
 
@@ -244,6 +245,56 @@ int runFilter(const Args& args, Context& ctx) {
   return runSteps(args, std::move(*cloud), *steps, *out, ctx);
 }
 
+// traverse normals IN --out OUT [--poses posetree.json] [--voxel M] [--scales N]
+int runNormals(const Args& args, Context& ctx) {
+  constexpr const char* kNormals = "normals";
+  if (args.positional().size() != 1) return fail(ctx, kNormals, "give one cloud file IN", kExitUsage);
+  const auto out = args.value("out");
+  if (!out || out->empty()) return fail(ctx, kNormals, "give --out FILE", kExitUsage);
+  filters::NormalSettings settings;
+  double scales = settings.scales;
+  if (!numberOption(args, "voxel", settings.finestVoxel, ctx, kNormals) ||
+      !numberOption(args, "scales", scales, ctx, kNormals)) {
+    return kExitUsage;
+  }
+  settings.scales = static_cast<int>(scales);
+  const std::string in = args.positional().front();
+  auto cloud = readCloudFile(in, ctx.progress);
+  if (!cloud) return fail(ctx, kNormals, cloud.error().message);
+  std::map<std::uint32_t, Eigen::Vector3d> sensors;
+  const std::string besideIn = (std::filesystem::path(in).parent_path() / "posetree.json").string();
+  const auto posesPath = args.value("poses");
+  if (posesPath || (cloud->has(kPoseId) && std::filesystem::exists(besideIn))) {
+    if (!cloud->has(kPoseId)) {
+      return fail(ctx, kNormals, in + " has no pose_id field: orienting by --poses needs the "
+                                      "pose that measured each point");
+    }
+    auto poses = readPoses(posesPath.value_or(besideIn));
+    if (!poses) return fail(ctx, kNormals, poses.error().message);
+    for (const auto& [id, p] : *poses) sensors[id] = p.cast<double>();
+  }
+  auto report = filters::estimateNormals(*cloud, sensors, settings, ctx.progress);
+  if (!report) return fail(ctx, kNormals, report.error());
+  if (auto st = writeCloudFile(*out, *cloud, {}, ctx.progress); !st) {
+    return fail(ctx, kNormals, st.error());
+  }
+  std::size_t with = 0;
+  for (auto c : report->pointsPerScale) with += c;
+  ctx.out << "normals: " << thousands(with) << " of " << thousands(cloud->size())
+          << " points, oriented "
+          << (report->towardsSensors ? "towards the sensor that measured each"
+                                     : "away from the centre of the cloud's box")
+          << "\n  points per scale (voxel):";
+  double voxel = settings.finestVoxel;
+  for (auto c : report->pointsPerScale) {
+    ctx.out << " " << voxel * 100 << " cm " << thousands(c) << ";";
+    voxel *= 2;
+  }
+  ctx.out << " less certain than " << settings.angleError << " rad: " << thousands(report->unflat)
+          << "\n  wrote " << *out << " (nx ny nz per point)\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 std::vector<Command> filterCommands() {
@@ -281,7 +332,21 @@ std::vector<Command> filterCommands() {
   c.flags.options = {"out",    "poses",  "range",   "box",    "voxel",       "sor",
                      "radius", "mls",    "spacing", "random", "grid-origin", "seed"};
   c.run = runFilter;
-  return {c};
+  Command nc;
+  nc.name = "normals";
+  nc.summary = "surface normals with a neighbourhood chosen per point, oriented";
+  nc.help =
+      "Usage: traverse normals IN --out OUT [--poses posetree.json] [--voxel M] [--scales N]\n\n"
+      "Each point's normal comes from the finest neighbourhood (voxel blocks of M, 2M, 4M ...\n"
+      "metres) that is plane-like and whose normal is certain against the local noise\n"
+      "(docs/filters.md). Oriented towards the sensor that measured each point when IN has\n"
+      "pose ids and a pose tree (--poses, or posetree.json beside IN), else away from the\n"
+      "centre of the cloud's box. OUT (.ply .pcd .xyz .csv) gets nx ny nz per point.\n\n"
+      "  --voxel M    the finest voxel (default 0.02 m)\n"
+      "  --scales N   how many scales, each twice the last (default 5)\n";
+  nc.flags.options = {"out", "poses", "voxel", "scales"};
+  nc.run = runNormals;
+  return {c, nc};
 }
 
 }  // namespace traverse::cli

@@ -138,6 +138,27 @@ TEST(Cli, FilterStepsRunInTheOrderGiven) {
   }
 }
 
+// traverse normals on a real VLP-16 capture: every point gets a unit normal, read back from
+// the PLY it writes; a voxel of 0 is a usage error.
+TEST(Cli, NormalsWritesAUnitNormalPerPoint) {
+  const std::string dir = test::scratchDir();
+  const std::string ply = dir + "/sweeps.ply";
+  CliRun r = traverseCli({"convert", test::realData("velodyne/vlp16_gps_mrpt.pcap"), ply});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = traverseCli({"normals", ply, "--out", dir + "/n.ply"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("oriented away from the centre"), std::string::npos) << r.out;
+  auto n = readCloudFile(dir + "/n.ply");
+  ASSERT_TRUE(n.ok()) << n.error().message;
+  ASSERT_TRUE(n->has(kNormal));
+  std::size_t unit = 0;
+  for (const auto& v : n->normal) unit += std::abs(v.norm() - 1.0f) < 1e-4f;
+  EXPECT_GT(unit, n->size() * 99 / 100);
+  r = traverseCli({"normals", ply, "--out", dir + "/m.ply", "--voxel", "0"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/m.ply"));
+}
+
 // The same filter on a SLAM result of the glass hall kept raw (--keep-reflections): the
 // mirror images behind the glass walls move to a file of their own, nothing is lost.
 TEST(Cli, FilterReflectionsMovesTheMirrorImagesOfAGlassHall) {

@@ -87,6 +87,7 @@ Result<PointCloud> readAll(cloudio::FormatReader& r, const Progress& progress) {
   if (f & kPlaneId) cloud.planeId.reserve(n);
   if (f & kScalar) cloud.scalar.reserve(n);
   if (f & kColor) cloud.color.reserve(n);
+  if (f & kNormal) cloud.normal.reserve(n);
   bool first = true;
   TRAVERSE_TRY(r.stream(
       [&](const PointCloud& chunk) -> Status {
@@ -122,6 +123,7 @@ void slice(const PointCloud& c, std::size_t begin, std::size_t end, PointCloud& 
   copy(c.planeId, out.planeId);
   copy(c.scalar, out.scalar);
   copy(c.color, out.color);
+  copy(c.normal, out.normal);
 }
 
 }  // namespace

@@ -10,7 +10,8 @@ namespace {
 std::string fieldNames(std::uint32_t f) {
   static const std::pair<CloudField, const char*> names[] = {
       {kIntensity, "intensity"}, {kRing, "ring"}, {kTime, "time"}, {kPoseId, "pose_id"},
-      {kLabel, "label"}, {kPlaneId, "plane_id"}, {kScalar, "scalar"}, {kColor, "color"}};
+      {kLabel, "label"}, {kPlaneId, "plane_id"}, {kScalar, "scalar"}, {kColor, "color"},
+      {kNormal, "nx ny nz"}};
   std::string s = "x y z";
   for (const auto& [bit, name] : names) {
     if (f & bit) s += std::string(" ") + name;

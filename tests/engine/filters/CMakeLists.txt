@@ -1,4 +1,4 @@
 traverse_add_test(filters_tests
-  SOURCES CloudFiltersTest.cpp
+  SOURCES CloudFiltersTest.cpp NormalsTest.cpp
   LIBS traverse_filters traverse_sensors
   LABELS unit)

@@ -53,6 +53,9 @@ Target targetForName(const std::string& raw) {
   if (n == "green" || n == "g" || n == "diffuse_green") return kG;
   if (n == "blue" || n == "b" || n == "diffuse_blue") return kB;
   if (n == "rgb" || n == "rgba") return kRgbPacked;
+  if (n == "nx" || n == "normal_x") return kNx;
+  if (n == "ny" || n == "normal_y") return kNy;
+  if (n == "nz" || n == "normal_z") return kNz;
   return kNone;
 }
 
@@ -66,6 +69,7 @@ std::uint32_t fieldsForTargets(const std::array<bool, kTargetCount>& p) {
   if (p[kTPlaneId]) f |= kPlaneId;
   if (p[kTScalar]) f |= kScalar;
   if (p[kRgbPacked] || (p[kR] && p[kG] && p[kB])) f |= kColor;
+  if (p[kNx] && p[kNy] && p[kNz]) f |= kNormal;
   return f;
 }
 
@@ -121,6 +125,10 @@ Status ChunkBuilder::add(const PointValues& v) {
   if (fields_ & kLabel) chunk_.label.push_back(clampTo<std::uint16_t>(v[kTLabel]));
   if (fields_ & kPlaneId) chunk_.planeId.push_back(clampTo<std::int32_t>(v[kTPlaneId]));
   if (fields_ & kScalar) chunk_.scalar.push_back(static_cast<float>(v[kTScalar]));
+  if (fields_ & kNormal) {
+    chunk_.normal.emplace_back(static_cast<float>(v[kNx]), static_cast<float>(v[kNy]),
+                               static_cast<float>(v[kNz]));
+  }
   if (rgb_) {
     if (rgbPacked_) {
       const auto bits = static_cast<std::uint32_t>(v[kRgbPacked]);

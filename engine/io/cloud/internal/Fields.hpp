@@ -51,7 +51,7 @@ inline double loadScalar(const std::uint8_t* p, Scalar s, bool swap) {
 // Where a file field goes. RgbPacked carries PCD's packed 0x00RRGGBB bits as a number.
 enum Target : int {
   kX, kY, kZ, kTIntensity, kTRing, kTTime, kTPoseId, kTLabel, kTPlaneId, kTScalar,
-  kR, kG, kB, kRgbPacked, kTargetCount, kNone = -1
+  kR, kG, kB, kRgbPacked, kNx, kNy, kNz, kTargetCount, kNone = -1
 };
 
 // Our fields for a file field name; kNone for names we do not know (candidates for `scalar`).

@@ -40,6 +40,11 @@ std::vector<Column> columnsFor(std::uint32_t f, bool doubleXyz, const std::strin
     if (n == "scalar_") n = "scalar";
     c.push_back({n, Scalar::F32, kTScalar});
   }
+  if (f & kNormal) {
+    c.push_back({packedRgb ? "normal_x" : "nx", Scalar::F32, kNx});
+    c.push_back({packedRgb ? "normal_y" : "ny", Scalar::F32, kNy});
+    c.push_back({packedRgb ? "normal_z" : "nz", Scalar::F32, kNz});
+  }
   if (f & kColor) {
     if (packedRgb) {
       c.push_back({"rgb", Scalar::F32, kRgbPacked});
@@ -67,6 +72,8 @@ double valueOf(const PointCloud& c, std::size_t i, int src) {
     case kR: return c.color.empty() ? 0.0 : c.color[i].r;
     case kG: return c.color.empty() ? 0.0 : c.color[i].g;
     case kB: return c.color.empty() ? 0.0 : c.color[i].b;
+    case kNx: case kNy: case kNz:
+      return c.normal.empty() ? 0.0 : c.normal[i][src - kNx];
     case kRgbPacked: {
       if (c.color.empty()) return 0.0;
       const Rgb& k = c.color[i];
