@@ -1,2 +1,14 @@
 # devices/: transports, drivers and emulators for the rigs' sensors (DESIGN section 6).
-# Nothing here yet: the acquisition issue fills it. Packet decoding is in engine/sensors.
+# Plain POSIX sockets on std::threads (no Qt needed so far); packet decoding stays in
+# engine/sensors so live and recorded bytes share it.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(traverse_devices STATIC
+  Udp.cpp
+  Vlp16Receiver.cpp
+  Vlp16Scans.cpp
+  Vlp16Emulator.cpp
+  Recorder.cpp)
+target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors
+  Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+traverse_warnings(traverse_devices)

@@ -34,6 +34,7 @@ target_compile_definitions(traverse_testsim PRIVATE
   "TRAVERSE_SIM_LIBRARIES=\"$<JOIN:${traverse_sim_libraries},|>\"")
 
 add_subdirectory(engine)
+add_subdirectory(devices)
 add_subdirectory(fuzz)
 add_subdirectory(interop)
 add_subdirectory(cli)

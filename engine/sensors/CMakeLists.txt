@@ -5,6 +5,7 @@ traverse_engine_module(traverse_sensors
     Vlp16Decoder.cpp
     Vlp16Encoder.cpp
     VelodynePosition.cpp
+    VelodyneClock.cpp
     PcapReader.cpp
     VelodynePcap.cpp
     PcapInfo.cpp

@@ -1,18 +1,20 @@
-# The headless command line. Qt-free: it links only the engine.
+# The headless command line. Qt-free: it links the engine and devices/ (POSIX sockets).
 add_library(traverse_cli STATIC
   Args.cpp
   BagCommand.cpp
   Cli.cpp
   ConvertCommand.cpp
+  EmulateCommand.cpp
   FilterCommand.cpp
   InfoCommand.cpp
   PlanesCommand.cpp
+  RecordCommand.cpp
   SectionCommand.cpp
   SimulateCommand.cpp
   SlamCommand.cpp)
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_slam traverse_measure
-  traverse_filters traverse_segment PRIVATE nlohmann_json::nlohmann_json)
+  traverse_filters traverse_segment traverse_devices PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

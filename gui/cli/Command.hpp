@@ -51,5 +51,7 @@ std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
+std::vector<Command> emulateCommands();
+std::vector<Command> recordCommands();
 
 }  // namespace traverse::cli

@@ -228,6 +228,11 @@ Status BagWriter::write(std::uint32_t connection, msg::Time time, const std::uin
   return {};
 }
 
+Status BagWriter::flush() {
+  if (impl_->file == nullptr) throw PreconditionError("BagWriter::flush after close()");
+  return impl_->flushChunk();
+}
+
 Status BagWriter::close() {
   Impl& w = *impl_;
   if (w.file == nullptr) return {};

@@ -45,6 +45,10 @@ class BagWriter {
     return write(connection, time, data.data(), data.size());
   }
 
+  // Closes the open chunk now (if it holds messages) and flushes the file: a recorder calls
+  // it on a wall-clock timer so a quiet topic never keeps messages in memory for long.
+  Status flush();
+
   Status close();
 
   std::uint64_t messagesWritten() const;

@@ -5,5 +5,6 @@ traverse_add_test(sensors_tests
     VelodyneCalibrationTest.cpp
     PcapReaderTest.cpp
     NebulaVlp16Test.cpp
+    VelodyneClockTest.cpp
   LIBS traverse_sensors traverse_rosbag2
   LABELS sensors)

@@ -1,0 +1,294 @@
+#include "devices/Recorder.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "devices/Vlp16Receiver.hpp"
+#include "devices/Vlp16Scans.hpp"
+#include "io/bag/BagWriter.hpp"
+#include "io/messages/RosSerialization.hpp"
+#include "sensors/VelodynePosition.hpp"
+#include "sensors/Vlp16Decoder.hpp"
+
+namespace traverse::devices {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+// std_msgs/String (ROS1: a uint32 length and the bytes).
+constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
+std::vector<std::uint8_t> encodeString(const std::string& text) {
+  std::vector<std::uint8_t> out(4 + text.size());
+  const auto n = static_cast<std::uint32_t>(text.size());
+  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
+  std::copy(text.begin(), text.end(), out.begin() + 4);
+  return out;
+}
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string clockText(double t) {
+  const auto secs = static_cast<std::time_t>(std::floor(t));
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char text[32];
+  std::snprintf(text, sizeof text, "%02d:%02d:%06.3f UTC", tm.tm_hour, tm.tm_min,
+                tm.tm_sec + (t - std::floor(t)));
+  return text;
+}
+
+}  // namespace
+
+Status RecorderSettings::validate() const {
+  if (out.empty()) return Error::invalid("give the bag to write (--out)");
+  if (!vlp16) return Error::invalid("give at least one device to record (--vlp16 HOST:PORT)");
+  if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
+  if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
+    return Error::invalid("the silence and flush times must be > 0 s");
+  }
+  if (queueCapacity == 0) return Error::invalid("the queue needs room for at least one packet");
+  return {};
+}
+
+struct Recorder::Impl {
+  RecorderSettings settings;
+  BagWriter bag;
+  std::unique_ptr<Vlp16Receiver> vlp16;
+  std::uint32_t packetConn = 0, eventConn = 0;
+  Vlp16ScanAssembler scans;
+  RecordReport report;
+  const Progress* progress = &Progress::none();
+
+  // VLP-16 stream state.
+  bool connected = false, silent = false;
+  Clock::time_point lastPacket;
+  double lastArrival = 0.0;
+  std::uint32_t dataDropsSeen = 0, positionDropsSeen = 0;
+  std::size_t queueDropsSeen = 0, badSinceEvent = 0, resyncsSeen = 0;
+  std::optional<sensors::PpsStatus> pps;
+
+  explicit Impl(BagWriter b) : bag(std::move(b)) {}
+
+  Status event(json e, double time) {
+    e["t"] = time;
+    if (!e.contains("device")) e["device"] = "vlp16";
+    ++report.events;
+    return bag.write(eventConn, rosTime(time), encodeString(e.dump()));
+  }
+
+  Status writeScans(const std::vector<CompletedScan>& done) {
+    for (const auto& s : done) {
+      report.dataPackets += s.scan.packets.size();
+      ++report.scans;
+      TRAVERSE_TRY(bag.write(packetConn, rosTime(s.arrival), ros::encode(s.scan)));
+    }
+    return {};
+  }
+
+  Status onData(const Vlp16Datagram& d) {
+    if (d.bytes.size() != sensors::kVelodyneDataPacketSize ||
+        !sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size()).ok()) {
+      if (report.badPackets++ == 0) {
+        progress->warn("vlp16: a datagram of " + std::to_string(d.bytes.size()) +
+                       " bytes on the data port is no data packet; such datagrams are counted "
+                       "and left out");
+      }
+      ++badSinceEvent;
+      return {};
+    }
+    if (!connected) {
+      connected = true;
+      auto h = sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size());
+      TRAVERSE_TRY(event({{"event", "connected"}, {"endpoint", settings.vlp16->text()},
+                          {"product_id", h->productId},
+                          {"return_mode", sensors::returnModeName(h->returnMode)},
+                          {"receive_buffer", vlp16->receiveBufferBytes()}},
+                         d.arrival));
+    }
+    if (silent) {
+      silent = false;
+      report.gaps.back().end = d.arrival;
+      const double gap = d.arrival - report.gaps.back().start;
+      TRAVERSE_TRY(event({{"event", "reconnected"}, {"gap_start", report.gaps.back().start},
+                          {"gap_end", d.arrival}, {"gap_s", gap}},
+                         d.arrival));
+      char text[64];
+      std::snprintf(text, sizeof text, "%.2f", gap);
+      progress->warn("vlp16: packets again at " + clockText(d.arrival) + " after a gap of " +
+                     text + " s");
+    }
+    if (report.firstArrival == 0.0) report.firstArrival = d.arrival;
+    report.lastArrival = d.arrival;
+    lastArrival = d.arrival;
+    lastPacket = Clock::now();
+    TRAVERSE_TRY(writeScans(scans.add(d.bytes.data(), d.arrival)));
+    if (scans.clock().resyncs() > resyncsSeen) {
+      resyncsSeen = scans.clock().resyncs();
+      TRAVERSE_TRY(event({{"event", "clock_resync"}, {"offset", scans.clock().offset()}},
+                         d.arrival));
+    }
+    return {};
+  }
+
+  Status onPosition(const Vlp16Datagram& d) {
+    auto p = sensors::decodePositionPacket(d.bytes.data(), d.bytes.size());
+    if (!p) {
+      ++report.badPackets;
+      ++badSinceEvent;
+      return {};
+    }
+    ++report.positionPackets;
+    if (!pps || *pps != p->pps) {
+      pps = p->pps;
+      TRAVERSE_TRY(event({{"event", "pps"}, {"state", sensors::ppsStatusName(p->pps)},
+                          {"nmea", p->nmea}},
+                         d.arrival));
+    }
+    return {};
+  }
+
+  Status countDrops(const Vlp16Datagram& d) {
+    std::uint32_t& seen = d.position ? positionDropsSeen : dataDropsSeen;
+    if (d.kernelDrops > seen) {
+      const std::uint32_t n = d.kernelDrops - seen;
+      seen = d.kernelDrops;
+      report.kernelDrops += n;
+      progress->warn("vlp16: the kernel dropped " + std::to_string(n) + " packet(s)");
+      TRAVERSE_TRY(event({{"event", "kernel_drops"}, {"count", n},
+                          {"port", d.position ? "position" : "data"},
+                          {"total", report.kernelDrops}},
+                         d.arrival));
+    }
+    return {};
+  }
+
+  // Once per loop turn: queue drops, bad packets, silence.
+  Status watch() {
+    const std::size_t drops = vlp16->queue().drops();
+    if (drops > queueDropsSeen) {
+      const std::size_t n = drops - queueDropsSeen;
+      queueDropsSeen = drops;
+      report.queueDrops = drops;
+      progress->warn("vlp16: " + std::to_string(n) + " packet(s) dropped: the recorder's queue "
+                     "was full (the disk is too slow?)");
+      TRAVERSE_TRY(event({{"event", "queue_drops"}, {"count", n}, {"total", drops}}, wallNow()));
+    }
+    if (badSinceEvent > 0) {
+      TRAVERSE_TRY(event({{"event", "bad_packets"}, {"count", badSinceEvent},
+                          {"total", report.badPackets}},
+                         wallNow()));
+      badSinceEvent = 0;
+    }
+    if (connected && !silent &&
+        std::chrono::duration<double>(Clock::now() - lastPacket).count() > settings.silenceSeconds) {
+      silent = true;
+      report.gaps.push_back({lastArrival, 0.0});
+      TRAVERSE_TRY(writeScans(scans.finish()));
+      const double now = wallNow();
+      TRAVERSE_TRY(event({{"event", "silent"}, {"gap_start", lastArrival}, {"detected_at", now}},
+                         now));
+      progress->warn("vlp16: no packets since " + clockText(lastArrival));
+    }
+    return {};
+  }
+
+  Status drain(Clock::time_point until) {
+    while (Clock::now() < until) {
+      auto d = vlp16->queue().pop(std::chrono::milliseconds(20));
+      if (!d) return {};
+      TRAVERSE_TRY(countDrops(*d));
+      TRAVERSE_TRY(d->position ? onPosition(*d) : onData(*d));
+    }
+    return {};
+  }
+};
+
+Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& settings) {
+  TRAVERSE_TRY(settings.validate());
+  Vlp16ReceiverSettings rs;
+  rs.data = *settings.vlp16;
+  rs.positionPort = settings.vlp16PositionPort;
+  rs.queueCapacity = settings.queueCapacity;
+  auto receiver = Vlp16Receiver::open(rs);
+  if (!receiver) return receiver.error();
+  auto bag = BagWriter::open(settings.out);
+  if (!bag) return bag.error();
+  auto impl = std::make_unique<Impl>(std::move(*bag));
+  impl->settings = settings;
+  impl->vlp16 = std::move(*receiver);
+  const auto& scanType = ros::typeInfo<msg::VelodyneScan>();
+  impl->packetConn = impl->bag.addConnection("/velodyne_packets", scanType.type, scanType.md5sum,
+                                             scanType.definition, "/traverse_record");
+  impl->eventConn = impl->bag.addConnection("/traverse/events", "std_msgs/String", kStringMd5,
+                                            "string data\n", "/traverse_record");
+  return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
+}
+
+Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Recorder::~Recorder() = default;
+
+std::uint16_t Recorder::vlp16Port() const { return impl_->vlp16->dataPort(); }
+int Recorder::vlp16PositionPort() const { return impl_->vlp16->positionPort(); }
+
+Result<RecordReport> Recorder::run(const Progress& progress) {
+  Impl& r = *impl_;
+  r.progress = &progress;
+  const auto start = Clock::now();
+  const double startWall = wallNow();
+  r.report.receiveBuffer = r.vlp16->receiveBufferBytes();
+  TRAVERSE_TRY(r.event({{"device", "recorder"}, {"event", "recording_started"},
+                        {"vlp16", r.settings.vlp16->text()}},
+                       startWall));
+  r.vlp16->start();
+  auto lastFlush = Clock::now();
+  bool warnedWaiting = false;
+  Status failure;
+  for (;;) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    const bool over = r.settings.duration > 0 && elapsed >= r.settings.duration;
+    if (over || progress.cancelled() || (r.settings.stopRequested && r.settings.stopRequested())) {
+      break;
+    }
+    if (r.settings.duration > 0) progress.report(elapsed / r.settings.duration, "recording");
+    failure = r.drain(Clock::now() + std::chrono::milliseconds(100));
+    if (failure.ok()) failure = r.watch();
+    if (!failure.ok()) break;
+    if (!r.connected && !warnedWaiting && elapsed > 2.0) {
+      warnedWaiting = true;
+      progress.warn("vlp16: no packets on " + r.settings.vlp16->text() + " yet");
+    }
+    if (std::chrono::duration<double>(Clock::now() - lastFlush).count() >= r.settings.flushSeconds) {
+      failure = r.bag.flush();
+      if (!failure.ok()) break;
+      lastFlush = Clock::now();
+    }
+  }
+  r.vlp16->stop();
+  if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::seconds(2));  // what is queued
+  if (failure.ok()) failure = r.writeScans(r.scans.finish());
+  r.report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  r.report.queueDrops = r.vlp16->queue().drops();
+  r.report.queueHighWater = r.vlp16->queue().highWater();
+  r.report.hourRollovers = r.scans.clock().hourRollovers();
+  r.report.clockResyncs = r.scans.clock().resyncs();
+  if (failure.ok()) {
+    failure = r.event({{"device", "recorder"}, {"event", "recording_stopped"},
+                       {"seconds", r.report.seconds}, {"data_packets", r.report.dataPackets},
+                       {"position_packets", r.report.positionPackets}, {"scans", r.report.scans},
+                       {"bad_packets", r.report.badPackets},
+                       {"kernel_drops", r.report.kernelDrops},
+                       {"queue_drops", r.report.queueDrops}, {"gaps", r.report.gaps.size()}},
+                      wallNow());
+  }
+  const Status closed = r.bag.close();
+  if (!failure.ok()) return failure.error();
+  if (!closed.ok()) return closed.error();
+  return r.report;
+}
+
+}  // namespace traverse::devices

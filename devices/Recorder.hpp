@@ -1,0 +1,84 @@
+#pragma once
+// The crash-safe session recorder behind `traverse record` (and, next, the window's Acquire
+// workspace). Devices' receiving threads fill bounded queues; the recorder's thread (the
+// caller of run()) drains them into a ROS bag v2.0:
+//   /velodyne_packets  velodyne_msgs/VelodyneScan, one message per revolution, packets
+//                      byte for byte as received, stamped with their first firing on the
+//                      host clock (sensors::VelodyneClock), record time = the kernel arrival
+//                      of the scan's last packet
+//   /traverse/events   std_msgs/String, one JSON object per event: recording_started,
+//                      connected, silent (gap_start, detected_at), reconnected (gap_start,
+//                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
+//                      clock_resync, recording_stopped (the totals)
+// Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
+// a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
+// one revolution); `traverse bag reindex` indexes what was written.
+// A device silent for `silenceSeconds` is reported (Progress::warn and an event) within
+// silenceSeconds + 0.1 s, and its return as a reconnection with the gap's start and end.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+#include "devices/Udp.hpp"
+
+namespace traverse::devices {
+
+struct RecorderSettings {
+  std::string out;                 // the bag to write
+  double duration = 0.0;           // [s] of wall time; 0: until stopRequested() or cancel
+  std::optional<Endpoint> vlp16;   // where to listen for the VLP-16's data packets
+  int vlp16PositionPort = 8308;    // on the same host; -1: none
+  double silenceSeconds = 1.0;     // [s] without packets = silent
+  double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
+  std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
+  std::function<bool()> stopRequested;  // polled every 100 ms (a signal handler's flag)
+  Status validate() const;
+};
+
+struct RecordedGap {
+  double start = 0.0;  // [s] arrival of the last packet before the silence
+  double end = 0.0;    // [s] arrival of the first packet after it; 0 while still silent
+};
+
+struct RecordReport {
+  std::size_t dataPackets = 0;      // data packets written
+  std::size_t positionPackets = 0;  // position packets received (state kept in events)
+  std::size_t scans = 0;            // VelodyneScan messages written
+  std::size_t badPackets = 0;       // datagrams that are no data packet (not recorded)
+  std::size_t kernelDrops = 0;      // datagrams the kernel dropped (SO_RXQ_OVFL)
+  std::size_t queueDrops = 0;       // datagrams dropped because the queue was full
+  std::size_t events = 0;           // /traverse/events messages
+  std::size_t queueHighWater = 0;   // most datagrams waiting at once
+  std::size_t hourRollovers = 0, clockResyncs = 0;
+  int receiveBuffer = 0;            // [bytes] granted by the kernel
+  double seconds = 0.0;             // [s] wall time recorded
+  double firstArrival = 0.0, lastArrival = 0.0;  // [s] of the data packets
+  std::vector<RecordedGap> gaps;
+};
+
+class Recorder {
+ public:
+  // Opens the bag and binds the devices' sockets (so the ports are known before run()).
+  static Result<std::unique_ptr<Recorder>> open(const RecorderSettings& settings);
+  ~Recorder();
+
+  std::uint16_t vlp16Port() const;      // the bound data port (useful with port 0)
+  int vlp16PositionPort() const;        // -1 when none
+
+  // Records until the duration is over, stopRequested() or progress is cancelled (a clean
+  // stop either way), then closes the bag. An Io error when the bag cannot be written.
+  Result<RecordReport> run(const Progress& progress = Progress::none());
+
+  struct Impl;
+
+ private:
+  explicit Recorder(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace traverse::devices

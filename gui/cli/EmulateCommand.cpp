@@ -1,0 +1,112 @@
+// traverse emulate vlp16 --from FILE: a VLP-16 on 127.0.0.1 sending a recording's packets.
+#include <csignal>
+#include <iomanip>
+#include <ostream>
+
+#include "cli/Command.hpp"
+#include "devices/Vlp16Emulator.hpp"
+
+namespace traverse::cli {
+namespace {
+
+volatile std::sig_atomic_t gStop = 0;
+void onSignal(int) { gStop = 1; }
+
+// "S,DUR" into two numbers.
+bool pairOption(const std::string& text, double& a, double& b) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) return false;
+  return parseNumber(text.substr(0, comma), a) && parseNumber(text.substr(comma + 1), b) &&
+         a >= 0 && b > 0;
+}
+
+int runEmulate(const Args& args, Context& ctx) {
+  const auto& pos = args.positional();
+  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16)", kExitUsage);
+  if (pos[0] != "vlp16") {
+    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16)", kExitUsage);
+  }
+  const auto from = args.value("from");
+  if (!from || from->empty()) return fail(ctx, "emulate", "give --from FILE", kExitUsage);
+  devices::Vlp16EmulatorSettings s;
+  double port = 2368, positionPort = 8308, garbage = 0, bad = 0, delay = 0;
+  if (!numberOption(args, "port", port, ctx, "emulate") ||
+      !numberOption(args, "position-port", positionPort, ctx, "emulate", false) ||
+      !numberOption(args, "rate", s.rate, ctx, "emulate") ||
+      !numberOption(args, "duration", s.duration, ctx, "emulate") ||
+      !numberOption(args, "garbage-every", garbage, ctx, "emulate") ||
+      !numberOption(args, "bad-every", bad, ctx, "emulate") ||
+      !numberOption(args, "delay", delay, ctx, "emulate")) {
+    return kExitUsage;
+  }
+  if (port < 1 || port > 65535 || positionPort > 65535 || positionPort < -1) {
+    return fail(ctx, "emulate", "ports are 1 to 65535 (--position-port -1: none)", kExitUsage);
+  }
+  s.data.host = args.value("host").value_or("127.0.0.1");
+  s.data.port = static_cast<std::uint16_t>(port);
+  s.positionPort = static_cast<int>(positionPort);
+  s.garbageEvery = static_cast<std::size_t>(garbage);
+  s.badEvery = static_cast<std::size_t>(bad);
+  s.startDelay = delay;
+  if (const auto silent = args.value("silent-at")) {
+    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
+      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
+                  kExitUsage);
+    }
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
+  auto recording = devices::loadVlp16Recording(*from);
+  if (!recording) return fail(ctx, "emulate", recording.error());
+  gStop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  s.stop = [] { return gStop != 0; };
+  ctx.err << "emulating a VLP-16 on " << s.data.text() << " from " << *from << " ("
+          << recording->size() << " datagrams)\n";
+  auto report = devices::runVlp16Emulator(*recording, s, ctx.progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!report) return fail(ctx, "emulate", report.error());
+  ctx.out << std::fixed << std::setprecision(2) << "sent " << report->dataPackets
+          << " data and " << report->positionPackets << " position packets in "
+          << report->seconds << " s";
+  if (report->silenced > 0) ctx.out << ", " << report->silenced << " held back while silent";
+  if (report->bad > 0) ctx.out << ", " << report->bad << " broken";
+  if (report->garbage > 0) ctx.out << ", " << report->garbage << " garbage datagrams";
+  ctx.out << " (latest packet " << std::setprecision(1) << report->worstLateness * 1000
+          << " ms after its time)\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+std::vector<Command> emulateCommands() {
+  Command c;
+  c.name = "emulate";
+  c.summary = "run a device emulator on 127.0.0.1 (vlp16)";
+  c.help =
+      "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
+      "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
+      "                        [--duration S] [--delay S]\n\n"
+      "Sends the VLP-16 packets of FILE over UDP to 127.0.0.1 at the pace they were recorded,\n"
+      "byte for byte: a .pcap capture (data and position packets) or a bag with\n"
+      "velodyne_msgs/VelodyneScan messages (e.g. 'traverse simulate ... --packets'). Only\n"
+      "loopback destinations are accepted. Stops at the end of FILE, after --duration, or on\n"
+      "Ctrl-C.\n"
+      "  --from FILE          the recording to send\n"
+      "  --port P             data port (default 2368)\n"
+      "  --position-port Q    position port (default 8308; -1: do not send them)\n"
+      "  --host ADDR          destination, a 127.x.x.x address (default 127.0.0.1)\n"
+      "  --rate X             speed factor (default 1: real time)\n"
+      "  --silent-at S,DUR    send nothing from S s into the recording for DUR s (unplugged)\n"
+      "  --garbage-every N    a random datagram after every N data packets\n"
+      "  --bad-every N        every Nth data packet with a broken block flag instead\n"
+      "  --duration S         send only the first S s of the recording\n"
+      "  --delay S            wait S s before the first packet\n";
+  c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
+                     "garbage-every", "bad-every", "duration", "delay"};
+  c.run = runEmulate;
+  return {c};
+}
+
+}  // namespace traverse::cli

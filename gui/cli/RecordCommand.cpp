@@ -1,0 +1,94 @@
+// traverse record --out SESSION.bag --vlp16 HOST:PORT: record live devices crash-safely.
+#include <csignal>
+#include <iomanip>
+#include <ostream>
+
+#include "cli/Command.hpp"
+#include "devices/Recorder.hpp"
+
+namespace traverse::cli {
+namespace {
+
+volatile std::sig_atomic_t gStop = 0;
+void onSignal(int) { gStop = 1; }
+
+int runRecord(const Args& args, Context& ctx) {
+  if (!args.positional().empty()) {
+    return fail(ctx, "record", "unexpected argument '" + args.positional()[0] + "'", kExitUsage);
+  }
+  devices::RecorderSettings s;
+  s.out = args.value("out").value_or("");
+  if (s.out.empty()) return fail(ctx, "record", "give --out SESSION.bag", kExitUsage);
+  double positionPort = 8308;
+  if (!numberOption(args, "duration", s.duration, ctx, "record") ||
+      !numberOption(args, "vlp16-position-port", positionPort, ctx, "record", false)) {
+    return kExitUsage;
+  }
+  if (positionPort < -1 || positionPort > 65535) {
+    return fail(ctx, "record", "--vlp16-position-port is 0 to 65535, or -1 for none", kExitUsage);
+  }
+  s.vlp16PositionPort = static_cast<int>(positionPort);
+  if (const auto v = args.value("vlp16")) {
+    auto e = devices::parseEndpoint(*v, 2368);
+    if (!e) return fail(ctx, "record", "--vlp16: " + e.error().message, kExitUsage);
+    s.vlp16 = *e;
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
+  auto recorder = devices::Recorder::open(s);
+  if (!recorder) return fail(ctx, "record", recorder.error());
+  gStop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  s.stopRequested = [] { return gStop != 0; };
+  ctx.err << "recording to " << s.out << ": vlp16 on " << s.vlp16->text() << " (position port "
+          << (*recorder)->vlp16PositionPort() << ")" << (s.duration > 0 ? "" : ", Ctrl-C stops")
+          << '\n';
+  auto report = (*recorder)->run(ctx.progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!report) return fail(ctx, "record", report.error());
+  const auto& r = *report;
+  ctx.out << std::fixed << std::setprecision(1) << "recorded " << s.out << " for " << r.seconds
+          << " s\n"
+          << "  vlp16       " << r.dataPackets << " data packets in " << r.scans
+          << " scans, " << r.positionPackets << " position packets\n"
+          << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
+          << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
+          << r.receiveBuffer / 1024 << " KiB)\n"
+          << "  bad         " << r.badPackets << " datagrams that were no packet\n"
+          << "  gaps        " << r.gaps.size() << '\n';
+  for (const auto& g : r.gaps) {
+    ctx.out << std::setprecision(3) << "    silent from " << g.start;
+    if (g.end > 0) {
+      ctx.out << " to " << g.end << " (" << g.end - g.start << " s)\n";
+    } else {
+      ctx.out << " until the end\n";
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::vector<Command> recordCommands() {
+  Command c;
+  c.name = "record";
+  c.summary = "record live devices (or their emulators) to a crash-safe bag";
+  c.help =
+      "Usage: traverse record --out SESSION.bag --vlp16 HOST:PORT [--duration S]\n"
+      "                       [--vlp16-position-port Q]\n\n"
+      "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
+      "the packets byte for byte) and /traverse/events (std_msgs/String JSON: connected,\n"
+      "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
+      "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
+      "'traverse bag reindex' repairs such a bag. A device silent for 1 s is reported.\n"
+      "  --out FILE               the bag to write\n"
+      "  --vlp16 HOST:PORT        listen for VLP-16 data packets here (port default 2368)\n"
+      "  --vlp16-position-port Q  its position packets (default 8308; -1: none)\n"
+      "  --duration S             stop after S s (default: at Ctrl-C)\n";
+  c.flags.options = {"out", "vlp16", "vlp16-position-port", "duration"};
+  c.run = runRecord;
+  return {c};
+}
+
+}  // namespace traverse::cli

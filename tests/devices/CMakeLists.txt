@@ -1,0 +1,13 @@
+# devices/: the VLP-16 emulator and the recorder over 127.0.0.1 (issue 12). Streams run at
+# real rate, so every test has a timeout well above its run time (~20-60 s).
+add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp Loopback.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(devices_tests PRIVATE traverse_devices traverse_slam traverse_testsim
+  traverse_testsupport nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(devices_tests PRIVATE TRAVERSE_EXE="$<TARGET_FILE:traverse>")
+add_dependencies(devices_tests traverse)
+traverse_warnings(devices_tests)
+gtest_discover_tests(devices_tests
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "devices" TIMEOUT 300
+             ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=offscreen")

@@ -1,0 +1,89 @@
+#include "Loopback.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "io/bag/BagReader.hpp"
+#include "io/messages/RosSerialization.hpp"
+
+namespace traverse::test {
+
+LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
+                               devices::Vlp16EmulatorSettings emulator, const std::string& bag,
+                               bool positionPackets) {
+  LoopbackRun run;
+  std::atomic<bool> sent{false};
+  std::atomic<std::int64_t> sentAtMs{0};
+  auto nowMs = [] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+  devices::RecorderSettings rs;
+  rs.out = bag;
+  rs.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  rs.vlp16PositionPort = positionPackets ? 0 : -1;
+  const auto deadline = nowMs() + 1000 * 600;  // a bound should the emulator never finish
+  rs.stopRequested = [&] {
+    return (sent && nowMs() - sentAtMs > 1500) || nowMs() > deadline;
+  };
+  auto recorder = devices::Recorder::open(rs);
+  EXPECT_TRUE(recorder.ok()) << recorder.error().message;
+  if (!recorder.ok()) return run;
+  emulator.data = {"127.0.0.1", (*recorder)->vlp16Port()};
+  emulator.positionPort = positionPackets ? (*recorder)->vlp16PositionPort() : -1;
+  if (emulator.startDelay == 0) emulator.startDelay = 0.3;
+  std::thread sender([&] {
+    auto r = devices::runVlp16Emulator(recording, emulator);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (r.ok()) run.sent = *r;
+    sentAtMs = nowMs();
+    sent = true;
+  });
+  Progress progress([](double, const std::string&) {},
+                    [&](const std::string& m) { run.warnings.push_back(m); });
+  auto report = (*recorder)->run(progress);
+  sender.join();
+  EXPECT_TRUE(report.ok()) << report.error().message;
+  if (report.ok()) run.recorded = *report;
+  return run;
+}
+
+namespace {
+void readTopic(const std::string& bagPath, const std::string& topic,
+               const std::function<void(const BagMessageView&)>& fn) {
+  auto bag = BagReader::open(bagPath);
+  ASSERT_TRUE(bag.ok()) << bag.error().message;
+  BagQuery q;
+  q.topics = {topic};
+  auto st = bag->read(q, [&](const BagMessageView& m) -> Status {
+    fn(m);
+    return {};
+  });
+  ASSERT_TRUE(st.ok()) << st.error().message;
+}
+}  // namespace
+
+std::vector<ScanMessage> readScans(const std::string& bag) {
+  std::vector<ScanMessage> out;
+  readTopic(bag, "/velodyne_packets", [&](const BagMessageView& m) {
+    auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
+    ASSERT_TRUE(scan.ok()) << scan.error().message;
+    out.push_back({m.time.toSec(), std::move(*scan)});
+  });
+  return out;
+}
+
+std::vector<std::string> readEvents(const std::string& bag) {
+  std::vector<std::string> out;
+  readTopic(bag, "/traverse/events", [&](const BagMessageView& m) {
+    ASSERT_GE(m.size, 4u);
+    out.emplace_back(reinterpret_cast<const char*>(m.data) + 4, m.size - 4);
+  });
+  return out;
+}
+
+}  // namespace traverse::test

@@ -1,0 +1,35 @@
+#pragma once
+// Runs a VLP-16 emulator and the recorder against each other over 127.0.0.1 in one test
+// process: the recorder binds ephemeral ports, the emulator sends to them from a thread,
+// and the recording stops 1.5 s after the emulator's last packet.
+#include <string>
+#include <vector>
+
+#include "devices/Recorder.hpp"
+#include "devices/Vlp16Emulator.hpp"
+#include "io/messages/Messages.hpp"
+
+namespace traverse::test {
+
+struct LoopbackRun {
+  devices::RecordReport recorded;
+  devices::Vlp16EmulatorReport sent;
+  std::vector<std::string> warnings;  // what the recorder reported on Progress::warn
+};
+
+// `emulator`'s ports are replaced by the recorder's. Fails the test on an error.
+LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
+                               devices::Vlp16EmulatorSettings emulator, const std::string& bag,
+                               bool positionPackets);
+
+// Every /velodyne_packets scan of a bag, in order, with each message's record time.
+struct ScanMessage {
+  double recordTime = 0.0;
+  msg::VelodyneScan scan;
+};
+std::vector<ScanMessage> readScans(const std::string& bag);
+
+// Every /traverse/events message's JSON text.
+std::vector<std::string> readEvents(const std::string& bag);
+
+}  // namespace traverse::test
