@@ -6,6 +6,7 @@ traverse_engine_module(traverse_sensors
     Vlp16Encoder.cpp
     VelodynePosition.cpp
     VelodyneClock.cpp
+    Scip2.cpp
     PcapReader.cpp
     VelodynePcap.cpp
     PcapInfo.cpp

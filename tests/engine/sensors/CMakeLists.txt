@@ -6,5 +6,6 @@ traverse_add_test(sensors_tests
     PcapReaderTest.cpp
     NebulaVlp16Test.cpp
     VelodyneClockTest.cpp
+    Scip2Test.cpp
   LIBS traverse_sensors traverse_rosbag2
   LABELS sensors)
