@@ -1,0 +1,3 @@
+add_executable(bench_record RecordBench.cpp)
+target_link_libraries(bench_record PRIVATE traverse_devices traverse_sim)
+traverse_warnings(bench_record)

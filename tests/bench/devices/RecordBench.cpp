@@ -1,0 +1,126 @@
+// bench_record [--duration S] [--dir DIR] [--rate X]
+//
+// The issue-12 soak, first part: simulates corridor-55m for S seconds (default 60) as raw
+// VLP-16 packets into DIR (reused when it already holds recording.bag), streams them with
+// the emulator over 127.0.0.1 at real rate (or X times it) into the recorder in this
+// process, and prints what was recorded against what was sent (every packet byte for byte),
+// the kernel and queue drops, the queue's high water, and the CPU time the recording took.
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <thread>
+
+#include "devices/Recorder.hpp"
+#include "devices/Vlp16Emulator.hpp"
+#include "io/bag/BagReader.hpp"
+#include "io/messages/RosSerialization.hpp"
+#include "sim/Simulator.hpp"
+
+using namespace traverse;
+
+namespace {
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  double duration = 60, rate = 1;
+  std::string dir = "/tmp/bench_record";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
+    if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
+  }
+  const std::string session = dir + "/sim";
+  if (!std::filesystem::exists(session + "/recording.bag")) {
+    sim::SimulationSettings s;
+    s.rig = "backpack-vlp16";
+    s.duration = duration;
+    s.writeReference = false;
+    s.cameras.enabled = false;
+    s.velodynePoints = false;
+    s.velodynePackets = true;
+    auto r = sim::simulate("corridor-55m", session, s);
+    if (!r) {
+      std::cerr << r.error().message << '\n';
+      return 1;
+    }
+  }
+  auto source = devices::loadVlp16Recording(session + "/recording.bag");
+  if (!source) {
+    std::cerr << source.error().message << '\n';
+    return 1;
+  }
+  devices::RecorderSettings rs;
+  rs.out = dir + "/live.bag";
+  rs.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  rs.vlp16PositionPort = -1;
+  std::atomic<bool> sent{false};
+  auto sentAt = std::chrono::steady_clock::now();
+  rs.stopRequested = [&] {
+    return sent && std::chrono::steady_clock::now() - sentAt > std::chrono::milliseconds(1500);
+  };
+  auto recorder = devices::Recorder::open(rs);
+  if (!recorder) {
+    std::cerr << recorder.error().message << '\n';
+    return 1;
+  }
+  devices::Vlp16EmulatorSettings es;
+  es.data = {"127.0.0.1", (*recorder)->vlp16Port()};
+  es.positionPort = -1;
+  es.rate = rate;
+  es.startDelay = 0.3;
+  devices::Vlp16EmulatorReport emitted;
+  const double cpu0 = cpuSeconds();
+  std::thread sender([&] {
+    auto r = devices::runVlp16Emulator(*source, es);
+    if (r) emitted = *r;
+    sentAt = std::chrono::steady_clock::now();
+    sent = true;
+  });
+  auto report = (*recorder)->run();
+  sender.join();
+  const double cpu = cpuSeconds() - cpu0;
+  if (!report) {
+    std::cerr << report.error().message << '\n';
+    return 1;
+  }
+  // Every packet, in order, byte for byte.
+  std::size_t k = 0, mismatches = 0;
+  auto bag = BagReader::open(rs.out);
+  if (!bag) return 1;
+  BagQuery q;
+  q.topics = {"/velodyne_packets"};
+  (void)bag->read(q, [&](const BagMessageView& m) -> Status {
+    auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
+    if (!scan) return scan.error();
+    for (const auto& p : scan->packets) {
+      if (k >= source->size() || !std::equal(p.data.begin(), p.data.end(), (*source)[k].bytes.begin())) {
+        ++mismatches;
+      }
+      ++k;
+    }
+    return {};
+  });
+  const auto& r = *report;
+  std::cout << std::fixed << std::setprecision(2) << "corridor-55m " << duration << " s at "
+            << rate << "x: sent " << emitted.dataPackets << " packets in " << emitted.seconds
+            << " s (worst " << emitted.worstLateness * 1e3 << " ms late)\n"
+            << "recorded " << r.dataPackets << " packets in " << r.scans << " scans; "
+            << mismatches << " differ from the source, " << source->size() - std::min(k, source->size())
+            << " missing\n"
+            << "kernel drops " << r.kernelDrops << ", queue drops " << r.queueDrops
+            << ", queue high water " << r.queueHighWater << " of " << rs.queueCapacity
+            << ", receive buffer " << r.receiveBuffer / 1024 << " KiB\n"
+            << "CPU (emulator + receiver + writer): " << cpu << " s for " << r.seconds
+            << " s, " << 100 * cpu / r.seconds << " % of one core\n";
+  return (mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0) ? 0 : 1;
+}
