@@ -7,6 +7,9 @@ add_library(traverse_devices STATIC
   Vlp16Receiver.cpp
   Vlp16Scans.cpp
   Vlp16Emulator.cpp
+  Tcp.cpp
+  HokuyoEmulator.cpp
+  HokuyoDriver.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <nlohmann/json.hpp>
 
+#include "devices/HokuyoDriver.hpp"
 #include "devices/Vlp16Receiver.hpp"
 #include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagWriter.hpp"
@@ -46,7 +48,9 @@ std::string clockText(double t) {
 
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
-  if (!vlp16) return Error::invalid("give at least one device to record (--vlp16 HOST:PORT)");
+  if (!vlp16 && !hokuyo) {
+    return Error::invalid("give at least one device to record (--vlp16 HOST:PORT, --hokuyo HOST:PORT)");
+  }
   if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
   if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
     return Error::invalid("the silence and flush times must be > 0 s");
@@ -55,19 +59,33 @@ Status RecorderSettings::validate() const {
   return {};
 }
 
+// A device's liveness: silent after `silenceSeconds` without data, back at the next.
+struct DeviceWatch {
+  std::string name;
+  bool connected = false, silent = false;
+  Clock::time_point last;
+  double lastArrival = 0.0;
+};
+
+DeviceWatch named(const std::string& name) {
+  DeviceWatch w;
+  w.name = name;
+  return w;
+}
+
 struct Recorder::Impl {
   RecorderSettings settings;
   BagWriter bag;
   std::unique_ptr<Vlp16Receiver> vlp16;
-  std::uint32_t packetConn = 0, eventConn = 0;
+  std::unique_ptr<HokuyoDriver> hokuyo;
+  std::uint32_t packetConn = 0, eventConn = 0, scanConn = 0;
+  DeviceWatch vlpWatch = named("vlp16"), hokuyoWatch = named("hokuyo");
+  std::size_t hokuyoErrorsSeen = 0;
   Vlp16ScanAssembler scans;
   RecordReport report;
   const Progress* progress = &Progress::none();
 
   // VLP-16 stream state.
-  bool connected = false, silent = false;
-  Clock::time_point lastPacket;
-  double lastArrival = 0.0;
   std::uint32_t dataDropsSeen = 0, positionDropsSeen = 0;
   std::size_t queueDropsSeen = 0, badSinceEvent = 0, resyncsSeen = 0;
   std::optional<sensors::PpsStatus> pps;
@@ -90,6 +108,60 @@ struct Recorder::Impl {
     return {};
   }
 
+  // Data from a device: connected, or back after a silence (the gap's end).
+  Status alive(DeviceWatch& w, double arrival) {
+    w.connected = true;
+    if (w.silent) {
+      w.silent = false;
+      for (auto it = report.gaps.rbegin(); it != report.gaps.rend(); ++it) {
+        if (it->device == w.name && it->end == 0.0) {
+          it->end = arrival;
+          const double gap = arrival - it->start;
+          TRAVERSE_TRY(event({{"device", w.name}, {"event", "reconnected"}, {"gap_start", it->start},
+                              {"gap_end", arrival}, {"gap_s", gap}},
+                             arrival));
+          char text[64];
+          std::snprintf(text, sizeof text, "%.2f", gap);
+          progress->warn(w.name + ": data again at " + clockText(arrival) + " after a gap of " +
+                         text + " s");
+          break;
+        }
+      }
+    }
+    w.last = Clock::now();
+    w.lastArrival = arrival;
+    return {};
+  }
+
+  // True when `w` just went silent (the event is written).
+  Result<bool> silence(DeviceWatch& w) {
+    if (!w.connected || w.silent ||
+        std::chrono::duration<double>(Clock::now() - w.last).count() <= settings.silenceSeconds) {
+      return false;
+    }
+    w.silent = true;
+    report.gaps.push_back({w.name, w.lastArrival, 0.0});
+    const double now = wallNow();
+    TRAVERSE_TRY(event({{"device", w.name}, {"event", "silent"}, {"gap_start", w.lastArrival},
+                        {"detected_at", now}},
+                       now));
+    progress->warn(w.name + ": no data since " + clockText(w.lastArrival));
+    return true;
+  }
+
+  Status onHokuyo(HokuyoScan& s) {
+    if (!hokuyoWatch.connected) {
+      TRAVERSE_TRY(event({{"device", "hokuyo"}, {"event", "connected"},
+                          {"endpoint", settings.hokuyo->text()},
+                          {"clock_offset", hokuyo->clockOffset()},
+                          {"sync_round_trip", hokuyo->syncRoundTrip()}},
+                         s.arrival));
+    }
+    TRAVERSE_TRY(alive(hokuyoWatch, s.arrival));
+    ++report.hokuyoScans;
+    return bag.write(scanConn, rosTime(s.arrival), ros::encode(s.scan));
+  }
+
   Status onData(const Vlp16Datagram& d) {
     if (d.bytes.size() != sensors::kVelodyneDataPacketSize ||
         !sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size()).ok()) {
@@ -101,8 +173,7 @@ struct Recorder::Impl {
       ++badSinceEvent;
       return {};
     }
-    if (!connected) {
-      connected = true;
+    if (!vlpWatch.connected) {
       auto h = sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size());
       TRAVERSE_TRY(event({{"event", "connected"}, {"endpoint", settings.vlp16->text()},
                           {"product_id", h->productId},
@@ -110,22 +181,9 @@ struct Recorder::Impl {
                           {"receive_buffer", vlp16->receiveBufferBytes()}},
                          d.arrival));
     }
-    if (silent) {
-      silent = false;
-      report.gaps.back().end = d.arrival;
-      const double gap = d.arrival - report.gaps.back().start;
-      TRAVERSE_TRY(event({{"event", "reconnected"}, {"gap_start", report.gaps.back().start},
-                          {"gap_end", d.arrival}, {"gap_s", gap}},
-                         d.arrival));
-      char text[64];
-      std::snprintf(text, sizeof text, "%.2f", gap);
-      progress->warn("vlp16: packets again at " + clockText(d.arrival) + " after a gap of " +
-                     text + " s");
-    }
+    TRAVERSE_TRY(alive(vlpWatch, d.arrival));
     if (report.firstArrival == 0.0) report.firstArrival = d.arrival;
     report.lastArrival = d.arrival;
-    lastArrival = d.arrival;
-    lastPacket = Clock::now();
     TRAVERSE_TRY(writeScans(scans.add(d.bytes.data(), d.arrival)));
     if (scans.clock().resyncs() > resyncsSeen) {
       resyncsSeen = scans.clock().resyncs();
@@ -167,42 +225,63 @@ struct Recorder::Impl {
     return {};
   }
 
-  // Once per loop turn: queue drops, bad packets, silence.
+  // Once per loop turn: queue drops, bad packets, checksum errors, silence.
   Status watch() {
-    const std::size_t drops = vlp16->queue().drops();
-    if (drops > queueDropsSeen) {
-      const std::size_t n = drops - queueDropsSeen;
-      queueDropsSeen = drops;
-      report.queueDrops = drops;
-      progress->warn("vlp16: " + std::to_string(n) + " packet(s) dropped: the recorder's queue "
-                     "was full (the disk is too slow?)");
-      TRAVERSE_TRY(event({{"event", "queue_drops"}, {"count", n}, {"total", drops}}, wallNow()));
+    if (vlp16) {
+      const std::size_t drops = vlp16->queue().drops();
+      if (drops > queueDropsSeen) {
+        const std::size_t n = drops - queueDropsSeen;
+        queueDropsSeen = drops;
+        report.queueDrops = drops;
+        progress->warn("vlp16: " + std::to_string(n) + " packet(s) dropped: the recorder's queue "
+                       "was full (the disk is too slow?)");
+        TRAVERSE_TRY(event({{"event", "queue_drops"}, {"count", n}, {"total", drops}}, wallNow()));
+      }
+      if (badSinceEvent > 0) {
+        TRAVERSE_TRY(event({{"event", "bad_packets"}, {"count", badSinceEvent},
+                            {"total", report.badPackets}},
+                           wallNow()));
+        badSinceEvent = 0;
+      }
+      auto quiet = silence(vlpWatch);
+      if (!quiet) return quiet.error();
+      if (*quiet) TRAVERSE_TRY(writeScans(scans.finish()));
     }
-    if (badSinceEvent > 0) {
-      TRAVERSE_TRY(event({{"event", "bad_packets"}, {"count", badSinceEvent},
-                          {"total", report.badPackets}},
-                         wallNow()));
-      badSinceEvent = 0;
-    }
-    if (connected && !silent &&
-        std::chrono::duration<double>(Clock::now() - lastPacket).count() > settings.silenceSeconds) {
-      silent = true;
-      report.gaps.push_back({lastArrival, 0.0});
-      TRAVERSE_TRY(writeScans(scans.finish()));
-      const double now = wallNow();
-      TRAVERSE_TRY(event({{"event", "silent"}, {"gap_start", lastArrival}, {"detected_at", now}},
-                         now));
-      progress->warn("vlp16: no packets since " + clockText(lastArrival));
+    if (hokuyo) {
+      const std::size_t errors = hokuyo->checksumErrors();
+      if (errors > hokuyoErrorsSeen) {
+        TRAVERSE_TRY(event({{"device", "hokuyo"}, {"event", "checksum_errors"},
+                            {"count", errors - hokuyoErrorsSeen}, {"total", errors}},
+                           wallNow()));
+        hokuyoErrorsSeen = errors;
+        report.hokuyoChecksumErrors = errors;
+      }
+      auto quiet = silence(hokuyoWatch);
+      if (!quiet) return quiet.error();
     }
     return {};
   }
 
   Status drain(Clock::time_point until) {
     while (Clock::now() < until) {
-      auto d = vlp16->queue().pop(std::chrono::milliseconds(20));
-      if (!d) return {};
-      TRAVERSE_TRY(countDrops(*d));
-      TRAVERSE_TRY(d->position ? onPosition(*d) : onData(*d));
+      bool any = false;
+      if (hokuyo) {
+        while (auto s = hokuyo->queue().pop(std::chrono::milliseconds(0))) {
+          TRAVERSE_TRY(onHokuyo(*s));
+          any = true;
+        }
+      }
+      if (vlp16) {
+        if (auto d = vlp16->queue().pop(std::chrono::milliseconds(vlp16 && !hokuyo ? 20 : 2))) {
+          TRAVERSE_TRY(countDrops(*d));
+          TRAVERSE_TRY(d->position ? onPosition(*d) : onData(*d));
+          continue;
+        }
+      } else if (!any) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
+      if (!any) return {};
     }
     return {};
   }
@@ -210,20 +289,34 @@ struct Recorder::Impl {
 
 Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& settings) {
   TRAVERSE_TRY(settings.validate());
-  Vlp16ReceiverSettings rs;
-  rs.data = *settings.vlp16;
-  rs.positionPort = settings.vlp16PositionPort;
-  rs.queueCapacity = settings.queueCapacity;
-  auto receiver = Vlp16Receiver::open(rs);
-  if (!receiver) return receiver.error();
+  std::unique_ptr<Vlp16Receiver> receiver;
+  if (settings.vlp16) {
+    Vlp16ReceiverSettings rs;
+    rs.data = *settings.vlp16;
+    rs.positionPort = settings.vlp16PositionPort;
+    rs.queueCapacity = settings.queueCapacity;
+    auto r = Vlp16Receiver::open(rs);
+    if (!r) return r.error();
+    receiver = std::move(*r);
+  }
   auto bag = BagWriter::open(settings.out);
   if (!bag) return bag.error();
   auto impl = std::make_unique<Impl>(std::move(*bag));
   impl->settings = settings;
-  impl->vlp16 = std::move(*receiver);
-  const auto& scanType = ros::typeInfo<msg::VelodyneScan>();
-  impl->packetConn = impl->bag.addConnection("/velodyne_packets", scanType.type, scanType.md5sum,
-                                             scanType.definition, "/traverse_record");
+  impl->vlp16 = std::move(receiver);
+  if (impl->vlp16) {
+    const auto& scanType = ros::typeInfo<msg::VelodyneScan>();
+    impl->packetConn = impl->bag.addConnection("/velodyne_packets", scanType.type, scanType.md5sum,
+                                               scanType.definition, "/traverse_record");
+  }
+  if (settings.hokuyo) {
+    HokuyoDriverSettings hs;
+    hs.at = *settings.hokuyo;
+    impl->hokuyo = std::make_unique<HokuyoDriver>(hs);
+    const auto& laser = ros::typeInfo<msg::LaserScan>();
+    impl->scanConn = impl->bag.addConnection(settings.hokuyoTopic, laser.type, laser.md5sum,
+                                             laser.definition, "/traverse_record");
+  }
   impl->eventConn = impl->bag.addConnection("/traverse/events", "std_msgs/String", kStringMd5,
                                             "string data\n", "/traverse_record");
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
@@ -232,19 +325,25 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
 Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Recorder::~Recorder() = default;
 
-std::uint16_t Recorder::vlp16Port() const { return impl_->vlp16->dataPort(); }
-int Recorder::vlp16PositionPort() const { return impl_->vlp16->positionPort(); }
+std::uint16_t Recorder::vlp16Port() const { return impl_->vlp16 ? impl_->vlp16->dataPort() : 0; }
+int Recorder::vlp16PositionPort() const { return impl_->vlp16 ? impl_->vlp16->positionPort() : -1; }
 
 Result<RecordReport> Recorder::run(const Progress& progress) {
   Impl& r = *impl_;
   r.progress = &progress;
   const auto start = Clock::now();
   const double startWall = wallNow();
-  r.report.receiveBuffer = r.vlp16->receiveBufferBytes();
-  TRAVERSE_TRY(r.event({{"device", "recorder"}, {"event", "recording_started"},
-                        {"vlp16", r.settings.vlp16->text()}},
-                       startWall));
-  r.vlp16->start();
+  json started{{"device", "recorder"}, {"event", "recording_started"}};
+  if (r.vlp16) {
+    r.report.receiveBuffer = r.vlp16->receiveBufferBytes();
+    started["vlp16"] = r.settings.vlp16->text();
+    r.vlp16->start();
+  }
+  if (r.hokuyo) {
+    started["hokuyo"] = r.settings.hokuyo->text();
+    r.hokuyo->start();
+  }
+  TRAVERSE_TRY(r.event(started, startWall));
   auto lastFlush = Clock::now();
   bool warnedWaiting = false;
   Status failure;
@@ -258,9 +357,14 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
     failure = r.drain(Clock::now() + std::chrono::milliseconds(100));
     if (failure.ok()) failure = r.watch();
     if (!failure.ok()) break;
-    if (!r.connected && !warnedWaiting && elapsed > 2.0) {
+    if (!warnedWaiting && elapsed > 2.0) {
       warnedWaiting = true;
-      progress.warn("vlp16: no packets on " + r.settings.vlp16->text() + " yet");
+      if (r.vlp16 && !r.vlpWatch.connected) {
+        progress.warn("vlp16: no packets on " + r.settings.vlp16->text() + " yet");
+      }
+      if (r.hokuyo && !r.hokuyoWatch.connected) {
+        progress.warn("hokuyo: no scans from " + r.settings.hokuyo->text() + " yet");
+      }
     }
     if (std::chrono::duration<double>(Clock::now() - lastFlush).count() >= r.settings.flushSeconds) {
       failure = r.bag.flush();
@@ -268,12 +372,20 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
       lastFlush = Clock::now();
     }
   }
-  r.vlp16->stop();
-  if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::seconds(2));  // what is queued
+  if (r.vlp16) r.vlp16->stop();
+  if (r.hokuyo) r.hokuyo->stop();
+  if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::milliseconds(300));  // what is queued
   if (failure.ok()) failure = r.writeScans(r.scans.finish());
   r.report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  r.report.queueDrops = r.vlp16->queue().drops();
-  r.report.queueHighWater = r.vlp16->queue().highWater();
+  if (r.vlp16) {
+    r.report.queueDrops = r.vlp16->queue().drops();
+    r.report.queueHighWater = r.vlp16->queue().highWater();
+  }
+  if (r.hokuyo) {
+    r.report.queueDrops += r.hokuyo->queue().drops();
+    r.report.hokuyoChecksumErrors = r.hokuyo->checksumErrors();
+    r.report.hokuyoConnections = r.hokuyo->connections();
+  }
   r.report.hourRollovers = r.scans.clock().hourRollovers();
   r.report.clockResyncs = r.scans.clock().resyncs();
   if (failure.ok()) {
@@ -282,7 +394,9 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
                        {"position_packets", r.report.positionPackets}, {"scans", r.report.scans},
                        {"bad_packets", r.report.badPackets},
                        {"kernel_drops", r.report.kernelDrops},
-                       {"queue_drops", r.report.queueDrops}, {"gaps", r.report.gaps.size()}},
+                       {"queue_drops", r.report.queueDrops}, {"hokuyo_scans", r.report.hokuyoScans},
+                       {"hokuyo_checksum_errors", r.report.hokuyoChecksumErrors},
+                       {"gaps", r.report.gaps.size()}},
                       wallNow());
   }
   const Status closed = r.bag.close();

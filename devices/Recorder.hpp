@@ -6,6 +6,8 @@
 //                      byte for byte as received, stamped with their first firing on the
 //                      host clock (sensors::VelodyneClock), record time = the kernel arrival
 //                      of the scan's last packet
+//   /scan              sensor_msgs/LaserScan from a Hokuyo (SCIP 2.0 over TCP), stamped with
+//                      the sensor's clock on the host's (TM sync), record time = arrival
 //   /traverse/events   std_msgs/String, one JSON object per event: recording_started,
 //                      connected, silent (gap_start, detected_at), reconnected (gap_start,
 //                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
@@ -33,6 +35,8 @@ struct RecorderSettings {
   double duration = 0.0;           // [s] of wall time; 0: until stopRequested() or cancel
   std::optional<Endpoint> vlp16;   // where to listen for the VLP-16's data packets
   int vlp16PositionPort = 8308;    // on the same host; -1: none
+  std::optional<Endpoint> hokuyo;  // a SCIP 2.0 sensor's TCP address
+  std::string hokuyoTopic = "/scan";
   double silenceSeconds = 1.0;     // [s] without packets = silent
   double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
   std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
@@ -41,6 +45,7 @@ struct RecorderSettings {
 };
 
 struct RecordedGap {
+  std::string device;  // "vlp16", "hokuyo"
   double start = 0.0;  // [s] arrival of the last packet before the silence
   double end = 0.0;    // [s] arrival of the first packet after it; 0 while still silent
 };
@@ -55,6 +60,9 @@ struct RecordReport {
   std::size_t events = 0;           // /traverse/events messages
   std::size_t queueHighWater = 0;   // most datagrams waiting at once
   std::size_t hourRollovers = 0, clockResyncs = 0;
+  std::size_t hokuyoScans = 0;          // LaserScans written
+  std::size_t hokuyoChecksumErrors = 0; // scans dropped for a bad checksum
+  std::size_t hokuyoConnections = 0;    // TCP sessions (1 + reconnections)
   int receiveBuffer = 0;            // [bytes] granted by the kernel
   double seconds = 0.0;             // [s] wall time recorded
   double firstArrival = 0.0, lastArrival = 0.0;  // [s] of the data packets
@@ -67,7 +75,7 @@ class Recorder {
   static Result<std::unique_ptr<Recorder>> open(const RecorderSettings& settings);
   ~Recorder();
 
-  std::uint16_t vlp16Port() const;      // the bound data port (useful with port 0)
+  std::uint16_t vlp16Port() const;      // the bound data port (useful with port 0); 0: none
   int vlp16PositionPort() const;        // -1 when none
 
   // Records until the duration is over, stopRequested() or progress is cancelled (a clean

@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "cli/Command.hpp"
+#include "devices/HokuyoEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
 
 namespace traverse::cli {
@@ -20,13 +21,58 @@ bool pairOption(const std::string& text, double& a, double& b) {
          a >= 0 && b > 0;
 }
 
+int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
+  devices::HokuyoEmulatorSettings s;
+  double port = 10940, bad = 0;
+  if (!numberOption(args, "port", port, ctx, "emulate") ||
+      !numberOption(args, "duration", s.duration, ctx, "emulate") ||
+      !numberOption(args, "bad-checksum-every", bad, ctx, "emulate")) {
+    return kExitUsage;
+  }
+  if (port > 65535) return fail(ctx, "emulate", "the port is 0 to 65535", kExitUsage);
+  s.at.host = args.value("host").value_or("127.0.0.1");
+  s.at.port = static_cast<std::uint16_t>(port);
+  s.badChecksumEvery = static_cast<std::size_t>(bad);
+  if (const auto silent = args.value("silent-at")) {
+    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
+      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
+                  kExitUsage);
+    }
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
+  auto scans = devices::loadLaserScans(from, args.value("topic").value_or(""));
+  if (!scans) return fail(ctx, "emulate", scans.error());
+  gStop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  s.stop = [] { return gStop != 0; };
+  s.ready = [&](std::uint16_t p) {
+    ctx.err << "emulating a UTM-30LX (SCIP 2.0) on 127.0.0.1:" << p << " from " << from << " ("
+            << scans->size() << " scans)\n";
+  };
+  auto report = devices::runHokuyoEmulator(*scans, s, ctx.progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!report) return fail(ctx, "emulate", report.error());
+  ctx.out << std::fixed << std::setprecision(2) << "sent " << report->scansSent << " scans to "
+          << report->clients << " client(s) in " << report->seconds << " s";
+  if (report->badChecksums > 0) ctx.out << ", " << report->badChecksums << " with a bad checksum";
+  if (report->silenced > 0) ctx.out << ", " << report->silenced << " held back while silent";
+  ctx.out << '\n';
+  return kExitOk;
+}
+
 int runEmulate(const Args& args, Context& ctx) {
   const auto& pos = args.positional();
-  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16)", kExitUsage);
-  if (pos[0] != "vlp16") {
-    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16)", kExitUsage);
+  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo)", kExitUsage);
+  if (pos[0] != "vlp16" && pos[0] != "hokuyo") {
+    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo)", kExitUsage);
   }
   const auto from = args.value("from");
+  if (pos[0] == "hokuyo") {
+    if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
+    return runHokuyo(args, ctx, *from);
+  }
   if (!from || from->empty()) return fail(ctx, "emulate", "give --from FILE", kExitUsage);
   devices::Vlp16EmulatorSettings s;
   double port = 2368, positionPort = 8308, garbage = 0, bad = 0, delay = 0;
@@ -83,7 +129,7 @@ int runEmulate(const Args& args, Context& ctx) {
 std::vector<Command> emulateCommands() {
   Command c;
   c.name = "emulate";
-  c.summary = "run a device emulator on 127.0.0.1 (vlp16)";
+  c.summary = "run a device emulator on 127.0.0.1 (vlp16, hokuyo)";
   c.help =
       "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
       "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
@@ -102,9 +148,20 @@ std::vector<Command> emulateCommands() {
       "  --garbage-every N    a random datagram after every N data packets\n"
       "  --bad-every N        every Nth data packet with a broken block flag instead\n"
       "  --duration S         send only the first S s of the recording\n"
-      "  --delay S            wait S s before the first packet\n";
+      "  --delay S            wait S s before the first packet\n\n"
+      "Usage: traverse emulate hokuyo --from BAG [--topic T] [--port P] [--silent-at S,DUR]\n"
+      "                        [--bad-checksum-every N] [--duration S]\n\n"
+      "A Hokuyo UTM-30LX on 127.0.0.1: a TCP SCIP 2.0 server (VV, PP, II, BM, QT, RS, TM, GD,\n"
+      "MD, ME) sending the sensor_msgs/LaserScan messages of BAG at their pace (e.g. a\n"
+      "'traverse simulate seminar-epochs --rig hokuyo-3' session's /scan_front).\n"
+      "  --topic T            the LaserScan topic (needed when BAG has several)\n"
+      "  --port P             TCP port (default 10940; 0: any, printed)\n"
+      "  --silent-at S,DUR    no scans from S s into the recording for DUR s\n"
+      "  --bad-checksum-every N  every Nth scan with a broken checksum\n"
+      "  --duration S         send only the first S s of scans\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
-                     "garbage-every", "bad-every", "duration", "delay"};
+                     "garbage-every", "bad-every", "duration", "delay", "topic",
+                     "bad-checksum-every"};
   c.run = runEmulate;
   return {c};
 }

@@ -33,6 +33,11 @@ int runRecord(const Args& args, Context& ctx) {
     if (!e) return fail(ctx, "record", "--vlp16: " + e.error().message, kExitUsage);
     s.vlp16 = *e;
   }
+  if (const auto h = args.value("hokuyo")) {
+    auto e = devices::parseEndpoint(*h, 10940);
+    if (!e) return fail(ctx, "record", "--hokuyo: " + e.error().message, kExitUsage);
+    s.hokuyo = *e;
+  }
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
   auto recorder = devices::Recorder::open(s);
   if (!recorder) return fail(ctx, "record", recorder.error());
@@ -40,25 +45,35 @@ int runRecord(const Args& args, Context& ctx) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   s.stopRequested = [] { return gStop != 0; };
-  ctx.err << "recording to " << s.out << ": vlp16 on " << s.vlp16->text() << " (position port "
-          << (*recorder)->vlp16PositionPort() << ")" << (s.duration > 0 ? "" : ", Ctrl-C stops")
-          << '\n';
+  ctx.err << "recording to " << s.out << ":";
+  if (s.vlp16) {
+    ctx.err << " vlp16 on " << s.vlp16->text() << " (position port "
+            << (*recorder)->vlp16PositionPort() << ")";
+  }
+  if (s.hokuyo) ctx.err << " hokuyo at " << s.hokuyo->text();
+  ctx.err << (s.duration > 0 ? "" : ", Ctrl-C stops") << '\n';
   auto report = (*recorder)->run(ctx.progress);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!report) return fail(ctx, "record", report.error());
   const auto& r = *report;
   ctx.out << std::fixed << std::setprecision(1) << "recorded " << s.out << " for " << r.seconds
-          << " s\n"
-          << "  vlp16       " << r.dataPackets << " data packets in " << r.scans
-          << " scans, " << r.positionPackets << " position packets\n"
-          << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
+          << " s\n";
+  if (s.vlp16) {
+    ctx.out << "  vlp16       " << r.dataPackets << " data packets in " << r.scans << " scans, "
+            << r.positionPackets << " position packets\n";
+  }
+  if (s.hokuyo) {
+    ctx.out << "  hokuyo      " << r.hokuyoScans << " scans, " << r.hokuyoChecksumErrors
+            << " dropped for a bad checksum, " << r.hokuyoConnections << " connection(s)\n";
+  }
+  ctx.out << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
           << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
           << r.receiveBuffer / 1024 << " KiB)\n"
           << "  bad         " << r.badPackets << " datagrams that were no packet\n"
           << "  gaps        " << r.gaps.size() << '\n';
   for (const auto& g : r.gaps) {
-    ctx.out << std::setprecision(3) << "    silent from " << g.start;
+    ctx.out << std::setprecision(3) << "    " << g.device << " silent from " << g.start;
     if (g.end > 0) {
       ctx.out << " to " << g.end << " (" << g.end - g.start << " s)\n";
     } else {
@@ -75,18 +90,20 @@ std::vector<Command> recordCommands() {
   c.name = "record";
   c.summary = "record live devices (or their emulators) to a crash-safe bag";
   c.help =
-      "Usage: traverse record --out SESSION.bag --vlp16 HOST:PORT [--duration S]\n"
-      "                       [--vlp16-position-port Q]\n\n"
+      "Usage: traverse record --out SESSION.bag [--vlp16 HOST:PORT] [--hokuyo HOST:PORT]\n"
+      "                       [--duration S] [--vlp16-position-port Q]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
-      "the packets byte for byte) and /traverse/events (std_msgs/String JSON: connected,\n"
+      "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
+      "its clock synchronised by TM) and /traverse/events (std_msgs/String JSON: connected,\n"
       "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
       "'traverse bag reindex' repairs such a bag. A device silent for 1 s is reported.\n"
       "  --out FILE               the bag to write\n"
       "  --vlp16 HOST:PORT        listen for VLP-16 data packets here (port default 2368)\n"
       "  --vlp16-position-port Q  its position packets (default 8308; -1: none)\n"
+      "  --hokuyo HOST:PORT       a Hokuyo UTM-30LX's SCIP 2.0 TCP address (port default 10940)\n"
       "  --duration S             stop after S s (default: at Ctrl-C)\n";
-  c.flags.options = {"out", "vlp16", "vlp16-position-port", "duration"};
+  c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "duration"};
   c.run = runRecord;
   return {c};
 }

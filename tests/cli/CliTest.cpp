@@ -37,7 +37,7 @@ std::map<std::string, long> topicCounts(const std::string& info) {
 TEST(Cli, HelpListsEveryCommandAndEachCommandHasHelp) {
   const CliRun r = traverseCli({"--help"});
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "bag", "convert"}) {
+  for (const char* cmd : {"info", "bag", "convert", "record", "emulate"}) {
     EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
     const CliRun h = traverseCli({cmd, "--help"});
     EXPECT_EQ(h.code, 0);
@@ -54,6 +54,28 @@ TEST(Cli, UsageErrorsExitWithTwoAndOneLine) {
   EXPECT_NE(r.err.find("--no-such-flag"), std::string::npos);
   r = traverseCli({"info"});
   EXPECT_EQ(r.code, 2);
+}
+
+// record and emulate refuse what they cannot do in one line: no device, a malformed
+// endpoint, a destination off the loopback interface (emulators never leave 127.0.0.1).
+TEST(Cli, RecordAndEmulateRefuseBadTargets) {
+  CliRun r = traverseCli({"record", "--out", "/tmp/never.bag"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("traverse record: give at least one device"), std::string::npos) << r.err;
+  r = traverseCli({"record", "--out", "/tmp/never.bag", "--vlp16", "localhost:x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const std::string pcap = test::realData("velodyne/vlp16_gps_mrpt.pcap");
+  r = traverseCli({"emulate", "vlp16", "--from", pcap, "--host", "192.168.1.201"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("127.0.0.1 only"), std::string::npos) << r.err;
+  r = traverseCli({"emulate", "hokuyo", "--from", pcap, "--host", "10.0.0.7"});
+  EXPECT_EQ(r.code, 2);
+  r = traverseCli({"emulate", "rplidar"});
+  EXPECT_EQ(r.code, 2);
+  r = traverseCli({"emulate", "vlp16", "--from", "/nonexistent.pcap"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(Cli, InfoOnAMissingOrForeignFileFailsWithOneSentence) {

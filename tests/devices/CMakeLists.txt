@@ -1,6 +1,6 @@
 # devices/: the VLP-16 emulator and the recorder over 127.0.0.1 (issue 12). Streams run at
 # real rate, so every test has a timeout well above its run time (~20-60 s).
-add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp Loopback.cpp)
+add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp RecordHokuyoTest.cpp Loopback.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(devices_tests PRIVATE traverse_devices traverse_slam traverse_testsim
   traverse_testsupport nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -302,7 +302,7 @@ TEST(RecordVlp16, SilenceGarbageAndBadPacketsAreReportedAndTheRestRecorded) {
   EXPECT_DOUBLE_EQ(end, gap.end);
   EXPECT_EQ(bad, run.recorded.badPackets);
   EXPECT_TRUE(std::any_of(run.warnings.begin(), run.warnings.end(), [](const std::string& w) {
-    return w.find("no packets since") != std::string::npos;
+    return w.find("no data since") != std::string::npos;
   }));
 }
 
