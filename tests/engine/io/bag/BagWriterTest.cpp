@@ -162,6 +162,35 @@ TEST(BagWriter, KilledRecorderLosesAtMostTheOpenChunk) {
   ASSERT_TRUE(writer->close().ok());
 }
 
+// flush() puts the open chunk on disk at once (the recorder calls it on a wall-clock timer):
+// a quiet topic's messages are readable before the chunk would have filled or spanned 1 s.
+TEST(BagWriter, FlushPutsTheOpenChunkOnDisk) {
+  const std::string dir = test::scratchDir();
+  auto writer = BagWriter::open(dir + "/live.bag");
+  ASSERT_TRUE(writer.ok());
+  const auto& t = ros::typeInfo<msg::Imu>();
+  const auto id = writer->addConnection("/imu", t.type, t.md5sum, t.definition);
+  const std::uint64_t t0 = 1600000000ull * 1000000000ull;
+  for (int i = 0; i < 3; ++i) {
+    msg::Imu imu;
+    imu.header.stamp = msg::Time::fromNsec(t0 + i * 5'000'000ull);
+    ASSERT_TRUE(writer->write(id, imu.header.stamp, ros::encode(imu)).ok());
+  }
+  auto count = [&] {
+    test::writeBytes(dir + "/copy.bag", test::fileBytes(dir + "/live.bag"));
+    auto reader = BagReader::open(dir + "/copy.bag");
+    return reader.ok() ? test::readAll(*reader).size() : 0u;
+  };
+  EXPECT_EQ(count(), 0u);  // still in the open chunk
+  ASSERT_TRUE(writer->flush().ok());
+  EXPECT_EQ(count(), 3u);
+  ASSERT_TRUE(writer->flush().ok());  // nothing open: no empty chunk
+  ASSERT_TRUE(writer->close().ok());
+  auto reader = BagReader::open(dir + "/live.bag");
+  ASSERT_TRUE(reader.ok());
+  EXPECT_EQ(reader->info().chunks, 1u);
+}
+
 }  // namespace
 }  // namespace traverse
 
