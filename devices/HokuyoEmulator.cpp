@@ -91,6 +91,7 @@ Result<std::vector<msg::LaserScan>> loadLaserScans(const std::string& path, cons
 Status HokuyoEmulatorSettings::validate() const {
   if (!isLoopback(at.host)) return Error::invalid("the emulator listens on 127.0.0.1 only");
   if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
+  if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed link needs a length > 0 s");
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");
   return {};
 }
@@ -120,6 +121,11 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
     return next >= scans.size() ||
            (s.duration > 0 && scans[next].header.stamp.toSec() - first > s.duration);
   };
+  // The link is closed while the recording's time is inside [closeAt, closeAt + closeFor).
+  auto closed = [&] {
+    const double now = std::chrono::duration<double>(Clock::now() - start).count();
+    return s.closeAt >= 0 && now >= s.closeAt && now < s.closeAt + s.closeFor;
+  };
   while (!stopped() && !over()) {
     auto accepted = server->accept(100);
     if (!accepted) return accepted.error();
@@ -128,6 +134,11 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
       continue;
     }
     TcpStream client = std::move(*accepted);
+    if (closed()) {  // unplugged: hang up at once; the recording's time runs on
+      ++report.refused;
+      while (!over() && Clock::now() >= due(next)) ++next;
+      continue;
+    }
     ++report.clients;
     Continuous md;
     bool laserOn = false, timeMode = false;
@@ -135,6 +146,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
     std::uint8_t buffer[512];
     bool alive = true;
     while (alive && !stopped() && !over()) {
+      if (closed()) break;  // unplugged mid-session
       auto n = client.read(buffer, sizeof buffer, 2);
       if (!n) break;  // the client closed
       for (std::size_t i = 0; i < *n; ++i) {

@@ -5,8 +5,8 @@
 // messages of a bag (a simulated hokuyo-3 session's /scan_front, say), paced at their stamps.
 // Ranges are sent in mm; no return (inf, NaN, outside the scan's range) as error code 1.
 // The sensor's 24-bit ms clock starts at `clockStartMs` and runs with the host's steady clock.
-// Misbehaving: silent for a while (no scans, the connection kept), a bad checksum on every
-// Nth scan. Runs on the calling thread until the recording ends (`duration`), or stop().
+// Misbehaving: silent for a while (no scans, the connection kept), the link closed for a
+// while (unplugged: the client is hung up on), a bad checksum on every Nth scan. Runs on the calling thread until the recording ends (`duration`), or stop().
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -29,6 +29,8 @@ struct HokuyoEmulatorSettings {
   Endpoint at{"127.0.0.1", 10940};  // port 0: ephemeral (see the `ready` callback)
   double silentAt = -1.0;           // [s] into the scans; negative: never
   double silentFor = 0.0;           // [s]
+  double closeAt = -1.0;            // [s] into the scans: close the link (negative: never)
+  double closeFor = 0.0;            // [s] during which a client is hung up on at once
   std::size_t badChecksumEvery = 0; // every Nth scan sent with a broken checksum (0: never)
   double duration = 0.0;            // [s] of scans to send; 0: all
   std::uint32_t clockStartMs = 5000000;
@@ -39,6 +41,7 @@ struct HokuyoEmulatorSettings {
 
 struct HokuyoEmulatorReport {
   std::size_t scansSent = 0, badChecksums = 0, silenced = 0, clients = 0, commands = 0;
+  std::size_t refused = 0;  // clients hung up on while the link was closed
   double seconds = 0.0;
 };
 

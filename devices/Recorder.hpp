@@ -62,7 +62,7 @@ struct RecordReport {
   std::size_t hourRollovers = 0, clockResyncs = 0;
   std::size_t hokuyoScans = 0;          // LaserScans written
   std::size_t hokuyoChecksumErrors = 0; // scans dropped for a bad checksum
-  std::size_t hokuyoConnections = 0;    // TCP sessions (1 + reconnections)
+  std::size_t hokuyoConnections = 0;    // TCP connections made (1 + reconnection attempts)
   int receiveBuffer = 0;            // [bytes] granted by the kernel
   double seconds = 0.0;             // [s] wall time recorded
   double firstArrival = 0.0, lastArrival = 0.0;  // [s] of the data packets

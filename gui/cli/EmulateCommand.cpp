@@ -39,6 +39,12 @@ int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
                   kExitUsage);
     }
   }
+  if (const auto closeAt = args.value("close-at")) {
+    if (!pairOption(*closeAt, s.closeAt, s.closeFor)) {
+      return fail(ctx, "emulate", "--close-at needs S,DUR (seconds, DUR > 0), not '" + *closeAt + "'",
+                  kExitUsage);
+    }
+  }
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto scans = devices::loadLaserScans(from, args.value("topic").value_or(""));
   if (!scans) return fail(ctx, "emulate", scans.error());
@@ -150,18 +156,19 @@ std::vector<Command> emulateCommands() {
       "  --duration S         send only the first S s of the recording\n"
       "  --delay S            wait S s before the first packet\n\n"
       "Usage: traverse emulate hokuyo --from BAG [--topic T] [--port P] [--silent-at S,DUR]\n"
-      "                        [--bad-checksum-every N] [--duration S]\n\n"
+      "                        [--close-at S,DUR] [--bad-checksum-every N] [--duration S]\n\n"
       "A Hokuyo UTM-30LX on 127.0.0.1: a TCP SCIP 2.0 server (VV, PP, II, BM, QT, RS, TM, GD,\n"
       "MD, ME) sending the sensor_msgs/LaserScan messages of BAG at their pace (e.g. a\n"
       "'traverse simulate seminar-epochs --rig hokuyo-3' session's /scan_front).\n"
       "  --topic T            the LaserScan topic (needed when BAG has several)\n"
       "  --port P             TCP port (default 10940; 0: any, printed)\n"
       "  --silent-at S,DUR    no scans from S s into the recording for DUR s\n"
+      "  --close-at S,DUR     close the link at S s and hang up on clients for DUR s\n"
       "  --bad-checksum-every N  every Nth scan with a broken checksum\n"
       "  --duration S         send only the first S s of scans\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
-                     "bad-checksum-every"};
+                     "bad-checksum-every", "close-at"};
   c.run = runEmulate;
   return {c};
 }

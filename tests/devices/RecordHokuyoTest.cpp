@@ -145,3 +145,69 @@ TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
 
 }  // namespace
 }  // namespace traverse::test
+
+namespace traverse::test {
+namespace {
+
+// Unplugged: the emulator closes the link 2 s in and hangs up on every connection for 2 s.
+// The driver reconnects (a new TCP session, TM sync again) within 2 s of the sensor coming
+// back, and the gap is recorded with its start and end.
+TEST(RecordHokuyo, AClosedLinkIsReconnectedAndTheGapRecorded) {
+  sim::SimulationSettings s;
+  s.rig = "hokuyo-3";
+  s.duration = 8.0;
+  s.writeReference = false;
+  const std::string session = simulatedSession("seminar-epochs", s);
+  const std::string dir = scratchDir();
+  auto source = devices::loadLaserScans(session + "/recording.bag", "/scan_front");
+  ASSERT_TRUE(source.ok()) << source.error().message;
+  std::atomic<int> port{-1};
+  std::atomic<bool> done{false};
+  devices::HokuyoEmulatorReport sent;
+  devices::HokuyoEmulatorSettings e;
+  e.at = {"127.0.0.1", 0};
+  e.duration = 6.0;
+  e.closeAt = 2.0;
+  e.closeFor = 2.0;
+  e.ready = [&](std::uint16_t p) { port = p; };
+  std::thread emulator([&] {
+    auto r = devices::runHokuyoEmulator(*source, e);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (r.ok()) sent = *r;
+    done = true;
+  });
+  for (int i = 0; i < 200 && port < 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GE(port, 0);
+  devices::RecorderSettings rs;
+  rs.out = dir + "/unplugged.bag";
+  rs.hokuyo = devices::Endpoint{"127.0.0.1", static_cast<std::uint16_t>(port.load())};
+  const auto started = std::chrono::steady_clock::now();
+  rs.stopRequested = [&] {
+    return done || std::chrono::steady_clock::now() - started > std::chrono::seconds(60);
+  };
+  auto recorder = devices::Recorder::open(rs);
+  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
+  auto report = (*recorder)->run();
+  emulator.join();
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  std::cout << "emulator: " << sent.clients << " sessions, " << sent.refused
+            << " connections hung up on, " << sent.scansSent << " scans; recorder: "
+            << report->hokuyoConnections << " connections, " << report->hokuyoScans << " scans\n";
+  EXPECT_GE(sent.clients, 2u);
+  EXPECT_EQ(report->hokuyoScans, sent.scansSent);
+  EXPECT_GE(report->hokuyoConnections, 2u);
+  ASSERT_GE(report->gaps.size(), 1u);
+  const auto gap = report->gaps[0];
+  ASSERT_GT(gap.end, 0.0);
+  std::cout << "gap " << gap.end - gap.start << " s for a 2 s unplug\n";
+  EXPECT_GE(gap.end - gap.start, 2.0);
+  EXPECT_LE(gap.end - gap.start, 2.0 + 2.0);  // back within 2 s of the sensor's return
+  bool reconnected = false;
+  for (const auto& text : readEvents(rs.out)) {
+    reconnected = reconnected || text.find("\"reconnected\"") != std::string::npos;
+  }
+  EXPECT_TRUE(reconnected);
+}
+
+}  // namespace
+}  // namespace traverse::test
