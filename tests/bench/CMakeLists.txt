@@ -1,9 +1,10 @@
 # Benchmarks: built with the project, never part of the test run. installer/bench.sh runs
 # them and the peer tools side by side and prints the figures.
 find_package(benchmark QUIET)
-foreach(area bag cloud devices images sensors sim slam)
+foreach(area bag cloud images sensors sim slam)
   add_subdirectory(${area})
 endforeach()
+add_subdirectory(devices)  # bench_record (issue 12)
 if(TRAVERSE_BUILD_GUI)
   add_subdirectory(gui)
 endif()

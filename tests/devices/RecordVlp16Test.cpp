@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Loopback.hpp"
+#include "SessionImu.hpp"
 #include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "core/Trajectory.hpp"
@@ -81,44 +82,6 @@ SlamRun slamAte(const std::string& bag, const std::string& out, const Trajectory
   return {ate.ok() ? *ate : slam::AteResult{}, r->trajectory, r->report.lostTrack};
 }
 
-// The recording with the simulated session's IMU moved onto the host clock by `offset` (the
-// rig's IMU, which the recorder does not drive yet), written beside it.
-std::string withSessionImu(const std::string& recording, const std::string& session,
-                           double offset, const std::string& out) {
-  auto writer = BagWriter::open(out);
-  EXPECT_TRUE(writer.ok());
-  if (!writer.ok()) return out;
-  const auto& scanInfo = ros::typeInfo<msg::VelodyneScan>();
-  const auto& imuInfo = ros::typeInfo<msg::Imu>();
-  const auto scans = writer->addConnection("/velodyne_packets", scanInfo.type, scanInfo.md5sum,
-                                           scanInfo.definition);
-  const auto imu = writer->addConnection("/imu", imuInfo.type, imuInfo.md5sum, imuInfo.definition);
-  struct Item {
-    double time;
-    std::uint32_t conn;
-    std::vector<std::uint8_t> bytes;
-  };
-  std::vector<Item> items;
-  for (auto& m : readScans(recording)) items.push_back({m.recordTime, scans, ros::encode(m.scan)});
-  auto bag = BagReader::open(session + "/recording.bag");
-  EXPECT_TRUE(bag.ok());
-  BagQuery q;
-  q.topics = {"/imu"};
-  auto st = bag->read(q, [&](const BagMessageView& m) -> Status {
-    auto i = ros::decode<msg::Imu>(m.data, m.size);
-    if (!i) return i.error();
-    i->header.stamp = devices::rosTime(i->header.stamp.toSec() + offset);
-    items.push_back({m.time.toSec() + offset, imu, ros::encode(*i)});
-    return {};
-  });
-  EXPECT_TRUE(st.ok());
-  std::stable_sort(items.begin(), items.end(),
-                   [](const Item& a, const Item& b) { return a.time < b.time; });
-  for (const auto& i : items) EXPECT_TRUE(writer->write(i.conn, devices::rosTime(i.time), i.bytes).ok());
-  EXPECT_TRUE(writer->close().ok());
-  return out;
-}
-
 Trajectory shifted(const Trajectory& t, double dt) {
   auto poses = t.poses();
   for (auto& p : poses) p.time += dt;
@@ -183,7 +146,9 @@ TEST(RecordVlp16, SimulatedWalkOverLoopbackRecordsEveryPacketAndSlamsTheSame) {
   }
   ASSERT_LT(first, live.size());
   const double liveFrom = live[first].scan.packets[0].stamp.toSec() - 0.01;  // a tenth of a sweep
-  const std::string merged = withSessionImu(dir + "/live.bag", session, offset, dir + "/live-imu.bag");
+  const std::string merged = dir + "/live-imu.bag";
+  const auto added = addSessionImu(dir + "/live.bag", session + "/recording.bag", offset, merged);
+  ASSERT_TRUE(added.ok()) << added.error().message;
   const auto a = slamAte(session + "/recording.bag", dir + "/slam-sim", *truth, 0.0, true);
   const auto b = slamAte(merged, dir + "/slam-live", shifted(*truth, offset), liveFrom, true);
   double worst = 0;

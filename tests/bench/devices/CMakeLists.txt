@@ -1,3 +1,3 @@
 add_executable(bench_record RecordBench.cpp)
-target_link_libraries(bench_record PRIVATE traverse_devices traverse_sim)
+target_link_libraries(bench_record PRIVATE traverse_devices traverse_devices_testkit traverse_sim traverse_slam)
 traverse_warnings(bench_record)

@@ -1,10 +1,13 @@
-// bench_record [--duration S] [--dir DIR] [--rate X]
+// bench_record [--duration S] [--dir DIR] [--rate X] [--no-slam]
 //
 // The issue-12 soak, first part: simulates corridor-55m for S seconds (default 60) as raw
 // VLP-16 packets into DIR (reused when it already holds recording.bag), streams them with
 // the emulator over 127.0.0.1 at real rate (or X times it) into the recorder in this
 // process, and prints what was recorded against what was sent (every packet byte for byte),
-// the kernel and queue drops, the queue's high water, and the CPU time the recording took.
+// the kernel and queue drops, the queue's high water, and the CPU time the recording took;
+// then the SLAM of the recording (with the session's IMU moved onto the host clock, as in
+// tests/devices) against the SLAM of the simulator's own bag, on the same sweeps: ATE RMSE
+// of both (the issue asks for a difference within 1 mm).
 #include <sys/resource.h>
 
 #include <atomic>
@@ -19,7 +22,11 @@
 #include "devices/Vlp16Emulator.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "SessionImu.hpp"
+#include "core/Trajectory.hpp"
 #include "sim/Simulator.hpp"
+#include "slam/Evaluation.hpp"
+#include "slam/Slam.hpp"
 
 using namespace traverse;
 
@@ -34,6 +41,10 @@ double cpuSeconds() {
 int main(int argc, char** argv) {
   double duration = 60, rate = 1;
   std::string dir = "/tmp/bench_record";
+  bool slamToo = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-slam")) slamToo = false;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
@@ -122,5 +133,56 @@ int main(int argc, char** argv) {
             << ", receive buffer " << r.receiveBuffer / 1024 << " KiB\n"
             << "CPU (emulator + receiver + writer): " << cpu << " s for " << r.seconds
             << " s, " << 100 * cpu / r.seconds << " % of one core\n";
-  return (mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0) ? 0 : 1;
+  const bool recordedAll = mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0;
+  if (!slamToo) return recordedAll ? 0 : 1;
+
+  // The SLAM on the same sweeps: the simulator's bag starts at its first IMU message, after
+  // the first sweep's stamp, so its SLAM leaves that sweep out; the recording's too.
+  auto simStamps = test::scanStamps(session + "/recording.bag");
+  auto liveStamps = test::scanStamps(rs.out);
+  if (!simStamps || !liveStamps || liveStamps->firstPacket.size() != simStamps->firstPacket.size()) {
+    std::cerr << "the recording's scans do not pair with the simulator's\n";
+    return 1;
+  }
+  const double offset = liveStamps->firstPacket[0] - simStamps->firstPacket[0];
+  std::size_t first = 0;
+  while (first < simStamps->firstPacket.size() &&
+         simStamps->firstPacket[first] < simStamps->bagStart) {
+    ++first;
+  }
+  const std::string merged = dir + "/live-imu.bag";
+  if (auto st = test::addSessionImu(rs.out, session + "/recording.bag", offset, merged); !st) {
+    std::cerr << st.error().message << '\n';
+    return 1;
+  }
+  auto truth = readTum(session + "/trajectory_gt.tum");
+  if (!truth) return 1;
+  auto poses = truth->poses();
+  for (auto& p : poses) p.time += offset;
+  const Trajectory shifted(poses);
+  auto ate = [&](const std::string& bagPath, const std::string& out, const Trajectory& t,
+                 double from) -> double {
+    slam::SlamConfig c;
+    c.bagPath = bagPath;
+    c.topic = "/velodyne_packets";
+    c.removeReflections = false;
+    if (from > 0) {
+      auto b = BagReader::open(bagPath);
+      if (!b) return -1;
+      c.intervals = {{from - b->info().start.toSec(), 1e6}};
+    }
+    auto result = slam::runSlam(c, out);
+    if (!result) {
+      std::cerr << result.error().message << '\n';
+      return -1;
+    }
+    auto e = slam::absoluteTrajectoryError(result->trajectory, t);
+    return e ? e->rmse : -1;
+  };
+  const double a = ate(session + "/recording.bag", dir + "/slam-sim", *truth, 0.0);
+  const double b = ate(merged, dir + "/slam-live", shifted, liveStamps->firstPacket[first] - 0.01);
+  std::cout << std::setprecision(3) << "SLAM ATE RMSE: simulator's bag " << a * 1e3
+            << " mm, recording " << b * 1e3 << " mm, difference " << std::abs(a - b) * 1e3
+            << " mm\n";
+  return (recordedAll && a >= 0 && b >= 0 && std::abs(a - b) <= 0.001) ? 0 : 1;
 }

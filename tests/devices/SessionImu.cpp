@@ -1,0 +1,68 @@
+#include "SessionImu.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "devices/Vlp16Scans.hpp"
+#include "io/bag/BagReader.hpp"
+#include "io/bag/BagWriter.hpp"
+#include "io/messages/RosSerialization.hpp"
+
+namespace traverse::test {
+
+Status addSessionImu(const std::string& recording, const std::string& sessionBag, double offset,
+                     const std::string& out) {
+  auto writer = BagWriter::open(out);
+  if (!writer) return writer.error();
+  const auto& scanInfo = ros::typeInfo<msg::VelodyneScan>();
+  const auto& imuInfo = ros::typeInfo<msg::Imu>();
+  const auto scans = writer->addConnection("/velodyne_packets", scanInfo.type, scanInfo.md5sum,
+                                           scanInfo.definition);
+  const auto imu = writer->addConnection("/imu", imuInfo.type, imuInfo.md5sum, imuInfo.definition);
+  struct Item {
+    double time;
+    std::uint32_t conn;
+    std::vector<std::uint8_t> bytes;
+  };
+  std::vector<Item> items;
+  auto live = BagReader::open(recording);
+  if (!live) return live.error();
+  BagQuery q;
+  q.topics = {"/velodyne_packets"};
+  TRAVERSE_TRY(live->read(q, [&](const BagMessageView& m) -> Status {
+    items.push_back({m.time.toSec(), scans, std::vector<std::uint8_t>(m.data, m.data + m.size)});
+    return {};
+  }));
+  auto sim = BagReader::open(sessionBag);
+  if (!sim) return sim.error();
+  q.topics = {"/imu"};
+  TRAVERSE_TRY(sim->read(q, [&](const BagMessageView& m) -> Status {
+    auto i = ros::decode<msg::Imu>(m.data, m.size);
+    if (!i) return i.error();
+    i->header.stamp = devices::rosTime(i->header.stamp.toSec() + offset);
+    items.push_back({m.time.toSec() + offset, imu, ros::encode(*i)});
+    return {};
+  }));
+  std::stable_sort(items.begin(), items.end(),
+                   [](const Item& a, const Item& b) { return a.time < b.time; });
+  for (const auto& i : items) TRAVERSE_TRY(writer->write(i.conn, devices::rosTime(i.time), i.bytes));
+  return writer->close();
+}
+
+Result<ScanStamps> scanStamps(const std::string& path) {
+  auto bag = BagReader::open(path);
+  if (!bag) return bag.error();
+  ScanStamps out;
+  out.bagStart = bag->info().start.toSec();
+  BagQuery q;
+  q.topics = {"/velodyne_packets"};
+  TRAVERSE_TRY(bag->read(q, [&](const BagMessageView& m) -> Status {
+    auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
+    if (!scan) return scan.error();
+    if (!scan->packets.empty()) out.firstPacket.push_back(scan->packets[0].stamp.toSec());
+    return {};
+  }));
+  return out;
+}
+
+}  // namespace traverse::test
