@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <sys/statvfs.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -42,6 +45,15 @@ std::string clockText(double t) {
   std::snprintf(text, sizeof text, "%02d:%02d:%06.3f UTC", tm.tm_hour, tm.tm_min,
                 tm.tm_sec + (t - std::floor(t)));
   return text;
+}
+
+// Free bytes for an unprivileged writer on the file system holding `path`.
+std::uint64_t freeBytes(const std::string& path) {
+  std::error_code ec;
+  auto dir = std::filesystem::absolute(path, ec).parent_path();
+  struct statvfs v {};
+  if (statvfs(dir.c_str(), &v) != 0) return ~0ull;  // unknown: do not stop for it
+  return static_cast<std::uint64_t>(v.f_bavail) * v.f_frsize;
 }
 
 }  // namespace
@@ -345,6 +357,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   }
   TRAVERSE_TRY(r.event(started, startWall));
   auto lastFlush = Clock::now();
+  auto lastDiskCheck = Clock::now() - std::chrono::seconds(2);
   bool warnedWaiting = false;
   Status failure;
   for (;;) {
@@ -354,6 +367,20 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
       break;
     }
     if (r.settings.duration > 0) progress.report(elapsed / r.settings.duration, "recording");
+    if (Clock::now() - lastDiskCheck >= std::chrono::seconds(1)) {
+      lastDiskCheck = Clock::now();
+      const std::uint64_t left = freeBytes(r.settings.out);
+      if (left < r.settings.minFreeBytes) {
+        r.report.stoppedForDisk = true;
+        progress.warn("stopping: only " + std::to_string(left >> 20) + " MiB left on the disk of " +
+                      r.settings.out + " (the limit is " +
+                      std::to_string(r.settings.minFreeBytes >> 20) + " MiB)");
+        failure = r.event({{"device", "recorder"}, {"event", "disk_low"}, {"free_bytes", left},
+                           {"limit_bytes", r.settings.minFreeBytes}},
+                          wallNow());
+        break;
+      }
+    }
     failure = r.drain(Clock::now() + std::chrono::milliseconds(100));
     if (failure.ok()) failure = r.watch();
     if (!failure.ok()) break;
@@ -396,6 +423,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
                        {"kernel_drops", r.report.kernelDrops},
                        {"queue_drops", r.report.queueDrops}, {"hokuyo_scans", r.report.hokuyoScans},
                        {"hokuyo_checksum_errors", r.report.hokuyoChecksumErrors},
+                       {"stopped_for_disk", r.report.stoppedForDisk},
                        {"gaps", r.report.gaps.size()}},
                       wallNow());
   }

@@ -40,6 +40,9 @@ struct RecorderSettings {
   double silenceSeconds = 1.0;     // [s] without packets = silent
   double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
   std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
+  // Recording stops cleanly (a disk_low event, the bag closed) when the disk holding `out`
+  // has less free space than this, checked every second. [bytes]
+  std::uint64_t minFreeBytes = 256ull << 20;
   std::function<bool()> stopRequested;  // polled every 100 ms (a signal handler's flag)
   Status validate() const;
 };
@@ -65,6 +68,7 @@ struct RecordReport {
   std::size_t hokuyoConnections = 0;    // TCP connections made (1 + reconnection attempts)
   int receiveBuffer = 0;            // [bytes] granted by the kernel
   double seconds = 0.0;             // [s] wall time recorded
+  bool stoppedForDisk = false;      // stopped because the disk was nearly full
   double firstArrival = 0.0, lastArrival = 0.0;  // [s] of the data packets
   std::vector<RecordedGap> gaps;
 };
@@ -78,8 +82,8 @@ class Recorder {
   std::uint16_t vlp16Port() const;      // the bound data port (useful with port 0); 0: none
   int vlp16PositionPort() const;        // -1 when none
 
-  // Records until the duration is over, stopRequested() or progress is cancelled (a clean
-  // stop either way), then closes the bag. An Io error when the bag cannot be written.
+  // Records until the duration is over, stopRequested(), progress is cancelled or the disk
+  // is nearly full (a clean stop in every case), then closes the bag. An Io error when the bag cannot be written.
   Result<RecordReport> run(const Progress& progress = Progress::none());
 
   struct Impl;

@@ -19,8 +19,9 @@ int runRecord(const Args& args, Context& ctx) {
   devices::RecorderSettings s;
   s.out = args.value("out").value_or("");
   if (s.out.empty()) return fail(ctx, "record", "give --out SESSION.bag", kExitUsage);
-  double positionPort = 8308;
+  double positionPort = 8308, minFreeMb = 256;
   if (!numberOption(args, "duration", s.duration, ctx, "record") ||
+      !numberOption(args, "min-free", minFreeMb, ctx, "record") ||
       !numberOption(args, "vlp16-position-port", positionPort, ctx, "record", false)) {
     return kExitUsage;
   }
@@ -28,6 +29,7 @@ int runRecord(const Args& args, Context& ctx) {
     return fail(ctx, "record", "--vlp16-position-port is 0 to 65535, or -1 for none", kExitUsage);
   }
   s.vlp16PositionPort = static_cast<int>(positionPort);
+  s.minFreeBytes = static_cast<std::uint64_t>(minFreeMb * 1024 * 1024);
   if (const auto v = args.value("vlp16")) {
     auto e = devices::parseEndpoint(*v, 2368);
     if (!e) return fail(ctx, "record", "--vlp16: " + e.error().message, kExitUsage);
@@ -58,7 +60,7 @@ int runRecord(const Args& args, Context& ctx) {
   if (!report) return fail(ctx, "record", report.error());
   const auto& r = *report;
   ctx.out << std::fixed << std::setprecision(1) << "recorded " << s.out << " for " << r.seconds
-          << " s\n";
+          << " s" << (r.stoppedForDisk ? " (stopped: the disk is nearly full)" : "") << "\n";
   if (s.vlp16) {
     ctx.out << "  vlp16       " << r.dataPackets << " data packets in " << r.scans << " scans, "
             << r.positionPackets << " position packets\n";
@@ -91,7 +93,7 @@ std::vector<Command> recordCommands() {
   c.summary = "record live devices (or their emulators) to a crash-safe bag";
   c.help =
       "Usage: traverse record --out SESSION.bag [--vlp16 HOST:PORT] [--hokuyo HOST:PORT]\n"
-      "                       [--duration S] [--vlp16-position-port Q]\n\n"
+      "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
       "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
       "its clock synchronised by TM) and /traverse/events (std_msgs/String JSON: connected,\n"
@@ -102,8 +104,9 @@ std::vector<Command> recordCommands() {
       "  --vlp16 HOST:PORT        listen for VLP-16 data packets here (port default 2368)\n"
       "  --vlp16-position-port Q  its position packets (default 8308; -1: none)\n"
       "  --hokuyo HOST:PORT       a Hokuyo UTM-30LX's SCIP 2.0 TCP address (port default 10940)\n"
-      "  --duration S             stop after S s (default: at Ctrl-C)\n";
-  c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "duration"};
+      "  --duration S             stop after S s (default: at Ctrl-C)\n"
+      "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n";
+  c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "duration", "min-free"};
   c.run = runRecord;
   return {c};
 }

@@ -273,3 +273,40 @@ TEST(RecordVlp16, SilenceGarbageAndBadPacketsAreReportedAndTheRestRecorded) {
 
 }  // namespace
 }  // namespace traverse::test
+
+namespace traverse::test {
+namespace {
+
+// The disk "nearly full" (a limit above the disk's free space): the recording stops by
+// itself within its first second of checks, says why, and leaves a complete, indexed bag
+// whose events end with disk_low and recording_stopped.
+TEST(RecordVlp16, StopsCleanlyBeforeTheDiskIsFull) {
+  const std::string dir = scratchDir();
+  devices::RecorderSettings rs;
+  rs.out = dir + "/full.bag";
+  rs.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  rs.vlp16PositionPort = -1;
+  rs.duration = 30.0;
+  rs.minFreeBytes = ~0ull >> 1;  // more than any disk holds
+  std::vector<std::string> warnings;
+  Progress progress([](double, const std::string&) {},
+                    [&](const std::string& m) { warnings.push_back(m); });
+  auto recorder = devices::Recorder::open(rs);
+  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
+  auto report = (*recorder)->run(progress);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_TRUE(report->stoppedForDisk);
+  EXPECT_LT(report->seconds, 5.0);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.back().find("MiB left on the disk"), std::string::npos) << warnings.back();
+  auto bag = BagReader::open(rs.out);
+  ASSERT_TRUE(bag.ok());
+  EXPECT_TRUE(bag->info().indexed);
+  const auto events = readEvents(rs.out);
+  ASSERT_GE(events.size(), 3u);
+  EXPECT_NE(events[events.size() - 2].find("\"disk_low\""), std::string::npos);
+  EXPECT_NE(events.back().find("\"recording_stopped\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace traverse::test
