@@ -7,6 +7,7 @@ traverse_engine_module(traverse_sensors
     VelodynePosition.cpp
     VelodyneClock.cpp
     Scip2.cpp
+    Rplidar.cpp
     PcapReader.cpp
     VelodynePcap.cpp
     PcapInfo.cpp

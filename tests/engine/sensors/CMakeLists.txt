@@ -7,5 +7,6 @@ traverse_add_test(sensors_tests
     NebulaVlp16Test.cpp
     VelodyneClockTest.cpp
     Scip2Test.cpp
+    RplidarTest.cpp
   LIBS traverse_sensors traverse_rosbag2
   LABELS sensors)
