@@ -5,6 +5,9 @@ traverse_engine_module(traverse_sensors
     Vlp16Decoder.cpp
     Vlp16Encoder.cpp
     VelodynePosition.cpp
+    VelodyneClock.cpp
+    Scip2.cpp
+    Rplidar.cpp
     PcapReader.cpp
     VelodynePcap.cpp
     PcapInfo.cpp

@@ -5,5 +5,8 @@ traverse_add_test(sensors_tests
     VelodyneCalibrationTest.cpp
     PcapReaderTest.cpp
     NebulaVlp16Test.cpp
+    VelodyneClockTest.cpp
+    Scip2Test.cpp
+    RplidarTest.cpp
   LIBS traverse_sensors traverse_rosbag2
   LABELS sensors)
