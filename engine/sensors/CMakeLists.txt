@@ -6,6 +6,7 @@ traverse_engine_module(traverse_sensors
     Vlp16Encoder.cpp
     VelodynePosition.cpp
     PcapReader.cpp
+    PcapWriter.cpp
     VelodynePcap.cpp
     PcapInfo.cpp
   DEPS traverse_core Eigen3::Eigen)

@@ -32,5 +32,6 @@ traverse_engine_module(traverse_slam
     pantilt/PanTilt.cpp
   DEPS traverse_core traverse_images traverse_filters
   PRIVATE_DEPS traverse_bag traverse_messages traverse_cloudio nlohmann_json::nlohmann_json
+               traverse_recording
                traverse_sensors
                Threads::Threads)

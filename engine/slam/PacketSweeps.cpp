@@ -45,17 +45,21 @@ bool isSweepType(const std::string& type) {
 Result<SweepMessage> packetSweep(const std::uint8_t* data, std::size_t size) {
   auto scan = ros::decode<msg::VelodyneScan>(data, size);
   if (!scan) return scan.error();
+  return packetSweep(*scan);
+}
+
+Result<SweepMessage> packetSweep(const msg::VelodyneScan& scan) {
   SweepMessage out;
   out.cloud.setFields(kIntensity | kRing | kTime);
-  if (scan->packets.empty()) return out;
-  const auto times = packetTimes(*scan);
+  if (scan.packets.empty()) return out;
+  const auto times = packetTimes(scan);
   out.stamp = times.front();
   sensors::Vlp16DecoderConfig config;
   config.model = sensors::VelodyneModel::Vlp16;
   sensors::Vlp16Decoder decoder(config);
-  out.cloud.reserve(scan->packets.size() * 384);
-  for (std::size_t p = 0; p < scan->packets.size(); ++p) {
-    const auto& bytes = scan->packets[p].data;
+  out.cloud.reserve(scan.packets.size() * 384);
+  for (std::size_t p = 0; p < scan.packets.size(); ++p) {
+    const auto& bytes = scan.packets[p].data;
     auto returns = decoder.decodePacket(bytes.data(), bytes.size());
     if (!returns) {
       return Error::format("VelodyneScan packet " + std::to_string(p) + ": " +
@@ -69,6 +73,37 @@ Result<SweepMessage> packetSweep(const std::uint8_t* data, std::size_t size) {
       out.cloud.time.push_back(static_cast<float>(offset + returns->timeOffset[i]));
     }
   }
+  return out;
+}
+
+Result<SweepMessage> decodeSweepMessage(const RecordingMessage& m) {
+  const std::string& type = m.topic ? m.topic->type : std::string();
+  if (m.encoding == MessageEncoding::Ros1) {
+    BagMessageView v;  // the ROS 1 path, unchanged
+    BagConnection connection;
+    connection.type = type;
+    v.connection = &connection;
+    v.data = m.data;
+    v.size = m.size;
+    return decodeSweepMessage(v);
+  }
+  if (type == kVelodyneScanType) {
+    if (m.encoding == MessageEncoding::Native && m.scan) return packetSweep(*m.scan);
+    auto scan = decodeVelodyneScan(m);
+    if (!scan) return scan.error();
+    return packetSweep(*scan);
+  }
+  if (type != kPointCloud2Type) {
+    return Error::unsupported("a " + type + " message is no sweep (" + kPointCloud2Type +
+                              " or " + kVelodyneScanType + ")");
+  }
+  auto decoded = decodePointCloud2(m);
+  if (!decoded) return decoded.error();
+  auto cloud = ros::toPointCloud(*decoded);
+  if (!cloud) return cloud.error();
+  SweepMessage out;
+  out.stamp = decoded->header.stamp.toSec();
+  out.cloud = std::move(*cloud);
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include "core/PointCloud.hpp"
 #include "core/Result.hpp"
 #include "io/bag/BagReader.hpp"
+#include "io/recording/Recording.hpp"
 
 namespace traverse::slam {
 
@@ -34,6 +35,12 @@ bool isSweepType(const std::string& type);
 // Decodes a bag message of either type (chosen by its connection's type). Format errors
 // name the message; Unsupported for another type or packets that are no VLP-16's.
 Result<SweepMessage> decodeSweepMessage(const BagMessageView& message);
+
+// The same for a message of any recording (ROS 1, CDR or a pcap's sweep).
+Result<SweepMessage> decodeSweepMessage(const RecordingMessage& message);
+
+// One VelodyneScan as one sweep.
+Result<SweepMessage> packetSweep(const msg::VelodyneScan& scan);
 
 // One VelodyneScan's packets (their 1206-byte payloads and ROS stamps) as one sweep.
 Result<SweepMessage> packetSweep(const std::uint8_t* data, std::size_t size);

@@ -102,6 +102,25 @@ Result<SlamResult> runSlam(const SlamConfig& config, const std::string& outDir,
   if (!input) return input.error();
   report.timings.push_back({"read+features", since(t)});
   report.topic = input->topic;
+  report.recordingKind = recordingKindName(input->kind);
+  report.warnings = input->recording->info().warnings;
+  if (input->imuTopic.empty() && config.useImu) {
+    const std::string w =
+        input->kind == RecordingKind::Pcap
+            ? "a pcap capture holds no IMU: the SLAM tracks on the LiDAR alone (no gyro "
+              "prediction, de-skew from the LiDAR motion)"
+            : "the recording has no IMU topic used: the SLAM tracks on the LiDAR alone";
+    report.warnings.push_back(w);
+    progress.warn(w);
+  }
+  bool cameras = false;
+  for (const auto& topic : input->recording->info().topics) {
+    cameras |= topic.type == "sensor_msgs/Image" || topic.type == "sensor_msgs/CompressedImage";
+  }
+  if (cameras && input->kind != RecordingKind::RosBag1) {
+    report.warnings.push_back(std::string("images are read from ROS 1 bags only: the ") +
+                              recordingKindName(input->kind) + "'s keyframes have no image pair");
+  }
   report.recordingStart = input->recordingStart;
   report.recordingDuration = input->recordingDuration;
   report.intervals = input->intervals;

@@ -94,6 +94,8 @@ struct SlamReport {
   std::size_t movingPoints = 0;      // people walking through, moved to moving.ply
   std::vector<filters::GlassPane> glass;  // the panes behind which they were found
   std::vector<std::string> files;
+  std::string recordingKind;      // "ROS 1 bag", "ROS 2 bag (mcap)", "pcap capture", ...
+  std::vector<std::string> warnings;  // what the user should know about the input
   std::string imuTopic;           // IMU used for prediction and de-skew (empty: none)
   std::string levelling;          // how the outputs were levelled: floor, imu or none
   double levelTiltDeg = 0.0;      // [deg] rotation that levelled the first sweep's frame

@@ -7,6 +7,7 @@
 
 #include "io/messages/PointCloudConversion.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "io/recording/Recording.hpp"
 #include "slam/PacketSweeps.hpp"
 #include "slam/internal/SlamInternal.hpp"
 
@@ -19,7 +20,7 @@ std::string fileName(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
-Result<std::string> chooseTopic(const BagReader& bag, const SlamConfig& c) {
+Result<std::string> chooseTopic(const Recording& bag, const SlamConfig& c) {
   std::vector<std::string> clouds, packets;
   for (const auto& t : bag.info().topics) {
     if (t.type == kCloudType) clouds.push_back(t.topic);
@@ -92,7 +93,7 @@ constexpr std::size_t kBatch = 8;              // sweeps whose features are extr
 
 // The IMU topic to use: the configured one, or the bag's only sensor_msgs/Imu topic; empty
 // when the IMU is off or the bag has none (or several and none is named: a warning).
-Result<std::string> chooseImuTopic(const BagReader& bag, const SlamConfig& c,
+Result<std::string> chooseImuTopic(const Recording& bag, const SlamConfig& c,
                                    const Progress& progress) {
   if (!c.useImu) return std::string();
   std::vector<std::string> imus;
@@ -119,13 +120,11 @@ Result<std::string> chooseImuTopic(const BagReader& bag, const SlamConfig& c,
 
 Status readImu(Input& in, const SlamConfig& c, const Progress& progress) {
   if (in.imuTopic.empty()) return {};
-  BagQuery query;
-  query.topics = {in.imuTopic};
   std::vector<ImuSample> samples;
   std::size_t bad = 0;
-  auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
+  auto st = in.recording->read({in.imuTopic}, [&](const RecordingMessage& m) -> Status {
     if (progress.cancelled()) return Error::cancelled();
-    auto imu = ros::decode<msg::Imu>(m.data, m.size);
+    auto imu = decodeImu(m);
     if (!imu) {
       ++bad;
       return {};
@@ -175,10 +174,8 @@ Eigen::Isometry3d scaleMotion(const Eigen::Isometry3d& m, double s) {
 Status forEachSweepCloud(const Input& input,
                          const std::function<Status(std::size_t, const PointCloud&)>& fn,
                          const Progress& progress) {
-  BagQuery query;
-  query.topics = {input.topic};
   std::size_t message = 0, next = 0;
-  return input.reader->read(query, [&](const BagMessageView& m) -> Status {
+  return input.recording->read({input.topic}, [&](const RecordingMessage& m) -> Status {
     const std::size_t index = message++;
     if (next >= input.sweeps.size()) return {};
     if (input.sweeps[next].message != index) return {};
@@ -192,25 +189,25 @@ Status forEachSweepCloud(const Input& input,
 }
 
 Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
-  auto bag = BagReader::open(c.bagPath, progress.child(0, 0.02));
-  if (!bag) return bag.error();
+  auto recording = Recording::open(c.bagPath, progress.child(0, 0.02));
+  if (!recording) return recording.error();
   Input in;
-  in.reader = std::make_unique<BagReader>(std::move(*bag));
-  auto topic = chooseTopic(*in.reader, c);
+  in.recording = std::move(*recording);
+  in.kind = in.recording->info().kind;
+  auto topic = chooseTopic(*in.recording, c);
   if (!topic) return topic.error();
   in.topic = *topic;
-  auto imuTopic = chooseImuTopic(*in.reader, c, progress);
+  auto imuTopic = chooseImuTopic(*in.recording, c, progress);
   if (!imuTopic) return imuTopic.error();
   in.imuTopic = *imuTopic;
-  in.recordingStart = in.reader->info().start.toSec();
-  in.recordingDuration = in.reader->info().duration();
+  in.recordingStart = in.recording->info().start;
+  in.recordingDuration = in.recording->info().duration();
   auto intervals = resolveIntervals(c, in.recordingDuration);
   if (!intervals) return intervals.error();
   in.intervals = *intervals;
 
-  BagQuery query;
-  query.topics = {in.topic};
-  const double total = static_cast<double>(std::max<std::uint64_t>(1, in.reader->count(query)));
+  const double total =
+      static_cast<double>(std::max<std::uint64_t>(1, in.recording->count({in.topic})));
   const auto features = featureSettings(c);
   const auto name = fileName(c.bagPath);
   // Decoding follows the bag; the features of a batch of sweeps are extracted in parallel
@@ -252,7 +249,7 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     }
     batch.clear();
   };
-  auto st = in.reader->read(query, [&](const BagMessageView& m) -> Status {
+  auto st = in.recording->read({in.topic}, [&](const RecordingMessage& m) -> Status {
     const std::size_t index = message++;
     if (progress.cancelled()) return Error::cancelled();
     progress.report(0.02 + 0.98 * static_cast<double>(index) / total, "reading sweeps");

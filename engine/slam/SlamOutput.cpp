@@ -197,6 +197,9 @@ class ImageJob {
   Result<std::vector<std::vector<images::ImageChoice>>> run(
       const SlamConfig& c, const Input& in, const Trajectory& tr,
       const std::vector<SlamKeyframe>& keyframes, const std::string& outDir) {
+    if (!in.recording->rosBag1()) {  // images are read from ROS 1 bags only
+      return std::vector<std::vector<images::ImageChoice>>(keyframes.size());
+    }
     auto bag = BagReader::open(c.bagPath);
     if (!bag) return bag.error();
     return chooseKeyframeImages(*bag, in.period, tr, keyframes, outDir, own_);
@@ -314,6 +317,8 @@ std::string reportJson(const SlamReport& r, const SlamConfig& c) {
       {"processName", c.processName},
       {"profile", c.profile},
       {"bag", c.bagPath},
+      {"recordingKind", r.recordingKind},
+      {"warnings", r.warnings},
       {"topic", r.topic},
       {"recording", {{"start", r.recordingStart}, {"duration", r.recordingDuration}}},
       {"intervals", intervals},

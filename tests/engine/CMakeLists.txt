@@ -1,5 +1,5 @@
 add_subdirectory(core)
-foreach(dir spatial io/bag io/cloud io/rosbag2 io/mcap io/messages sensors sim images slam slam/pantilt measure
+foreach(dir spatial io/bag io/cloud io/rosbag2 io/mcap io/recording io/messages sensors sim images slam slam/pantilt measure
     project)
   add_subdirectory(${dir})
 endforeach()

@@ -11,7 +11,7 @@
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
 #include "core/Trajectory.hpp"
-#include "io/bag/BagReader.hpp"
+#include "io/recording/Recording.hpp"
 #include "slam/Features.hpp"
 #include "slam/Icp.hpp"
 #include "slam/ImuTrack.hpp"
@@ -29,7 +29,8 @@ struct Sweep {
 };
 
 struct Input {
-  std::unique_ptr<BagReader> reader;
+  std::unique_ptr<Recording> recording;  // ROS 1 / ROS 2 bag, MCAP or pcap
+  RecordingKind kind = RecordingKind::RosBag1;
   std::string topic;
   double recordingStart = 0.0, recordingDuration = 0.0;
   std::vector<SlamInterval> intervals;  // processed, seconds from the recording start

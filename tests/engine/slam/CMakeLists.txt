@@ -18,3 +18,7 @@ traverse_add_test(slam_packet_tests
   SOURCES PacketInputTest.cpp
   LIBS traverse_slam traverse_sim traverse_bag traverse_cloudio
   LABELS slam)
+traverse_add_test(slam_recording_tests
+  SOURCES RecordingFormatsTest.cpp
+  LIBS traverse_slam traverse_sim traverse_recording
+  LABELS slam)
