@@ -5,5 +5,6 @@ traverse_engine_module(traverse_recording
     Recording.cpp
     RecordingExport.cpp
     RecordingInfoFormat.cpp
+    RecordingClouds.cpp
   DEPS traverse_core traverse_messages
   PRIVATE_DEPS traverse_bag traverse_rosbag2 traverse_mcap traverse_sensors)

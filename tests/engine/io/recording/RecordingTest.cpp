@@ -11,6 +11,7 @@
 
 #include "../../sensors/RawPcap.hpp"
 #include "TestData.hpp"
+#include "io/recording/RecordingClouds.hpp"
 #include "io/recording/RecordingInfoFormat.hpp"
 
 namespace traverse {
@@ -109,6 +110,27 @@ TEST(Recording, ReadsRosbag2sMcapFolderAndItsSplitFiles) {
                        "Serialization Format: cdr"), std::string::npos) << *text;
   EXPECT_NE(text->find("Chunks:            1 (zstd)"), std::string::npos) << *text;
   EXPECT_NE(text->find("Index:             summary and message indexes"), std::string::npos);
+}
+
+TEST(Recording, CloudsForTheWindowFromPcapAndRosbag2Packets) {
+  // nebula's dual-return capture: 4 scans, the last of which its decoder made 14,831 points
+  // of (PROVENANCE.md); ours keeps both returns as well.
+  auto sqlite = readRecordingClouds(test::realData("velodyne/nebula_vlp16_dual_rosbag2"));
+  ASSERT_TRUE(sqlite.ok()) << sqlite.error().message;
+  ASSERT_EQ(sqlite->size(), 4u);
+  EXPECT_NEAR(static_cast<double>(sqlite->back().cloud.size()), 14831.0, 14831.0 * 0.05);
+  EXPECT_EQ(sqlite->back().topic, "/velodyne_packets");
+  auto pcap = readRecordingClouds(test::realData("velodyne/vlp16_gps_mrpt.pcap"), 2);
+  ASSERT_TRUE(pcap.ok()) << pcap.error().message;
+  ASSERT_EQ(pcap->size(), 2u);  // the limit
+  for (const auto& c : *pcap) {
+    EXPECT_GT(c.cloud.size(), 100u);
+    EXPECT_TRUE(c.cloud.has(kRing));
+  }
+  auto none = readRecordingClouds(test::realData("rosbag2_mcap/talker"));
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().message,
+            "talker holds no sensor_msgs/PointCloud2 or velodyne_msgs/VelodyneScan messages");
 }
 
 TEST(Recording, RefusesWhatIsNoRecordingInOneSentence) {
