@@ -28,7 +28,13 @@ FileKind detectFileKind(const std::string& path) {
   const fs::path p(path);
   if (!fs::exists(p, ec)) return FileKind::Missing;
   if (fs::is_directory(p, ec)) {
-    return fs::exists(p / "metadata.yaml", ec) ? FileKind::RosBag2 : FileKind::Unknown;
+    if (fs::exists(p / "metadata.yaml", ec)) return FileKind::RosBag2;
+    for (const auto& e : fs::directory_iterator(p, ec)) {  // rosbag2 files without metadata
+      if (e.path().extension() == ".mcap" || e.path().extension() == ".db3") {
+        return FileKind::RosBag2;
+      }
+    }
+    return FileKind::Unknown;
   }
   std::ifstream in(path, std::ios::binary);
   std::array<char, 16> head{};
@@ -36,6 +42,7 @@ FileKind detectFileKind(const std::string& path) {
   const auto n = static_cast<std::size_t>(in.gcount());
   if (startsWith(head, n, "#ROSBAG V2.0")) return FileKind::RosBag1;
   if (startsWith(head, n, "SQLite format 3")) return FileKind::RosBag2;
+  if (startsWith(head, n, "\x89MCAP0\r\n")) return FileKind::Mcap;
   if (n >= 4) {
     std::uint32_t magic = 0;
     std::memcpy(&magic, head.data(), 4);
@@ -61,6 +68,7 @@ const char* fileKindName(FileKind kind) {
     case FileKind::RosBag1: return "ROS bag v2.0";
     case FileKind::RosBag2: return "ROS 2 bag";
     case FileKind::Pcap: return "pcap capture";
+    case FileKind::Mcap: return "MCAP file";
     case FileKind::PointCloud: return "point cloud";
     case FileKind::Unknown: break;
   }

@@ -8,7 +8,8 @@ namespace traverse {
 enum class FileKind {
   Missing,      // no such file or folder
   RosBag1,      // "#ROSBAG V2.0"
-  RosBag2,      // a rosbag2 folder (metadata.yaml) or its sqlite3 .db3
+  RosBag2,      // a rosbag2 folder (metadata.yaml; sqlite3 or mcap storage) or its .db3
+  Mcap,         // an MCAP file ("\x89MCAP0\r\n")
   Pcap,         // libpcap capture (µs or ns, either byte order)
   PointCloud,   // PLY, PCD, LAS/LAZ, XYZ/CSV
   Unknown,

@@ -5,6 +5,7 @@
 #include "io/FileKind.hpp"
 #include "io/bag/BagInfoFormat.hpp"
 #include "io/cloud/CloudFile.hpp"
+#include "io/recording/RecordingInfoFormat.hpp"
 #include "io/rosbag2/Rosbag2Info.hpp"
 #include "sensors/PcapInfo.hpp"
 
@@ -15,7 +16,9 @@ Result<std::string> describe(const std::string& path, const Progress& progress) 
   switch (detectFileKind(path)) {
     case FileKind::Missing: return Error::io("no such file '" + path + "'");
     case FileKind::RosBag1: return describeBag(path, progress);
-    case FileKind::RosBag2: return describeRosbag2(path);
+    case FileKind::RosBag2:
+      return isMcapBagFolder(path) ? describeMcap(path, progress) : describeRosbag2(path);
+    case FileKind::Mcap: return describeMcap(path, progress);
     case FileKind::Pcap: return describePcap(path);
     case FileKind::PointCloud: return describeCloudFile(path);
     case FileKind::Unknown: break;
@@ -47,13 +50,15 @@ int runInfo(const Args& args, Context& ctx) {
 std::vector<Command> infoCommands() {
   Command info;
   info.name = "info";
-  info.summary = "summary of a bag, rosbag2 folder, pcap or point-cloud file";
+  info.summary = "summary of a bag, rosbag2 folder, MCAP, pcap or point-cloud file";
   info.help =
       "Usage: traverse info FILE...\n\n"
       "Prints a summary of each FILE:\n"
       "  ROS bag v2.0    the layout of 'rosbag info' (duration, start, end, size, messages,\n"
       "                  compression, types with md5, topics with message counts)\n"
-      "  rosbag2 folder  the layout of 'ros2 bag info'\n"
+      "  rosbag2 folder  the layout of 'ros2 bag info' (sqlite3 or mcap storage)\n"
+      "  MCAP file       the same, plus profile, writer, chunks and their compression, and\n"
+      "                  whether the summary was used or a cut file was scanned\n"
       "  pcap            Velodyne data and position packets, product, return mode, duration\n"
       "  point cloud     format, point count, fields, bounds (PLY, PCD, LAS, XYZ/CSV)\n"
       "The kind is read from the file's first bytes, not its name.\n";

@@ -3,7 +3,10 @@
 #include <ostream>
 #include <sstream>
 
+#include <filesystem>
+
 #include "cli/Command.hpp"
+#include "io/recording/RecordingExport.hpp"
 #include "sim/Simulator.hpp"
 
 namespace traverse::cli {
@@ -94,6 +97,17 @@ int runSimulate(const Args& args, Context& ctx) {
   settings.people = !args.has("no-people");
   settings.velodynePackets = args.has("packets");
   settings.velodynePoints = !packetsOnly;
+  const std::string format = args.value("format").value_or("bag");
+  if (format != "bag" && format != "rosbag2" && format != "mcap" && format != "pcap") {
+    return fail(ctx, "simulate", "--format takes bag, rosbag2, mcap or pcap, not '" + format + "'",
+                kExitUsage);
+  }
+  // The other formats carry no camera images (no CDR image encoder yet): none are rendered.
+  if (format != "bag") settings.cameras.enabled = false;
+  if (format == "pcap") {  // a pcap holds the raw packets only
+    settings.velodynePackets = true;
+    settings.velodynePoints = false;
+  }
   if (const auto loss = args.value("loss")) {
     auto kinds = sim::parseLossKinds(*loss);
     if (!kinds) return fail(ctx, "simulate", kinds.error().message, kExitUsage);
@@ -104,6 +118,30 @@ int runSimulate(const Args& args, Context& ctx) {
   }
   auto report = sim::simulate(scenes.front(), *out, settings, ctx.progress);
   if (!report) return fail(ctx, "simulate", report.error());
+  if (format != "bag") {
+    // The walk is written as a ROS 1 bag, then message for message in the asked format.
+    namespace fs = std::filesystem;
+    const std::string bag = (fs::path(*out) / "recording.bag").string();
+    const std::string target =
+        (fs::path(*out) / (format == "mcap"      ? "recording.mcap"
+                           : format == "rosbag2" ? "recording_rosbag2"
+                                                 : "recording.pcap")).string();
+    std::error_code ec;
+    fs::remove_all(target, ec);
+    ExportSettings es;
+    es.format = format;
+    auto exported = exportRecording(bag, target, es, ctx.progress);
+    if (!exported) return fail(ctx, "simulate", exported.error());
+    fs::remove(bag, ec);
+    for (auto& f : report->files) {
+      if (f == bag) f = target;
+    }
+    printReport(*report, ctx);
+    ctx.out << "  format      " << format << ": " << exported->messages
+            << (format == "pcap" ? " packets" : " messages") << '\n';
+    for (const auto& t : exported->leftOut) ctx.out << "  left out    " << t << '\n';
+    return kExitOk;
+  }
   printReport(*report, ctx);
   return kExitOk;
 }
@@ -118,7 +156,7 @@ std::vector<Command> simulateCommands() {
       "Usage: traverse simulate SCENE --out DIR [--rig R] [--duration S] [--seed N]\n"
       "                         [--loss occlusion|spin|jump[,...]] [--no-cameras]\n"
       "                         [--epoch E] [--pantilt-step DEG] [--no-people]\n"
-      "                         [--packets [only]]\n"
+      "                         [--packets [only]] [--format bag|rosbag2|mcap|pcap]\n"
       "       traverse simulate --list\n\n"
       "Walks an operator through SCENE (a built-in name, see --list, or a scene .json\n"
       "file) and writes into DIR:\n"
@@ -160,10 +198,18 @@ std::vector<Command> simulateCommands() {
       "  --packets [only]   backpack-vlp16: also (only: instead of /velodyne_points) write the\n"
       "                     raw VLP-16 data packets on /velodyne_packets, one\n"
       "                     velodyne_msgs/VelodyneScan of 75 packets per sweep\n"
+      "  --format F         the recording's format: bag (recording.bag, the default), rosbag2\n"
+      "                     (recording_rosbag2/: a ROS 2 bag folder, sqlite3 storage), mcap\n"
+      "                     (recording.mcap, zstd chunks, as rosbag2 writes it) or pcap\n"
+      "                     (recording.pcap: the raw VLP-16 packets as VeloView records them;\n"
+      "                     implies --packets only; no IMU). ROS 2 formats carry PointCloud2,\n"
+      "                     Imu and VelodyneScan in CDR; other topics are left out (listed);\n"
+      "                     no camera frames are rendered for them\n"
       "  --no-people        survey the scene without its walking people (hall-glass has four;\n"
       "                     they are never part of gt_cloud.ply or truth.json)\n";
   c.flags.switches = {"list", "no-reference", "no-cameras", "no-people", "packets"};
-  c.flags.options = {"out", "rig", "duration", "seed", "threads", "loss", "epoch", "pantilt-step"};
+  c.flags.options = {"out",   "rig",   "duration",     "seed",  "threads",
+                     "loss",  "epoch", "pantilt-step", "format"};
   c.run = runSimulate;
   return {c};
 }

@@ -56,7 +56,8 @@ bool buildConfig(const Args& args, slam::SlamConfig& c, Context& ctx) {
 
 void printReport(const slam::SlamResult& r, Context& ctx) {
   const auto& rep = r.report;
-  ctx.out << std::fixed << std::setprecision(1) << "SLAM on " << rep.topic << ": "
+  ctx.out << std::fixed << std::setprecision(1) << "SLAM on " << rep.topic
+          << (rep.recordingKind.empty() ? "" : " (" + rep.recordingKind + ")") << ": "
           << rep.sweepsProcessed << " sweeps (" << rep.processedDuration << " s) in "
           << rep.totalSeconds << " s, " << rep.sweepsPerSecond << " sweeps/s, "
           << std::setprecision(2) << rep.realTimeFactor << "x real time\n";
@@ -100,7 +101,7 @@ std::vector<Command> slamCommands() {
   c.name = "slam";
   c.summary = "SLAM Post-process: trajectory, point cloud and pose tree of a recording";
   c.help =
-      "Usage: traverse slam BAG --out DIR [--interval FROM:TO]... [--skip-first]\n"
+      "Usage: traverse slam RECORDING --out DIR [--interval FROM:TO]... [--skip-first]\n"
       "       [--fixed-interval S] [--loss-detection] [--profile P] [--rig FILE]\n"
       "       [--keep-reflections]\n"
       "       [--topic T] [--imu-topic T | --no-imu] [--name NAME] [--config FILE]\n\n"
@@ -108,7 +109,11 @@ std::vector<Command> slamCommands() {
       "features sweep to local map with motion correction, step 2 refines with all points\n"
       "by point-to-plane ICP in 5 s windows; the bag's IMU (if any) predicts and\n"
       "de-skews rotations. Sweeps come from sensor_msgs/PointCloud2 or raw\n"
-      "velodyne_msgs/VelodyneScan packets. The map frame is levelled: z up, z = 0 on the\n"
+      "velodyne_msgs/VelodyneScan packets. RECORDING (backpack-vlp16) is a ROS 1 bag, a ROS 2\n"
+      "bag folder (metadata.yaml with .db3 or .mcap files), a .db3 or .mcap file, or a\n"
+      "VeloView pcap capture (its VLP-16 packets cut into sweeps where the azimuth wraps; a\n"
+      "pcap has no IMU, so the LiDAR alone tracks; the report says so). Camera images are\n"
+      "read from ROS 1 bags only. The map frame is levelled: z up, z = 0 on the\n"
       "floor under the start. Writes into DIR:\n"
       "  trajectory.tum     sensor poses in the map frame, stamped with the sweeps' header\n"
       "                     times (TUM: t x y z qx qy qz qw)\n"

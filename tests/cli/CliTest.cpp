@@ -201,3 +201,59 @@ TEST(Cli, ReindexRepairsATruncatedRecording) {
 
 }  // namespace
 }  // namespace traverse
+
+namespace traverse {
+namespace {
+
+TEST(Cli, InfoOnRosbag2McapFoldersAndCutMcapFiles) {
+  CliRun r = traverseCli({"info", test::realData("rosbag2_mcap/talker")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Storage id:        mcap"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Topic: /rosout | Type: rcl_interfaces/msg/Log | Count: 10"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Messages:          20"), std::string::npos) << r.out;
+  // The same file cut at 2,000 bytes, inside its one chunk (bytes 45-3,010): the chunk and
+  // everything after it are lost, the file is scanned and says where it was cut.
+  const std::string dir = test::scratchDir();
+  std::ifstream in(test::realData("rosbag2_mcap/talker/talker.mcap"), std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::ofstream(dir + "/cut.mcap", std::ios::binary) << bytes.substr(0, 2000);
+  r = traverseCli({"info", dir + "/cut.mcap"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Index:             none usable: the file was scanned"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("cut.mcap is cut off at byte 45 of 2000 (no summary)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("Messages:          0"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SimulateWritesMcapAndRosbag2ThatInfoAndSlamRead) {
+  const std::string dir = test::scratchDir();
+  CliRun bad = traverseCli({"simulate", "corridor-55m", "--out", dir + "/x", "--format", "db"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--format takes bag, rosbag2, mcap or pcap"), std::string::npos) << bad.err;
+  for (const std::string format : {"mcap", "rosbag2"}) {
+    const std::string out = dir + "/" + format;
+    CliRun r = traverseCli({"simulate", "corridor-55m", "--out", out, "--duration", "6",
+                            "--no-cameras", "--no-reference", "--format", format});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out + "/recording.bag"));
+    const std::string recording =
+        out + (format == "mcap" ? "/recording.mcap" : "/recording_rosbag2");
+    ASSERT_TRUE(std::filesystem::exists(recording)) << r.out;
+    r = traverseCli({"info", recording});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("Type: sensor_msgs/msg/PointCloud2"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Type: sensor_msgs/msg/Imu"), std::string::npos) << r.out;
+    r = traverseCli({"slam", recording, "--out", out + "/result", "--keep-reflections"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream report(out + "/result/report.json");
+    std::string text{std::istreambuf_iterator<char>(report), std::istreambuf_iterator<char>()};
+    EXPECT_NE(text.find(format == "mcap" ? "\"recordingKind\": \"MCAP file\""
+                                         : "\"recordingKind\": \"ROS 2 bag (sqlite3)\""),
+              std::string::npos) << text.substr(0, 400);
+  }
+}
+
+}  // namespace
+}  // namespace traverse
