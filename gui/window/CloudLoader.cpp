@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "io/cloud/CloudFile.hpp"
+#include "io/recording/RecordingClouds.hpp"
 
 namespace traverse::gui {
 namespace {
@@ -15,9 +16,12 @@ namespace {
 constexpr int kSteps = 1000;
 
 Result<LoadedFile> loadBag(const QString& path, std::size_t maxClouds, const Progress& progress) {
-  // Ask for one more than the limit to learn whether the bag holds more.
-  auto clouds = readBagClouds(path.toStdString(), {}, maxClouds == 0 ? 0 : maxClouds + 1,
-                              progress);
+  // Ask for one more than the limit to learn whether the bag holds more. ROS 1 bags keep their
+  // own reader; ROS 2 bags, MCAP and pcap go through the recording reader.
+  const bool ros1 = QFileInfo(path).suffix().compare(QLatin1String("bag"), Qt::CaseInsensitive) == 0;
+  const std::size_t limit = maxClouds == 0 ? 0 : maxClouds + 1;
+  auto clouds = ros1 ? readBagClouds(path.toStdString(), {}, limit, progress)
+                     : readRecordingClouds(path.toStdString(), limit, progress);
   if (!clouds.ok()) return clouds.error();
   LoadedFile file;
   file.path = path;
@@ -29,7 +33,7 @@ Result<LoadedFile> loadBag(const QString& path, std::size_t maxClouds, const Pro
   }
   if (file.clouds.empty()) {
     return Error::format(QFileInfo(path).fileName().toStdString() +
-                         " holds no sensor_msgs/PointCloud2 messages");
+                         " holds no sensor_msgs/PointCloud2 or VelodyneScan messages");
   }
   return file;
 }
@@ -70,12 +74,17 @@ CloudLoader::~CloudLoader() {
 }
 
 QString CloudLoader::fileDialogFilter() {
-  return tr("Point clouds and bags (*.ply *.pcd *.las *.laz *.xyz *.csv *.txt *.bag);;"
-            "All files (*)");
+  return tr("Point clouds and recordings (*.ply *.pcd *.las *.laz *.xyz *.csv *.txt *.bag *.mcap "
+            "*.db3 *.pcap metadata.yaml);;All files (*)");
 }
 
 bool CloudLoader::isBag(const QString& path) {
-  return QFileInfo(path).suffix().compare(QLatin1String("bag"), Qt::CaseInsensitive) == 0;
+  const QFileInfo info(path);
+  if (info.fileName() == QLatin1String("metadata.yaml")) return true;  // a ROS 2 bag folder
+  for (const char* suffix : {"bag", "mcap", "db3", "pcap"}) {
+    if (info.suffix().compare(QLatin1String(suffix), Qt::CaseInsensitive) == 0) return true;
+  }
+  return false;
 }
 
 Result<LoadedFile> CloudLoader::load(const QString& path, std::size_t maxBagClouds,

@@ -12,7 +12,8 @@ add_executable(gui_tests
   ImageChecks.cpp
   RoomScan.cpp)
 set_target_properties(gui_tests PROPERTIES AUTOMOC ON)
-target_link_libraries(gui_tests PRIVATE traverse_window traverse_bag traverse_messages Qt5::Test)
+target_link_libraries(gui_tests PRIVATE traverse_window traverse_bag traverse_messages traverse_recording
+  Qt5::Test)
 target_include_directories(gui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(gui_tests PRIVATE
   TRAVERSE_SHARED_DATA_DEFAULT="${TRAVERSE_SHARED_DATA}"

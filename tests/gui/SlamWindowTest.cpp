@@ -100,6 +100,7 @@ class SlamWindowTest : public QObject {
   void imagePairShowsBothFramesWithTheirScores();
   void cancelStopsTheRunAndWritesNothing();
   void badInputIsOneSentence();
+  void summaryShowsRos2AndPcapRecordings();
   void resultIsALayerAndReopensFromAProject();
 
  private:
@@ -423,6 +424,21 @@ void SlamWindowTest::cancelStopsTheRunAndWritesNothing() {
   QVERIFY(dialog->errorText().contains(QStringLiteral("cancelled")));
   QVERIFY(!QFileInfo::exists(dialog->outputFolder() + QStringLiteral("/posetree.json")));
   QVERIFY(field<QPushButton>(dialog, "process")->isEnabled());
+}
+
+// The dialog takes the recordings `traverse slam` reads (issue 17) and summarises each as
+// `traverse info` does: a rosbag2 MCAP folder (chosen by its metadata.yaml) and a VeloView pcap.
+void SlamWindowTest::summaryShowsRos2AndPcapRecordings() {
+  SlamDialog* dialog = openDialog();
+  QVERIFY(dialog != nullptr);
+  QVERIFY(loadBag(dialog, realData(QStringLiteral("rosbag2_mcap/talker/metadata.yaml"))));
+  QString summary = field<QPlainTextEdit>(dialog, "bagSummary")->toPlainText();
+  QVERIFY2(summary.contains(QStringLiteral("Storage id:        mcap")) &&
+               summary.contains(QStringLiteral("Topic: /topic | Type: std_msgs/msg/String | Count: 10")),
+           qPrintable(summary));
+  QVERIFY(loadBag(dialog, realData(QStringLiteral("velodyne/vlp16_gps_mrpt.pcap"))));
+  summary = field<QPlainTextEdit>(dialog, "bagSummary")->toPlainText();
+  QVERIFY2(summary.contains(QStringLiteral("293")), qPrintable(summary));  // data packets
 }
 
 void SlamWindowTest::badInputIsOneSentence() {

@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "BagFixture.hpp"
+#include "io/recording/RecordingExport.hpp"
 #include "ImageChecks.hpp"
 #include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -49,6 +50,7 @@ class WindowTest : public QObject {
   void bagCloudsBecomeLayers();
   void bagBeyondTheLimitSaysSo();
   void realBagWithoutCloudsSaysSo();
+  void ros2AndPcapRecordingsBecomeLayers();
   void cancelStopsTheLoad();
   void recentFilesRememberWhatWasOpened();
 
@@ -227,6 +229,33 @@ void WindowTest::bagBeyondTheLimitSaysSo() {
   QCOMPARE(window_->layers()->tree()->topLevelItem(0)->childCount(), 3);
   const QString note = window_->statusBar()->currentMessage();
   QVERIFY2(note.contains(QStringLiteral("first 3")), qPrintable(note));
+}
+
+// The window opens what the SLAM reads (issue 17): the same sweeps as an MCAP file and a ROS 2
+// bag folder (by its metadata.yaml) give the bag's layers; a real VeloView pcap its sweeps.
+void WindowTest::ros2AndPcapRecordingsBecomeLayers() {
+  const QString bag = scratch_.filePath(QStringLiteral("room.bag"));
+  const auto written = writeScanBag(bag.toStdString(), 3);
+  QVERIFY2(written.ok(), written.ok() ? "" : written.error().message.c_str());
+  std::size_t total = 0;
+  for (const PointCloud& cloud : *written) total += cloud.size();
+  const QString mcap = scratch_.filePath(QStringLiteral("room.mcap"));
+  const QString folder = scratch_.filePath(QStringLiteral("room_rosbag2"));
+  ExportSettings settings;
+  QVERIFY(exportRecording(bag.toStdString(), mcap.toStdString(), settings).ok());
+  settings.format = "rosbag2";
+  QVERIFY(exportRecording(bag.toStdString(), folder.toStdString(), settings).ok());
+  std::size_t files = 0;
+  for (const QString& path : {mcap, folder + QStringLiteral("/metadata.yaml")}) {
+    QVERIFY(openAndWait({path}));
+    ++files;
+    QCOMPARE(window_->view()->layerCount(), files * written->size());
+    QCOMPARE(window_->view()->renderedPointCount(), files * total);
+  }
+  QVERIFY(openAndWait({realData(QStringLiteral("velodyne/vlp16_gps_mrpt.pcap"))}));
+  QVERIFY(window_->view()->layerCount() >= 2 * written->size() + 4);  // ~4 revolutions
+  QVERIFY(window_->view()->renderedPointCount() > 2 * total + 10000);
+  QCOMPARE(window_->layers()->tree()->topLevelItemCount(), 3);
 }
 
 void WindowTest::realBagWithoutCloudsSaysSo() {

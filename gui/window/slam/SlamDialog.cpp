@@ -26,6 +26,10 @@
 #include "SlamRunner.hpp"
 #include "io/bag/BagInfoFormat.hpp"
 #include "io/bag/BagReader.hpp"
+#include "io/recording/Recording.hpp"
+#include "io/recording/RecordingInfoFormat.hpp"
+#include "io/rosbag2/Rosbag2Info.hpp"
+#include "sensors/PcapInfo.hpp"
 
 namespace traverse::gui {
 
@@ -185,7 +189,8 @@ void SlamDialog::buildProgress() {
 void SlamDialog::chooseBag() {
   const QString path = QFileDialog::getOpenFileName(
       this, tr("Load file from Backpack"), QFileInfo(bagPath_).absolutePath(),
-      tr("ROS bags (*.bag);;All files (*)"));
+      tr("Recordings (*.bag *.mcap *.db3 *.pcap metadata.yaml);;ROS 1 bags (*.bag);;"
+         "ROS 2 bags (metadata.yaml *.db3 *.mcap);;VeloView captures (*.pcap);;All files (*)"));
   if (!path.isEmpty()) setBagFile(path);
 }
 
@@ -205,10 +210,20 @@ void SlamDialog::setBagFile(const QString& path) {
   loadBag_->setEnabled(false);
   const std::string file = bagPath_.toStdString();
   summaryWatcher_.setFuture(QtConcurrent::run([file]() -> SummaryOutcome {
-    auto reader = BagReader::open(file);
-    if (!reader) return std::make_shared<Result<BagSummary>>(reader.error());
-    BagSummary summary{QString::fromStdString(formatBagInfo(reader->info())),
-                       reader->info().duration()};
+    // The summary as `traverse info` prints it, for each kind the SLAM reads.
+    auto recording = Recording::open(file);
+    if (!recording) return std::make_shared<Result<BagSummary>>(recording.error());
+    const Recording& r = **recording;
+    Result<std::string> text = std::string();
+    switch (r.info().kind) {
+      case RecordingKind::RosBag1: text = formatBagInfo(r.rosBag1()->info()); break;
+      case RecordingKind::Rosbag2Sqlite: text = describeRosbag2(file); break;
+      case RecordingKind::Rosbag2Mcap:
+      case RecordingKind::Mcap: text = describeMcap(file); break;
+      case RecordingKind::Pcap: text = describePcap(file); break;
+    }
+    if (!text) return std::make_shared<Result<BagSummary>>(text.error());
+    BagSummary summary{QString::fromStdString(*text), r.info().duration()};
     return std::make_shared<Result<BagSummary>>(summary);
   }));
 }
