@@ -1,8 +1,12 @@
 #include "io/mcap/McapReader.hpp"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "io/mcap/McapCodec.hpp"
 #include "io/mcap/McapFormat.hpp"
@@ -67,8 +71,39 @@ bool isMcapMagic(const std::uint8_t* data, std::size_t size) {
   return size >= 8 && std::equal(kMagic, kMagic + 8, data);
 }
 
+// The file's bytes: mapped read-only (a recording may be far larger than memory; only the
+// chunks read are paged in) or owned (openMemory).
+class FileBytes {
+ public:
+  FileBytes() = default;
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes() {
+    if (map_ != nullptr) ::munmap(map_, size_);
+  }
+  void own(std::vector<std::uint8_t> bytes) {
+    owned_ = std::move(bytes);
+    data_ = owned_.data();
+    size_ = owned_.size();
+  }
+  void map(void* at, std::size_t size) {
+    map_ = at;
+    data_ = static_cast<const std::uint8_t*>(at);
+    size_ = size;
+  }
+  const std::uint8_t* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  const std::uint8_t* end() const { return data_ + size_; }
+
+ private:
+  std::vector<std::uint8_t> owned_;
+  void* map_ = nullptr;
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 struct McapReader::Impl {
-  std::vector<std::uint8_t> bytes;
+  FileBytes bytes;
   std::string name;
   McapSummary summary;
   std::vector<Item> items;
@@ -436,10 +471,8 @@ McapReader::~McapReader() = default;
 
 const McapSummary& McapReader::summary() const { return impl_->summary; }
 
-Result<McapReader> McapReader::openMemory(std::vector<std::uint8_t> bytes,
-                                          const std::string& name, const Progress& progress) {
-  auto impl = std::make_unique<Impl>();
-  impl->bytes = std::move(bytes);
+Result<McapReader> McapReader::finishOpen(std::unique_ptr<Impl> impl, const std::string& name,
+                                          const Progress& progress) {
   impl->name = name;
   impl->summary.path = name;
   impl->summary.sizeBytes = impl->bytes.size();
@@ -472,19 +505,37 @@ Result<McapReader> McapReader::openMemory(std::vector<std::uint8_t> bytes,
   return McapReader(std::move(impl));
 }
 
+Result<McapReader> McapReader::openMemory(std::vector<std::uint8_t> bytes,
+                                          const std::string& name, const Progress& progress) {
+  auto impl = std::make_unique<Impl>();
+  impl->bytes.own(std::move(bytes));
+  return finishOpen(std::move(impl), name, progress);
+}
+
 Result<McapReader> McapReader::open(const std::string& path, const Progress& progress) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     return Error::io(path + ": is not a regular file");
   }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error::io(path + ": cannot be opened");
-  const auto size = std::filesystem::file_size(path, ec);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  if (!f.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Error::io(path + ": cannot be opened");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
     return Error::io(path + ": cannot be read");
   }
-  return openMemory(std::move(bytes), path, progress);
+  auto impl = std::make_unique<Impl>();
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size > 0) {
+    void* at = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (at == MAP_FAILED) {
+      ::close(fd);
+      return Error::io(path + ": cannot be mapped into memory");
+    }
+    impl->bytes.map(at, size);
+  }
+  ::close(fd);
+  return finishOpen(std::move(impl), path, progress);
 }
 
 Status McapReader::forEachMessage(const std::set<std::string>& topics, const McapMessageFn& sink,

@@ -18,7 +18,8 @@
 // makes the reader allocate more than its chunks' declared (and checked) sizes.
 //
 // Threading: a McapReader is immutable after open(); forEachMessage() may run from several
-// threads at once. The file is read into memory once at open.
+// threads at once. open() maps the file read-only (only the chunks read are paged in), so a
+// file must not be truncated while a reader has it open.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -99,6 +100,8 @@ class McapReader {
 
  private:
   explicit McapReader(std::unique_ptr<Impl> impl);
+  static Result<McapReader> finishOpen(std::unique_ptr<Impl> impl, const std::string& name,
+                                       const Progress& progress);
   std::unique_ptr<Impl> impl_;
 };
 
