@@ -1,6 +1,6 @@
 add_subdirectory(core)
-foreach(dir spatial io/bag io/cloud io/rosbag2 io/mcap io/recording io/messages sensors sim images slam slam/pantilt measure
-    project)
+foreach(dir spatial filters io/bag io/cloud io/rosbag2 io/mcap io/recording io/messages sensors sim images slam
+    slam/pantilt measure project)
   add_subdirectory(${dir})
 endforeach()
 add_subdirectory(segment)
