@@ -9,6 +9,7 @@ traverse_engine_module(traverse_sensors
     Scip2.cpp
     Rplidar.cpp
     PcapReader.cpp
+    PcapWriter.cpp
     VelodynePcap.cpp
     PcapInfo.cpp
   DEPS traverse_core Eigen3::Eigen)
