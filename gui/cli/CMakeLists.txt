@@ -4,7 +4,9 @@ add_library(traverse_cli STATIC
   BagCommand.cpp
   Cli.cpp
   ConvertCommand.cpp
+  ExportCommand.cpp
   FilterCommand.cpp
+  FloorplanCommand.cpp
   InfoCommand.cpp
   PlanesCommand.cpp
   SectionCommand.cpp
@@ -13,6 +15,6 @@ add_library(traverse_cli STATIC
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(traverse_cli PUBLIC traverse_io traverse_sensors traverse_sim traverse_slam traverse_measure
-  traverse_filters traverse_segment PRIVATE nlohmann_json::nlohmann_json)
+  traverse_filters traverse_segment traverse_bim PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

@@ -22,7 +22,8 @@ namespace {
 std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
-                     filterCommands, sectionCommands, planesCommands}) {
+                     filterCommands, sectionCommands, planesCommands, floorplanCommands,
+                     exportCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }

@@ -51,5 +51,7 @@ std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
+std::vector<Command> floorplanCommands();
+std::vector<Command> exportCommands();
 
 }  // namespace traverse::cli

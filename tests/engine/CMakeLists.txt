@@ -4,6 +4,7 @@ foreach(dir spatial io/bag io/cloud io/rosbag2 io/messages sensors sim images sl
   add_subdirectory(${dir})
 endforeach()
 add_subdirectory(segment)
+add_subdirectory(bim)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
 add_test(NAME isa.same_figures_with_sse2_kernels

@@ -1,0 +1,256 @@
+// Openings in the walls: where rays cross a wall's face and end behind it.
+#include <algorithm>
+#include <cmath>
+
+#include "bim/internal/PlanParts.hpp"
+#include "core/Parallel.hpp"
+
+namespace traverse::bim::internal {
+namespace {
+
+// One face of one wall gridded along the wall's axis (s from the wall's s0) x up.
+struct FaceGrid {
+  double cell = 0.04;
+  int ns = 0, nz = 0;
+  std::vector<std::uint16_t> face, cross, inside;  // points on it, rays through, ending in the wall
+  std::vector<Eigen::Vector2f> facePoints;         // (s, z) of the points on it
+  std::size_t at(int i, int k) const { return static_cast<std::size_t>(k) * ns + i; }
+};
+
+void bump(std::vector<std::uint16_t>& v, std::size_t k) {
+  if (v[k] < 65535) ++v[k];
+}
+
+FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
+                  const std::vector<Eigen::Vector3f>& seenFrom, const WallDraft& w,
+                  const Face& f, const Storey& storey, const FloorPlanSettings& s) {
+  FaceGrid g;
+  g.cell = s.openingCell;
+  const double len = w.s1 - w.s0;
+  g.ns = std::max(1, static_cast<int>(std::ceil(len / g.cell)));
+  g.nz = std::max(1, static_cast<int>(std::ceil(storey.height() / g.cell)));
+  const std::size_t n = static_cast<std::size_t>(g.ns) * g.nz;
+  g.face.assign(n, 0);
+  g.cross.assign(n, 0);
+  g.inside.assign(n, 0);
+  // The face's frame: depth e behind it (positive into the wall), s along the wall's axis.
+  const Eigen::Vector2d fn = f.n;
+  const double fc = f.c;
+  const Eigen::Vector2d origin = w.at(w.s0);
+  const Eigen::Vector2d u = w.u;
+  auto cellOf = [&](const Eigen::Vector2d& xy, double z, int& i, int& k) {
+    const double sa = u.dot(xy - origin);
+    i = static_cast<int>(std::floor(sa / g.cell));
+    k = static_cast<int>(std::floor((z - storey.floor) / g.cell));
+    return i >= 0 && k >= 0 && i < g.ns && k < g.nz;
+  };
+  const double inside = w.thickness + 0.03;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const Eigen::Vector3f& p = points[j];
+    const Eigen::Vector2d xy = p.head<2>().cast<double>();
+    const double e = fc - fn.dot(xy);
+    int i = 0, k = 0;
+    if (std::abs(e) < s.faceBand) {
+      if (cellOf(xy, p.z(), i, k)) {
+        bump(g.face, g.at(i, k));
+        g.facePoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z());
+      }
+      continue;
+    }
+    if (e < s.faceBand + 0.01) continue;
+    if (seenFrom.empty()) {  // recesses only: a leaf or a pane inside the wall
+      if (e < inside && cellOf(xy, p.z(), i, k)) {
+        bump(g.cross, g.at(i, k));
+        bump(g.inside, g.at(i, k));
+      }
+      continue;
+    }
+    const Eigen::Vector3d v = seenFrom[j].cast<double>();
+    const double front = fn.dot(v.head<2>()) - fc;  // the viewpoint in front of the face
+    if (front <= 0.05) continue;
+    const Eigen::Vector3d q = v + (p.cast<double>() - v) * (front / (front + e));
+    if (!cellOf(q.head<2>(), q.z(), i, k)) continue;
+    bump(g.cross, g.at(i, k));
+    if (e < inside) bump(g.inside, g.at(i, k));
+  }
+  return g;
+}
+
+struct Region {
+  int i0 = 1 << 30, i1 = -1, k0 = 1 << 30, k1 = -1;
+  std::size_t cells = 0, cross = 0, inside = 0;
+};
+
+// Open cells: more rays through than points on; one cell of closing fills the gaps.
+std::vector<std::uint8_t> openMask(const FaceGrid& g) {
+  std::vector<std::uint8_t> open(g.face.size(), 0);
+  for (std::size_t c = 0; c < open.size(); ++c) open[c] = g.cross[c] > 0 && g.cross[c] > g.face[c];
+  auto dilate = [&](const std::vector<std::uint8_t>& m, bool grow) {
+    std::vector<std::uint8_t> out(m);
+    for (int k = 0; k < g.nz; ++k) {
+      for (int i = 0; i < g.ns; ++i) {
+        bool any = !grow;
+        for (int dk = -1; dk <= 1; ++dk) {
+          for (int di = -1; di <= 1; ++di) {
+            const int a = i + di, b = k + dk;
+            const bool v = a >= 0 && b >= 0 && a < g.ns && b < g.nz ? m[g.at(a, b)] != 0 : !grow;
+            any = grow ? (any || v) : (any && v);
+          }
+        }
+        out[g.at(i, k)] = any;
+      }
+    }
+    return out;
+  };
+  // Closing, but a cell with points on the face stays closed (a jamb is not filled in).
+  auto closed = dilate(dilate(open, true), false);
+  for (std::size_t c = 0; c < open.size(); ++c) {
+    if (g.face[c] > 0 && g.cross[c] <= g.face[c]) closed[c] = 0;
+  }
+  return closed;
+}
+
+std::vector<Region> regions(const FaceGrid& g, const std::vector<std::uint8_t>& open) {
+  std::vector<int> label(open.size(), -1);
+  std::vector<Region> out;
+  std::vector<std::pair<int, int>> stack;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int i = 0; i < g.ns; ++i) {
+      if (!open[g.at(i, k)] || label[g.at(i, k)] >= 0) continue;
+      Region r;
+      const int id = static_cast<int>(out.size());
+      stack.assign(1, {i, k});
+      label[g.at(i, k)] = id;
+      while (!stack.empty()) {
+        auto [a, b] = stack.back();
+        stack.pop_back();
+        const std::size_t c = g.at(a, b);
+        r.i0 = std::min(r.i0, a), r.i1 = std::max(r.i1, a);
+        r.k0 = std::min(r.k0, b), r.k1 = std::max(r.k1, b);
+        ++r.cells;
+        r.cross += g.cross[c];
+        r.inside += g.inside[c];
+        const int nb[4][2] = {{a + 1, b}, {a - 1, b}, {a, b + 1}, {a, b - 1}};
+        for (const auto& q : nb) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= g.ns || q[1] >= g.nz) continue;
+          const std::size_t cq = g.at(q[0], q[1]);
+          if (open[cq] && label[cq] < 0) {
+            label[cq] = id;
+            stack.push_back({q[0], q[1]});
+          }
+        }
+      }
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+double quantile(std::vector<double>& v, double q) {
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * double(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// The opening's edges from the face's own points around it: the jambs' last points left
+// and right, the head's and the sill's; the grid's edge where the face is not seen there.
+Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
+               const FloorPlanSettings& s) {
+  double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell;
+  double zB = r.k0 * g.cell, zT = (r.k1 + 1) * g.cell;  // above the floor
+  const double m = 2 * g.cell;
+  std::vector<double> left, right, above, below;
+  for (const auto& p : g.facePoints) {
+    const double ps = p.x(), pz = p.y() - storey.floor;
+    const bool inZ = pz > zB + m && pz < zT - m;
+    const bool inS = ps > sL + m && ps < sR - m;
+    if (inZ && ps < sL + m && ps > sL - 0.3) left.push_back(ps);
+    if (inZ && ps > sR - m && ps < sR + 0.3) right.push_back(ps);
+    if (inS && pz > zT - m && pz < zT + 0.3) above.push_back(pz);
+    if (inS && pz < zB + m && pz > zB - 0.3) below.push_back(pz);
+  }
+  if (left.size() >= 5) sL = quantile(left, 0.98);
+  if (right.size() >= 5) sR = quantile(right, 0.02);
+  if (above.size() >= 5) zT = quantile(above, 0.02);
+  const bool floorReached = r.k0 * g.cell <= s.doorMaxSill;
+  if (floorReached) {
+    zB = 0.0;
+  } else if (below.size() >= 5) {
+    zB = quantile(below, 0.98);
+  }
+  Opening o;
+  o.offset = sL;
+  o.width = sR - sL;
+  o.sill = zB;
+  o.height = std::min(zT, storey.height()) - zB;
+  if (!floorReached) {
+    o.kind = Opening::Kind::Window;
+  } else {
+    o.kind = 2 * r.inside >= r.cross ? Opening::Kind::Door : Opening::Kind::Passage;
+  }
+  return o;
+}
+
+std::vector<Opening> faceOpenings(const FaceGrid& g, const Storey& storey,
+                                  const FloorPlanSettings& s) {
+  std::vector<Opening> out;
+  const auto open = openMask(g);
+  for (const auto& r : regions(g, open)) {
+    const double w = (r.i1 - r.i0 + 1) * g.cell, h = (r.k1 - r.k0 + 1) * g.cell;
+    if (w < s.minOpeningWidth || h < s.minOpeningHeight) continue;
+    const double fill = double(r.cells) / double((r.i1 - r.i0 + 1) * (r.k1 - r.k0 + 1));
+    if (fill < 0.5) continue;
+    Opening o = refine(g, r, storey, s);
+    if (o.width >= s.minOpeningWidth && o.height >= s.minOpeningHeight) out.push_back(o);
+  }
+  return out;
+}
+
+// The openings of both faces: one opening where they overlap (edges averaged).
+std::vector<Opening> mergeFaces(std::vector<Opening> all) {
+  std::sort(all.begin(), all.end(),
+            [](const Opening& a, const Opening& b) { return a.offset < b.offset; });
+  std::vector<Opening> out;
+  for (const auto& o : all) {
+    if (!out.empty()) {
+      Opening& p = out.back();
+      const double ov = std::min(p.offset + p.width, o.offset + o.width) - std::max(p.offset, o.offset);
+      if (ov > 0.5 * std::min(p.width, o.width)) {
+        const double l = (p.offset + o.offset) / 2, r = (p.offset + p.width + o.offset + o.width) / 2;
+        p.offset = l;
+        p.width = r - l;
+        p.sill = (p.sill + o.sill) / 2;
+        p.height = (p.height + o.height) / 2;
+        if (o.kind == Opening::Kind::Door) p.kind = o.kind;  // a leaf seen from one side
+        continue;
+      }
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
+                                               const std::vector<Eigen::Vector3f>& seenFrom,
+                                               const std::vector<WallDraft>& walls,
+                                               const std::vector<Face>& faces,
+                                               const Storey& storey, const FloorPlanSettings& s) {
+  std::vector<std::vector<Opening>> out(walls.size());
+  parallelFor(
+      walls.size(),
+      [&](std::size_t w) {
+        std::vector<Opening> all;
+        for (int fi : walls[w].faces) {
+          const FaceGrid g = gridFace(points, seenFrom, walls[w], faces[fi], storey, s);
+          auto found = faceOpenings(g, storey, s);
+          all.insert(all.end(), found.begin(), found.end());
+        }
+        out[w] = mergeFaces(std::move(all));
+      },
+      s.planes.threads);
+  return out;
+}
+
+}  // namespace traverse::bim::internal

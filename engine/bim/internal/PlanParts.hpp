@@ -1,0 +1,70 @@
+#pragma once
+// The parts of the floor plan extraction (not a public API; see bim/FloorPlan.hpp). All in the
+// cloud's local frame (positions relative to its origin); the façade adds the origin.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "bim/FloorPlan.hpp"
+
+namespace traverse::bim::internal {
+
+// A vertical face: the 2-D line n . p = c, n pointing to the side it was seen from.
+struct Face {
+  Eigen::Vector2d n = Eigen::Vector2d::UnitY();
+  double c = 0.0;
+  double t0 = 0.0, t1 = 0.0;  // [m] extent along u() = n turned -90 deg
+  double z0 = 0.0, z1 = 0.0;  // [m]
+  std::size_t points = 0;
+  Eigen::Vector2d u() const { return {n.y(), -n.x()}; }
+  double length() const { return t1 - t0; }
+};
+
+// A wall during extraction: axis p0 + s u, s in [s0, s1]; faces on the +n / -n side.
+struct WallDraft {
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero();
+  Eigen::Vector2d u = Eigen::Vector2d::UnitX();
+  double s0 = 0.0, s1 = 0.0;
+  double thickness = 0.2;
+  bool assumed = false;
+  std::vector<int> faces;  // indices into the faces
+  Eigen::Vector2d n() const { return {-u.y(), u.x()}; }
+  Eigen::Vector2d at(double s) const { return p0 + u * s; }
+};
+
+// Faces: the vertical planes' pieces joined per face, reaching the ceiling; `walls` at least
+// minFaceLength long, `pillars` under 1 m (a short face may be in both: findColumns decides).
+// `seenFrom`: per point its viewpoint, or empty (then the side with more of the storey's
+// points is the seen side).
+struct FaceSet {
+  std::vector<Face> walls, pillars;
+};
+FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
+                  const std::vector<Eigen::Vector3f>& seenFrom,
+                  const segment::PlaneResult& planes, const Storey& storey,
+                  const FloorPlanSettings& s);
+
+// Pairs faces into walls, merges collinear walls, joins the ends at corners.
+std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const FloorPlanSettings& s);
+
+// The openings of each wall (offsets from s0), from the points and their viewpoints.
+std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
+                                               const std::vector<Eigen::Vector3f>& seenFrom,
+                                               const std::vector<WallDraft>& walls,
+                                               const std::vector<Face>& faces,
+                                               const Storey& storey, const FloorPlanSettings& s);
+
+// Rooms enclosed by the walls and columns (polygons snapped onto the walls' faces).
+std::vector<Room> findRooms(const std::vector<WallDraft>& walls,
+                            const std::vector<Column>& columns, const Storey& storey,
+                            const FloorPlanSettings& s);
+
+// Columns from short faces: two or more within 1 m of each other, two of them at right
+// angles, as the faces' bounding rectangle.
+std::vector<Column> findColumns(const FaceSet& faces, const Storey& storey);
+
+// Signed area (counter-clockwise positive) and perimeter of a closed polygon.
+double polygonArea(const std::vector<Eigen::Vector2d>& poly);
+double polygonPerimeter(const std::vector<Eigen::Vector2d>& poly);
+
+}  // namespace traverse::bim::internal
