@@ -18,10 +18,21 @@ Status positive(double v, const char* name) {
 
 // The storey's levels: the floor and ceiling planes, area-weighted.
 Result<Storey> storeyOf(const segment::PlaneResult& planes,
-                        const std::vector<Eigen::Vector3f>& points,
+                        const std::vector<Eigen::Vector3f>& points, double knownFloor,
                         std::vector<std::string>& warnings) {
   double floorSum = 0, floorArea = 0, ceilSum = 0, ceilArea = 0;
-  for (const auto& p : planes.planes) {
+  if (std::isfinite(knownFloor)) {
+    // A rig that does not see the floor (a pan-tilt scanner tilting up from horizontal):
+    // the floor is given; the ceiling is the horizontal planes 1.5 m or more above it (one
+    // level, so segment may have classed them floor).
+    for (const auto& p : planes.planes) {
+      const bool horizontal = p.planeClass == segment::PlaneClass::Floor ||
+                              p.planeClass == segment::PlaneClass::Ceiling;
+      if (horizontal && p.d > knownFloor + 1.5) ceilSum += p.area * p.d, ceilArea += p.area;
+    }
+    floorSum = knownFloor, floorArea = 1.0;
+  }
+  for (const auto& p : std::isfinite(knownFloor) ? std::vector<segment::Plane>{} : planes.planes) {
     if (p.planeClass == segment::PlaneClass::Floor) {
       floorSum += p.area * p.d, floorArea += p.area;
     } else if (p.planeClass == segment::PlaneClass::Ceiling) {
@@ -109,7 +120,7 @@ Result<FloorPlan> extractFloorPlan(const PointCloud& cloud,
   auto planes = segment::extractPlanes(points, settings.planes, progress.child(0.0, 0.6));
   if (!planes) return planes.error();
   FloorPlan plan;
-  auto storey = storeyOf(*planes, points, plan.warnings);
+  auto storey = storeyOf(*planes, points, settings.floor - cloud.origin.z(), plan.warnings);
   if (!storey) return storey.error();
   progress.report(0.6, "wall faces");
   const auto faces = internal::wallFaces(points, viewpoints, *planes, *storey, settings);
@@ -120,7 +131,7 @@ Result<FloorPlan> extractFloorPlan(const PointCloud& cloud,
   auto openings = internal::findOpenings(points, viewpoints, drafts, faces.walls, *storey, settings);
   if (progress.cancelled()) return Error::cancelled();
   progress.report(0.9, "rooms");
-  auto columns = internal::findColumns(faces, *storey);
+  auto columns = internal::findColumns(points, drafts, *storey);
   auto rooms = internal::findRooms(drafts, columns, *storey, settings);
   if (viewpoints.empty()) {
     plan.warnings.push_back(

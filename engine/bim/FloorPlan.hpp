@@ -31,6 +31,7 @@
 // the highest ceiling (warned). Deterministic; threads as segment::PlaneSettings::threads.
 // Cost: the plane extraction plus O(points x wall faces) for the openings.
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ namespace traverse::bim {
 
 struct FloorPlanSettings {
   segment::PlaneSettings planes;   // plane extraction (threshold 10 cm, least area 0.5 m2)
+  double floor = std::numeric_limits<double>::quiet_NaN();  // [m] z of the floor when the
+                                   // cloud does not see it (world frame); NaN: the floor plane
   double ceilingReach = 0.25;      // [m] > 0, a wall face's top within this of the ceiling
   double minFaceLength = 0.5;      // [m] > 0, shorter vertical faces are no wall
   double minThickness = 0.04;      // [m] > 0, thinnest wall from two faces

@@ -41,7 +41,8 @@ int runFloorplan(const Args& args, Context& ctx) {
   if (!out || out->empty()) return fail(ctx, kName, "give --out plan.json", kExitUsage);
   bim::FloorPlanSettings s;
   if (!numberOption(args, "threshold", s.planes.threshold, ctx, kName) ||
-      !numberOption(args, "thickness", s.defaultThickness, ctx, kName)) {
+      !numberOption(args, "thickness", s.defaultThickness, ctx, kName) ||
+      !numberOption(args, "floor", s.floor, ctx, kName, false)) {
     return kExitUsage;
   }
   if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
@@ -75,15 +76,17 @@ std::vector<Command> floorplanCommands() {
   c.summary = "floor plan of a storey: walls, openings, rooms, columns (plan.json)";
   c.help =
       "Usage: traverse floorplan IN --out plan.json [--poses posetree.json] [--threshold M]\n"
-      "                          [--thickness M]\n\n"
+      "                          [--thickness M] [--floor Z]\n\n"
       "IN is a levelled or z-up registered cloud (a SLAM result's cloud.ply: its posetree.json\n"
       "beside it gives each point's viewpoint, which finds open passages). docs/floorplan.md\n"
       "describes plan.json.\n\n"
       "  --out FILE       the plan: storeys, walls (axis, thickness, openings), rooms, columns\n"
       "  --poses FILE     posetree.json of the cloud's pose ids (default: beside IN)\n"
       "  --threshold M    the plane consensus band [m] (default 0.10)\n"
-      "  --thickness M    thickness of a wall seen from one side only [m] (default 0.2)\n";
-  c.flags.options = {"out", "poses", "threshold", "thickness"};
+      "  --thickness M    thickness of a wall seen from one side only [m] (default 0.2)\n"
+      "  --floor Z        z of the floor [m] when the cloud does not see it (a pan-tilt\n"
+      "                   scanner tilting up from horizontal); default: the floor plane\n";
+  c.flags.options = {"out", "poses", "threshold", "thickness", "floor"};
   c.run = runFloorplan;
   return {c};
 }

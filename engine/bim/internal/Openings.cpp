@@ -14,8 +14,12 @@ struct FaceGrid {
   int ns = 0, nz = 0;
   std::vector<std::uint16_t> face, cross, inside;  // points on it, rays through, ending in the wall
   std::vector<Eigen::Vector2f> facePoints;         // (s, z) of the points on it
+  std::vector<Eigen::Vector3f> recessPoints;       // (s, z, depth) of points inside the wall behind it
+  double lowest = 0.0;  // [m] above the floor: where the face's points start (1 %)
   std::size_t at(int i, int k) const { return static_cast<std::size_t>(k) * ns + i; }
 };
+
+constexpr double kCrossingShare = 0.1;
 
 void bump(std::vector<std::uint16_t>& v, std::size_t k) {
   if (v[k] < 65535) ++v[k];
@@ -58,6 +62,9 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
       continue;
     }
     if (e < s.faceBand + 0.01) continue;
+    if (e < inside && cellOf(xy, p.z(), i, k)) {
+      g.recessPoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z(), static_cast<float>(e));
+    }
     if (seenFrom.empty()) {  // recesses only: a leaf or a pane inside the wall
       if (e < inside && cellOf(xy, p.z(), i, k)) {
         bump(g.cross, g.at(i, k));
@@ -68,10 +75,21 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
     const Eigen::Vector3d v = seenFrom[j].cast<double>();
     const double front = fn.dot(v.head<2>()) - fc;  // the viewpoint in front of the face
     if (front <= 0.05) continue;
+    // A viewpoint is the pose-tree node's position, up to a keyframe spacing (~1 m) from the
+    // sensor's: the crossing is off by that x e / (front + e), so only points close enough
+    // behind the face place it within a few centimetres.
+    if (e > kCrossingShare * (front + e)) continue;
     const Eigen::Vector3d q = v + (p.cast<double>() - v) * (front / (front + e));
     if (!cellOf(q.head<2>(), q.z(), i, k)) continue;
     bump(g.cross, g.at(i, k));
     if (e < inside) bump(g.inside, g.at(i, k));
+  }
+  if (!g.facePoints.empty()) {
+    std::vector<float> z;
+    for (const auto& p : g.facePoints) z.push_back(p.y());
+    const auto k = static_cast<std::size_t>(0.01 * double(z.size() - 1));
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(k), z.end());
+    g.lowest = std::max(0.0, double(z[k]) - storey.floor);
   }
   return g;
 }
@@ -152,6 +170,25 @@ double quantile(std::vector<double>& v, double q) {
   return v[k];
 }
 
+// An edge from the face's last points (`face`, the solid side) and the points set back
+// inside the wall near them (`recess`): the noise spreads the face's points a centimetre or
+// two past the edge, but the reveal (the jamb's, head's or sill's surface across the wall)
+// stands at the edge itself and is the densest recess near the face's end; its median there
+// is the edge. `up`: the opening lies above (or right of) the face's points.
+double edgeOf(std::vector<double> face, std::vector<double> recess, bool up) {
+  if (!up) {
+    for (auto& x : face) x = -x;
+    for (auto& x : recess) x = -x;
+  }
+  const double f = quantile(face, 0.98);
+  std::vector<double> near;
+  for (double x : recess) {
+    if (x > f - 0.06 && x < f + 0.04) near.push_back(x);
+  }
+  const double e = near.size() >= 10 ? quantile(near, 0.5) : f;
+  return up ? e : -e;
+}
+
 // The opening's edges from the face's own points around it: the jambs' last points left
 // and right, the head's and the sill's; the grid's edge where the face is not seen there.
 Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
@@ -159,7 +196,15 @@ Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
   double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell;
   double zB = r.k0 * g.cell, zT = (r.k1 + 1) * g.cell;  // above the floor
   const double m = 2 * g.cell;
-  std::vector<double> left, right, above, below;
+  std::vector<double> left, right, above, below, rLeft, rRight, rBelow;
+  for (const auto& p : g.recessPoints) {
+    const double ps = p.x(), pz = p.y() - storey.floor;
+    const bool inZ = pz > zB + m && pz < zT - m;
+    const bool inS = ps > sL + m && ps < sR - m;
+    if (inZ && ps > sL - 0.1 && ps < (sL + sR) / 2) rLeft.push_back(ps);
+    if (inZ && ps < sR + 0.1 && ps > (sL + sR) / 2) rRight.push_back(ps);
+    if (inS && pz > zB - 0.1 && pz < (zB + zT) / 2) rBelow.push_back(pz);
+  }
   for (const auto& p : g.facePoints) {
     const double ps = p.x(), pz = p.y() - storey.floor;
     const bool inZ = pz > zB + m && pz < zT - m;
@@ -169,14 +214,19 @@ Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
     if (inS && pz > zT - m && pz < zT + 0.3) above.push_back(pz);
     if (inS && pz < zB + m && pz > zB - 0.3) below.push_back(pz);
   }
-  if (left.size() >= 5) sL = quantile(left, 0.98);
-  if (right.size() >= 5) sR = quantile(right, 0.02);
+  if (left.size() >= 5) sL = edgeOf(left, rLeft, true);
+  if (right.size() >= 5) sR = edgeOf(right, rRight, false);
+  // The head's underside is seen only from below it, rarely from a sensor carried at 2 m:
+  // the points just under the head are the leaf's or the pane's, so the head is the face's
+  // own edge (its points do not spread up or down: the range noise is across the face).
   if (above.size() >= 5) zT = quantile(above, 0.02);
-  const bool floorReached = r.k0 * g.cell <= s.doorMaxSill;
+  // Reaching the floor: starting within doorMaxSill of it, or of the face's lowest points
+  // when the rig does not see that low (a scanner tilting up from 0.4 m).
+  const bool floorReached = r.k0 * g.cell <= std::max(s.doorMaxSill, g.lowest + s.doorMaxSill);
   if (floorReached) {
-    zB = 0.0;
+    zB = 0.0;  // the storey's floor
   } else if (below.size() >= 5) {
-    zB = quantile(below, 0.98);
+    zB = edgeOf(below, rBelow, true);
   }
   Opening o;
   o.offset = sL;
@@ -186,7 +236,24 @@ Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
   if (!floorReached) {
     o.kind = Opening::Kind::Window;
   } else {
-    o.kind = 2 * r.inside >= r.cross ? Opening::Kind::Door : Opening::Kind::Passage;
+    // A leaf is a plane set back in the wall across the opening's middle: most points
+    // behind the middle at one depth. A passage's middle has no such points (its reveals
+    // stand at its edges; the rays through its middle go on into the room behind).
+    std::vector<double> depth;
+    const double w = sR - sL, h = zT - zB;
+    for (const auto& p : g.recessPoints) {
+      const double pz = p.y() - storey.floor;
+      if (p.x() > sL + 0.2 * w && p.x() < sR - 0.2 * w && pz > zB + 0.2 * h && pz < zT - 0.2 * h) {
+        depth.push_back(p.z());
+      }
+    }
+    std::size_t atLeaf = 0;
+    if (depth.size() >= 20) {
+      const double leafDepth = quantile(depth, 0.5);
+      for (double d : depth) atLeaf += std::abs(d - leafDepth) < 0.02;
+    }
+    o.kind = depth.size() >= 20 && 10 * atLeaf >= 6 * depth.size() ? Opening::Kind::Door
+                                                                   : Opening::Kind::Passage;
   }
   return o;
 }

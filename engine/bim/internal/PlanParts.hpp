@@ -59,9 +59,10 @@ std::vector<Room> findRooms(const std::vector<WallDraft>& walls,
                             const std::vector<Column>& columns, const Storey& storey,
                             const FloorPlanSettings& s);
 
-// Columns from short faces: two or more within 1 m of each other, two of them at right
-// angles, as the faces' bounding rectangle.
-std::vector<Column> findColumns(const FaceSet& faces, const Storey& storey);
+// Columns: solids from mid height to under the ceiling, away from the walls, no larger than
+// 1.2 m each way (see Columns.cpp).
+std::vector<Column> findColumns(const std::vector<Eigen::Vector3f>& points,
+                                const std::vector<WallDraft>& walls, const Storey& storey);
 
 // Signed area (counter-clockwise positive) and perimeter of a closed polygon.
 double polygonArea(const std::vector<Eigen::Vector2d>& poly);

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "bim/internal/PlanParts.hpp"
+#include "core/Parallel.hpp"
 
 namespace traverse::bim::internal {
 namespace {
@@ -174,6 +175,55 @@ void absorb(Face& a, const Face& b) {
 
 }  // namespace
 
+// A face's real extent: segment's pieces miss stretches of a face (strips under its least
+// area, pieces classed "other"), so every point of the cloud within the band of its line
+// (seen from its side when viewpoints are known) is binned along it in 0.1 m; the run of
+// occupied bins holding the face, bridged over gaps up to 0.5 m, is its extent, and its
+// points' heights its z range.
+void extendFace(const std::vector<Eigen::Vector3f>& points,
+                const std::vector<Eigen::Vector3f>& seenFrom, const Storey& storey,
+                double band, Face& f) {
+  const double bin = 0.1;
+  const double lo = f.t0 - 60.0;
+  std::vector<std::uint32_t> count(1200, 0);
+  std::vector<float> zmax(count.size(), -1e9f), zmin(count.size(), 1e9f);
+  const Eigen::Vector2d u = f.u();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    if (p.z() < storey.floor + 0.1 || p.z() > storey.ceiling - 0.1) continue;  // not floor, ceiling
+    const Eigen::Vector2d xy = p.head<2>().cast<double>();
+    if (std::abs(f.n.dot(xy) - f.c) > band) continue;
+    if (!seenFrom.empty() && f.n.dot(seenFrom[i].head<2>().cast<double>()) - f.c <= 0) continue;
+    const double k = (u.dot(xy) - lo) / bin;
+    if (k < 0 || k >= static_cast<double>(count.size())) continue;
+    const auto b = static_cast<std::size_t>(k);
+    ++count[b];
+    zmax[b] = std::max(zmax[b], p.z());
+    zmin[b] = std::min(zmin[b], p.z());
+  }
+  auto occupied = [&](std::size_t b) { return count[b] >= 5; };
+  const auto first = static_cast<std::size_t>(std::clamp((f.t0 - lo) / bin, 0.0, 1199.0));
+  const auto last = static_cast<std::size_t>(std::clamp((f.t1 - lo) / bin, 0.0, 1199.0));
+  std::size_t a = first, b = last;
+  for (std::size_t gap = 0, k = first; k-- > 0;) {  // walk down while gaps stay short
+    gap = occupied(k) ? 0 : gap + 1;
+    if (gap * bin > 0.5) break;
+    if (occupied(k)) a = k;
+  }
+  for (std::size_t gap = 0, k = last + 1; k < count.size(); ++k) {
+    gap = occupied(k) ? 0 : gap + 1;
+    if (gap * bin > 0.5) break;
+    if (occupied(k)) b = k;
+  }
+  f.t0 = std::min(f.t0, lo + static_cast<double>(a) * bin);
+  f.t1 = std::max(f.t1, lo + static_cast<double>(b + 1) * bin);
+  for (std::size_t k = a; k <= b; ++k) {
+    if (!occupied(k)) continue;
+    f.z0 = std::min(f.z0, static_cast<double>(zmin[k]));
+    f.z1 = std::max(f.z1, static_cast<double>(zmax[k]));
+  }
+}
+
 FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
                   const std::vector<Eigen::Vector3f>& seenFrom,
                   const segment::PlaneResult& planes, const Storey& storey,
@@ -215,8 +265,42 @@ FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
     }
     if (!joined) faces.push_back(p);
   }
+  // Sparse pieces (a few hundred points over metres: junk fitted across clutter) are no face:
+  // a wall's face holds at least a fifth of the median face's points per metre.
+  std::vector<double> density;
+  for (const auto& f : faces) density.push_back(double(f.points) / std::max(f.length(), 0.1));
+  std::vector<double> sorted = density;
+  std::sort(sorted.begin(), sorted.end());
+  const double minDensity = sorted.empty() ? 0.0 : 0.2 * sorted[sorted.size() / 2];
+  auto wallLike = [&](const Face& f, double d) {
+    return f.z1 >= storey.ceiling - s.ceilingReach && f.length() >= s.minFaceLength &&
+           d >= minDensity;
+  };
+  // Only faces that are walls already are extended (a pillar's or a table's face is not).
+  parallelFor(
+      faces.size(),
+      [&](std::size_t i) {
+        if (wallLike(faces[i], density[i])) extendFace(points, seenFrom, storey, s.faceBand, faces[i]);
+      },
+      s.planes.threads);
+  // Extended faces may now overlap: join them again.
+  std::vector<Face> joined;
+  std::vector<double> joinedDensity;
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const auto& p = faces[i];
+    if (density[i] < minDensity) continue;
+    bool in = false;
+    for (auto& f : joined) {
+      if (samePlane(f, p)) {
+        absorb(f, p);
+        in = true;
+        break;
+      }
+    }
+    if (!in) joined.push_back(p);
+  }
   FaceSet out;
-  for (const auto& f : faces) {
+  for (const auto& f : joined) {
     // Furniture, cabinets, people and clutter stop below the ceiling; walls reach it.
     if (f.z1 < storey.ceiling - s.ceilingReach) continue;
     if (f.length() < 1.0) out.pillars.push_back(f);

@@ -14,6 +14,8 @@
 #include "bim/IfcWriter.hpp"
 #include "bim/PlanJson.hpp"
 #include "core/AtomicFile.hpp"
+#include "CliRun.hpp"
+#include "ModelChecks.hpp"
 #include "NpmReaders.hpp"
 #include "sim/Scene.hpp"
 #include "TestData.hpp"
@@ -72,112 +74,12 @@ FloorPlan scenePlan(const std::string& name, std::vector<Room> rooms) {
   return plan;
 }
 
-std::string writeIfc(const FloorPlan& plan, const std::string& name) {
-  IfcSettings s;
-  s.fileName = name + ".ifc";
-  auto text = planToIfc(plan, s);
-  EXPECT_TRUE(text.ok()) << text.error().message;
-  const std::string path = test::scratchDir() + "/" + name + ".ifc";
-  EXPECT_TRUE(writeFileAtomically(path, text ? *text : std::string()).ok());
-  return path;
-}
-
-struct Mesh {
-  std::size_t triangles = 0;
-  double volume = 0;
-  Eigen::Vector3d lo, hi;
-};
-
-// web-ifc's meshes by type, in file order.
-std::map<std::string, std::vector<Mesh>> webIfcMeshes(const std::string& ifc) {
-  std::map<std::string, std::vector<Mesh>> out;
-  const std::string modules = test::npmRootWith({"web-ifc"});
-  if (modules.empty()) {
-    ADD_FAILURE() << test::npmReaderMissing("npm's web-ifc");
-    return out;
-  }
-  std::string text;
-  const int rc = test::runCommand("NODE_PATH='" + modules + "' node " + test::sourceDir() +
-                                      "/tests/interop/ifc_meshes.js '" + ifc + "' 2>&1",
-                                  &text);
-  EXPECT_EQ(rc, 0) << text;
-  std::istringstream in(text);
-  std::string type;
-  long id = 0;
-  Mesh m;
-  while (in >> type >> id >> m.triangles >> m.volume >> m.lo.x() >> m.lo.y() >> m.lo.z() >>
-         m.hi.x() >> m.hi.y() >> m.hi.z()) {
-    out[type].push_back(m);
-  }
-  return out;
-}
-
-void checkModel(const FloorPlan& plan, const std::string& name) {
-  const std::string ifc = writeIfc(plan, name);
-  auto report = checkIfcFile(ifc);
-  ASSERT_TRUE(report.ok()) << report.error().message;
-  for (const auto& e : report->errors) ADD_FAILURE() << e;
-  EXPECT_TRUE(report->warnings.empty());
-  std::size_t openings = 0, fillings = 0;
-  for (const auto& w : plan.walls) {
-    openings += w.openings.size();
-    for (const auto& o : w.openings) fillings += o.kind != Opening::Kind::Passage;
-  }
-  EXPECT_EQ(report->counts["IFCWALL"], plan.walls.size());
-  EXPECT_EQ(report->counts["IFCOPENINGELEMENT"], openings);
-  EXPECT_EQ(report->counts["IFCDOOR"] + report->counts["IFCWINDOW"], fillings);
-  EXPECT_EQ(report->counts["IFCSPACE"], plan.rooms.size());
-  EXPECT_EQ(report->counts["IFCSLAB"], 2 * plan.rooms.size());
-  EXPECT_EQ(report->counts["IFCCOLUMN"], plan.columns.size());
-
-  auto meshes = webIfcMeshes(ifc);
-  const auto& walls = meshes["IFCWALL"];
-  ASSERT_EQ(walls.size(), plan.walls.size());
-  double worstVolume = 0, worstBox = 0;
-  std::size_t cut = 0;
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const auto& w = plan.walls[k];
-    const double box = w.length() * w.thickness * w.height;
-    double holes = 0;
-    for (const auto& o : w.openings) holes += o.width * o.height * w.thickness;
-    const double expected = box - holes;
-    worstVolume = std::max(worstVolume, std::abs(walls[k].volume - expected));
-    if (!w.openings.empty()) {
-      ++cut;
-      EXPECT_LT(walls[k].volume, box - 0.5 * holes) << "wall " << k << " is not cut";
-    }
-    EXPECT_NEAR(walls[k].volume, expected, 1e-4 * box + 1e-6) << "wall " << k;
-    const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
-    Eigen::Vector2d lo = w.start, hi = w.start;
-    const Eigen::Vector2d half = n * (w.thickness / 2);
-    for (const Eigen::Vector2d& p : {Eigen::Vector2d(w.start + half), Eigen::Vector2d(w.start - half),
-                                     Eigen::Vector2d(w.end + half), Eigen::Vector2d(w.end - half)}) {
-      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    }
-    const Eigen::Vector3d elo(lo.x(), lo.y(), plan.storeys[0].floor);
-    const Eigen::Vector3d ehi(hi.x(), hi.y(), plan.storeys[0].floor + w.height);
-    worstBox = std::max({worstBox, (walls[k].lo - elo).cwiseAbs().maxCoeff(),
-                         (walls[k].hi - ehi).cwiseAbs().maxCoeff()});
-  }
-  std::cout << name << ": " << walls.size() << " walls (" << cut << " with openings cut), "
-            << "worst volume error " << worstVolume << " m3, worst bounding box error "
-            << worstBox << " m; " << meshes["IFCDOOR"].size() << " doors, "
-            << meshes["IFCWINDOW"].size() << " windows, " << meshes["IFCSPACE"].size()
-            << " spaces meshed\n";
-  EXPECT_LE(worstBox, 0.001);
-  EXPECT_EQ(meshes["IFCSPACE"].size(), plan.rooms.size());
-  for (std::size_t k = 0; k < meshes["IFCSPACE"].size() && k < plan.rooms.size(); ++k) {
-    const auto& r = plan.rooms[k];
-    EXPECT_NEAR(meshes["IFCSPACE"][k].volume, r.area * r.height, 1e-4 * r.area * r.height);
-  }
-}
-
 TEST(Ifc, Lab13mModelPassesTheCheckAndWebIfcCutsItsOpenings) {
-  checkModel(scenePlan("lab-13m", {rectangleRoom("Lab", 0, 0, 13.0, 5.5, 2.3)}), "lab-13m");
+  test::checkModel(scenePlan("lab-13m", {rectangleRoom("Lab", 0, 0, 13.0, 5.5, 2.3)}), "lab-13m");
 }
 
 TEST(Ifc, Flat4RoomsModelPassesTheCheckAndWebIfcCutsItsOpenings) {
-  checkModel(scenePlan("flat-4-rooms", {rectangleRoom("Room A", 0, 4.9, 4.7, 8.3, 2.6),
+  test::checkModel(scenePlan("flat-4-rooms", {rectangleRoom("Room A", 0, 4.9, 4.7, 8.3, 2.6),
                                         rectangleRoom("Room B", 4.8, 4.9, 11.3, 8.3, 2.6),
                                         rectangleRoom("Room C", 0, 0, 4.5, 3.5, 2.6),
                                         rectangleRoom("Room D", 4.6, 0, 11.3, 3.5, 2.6),
@@ -186,7 +88,7 @@ TEST(Ifc, Flat4RoomsModelPassesTheCheckAndWebIfcCutsItsOpenings) {
 }
 
 TEST(Ifc, Corridor55mModelPassesTheCheckAndWebIfcCutsItsOpenings) {
-  checkModel(scenePlan("corridor-55m", {rectangleRoom("Room 1", 4.0, 4.55, 14.0, 10.55, 3.0),
+  test::checkModel(scenePlan("corridor-55m", {rectangleRoom("Room 1", 4.0, 4.55, 14.0, 10.55, 3.0),
                                         rectangleRoom("Room 2", 22.0, 4.55, 34.22, 10.55, 3.0)}),
              "corridor-55m");
 }
@@ -222,6 +124,41 @@ TEST(Ifc, CheckFindsBrokenFiles) {
   EXPECT_FALSE(broken("IFCRELVOIDSELEMENT", "IFCRELNESTS").empty());  // an unvoided opening
   EXPECT_FALSE(broken("IFCWALL('", "IFCWALL('!").empty());        // a bad GlobalId
   EXPECT_FALSE(checkIfc("not a STEP file").ok());
+}
+
+}  // namespace
+}  // namespace traverse::bim
+
+namespace traverse::bim {
+namespace {
+
+// The commands as a user calls them: export a plan, check it, and one-sentence errors
+// (exit 1) for bad input, exit 2 for usage.
+TEST(IfcCli, ExportAndCheckIfcAndTheirErrors) {
+  const std::string dir = test::scratchDir();
+  const auto plan = scenePlan("lab-13m", {rectangleRoom("Lab", 0, 0, 13.0, 5.5, 2.3)});
+  ASSERT_TRUE(writeFileAtomically(dir + "/plan.json", planToJson(plan)).ok());
+  auto r = test::traverseCli({"export", dir + "/plan.json", "--ifc", dir + "/lab.ifc"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 walls, 4 openings (1 doors, 3 windows), 1 spaces"), std::string::npos)
+      << r.out;
+  r = test::traverseCli({"check-ifc", dir + "/lab.ifc"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("0 errors, 0 warnings"), std::string::npos) << r.out;
+
+  ASSERT_TRUE(writeFileAtomically(dir + "/not.ifc", "ISO-10303-21;\nHEADER;\nENDSEC;\n").ok());
+  r = test::traverseCli({"check-ifc", dir + "/not.ifc"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("traverse check-ifc: "), std::string::npos) << r.err;
+  ASSERT_TRUE(writeFileAtomically(dir + "/bad.json", "{\"walls\": 3}").ok());
+  r = test::traverseCli({"export", dir + "/bad.json", "--ifc", dir + "/x.ifc"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is not a floor plan"), std::string::npos) << r.err;
+  EXPECT_EQ(test::traverseCli({"export", dir + "/plan.json"}).code, 2);
+  EXPECT_EQ(test::traverseCli({"floorplan"}).code, 2);
+  r = test::traverseCli({"floorplan", dir + "/missing.ply", "--out", dir + "/p.json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("traverse floorplan: "), std::string::npos) << r.err;
 }
 
 }  // namespace

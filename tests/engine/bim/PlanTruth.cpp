@@ -108,25 +108,20 @@ PlanScore scorePlan(const bim::FloorPlan& plan, const sim::Scene& scene) {
   for (std::size_t k = 0; k < scene.walls.size(); ++k) {
     const auto& sw = scene.walls[k];
     const Eigen::Vector2d su = (sw.to - sw.from).normalized();
-    // The plan's walls along this one: parallel, axis within 10 cm + half the thickness.
-    for (std::size_t i = 0; i < plan.walls.size(); ++i) {
-      const auto& w = plan.walls[i];
-      if (std::abs(w.direction().dot(su)) < std::cos(5.0 * M_PI / 180.0)) continue;
-      const Eigen::Vector2d n(-su.y(), su.x());
-      const Eigen::Vector2d mid = (w.start + w.end) / 2;
-      if (std::abs(n.dot(mid - sw.from)) > sw.thickness / 2 + 0.1) continue;
-      const double a = su.dot(w.start - sw.from), b = su.dot(w.end - sw.from);
-      if (std::min(a, b) > (sw.to - sw.from).norm() || std::max(a, b) < 0) continue;
-      if (!w.thicknessAssumed) {
-        score.worstThickness = std::max(score.worstThickness, std::abs(w.thickness - sw.thickness));
-        ++score.measuredWalls;
-      }
-    }
     for (const auto& so : sw.openings) {
       OpeningScore os;
       os.what = describe(k, so);
       const Eigen::Vector2d centre = sw.from + su * (so.start + so.width / 2);
       const double head = std::min(so.head, scene.ceilingHeight);
+      if (so.kind == sim::Opening::Kind::Door && !scene.path.empty()) {
+        Eigen::Vector2d near = scene.path.front();  // the walk's nearest point
+        for (std::size_t seg = 0; seg + 1 < scene.path.size(); ++seg) {
+          const Eigen::Vector2d a = scene.path[seg], d = scene.path[seg + 1] - a;
+          const double t = d.squaredNorm() > 0 ? std::clamp(d.dot(centre - a) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+          if ((a + d * t - centre).squaredNorm() < (near - centre).squaredNorm()) near = a + d * t;
+        }
+        os.flush = Eigen::Vector2d(-su.y(), su.x()).dot(near - centre) < 0;
+      }
       for (std::size_t i = 0; i < plan.walls.size() && !os.found; ++i) {
         const auto& w = plan.walls[i];
         const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
@@ -147,6 +142,24 @@ PlanScore scorePlan(const bim::FloorPlan& plan, const sim::Scene& scene) {
       }
       score.openings.push_back(os);
     }
+  }
+  // Each plan wall measured from both faces against the scene wall it lies along the most
+  // (parallel, axis within half the scene wall's thickness + 10 cm).
+  for (const auto& w : plan.walls) {
+    if (w.thicknessAssumed) continue;
+    const sim::Wall* best = nullptr;
+    double bestOverlap = 0.3;
+    for (const auto& sw : scene.walls) {
+      const Eigen::Vector2d su = (sw.to - sw.from).normalized(), n(-su.y(), su.x());
+      if (std::abs(w.direction().dot(su)) < std::cos(5.0 * M_PI / 180.0)) continue;
+      if (std::abs(n.dot((w.start + w.end) / 2 - sw.from)) > sw.thickness / 2 + 0.1) continue;
+      const double a = su.dot(w.start - sw.from), b = su.dot(w.end - sw.from);
+      const double ov = std::min(std::max(a, b), (sw.to - sw.from).norm()) - std::max(std::min(a, b), 0.0);
+      if (ov > bestOverlap) bestOverlap = ov, best = &sw;
+    }
+    if (best == nullptr) continue;
+    score.worstThickness = std::max(score.worstThickness, std::abs(w.thickness - best->thickness));
+    ++score.measuredWalls;
   }
   for (std::size_t i = 0; i < plan.walls.size(); ++i) {
     for (std::size_t j = 0; j < used[i].size(); ++j) {

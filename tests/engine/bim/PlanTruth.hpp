@@ -23,6 +23,9 @@ double planDimension(const bim::FloorPlan& plan, const Eigen::Vector2d& at, doub
 struct OpeningScore {
   std::string what;          // "wall 3 door 0.9 m at 4.75 m"
   bool found = false;
+  // A door whose closed leaf sits 1 cm behind the face the walk sees (the simulator sets
+  // leaves back from the wall's -normal face): flush within the cloud's noise.
+  bool flush = false;
   double dWidth = 0, dHeight = 0, dSill = 0;  // plan - truth [m]
   bool kindMatches = false;
 };

@@ -1,0 +1,126 @@
+#include "ModelChecks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "bim/IfcCheck.hpp"
+#include "bim/IfcWriter.hpp"
+#include "core/AtomicFile.hpp"
+#include "NpmReaders.hpp"
+#include "TestData.hpp"
+
+namespace traverse::test {
+
+using namespace traverse::bim;
+
+namespace {
+
+struct Mesh {
+  std::size_t triangles = 0;
+  double volume = 0;
+  Eigen::Vector3d lo, hi;
+};
+
+}  // namespace
+
+std::string writeIfc(const FloorPlan& plan, const std::string& name) {
+  IfcSettings s;
+  s.fileName = name + ".ifc";
+  auto text = planToIfc(plan, s);
+  EXPECT_TRUE(text.ok()) << text.error().message;
+  const std::string path = scratchDir() + "/" + name + ".ifc";
+  EXPECT_TRUE(writeFileAtomically(path, text ? *text : std::string()).ok());
+  return path;
+}
+
+// web-ifc's meshes by type, in file order.
+namespace {
+std::map<std::string, std::vector<Mesh>> webIfcMeshes(const std::string& ifc) {
+  std::map<std::string, std::vector<Mesh>> out;
+  const std::string modules = npmRootWith({"web-ifc"});
+  if (modules.empty()) {
+    ADD_FAILURE() << npmReaderMissing("npm's web-ifc");
+    return out;
+  }
+  std::string text;
+  const int rc = runCommand("NODE_PATH='" + modules + "' node " + sourceDir() +
+                                      "/tests/interop/ifc_meshes.js '" + ifc + "' 2>&1",
+                                  &text);
+  EXPECT_EQ(rc, 0) << text;
+  std::istringstream in(text);
+  std::string type;
+  long id = 0;
+  Mesh m;
+  while (in >> type >> id >> m.triangles >> m.volume >> m.lo.x() >> m.lo.y() >> m.lo.z() >>
+         m.hi.x() >> m.hi.y() >> m.hi.z()) {
+    out[type].push_back(m);
+  }
+  return out;
+}
+}  // namespace
+
+void checkModel(const FloorPlan& plan, const std::string& name) {
+  const std::string ifc = writeIfc(plan, name);
+  auto report = checkIfcFile(ifc);
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  for (const auto& e : report->errors) ADD_FAILURE() << e;
+  EXPECT_TRUE(report->warnings.empty());
+  std::size_t openings = 0, fillings = 0;
+  for (const auto& w : plan.walls) {
+    openings += w.openings.size();
+    for (const auto& o : w.openings) fillings += o.kind != Opening::Kind::Passage;
+  }
+  EXPECT_EQ(report->counts["IFCWALL"], plan.walls.size());
+  EXPECT_EQ(report->counts["IFCOPENINGELEMENT"], openings);
+  EXPECT_EQ(report->counts["IFCDOOR"] + report->counts["IFCWINDOW"], fillings);
+  EXPECT_EQ(report->counts["IFCSPACE"], plan.rooms.size());
+  EXPECT_EQ(report->counts["IFCSLAB"], 2 * plan.rooms.size());
+  EXPECT_EQ(report->counts["IFCCOLUMN"], plan.columns.size());
+
+  auto meshes = webIfcMeshes(ifc);
+  const auto& walls = meshes["IFCWALL"];
+  ASSERT_EQ(walls.size(), plan.walls.size());
+  double worstVolume = 0, worstBox = 0;
+  std::size_t cut = 0;
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const auto& w = plan.walls[k];
+    const double box = w.length() * w.thickness * w.height;
+    double holes = 0;
+    for (const auto& o : w.openings) holes += o.width * o.height * w.thickness;
+    const double expected = box - holes;
+    worstVolume = std::max(worstVolume, std::abs(walls[k].volume - expected));
+    if (!w.openings.empty()) {
+      ++cut;
+      EXPECT_LT(walls[k].volume, box - 0.5 * holes) << "wall " << k << " is not cut";
+    }
+    EXPECT_NEAR(walls[k].volume, expected, 1e-4 * box + 1e-6) << "wall " << k;
+    const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
+    Eigen::Vector2d lo = w.start, hi = w.start;
+    const Eigen::Vector2d half = n * (w.thickness / 2);
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(w.start + half), Eigen::Vector2d(w.start - half),
+                                     Eigen::Vector2d(w.end + half), Eigen::Vector2d(w.end - half)}) {
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d elo(lo.x(), lo.y(), plan.storeys[0].floor);
+    const Eigen::Vector3d ehi(hi.x(), hi.y(), plan.storeys[0].floor + w.height);
+    worstBox = std::max({worstBox, (walls[k].lo - elo).cwiseAbs().maxCoeff(),
+                         (walls[k].hi - ehi).cwiseAbs().maxCoeff()});
+  }
+  std::cout << name << ": " << walls.size() << " walls (" << cut << " with openings cut), "
+            << "worst volume error " << worstVolume << " m3, worst bounding box error "
+            << worstBox << " m; " << meshes["IFCDOOR"].size() << " doors, "
+            << meshes["IFCWINDOW"].size() << " windows, " << meshes["IFCSPACE"].size()
+            << " spaces meshed\n";
+  EXPECT_LE(worstBox, 0.001);
+  EXPECT_EQ(meshes["IFCSPACE"].size(), plan.rooms.size());
+  for (std::size_t k = 0; k < meshes["IFCSPACE"].size() && k < plan.rooms.size(); ++k) {
+    const auto& r = plan.rooms[k];
+    EXPECT_NEAR(meshes["IFCSPACE"][k].volume, r.area * r.height, 1e-4 * r.area * r.height);
+  }
+}
+
+}  // namespace traverse::test

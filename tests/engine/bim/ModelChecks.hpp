@@ -1,0 +1,17 @@
+#pragma once
+// The IFC model of a plan written, checked by our check-ifc, and meshed by npm's web-ifc:
+// every wall's volume is its box less its openings', its bounding box the plan's within 1 mm.
+#include <string>
+
+#include "bim/FloorPlan.hpp"
+
+namespace traverse::test {
+
+// Writes the plan's IFC into the test's scratch folder as NAME.ifc; returns its path.
+std::string writeIfc(const bim::FloorPlan& plan, const std::string& name);
+
+// writeIfc, then checkIfcFile (no error, no warning, the plan's entity counts) and web-ifc's
+// meshes (volumes, bounding boxes, spaces); failures are reported through gtest.
+void checkModel(const bim::FloorPlan& plan, const std::string& name);
+
+}  // namespace traverse::test
