@@ -6,6 +6,7 @@ traverse_engine_module(traverse_bim
     FloorPlan.cpp
     PlanJson.cpp
     IfcWriter.cpp
+    PlanDxf.cpp
     IfcCheck.cpp
     internal/Step.cpp
     internal/Walls.cpp

@@ -7,6 +7,7 @@
 
 #include "bim/IfcCheck.hpp"
 #include "bim/IfcWriter.hpp"
+#include "bim/PlanDxf.hpp"
 #include "bim/PlanJson.hpp"
 #include "cli/Command.hpp"
 #include "core/AtomicFile.hpp"
@@ -27,9 +28,20 @@ int runExport(const Args& args, Context& ctx) {
   constexpr const char* kName = "export";
   if (args.positional().size() != 1) return fail(ctx, kName, "give one plan.json", kExitUsage);
   const auto ifc = args.value("ifc");
-  if (!ifc || ifc->empty()) return fail(ctx, kName, "give --ifc model.ifc", kExitUsage);
+  const auto dxf = args.value("dxf");
+  if ((!ifc || ifc->empty()) && (!dxf || dxf->empty())) {
+    return fail(ctx, kName, "give --ifc model.ifc and/or --dxf plan.dxf", kExitUsage);
+  }
   auto plan = bim::readPlanFile(args.positional().front());
   if (!plan) return fail(ctx, kName, plan.error().message);
+  if (dxf && !dxf->empty()) {
+    bim::DxfSummary n;
+    const std::string text = bim::planToDxf(*plan, &n);
+    if (auto st = writeFileAtomically(*dxf, text); !st) return fail(ctx, kName, st.error().message);
+    ctx.out << "DXF: " << n.walls << " wall lines, " << n.openings << " opening lines, "
+            << n.rooms << " room lines, " << n.texts << " room texts\n";
+  }
+  if (!ifc || ifc->empty()) return kExitOk;
   bim::IfcSettings s;
   s.projectName = args.value("name").value_or(s.projectName);
   s.fileName = std::filesystem::path(*ifc).filename().string();
@@ -76,13 +88,15 @@ std::vector<Command> exportCommands() {
   e.name = "export";
   e.summary = "IFC4 building model of a floor plan (plan.json)";
   e.help =
-      "Usage: traverse export plan.json --ifc model.ifc [--name NAME]\n\n"
+      "Usage: traverse export plan.json [--ifc model.ifc] [--dxf plan.dxf] [--name NAME]\n\n"
       "Writes walls (axis and body, material layer), openings cut through them with their\n"
       "doors and windows, floor and ceiling slabs, columns and spaces with quantities\n"
       "(docs/ifc.md). The model is checked as check-ifc does before it is written.\n\n"
       "  --ifc FILE    the IFC4 file to write\n"
+      "  --dxf FILE    the 2-D plan as DXF R12 (layers WALLS, OPENINGS, ROOMS, DIMENSIONS,\n"
+      "                TEXT; metres)\n"
       "  --name NAME   the project's name (default 'Traverse survey')\n";
-  e.flags.options = {"ifc", "name"};
+  e.flags.options = {"ifc", "dxf", "name"};
   e.run = runExport;
   Command c;
   c.name = "check-ifc";

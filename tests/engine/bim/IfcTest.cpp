@@ -9,9 +9,11 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
 
 #include "bim/IfcCheck.hpp"
 #include "bim/IfcWriter.hpp"
+#include "bim/PlanDxf.hpp"
 #include "bim/PlanJson.hpp"
 #include "core/AtomicFile.hpp"
 #include "CliRun.hpp"
@@ -159,6 +161,58 @@ TEST(IfcCli, ExportAndCheckIfcAndTheirErrors) {
   r = test::traverseCli({"floorplan", dir + "/missing.ply", "--out", dir + "/p.json"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("traverse floorplan: "), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace traverse::bim
+
+namespace traverse::bim {
+namespace {
+
+// The 2-D plan as DXF, read by npm's dxf-parser: the five layers, and per layer the lines and
+// texts the plan makes (4 per wall, 3 per opening, one per room edge, a dimension line and
+// text per wall, one text per room).
+TEST(PlanDxf, DxfParserReadsTheLayersAndCountsOfThePlan) {
+  const std::string modules = test::npmRootWith({"dxf-parser"});
+  if (modules.empty()) GTEST_FAIL() << test::npmReaderMissing("npm's dxf-parser");
+  const auto plan = scenePlan("flat-4-rooms", {rectangleRoom("Room A", 0, 4.9, 4.7, 8.3, 2.6),
+                                               rectangleRoom("Hall", 0, 3.6, 11.3, 4.8, 2.6)});
+  DxfSummary n;
+  const std::string dir = test::scratchDir();
+  ASSERT_TRUE(writeFileAtomically(dir + "/plan.dxf", planToDxf(plan, &n)).ok());
+  std::size_t openings = 0;
+  for (const auto& w : plan.walls) openings += w.openings.size();
+  EXPECT_EQ(n.walls, 4 * plan.walls.size());
+  EXPECT_EQ(n.openings, 3 * openings);
+  EXPECT_EQ(n.rooms, 8u);
+  const std::string script = dir + "/dxf.js";
+  ASSERT_TRUE(writeFileAtomically(script,
+      "const DxfParser = require('dxf-parser');\n"
+      "const fs = require('fs');\n"
+      "const dxf = new DxfParser().parseSync(fs.readFileSync(process.argv[2], 'utf8'));\n"
+      "const n = (t, l) => dxf.entities.filter(e => e.type === t && e.layer === l).length;\n"
+      "const texts = dxf.entities.filter(e => e.type === 'TEXT' && e.layer === 'TEXT');\n"
+      "console.log(Object.keys(dxf.tables.layer.layers).filter(l => l !== '0').sort().join(','),\n"
+      "  n('LINE', 'WALLS'), n('LINE', 'OPENINGS'), n('LINE', 'ROOMS'),\n"
+      "  n('LINE', 'DIMENSIONS') + n('TEXT', 'DIMENSIONS'), texts.length,\n"
+      "  texts.map(t => t.text.replace(/ /g, '_')).join(','));\n").ok());
+  std::string text;
+  ASSERT_EQ(test::runCommand("NODE_PATH='" + modules + "' node " + script + " " + dir +
+                                 "/plan.dxf 2>&1",
+                             &text),
+            0)
+      << text;
+  std::istringstream out(text);
+  std::string layers, names;
+  std::size_t walls = 0, opening = 0, rooms = 0, dims = 0, texts = 0;
+  ASSERT_TRUE(out >> layers >> walls >> opening >> rooms >> dims >> texts >> names) << text;
+  EXPECT_EQ(layers, "DIMENSIONS,OPENINGS,ROOMS,TEXT,WALLS");
+  EXPECT_EQ(walls, n.walls);
+  EXPECT_EQ(opening, n.openings);
+  EXPECT_EQ(rooms, n.rooms);
+  EXPECT_EQ(dims, n.dimensions);
+  EXPECT_EQ(texts, plan.rooms.size());
+  EXPECT_EQ(names, "Room_A_15.98_m2,Hall_13.56_m2");
 }
 
 }  // namespace

@@ -81,6 +81,22 @@ void checkModel(const FloorPlan& plan, const std::string& name) {
   EXPECT_EQ(report->counts["IFCSLAB"], 2 * plan.rooms.size());
   EXPECT_EQ(report->counts["IFCCOLUMN"], plan.columns.size());
 
+  // IFC++ reads it back with the same instances of every type our check counted.
+#ifdef IFCPP_COUNTS
+  std::string counts;
+  EXPECT_EQ(runCommand(std::string(IFCPP_COUNTS) + " '" + ifc + "' 2>/dev/null", &counts), 0);
+  std::istringstream in(counts);
+  std::map<std::string, std::size_t> ifcpp;
+  std::string type;
+  std::size_t count = 0;
+  while (in >> type >> count) ifcpp[type] = count;
+  for (const auto& [t, c] : report->counts) {
+    EXPECT_EQ(ifcpp[t], c) << "IFC++ read back another count of " << t;
+  }
+  for (const auto& [t, c] : ifcpp) EXPECT_EQ(report->counts.count(t), 1u) << "IFC++ found " << t;
+#else
+  ADD_FAILURE() << "IFC++ is not installed (libifcplusplus-dev): run installer/install-deps.sh";
+#endif
   auto meshes = webIfcMeshes(ifc);
   const auto& walls = meshes["IFCWALL"];
   ASSERT_EQ(walls.size(), plan.walls.size());
