@@ -217,3 +217,40 @@ TEST(PlanDxf, DxfParserReadsTheLayersAndCountsOfThePlan) {
 
 }  // namespace
 }  // namespace traverse::bim
+
+namespace traverse::bim {
+namespace {
+
+PointCloud slabs(bool ceiling) {  // a floor (and a ceiling 2.5 m up) of 10 x 10 m, 2 cm apart
+  PointCloud c;
+  for (int i = 0; i < 500; ++i) {
+    for (int j = 0; j < 500; ++j) {
+      c.positions.emplace_back(0.02f * i, 0.02f * j, 0.0f);
+      if (ceiling) c.positions.emplace_back(0.02f * i, 0.02f * j, 2.5f);
+    }
+  }
+  return c;
+}
+
+// Bad input gets one clear sentence, never a crash or an empty plan called a plan.
+TEST(FloorPlanInput, CloudsWithoutWallsFloorOrPointsAreRefused) {
+  auto none = extractFloorPlan(PointCloud{}, {});
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().message, "the cloud holds no points to make a floor plan of");
+  auto noWalls = extractFloorPlan(slabs(true), {});
+  ASSERT_FALSE(noWalls.ok());
+  EXPECT_EQ(noWalls.error().message, "the cloud has no wall reaching its ceiling");
+  auto floorOnly = extractFloorPlan(slabs(false), {});
+  ASSERT_FALSE(floorOnly.ok());
+  EXPECT_NE(floorOnly.error().message.find("under 1.5 m apart"), std::string::npos)
+      << floorOnly.error().message;
+  auto viewpoints = extractFloorPlan(slabs(true), {Eigen::Vector3f::Zero()});
+  ASSERT_FALSE(viewpoints.ok());
+  EXPECT_EQ(viewpoints.error().message, "there must be one viewpoint per point of the cloud");
+  FloorPlanSettings s;
+  s.maxThickness = 0.01;
+  EXPECT_FALSE(extractFloorPlan(slabs(true), {}, s).ok());
+}
+
+}  // namespace
+}  // namespace traverse::bim
