@@ -128,7 +128,7 @@ Result<FloorPlan> extractFloorPlan(const PointCloud& cloud,
   auto drafts = internal::wallsFromFaces(faces.walls, settings);
   if (progress.cancelled()) return Error::cancelled();
   progress.report(0.7, "openings");
-  auto openings = internal::findOpenings(points, viewpoints, drafts, faces.walls, *storey, settings);
+  auto openings = internal::findOpenings(points, viewpoints, cloud.intensity, drafts, faces.walls, *storey, settings);
   if (progress.cancelled()) return Error::cancelled();
   progress.report(0.9, "rooms");
   auto columns = internal::findColumns(points, drafts, *storey);

@@ -14,6 +14,7 @@ struct FaceGrid {
   int ns = 0, nz = 0;
   std::vector<std::uint16_t> face, cross, inside;  // points on it, rays through, ending in the wall
   std::vector<Eigen::Vector2f> facePoints;         // (s, z) of the points on it
+  std::vector<float> faceIntensity;                // their intensity (empty without)
   std::vector<Eigen::Vector3f> recessPoints;       // (s, z, depth) of points inside the wall behind it
   double lowest = 0.0;  // [m] above the floor: where the face's points start (1 %)
   std::size_t at(int i, int k) const { return static_cast<std::size_t>(k) * ns + i; }
@@ -26,7 +27,8 @@ void bump(std::vector<std::uint16_t>& v, std::size_t k) {
 }
 
 FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
-                  const std::vector<Eigen::Vector3f>& seenFrom, const WallDraft& w,
+                  const std::vector<Eigen::Vector3f>& seenFrom,
+                  const std::vector<float>& intensity, const WallDraft& w,
                   const Face& f, const Storey& storey, const FloorPlanSettings& s) {
   FaceGrid g;
   g.cell = s.openingCell;
@@ -58,6 +60,7 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
       if (cellOf(xy, p.z(), i, k)) {
         bump(g.face, g.at(i, k));
         g.facePoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z());
+        if (!intensity.empty()) g.faceIntensity.push_back(intensity[j]);
       }
       continue;
     }
@@ -273,6 +276,98 @@ std::vector<Opening> faceOpenings(const FaceGrid& g, const Storey& storey,
   return out;
 }
 
+// A closed door flush with the face (its leaf within the face's band: no ray ends behind
+// it) shows only in its reflectivity: a rectangle reaching the floor whose points return
+// less than the face around it at the same height. Cells of 4 cm hold the face points' mean
+// intensity; a cell is dim below `kDim` x the median of its row within 1.5 m; dim regions
+// 0.6-1.6 m wide and at least 1.6 m tall from the face's lowest points, filling 70 % of
+// their box and overlapping no opening found otherwise, are doors. Each edge is the split of
+// the points' intensities across it with the least within-side variance.
+constexpr double kDim = 0.82;
+
+double splitAt(std::vector<std::pair<double, float>> v, double lo, double hi) {
+  std::sort(v.begin(), v.end());
+  double best = (lo + hi) / 2, bestCost = 1e300;
+  std::vector<double> prefix(v.size() + 1, 0), prefix2(v.size() + 1, 0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    prefix[i + 1] = prefix[i] + v[i].second;
+    prefix2[i + 1] = prefix2[i] + double(v[i].second) * v[i].second;
+  }
+  const double n = double(v.size());
+  for (std::size_t i = 5; i + 5 < v.size(); ++i) {
+    if (v[i].first < lo || v[i].first > hi) continue;
+    const double a = double(i), b = n - a;
+    const double ca = prefix2[i] - prefix[i] * prefix[i] / a;
+    const double cb = (prefix2.back() - prefix2[i]) - (prefix.back() - prefix[i]) * (prefix.back() - prefix[i]) / b;
+    if (ca + cb < bestCost) bestCost = ca + cb, best = (v[i - 1].first + v[i].first) / 2;
+  }
+  return best;
+}
+
+std::vector<Opening> flushDoors(const FaceGrid& g, const Storey& storey,
+                                const FloorPlanSettings& s, const std::vector<Opening>& found) {
+  std::vector<Opening> out;
+  if (g.faceIntensity.size() != g.facePoints.size() || g.facePoints.empty()) return out;
+  const std::size_t n = g.face.size();
+  std::vector<float> sum(n, 0);
+  std::vector<std::uint16_t> cnt(n, 0);
+  for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
+    const int i = static_cast<int>(std::floor(g.facePoints[j].x() / g.cell));
+    const int k = static_cast<int>(std::floor((g.facePoints[j].y() - storey.floor) / g.cell));
+    if (i < 0 || k < 0 || i >= g.ns || k >= g.nz) continue;
+    sum[g.at(i, k)] += g.faceIntensity[j];
+    ++cnt[g.at(i, k)];
+  }
+  std::vector<std::uint8_t> dim(n, 0);
+  const int reach = static_cast<int>(1.5 / g.cell);
+  std::vector<float> row;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int i = 0; i < g.ns; ++i) {
+      if (cnt[g.at(i, k)] < 3) continue;
+      row.clear();
+      for (int a = std::max(0, i - reach); a <= std::min(g.ns - 1, i + reach); ++a) {
+        if (cnt[g.at(a, k)] >= 3) row.push_back(sum[g.at(a, k)] / cnt[g.at(a, k)]);
+      }
+      if (row.size() < 20) continue;
+      std::nth_element(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(row.size() / 2), row.end());
+      dim[g.at(i, k)] = sum[g.at(i, k)] / cnt[g.at(i, k)] < kDim * row[row.size() / 2];
+    }
+  }
+  for (const auto& r : regions(g, dim)) {
+    const double w = (r.i1 - r.i0 + 1) * g.cell, h = (r.k1 - r.k0 + 1) * g.cell;
+    const double fill = double(r.cells) / double((r.i1 - r.i0 + 1) * (r.k1 - r.k0 + 1));
+    if (w < 0.6 || w > 1.6 || h < 1.6 || fill < 0.7) continue;
+    if (r.k0 * g.cell > g.lowest + s.doorMaxSill) continue;  // not reaching the floor
+    double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell, zT = (r.k1 + 1) * g.cell;
+    bool overlaps = false;
+    for (const auto& o : found) overlaps = overlaps || (o.offset < sR && o.offset + o.width > sL);
+    if (overlaps) continue;
+    std::vector<std::pair<double, float>> across, up;
+    for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
+      const double ps = g.facePoints[j].x(), pz = g.facePoints[j].y() - storey.floor;
+      if (pz > g.lowest + 0.1 && pz < zT - 0.2 && ps > sL - 0.3 && ps < sR + 0.3) {
+        across.emplace_back(ps, g.faceIntensity[j]);
+      }
+      if (ps > sL + 0.1 && ps < sR - 0.1 && pz > zT - 0.4 && pz < zT + 0.3) {
+        up.emplace_back(pz, g.faceIntensity[j]);
+      }
+    }
+    std::vector<std::pair<double, float>> left, right;
+    for (const auto& p : across) (p.first < (sL + sR) / 2 ? left : right).push_back(p);
+    sL = splitAt(left, sL - 0.1, sL + 0.1);
+    sR = splitAt(right, sR - 0.1, sR + 0.1);
+    zT = splitAt(up, zT - 0.1, zT + 0.1);
+    Opening o;
+    o.kind = Opening::Kind::Door;
+    o.offset = sL;
+    o.width = sR - sL;
+    o.sill = 0.0;
+    o.height = std::min(zT, storey.height());
+    if (o.width >= s.minOpeningWidth) out.push_back(o);
+  }
+  return out;
+}
+
 // The openings of both faces: one opening where they overlap (edges averaged).
 std::vector<Opening> mergeFaces(std::vector<Opening> all) {
   std::sort(all.begin(), all.end(),
@@ -301,6 +396,7 @@ std::vector<Opening> mergeFaces(std::vector<Opening> all) {
 
 std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
                                                const std::vector<Eigen::Vector3f>& seenFrom,
+                                               const std::vector<float>& intensity,
                                                const std::vector<WallDraft>& walls,
                                                const std::vector<Face>& faces,
                                                const Storey& storey, const FloorPlanSettings& s) {
@@ -310,8 +406,10 @@ std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f
       [&](std::size_t w) {
         std::vector<Opening> all;
         for (int fi : walls[w].faces) {
-          const FaceGrid g = gridFace(points, seenFrom, walls[w], faces[fi], storey, s);
+          const FaceGrid g = gridFace(points, seenFrom, intensity, walls[w], faces[fi], storey, s);
           auto found = faceOpenings(g, storey, s);
+          auto flush = flushDoors(g, storey, s, found);
+          found.insert(found.end(), flush.begin(), flush.end());
           all.insert(all.end(), found.begin(), found.end());
         }
         out[w] = mergeFaces(std::move(all));

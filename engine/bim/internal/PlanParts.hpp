@@ -48,8 +48,10 @@ FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
 std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const FloorPlanSettings& s);
 
 // The openings of each wall (offsets from s0), from the points and their viewpoints.
+// `intensity`: per point, or empty (then flush doors are not looked for).
 std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
                                                const std::vector<Eigen::Vector3f>& seenFrom,
+                                               const std::vector<float>& intensity,
                                                const std::vector<WallDraft>& walls,
                                                const std::vector<Face>& faces,
                                                const Storey& storey, const FloorPlanSettings& s);
