@@ -53,5 +53,7 @@ std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
 std::vector<Command> emulateCommands();
 std::vector<Command> recordCommands();
+std::vector<Command> floorplanCommands();
+std::vector<Command> exportCommands();
 
 }  // namespace traverse::cli

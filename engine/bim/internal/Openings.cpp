@@ -1,0 +1,421 @@
+// Openings in the walls: where rays cross a wall's face and end behind it.
+#include <algorithm>
+#include <cmath>
+
+#include "bim/internal/PlanParts.hpp"
+#include "core/Parallel.hpp"
+
+namespace traverse::bim::internal {
+namespace {
+
+// One face of one wall gridded along the wall's axis (s from the wall's s0) x up.
+struct FaceGrid {
+  double cell = 0.04;
+  int ns = 0, nz = 0;
+  std::vector<std::uint16_t> face, cross, inside;  // points on it, rays through, ending in the wall
+  std::vector<Eigen::Vector2f> facePoints;         // (s, z) of the points on it
+  std::vector<float> faceIntensity;                // their intensity (empty without)
+  std::vector<Eigen::Vector3f> recessPoints;       // (s, z, depth) of points inside the wall behind it
+  double lowest = 0.0;  // [m] above the floor: where the face's points start (1 %)
+  std::size_t at(int i, int k) const { return static_cast<std::size_t>(k) * ns + i; }
+};
+
+constexpr double kCrossingShare = 0.1;
+
+void bump(std::vector<std::uint16_t>& v, std::size_t k) {
+  if (v[k] < 65535) ++v[k];
+}
+
+FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
+                  const std::vector<Eigen::Vector3f>& seenFrom,
+                  const std::vector<float>& intensity, const WallDraft& w,
+                  const Face& f, const Storey& storey, const FloorPlanSettings& s) {
+  FaceGrid g;
+  g.cell = s.openingCell;
+  const double len = w.s1 - w.s0;
+  g.ns = std::max(1, static_cast<int>(std::ceil(len / g.cell)));
+  g.nz = std::max(1, static_cast<int>(std::ceil(storey.height() / g.cell)));
+  const std::size_t n = static_cast<std::size_t>(g.ns) * g.nz;
+  g.face.assign(n, 0);
+  g.cross.assign(n, 0);
+  g.inside.assign(n, 0);
+  // The face's frame: depth e behind it (positive into the wall), s along the wall's axis.
+  const Eigen::Vector2d fn = f.n;
+  const double fc = f.c;
+  const Eigen::Vector2d origin = w.at(w.s0);
+  const Eigen::Vector2d u = w.u;
+  auto cellOf = [&](const Eigen::Vector2d& xy, double z, int& i, int& k) {
+    const double sa = u.dot(xy - origin);
+    i = static_cast<int>(std::floor(sa / g.cell));
+    k = static_cast<int>(std::floor((z - storey.floor) / g.cell));
+    return i >= 0 && k >= 0 && i < g.ns && k < g.nz;
+  };
+  const double inside = w.thickness + 0.03;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const Eigen::Vector3f& p = points[j];
+    const Eigen::Vector2d xy = p.head<2>().cast<double>();
+    const double e = fc - fn.dot(xy);
+    int i = 0, k = 0;
+    if (std::abs(e) < s.faceBand) {
+      if (cellOf(xy, p.z(), i, k)) {
+        bump(g.face, g.at(i, k));
+        g.facePoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z());
+        if (!intensity.empty()) g.faceIntensity.push_back(intensity[j]);
+      }
+      continue;
+    }
+    if (e < s.faceBand + 0.01) continue;
+    if (e < inside && cellOf(xy, p.z(), i, k)) {
+      g.recessPoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z(), static_cast<float>(e));
+    }
+    if (seenFrom.empty()) {  // recesses only: a leaf or a pane inside the wall
+      if (e < inside && cellOf(xy, p.z(), i, k)) {
+        bump(g.cross, g.at(i, k));
+        bump(g.inside, g.at(i, k));
+      }
+      continue;
+    }
+    const Eigen::Vector3d v = seenFrom[j].cast<double>();
+    const double front = fn.dot(v.head<2>()) - fc;  // the viewpoint in front of the face
+    if (front <= 0.05) continue;
+    // A viewpoint is the pose-tree node's position, up to a keyframe spacing (~1 m) from the
+    // sensor's: the crossing is off by that x e / (front + e), so only points close enough
+    // behind the face place it within a few centimetres.
+    if (e > kCrossingShare * (front + e)) continue;
+    const Eigen::Vector3d q = v + (p.cast<double>() - v) * (front / (front + e));
+    if (!cellOf(q.head<2>(), q.z(), i, k)) continue;
+    bump(g.cross, g.at(i, k));
+    if (e < inside) bump(g.inside, g.at(i, k));
+  }
+  if (!g.facePoints.empty()) {
+    std::vector<float> z;
+    for (const auto& p : g.facePoints) z.push_back(p.y());
+    const auto k = static_cast<std::size_t>(0.01 * double(z.size() - 1));
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(k), z.end());
+    g.lowest = std::max(0.0, double(z[k]) - storey.floor);
+  }
+  return g;
+}
+
+struct Region {
+  int i0 = 1 << 30, i1 = -1, k0 = 1 << 30, k1 = -1;
+  std::size_t cells = 0, cross = 0, inside = 0;
+};
+
+// Open cells: more rays through than points on; one cell of closing fills the gaps.
+std::vector<std::uint8_t> openMask(const FaceGrid& g) {
+  std::vector<std::uint8_t> open(g.face.size(), 0);
+  for (std::size_t c = 0; c < open.size(); ++c) open[c] = g.cross[c] > 0 && g.cross[c] > g.face[c];
+  auto dilate = [&](const std::vector<std::uint8_t>& m, bool grow) {
+    std::vector<std::uint8_t> out(m);
+    for (int k = 0; k < g.nz; ++k) {
+      for (int i = 0; i < g.ns; ++i) {
+        bool any = !grow;
+        for (int dk = -1; dk <= 1; ++dk) {
+          for (int di = -1; di <= 1; ++di) {
+            const int a = i + di, b = k + dk;
+            const bool v = a >= 0 && b >= 0 && a < g.ns && b < g.nz ? m[g.at(a, b)] != 0 : !grow;
+            any = grow ? (any || v) : (any && v);
+          }
+        }
+        out[g.at(i, k)] = any;
+      }
+    }
+    return out;
+  };
+  // Closing, but a cell with points on the face stays closed (a jamb is not filled in).
+  auto closed = dilate(dilate(open, true), false);
+  for (std::size_t c = 0; c < open.size(); ++c) {
+    if (g.face[c] > 0 && g.cross[c] <= g.face[c]) closed[c] = 0;
+  }
+  return closed;
+}
+
+std::vector<Region> regions(const FaceGrid& g, const std::vector<std::uint8_t>& open) {
+  std::vector<int> label(open.size(), -1);
+  std::vector<Region> out;
+  std::vector<std::pair<int, int>> stack;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int i = 0; i < g.ns; ++i) {
+      if (!open[g.at(i, k)] || label[g.at(i, k)] >= 0) continue;
+      Region r;
+      const int id = static_cast<int>(out.size());
+      stack.assign(1, {i, k});
+      label[g.at(i, k)] = id;
+      while (!stack.empty()) {
+        auto [a, b] = stack.back();
+        stack.pop_back();
+        const std::size_t c = g.at(a, b);
+        r.i0 = std::min(r.i0, a), r.i1 = std::max(r.i1, a);
+        r.k0 = std::min(r.k0, b), r.k1 = std::max(r.k1, b);
+        ++r.cells;
+        r.cross += g.cross[c];
+        r.inside += g.inside[c];
+        const int nb[4][2] = {{a + 1, b}, {a - 1, b}, {a, b + 1}, {a, b - 1}};
+        for (const auto& q : nb) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= g.ns || q[1] >= g.nz) continue;
+          const std::size_t cq = g.at(q[0], q[1]);
+          if (open[cq] && label[cq] < 0) {
+            label[cq] = id;
+            stack.push_back({q[0], q[1]});
+          }
+        }
+      }
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+double quantile(std::vector<double>& v, double q) {
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * double(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// An edge from the face's last points (`face`, the solid side) and the points set back
+// inside the wall near them (`recess`): the noise spreads the face's points a centimetre or
+// two past the edge, but the reveal (the jamb's, head's or sill's surface across the wall)
+// stands at the edge itself and is the densest recess near the face's end; its median there
+// is the edge. `up`: the opening lies above (or right of) the face's points.
+double edgeOf(std::vector<double> face, std::vector<double> recess, bool up) {
+  if (!up) {
+    for (auto& x : face) x = -x;
+    for (auto& x : recess) x = -x;
+  }
+  const double f = quantile(face, 0.98);
+  std::vector<double> near;
+  for (double x : recess) {
+    if (x > f - 0.06 && x < f + 0.04) near.push_back(x);
+  }
+  const double e = near.size() >= 10 ? quantile(near, 0.5) : f;
+  return up ? e : -e;
+}
+
+// The opening's edges from the face's own points around it: the jambs' last points left
+// and right, the head's and the sill's; the grid's edge where the face is not seen there.
+Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
+               const FloorPlanSettings& s) {
+  double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell;
+  double zB = r.k0 * g.cell, zT = (r.k1 + 1) * g.cell;  // above the floor
+  const double m = 2 * g.cell;
+  std::vector<double> left, right, above, below, rLeft, rRight, rBelow;
+  for (const auto& p : g.recessPoints) {
+    const double ps = p.x(), pz = p.y() - storey.floor;
+    const bool inZ = pz > zB + m && pz < zT - m;
+    const bool inS = ps > sL + m && ps < sR - m;
+    if (inZ && ps > sL - 0.1 && ps < (sL + sR) / 2) rLeft.push_back(ps);
+    if (inZ && ps < sR + 0.1 && ps > (sL + sR) / 2) rRight.push_back(ps);
+    if (inS && pz > zB - 0.1 && pz < (zB + zT) / 2) rBelow.push_back(pz);
+  }
+  for (const auto& p : g.facePoints) {
+    const double ps = p.x(), pz = p.y() - storey.floor;
+    const bool inZ = pz > zB + m && pz < zT - m;
+    const bool inS = ps > sL + m && ps < sR - m;
+    if (inZ && ps < sL + m && ps > sL - 0.3) left.push_back(ps);
+    if (inZ && ps > sR - m && ps < sR + 0.3) right.push_back(ps);
+    if (inS && pz > zT - m && pz < zT + 0.3) above.push_back(pz);
+    if (inS && pz < zB + m && pz > zB - 0.3) below.push_back(pz);
+  }
+  if (left.size() >= 5) sL = edgeOf(left, rLeft, true);
+  if (right.size() >= 5) sR = edgeOf(right, rRight, false);
+  // The head's underside is seen only from below it, rarely from a sensor carried at 2 m:
+  // the points just under the head are the leaf's or the pane's, so the head is the face's
+  // own edge (its points do not spread up or down: the range noise is across the face).
+  if (above.size() >= 5) zT = quantile(above, 0.02);
+  // Reaching the floor: starting within doorMaxSill of it, or of the face's lowest points
+  // when the rig does not see that low (a scanner tilting up from 0.4 m).
+  const bool floorReached = r.k0 * g.cell <= std::max(s.doorMaxSill, g.lowest + s.doorMaxSill);
+  if (floorReached) {
+    zB = 0.0;  // the storey's floor
+  } else if (below.size() >= 5) {
+    zB = edgeOf(below, rBelow, true);
+  }
+  Opening o;
+  o.offset = sL;
+  o.width = sR - sL;
+  o.sill = zB;
+  o.height = std::min(zT, storey.height()) - zB;
+  if (!floorReached) {
+    o.kind = Opening::Kind::Window;
+  } else {
+    // A leaf is a plane set back in the wall across the opening's middle: most points
+    // behind the middle at one depth. A passage's middle has no such points (its reveals
+    // stand at its edges; the rays through its middle go on into the room behind).
+    std::vector<double> depth;
+    const double w = sR - sL, h = zT - zB;
+    for (const auto& p : g.recessPoints) {
+      const double pz = p.y() - storey.floor;
+      if (p.x() > sL + 0.2 * w && p.x() < sR - 0.2 * w && pz > zB + 0.2 * h && pz < zT - 0.2 * h) {
+        depth.push_back(p.z());
+      }
+    }
+    std::size_t atLeaf = 0;
+    if (depth.size() >= 20) {
+      const double leafDepth = quantile(depth, 0.5);
+      for (double d : depth) atLeaf += std::abs(d - leafDepth) < 0.02;
+    }
+    o.kind = depth.size() >= 20 && 10 * atLeaf >= 6 * depth.size() ? Opening::Kind::Door
+                                                                   : Opening::Kind::Passage;
+  }
+  return o;
+}
+
+std::vector<Opening> faceOpenings(const FaceGrid& g, const Storey& storey,
+                                  const FloorPlanSettings& s) {
+  std::vector<Opening> out;
+  const auto open = openMask(g);
+  for (const auto& r : regions(g, open)) {
+    const double w = (r.i1 - r.i0 + 1) * g.cell, h = (r.k1 - r.k0 + 1) * g.cell;
+    if (w < s.minOpeningWidth || h < s.minOpeningHeight) continue;
+    const double fill = double(r.cells) / double((r.i1 - r.i0 + 1) * (r.k1 - r.k0 + 1));
+    if (fill < 0.5) continue;
+    Opening o = refine(g, r, storey, s);
+    if (o.width >= s.minOpeningWidth && o.height >= s.minOpeningHeight) out.push_back(o);
+  }
+  return out;
+}
+
+// A closed door flush with the face (its leaf within the face's band: no ray ends behind
+// it) shows only in its reflectivity: a rectangle reaching the floor whose points return
+// less than the face around it at the same height. Cells of 4 cm hold the face points' mean
+// intensity; a cell is dim below `kDim` x the median of its row within 1.5 m; dim regions
+// 0.6-1.6 m wide and at least 1.6 m tall from the face's lowest points, filling 70 % of
+// their box and overlapping no opening found otherwise, are doors. Each edge is the split of
+// the points' intensities across it with the least within-side variance.
+constexpr double kDim = 0.82;
+
+double splitAt(std::vector<std::pair<double, float>> v, double lo, double hi) {
+  std::sort(v.begin(), v.end());
+  double best = (lo + hi) / 2, bestCost = 1e300;
+  std::vector<double> prefix(v.size() + 1, 0), prefix2(v.size() + 1, 0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    prefix[i + 1] = prefix[i] + v[i].second;
+    prefix2[i + 1] = prefix2[i] + double(v[i].second) * v[i].second;
+  }
+  const double n = double(v.size());
+  for (std::size_t i = 5; i + 5 < v.size(); ++i) {
+    if (v[i].first < lo || v[i].first > hi) continue;
+    const double a = double(i), b = n - a;
+    const double ca = prefix2[i] - prefix[i] * prefix[i] / a;
+    const double cb = (prefix2.back() - prefix2[i]) - (prefix.back() - prefix[i]) * (prefix.back() - prefix[i]) / b;
+    if (ca + cb < bestCost) bestCost = ca + cb, best = (v[i - 1].first + v[i].first) / 2;
+  }
+  return best;
+}
+
+std::vector<Opening> flushDoors(const FaceGrid& g, const Storey& storey,
+                                const FloorPlanSettings& s, const std::vector<Opening>& found) {
+  std::vector<Opening> out;
+  if (g.faceIntensity.size() != g.facePoints.size() || g.facePoints.empty()) return out;
+  const std::size_t n = g.face.size();
+  std::vector<float> sum(n, 0);
+  std::vector<std::uint16_t> cnt(n, 0);
+  for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
+    const int i = static_cast<int>(std::floor(g.facePoints[j].x() / g.cell));
+    const int k = static_cast<int>(std::floor((g.facePoints[j].y() - storey.floor) / g.cell));
+    if (i < 0 || k < 0 || i >= g.ns || k >= g.nz) continue;
+    sum[g.at(i, k)] += g.faceIntensity[j];
+    ++cnt[g.at(i, k)];
+  }
+  std::vector<std::uint8_t> dim(n, 0);
+  const int reach = static_cast<int>(1.5 / g.cell);
+  std::vector<float> row;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int i = 0; i < g.ns; ++i) {
+      if (cnt[g.at(i, k)] < 3) continue;
+      row.clear();
+      for (int a = std::max(0, i - reach); a <= std::min(g.ns - 1, i + reach); ++a) {
+        if (cnt[g.at(a, k)] >= 3) row.push_back(sum[g.at(a, k)] / cnt[g.at(a, k)]);
+      }
+      if (row.size() < 20) continue;
+      std::nth_element(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(row.size() / 2), row.end());
+      dim[g.at(i, k)] = sum[g.at(i, k)] / cnt[g.at(i, k)] < kDim * row[row.size() / 2];
+    }
+  }
+  for (const auto& r : regions(g, dim)) {
+    const double w = (r.i1 - r.i0 + 1) * g.cell, h = (r.k1 - r.k0 + 1) * g.cell;
+    const double fill = double(r.cells) / double((r.i1 - r.i0 + 1) * (r.k1 - r.k0 + 1));
+    if (w < 0.6 || w > 1.6 || h < 1.6 || fill < 0.7) continue;
+    if (r.k0 * g.cell > g.lowest + s.doorMaxSill) continue;  // not reaching the floor
+    double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell, zT = (r.k1 + 1) * g.cell;
+    bool overlaps = false;
+    for (const auto& o : found) overlaps = overlaps || (o.offset < sR && o.offset + o.width > sL);
+    if (overlaps) continue;
+    std::vector<std::pair<double, float>> across, up;
+    for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
+      const double ps = g.facePoints[j].x(), pz = g.facePoints[j].y() - storey.floor;
+      if (pz > g.lowest + 0.1 && pz < zT - 0.2 && ps > sL - 0.3 && ps < sR + 0.3) {
+        across.emplace_back(ps, g.faceIntensity[j]);
+      }
+      if (ps > sL + 0.1 && ps < sR - 0.1 && pz > zT - 0.4 && pz < zT + 0.3) {
+        up.emplace_back(pz, g.faceIntensity[j]);
+      }
+    }
+    std::vector<std::pair<double, float>> left, right;
+    for (const auto& p : across) (p.first < (sL + sR) / 2 ? left : right).push_back(p);
+    sL = splitAt(left, sL - 0.1, sL + 0.1);
+    sR = splitAt(right, sR - 0.1, sR + 0.1);
+    zT = splitAt(up, zT - 0.1, zT + 0.1);
+    Opening o;
+    o.kind = Opening::Kind::Door;
+    o.offset = sL;
+    o.width = sR - sL;
+    o.sill = 0.0;
+    o.height = std::min(zT, storey.height());
+    if (o.width >= s.minOpeningWidth) out.push_back(o);
+  }
+  return out;
+}
+
+// The openings of both faces: one opening where they overlap (edges averaged).
+std::vector<Opening> mergeFaces(std::vector<Opening> all) {
+  std::sort(all.begin(), all.end(),
+            [](const Opening& a, const Opening& b) { return a.offset < b.offset; });
+  std::vector<Opening> out;
+  for (const auto& o : all) {
+    if (!out.empty()) {
+      Opening& p = out.back();
+      const double ov = std::min(p.offset + p.width, o.offset + o.width) - std::max(p.offset, o.offset);
+      if (ov > 0.5 * std::min(p.width, o.width)) {
+        const double l = (p.offset + o.offset) / 2, r = (p.offset + p.width + o.offset + o.width) / 2;
+        p.offset = l;
+        p.width = r - l;
+        p.sill = (p.sill + o.sill) / 2;
+        p.height = (p.height + o.height) / 2;
+        if (o.kind == Opening::Kind::Door) p.kind = o.kind;  // a leaf seen from one side
+        continue;
+      }
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
+                                               const std::vector<Eigen::Vector3f>& seenFrom,
+                                               const std::vector<float>& intensity,
+                                               const std::vector<WallDraft>& walls,
+                                               const std::vector<Face>& faces,
+                                               const Storey& storey, const FloorPlanSettings& s) {
+  std::vector<std::vector<Opening>> out(walls.size());
+  parallelFor(
+      walls.size(),
+      [&](std::size_t w) {
+        std::vector<Opening> all;
+        for (int fi : walls[w].faces) {
+          const FaceGrid g = gridFace(points, seenFrom, intensity, walls[w], faces[fi], storey, s);
+          auto found = faceOpenings(g, storey, s);
+          auto flush = flushDoors(g, storey, s, found);
+          found.insert(found.end(), flush.begin(), flush.end());
+          all.insert(all.end(), found.begin(), found.end());
+        }
+        out[w] = mergeFaces(std::move(all));
+      },
+      s.planes.threads);
+  return out;
+}
+
+}  // namespace traverse::bim::internal
