@@ -12,6 +12,6 @@ add_library(traverse_devices STATIC
   HokuyoDriver.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors
+target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors traverse_recording
   Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 traverse_warnings(traverse_devices)

@@ -1,5 +1,7 @@
 #include "devices/Recorder.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <sys/statvfs.h>
@@ -14,6 +16,7 @@
 #include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagWriter.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "io/recording/RecordingExport.hpp"
 #include "sensors/VelodynePosition.hpp"
 #include "sensors/Vlp16Decoder.hpp"
 
@@ -83,6 +86,15 @@ DeviceWatch named(const std::string& name) {
   DeviceWatch w;
   w.name = name;
   return w;
+}
+
+// Where the recording is written while it runs: the bag itself, or OUT.bag for an MCAP file.
+static std::string journalPath(const std::string& out) {
+  const std::string ext = ".mcap";
+  const bool mcap = out.size() > ext.size() &&
+                    std::equal(ext.rbegin(), ext.rend(), out.rbegin(),
+                               [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); });
+  return mcap ? out + ".bag" : out;
 }
 
 struct Recorder::Impl {
@@ -311,7 +323,7 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     if (!r) return r.error();
     receiver = std::move(*r);
   }
-  auto bag = BagWriter::open(settings.out);
+  auto bag = BagWriter::open(journalPath(settings.out));
   if (!bag) return bag.error();
   auto impl = std::make_unique<Impl>(std::move(*bag));
   impl->settings = settings;
@@ -430,6 +442,18 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   const Status closed = r.bag.close();
   if (!failure.ok()) return failure.error();
   if (!closed.ok()) return closed.error();
+  const std::string journal = journalPath(r.settings.out);
+  if (journal != r.settings.out) {
+    // The MCAP file, message for message from the journal; the journal stays if that fails.
+    ExportSettings es;
+    es.format = "mcap";
+    auto exported = exportRecording(journal, r.settings.out, es, progress);
+    if (!exported) {
+      return Error::io(exported.error().message + " (the recording is kept in " + journal + ")");
+    }
+    std::error_code ec;
+    std::filesystem::remove(journal, ec);
+  }
   return r.report;
 }
 

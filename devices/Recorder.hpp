@@ -31,7 +31,11 @@
 namespace traverse::devices {
 
 struct RecorderSettings {
-  std::string out;                 // the bag to write
+  // The recording to write: a ROS 1 bag, or an MCAP file (a name ending in .mcap). An MCAP
+  // recording is journalled crash-safely to OUT.bag while it runs and written as MCAP at a
+  // clean stop (the bag then removed); after a crash OUT.bag holds it (`traverse bag
+  // reindex`, then `traverse convert` or the SLAM read it as is).
+  std::string out;
   double duration = 0.0;           // [s] of wall time; 0: until stopRequested() or cancel
   std::optional<Endpoint> vlp16;   // where to listen for the VLP-16's data packets
   int vlp16PositionPort = 8308;    // on the same host; -1: none

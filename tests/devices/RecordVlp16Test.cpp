@@ -19,6 +19,7 @@
 #include "io/bag/BagReader.hpp"
 #include "io/bag/BagWriter.hpp"
 #include "io/messages/RosSerialization.hpp"
+#include "io/recording/Recording.hpp"
 #include "slam/Evaluation.hpp"
 #include "slam/Slam.hpp"
 
@@ -211,6 +212,44 @@ TEST(RecordVlp16, RealCapturesReplayedOverLoopbackAreRecordedByteIdentical) {
       }));
     }
   }
+}
+
+// Recorded to an MCAP file (journalled to a bag while it runs): the same packets, byte for
+// byte, read back through the recording reader; the events topic carried; the journal gone.
+TEST(RecordVlp16, ARecordingToMcapHoldsEveryPacketAndEvent) {
+  const std::string dir = scratchDir();
+  const std::string name = "vlp16_gps_mrpt.pcap";
+  auto source = devices::loadVlp16Recording(realData("velodyne/" + name));
+  ASSERT_TRUE(source.ok()) << source.error().message;
+  std::vector<const devices::EmulatedDatagram*> data;
+  for (const auto& d : *source) {
+    if (!d.position) data.push_back(&d);
+  }
+  const std::string out = dir + "/session.mcap";
+  const auto run = recordOverLoopback(*source, {}, out, true);
+  EXPECT_EQ(run.recorded.dataPackets, data.size());
+  EXPECT_FALSE(fs::exists(out + ".bag")) << "the journal is removed after a clean stop";
+  auto rec = Recording::open(out);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  EXPECT_EQ((*rec)->info().kind, RecordingKind::Mcap);
+  ASSERT_NE((*rec)->topic("/traverse/events"), nullptr);
+  EXPECT_EQ((*rec)->topic("/traverse/events")->messages, run.recorded.events);
+  std::size_t k = 0;
+  const Status read = (*rec)->read({"/velodyne_packets"}, [&](const RecordingMessage& m) -> Status {
+    auto scan = decodeVelodyneScan(m);
+    if (!scan) return scan.error();
+    for (const auto& p : scan->packets) {
+      if (k >= data.size() || !std::equal(p.data.begin(), p.data.end(), data[k]->bytes.begin())) {
+        return Error::format("packet " + std::to_string(k) + " differs");
+      }
+      ++k;
+    }
+    return {};
+  });
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(k, data.size());
+  std::cout << name << " to MCAP: " << k << " data packets and " << run.recorded.events
+            << " events\n";
 }
 
 // Silent for 5 s mid-session, with garbage datagrams and broken packets around it: the

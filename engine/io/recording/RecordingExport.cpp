@@ -1,5 +1,6 @@
 #include "io/recording/RecordingExport.hpp"
 
+#include <cstring>
 #include <map>
 #include <optional>
 
@@ -16,6 +17,8 @@ namespace {
 constexpr const char* kScan = "velodyne_msgs/VelodyneScan";
 constexpr const char* kCloud = "sensor_msgs/PointCloud2";
 constexpr const char* kImu = "sensor_msgs/Imu";
+constexpr const char* kLaser = "sensor_msgs/LaserScan";
+constexpr const char* kString = "std_msgs/String";  // the recorder's /traverse/events
 
 // The CDR bytes of a ROS 1 message of a carried type.
 Result<std::vector<std::uint8_t>> toCdr(const std::string& type, const BagMessageView& m) {
@@ -29,6 +32,18 @@ Result<std::vector<std::uint8_t>> toCdr(const std::string& type, const BagMessag
     if (!v) return v.error();
     return rosbag2::encodePointCloud2(*v);
   }
+  if (type == kLaser) {
+    auto v = ros::decode<msg::LaserScan>(m.data, m.size);
+    if (!v) return v.error();
+    return rosbag2::encodeLaserScan(*v);
+  }
+  if (type == kString) {  // ROS 1: uint32 length, the bytes
+    std::uint32_t n = 0;
+    if (m.size < 4) return Error::format("a std_msgs/String message is shorter than its length");
+    std::memcpy(&n, m.data, 4);
+    if (n > m.size - 4) return Error::format("a std_msgs/String message is cut short");
+    return rosbag2::encodeString(std::string(reinterpret_cast<const char*>(m.data) + 4, n));
+  }
   auto v = ros::decode<msg::Imu>(m.data, m.size);
   if (!v) return v.error();
   return rosbag2::encodeImu(*v);
@@ -36,7 +51,7 @@ Result<std::vector<std::uint8_t>> toCdr(const std::string& type, const BagMessag
 
 bool carried(const std::string& type, const std::string& format) {
   if (format == "pcap") return type == kScan;
-  return type == kScan || type == kCloud || type == kImu;
+  return type == kScan || type == kCloud || type == kImu || type == kLaser || type == kString;
 }
 
 constexpr std::uint32_t kSensorIp = 0xC0A801C9u;  // 192.168.1.201, the VLP-16's default

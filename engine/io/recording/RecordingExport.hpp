@@ -6,6 +6,7 @@
 //   "pcap"    a VeloView-style pcap of the VelodyneScan packets (each packet at its own
 //             stamp, from 192.168.1.201:2368 to 255.255.255.255:2368, as a VLP-16 sends).
 // ROS 2 formats carry the types with a CDR encoder (sensor_msgs/PointCloud2, sensor_msgs/Imu,
+// sensor_msgs/LaserScan, std_msgs/String (the recorder's events),
 // velodyne_msgs/VelodyneScan); other topics are left out and listed in the report, as are
 // all but the packets in a pcap. Deterministic; reads the bag once.
 #include <string>

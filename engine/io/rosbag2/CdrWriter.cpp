@@ -109,6 +109,26 @@ std::vector<std::uint8_t> encodeImu(const msg::Imu& m) {
   return w.take();
 }
 
+std::vector<std::uint8_t> encodeLaserScan(const msg::LaserScan& m) {
+  CdrWriter w;
+  header(w, m.header);
+  for (float f : {m.angleMin, m.angleMax, m.angleIncrement, m.timeIncrement, m.scanTime,
+                  m.rangeMin, m.rangeMax}) {
+    w.f32(f);
+  }
+  for (const auto* v : {&m.ranges, &m.intensities}) {
+    w.u32(static_cast<std::uint32_t>(v->size()));
+    for (float f : *v) w.f32(f);
+  }
+  return w.take();
+}
+
+std::vector<std::uint8_t> encodeString(const std::string& data) {
+  CdrWriter w;
+  w.string(data);
+  return w.take();
+}
+
 std::string ros2TypeName(const std::string& type) {
   const auto slash = type.find('/');
   if (slash == std::string::npos || type.find("/msg/") != std::string::npos) return type;
@@ -137,6 +157,16 @@ std::string ros2Definition(const std::string& type) {
                       dependency("velodyne_msgs/VelodynePacket",
                                  "builtin_interfaces/Time stamp\nuint8[1206] data\n"));
   }
+  if (type == "sensor_msgs/msg/LaserScan") {
+    return withHeader(
+        "std_msgs/Header header\n"
+        "float32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n"
+        "float32 time_increment\nfloat32 scan_time\n"
+        "float32 range_min\nfloat32 range_max\n"
+        "float32[] ranges\nfloat32[] intensities\n",
+        "");
+  }
+  if (type == "std_msgs/msg/String") return "string data\n";
   if (type == "sensor_msgs/msg/Imu") {
     return withHeader(
         "std_msgs/Header header\n"

@@ -34,6 +34,8 @@ class CdrWriter {
 std::vector<std::uint8_t> encodeVelodyneScan(const msg::VelodyneScan& m);
 std::vector<std::uint8_t> encodePointCloud2(const msg::PointCloud2& m);
 std::vector<std::uint8_t> encodeImu(const msg::Imu& m);
+std::vector<std::uint8_t> encodeLaserScan(const msg::LaserScan& m);
+std::vector<std::uint8_t> encodeString(const std::string& data);  // std_msgs/msg/String
 
 // "sensor_msgs/PointCloud2" -> "sensor_msgs/msg/PointCloud2" (names already in ROS 2 form
 // are returned as they are).
