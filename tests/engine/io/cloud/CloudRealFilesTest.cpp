@@ -149,9 +149,14 @@ TEST(PcdRealFile, BunnyAscii) {
   EXPECT_FLOAT_EQ(cloud->positions[0].x(), 0.0054215998f);
   EXPECT_FLOAT_EQ(cloud->positions[0].y(), 0.11349f);
   EXPECT_FLOAT_EQ(cloud->positions[0].z(), 0.040748999f);
-  ASSERT_TRUE(cloud->has(kScalar));  // first unknown field becomes the generic scalar
-  EXPECT_EQ(cloud->scalarName, "normal_x");
-  EXPECT_FLOAT_EQ(cloud->scalar[0], -0.16884723f);
+  // PCL's normal_x/y/z are the normals; the first unknown field becomes the generic scalar.
+  ASSERT_TRUE(cloud->has(kNormal));
+  EXPECT_FLOAT_EQ(cloud->normal[0].x(), -0.16884723f);
+  EXPECT_FLOAT_EQ(cloud->normal[0].y(), -0.45159745f);
+  EXPECT_FLOAT_EQ(cloud->normal[0].z(), -0.87609947f);
+  ASSERT_TRUE(cloud->has(kScalar));
+  EXPECT_EQ(cloud->scalarName, "curvature");
+  EXPECT_FLOAT_EQ(cloud->scalar[0], 0.0030943851f);
   auto info = probeCloudFile(path);
   ASSERT_TRUE(info.ok());
   EXPECT_EQ(info->fileFields.size(), 7u);
