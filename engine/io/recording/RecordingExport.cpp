@@ -54,8 +54,9 @@ bool carried(const std::string& type, const std::string& format) {
   return type == kScan || type == kCloud || type == kImu || type == kLaser || type == kString;
 }
 
-constexpr std::uint32_t kSensorIp = 0xC0A801C9u;  // 192.168.1.201, the VLP-16's default
-constexpr std::uint32_t kBroadcast = 0xFFFFFFFFu;
+// Loopback on both ends: readers (ours, VeloView) pick the packets by UDP port, and a file we
+// write names no network the packets never crossed.
+constexpr std::uint32_t kLoopback = 0x7F000001u;  // 127.0.0.1
 
 }  // namespace
 
@@ -133,7 +134,7 @@ Result<ExportReport> exportRecording(const std::string& bagPath, const std::stri
       auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
       if (!scan) return scan.error();
       for (const auto& p : scan->packets) {
-        TRAVERSE_TRY(pcapOut->writeUdp(p.stamp.toSec(), kSensorIp, 2368, kBroadcast, 2368,
+        TRAVERSE_TRY(pcapOut->writeUdp(p.stamp.toSec(), kLoopback, 2368, kLoopback, 2368,
                                        p.data.data(), p.data.size()));
         ++report.messages;
       }

@@ -4,7 +4,7 @@
 //   "mcap"    an MCAP file (io/mcap McapWriter: profile ros2, CDR messages, ros2msg schemas),
 //   "rosbag2" a ROS 2 bag folder with sqlite3 storage (io/rosbag2 Rosbag2Writer),
 //   "pcap"    a VeloView-style pcap of the VelodyneScan packets (each packet at its own
-//             stamp, from 192.168.1.201:2368 to 255.255.255.255:2368, as a VLP-16 sends).
+//             stamp, UDP 127.0.0.1:2368 to 127.0.0.1:2368: readers pick them by port).
 // ROS 2 formats carry the types with a CDR encoder (sensor_msgs/PointCloud2, sensor_msgs/Imu,
 // sensor_msgs/LaserScan, std_msgs/String (the recorder's events),
 // velodyne_msgs/VelodyneScan); other topics are left out and listed in the report, as are
