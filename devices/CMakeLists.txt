@@ -3,6 +3,7 @@
 # engine/sensors so live and recorded bytes share it.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(traverse_devices STATIC
+  Socket.cpp
   Udp.cpp
   Vlp16Receiver.cpp
   Vlp16Scans.cpp

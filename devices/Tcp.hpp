@@ -15,32 +15,22 @@ class TcpStream {
  public:
   static Result<TcpStream> connect(const Endpoint& to, int timeoutMs);
   explicit TcpStream(int fd = -1) : fd_(fd) {}
-  TcpStream(TcpStream&& o) noexcept;
-  TcpStream& operator=(TcpStream&& o) noexcept;
-  TcpStream(const TcpStream&) = delete;
-  TcpStream& operator=(const TcpStream&) = delete;
-  ~TcpStream();
 
-  bool open() const { return fd_ >= 0; }
+  bool open() const { return fd_.valid(); }
   // Bytes read (0 after `timeoutMs` without any); an Io error when the peer closed or the
   // connection failed.
   Result<std::size_t> read(std::uint8_t* buffer, std::size_t capacity, int timeoutMs);
   Status write(const std::string& bytes);
-  void close();
+  void close() { fd_.reset(); }
 
  private:
-  int fd_ = -1;
+  SocketFd fd_;
 };
 
 class TcpServer {
  public:
   // Refuses (Invalid) an address outside 127.0.0.0/8. Port 0: an ephemeral one.
   static Result<TcpServer> listen(const Endpoint& at);
-  TcpServer(TcpServer&& o) noexcept;
-  TcpServer& operator=(TcpServer&& o) noexcept;
-  TcpServer(const TcpServer&) = delete;
-  TcpServer& operator=(const TcpServer&) = delete;
-  ~TcpServer();
 
   // A connected client, or a closed stream after `timeoutMs`.
   Result<TcpStream> accept(int timeoutMs);
@@ -48,7 +38,7 @@ class TcpServer {
 
  private:
   TcpServer() = default;
-  int fd_ = -1;
+  SocketFd fd_;
   std::uint16_t port_ = 0;
 };
 

@@ -13,20 +13,9 @@
 #include <string>
 
 #include "core/Result.hpp"
+#include "devices/Socket.hpp"
 
 namespace traverse::devices {
-
-struct Endpoint {
-  std::string host = "127.0.0.1";
-  std::uint16_t port = 0;
-  std::string text() const { return host + ":" + std::to_string(port); }
-};
-
-// "HOST:PORT" or "PORT" (host 127.0.0.1). Invalid error naming the text otherwise.
-Result<Endpoint> parseEndpoint(const std::string& text, std::uint16_t defaultPort = 0);
-
-// True for a dotted IPv4 address in 127.0.0.0/8.
-bool isLoopback(const std::string& host);
 
 struct Datagram {
   std::size_t size = 0;         // bytes received (the buffer holds min(size, capacity))
@@ -40,11 +29,6 @@ class UdpReceiver {
   // Binds; `receiveBuffer` [bytes] is asked for (SO_RCVBUFFORCE, then SO_RCVBUF up to the
   // system's rmem_max). Port 0 binds an ephemeral port (see port()).
   static Result<UdpReceiver> bind(const Endpoint& at, int receiveBuffer = 8 << 20);
-  UdpReceiver(UdpReceiver&& o) noexcept;
-  UdpReceiver& operator=(UdpReceiver&& o) noexcept;
-  UdpReceiver(const UdpReceiver&) = delete;
-  UdpReceiver& operator=(const UdpReceiver&) = delete;
-  ~UdpReceiver();
 
   // Waits up to `timeoutMs` for a datagram. On timeout the Datagram has arrival 0; an Io
   // error when the socket fails.
@@ -55,7 +39,7 @@ class UdpReceiver {
 
  private:
   UdpReceiver() = default;
-  int fd_ = -1;
+  SocketFd fd_;
   std::uint16_t port_ = 0;
   int buffer_ = 0;
 };
@@ -64,17 +48,12 @@ class UdpSender {
  public:
   // Refuses (Invalid) a destination outside 127.0.0.0/8.
   static Result<UdpSender> open(const Endpoint& to);
-  UdpSender(UdpSender&& o) noexcept;
-  UdpSender& operator=(UdpSender&& o) noexcept;
-  UdpSender(const UdpSender&) = delete;
-  UdpSender& operator=(const UdpSender&) = delete;
-  ~UdpSender();
 
   Status send(const std::uint8_t* data, std::size_t size);
 
  private:
   UdpSender() = default;
-  int fd_ = -1;
+  SocketFd fd_;
   Endpoint to_;
 };
 

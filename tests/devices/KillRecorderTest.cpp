@@ -36,15 +36,7 @@ bool alive(pid_t pid) {
 }
 
 TEST(RecordVlp16, KillNineLosesAtMostTheLastSecond) {
-  sim::SimulationSettings s;
-  s.rig = "backpack-vlp16";
-  s.duration = 20.0;
-  s.seed = 1;
-  s.writeReference = false;
-  s.cameras.enabled = false;
-  s.velodynePoints = false;
-  s.velodynePackets = true;
-  const std::string session = simulatedSession("corridor-55m", s);
+  const std::string session = corridorPacketSession();
   const std::string dir = scratchDir();
   auto source = devices::loadVlp16Recording(session + "/recording.bag");
   ASSERT_TRUE(source.ok()) << source.error().message;

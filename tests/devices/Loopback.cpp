@@ -6,10 +6,23 @@
 #include <chrono>
 #include <thread>
 
+#include "SimSessions.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
 
 namespace traverse::test {
+
+std::string corridorPacketSession() {
+  sim::SimulationSettings s;
+  s.rig = "backpack-vlp16";
+  s.duration = 20.0;
+  s.seed = 1;
+  s.writeReference = false;
+  s.cameras.enabled = false;
+  s.velodynePoints = false;
+  s.velodynePackets = true;
+  return simulatedSession("corridor-55m", s);
+}
 
 LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
                                devices::Vlp16EmulatorSettings emulator, const std::string& bag,

@@ -11,6 +11,12 @@
 
 namespace traverse::test {
 
+// The simulated session the VLP-16 tests stream: corridor-55m, 20 s of raw packets, seed 1,
+// no cameras or reference (cached like every simulated test session). The 60 s run
+// is tests/bench/devices (bench_record): a unit test streams at real rate, so its length is
+// its run time on a shared machine.
+std::string corridorPacketSession();
+
 struct LoopbackRun {
   devices::RecordReport recorded;
   devices::Vlp16EmulatorReport sent;

@@ -48,36 +48,40 @@ bool sameScan(const msg::LaserScan& a, const msg::LaserScan& b) {
   return true;
 }
 
-TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
+// The simulated front scanner of an 8 s seminar-epochs walk (hokuyo-3), served by the SCIP
+// emulator with `e`'s faults on an ephemeral 127.0.0.1 port and recorded into `bagPath`; the
+// recorder stops 0.5 s after the emulator finishes (60 s at the most).
+struct EmulatedRun {
+  std::vector<msg::LaserScan> source;  // the scans the emulator was given
+  devices::HokuyoEmulatorReport sent;
+  Result<devices::RecordReport> report = Error::invalid("not run");
+};
+
+EmulatedRun recordEmulatedHokuyo(devices::HokuyoEmulatorSettings e, const std::string& bagPath) {
+  EmulatedRun run;
   sim::SimulationSettings s;
   s.rig = "hokuyo-3";
   s.duration = 8.0;
   s.writeReference = false;
   const std::string session = simulatedSession("seminar-epochs", s);
-  const std::string dir = scratchDir();
   auto source = devices::loadLaserScans(session + "/recording.bag", "/scan_front");
-  ASSERT_TRUE(source.ok()) << source.error().message;
-
+  EXPECT_TRUE(source.ok()) << source.error().message;
+  if (!source.ok()) return run;
+  run.source = std::move(*source);
   std::atomic<int> port{-1};
   std::atomic<bool> done{false};
-  devices::HokuyoEmulatorReport sent;
-  devices::HokuyoEmulatorSettings e;
   e.at = {"127.0.0.1", 0};
-  e.badChecksumEvery = 40;
-  e.silentAt = 3.0;
-  e.silentFor = 2.0;
   e.ready = [&](std::uint16_t p) { port = p; };
   std::thread emulator([&] {
-    auto r = devices::runHokuyoEmulator(*source, e);
+    auto r = devices::runHokuyoEmulator(run.source, e);
     EXPECT_TRUE(r.ok()) << r.error().message;
-    if (r.ok()) sent = *r;
+    if (r.ok()) run.sent = *r;
     done = true;
   });
   for (int i = 0; i < 200 && port < 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GE(port, 0);
   devices::RecorderSettings rs;
-  rs.out = dir + "/hokuyo.bag";
-  rs.hokuyo = devices::Endpoint{"127.0.0.1", static_cast<std::uint16_t>(port.load())};
+  rs.out = bagPath;
+  rs.hokuyo = devices::Endpoint{"127.0.0.1", static_cast<std::uint16_t>(std::max(0, port.load()))};
   const auto started = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point doneAt{};
   rs.stopRequested = [&] {
@@ -87,12 +91,30 @@ TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
            now - started > std::chrono::seconds(60);
   };
   auto recorder = devices::Recorder::open(rs);
-  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
-  auto report = (*recorder)->run();
+  if (port < 0) {
+    ADD_FAILURE() << "the emulator did not start listening within 2 s";
+  } else if (!recorder.ok()) {
+    run.report = recorder.error();
+  } else {
+    run.report = (*recorder)->run();
+  }
   emulator.join();
-  ASSERT_TRUE(report.ok()) << report.error().message;
+  return run;
+}
 
-  const auto recorded = recordedScans(rs.out);
+TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
+  const std::string bag = scratchDir() + "/hokuyo.bag";
+  devices::HokuyoEmulatorSettings e;
+  e.badChecksumEvery = 40;
+  e.silentAt = 3.0;
+  e.silentFor = 2.0;
+  auto run = recordEmulatedHokuyo(e, bag);
+  ASSERT_TRUE(run.report.ok()) << run.report.error().message;
+  const auto& sent = run.sent;
+  const auto& report = run.report;
+  const auto* source = &run.source;
+
+  const auto recorded = recordedScans(bag);
   std::cout << "emulator sent " << sent.scansSent << " scans (" << sent.badChecksums
             << " with a bad checksum, " << sent.silenced << " held back while silent); recorded "
             << recorded.size() << ", checksum errors " << report->hokuyoChecksumErrors << "\n";
@@ -131,7 +153,7 @@ TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
   std::cout << "gap " << gap.end - gap.start << " s\n";
   EXPECT_NEAR(gap.end - gap.start, 2.025, 0.1);  // the silence and one 25 ms scan period
   double detected = 0;
-  for (const auto& text : readEvents(rs.out)) {
+  for (const auto& text : readEvents(bag)) {
     if (text.find("\"silent\"") != std::string::npos && detected == 0) {
       const auto at = text.find("\"detected_at\":");
       ASSERT_NE(at, std::string::npos);
@@ -153,43 +175,15 @@ namespace {
 // The driver reconnects (a new TCP session, TM sync again) within 2 s of the sensor coming
 // back, and the gap is recorded with its start and end.
 TEST(RecordHokuyo, AClosedLinkIsReconnectedAndTheGapRecorded) {
-  sim::SimulationSettings s;
-  s.rig = "hokuyo-3";
-  s.duration = 8.0;
-  s.writeReference = false;
-  const std::string session = simulatedSession("seminar-epochs", s);
-  const std::string dir = scratchDir();
-  auto source = devices::loadLaserScans(session + "/recording.bag", "/scan_front");
-  ASSERT_TRUE(source.ok()) << source.error().message;
-  std::atomic<int> port{-1};
-  std::atomic<bool> done{false};
-  devices::HokuyoEmulatorReport sent;
+  const std::string bag = scratchDir() + "/unplugged.bag";
   devices::HokuyoEmulatorSettings e;
-  e.at = {"127.0.0.1", 0};
   e.duration = 6.0;
   e.closeAt = 2.0;
   e.closeFor = 2.0;
-  e.ready = [&](std::uint16_t p) { port = p; };
-  std::thread emulator([&] {
-    auto r = devices::runHokuyoEmulator(*source, e);
-    EXPECT_TRUE(r.ok()) << r.error().message;
-    if (r.ok()) sent = *r;
-    done = true;
-  });
-  for (int i = 0; i < 200 && port < 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GE(port, 0);
-  devices::RecorderSettings rs;
-  rs.out = dir + "/unplugged.bag";
-  rs.hokuyo = devices::Endpoint{"127.0.0.1", static_cast<std::uint16_t>(port.load())};
-  const auto started = std::chrono::steady_clock::now();
-  rs.stopRequested = [&] {
-    return done || std::chrono::steady_clock::now() - started > std::chrono::seconds(60);
-  };
-  auto recorder = devices::Recorder::open(rs);
-  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
-  auto report = (*recorder)->run();
-  emulator.join();
-  ASSERT_TRUE(report.ok()) << report.error().message;
+  auto run = recordEmulatedHokuyo(e, bag);
+  ASSERT_TRUE(run.report.ok()) << run.report.error().message;
+  const auto& sent = run.sent;
+  const auto& report = run.report;
   std::cout << "emulator: " << sent.clients << " sessions, " << sent.refused
             << " connections hung up on, " << sent.scansSent << " scans; recorder: "
             << report->hokuyoConnections << " connections, " << report->hokuyoScans << " scans\n";
@@ -203,7 +197,7 @@ TEST(RecordHokuyo, AClosedLinkIsReconnectedAndTheGapRecorded) {
   EXPECT_GE(gap.end - gap.start, 2.0);
   EXPECT_LE(gap.end - gap.start, 2.0 + 2.0);  // back within 2 s of the sensor's return
   bool reconnected = false;
-  for (const auto& text : readEvents(rs.out)) {
+  for (const auto& text : readEvents(bag)) {
     reconnected = reconnected || text.find("\"reconnected\"") != std::string::npos;
   }
   EXPECT_TRUE(reconnected);

@@ -29,20 +29,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// corridor-55m, 20 s of packets. The 60 s run is tests/bench/devices (bench_record):
-// a unit test streams at real rate, so its length is its run time on a shared machine.
-std::string corridorSession() {
-  sim::SimulationSettings s;
-  s.rig = "backpack-vlp16";
-  s.duration = 20.0;
-  s.seed = 1;
-  s.writeReference = false;
-  s.cameras.enabled = false;
-  s.velodynePoints = false;
-  s.velodynePackets = true;
-  return simulatedSession("corridor-55m", s);
-}
-
 std::vector<ScanMessage> expectAllRecorded(const std::string& source, const std::string& bag,
                                            const LoopbackRun& run) {
   EXPECT_EQ(run.recorded.kernelDrops, 0u);
@@ -90,7 +76,7 @@ Trajectory shifted(const Trajectory& t, double dt) {
 }
 
 TEST(RecordVlp16, SimulatedWalkOverLoopbackRecordsEveryPacketAndSlamsTheSame) {
-  const std::string session = corridorSession();
+  const std::string session = corridorPacketSession();
   const std::string dir = scratchDir();
   auto source = devices::loadVlp16Recording(session + "/recording.bag");
   ASSERT_TRUE(source.ok()) << source.error().message;
@@ -256,7 +242,7 @@ TEST(RecordVlp16, ARecordingToMcapHoldsEveryPacketAndEvent) {
 // silence is reported within 2 s, the gap recorded with its start and end, packets
 // recorded again when they return, and only the bad datagrams left out.
 TEST(RecordVlp16, SilenceGarbageAndBadPacketsAreReportedAndTheRestRecorded) {
-  const std::string session = corridorSession();
+  const std::string session = corridorPacketSession();
   const std::string dir = scratchDir();
   auto source = devices::loadVlp16Recording(session + "/recording.bag");
   ASSERT_TRUE(source.ok()) << source.error().message;
