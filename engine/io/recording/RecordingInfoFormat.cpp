@@ -11,36 +11,12 @@
 
 #include "io/mcap/McapReader.hpp"
 #include "io/recording/Recording.hpp"
+#include "io/rosbag2/Rosbag2Info.hpp"
 
 namespace traverse {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string sizeText(std::uint64_t bytes) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
-  double v = static_cast<double>(bytes);
-  int u = 0;
-  while (v >= 1024.0 && u < 4) {
-    v /= 1024.0;
-    ++u;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %s", v, units[u]);
-  return buf;
-}
-
-std::string stampText(std::uint64_t ns) {
-  const auto sec = static_cast<long long>(ns / 1000000000), frac = static_cast<long long>(ns % 1000000000);
-  const auto t = static_cast<std::time_t>(sec);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char date[40];
-  std::strftime(date, sizeof date, "%b %d %Y %H:%M:%S", &tm);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%s.%09lld UTC (%lld.%09lld)", date, frac, sec, frac);
-  return buf;
-}
 
 std::vector<std::string> mcapFilesOf(const std::string& path) {
   std::error_code ec;
@@ -143,7 +119,7 @@ Result<std::string> describeMcap(const std::string& path, const Progress& progre
     if (i > 0) o << "\n                   ";
     o << fs::path(files[i]).filename().string();
   }
-  o << "\nBag size:          " << sizeText(size) << "\n";
+  o << "\nBag size:          " << ros2InfoSize(size) << "\n";
   o << "Storage id:        mcap\n";
   const std::uint64_t dur = any ? end - start : 0;
   char buf[64];
@@ -151,8 +127,8 @@ Result<std::string> describeMcap(const std::string& path, const Progress& progre
                 static_cast<unsigned long long>(dur % 1000000000));
   o << "Duration:          " << buf << "\n";
   if (any) {
-    o << "Start:             " << stampText(start) << "\n";
-    o << "End:               " << stampText(end) << "\n";
+    o << "Start:             " << ros2InfoStamp(static_cast<std::int64_t>(start)) << "\n";
+    o << "End:               " << ros2InfoStamp(static_cast<std::int64_t>(end)) << "\n";
   }
   o << "Messages:          " << messages << "\n";
   o << "Topic information: ";

@@ -8,9 +8,7 @@
 #include "io/rosbag2/Rosbag2Reader.hpp"
 
 namespace traverse {
-namespace {
-
-std::string sizeText(std::uint64_t bytes) {
+std::string ros2InfoSize(std::uint64_t bytes) {
   const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
   double v = static_cast<double>(bytes);
   int u = 0;
@@ -23,7 +21,7 @@ std::string sizeText(std::uint64_t bytes) {
   return buf;
 }
 
-std::string stampText(std::int64_t ns) {
+std::string ros2InfoStamp(std::int64_t ns) {
   const std::int64_t sec = ns / 1000000000, frac = ns % 1000000000;
   const auto t = static_cast<std::time_t>(sec);
   std::tm tm{};
@@ -37,7 +35,6 @@ std::string stampText(std::int64_t ns) {
   return buf;
 }
 
-}  // namespace
 
 Result<std::string> describeRosbag2(const std::string& path) {
   auto reader = rosbag2::Rosbag2Reader::open(path);
@@ -49,7 +46,7 @@ Result<std::string> describeRosbag2(const std::string& path) {
     if (i > 0) o << "\n                   ";
     o << std::filesystem::path(s.files[i]).filename().string();
   }
-  o << "\nBag size:          " << sizeText(s.bagSize) << "\n";
+  o << "\nBag size:          " << ros2InfoSize(s.bagSize) << "\n";
   o << "Storage id:        " << s.storageId << "\n";
   const std::int64_t dur = s.messageCount ? s.endNs - s.startNs : 0;
   char buf[64];
@@ -57,8 +54,8 @@ Result<std::string> describeRosbag2(const std::string& path) {
                 static_cast<long long>(dur % 1000000000));
   o << "Duration:          " << buf << "\n";
   if (s.messageCount) {
-    o << "Start:             " << stampText(s.startNs) << "\n";
-    o << "End:               " << stampText(s.endNs) << "\n";
+    o << "Start:             " << ros2InfoStamp(s.startNs) << "\n";
+    o << "End:               " << ros2InfoStamp(s.endNs) << "\n";
   }
   o << "Messages:          " << s.messageCount << "\n";
   o << "Topic information: ";
