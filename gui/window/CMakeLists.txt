@@ -13,6 +13,8 @@ add_library(traverse_window STATIC
   MainWindow.cpp
   Window.cpp
   window.qrc
+  filters/FilterDialog.cpp
+  filters/FilterFeature.cpp
   measure/MeasureFeature.cpp
   measure/MeasureTool.cpp
   measure/MeasurementStore.cpp
@@ -40,7 +42,7 @@ target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
     traverse_project
-  PRIVATE Qt5::Concurrent traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
+  PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)

@@ -210,6 +210,27 @@ int CloudView::addCloud(const PointCloud& cloud) {
   return id;
 }
 
+bool CloudView::replaceCloud(int id, const PointCloud& cloud) {
+  if (!impl_->validId(id)) return false;
+  auto& layer = impl_->layers[static_cast<std::size_t>(id)];
+  layer.cloud = std::make_shared<const PointCloud>(cloud);
+  layer.shift = cloud.origin - impl_->sceneOrigin;
+  layer.poly = makePoly(*layer.cloud, layer.shift.z());
+  layer.sample.reset();
+  layer.samplePoly = nullptr;
+  if (impl_->lodThreshold > 0 && cloud.size() > impl_->lodThreshold) {
+    layer.sample = randomSubset(*layer.cloud, impl_->lodThreshold);
+    layer.samplePoly = makePoly(*layer.sample, layer.shift.z());
+  }
+  layer.showingSample = false;
+  layer.mapper->SetInputData(layer.poly);
+  layer.actor->SetPosition(layer.shift.x(), layer.shift.y(), layer.shift.z());
+  if (impl_->pointSize <= 0) layer.actor->GetProperty()->SetPointSize(pointSizeFor(cloud.size()));
+  updateColours();
+  render();
+  return true;
+}
+
 void CloudView::removeAll() {
   for (const auto& layer : impl_->layers) impl_->renderer->RemoveActor(layer.actor);
   impl_->layers.clear();

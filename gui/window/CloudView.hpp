@@ -53,6 +53,9 @@ class CloudView : public QWidget {
   // layer.
   int addCloud(const PointCloud& cloud);
   void removeAll();
+  // Gives layer `id` new points (a filter's result, or its undo): the layer keeps its place,
+  // visibility and colouring; the data is copied once. False for an unknown id.
+  bool replaceCloud(int id, const PointCloud& cloud);
   void setLayerVisible(int id, bool visible);
   bool layerVisible(int id) const;
   const PointCloud* layerCloud(int id) const;  // null for an unknown id

@@ -22,7 +22,9 @@
 #include "LayersDock.hpp"
 #include "RecentFiles.hpp"
 #include "window/slam/SlamWorkspace.hpp"
+#include "window/filters/FilterFeature.hpp"
 #include "window/measure/MeasureFeature.hpp"
+#include "window/measure/MeasurementStore.hpp"
 #include "window/project/ProjectFeature.hpp"
 #include "window/project/WindowSettings.hpp"
 #include "window/slam/SlamResult.hpp"
@@ -77,6 +79,7 @@ MainWindow::MainWindow(QWidget* parent)
   updateColourActions();
   measure_ = installMeasuring(this);  // Edit, Measure menus; Measurements and Section docks
   project_ = new ProjectFeature(this, measure_);
+  filters_ = new FilterFeature(this, toolsMenu_, measure_->store()->undoStack());
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);
@@ -132,7 +135,7 @@ void MainWindow::createViewMenu() {
 }
 
 void MainWindow::createToolsMenu() {
-  QMenu* menu = menuBar()->addMenu(tr("&Tools"));
+  QMenu* menu = toolsMenu_ = menuBar()->addMenu(tr("&Tools"));
   menu->addAction(slam_->processAction());
 }
 

@@ -5,8 +5,9 @@
 // the UI thread. A SLAM result (a folder holding posetree.json, or that file) goes to the
 // SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks), whose
 // cloud is listed in the Layers dock too; a project folder (or its project.json) to the
-// ProjectFeature (File > New/Open/Save Project). The window's geometry, docks and view
-// preferences are restored at start and saved on close (WindowSettings).
+// ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature. The
+// window's geometry, docks and view preferences are restored at start and saved on close
+// (WindowSettings).
 // Threading: UI thread only.
 #include <QMainWindow>
 #include <QStringList>
@@ -19,6 +20,7 @@ namespace traverse::gui {
 
 class CloudLoader;
 class CloudView;
+class FilterFeature;
 class LayersDock;
 class MeasureFeature;
 class ProjectFeature;
@@ -43,9 +45,11 @@ class MainWindow : public QMainWindow {
   SlamWorkspace* slam() const { return slam_; }
   MeasureFeature* measure() const { return measure_; }
   ProjectFeature* project() const { return project_; }
+  FilterFeature* filters() const { return filters_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
+  void updateStatus();  // the point count and file labels, after a layer's points changed
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -63,7 +67,6 @@ class MainWindow : public QMainWindow {
   void onLoaded(const LoadedFile& file);
   void onLayerVisibility(int layerId, bool visible);
   void onSlamResultShown(const QString& folder);
-  void updateStatus();
   void updateColourActions();
 
   CloudView* view_;
@@ -73,7 +76,9 @@ class MainWindow : public QMainWindow {
   SlamWorkspace* slam_;
   MeasureFeature* measure_ = nullptr;
   ProjectFeature* project_ = nullptr;
+  FilterFeature* filters_ = nullptr;
   QMenu* fileMenu_ = nullptr;
+  QMenu* toolsMenu_ = nullptr;
   QLabel* fileLabel_;
   QLabel* countLabel_;
   QActionGroup* colourGroup_ = nullptr;

@@ -67,6 +67,21 @@ set_tests_properties(gui.slam PROPERTIES
   TIMEOUT 300
   ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=xcb")
 
+# Tools > Filter… on the simulated lab-13m with outliers (preview, apply, undo).
+add_executable(gui_filter_tests FilterWindowTest.cpp ImageChecks.cpp)
+set_target_properties(gui_filter_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(gui_filter_tests PRIVATE traverse_window traverse_filters traverse_spatial
+  traverse_sim traverse_cloudio Qt5::Test)
+target_include_directories(gui_filter_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gui_filter_tests PRIVATE
+  TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")
+traverse_warnings(gui_filter_tests)
+add_test(NAME gui.filter COMMAND ${gui_display} $<TARGET_FILE:gui_filter_tests>)
+set_tests_properties(gui.filter PROPERTIES
+  LABELS gui
+  TIMEOUT 300
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
 # `traverse simple.las` starts and shows the cloud: a screen grabber watches the X screen.
 # Its 30 s wait for the first software-GL frame: measured 1.9 s for the whole test (the
 # grabber prints when the points appeared), a margin of 15 times.
