@@ -20,10 +20,10 @@
 #include <random>
 
 #include "ImageChecks.hpp"
+#include "SimulatedLab.hpp"
 #include "WindowTestMain.hpp"
 #include "filters/CloudFilters.hpp"
 #include "io/cloud/CloudFile.hpp"
-#include "sim/Simulator.hpp"
 #include "spatial/PointGrid.hpp"
 #include "window/CloudLoader.hpp"
 #include "window/CloudView.hpp"
@@ -41,17 +41,9 @@ using Kind = filters::FilterStep::Kind;
 // lab-13m's reference (what the sensor could see) and `outliers` points drawn uniformly in
 // the room's box, at least 20 cm from any surface point.
 Result<PointCloud> noisyLab(std::size_t& outliers) {
-  auto scene = sim::loadScene("lab-13m");
-  if (!scene) return scene.error();
-  sim::SimulationSettings settings;
-  settings.rig = "backpack-vlp16";
-  settings.seed = 3;
-  settings.cameras.enabled = false;
-  auto session = sim::Session::create(*scene, settings);
-  if (!session) return session.error();
-  auto reference = (*session)->referenceCloud();
-  if (!reference) return reference.error();
-  PointCloud cloud = std::move(*reference);
+  auto lab = simulateLabReference();
+  if (!lab) return lab.error();
+  PointCloud cloud = std::move(lab->cloud);
   Eigen::Vector3f lo = cloud.positions.front(), hi = lo;
   for (const auto& p : cloud.positions) {
     lo = lo.cwiseMin(p);

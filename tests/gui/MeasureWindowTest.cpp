@@ -20,6 +20,7 @@
 #include <memory>
 
 #include "ImageChecks.hpp"
+#include "SimulatedLab.hpp"
 #include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
@@ -54,20 +55,12 @@ struct Lab {
 
 // The lab's reference cloud and truth (no bag: the walk and the reference are enough).
 Status simulateLab(const QString& dir, Lab& lab) {
-  auto scene = sim::loadScene("lab-13m");
-  if (!scene) return scene.error();
-  sim::SimulationSettings settings;
-  settings.rig = "backpack-vlp16";
-  settings.seed = 3;
-  settings.cameras.enabled = false;
-  auto session = sim::Session::create(*scene, settings);
-  if (!session) return session.error();
-  auto reference = (*session)->referenceCloud();
+  auto reference = simulateLabReference();
   if (!reference) return reference.error();
   lab.cloudPath = dir + QStringLiteral("/gt_cloud.ply");
-  TRAVERSE_TRY(writeCloudFile(lab.cloudPath.toStdString(), *reference));
-  lab.points = reference->size();
-  lab.truth = (*session)->truth();
+  TRAVERSE_TRY(writeCloudFile(lab.cloudPath.toStdString(), reference->cloud));
+  lab.points = reference->cloud.size();
+  lab.truth = std::move(reference->truth);
   return {};
 }
 
