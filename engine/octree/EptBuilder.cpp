@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <thread>
 
 #include "core/AtomicFile.hpp"
 #include "core/Parallel.hpp"
@@ -100,24 +103,55 @@ build::Layout makeLayout(const std::vector<Source>& sources, const Bounds& bound
   return layout;
 }
 
-// Pass 2: every point through the top splitter.
+// Pass 2: every point through the top splitter, on two threads: this one reads and encodes
+// chunks of records, a second one splits them (a queue of at most two chunks between them,
+// so the order, and so the tiles, do not depend on timing).
 Status streamSources(const std::vector<Source>& sources, const build::Context& ctx,
                      build::Splitter& splitter, std::uint64_t total, const Progress& progress) {
-  std::uint64_t done = 0;
-  std::vector<std::uint8_t> rec(ctx.layout.size);
-  for (const auto& s : sources) {
-    TRAVERSE_TRY(streamCloudFile(s.path, [&](const PointCloud& chunk) -> Status {
-      if (progress.cancelled()) return Error::cancelled();
-      for (std::size_t i = 0; i < chunk.size(); ++i) {
-        ctx.layout.encode(chunk, i, rec.data());
-        splitter.add(rec.data());
+  std::mutex m;
+  std::condition_variable changed;
+  std::deque<std::vector<std::uint8_t>> queue;
+  bool finished = false;
+  std::thread splitting([&] {
+    for (;;) {
+      std::vector<std::uint8_t> batch;
+      {
+        std::unique_lock<std::mutex> lock(m);
+        changed.wait(lock, [&] { return !queue.empty() || finished; });
+        if (queue.empty()) return;
+        batch = std::move(queue.front());
+        queue.pop_front();
       }
+      changed.notify_all();
+      for (std::size_t off = 0; off < batch.size(); off += ctx.layout.size) splitter.add(batch.data() + off);
+    }
+  });
+  std::uint64_t done = 0;
+  Status status;
+  for (const auto& s : sources) {
+    status = streamCloudFile(s.path, [&](const PointCloud& chunk) -> Status {
+      if (progress.cancelled()) return Error::cancelled();
+      std::vector<std::uint8_t> batch(chunk.size() * ctx.layout.size);
+      for (std::size_t i = 0; i < chunk.size(); ++i) ctx.layout.encode(chunk, i, batch.data() + i * ctx.layout.size);
+      {
+        std::unique_lock<std::mutex> lock(m);
+        changed.wait(lock, [&] { return queue.size() < 2; });
+        queue.push_back(std::move(batch));
+      }
+      changed.notify_all();
       done += chunk.size();
       progress.report(double(done) / double(total), "sorting points into the top levels");
       return {};
-    }, kChunkPoints));
+    }, kChunkPoints);
+    if (!status) break;
   }
-  return {};
+  {
+    std::lock_guard<std::mutex> lock(m);
+    finished = true;
+  }
+  changed.notify_all();
+  splitting.join();
+  return status;
 }
 
 // Step 3 for one bucket and, if it is too big for memory, the buckets it is split into.
