@@ -29,6 +29,7 @@ FileKind detectFileKind(const std::string& path) {
   if (!fs::exists(p, ec)) return FileKind::Missing;
   if (fs::is_directory(p, ec)) {
     if (fs::exists(p / "metadata.yaml", ec)) return FileKind::RosBag2;
+    if (fs::is_regular_file(p / "ept.json", ec)) return FileKind::Ept;
     for (const auto& e : fs::directory_iterator(p, ec)) {  // rosbag2 files without metadata
       if (e.path().extension() == ".mcap" || e.path().extension() == ".db3") {
         return FileKind::RosBag2;
@@ -36,6 +37,7 @@ FileKind detectFileKind(const std::string& path) {
     }
     return FileKind::Unknown;
   }
+  if (p.filename() == "ept.json") return FileKind::Ept;
   std::ifstream in(path, std::ios::binary);
   std::array<char, 16> head{};
   in.read(head.data(), head.size());
@@ -70,6 +72,7 @@ const char* fileKindName(FileKind kind) {
     case FileKind::Pcap: return "pcap capture";
     case FileKind::Mcap: return "MCAP file";
     case FileKind::PointCloud: return "point cloud";
+    case FileKind::Ept: return "EPT octree";
     case FileKind::Unknown: break;
   }
   return "unknown";

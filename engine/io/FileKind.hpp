@@ -12,6 +12,7 @@ enum class FileKind {
   Mcap,         // an MCAP file ("\x89MCAP0\r\n")
   Pcap,         // libpcap capture (µs or ns, either byte order)
   PointCloud,   // PLY, PCD, LAS/LAZ, XYZ/CSV
+  Ept,          // an Entwine Point Tile folder (ept.json inside) or its ept.json
   Unknown,
 };
 

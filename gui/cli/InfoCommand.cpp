@@ -7,6 +7,7 @@
 #include "io/cloud/CloudFile.hpp"
 #include "io/recording/RecordingInfoFormat.hpp"
 #include "io/rosbag2/Rosbag2Info.hpp"
+#include "octree/EptReader.hpp"
 #include "sensors/PcapInfo.hpp"
 
 namespace traverse::cli {
@@ -21,10 +22,11 @@ Result<std::string> describe(const std::string& path, const Progress& progress) 
     case FileKind::Mcap: return describeMcap(path, progress);
     case FileKind::Pcap: return describePcap(path);
     case FileKind::PointCloud: return describeCloudFile(path);
+    case FileKind::Ept: return octree::describeEpt(path);
     case FileKind::Unknown: break;
   }
   return Error::unsupported("'" + path +
-                            "' is not a bag, pcap or point-cloud file Traverse can read");
+                            "' is not a bag, pcap or point-cloud file (or EPT folder) Traverse can read");
 }
 
 int runInfo(const Args& args, Context& ctx) {
@@ -50,7 +52,7 @@ int runInfo(const Args& args, Context& ctx) {
 std::vector<Command> infoCommands() {
   Command info;
   info.name = "info";
-  info.summary = "summary of a bag, rosbag2 folder, MCAP, pcap or point-cloud file";
+  info.summary = "summary of a bag, rosbag2 folder, MCAP, pcap, point-cloud file or EPT";
   info.help =
       "Usage: traverse info FILE...\n\n"
       "Prints a summary of each FILE:\n"
@@ -61,6 +63,8 @@ std::vector<Command> infoCommands() {
       "                  whether the summary was used or a cut file was scanned\n"
       "  pcap            Velodyne data and position packets, product, return mode, duration\n"
       "  point cloud     format, point count, fields, bounds (PLY, PCD, LAS, XYZ/CSV)\n"
+      "  EPT folder      Entwine Point Tile octree (traverse index): points, bounds, cube,\n"
+      "                  nodes, depth, span, schema, points per depth, warnings\n"
       "The kind is read from the file's first bytes, not its name.\n";
   info.run = runInfo;
   return {info};

@@ -37,7 +37,7 @@ std::map<std::string, long> topicCounts(const std::string& info) {
 TEST(Cli, HelpListsEveryCommandAndEachCommandHasHelp) {
   const CliRun r = traverseCli({"--help"});
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "bag", "convert", "record", "emulate"}) {
+  for (const char* cmd : {"info", "bag", "convert", "index", "record", "emulate"}) {
     EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
     const CliRun h = traverseCli({cmd, "--help"});
     EXPECT_EQ(h.code, 0);
@@ -256,6 +256,39 @@ TEST(Cli, ConvertStreamsBetweenFormatsAndKeepsTheCount) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("LAZ"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.ply"));
+}
+
+// traverse index builds an EPT octree; traverse info describes the folder (or its ept.json).
+TEST(Cli, IndexBuildsAnEptThatInfoDescribes) {
+  const std::string dir = test::scratchDir();
+  const std::string las = test::realData("pointcloud/las/vegetation_1_3.las");
+  CliRun r = traverseCli({"index", las, "--out", dir + "/veg", "--memory", "512", "--span", "64"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("indexed 10683 points into"), std::string::npos) << r.out;
+  for (const std::string& what : {dir + "/veg", dir + "/veg/ept.json"}) {
+    r = traverseCli({"info", what});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("Entwine Point Tile 1.0.0 (binary tiles, json hierarchy)"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("points:     10,683"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("span 64"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("GpsTime double"), std::string::npos) << r.out;
+  }
+  r = traverseCli({"index", las, "--out", dir + "/veg"});  // not an empty folder
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = traverseCli({"index", las});
+  EXPECT_EQ(r.code, 2);
+  r = traverseCli({"index", las, "--out", dir + "/x", "--memory", "100"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "traverse index: the memory budget must be at least 256 MB\n");
+  r = traverseCli({"index", test::realData("pointcloud/las/simple.laz"), "--out", dir + "/laz"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/laz"));
+  std::ofstream(dir + "/veg/ept.json") << "{";
+  r = traverseCli({"info", dir + "/veg"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "traverse info: ept.json is not valid JSON\n");
 }
 
 TEST(Cli, ReindexRepairsATruncatedRecording) {
