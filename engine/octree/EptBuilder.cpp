@@ -59,10 +59,11 @@ Result<std::vector<Source>> probeSources(const std::vector<std::string>& inputs,
       TRAVERSE_TRY(streamCloudFile(*path, [&](const PointCloud& chunk) -> Status {
         for (std::size_t i = 0; i < chunk.size(); ++i) {
           const Eigen::Vector3d w = chunk.world(i);
+          if (!w.allFinite()) continue;  // left out in pass 2 too
           b.min = b.min.cwiseMin(w);
           b.max = b.max.cwiseMax(w);
+          ++n;
         }
-        n += chunk.size();
         return {};
       }, kChunkPoints, child));
       src.info.bounds = b;
@@ -126,13 +127,21 @@ Status streamSources(const std::vector<Source>& sources, const build::Context& c
       for (std::size_t off = 0; off < batch.size(); off += ctx.layout.size) splitter.add(batch.data() + off);
     }
   });
-  std::uint64_t done = 0;
+  std::uint64_t done = 0, nonFinite = 0;
   Status status;
   for (const auto& s : sources) {
     status = streamCloudFile(s.path, [&](const PointCloud& chunk) -> Status {
       if (progress.cancelled()) return Error::cancelled();
       std::vector<std::uint8_t> batch(chunk.size() * ctx.layout.size);
-      for (std::size_t i = 0; i < chunk.size(); ++i) ctx.layout.encode(chunk, i, batch.data() + i * ctx.layout.size);
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < chunk.size(); ++i) {
+        if (!chunk.world(i).allFinite()) {
+          ++nonFinite;
+          continue;
+        }
+        ctx.layout.encode(chunk, i, batch.data() + kept++ * ctx.layout.size);
+      }
+      batch.resize(kept * ctx.layout.size);
       {
         std::unique_lock<std::mutex> lock(m);
         changed.wait(lock, [&] { return queue.size() < 2; });
@@ -151,6 +160,9 @@ Status streamSources(const std::vector<Source>& sources, const build::Context& c
   }
   changed.notify_all();
   splitting.join();
+  if (nonFinite) {
+    progress.warn(std::to_string(nonFinite) + " points with coordinates that are not finite numbers were left out");
+  }
   return status;
 }
 

@@ -280,19 +280,23 @@ TEST_F(EptBuild, AMissingHierarchyPageLosesItsSubtreeOnly) {
             "ept-hierarchy/1-0-0-0.json is missing; the nodes below 1-0-0-0 are left out");
 }
 
-TEST(EptIndex, RealLasFilesAndASlamResultFolder) {
+TEST(EptIndex, RealLasAndPcdFilesAndASlamResultFolder) {
   const std::string dir = test::scratchDir();
-  for (const char* name : {"simple.las", "test1_4.las", "vegetation_1_3.las"}) {
-    const std::string las = test::realData(std::string("pointcloud/las/") + name);
+  for (const char* name : {"las/simple.las", "las/test1_4.las", "las/vegetation_1_3.las",
+                           "pcd/bun0_ascii.pcd", "pcd/office1_kinect_binary_compressed.pcd"}) {
+    const std::string las = test::realData(std::string("pointcloud/") + name);
     auto info = probeCloudFile(las);
     ASSERT_TRUE(info.ok()) << info.error().message;
     auto input = readCloudFile(las);
     ASSERT_TRUE(input.ok());
-    auto r = buildEpt({las}, dir + "/" + name);
+    const std::string out = dir + "/" + fs::path(name).filename().string();
+    auto r = buildEpt({las}, out);
     ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
-    auto reader = EptReader::open(dir + "/" + name);
+    auto reader = EptReader::open(out);
     ASSERT_TRUE(reader.ok());
-    EXPECT_EQ(reader->info().points, info->pointCount) << name;
+    // The reader's points: a Kinect cloud's NaN (invalid) pixels are not points.
+    EXPECT_EQ(reader->info().points, input->size()) << name;
+    EXPECT_LE(input->size(), info->pointCount) << name;
     auto all = reader->query({});
     ASSERT_TRUE(all.ok());
     ASSERT_EQ(all->cloud.size(), input->size()) << name;
