@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "BuildingCloud.hpp"
 #include "TestData.hpp"
@@ -177,6 +178,34 @@ TEST_F(EptBuild, QueryByBoxAndDepthMatchesBruteForce) {
   for (const auto& n : reader->nodes()) shallow += n.key.d <= 2 ? std::uint64_t(n.points) : 0;
   EXPECT_EQ(r->cloud.size(), shallow);
   EXPECT_LT(shallow, 200000u);
+}
+
+// The viewer reads nodes off its UI thread: two threads reading every node at once get the
+// same points as one.
+TEST_F(EptBuild, NodesReadFromTwoThreadsAtOnce) {
+  auto reader = EptReader::open(*dir_ + "/ept");
+  ASSERT_TRUE(reader.ok());
+  std::array<std::uint64_t, 2> points{0, 0};
+  std::array<double, 2> sums{0, 0};
+  std::array<int, 2> failures{0, 0};
+  auto work = [&](int t) {
+    for (const auto& n : reader->nodes()) {
+      auto c = reader->readNode(n.key);
+      if (!c) {
+        ++failures[std::size_t(t)];
+        continue;
+      }
+      points[std::size_t(t)] += c->size();
+      for (const auto& p : c->positions) sums[std::size_t(t)] += double(p.x());
+    }
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  EXPECT_EQ(failures[0] + failures[1], 0);
+  EXPECT_EQ(points[0], 200000u);
+  EXPECT_EQ(points[1], 200000u);
+  EXPECT_EQ(sums[0], sums[1]);
 }
 
 TEST_F(EptBuild, SameTilesOnOneAndTwoThreads) {
