@@ -292,9 +292,12 @@ Result<IndexReport> buildAll(const std::vector<std::string>& inputs, const std::
   const std::size_t budget = settings.memoryMb << 20;
   const std::size_t perWorker = (budget > kFixedBytes ? budget - kFixedBytes : budget / 4) /
                                 std::size_t(std::max(1, settings.workers));
+  // A bucket in memory: its records, the kept points' tile copy, and per point 12 bytes of
+  // normalised coordinates, 16 of sort words and scratch, 8 of index lists.
+  const std::size_t perPoint = 2 * ctx.layout.size + 36;
   const std::size_t maxInMemory = settings.maxBucketPoints
-                                       ? std::min(settings.maxBucketPoints, perWorker / (ctx.layout.size + 48))
-                                       : perWorker / (ctx.layout.size + 48);
+                                      ? std::min(settings.maxBucketPoints, perWorker / perPoint)
+                                      : perWorker / perPoint;
   std::vector<std::vector<NodeCount>> bucketNodes(buckets.size());
   std::vector<Status> results(buckets.size());
   std::atomic<std::uint64_t> done{inTop};
