@@ -28,7 +28,8 @@ for n in $SIZES; do
   rss=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$DATA/time.txt")
   nodes=$(sed -n 's/.*: \([0-9]*\) nodes.*/\1/p' "$DATA/out.txt")
   ept=$(du -m "$DATA/ept" | tail -1 | cut -f1)
-  printf '%9d points (PLY %5d MB): wall %8s, cpu %6.1f s, peak RSS %5d MB (budget %d MB), %6d nodes, EPT %5d MB\n' \
-    "$n" "$size" "$wall" "$(echo "$user + $sys" | bc)" "$((rss / 1024))" "$MEMORY" "$nodes" "$ept"
+  buckets=$(sed -n 's/.*; \(largest bucket .*\)/\1/p' "$DATA/out.txt")
+  printf '%9d points (PLY %5d MB): wall %8s, cpu %6.1f s, peak RSS %5d MB (budget %d MB), %6d nodes, EPT %5d MB; %s\n' \
+    "$n" "$size" "$wall" "$(echo "$user + $sys" | bc)" "$((rss / 1024))" "$MEMORY" "$nodes" "$ept" "$buckets"
   rm -rf "$DATA/ept" "$DATA/building.ply"
 done
