@@ -4,6 +4,7 @@ foreach(dir spatial filters io/bag io/cloud io/rosbag2 io/mcap io/recording io/m
   add_subdirectory(${dir})
 endforeach()
 add_subdirectory(segment)
+add_subdirectory(compare)
 add_subdirectory(bim)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
