@@ -22,7 +22,7 @@ namespace {
 std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
-                     filterCommands, sectionCommands, planesCommands, floorplanCommands,
+                     filterCommands, sectionCommands, planesCommands, compareCommands, floorplanCommands,
                      exportCommands, recordCommands, emulateCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());

@@ -51,6 +51,7 @@ std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
+std::vector<Command> compareCommands();
 std::vector<Command> emulateCommands();
 std::vector<Command> recordCommands();
 std::vector<Command> floorplanCommands();
