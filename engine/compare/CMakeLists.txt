@@ -8,6 +8,7 @@ traverse_engine_module(traverse_compare
     Registration.cpp
     CoarseAlignment.cpp
     M3c2.cpp
+    internal/Nearest.cpp
     internal/Sampling.cpp
   DEPS traverse_core traverse_spatial
   PRIVATE_DEPS traverse_segment)

@@ -27,16 +27,30 @@ struct Hypothesis {
 };
 
 // The thinned points (in A's local frame) and their largest planes.
+// Seed cells of several thinning voxels a side: a wall lying on a cell boundary (an
+// axis-aligned building) still gives each half-cell enough points to seed a plane.
 Result<std::vector<SimplePlane>> largestPlanes(const std::vector<Eigen::Vector3f>& points,
-                                               int count, const Progress& progress) {
-  auto r = segment::extractPlanes(points, {}, progress);
+                                               double voxel, int count,
+                                               const Progress& progress) {
+  segment::PlaneSettings ps;
+  ps.seedCell = std::max(ps.seedCell, 6.0 * voxel);
+  ps.occupancyCell = std::max(ps.occupancyCell, 2.0 * voxel);
+  auto r = segment::extractPlanes(points, ps, progress);
   if (!r) return r.error();
   std::vector<SimplePlane> planes;
   for (const auto& p : r->planes) planes.push_back({p.normal, p.d, p.area});
   std::stable_sort(planes.begin(), planes.end(),
                    [](const SimplePlane& x, const SimplePlane& y) { return x.area > y.area; });
-  if (planes.size() > static_cast<std::size_t>(count)) planes.resize(count);
-  return planes;
+  // The largest, but at most three in one direction: a floor of parallel walls would
+  // otherwise fill the list with one direction and leave no translation across it.
+  std::vector<SimplePlane> chosen;
+  for (const auto& p : planes) {
+    if (chosen.size() == static_cast<std::size_t>(count)) break;
+    int parallel = 0;
+    for (const auto& q : chosen) parallel += std::abs(p.normal.dot(q.normal)) > 0.985 ? 1 : 0;
+    if (parallel < 3) chosen.push_back(p);
+  }
+  return chosen;
 }
 
 // Rotation taking the frame of (b1, b2) onto the frame of (a1, a2).
@@ -134,15 +148,16 @@ Result<CoarseAlignment> coarseAlignment(const PointCloud& a, const PointCloud& b
   TRAVERSE_TRY(checkCloud(b, "the registered cloud B"));
   const Eigen::Vector3f shift = (b.origin - a.origin).cast<float>();
   std::vector<Eigen::Vector3f> pa, pb;
-  for (const auto i : internal::voxelSample(a.positions, s.thinning, 400000)) {
+  double voxelA = s.thinning, voxelB = s.thinning;
+  for (const auto i : internal::voxelSample(a.positions, s.thinning, 400000, &voxelA)) {
     pa.push_back(a.positions[i]);
   }
-  for (const auto i : internal::voxelSample(b.positions, s.thinning, 400000)) {
+  for (const auto i : internal::voxelSample(b.positions, s.thinning, 400000, &voxelB)) {
     pb.push_back(b.positions[i] + shift);
   }
-  auto planesA = largestPlanes(pa, s.planes, progress.child(0.0, 0.4));
+  auto planesA = largestPlanes(pa, voxelA, s.planes, progress.child(0.0, 0.4));
   if (!planesA) return planesA.error();
-  auto planesB = largestPlanes(pb, s.planes, progress.child(0.4, 0.8));
+  auto planesB = largestPlanes(pb, voxelB, s.planes, progress.child(0.4, 0.8));
   if (!planesB) return planesB.error();
   CoarseAlignment out;
   out.planesA = static_cast<int>(planesA->size());

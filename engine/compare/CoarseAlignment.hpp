@@ -23,7 +23,7 @@
 namespace traverse::compare {
 
 struct CoarseSettings {
-  int planes = 8;             // >= 3, each cloud's largest planes used
+  int planes = 8;             // >= 3, each cloud's largest planes used (<= 3 parallel)
   double angleTolDeg = 3.0;   // [deg] > 0
   double offsetTol = 0.15;    // [m] > 0
   double thinning = 0.05;     // [m] > 0, voxel of the clouds the planes are found on

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <utility>
 
+#include "compare/internal/Nearest.hpp"
 #include "compare/internal/Sampling.hpp"
 #include "core/Parallel.hpp"
 #include "spatial/PlaneFit.hpp"
@@ -78,9 +79,9 @@ class Measurer {
   PointDistance operator()(const Eigen::Vector3f& q, Neighbours& nb) const {
     const float maxD = static_cast<float>(std::min(s_.maxDistance, 3.0e38));
     if (s_.model == DistanceModel::Nearest) {
-      grid_.kNearest(q, 1, maxD, nb);
-      if (nb.empty()) return {std::numeric_limits<float>::quiet_NaN(), false};
-      return {std::sqrt(nb.front().first), false};
+      const auto [d2, j] = internal::nearestPoint(grid_, q, maxD, nb);
+      if (j < 0) return {std::numeric_limits<float>::quiet_NaN(), false};
+      return {std::sqrt(d2), false};
     }
     grid_.kNearest(q, static_cast<std::size_t>(s_.neighbours), maxD, nb);
     if (nb.empty()) return {std::numeric_limits<float>::quiet_NaN(), false};

@@ -10,6 +10,7 @@
 
 #include "compare/CoarseAlignment.hpp"
 #include "compare/Distances.hpp"
+#include "compare/internal/Nearest.hpp"
 #include "compare/internal/Sampling.hpp"
 #include "core/Parallel.hpp"
 #include "spatial/PlaneFit.hpp"
@@ -47,10 +48,12 @@ class NormalCache {
       return true;
     }
     if (st == 3) return false;
-    grid_.kNearest(grid_.point(j), k_, 3.0e38f, nb);
-    spatial::PlaneMoments m;
-    for (const auto& [d2, i] : nb) m.add(grid_.point(i));
-    const spatial::PlaneFit f = m.fit();
+    spatial::PlaneFit f = fit(j, k_, nb);
+    // Neighbours along one line (a depth camera's quantised rows, a scan line) leave the
+    // normal free about it: widen the neighbourhood until it spans a surface.
+    for (int widen = 0; widen < 2 && f.count >= 3 && !f.planar(1.0, 0.05); ++widen) {
+      f = fit(j, k_ << (2 * (widen + 1)), nb);
+    }
     const bool ok = f.valid();
     n = f.normal.cast<float>().cast<double>();  // as stored: the same whoever computes it
     std::uint8_t expected = 0;
@@ -62,6 +65,12 @@ class NormalCache {
   }
 
  private:
+  spatial::PlaneFit fit(std::uint32_t j, std::size_t k, Neighbours& nb) const {
+    grid_.kNearest(grid_.point(j), k, 3.0e38f, nb);
+    spatial::PlaneMoments m;
+    for (const auto& [d2, i] : nb) m.add(grid_.point(i));
+    return m.fit();
+  }
   const PointCloud& a_;
   const spatial::PointGrid& grid_;
   std::size_t k_;
@@ -101,9 +110,10 @@ class Icp {
           Eigen::Vector3d normal;
           for (std::size_t i = n * k / kBlocks; i < n * (k + 1) / kBlocks; ++i) {
             const Eigen::Vector3d x = T * samples_[i];
-            grid_.kNearest(x.cast<float>(), 1, static_cast<float>(reach), nb);
-            if (nb.empty()) continue;
-            const std::uint32_t j = nb.front().second;
+            const auto found =
+                internal::nearestPoint(grid_, x.cast<float>(), static_cast<float>(reach), nb);
+            if (found.second < 0) continue;
+            const auto j = static_cast<std::uint32_t>(found.second);
             if (!normals_.get(j, nb, normal)) continue;
             p.residual[i] = static_cast<float>(normal.dot(x - grid_.point(j).cast<double>()));
             p.distance2[i] = static_cast<float>((x - grid_.point(j).cast<double>()).squaredNorm());

@@ -43,8 +43,8 @@ struct RegistrationSettings {
   double minKernel = 0.002;         // [m] > 0, the kernel scale's floor (noise-free clouds)
   std::size_t maxSamples = 100000;  // >= 10, B's points used
   int neighbours = 10;              // >= 3, A's points of a normal's plane
-  double stopRotation = 1e-7;       // [rad] > 0, converged below this step...
-  double stopTranslation = 1e-6;    // [m] > 0, ...and this one
+  double stopRotation = 1e-6;       // [rad] > 0, converged below this step...
+  double stopTranslation = 1e-5;    // [m] > 0, ...and this one
   int threads = 2;                  // >= 1
   Status validate() const;
 };

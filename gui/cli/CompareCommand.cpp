@@ -157,6 +157,9 @@ int runCompare(const Args& args, Context& ctx) {
   compare::RegistrationSettings rs;
   compare::M3c2Settings ms;
   if (!readSettings(args, ctx, ds, ss, rs) || !m3c2Option(args, ctx, ms)) return kExitUsage;
+  if (args.has("no-coarse") && !args.has("register")) {
+    return fail(ctx, kName, "--no-coarse needs --register", kExitUsage);
+  }
   if (args.has("m3c2-cloud") && !args.has("m3c2")) {
     return fail(ctx, kName, "--m3c2-cloud needs --m3c2", kExitUsage);
   }
@@ -170,7 +173,10 @@ int runCompare(const Args& args, Context& ctx) {
   j["registration"] = nullptr;
   std::ostringstream summary;
   if (args.has("register")) {
-    auto r = compare::registerClouds(*a, *b, rs, ctx.progress.child(0.0, 0.5));
+    auto r = args.has("no-coarse")
+                 ? compare::registerClouds(*a, *b, Eigen::Isometry3d::Identity(), rs,
+                                           ctx.progress.child(0.0, 0.5))
+                 : compare::registerClouds(*a, *b, rs, ctx.progress.child(0.0, 0.5));
     if (!r) return fail(ctx, kName, r.error().message);
     moveCloud(*b, r->T_a_b);
     j["registration"] = registrationJson(*r);
@@ -232,6 +238,7 @@ std::vector<Command> compareCommands() {
       "                        \"T_a_b\": 4x4 rows mapping B into A's frame} or null}\n"
       "  --register            align B to A first: plane-based coarse alignment, then\n"
       "                        point-to-plane ICP (trimmed, Geman-McClure); distances after it\n"
+      "  --no-coarse           ICP from B as it lies (clouds already roughly aligned)\n"
       "  --max-correspondence M  ICP pairs at most this far apart at first [m] (default 0.5)\n"
       "  --model M             nearest (default), plane or quadric: the distance to A's\n"
       "                        nearest point, or to the local plane / quadric of A's neighbours\n"
@@ -246,7 +253,7 @@ std::vector<Command> compareCommands() {
       "  --core-spacing M      M3C2 core points: A thinned to one per M voxel (default all)\n"
       "  --registration-error M  added to every M3C2 level of detection [m] (default 0)\n"
       "  --m3c2-cloud OUT      the core points with their M3C2 distance (m3c2_distance)\n";
-  c.flags.switches = {"register"};
+  c.flags.switches = {"register", "no-coarse"};
   c.flags.options = {"out", "model", "neighbours", "max-distance", "bins", "cloud",
                      "max-correspondence", "m3c2", "core-spacing", "registration-error",
                      "m3c2-cloud"};

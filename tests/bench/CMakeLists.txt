@@ -1,7 +1,7 @@
 # Benchmarks: built with the project, never part of the test run. installer/bench.sh runs
 # them and the peer tools side by side and prints the figures.
 find_package(benchmark QUIET)
-foreach(area bag cloud filters images sensors sim slam)
+foreach(area analysis bag cloud filters images sensors sim slam)
   add_subdirectory(${area})
 endforeach()
 add_subdirectory(devices)  # bench_record (issue 12)

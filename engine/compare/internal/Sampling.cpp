@@ -48,7 +48,7 @@ float gridCell(const std::vector<Eigen::Vector3f>& points, double perCell) {
 }
 
 std::vector<std::uint32_t> voxelSample(const std::vector<Eigen::Vector3f>& points, double voxel,
-                                       std::size_t maxCount) {
+                                       std::size_t maxCount, double* used) {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(points.size());
   for (int round = 0;; ++round) {
     const float inverse = static_cast<float>(1.0 / voxel);
@@ -61,6 +61,7 @@ std::vector<std::uint32_t> voxelSample(const std::vector<Eigen::Vector3f>& point
       if (k == 0 || keyed[k].first != keyed[k - 1].first) kept.push_back(keyed[k].second);
     }
     if (maxCount == 0 || kept.size() <= maxCount || round >= 8) {
+      if (used) *used = voxel;
       std::sort(kept.begin(), kept.end());
       if (maxCount != 0 && kept.size() > maxCount) kept.resize(maxCount);
       return kept;

@@ -14,7 +14,8 @@ float gridCell(const std::vector<Eigen::Vector3f>& points, double perCell = 8.0)
 
 // Indices (ascending) of the lowest-index point of each occupied voxel of `voxel` metres,
 // with the voxel grown until at most `maxCount` remain (0: no limit). Deterministic.
+// `used` (when given) receives the voxel finally used [m].
 std::vector<std::uint32_t> voxelSample(const std::vector<Eigen::Vector3f>& points, double voxel,
-                                       std::size_t maxCount);
+                                       std::size_t maxCount, double* used = nullptr);
 
 }  // namespace traverse::compare::internal
