@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <tuple>
 #include <utility>
 
 #include "compare/internal/Nearest.hpp"
@@ -74,16 +75,25 @@ struct PointDistance {
 
 class Measurer {
  public:
-  Measurer(const spatial::PointGrid& grid, const DistanceSettings& s) : grid_(grid), s_(s) {}
+  // `coarse`: the same points in cells 8x larger, for B's points far from A (strays): their
+  // search would visit many small empty cells.
+  Measurer(const spatial::PointGrid& grid, const spatial::PointGrid& coarse,
+           const DistanceSettings& s)
+      : grid_(grid), coarse_(coarse), s_(s) {}
 
   PointDistance operator()(const Eigen::Vector3f& q, Neighbours& nb) const {
     const float maxD = static_cast<float>(std::min(s_.maxDistance, 3.0e38));
     if (s_.model == DistanceModel::Nearest) {
-      const auto [d2, j] = internal::nearestPoint(grid_, q, maxD, nb);
+      auto [d2, j] = internal::nearestPoint(grid_, q, std::min(maxD, 2.0f * grid_.cell()), nb);
+      if (j < 0) std::tie(d2, j) = internal::nearestPoint(coarse_, q, maxD, nb);
       if (j < 0) return {std::numeric_limits<float>::quiet_NaN(), false};
       return {std::sqrt(d2), false};
     }
-    grid_.kNearest(q, static_cast<std::size_t>(s_.neighbours), maxD, nb);
+    // A point far from A (a stray) searches the coarse cells: the same points, fewer cells.
+    const float nearby = 2.0f * grid_.cell();
+    const bool far = internal::nearestPoint(grid_, q, std::min(maxD, nearby), nb).second < 0;
+    const spatial::PointGrid& g = far ? coarse_ : grid_;
+    g.kNearest(q, static_cast<std::size_t>(s_.neighbours), maxD, nb);
     if (nb.empty()) return {std::numeric_limits<float>::quiet_NaN(), false};
     const float nearest = std::sqrt(nb.front().first);
     if (s_.modelRadius > 0.0) {
@@ -92,12 +102,12 @@ class Measurer {
     }
     const std::size_t need = s_.model == DistanceModel::Plane ? 3 : 6;
     if (nb.size() < need) return {nearest, true};
-    const spatial::PlaneFit plane = fitNeighbours(grid_, nb);
+    const spatial::PlaneFit plane = fitNeighbours(g, nb);
     if (!plane.valid()) return {nearest, true};
     const Eigen::Vector3d qd = q.cast<double>();
     double d = std::abs(plane.distance(qd));
     if (s_.model == DistanceModel::Quadric) {
-      d = quadricDistance(grid_, nb, plane, qd);
+      d = quadricDistance(g, nb, plane, qd);
       if (d < 0.0) return {nearest, true};
     }
     return {std::min(nearest, static_cast<float>(d)), false};
@@ -105,6 +115,7 @@ class Measurer {
 
  private:
   const spatial::PointGrid& grid_;
+  const spatial::PointGrid& coarse_;
   const DistanceSettings& s_;
 };
 
@@ -169,7 +180,8 @@ Result<DistanceResult> cloudToCloud(const PointCloud& a, const PointCloud& b,
   // hit the same cells of A (cache), and the blocks are what the workers share out.
   const spatial::PointGrid gridB(b.positions, static_cast<float>(r.cell) * 4.0f);
   const Eigen::Vector3f offset = (b.origin - a.origin).cast<float>();
-  const Measurer measure(gridA, settings);
+  const spatial::PointGrid coarseA(a.positions, static_cast<float>(r.cell) * 8.0f);
+  const Measurer measure(gridA, coarseA, settings);
   r.distance.assign(b.size(), 0.0f);
   std::vector<std::uint8_t> fallback(b.size(), 0);
   const std::size_t cells = gridB.cellCount();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -80,6 +81,42 @@ TEST(CompareCli, RegistersAndComparesAMovedBuilding) {
   double mean = 0;
   for (const float v : out->scalar) mean += v;
   EXPECT_NEAR(mean / out->size(), d["mean"].get<double>(), 1e-6);
+}
+
+// A real recorded cloud (a Kinect's view of an office, PROVENANCE.md), turned 5 degrees and
+// shifted 10 cm: the coarse planes and ICP find the move again. Before the normals were
+// widened along the depth camera's quantised rows this stalled at 5.14 degrees.
+TEST(CompareCli, RegistersARealKinectOfficeCloudMovedByAKnownTransform) {
+  const std::string dir = test::scratchDir();
+  auto office = readCloudFile(test::realData("pointcloud/pcd/office1_kinect_binary_compressed.pcd"));
+  ASSERT_TRUE(office.ok()) << office.error().message;
+  Eigen::Isometry3d T_b_a = Eigen::Isometry3d::Identity();
+  T_b_a.linear() = Eigen::AngleAxisd(5.0 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T_b_a.translation() = Eigen::Vector3d(0.08, -0.05, 0.03);
+  PointCloud b;
+  b.origin = office->origin;
+  for (std::size_t i = 0; i < office->size(); ++i) {
+    b.positions.push_back((T_b_a * office->world(i) - b.origin).cast<float>());
+  }
+  ASSERT_TRUE(writeCloudFile(dir + "/a.ply", *office).ok());
+  ASSERT_TRUE(writeCloudFile(dir + "/b.ply", b).ok());
+  const CliRun r = traverseCli({"compare", dir + "/a.ply", dir + "/b.ply", "--out",
+                                dir + "/stats.json", "--register"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir + "/stats.json");
+  const auto j = nlohmann::json::parse(in);
+  Eigen::Matrix4d T;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) T(row, col) = j["registration"]["T_a_b"][row][col];
+  const Eigen::Isometry3d e = T_b_a * Eigen::Isometry3d(T);  // identity when exact
+  const Eigen::Vector3d centre = office->world(office->size() / 2);
+  const double angle = Eigen::AngleAxisd(e.linear()).angle() * 180 / M_PI;
+  const double shift = (e * centre - centre).norm();
+  std::cout << "Kinect office: error " << angle << " deg, " << shift * 1000 << " mm, mean "
+            << j["distances"]["mean"] << " m\n";
+  EXPECT_LT(angle, 0.05);
+  EXPECT_LT(shift, 0.001);
+  EXPECT_LT(j["distances"]["mean"].get<double>(), 0.001);  // B is A's own points
 }
 
 TEST(CompareCli, BadInputGivesOneSentenceAndTheRightExitCode) {

@@ -33,17 +33,20 @@ float gridCell(const std::vector<Eigen::Vector3f>& points, double perCell) {
   const double diag = std::max(1e-3, static_cast<double>((hi - lo).norm()));
   const Eigen::Array3d extent = (hi - lo).cast<double>().array().max(diag * 1e-3);
   const double n = static_cast<double>(points.size());
-  double cell = std::cbrt(extent.prod() / n);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / 200000);
   const double sample = std::ceil(n / static_cast<double>(stride));
-  // Surface points per cell grow with the cell's square: two corrections settle it (a first
-  // guess far below the spacing gives one point a cell and is corrected again).
+  // The cell holding `perCell` points of the strided sample first (measured where the sample
+  // is dense enough to count), then shrunk for the full cloud: surface points per cell grow
+  // with the cell's square, so the full cloud's cell is sqrt(stride) times smaller. Three
+  // corrections settle it (a first guess far below the spacing is corrected again).
+  double cell = std::cbrt(extent.prod() / sample);
   for (int round = 0; round < 3; ++round) {
     const double occupied = static_cast<double>(occupiedCells(points, stride, float(cell)));
-    const double fullPerCell = sample / occupied * (n / sample);
-    cell *= std::sqrt(perCell / std::max(1.0, fullPerCell));
+    cell *= std::sqrt(perCell / std::max(1.0, sample / occupied));
     cell = std::clamp(cell, 1e-3, diag);
   }
+  cell /= std::sqrt(static_cast<double>(stride));
+  cell = std::clamp(cell, 1e-3, diag);
   return static_cast<float>(cell);
 }
 

@@ -29,7 +29,7 @@ run() {
   echo "$name $wall $peak" >>"$DATA/figures"
   printf '%-22s %8.2f s %7s MB\n' "$name" "$wall" "$peak"
 }
-cc() { QT_QPA_PLATFORM=offscreen CloudCompare -SILENT -NO_TIMESTAMP -AUTO_SAVE OFF "$@"; }
+CC="env QT_QPA_PLATFORM=offscreen CloudCompare -SILENT -NO_TIMESTAMP -AUTO_SAVE OFF"
 rm -f "$DATA/figures"
 for size in "$C2C" "$ICP"; do
   [ -f "$DATA/a$size.ply" ] || "$BUILD/tests/bench/analysis/compare_bench" --points "$size" \
@@ -38,11 +38,11 @@ done
 if ! command -v CloudCompare >/dev/null; then echo "CloudCompare not installed: its runs skipped"; fi
 echo "C2C $C2C vs $C2C points (nearest neighbour)"
 run traverse-c2c "$T" compare "$DATA/a$C2C.ply" "$DATA/b$C2C.ply" --out "$DATA/c2c.json"
-command -v CloudCompare >/dev/null && run cc-open-c2c cc -O "$DATA/b$C2C.ply" -O "$DATA/a$C2C.ply"
-command -v CloudCompare >/dev/null && run cc-c2c cc -O "$DATA/b$C2C.ply" -O "$DATA/a$C2C.ply" -C2C_DIST
+command -v CloudCompare >/dev/null && run cc-open-c2c $CC -O "$DATA/b$C2C.ply" -O "$DATA/a$C2C.ply"
+command -v CloudCompare >/dev/null && run cc-c2c $CC -O "$DATA/b$C2C.ply" -O "$DATA/a$C2C.ply" -C2C_DIST
 echo "ICP $ICP vs $ICP points"
 run traverse-icp "$T" compare "$DATA/a$ICP.ply" "$DATA/b$ICP.ply" --out "$DATA/icp.json" --register --no-coarse
-command -v CloudCompare >/dev/null && run cc-icp cc -O "$DATA/b$ICP.ply" -O "$DATA/a$ICP.ply" -ICP
+command -v CloudCompare >/dev/null && run cc-icp $CC -O "$DATA/b$ICP.ply" -O "$DATA/a$ICP.ply" -ICP
 echo "results:"
 python3 - "$DATA" <<'PY'
 import json, re, sys, os
