@@ -75,7 +75,7 @@ struct PointDistance {
 
 class Measurer {
  public:
-  // `coarse`: the same points in cells 8x larger, for B's points far from A (strays): their
+  // `coarse`: the same points in cells 6x larger, for B's points far from A (strays): their
   // search would visit many small empty cells.
   Measurer(const spatial::PointGrid& grid, const spatial::PointGrid& coarse,
            const DistanceSettings& s)
@@ -84,13 +84,12 @@ class Measurer {
   PointDistance operator()(const Eigen::Vector3f& q, Neighbours& nb) const {
     const float maxD = static_cast<float>(std::min(s_.maxDistance, 3.0e38));
     if (s_.model == DistanceModel::Nearest) {
-      auto [d2, j] = internal::nearestPoint(grid_, q, std::min(maxD, 2.0f * grid_.cell()), nb);
-      if (j < 0) std::tie(d2, j) = internal::nearestPoint(coarse_, q, maxD, nb);
+      const auto [d2, j] = internal::nearestPoint(grid_, q, maxD, nb, &coarse_);
       if (j < 0) return {std::numeric_limits<float>::quiet_NaN(), false};
       return {std::sqrt(d2), false};
     }
     // A point far from A (a stray) searches the coarse cells: the same points, fewer cells.
-    const float nearby = 2.0f * grid_.cell();
+    const float nearby = 4.0f * grid_.cell();
     const bool far = internal::nearestPoint(grid_, q, std::min(maxD, nearby), nb).second < 0;
     const spatial::PointGrid& g = far ? coarse_ : grid_;
     g.kNearest(q, static_cast<std::size_t>(s_.neighbours), maxD, nb);
@@ -180,7 +179,7 @@ Result<DistanceResult> cloudToCloud(const PointCloud& a, const PointCloud& b,
   // hit the same cells of A (cache), and the blocks are what the workers share out.
   const spatial::PointGrid gridB(b.positions, static_cast<float>(r.cell) * 4.0f);
   const Eigen::Vector3f offset = (b.origin - a.origin).cast<float>();
-  const spatial::PointGrid coarseA(a.positions, static_cast<float>(r.cell) * 8.0f);
+  const spatial::PointGrid coarseA(a.positions, static_cast<float>(r.cell) * 6.0f);
   const Measurer measure(gridA, coarseA, settings);
   r.distance.assign(b.size(), 0.0f);
   std::vector<std::uint8_t> fallback(b.size(), 0);

@@ -7,7 +7,8 @@ namespace traverse::compare::internal {
 
 std::pair<float, std::int64_t> nearestPoint(const spatial::PointGrid& grid,
                                             const Eigen::Vector3f& q, float maxDistance,
-                                            std::vector<std::pair<float, std::uint32_t>>& scratch) {
+                                            std::vector<std::pair<float, std::uint32_t>>& scratch,
+                                            const spatial::PointGrid* coarse) {
   const float cell = grid.cell();
   const Eigen::Vector3i c0 = grid.cellOf(q);
   float best2 = maxDistance * maxDistance;
@@ -28,7 +29,7 @@ std::pair<float, std::int64_t> nearestPoint(const spatial::PointGrid& grid,
   };
   const std::int64_t own = grid.findCell(c0.x(), c0.y(), c0.z());
   if (own >= 0) scan(own);
-  constexpr int kShells = 2;
+  constexpr int kShells = 6;  // pruned: far shells cost box tests, rarely a lookup
   for (int s = 1; s <= kShells; ++s) {
     for (int x = c0.x() - s; x <= c0.x() + s; ++x) {
       const float gx = gap(x, q.x());
@@ -56,6 +57,7 @@ std::pair<float, std::int64_t> nearestPoint(const spatial::PointGrid& grid,
     if (best >= 0 && best2 <= reach * reach) return {best2, best};
     if (reach >= maxDistance) return {best2, best};
   }
+  if (coarse) return nearestPoint(*coarse, q, maxDistance, scratch);
   grid.kNearest(q, 1, maxDistance, scratch);
   if (scratch.empty()) return {0.0f, -1};
   return {scratch.front().first, scratch.front().second};

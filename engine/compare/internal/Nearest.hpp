@@ -14,8 +14,11 @@
 namespace traverse::compare::internal {
 
 // (squared distance, index) of the nearest point within maxDistance; index -1 when none.
+// `coarse` (optional): the same points in larger cells, searched instead when nothing lies
+// within the first shells of `grid` (a point far from the cloud).
 std::pair<float, std::int64_t> nearestPoint(const spatial::PointGrid& grid,
                                             const Eigen::Vector3f& q, float maxDistance,
-                                            std::vector<std::pair<float, std::uint32_t>>& scratch);
+                                            std::vector<std::pair<float, std::uint32_t>>& scratch,
+                                            const spatial::PointGrid* coarse = nullptr);
 
 }  // namespace traverse::compare::internal
