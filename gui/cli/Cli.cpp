@@ -22,8 +22,9 @@ namespace {
 std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
-                     filterCommands, sectionCommands, planesCommands, floorplanCommands,
-                     exportCommands, indexCommands, recordCommands, emulateCommands}) {
+                     filterCommands, sectionCommands, planesCommands, compareCommands,
+                     floorplanCommands, exportCommands, indexCommands, recordCommands,
+                     emulateCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }
