@@ -2,6 +2,7 @@
 add_library(traverse_cli STATIC
   Args.cpp
   BagCommand.cpp
+  ChangesCommand.cpp
   Cli.cpp
   ConvertCommand.cpp
   EmulateCommand.cpp
@@ -17,6 +18,6 @@ add_library(traverse_cli STATIC
 target_include_directories(traverse_cli PUBLIC ${CMAKE_SOURCE_DIR}/gui)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(traverse_cli PUBLIC traverse_io traverse_recording traverse_sensors traverse_sim traverse_slam traverse_measure
-  traverse_filters traverse_segment traverse_bim traverse_devices PRIVATE nlohmann_json::nlohmann_json)
+  traverse_filters traverse_segment traverse_bim traverse_changes traverse_devices PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(traverse_cli PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_cli)

@@ -55,5 +55,6 @@ std::vector<Command> emulateCommands();
 std::vector<Command> recordCommands();
 std::vector<Command> floorplanCommands();
 std::vector<Command> exportCommands();
+std::vector<Command> changesCommands();
 
 }  // namespace traverse::cli

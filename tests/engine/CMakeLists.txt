@@ -5,6 +5,7 @@ foreach(dir spatial filters io/bag io/cloud io/rosbag2 io/mcap io/recording io/m
 endforeach()
 add_subdirectory(segment)
 add_subdirectory(bim)
+add_subdirectory(changes)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
 add_test(NAME isa.same_figures_with_sse2_kernels
