@@ -182,6 +182,117 @@ double boxVolume(const Eigen::Vector3d& min, const Eigen::Vector3d& max, double 
   return v;
 }
 
+// Boxes and point counts of the clusters, each point's cluster (-1: none).
+void boxesOf(const Grid& g, const std::vector<int>& clusterOf, const std::vector<Eigen::Vector3f>& aPoints,
+             const std::vector<Eigen::Vector3f>& bPoints, const Eigen::Vector3d& o, double trim,
+             std::vector<Cluster>& clusters, std::vector<int>& pointClusterA,
+             std::vector<int>& pointClusterB) {
+  // Boxes and counts from the points (A's for removed, B's for the others): per axis the
+  // `boxTrim` and 1 - `boxTrim` quantiles of the cluster's points, so that a few noisy or
+  // mixed returns at an edge do not stretch it.
+  pointClusterA.assign(aPoints.size(), -1);
+  pointClusterB.assign(bPoints.size(), -1);
+  std::vector<std::array<std::vector<float>, 3>> coords(clusters.size());
+  const auto assign = [&](const std::vector<Eigen::Vector3f>& pts, bool fromA, std::vector<int>& of) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const auto c = g.cellOf(pts[i]);
+      const int id = clusterOf[g.index(c.x(), c.y(), c.z())];
+      if (id < 0 || (clusters[id].changeClass == ChangeClass::Removed) != fromA) continue;
+      for (int k = 0; k < 3; ++k) coords[id][k].push_back(pts[i][k]);
+      ++clusters[id].points;
+      of[i] = id;
+    }
+  };
+  assign(aPoints, true, pointClusterA);
+  assign(bPoints, false, pointClusterB);
+  for (std::size_t id = 0; id < clusters.size(); ++id) {
+    for (int k = 0; k < 3; ++k) {
+      auto& v = coords[id][k];
+      if (v.empty()) continue;
+      const auto cut = static_cast<std::size_t>(std::floor(trim * static_cast<double>(v.size() - 1)));
+      std::nth_element(v.begin(), v.begin() + cut, v.end());
+      clusters[id].min[k] = o[k] + v[cut];
+      std::nth_element(v.begin(), v.end() - 1 - cut, v.end());
+      clusters[id].max[k] = o[k] + v[v.size() - 1 - cut];
+    }
+    coords[id] = {};
+  }
+}
+
+bool big(const Cluster& c, const ChangeSettings& s) {
+  return c.points > 0 && boxVolume(c.min, c.max, s.voxel) >= s.minVolume;
+}
+
+// Each removed cluster pairs with the nearest added one of the same shape (a move).
+void pairMoves(std::vector<Cluster>& clusters, const ChangeSettings& s) {
+  for (std::size_t r = 0; r < clusters.size(); ++r) {
+    if (clusters[r].changeClass != ChangeClass::Removed || !big(clusters[r], s)) continue;
+    const auto rs = sortedSides(clusters[r]);
+    const Eigen::Vector3d rc = 0.5 * (clusters[r].min + clusters[r].max);
+    int best = -1;
+    double bestDistance = s.moveDistance;
+    for (std::size_t k = 0; k < clusters.size(); ++k) {
+      const auto& c = clusters[k];
+      if (c.changeClass != ChangeClass::Added || c.movedFrom >= 0 || !big(c, s)) continue;
+      const auto cs = sortedSides(c);
+      bool same = true;
+      for (int j = 0; j < 3; ++j) {
+        same = same && std::abs(cs[j] - rs[j]) <= std::max(s.moveShape * std::max(cs[j], rs[j]), 2 * s.voxel);
+      }
+      const double d = (0.5 * (c.min + c.max) - rc).norm();
+      if (same && d <= bestDistance) {
+        best = static_cast<int>(k);
+        bestDistance = d;
+      }
+    }
+    if (best >= 0) {
+      clusters[best].movedFrom = static_cast<int>(r);
+      clusters[r].mergedInto = best;
+    }
+  }
+}
+
+// The changes, largest first, and each point's change.
+void collectChanges(const std::vector<Cluster>& clusters, const std::vector<int>& pointClusterA,
+                    const std::vector<int>& pointClusterB, const ChangeSettings& s,
+                    ChangeResult& result) {
+  std::vector<int> changeOfCluster(clusters.size(), -1);
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    if (clusters[k].mergedInto < 0 && big(clusters[k], s)) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return boxVolume(clusters[x].min, clusters[x].max, s.voxel) >
+           boxVolume(clusters[y].min, clusters[y].max, s.voxel);
+  });
+  for (const auto k : order) {
+    const auto& c = clusters[k];
+    Change ch;
+    ch.changeClass = c.movedFrom >= 0 ? ChangeClass::Moved : c.changeClass;
+    ch.min = c.min;
+    ch.max = c.max;
+    ch.points = c.points;
+    ch.cells = c.cells.size();
+    ch.volume = boxVolume(c.min, c.max, s.voxel);
+    ch.cellVolume = static_cast<double>(c.cells.size()) * s.voxel * s.voxel * s.voxel;
+    if (c.movedFrom >= 0) {
+      ch.fromMin = clusters[c.movedFrom].min;
+      ch.fromMax = clusters[c.movedFrom].max;
+      changeOfCluster[c.movedFrom] = static_cast<int>(result.changes.size());
+    }
+    changeOfCluster[k] = static_cast<int>(result.changes.size());
+    result.changes.push_back(ch);
+  }
+  result.changeOfA.assign(pointClusterA.size(), -1);
+  result.changeOfB.assign(pointClusterB.size(), -1);
+  for (std::size_t i = 0; i < pointClusterA.size(); ++i) {
+    if (pointClusterA[i] >= 0) result.changeOfA[i] = changeOfCluster[pointClusterA[i]];
+  }
+  for (std::size_t i = 0; i < pointClusterB.size(); ++i) {
+    if (pointClusterB[i] >= 0) result.changeOfB[i] = changeOfCluster[pointClusterB[i]];
+  }
+}
+
 }  // namespace
 
 Result<ChangeResult> detectChanges(const Epoch& a, const Epoch& b, const ChangeSettings& s,
@@ -307,103 +418,10 @@ Result<ChangeResult> detectChanges(const Epoch& a, const Epoch& b, const ChangeS
   components(g, cls, kRemoved, ChangeClass::Removed, clusterOf, clusters);
   components(g, cls, kUnobserved, ChangeClass::Unobserved, clusterOf, clusters);
 
-  // Boxes and counts from the points (A's for removed, B's for the others): per axis the
-  // `boxTrim` and 1 - `boxTrim` quantiles of the cluster's points, so that a few noisy or
-  // mixed returns at an edge do not stretch it.
-  std::vector<int> pointClusterA(a.cloud.size(), -1), pointClusterB(b.cloud.size(), -1);
-  std::vector<std::array<std::vector<float>, 3>> coords(clusters.size());
-  const auto assign = [&](const std::vector<Eigen::Vector3f>& pts, bool fromA, std::vector<int>& of) {
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const auto c = g.cellOf(pts[i]);
-      const int id = clusterOf[g.index(c.x(), c.y(), c.z())];
-      if (id < 0 || (clusters[id].changeClass == ChangeClass::Removed) != fromA) continue;
-      for (int k = 0; k < 3; ++k) coords[id][k].push_back(pts[i][k]);
-      ++clusters[id].points;
-      of[i] = id;
-    }
-  };
-  assign(a.cloud.positions, true, pointClusterA);
-  assign(bPoints, false, pointClusterB);
-  for (std::size_t id = 0; id < clusters.size(); ++id) {
-    for (int k = 0; k < 3; ++k) {
-      auto& v = coords[id][k];
-      if (v.empty()) continue;
-      const auto cut = static_cast<std::size_t>(std::floor(s.boxTrim * static_cast<double>(v.size() - 1)));
-      std::nth_element(v.begin(), v.begin() + cut, v.end());
-      clusters[id].min[k] = o[k] + v[cut];
-      std::nth_element(v.begin(), v.end() - 1 - cut, v.end());
-      clusters[id].max[k] = o[k] + v[v.size() - 1 - cut];
-    }
-    coords[id] = {};
-  }
-
-  // Moves: each removed cluster pairs with the nearest added one of the same shape.
-  const double cellVolume = s.voxel * s.voxel * s.voxel;
-  const auto big = [&](const Cluster& c) {
-    return c.points > 0 && boxVolume(c.min, c.max, s.voxel) >= s.minVolume;
-  };
-  for (std::size_t r = 0; r < clusters.size(); ++r) {
-    if (clusters[r].changeClass != ChangeClass::Removed || !big(clusters[r])) continue;
-    const auto rs = sortedSides(clusters[r]);
-    const Eigen::Vector3d rc = 0.5 * (clusters[r].min + clusters[r].max);
-    int best = -1;
-    double bestDistance = s.moveDistance;
-    for (std::size_t k = 0; k < clusters.size(); ++k) {
-      const auto& c = clusters[k];
-      if (c.changeClass != ChangeClass::Added || c.movedFrom >= 0 || !big(c)) continue;
-      const auto cs = sortedSides(c);
-      bool same = true;
-      for (int j = 0; j < 3; ++j) {
-        same = same && std::abs(cs[j] - rs[j]) <= std::max(s.moveShape * std::max(cs[j], rs[j]), 2 * s.voxel);
-      }
-      const double d = (0.5 * (c.min + c.max) - rc).norm();
-      if (same && d <= bestDistance) {
-        best = static_cast<int>(k);
-        bestDistance = d;
-      }
-    }
-    if (best >= 0) {
-      clusters[best].movedFrom = static_cast<int>(r);
-      clusters[r].mergedInto = best;
-    }
-  }
-
-  // The changes, largest first.
-  std::vector<int> changeOfCluster(clusters.size(), -1);
-  std::vector<std::size_t> order;
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
-    if (clusters[k].mergedInto < 0 && big(clusters[k])) order.push_back(k);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-    return boxVolume(clusters[x].min, clusters[x].max, s.voxel) >
-           boxVolume(clusters[y].min, clusters[y].max, s.voxel);
-  });
-  for (const auto k : order) {
-    const auto& c = clusters[k];
-    Change ch;
-    ch.changeClass = c.movedFrom >= 0 ? ChangeClass::Moved : c.changeClass;
-    ch.min = c.min;
-    ch.max = c.max;
-    ch.points = c.points;
-    ch.cells = c.cells.size();
-    ch.volume = boxVolume(c.min, c.max, s.voxel);
-    ch.cellVolume = static_cast<double>(c.cells.size()) * cellVolume;
-    if (c.movedFrom >= 0) {
-      ch.fromMin = clusters[c.movedFrom].min;
-      ch.fromMax = clusters[c.movedFrom].max;
-      changeOfCluster[c.movedFrom] = static_cast<int>(result.changes.size());
-    }
-    changeOfCluster[k] = static_cast<int>(result.changes.size());
-    result.changes.push_back(ch);
-  }
-  result.changeOfA.assign(a.cloud.size(), -1);
-  result.changeOfB.assign(b.cloud.size(), -1);
-  for (std::size_t i = 0; i < pointClusterA.size(); ++i) {
-    if (pointClusterA[i] >= 0) result.changeOfA[i] = changeOfCluster[pointClusterA[i]];
-  }
-  for (std::size_t i = 0; i < pointClusterB.size(); ++i) {
-    if (pointClusterB[i] >= 0) result.changeOfB[i] = changeOfCluster[pointClusterB[i]];
-  }
+  std::vector<int> pointClusterA, pointClusterB;
+  boxesOf(g, clusterOf, a.cloud.positions, bPoints, o, s.boxTrim, clusters, pointClusterA, pointClusterB);
+  pairMoves(clusters, s);
+  collectChanges(clusters, pointClusterA, pointClusterB, s, result);
   progress.report(1.0, "changes found");
   return result;
 }
