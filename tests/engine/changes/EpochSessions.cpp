@@ -18,8 +18,12 @@ EpochSession seminarEpoch(int epoch) {
   s.rig = "backpack-vlp16";  // the SLAM does not process hokuyo-3 (three 2-D LiDARs) yet
   s.epoch = epoch;
   s.cameras.enabled = false;
+  return slamSession("seminar-epochs", s);
+}
+
+EpochSession slamSession(const std::string& scene, const sim::SimulationSettings& s) {
   EpochSession out;
-  out.session = simulatedSession("seminar-epochs", s);
+  out.session = simulatedSession(scene, s);
   out.slam = workDir() + "/changes-slam/" + fs::path(out.session).filename().string();
   std::error_code ec;
   if (fs::exists(out.slam + "/cloud.ply", ec)) return out;
@@ -30,7 +34,7 @@ EpochSession seminarEpoch(int epoch) {
   c.bagPath = out.session + "/recording.bag";
   auto r = slam::runSlam(c, tmp);
   if (!r.ok()) {
-    ADD_FAILURE() << "SLAM of epoch " << epoch << ": " << r.error().message;
+    ADD_FAILURE() << "SLAM of " << out.session << ": " << r.error().message;
     return out;
   }
   fs::rename(tmp, out.slam, ec);

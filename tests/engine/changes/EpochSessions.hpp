@@ -6,6 +6,8 @@
 // first rename wins).
 #include <string>
 
+#include "sim/Simulator.hpp"
+
 namespace traverse::test {
 
 struct EpochSession {
@@ -15,5 +17,8 @@ struct EpochSession {
 
 // Fails the calling test (ADD_FAILURE) when the simulation or the SLAM fails.
 EpochSession seminarEpoch(int epoch);
+
+// Any scene and settings, the same way (the SLAM with its defaults).
+EpochSession slamSession(const std::string& scene, const sim::SimulationSettings& settings);
 
 }  // namespace traverse::test
