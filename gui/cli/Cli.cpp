@@ -23,8 +23,8 @@ std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
                      filterCommands, sectionCommands, planesCommands, compareCommands,
-                     floorplanCommands, exportCommands, indexCommands, recordCommands,
-                     emulateCommands}) {
+                     floorplanCommands, exportCommands, changesCommands, indexCommands,
+                     recordCommands, emulateCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());
   }

@@ -57,5 +57,6 @@ std::vector<Command> recordCommands();
 std::vector<Command> floorplanCommands();
 std::vector<Command> exportCommands();
 std::vector<Command> indexCommands();
+std::vector<Command> changesCommands();
 
 }  // namespace traverse::cli

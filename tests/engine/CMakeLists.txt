@@ -7,6 +7,7 @@ add_subdirectory(segment)
 add_subdirectory(compare)
 add_subdirectory(bim)
 add_subdirectory(octree)
+add_subdirectory(changes)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
 add_test(NAME isa.same_figures_with_sse2_kernels
