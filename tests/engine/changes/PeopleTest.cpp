@@ -1,6 +1,7 @@
 // People walking through must not become changes: hall-glass (four walking people, two glass
 // walls) surveyed twice with the backpack (seeds 1 and 2: other walking speeds, so the people
-// are met at other places), each run through the SLAM; nothing in the building changed.
+// are met at other places), 40 s each (the people cross the hall in it; the whole path would
+// double the test's time), each run through the SLAM; nothing in the building changed.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -16,6 +17,7 @@ TEST(ChangesPeople, TwoSurveysOfAHallWithWalkingPeopleHaveNoChange) {
   s.rig = "backpack-vlp16";
   s.cameras.enabled = false;
   s.writeReference = false;
+  s.duration = 40.0;
   s.seed = 1;
   const auto e1 = test::slamSession("hall-glass", s);
   s.seed = 2;
