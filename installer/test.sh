@@ -23,7 +23,7 @@ rc=0
 if [ "$sanitized" = 1 ]; then
   # The plain build's replays fail only on a crash. These are the same replays (same seeds,
   # same mutations) built with ASan + UBSan in build-sanitize/, where an overread, a leak or
-  # undefined behaviour fails them too. Only the seven replay targets and the libraries they
+  # undefined behaviour fails them too. Only the eight replay targets and the libraries they
   # parse with are built there, at -O1 -g1 (a third of -O2 -g's compile time; ccache keeps
   # them between runs).
   echo "== test: fuzz replays under ASan + UBSan (build-sanitize/)"
