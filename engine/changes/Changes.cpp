@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/Parallel.hpp"
+#include "spatial/VoxelWalk.hpp"
 
 namespace traverse::changes {
 
@@ -92,43 +93,18 @@ std::vector<std::uint8_t> dilate(const Grid& g, const std::vector<std::uint8_t>&
   return a;
 }
 
-// Visits the cells the segment from -> to crosses (3-D DDA, Amanatides & Woo), stopping
-// `margin` metres short of `to`, or where visit(cell) returns false.
+// Visits the grid cells the segment from -> to crosses (spatial::walkVoxels), stopping
+// `margin` metres short of `to`, at the grid's edge, or where visit(cell) returns false.
 template <class Visit>
 void traceRay(const Grid& g, const Eigen::Vector3f& from, const Eigen::Vector3f& to, float margin,
               Visit&& visit) {
-  const Eigen::Vector3f g0 = (from - g.min) / g.voxel;
-  const Eigen::Vector3f d = (to - from) / g.voxel;
+  const Eigen::Vector3f d = to - from;
   const float length = d.norm();
-  const float stop = length - margin / g.voxel;
-  if (stop <= 0) return;
-  const float tEnd = stop / length;
-  Eigen::Vector3i c(static_cast<int>(std::floor(g0.x())), static_cast<int>(std::floor(g0.y())),
-                    static_cast<int>(std::floor(g0.z())));
-  Eigen::Vector3i step;
-  Eigen::Vector3f tMax, tDelta;
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] > 0) {
-      step[k] = 1;
-      tMax[k] = (static_cast<float>(c[k] + 1) - g0[k]) / d[k];
-      tDelta[k] = 1.0f / d[k];
-    } else if (d[k] < 0) {
-      step[k] = -1;
-      tMax[k] = (static_cast<float>(c[k]) - g0[k]) / d[k];
-      tDelta[k] = -1.0f / d[k];
-    } else {
-      step[k] = 0;
-      tMax[k] = std::numeric_limits<float>::infinity();
-      tDelta[k] = std::numeric_limits<float>::infinity();
-    }
-  }
-  while (true) {
-    if (!g.inside(c) || !visit(g.index(c.x(), c.y(), c.z()))) return;
-    int k = tMax.x() < tMax.y() ? (tMax.x() < tMax.z() ? 0 : 2) : (tMax.y() < tMax.z() ? 1 : 2);
-    if (tMax[k] > tEnd) return;
-    c[k] += step[k];
-    tMax[k] += tDelta[k];
-  }
+  if (length <= margin) return;
+  const Eigen::Vector3f stop = to - d * (margin / length);
+  spatial::walkVoxels(from - g.min, stop - g.min, 1.0f / g.voxel, [&](const Eigen::Vector3i& c) {
+    return g.inside(c) && visit(g.index(c.x(), c.y(), c.z()));
+  });
 }
 
 struct Cluster {

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "core/Parallel.hpp"
+#include "spatial/VoxelWalk.hpp"
 #include "spatial/PlaneFit.hpp"
 #include "spatial/PointGrid.hpp"
 
@@ -48,40 +49,6 @@ void fitCells(Cells& cells, int threads) {
       threads);
 }
 
-// Amanatides-Woo walk over the cells of size 1 / inverse from a to b (both included).
-template <class Visit>
-void walkCells(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float inverse, Visit&& visit) {
-  const Eigen::Vector3f d = b - a;
-  Eigen::Vector3i c = spatial::voxelOf(a, inverse);
-  const Eigen::Vector3i end = spatial::voxelOf(b, inverse);
-  const float h = 1.0f / inverse;
-  int step[3];
-  float tMax[3], tDelta[3];
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] > 0) {
-      step[k] = 1;
-      tMax[k] = ((static_cast<float>(c[k]) + 1) * h - a[k]) / d[k];
-      tDelta[k] = h / d[k];
-    } else if (d[k] < 0) {
-      step[k] = -1;
-      tMax[k] = (static_cast<float>(c[k]) * h - a[k]) / d[k];
-      tDelta[k] = -h / d[k];
-    } else {
-      step[k] = 0;
-      tMax[k] = tDelta[k] = std::numeric_limits<float>::infinity();
-    }
-  }
-  const int limit = (end - c).cwiseAbs().sum() + 3;
-  for (int n = 0; n < limit; ++n) {
-    visit(c);
-    if (c == end) return;
-    const int k = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-    if (tMax[k] > 1.0f) return;
-    c[k] += step[k];
-    tMax[k] += tDelta[k];
-  }
-}
-
 // Beams through and into each cell, from every k-th point.
 struct BeamCounts {
   std::vector<std::uint32_t> through, ends;
@@ -115,7 +82,7 @@ BeamCounts countBeams(const Cells& cells, const std::vector<Eigen::Vector3f>& po
           const float length = (p - o).norm();
           if (length <= 2 * s.beyond) continue;
           const Eigen::Vector3f stop = p - (p - o) * (s.beyond / length);
-          walkCells(o, stop, inverse, [&](const Eigen::Vector3i& v) {
+          spatial::walkVoxels(o, stop, inverse, [&](const Eigen::Vector3i& v) {
             const auto c = cells.grid.findCell(v.x(), v.y(), v.z());
             if (c < 0 || c == endCell) return;
             const PlaneFit& f = cells.planes[static_cast<std::size_t>(c)];
@@ -520,7 +487,7 @@ void markMoving(const std::vector<Eigen::Vector3f>& points,
           const float length = (p - o).norm();
           if (length <= 2 * s.movingBeyond) continue;
           const Eigen::Vector3f dir = (p - o) / length;
-          walkCells(o, p - dir * s.movingBeyond, inverse, [&](const Eigen::Vector3i& v) {
+          spatial::walkVoxels(o, p - dir * s.movingBeyond, inverse, [&](const Eigen::Vector3i& v) {
             const auto c = fine.findCell(v.x(), v.y(), v.z());
             if (c < 0 || span[static_cast<std::size_t>(c)] >= s.minOriginSpan) return;
             const Eigen::Vector3i k = coarse.grid.cellOf(fine.point(*fine.cellBegin(c)));
