@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/Parallel.hpp"
+#include "spatial/KeyIndex.hpp"
 #include "spatial/VoxelKey.hpp"
 
 namespace traverse::filters {
@@ -19,51 +20,22 @@ struct Moments {
   float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
 };
 
-std::uint64_t mix(std::uint64_t k) {
-  k ^= k >> 31;
-  k *= 0x7fb5d329728ea185ull;
-  return k ^ (k >> 27);
-}
-
-// One level of the pyramid: voxels of `size`, found by key through open addressing.
+// One level of the pyramid: voxels of `size`, found by key (spatial::KeyIndex).
 struct Level {
   double size = 0;
-  std::vector<std::uint64_t> keys;
+  spatial::KeyIndex index;
   std::vector<Eigen::Vector3i> cells;
   std::vector<Moments> moments;
   std::vector<std::uint32_t> parent;  // index in the next coarser level
-  std::vector<std::uint32_t> table;
-  std::uint64_t mask = 0;
 
-  std::uint32_t find(std::uint64_t key) const {
-    for (std::uint64_t h = mix(key) & mask;; h = (h + 1) & mask) {
-      const std::uint32_t e = table[h];
-      if (e == 0 || keys[e - 1] == key) return e;  // 0: absent; else index + 1
-    }
-  }
+  std::size_t count() const { return cells.size(); }
   std::uint32_t insert(const Eigen::Vector3i& c) {
-    const std::uint64_t key = spatial::packVoxel(c.x(), c.y(), c.z());
-    if (2 * (keys.size() + 1) > table.size()) rehash(std::max<std::size_t>(64, table.size() * 2));
-    std::uint64_t h = mix(key) & mask;
-    for (;; h = (h + 1) & mask) {
-      const std::uint32_t e = table[h];
-      if (e == 0) break;
-      if (keys[e - 1] == key) return e - 1;
+    const auto [v, added] = index.insert(spatial::packVoxel(c.x(), c.y(), c.z()));
+    if (added) {
+      cells.push_back(c);
+      moments.emplace_back();
     }
-    keys.push_back(key);
-    cells.push_back(c);
-    moments.emplace_back();
-    table[h] = static_cast<std::uint32_t>(keys.size());
-    return static_cast<std::uint32_t>(keys.size() - 1);
-  }
-  void rehash(std::size_t slots) {
-    table.assign(slots, 0);
-    mask = slots - 1;
-    for (std::size_t v = 0; v < keys.size(); ++v) {
-      std::uint64_t h = mix(keys[v]) & mask;
-      while (table[h] != 0) h = (h + 1) & mask;
-      table[h] = static_cast<std::uint32_t>(v + 1);
-    }
+    return v;
   }
 };
 
@@ -146,8 +118,8 @@ Result<NormalReport> estimateNormals(PointCloud& cloud,
     Level& fine = levels[j];
     Level& coarse = levels[j + 1];
     coarse.size = fine.size * 2.0;
-    fine.parent.resize(fine.keys.size());
-    for (std::size_t v = 0; v < fine.keys.size(); ++v) {
+    fine.parent.resize(fine.count());
+    for (std::size_t v = 0; v < fine.count(); ++v) {
       const Eigen::Vector3i c = fine.cells[v];
       const Eigen::Vector3i pc(c.x() >> 1, c.y() >> 1, c.z() >> 1);  // floor halves
       const std::uint32_t p = coarse.insert(pc);
@@ -174,17 +146,19 @@ Result<NormalReport> estimateNormals(PointCloud& cloud,
     if (progress.cancelled()) return Error::cancelled();
     progress.report(0.1 + 0.8 * double(j) / double(levels.size()), "normals: planes per voxel");
     const Level& L = levels[j];
-    planes[j].resize(L.keys.size());
+    planes[j].resize(L.count());
     const std::size_t block = 4096;
-    parallelFor((L.keys.size() + block - 1) / block, [&](std::size_t b) {
-      for (std::size_t v = b * block; v < std::min(L.keys.size(), (b + 1) * block); ++v) {
+    parallelFor((L.count() + block - 1) / block, [&](std::size_t b) {
+      for (std::size_t v = b * block; v < std::min(L.count(), (b + 1) * block); ++v) {
         const Eigen::Vector3i c = L.cells[v];
         // The 27 voxels around this one, pooled relative to its corner.
         std::array<const Moments*, 27> around{};
         for (int k = 0; k < 27; ++k) {
           const int dx = k / 9 - 1, dy = (k / 3) % 3 - 1, dz = k % 3 - 1;
-          const std::uint32_t e = L.find(spatial::packVoxel(c.x() + dx, c.y() + dy, c.z() + dz));
-          around[static_cast<std::size_t>(k)] = e == 0 ? nullptr : &L.moments[e - 1];
+          const std::uint32_t e =
+              L.index.find(spatial::packVoxel(c.x() + dx, c.y() + dy, c.z() + dz));
+          around[static_cast<std::size_t>(k)] =
+              e == spatial::KeyIndex::kNone ? nullptr : &L.moments[e];
         }
         // Candidates: the whole 3x3x3 block and the eight 2x2x2 blocks holding this voxel (at
         // a junction of two surfaces one of them lies on this point's surface); the thinnest

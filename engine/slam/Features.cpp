@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace traverse::slam {
 namespace {
@@ -48,11 +47,27 @@ std::vector<float> ringCurvature(const PointCloud& sweep, const std::vector<std:
   return c;
 }
 
+// The points bucketed by cell: one probe of the key index per cell, then the cell's points
+// (in their input order) from one array.
 class Grid {
  public:
   Grid(const std::vector<Eigen::Vector3f>& pts, double cell) : pts_(pts), cell_(cell) {
-    cells_.reserve(pts.size() / 4 + 1);
-    for (std::size_t i = 0; i < pts.size(); ++i) cells_[keyOf(pts[i])].push_back(i);
+    index_.reserve(pts.size() / 4 + 1);
+    std::vector<std::uint32_t> cellOfPoint(pts.size());
+    std::vector<std::uint32_t> count;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const auto [c, added] = index_.insert(keyOf(pts[i]));
+      if (added) count.push_back(0);
+      ++count[c];
+      cellOfPoint[i] = c;
+    }
+    start_.assign(count.size() + 1, 0);
+    for (std::size_t c = 0; c < count.size(); ++c) start_[c + 1] = start_[c] + count[c];
+    order_.resize(pts.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      order_[fill[cellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
+    }
   }
   template <class F>
   void around(const Eigen::Vector3f& q, F&& f) const {
@@ -60,9 +75,9 @@ class Grid {
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          auto it = cells_.find(packVoxel(x + dx, y + dy, z + dz));
-          if (it == cells_.end()) continue;
-          for (auto i : it->second) f(pts_[i]);
+          const std::uint32_t c = index_.find(packVoxel(x + dx, y + dy, z + dz));
+          if (c == spatial::KeyIndex::kNone) continue;
+          for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(pts_[order_[k]]);
         }
   }
 
@@ -73,7 +88,9 @@ class Grid {
   }
   const std::vector<Eigen::Vector3f>& pts_;
   double cell_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  spatial::KeyIndex index_;
+  std::vector<std::uint32_t> start_;  // per cell, its first entry in order_ (+ end)
+  std::vector<std::uint32_t> order_;  // point indices by cell, in input order within one
 };
 
 Eigen::Vector3f planeNormal(const Grid& grid, const Eigen::Vector3f& q, float radius,

@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 namespace traverse::slam {
 namespace {
@@ -14,8 +13,8 @@ int cellOf(float v, double voxel) { return static_cast<int>(std::floor(v / voxel
 
 SweepPoints voxelDownsample(const SweepPoints& in, double voxel) {
   SweepPoints out;
-  std::unordered_set<std::uint64_t> seen;
-  seen.reserve(in.size());
+  thread_local spatial::KeyIndex seen;  // reused: one allocation per thread, not per sweep
+  seen.clear();
   const bool hasTime = !in.time.empty(), hasNormals = !in.normals.empty();
   for (std::size_t i = 0; i < in.size(); ++i) {
     const auto& p = in.points[i];
@@ -60,43 +59,57 @@ SweepPoints deskew(const SweepPoints& in, const Eigen::Isometry3d& motion, doubl
   return out;
 }
 
-VoxelMap::VoxelMap(double voxel, int maxPerVoxel) : voxel_(voxel), maxPerVoxel_(maxPerVoxel) {}
+VoxelMap::VoxelMap(double voxel, int maxPerVoxel)
+    : voxel_(voxel), maxPerVoxel_(maxPerVoxel), stride_(static_cast<std::size_t>(maxPerVoxel) + 1) {}
 
-std::uint64_t VoxelMap::key(int x, int y, int z) { return packVoxel(x, y, z); }
+namespace {
+// An unused point of a block: farther from any query than any radius.
+constexpr float kEmpty = 1e30f;
+}  // namespace
 
 void VoxelMap::insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_sensor) {
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
   const Eigen::Vector3f t = T_map_sensor.translation().cast<float>();
   const float minGap = static_cast<float>(voxel_) / std::sqrt(static_cast<float>(maxPerVoxel_));
-  std::vector<Cell*> touched;
+  std::vector<std::uint32_t> touched;
   for (std::size_t i = 0; i < sweep.size(); ++i) {
     const Eigen::Vector3f p = R * sweep.points[i] + t;
-    auto& cell = cells_[key(cellOf(p.x(), voxel_), cellOf(p.y(), voxel_), cellOf(p.z(), voxel_))];
-    if (cell.count == 0 || touched.empty() || touched.back() != &cell) touched.push_back(&cell);
+    const auto [c, added] = index_.insert(
+        packVoxel(cellOf(p.x(), voxel_), cellOf(p.y(), voxel_), cellOf(p.z(), voxel_)));
+    if (added) {
+      cells_.emplace_back();
+      blocks_.resize(blocks_.size() + stride_, Eigen::Vector3f::Constant(kEmpty));
+      blocks_[c * stride_].setZero();
+    }
+    auto& cell = cells_[c];
+    if (touched.empty() || touched.back() != c) touched.push_back(c);
     const Eigen::Vector3d pd = p.cast<double>();
     cell.sum += pd;
     cell.outer += pd * pd.transpose();
     ++cell.count;
-    if (static_cast<int>(cell.points.size()) >= maxPerVoxel_) continue;
+    if (static_cast<int>(cell.kept) >= maxPerVoxel_) continue;
     // Keep the cell's points spread out: skip near-duplicates of what it holds.
+    Eigen::Vector3f* points = &blocks_[c * stride_ + 1];
     bool close = false;
-    for (const auto& q : cell.points) {
-      if ((q - p).squaredNorm() < minGap * minGap) {
+    for (std::uint32_t j = 0; j < cell.kept; ++j) {
+      if ((points[j] - p).squaredNorm() < minGap * minGap) {
         close = true;
         break;
       }
     }
     if (close) continue;
-    cell.points.push_back(p);
+    points[cell.kept++] = p;
     ++count_;
   }
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  for (auto* c : touched) fitPlane(*c);
+  for (const auto c : touched) fitPlane(c);
 }
 
-void VoxelMap::fitPlane(Cell& c) {
-  c.normal.setZero();
+void VoxelMap::fitPlane(std::uint32_t cell) {
+  const Cell& c = cells_[cell];
+  Eigen::Vector3f& normal = blocks_[cell * stride_];
+  normal.setZero();
   if (c.count < 6) return;
   const Eigen::Vector3d mean = c.sum / c.count;
   const Eigen::Matrix3d cov = c.outer / c.count - mean * mean.transpose();
@@ -104,19 +117,27 @@ void VoxelMap::fitPlane(Cell& c) {
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
   if (ev(0) > 0.1 * ev(1) || ev(1) < 0.05 * ev(2)) return;  // not flat, or a line
-  c.normal = eig.eigenvectors().col(0).cast<float>().normalized();
+  normal = eig.eigenvectors().col(0).cast<float>().normalized();
 }
 
 void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
   const double r2 = radius * radius;
-  for (auto it = cells_.begin(); it != cells_.end();) {
-    const auto& p = it->second.points.front();
-    if ((p.cast<double>() - centre).squaredNorm() > r2) {
-      count_ -= it->second.points.size();
-      it = cells_.erase(it);
-    } else {
-      ++it;
+  // A dropped cell's place is taken by the last one (cell order does not matter to queries).
+  for (std::size_t c = 0; c < cells_.size();) {
+    if ((blocks_[c * stride_ + 1].cast<double>() - centre).squaredNorm() <= r2) {
+      ++c;
+      continue;
     }
+    count_ -= cells_[c].kept;
+    const std::size_t last = cells_.size() - 1;
+    index_.eraseMovingLast(index_.keys()[c]);
+    if (c != last) {
+      cells_[c] = cells_[last];
+      std::copy_n(blocks_.begin() + static_cast<std::ptrdiff_t>(last * stride_), stride_,
+                  blocks_.begin() + static_cast<std::ptrdiff_t>(c * stride_));
+    }
+    cells_.pop_back();
+    blocks_.resize(last * stride_);
   }
 }
 
@@ -129,23 +150,27 @@ VoxelMap::Hit VoxelMap::nearest(const Eigen::Vector3f& q, float maxDistance) con
   const int y0 = cellOf(lo.y(), voxel_), y1 = cellOf(hi.y(), voxel_);
   const int z0 = cellOf(lo.z(), voxel_), z1 = cellOf(hi.z(), voxel_);
   float best = maxDistance * maxDistance;
+  const Eigen::Vector3f* bestBlock = nullptr;
   for (int x = x0; x <= x1; ++x) {
     for (int y = y0; y <= y1; ++y) {
       for (int z = z0; z <= z1; ++z) {
-        auto it = cells_.find(key(x, y, z));
-        if (it == cells_.end()) continue;
-        const auto& c = it->second;
-        for (std::size_t i = 0; i < c.points.size(); ++i) {
-          const float d2 = (c.points[i] - q).squaredNorm();
+        const std::uint32_t at = index_.find(packVoxel(x, y, z));
+        if (at == spatial::KeyIndex::kNone) continue;
+        const Eigen::Vector3f* block = &blocks_[at * stride_];
+        for (std::size_t i = 1; i < stride_ && block[i].x() != kEmpty; ++i) {
+          const float d2 = (block[i] - q).squaredNorm();
           if (d2 < best) {
             best = d2;
-            hit.found = true;
-            hit.point = c.points[i];
-            hit.normal = c.normal;
+            hit.point = block[i];
+            bestBlock = block;
           }
         }
       }
     }
+  }
+  if (bestBlock) {
+    hit.found = true;
+    hit.normal = bestBlock[0];
   }
   hit.distance = std::sqrt(best);
   return hit;

@@ -7,9 +7,10 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <cmath>
-#include <unordered_map>
-#include <unordered_set>
 #include <vector>
+
+#include "spatial/KeyIndex.hpp"
+#include "spatial/VoxelKey.hpp"
 
 namespace traverse::slam {
 
@@ -46,7 +47,12 @@ class VoxelMap {
 
   void insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_sensor);
   void removeFar(const Eigen::Vector3d& centre, double radius);  // drops whole voxels
-  void clear() { cells_.clear(); count_ = 0; }
+  void clear() {
+    cells_.clear();
+    blocks_.clear();
+    index_.clear();
+    count_ = 0;
+  }
 
   struct Hit {
     bool found = false;
@@ -63,26 +69,26 @@ class VoxelMap {
   double voxel() const { return voxel_; }
 
  private:
+  // A cell's moments (cold: read when points are added). Its normal and points live in
+  // blocks_, stride_ entries per cell: the normal, then up to maxPerVoxel points, the unused
+  // ones kEmpty; a query reads one block after one probe of index_.
   struct Cell {
-    std::vector<Eigen::Vector3f> points;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    std::uint32_t count = 0;
-    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    std::uint32_t count = 0;  // points inserted
+    std::uint32_t kept = 0;   // points stored in its block
   };
-  static void fitPlane(Cell& cell);
-  static std::uint64_t key(int x, int y, int z);
+  void fitPlane(std::uint32_t cell);
   double voxel_;
   int maxPerVoxel_;
-  std::unordered_map<std::uint64_t, Cell> cells_;
+  std::size_t stride_;
+  std::vector<Cell> cells_;               // by index_'s dense index
+  std::vector<Eigen::Vector3f> blocks_;   // by cell, stride_ each
+  spatial::KeyIndex index_;               // packVoxel key -> cell
   std::size_t count_ = 0;
 };
 
-// Voxel key helper shared by the grid users: 21 bits per axis (±1e6 cells).
-inline std::uint64_t packVoxel(int x, int y, int z) {
-  const auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
-  return (u(x) << 42) | (u(y) << 21) | u(z);
-}
+using spatial::packVoxel;
 
 // One point per `voxel`-sized cell of the map, the first offered (the thinning of cloud.ply).
 class FirstPerVoxel {
@@ -97,7 +103,7 @@ class FirstPerVoxel {
 
  private:
   double voxel_;
-  std::unordered_set<std::uint64_t> occupied_;
+  spatial::KeyIndex occupied_;
 };
 
 }  // namespace traverse::slam

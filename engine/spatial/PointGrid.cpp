@@ -6,19 +6,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "spatial/KeyIndex.hpp"
+#include "spatial/RadixSort.hpp"
+
 namespace traverse::spatial {
-namespace {
-
-std::uint64_t mix(std::uint64_t k) {  // splitmix64's finaliser: spreads neighbouring keys
-  k ^= k >> 30;
-  k *= 0xbf58476d1ce4e5b9ull;
-  k ^= k >> 27;
-  k *= 0x94d049bb133111ebull;
-  return k ^ (k >> 31);
-}
-
-}  // namespace
-
 PointGrid::PointGrid(const std::vector<Eigen::Vector3f>& points, float cell)
     : PointGrid(points.data(), points.size(), cell) {}
 
@@ -41,27 +32,57 @@ void PointGrid::build() {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
-  // (key, index) pairs sort in place, by key then index: no indirection per comparison.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(count_);
-  for (std::size_t i = 0; i < count_; ++i) keyed[i] = {keys[i], static_cast<std::uint32_t>(i)};
-  std::vector<std::uint64_t>().swap(keys);
-  std::sort(keyed.begin(), keyed.end());
   order_.resize(count_);
-  for (std::size_t k = 0; k < count_; ++k) {
-    order_[k] = keyed[k].second;
-    const std::uint64_t key = keyed[k].first;
+  const auto addCell = [&](std::size_t k, std::uint64_t key) {
     if (cellKeys_.empty() || cellKeys_.back() != key) {
       cellKeys_.push_back(key);
       cellStart_.push_back(static_cast<std::uint32_t>(k));
     }
+  };
+  // The cell's place in the points' box, x-major like packVoxel, so ordering by it is ordering
+  // by key. When the box has at most 2^32 cells, (place << 32 | index) words radix-sort by the
+  // place in O(n), stable, so equal cells keep their points in index order.
+  const Eigen::Array3d span = (hi - lo).cast<double>().array() + 1.0;
+  const bool packable = lo.minCoeff() >= -(1 << 20) && hi.maxCoeff() < (1 << 20);
+  if (count_ > 0 && packable && span.prod() <= 4294967296.0) {
+    const std::uint64_t dy = static_cast<std::uint64_t>(span.y());
+    const std::uint64_t dz = static_cast<std::uint64_t>(span.z());
+    std::vector<std::uint64_t> words(count_);
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Eigen::Vector3i v = voxelOf(points_[i], inverse_) - lo;
+      const std::uint64_t place =
+          (static_cast<std::uint64_t>(v.x()) * dy + static_cast<std::uint64_t>(v.y())) * dz +
+          static_cast<std::uint64_t>(v.z());
+      words[i] = place << 32 | i;
+    }
+    int bits = 1;
+    while (bits < 32 && (std::uint64_t{1} << bits) < static_cast<std::uint64_t>(span.prod())) {
+      ++bits;
+    }
+    radixSortBits(words, 32, bits);
+    for (std::size_t k = 0; k < count_; ++k) {
+      const auto i = static_cast<std::uint32_t>(words[k] & 0xffffffffu);
+      order_[k] = i;
+      addCell(k, keys[i]);
+    }
+  } else {
+    // (key, index) pairs sort in place, by key then index: no indirection per comparison.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(count_);
+    for (std::size_t i = 0; i < count_; ++i) keyed[i] = {keys[i], static_cast<std::uint32_t>(i)};
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < count_; ++k) {
+      order_[k] = keyed[k].second;
+      addCell(k, keyed[k].first);
+    }
   }
+  std::vector<std::uint64_t>().swap(keys);
   cellStart_.push_back(static_cast<std::uint32_t>(count_));
   std::size_t slots = 16;
   while (slots < 2 * cellKeys_.size()) slots *= 2;
   table_.assign(slots, 0);
   mask_ = slots - 1;
   for (std::size_t c = 0; c < cellKeys_.size(); ++c) {
-    std::uint64_t h = mix(cellKeys_[c]) & mask_;
+    std::uint64_t h = mixKey(cellKeys_[c]) & mask_;
     while (table_[h] != 0) h = (h + 1) & mask_;
     table_[h] = static_cast<std::uint32_t>(c + 1);
   }
@@ -99,7 +120,7 @@ std::int64_t PointGrid::findCell(int x, int y, int z) const {
     if (!((occupied_[bit >> 6] >> (bit & 63)) & 1)) return -1;
   }
   const std::uint64_t key = packVoxel(x, y, z);
-  for (std::uint64_t h = mix(key) & mask_;; h = (h + 1) & mask_) {
+  for (std::uint64_t h = mixKey(key) & mask_;; h = (h + 1) & mask_) {
     const std::uint32_t e = table_[h];
     if (e == 0) return -1;
     if (cellKeys_[e - 1] == key) return static_cast<std::int64_t>(e - 1);

@@ -122,5 +122,26 @@ TEST(PointGrid, CellsPartitionThePoints) {
   EXPECT_FALSE(empty.anyWithin(Eigen::Vector3f::Zero(), 1.0f));
 }
 
+// The cells come in ascending key order and a cell's points in ascending index order, whether
+// the grid sorted by its O(n) radix path (the points' box fits 2^32 cells) or by comparison (a
+// point 60 km out makes the box too big at 5 cm): both orders must be the same.
+TEST(PointGrid, CellsAndTheirPointsAreOrderedTheSameOnBothSortPaths) {
+  auto points = roomCloud();
+  points.pop_back();  // without the outlier 300 m out, the room's box is 200 x 200 x 60 cells
+  for (const bool far : {false, true}) {
+    if (far) points.emplace_back(60000.0f, -60000.0f, 3.0f);
+    const PointGrid grid(points, 0.05f);
+    for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+      if (c > 0) {
+        ASSERT_LT(grid.cellKey(c - 1), grid.cellKey(c));
+      }
+      for (const auto* i = grid.cellBegin(c); i + 1 < grid.cellEnd(c); ++i) {
+        ASSERT_LT(*i, i[1]);
+      }
+    }
+    EXPECT_GT(grid.cellCount(), 15000u);
+  }
+}
+
 }  // namespace
 }  // namespace traverse::spatial
