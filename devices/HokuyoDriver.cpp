@@ -12,10 +12,6 @@
 namespace traverse::devices {
 namespace {
 
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 constexpr double kWrapMs = 16777216.0;  // 2^24
 
 }  // namespace

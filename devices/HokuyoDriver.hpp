@@ -15,15 +15,13 @@
 
 #include "core/Result.hpp"
 #include "devices/BoundedQueue.hpp"
+#include "devices/TimedScan.hpp"
 #include "devices/Udp.hpp"
 #include "io/messages/Messages.hpp"
 
 namespace traverse::devices {
 
-struct HokuyoScan {
-  msg::LaserScan scan;
-  double arrival = 0.0;  // [s] host time the reply was complete
-};
+using HokuyoScan = TimedLaserScan;  // arrival: the host time the reply was complete
 
 struct HokuyoDriverSettings {
   Endpoint at{"127.0.0.1", 10940};
