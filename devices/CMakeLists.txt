@@ -1,5 +1,5 @@
 # devices/: transports, drivers and emulators for the rigs' sensors (DESIGN section 6).
-# Plain POSIX sockets on std::threads (no Qt needed so far); packet decoding stays in
+# Plain POSIX sockets and termios serial lines on std::threads (no Qt needed so far); packet decoding stays in
 # engine/sensors so live and recorded bytes share it.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(traverse_devices STATIC
@@ -11,6 +11,9 @@ add_library(traverse_devices STATIC
   Tcp.cpp
   HokuyoEmulator.cpp
   HokuyoDriver.cpp
+  SerialPort.cpp
+  RplidarEmulator.cpp
+  RplidarDriver.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors traverse_recording

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "devices/HokuyoDriver.hpp"
+#include "devices/RplidarDriver.hpp"
 #include "devices/Vlp16Receiver.hpp"
 #include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagWriter.hpp"
@@ -34,10 +35,6 @@ std::vector<std::uint8_t> encodeString(const std::string& text) {
   for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
   std::copy(text.begin(), text.end(), out.begin() + 4);
   return out;
-}
-
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 std::string clockText(double t) {
@@ -63,8 +60,9 @@ std::uint64_t freeBytes(const std::string& path) {
 
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
-  if (!vlp16 && !hokuyo) {
-    return Error::invalid("give at least one device to record (--vlp16 HOST:PORT, --hokuyo HOST:PORT)");
+  if (!vlp16 && !hokuyo && rplidar.empty()) {
+    return Error::invalid(
+        "give at least one device to record (--vlp16 HOST:PORT, --hokuyo HOST:PORT, --rplidar TTY)");
   }
   if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
   if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
@@ -102,9 +100,10 @@ struct Recorder::Impl {
   BagWriter bag;
   std::unique_ptr<Vlp16Receiver> vlp16;
   std::unique_ptr<HokuyoDriver> hokuyo;
-  std::uint32_t packetConn = 0, eventConn = 0, scanConn = 0;
-  DeviceWatch vlpWatch = named("vlp16"), hokuyoWatch = named("hokuyo");
-  std::size_t hokuyoErrorsSeen = 0;
+  std::unique_ptr<RplidarDriver> rplidar;
+  std::uint32_t packetConn = 0, eventConn = 0, scanConn = 0, rplidarConn = 0;
+  DeviceWatch vlpWatch = named("vlp16"), hokuyoWatch = named("hokuyo"), rplidarWatch = named("rplidar");
+  std::size_t hokuyoErrorsSeen = 0, rplidarDamageSeen = 0;
   Vlp16ScanAssembler scans;
   RecordReport report;
   const Progress* progress = &Progress::none();
@@ -184,6 +183,42 @@ struct Recorder::Impl {
     TRAVERSE_TRY(alive(hokuyoWatch, s.arrival));
     ++report.hokuyoScans;
     return bag.write(scanConn, rosTime(s.arrival), ros::encode(s.scan));
+  }
+
+  Status onRplidar(TimedLaserScan& s) {
+    if (!rplidarWatch.connected) {
+      TRAVERSE_TRY(event({{"device", "rplidar"}, {"event", "connected"}, {"tty", settings.rplidar},
+                          {"mode", settings.rplidarExpress ? "express" : "scan"},
+                          {"info", rplidar->device()}},
+                         s.arrival));
+    }
+    TRAVERSE_TRY(alive(rplidarWatch, s.arrival));
+    ++report.rplidarScans;
+    return bag.write(rplidarConn, rosTime(s.arrival), ros::encode(s.scan));
+  }
+
+  // The driver's own events (health, reset, motor) and its count of damaged input.
+  Status watchRplidar() {
+    while (auto e = rplidar->events().pop(std::chrono::milliseconds(0))) {
+      json j{{"device", "rplidar"}, {"event", e->event}, {"detail", e->detail}};
+      if (e->status >= 0) {
+        j["status"] = e->status;
+        j["error_code"] = e->errorCode;
+      }
+      progress->warn("rplidar: " + e->detail);
+      TRAVERSE_TRY(event(j, e->time));
+    }
+    const std::size_t damage = rplidar->badNodes() + rplidar->badCapsules() + rplidar->skippedBytes();
+    if (damage > rplidarDamageSeen) {
+      TRAVERSE_TRY(event({{"device", "rplidar"}, {"event", "bad_data"},
+                          {"bad_nodes", rplidar->badNodes()}, {"bad_capsules", rplidar->badCapsules()},
+                          {"skipped_bytes", rplidar->skippedBytes()}},
+                         wallNow()));
+      rplidarDamageSeen = damage;
+    }
+    auto quiet = silence(rplidarWatch);
+    if (!quiet) return quiet.error();
+    return {};
   }
 
   Status onData(const Vlp16Datagram& d) {
@@ -283,6 +318,7 @@ struct Recorder::Impl {
       auto quiet = silence(hokuyoWatch);
       if (!quiet) return quiet.error();
     }
+    if (rplidar) TRAVERSE_TRY(watchRplidar());
     return {};
   }
 
@@ -295,8 +331,14 @@ struct Recorder::Impl {
           any = true;
         }
       }
+      if (rplidar) {
+        while (auto s = rplidar->queue().pop(std::chrono::milliseconds(0))) {
+          TRAVERSE_TRY(onRplidar(*s));
+          any = true;
+        }
+      }
       if (vlp16) {
-        if (auto d = vlp16->queue().pop(std::chrono::milliseconds(vlp16 && !hokuyo ? 20 : 2))) {
+        if (auto d = vlp16->queue().pop(std::chrono::milliseconds(!hokuyo && !rplidar ? 20 : 2))) {
           TRAVERSE_TRY(countDrops(*d));
           TRAVERSE_TRY(d->position ? onPosition(*d) : onData(*d));
           continue;
@@ -341,6 +383,16 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     impl->scanConn = impl->bag.addConnection(settings.hokuyoTopic, laser.type, laser.md5sum,
                                              laser.definition, "/traverse_record");
   }
+  if (!settings.rplidar.empty()) {
+    RplidarDriverSettings ps;
+    ps.port = settings.rplidar;
+    ps.express = settings.rplidarExpress;
+    ps.motor = settings.rplidarMotor;
+    impl->rplidar = std::make_unique<RplidarDriver>(ps);
+    const auto& laser = ros::typeInfo<msg::LaserScan>();
+    impl->rplidarConn = impl->bag.addConnection(settings.rplidarTopic, laser.type, laser.md5sum,
+                                                laser.definition, "/traverse_record");
+  }
   impl->eventConn = impl->bag.addConnection("/traverse/events", "std_msgs/String", kStringMd5,
                                             "string data\n", "/traverse_record");
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
@@ -366,6 +418,10 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   if (r.hokuyo) {
     started["hokuyo"] = r.settings.hokuyo->text();
     r.hokuyo->start();
+  }
+  if (r.rplidar) {
+    started["rplidar"] = r.settings.rplidar;
+    r.rplidar->start();
   }
   TRAVERSE_TRY(r.event(started, startWall));
   auto lastFlush = Clock::now();
@@ -404,6 +460,9 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
       if (r.hokuyo && !r.hokuyoWatch.connected) {
         progress.warn("hokuyo: no scans from " + r.settings.hokuyo->text() + " yet");
       }
+      if (r.rplidar && !r.rplidarWatch.connected) {
+        progress.warn("rplidar: no scans from " + r.settings.rplidar + " yet");
+      }
     }
     if (std::chrono::duration<double>(Clock::now() - lastFlush).count() >= r.settings.flushSeconds) {
       failure = r.bag.flush();
@@ -413,6 +472,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   }
   if (r.vlp16) r.vlp16->stop();
   if (r.hokuyo) r.hokuyo->stop();
+  if (r.rplidar) r.rplidar->stop();
   if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::milliseconds(300));  // what is queued
   if (failure.ok()) failure = r.writeScans(r.scans.finish());
   r.report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -425,6 +485,14 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
     r.report.hokuyoChecksumErrors = r.hokuyo->checksumErrors();
     r.report.hokuyoConnections = r.hokuyo->connections();
   }
+  if (r.rplidar) {
+    r.report.queueDrops += r.rplidar->queue().drops();
+    r.report.rplidarBadNodes = r.rplidar->badNodes();
+    r.report.rplidarBadCapsules = r.rplidar->badCapsules();
+    r.report.rplidarSkippedBytes = r.rplidar->skippedBytes();
+    r.report.rplidarSessions = r.rplidar->sessions();
+    r.report.rplidarResets = r.rplidar->resets();
+  }
   r.report.hourRollovers = r.scans.clock().hourRollovers();
   r.report.clockResyncs = r.scans.clock().resyncs();
   if (failure.ok()) {
@@ -435,6 +503,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
                        {"kernel_drops", r.report.kernelDrops},
                        {"queue_drops", r.report.queueDrops}, {"hokuyo_scans", r.report.hokuyoScans},
                        {"hokuyo_checksum_errors", r.report.hokuyoChecksumErrors},
+                       {"rplidar_scans", r.report.rplidarScans},
                        {"stopped_for_disk", r.report.stoppedForDisk},
                        {"gaps", r.report.gaps.size()}},
                       wallNow());

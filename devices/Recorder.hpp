@@ -8,10 +8,13 @@
 //                      of the scan's last packet
 //   /scan              sensor_msgs/LaserScan from a Hokuyo (SCIP 2.0 over TCP), stamped with
 //                      the sensor's clock on the host's (TM sync), record time = arrival
+//   /scan_horizontal   sensor_msgs/LaserScan from an RPLidar A1 (serial), in the form of a
+//                      simulated rover-2d session's (RplidarDriver.hpp), record time = arrival
 //   /traverse/events   std_msgs/String, one JSON object per event: recording_started,
 //                      connected, silent (gap_start, detected_at), reconnected (gap_start,
 //                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
-//                      clock_resync, recording_stopped (the totals)
+//                      clock_resync, health_warning / health_error / reset / motor
+//                      (RPLidar), recording_stopped (the totals)
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
 // one revolution); `traverse bag reindex` indexes what was written.
@@ -26,6 +29,7 @@
 
 #include "core/Progress.hpp"
 #include "core/Result.hpp"
+#include "devices/SerialPort.hpp"
 #include "devices/Udp.hpp"
 
 namespace traverse::devices {
@@ -41,6 +45,11 @@ struct RecorderSettings {
   int vlp16PositionPort = 8308;    // on the same host; -1: none
   std::optional<Endpoint> hokuyo;  // a SCIP 2.0 sensor's TCP address
   std::string hokuyoTopic = "/scan";
+  std::string rplidar;             // an RPLidar A1's tty (empty: none)
+  bool rplidarExpress = false;     // EXPRESS_SCAN capsules instead of SCAN nodes
+  std::string rplidarTopic = "/scan_horizontal";
+  // The RPLidar's motor switch (default: the tty's DTR line; a test's own on a pty).
+  std::function<std::unique_ptr<MotorControl>(SerialPort&)> rplidarMotor;
   double silenceSeconds = 1.0;     // [s] without packets = silent
   double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
   std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
@@ -52,7 +61,7 @@ struct RecorderSettings {
 };
 
 struct RecordedGap {
-  std::string device;  // "vlp16", "hokuyo"
+  std::string device;  // "vlp16", "hokuyo", "rplidar"
   double start = 0.0;  // [s] arrival of the last packet before the silence
   double end = 0.0;    // [s] arrival of the first packet after it; 0 while still silent
 };
@@ -70,6 +79,9 @@ struct RecordReport {
   std::size_t hokuyoScans = 0;          // LaserScans written
   std::size_t hokuyoChecksumErrors = 0; // scans dropped for a bad checksum
   std::size_t hokuyoConnections = 0;    // TCP connections made (1 + reconnection attempts)
+  std::size_t rplidarScans = 0;         // LaserScans written
+  std::size_t rplidarBadNodes = 0, rplidarBadCapsules = 0, rplidarSkippedBytes = 0;
+  std::size_t rplidarSessions = 0, rplidarResets = 0;  // tty opened; RESETs for a health error
   int receiveBuffer = 0;            // [bytes] granted by the kernel
   double seconds = 0.0;             // [s] wall time recorded
   bool stoppedForDisk = false;      // stopped because the disk was nearly full

@@ -116,7 +116,8 @@ class RplidarParser {
   std::size_t badCapsules() const { return badCapsules_; } // express capsules, bad checksum
   std::size_t capsules() const { return capsuleCount_; }  // good express capsules
   std::size_t skippedBytes() const { return skipped_; }    // bytes outside any response
-  std::size_t nodes() const { return nodeCount_; }
+  std::size_t nodes() const { return nodeCount_; }         // nodes and express samples decoded
+  std::size_t pendingNodes() const { return scan_.size(); } // of the scan not yet complete
 
  private:
   enum class State { Descriptor, Single, Nodes, Capsules };
