@@ -1,10 +1,12 @@
-// traverse emulate vlp16 --from FILE: a VLP-16 on 127.0.0.1 sending a recording's packets.
+// traverse emulate vlp16 --from FILE: a VLP-16 on 127.0.0.1 sending a recording's packets;
+// emulate hokuyo (SCIP 2.0 over TCP) and emulate rplidar (a pseudo-terminal) likewise.
 #include <csignal>
 #include <iomanip>
 #include <ostream>
 
 #include "cli/Command.hpp"
 #include "devices/HokuyoEmulator.hpp"
+#include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
 
 namespace traverse::cli {
@@ -68,13 +70,80 @@ int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
   return kExitOk;
 }
 
+int runRplidar(const Args& args, Context& ctx, const std::string& from) {
+  devices::RplidarEmulatorSettings s;
+  double garbage = 0, bad = 0, baud = 115200;
+  if (!numberOption(args, "duration", s.duration, ctx, "emulate") ||
+      !numberOption(args, "garbage-every", garbage, ctx, "emulate") ||
+      !numberOption(args, "bad-every", bad, ctx, "emulate") ||
+      !numberOption(args, "baud", baud, ctx, "emulate")) {
+    return kExitUsage;
+  }
+  s.baud = static_cast<int>(baud);
+  s.garbageEvery = static_cast<std::size_t>(garbage);
+  s.badEvery = static_cast<std::size_t>(bad);
+  s.link = args.value("link").value_or("");
+  if (const auto h = args.value("health")) {
+    if (*h == "warning" || *h == "error") {
+      s.healthStatus = *h == "warning" ? 1 : 2;
+      s.healthError = 0x8001;
+    } else if (*h != "good") {
+      return fail(ctx, "emulate", "--health is good, warning or error, not '" + *h + "'", kExitUsage);
+    }
+  }
+  if (const auto silent = args.value("silent-at")) {
+    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
+      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
+                  kExitUsage);
+    }
+  }
+  if (const auto closeAt = args.value("close-at")) {
+    if (!pairOption(*closeAt, s.closeAt, s.closeFor)) {
+      return fail(ctx, "emulate", "--close-at needs S,DUR (seconds, DUR > 0), not '" + *closeAt + "'",
+                  kExitUsage);
+    }
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
+  auto scans = devices::loadLaserScans(from, args.value("topic").value_or("/scan_horizontal"));
+  if (!scans) return fail(ctx, "emulate", scans.error());
+  gStop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  s.stop = [] { return gStop != 0; };
+  s.ready = [&](const std::string& tty) {
+    ctx.err << "emulating an RPLidar A1 on " << tty << " (" << s.baud << " baud) from " << from
+            << " (" << scans->size() << " scans): traverse record --rplidar " << tty << " ...\n";
+    ctx.err.flush();
+  };
+  auto report = devices::runRplidarEmulator(*scans, s, ctx.progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!report) return fail(ctx, "emulate", report.error());
+  const auto& r = *report;
+  ctx.out << std::fixed << std::setprecision(2) << "sent " << r.scansSent << " scans ("
+          << r.samplesSent << " samples, " << r.capsulesSent << " express capsules, " << r.bytesSent
+          << " bytes) in " << r.seconds << " s";
+  if (r.damaged > 0) ctx.out << ", " << r.damaged << " damaged";
+  if (r.garbageBytes > 0) ctx.out << ", " << r.garbageBytes << " garbage bytes";
+  if (r.droppedBytes > 0) ctx.out << ", " << r.droppedBytes << " bytes nobody read";
+  ctx.out << "; " << std::setprecision(0) << r.samplesPerSecond << " samples/s, "
+          << r.samplesPerScan << " per scan, latest sample " << std::setprecision(1)
+          << r.worstLateness * 1000 << " ms after its time\n";
+  return kExitOk;
+}
+
 int runEmulate(const Args& args, Context& ctx) {
   const auto& pos = args.positional();
-  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo)", kExitUsage);
-  if (pos[0] != "vlp16" && pos[0] != "hokuyo") {
-    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo)", kExitUsage);
+  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo, rplidar)", kExitUsage);
+  if (pos[0] != "vlp16" && pos[0] != "hokuyo" && pos[0] != "rplidar") {
+    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo, rplidar)",
+                kExitUsage);
   }
   const auto from = args.value("from");
+  if (pos[0] == "rplidar") {
+    if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
+    return runRplidar(args, ctx, *from);
+  }
   if (pos[0] == "hokuyo") {
     if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
     return runHokuyo(args, ctx, *from);
@@ -135,7 +204,7 @@ int runEmulate(const Args& args, Context& ctx) {
 std::vector<Command> emulateCommands() {
   Command c;
   c.name = "emulate";
-  c.summary = "run a device emulator on 127.0.0.1 (vlp16, hokuyo)";
+  c.summary = "run a device emulator on 127.0.0.1 or a pseudo-terminal (vlp16, hokuyo, rplidar)";
   c.help =
       "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
       "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
@@ -165,10 +234,27 @@ std::vector<Command> emulateCommands() {
       "  --silent-at S,DUR    no scans from S s into the recording for DUR s\n"
       "  --close-at S,DUR     close the link at S s and hang up on clients for DUR s\n"
       "  --bad-checksum-every N  every Nth scan with a broken checksum\n"
+      "  --duration S         send only the first S s of scans\n\n"
+      "Usage: traverse emulate rplidar --from BAG [--topic T] [--link PATH] [--silent-at S,DUR]\n"
+      "                        [--close-at S,DUR] [--garbage-every N] [--bad-every N]\n"
+      "                        [--health good|warning|error] [--baud B] [--duration S]\n\n"
+      "A Slamtec RPLidar A1 on a pseudo-terminal, whose path is printed (give it to 'traverse\n"
+      "record --rplidar'): STOP, RESET, SCAN, FORCE_SCAN, EXPRESS_SCAN, GET_INFO, GET_HEALTH,\n"
+      "GET_SAMPLERATE, sending the LaserScans of BAG (a 'traverse simulate ... --rig rover-2d'\n"
+      "session's /scan_horizontal) as clockwise revolutions at their pace, the line paced at\n"
+      "the baud rate.\n"
+      "  --topic T            the LaserScan topic (default /scan_horizontal)\n"
+      "  --link PATH          keep a symlink PATH to the pseudo-terminal (it moves after --close-at)\n"
+      "  --silent-at S,DUR    send and answer nothing from S s for DUR s (a stalled device)\n"
+      "  --close-at S,DUR     close the pseudo-terminal at S s for DUR s (unplugged)\n"
+      "  --garbage-every N    37 random bytes after every Nth scan\n"
+      "  --bad-every N        every Nth node (check bit) or express capsule (checksum) broken\n"
+      "  --health H           what GET_HEALTH reports: warning (kept), error (cleared by RESET)\n"
+      "  --baud B             the line's pace (default 115200)\n"
       "  --duration S         send only the first S s of scans\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
-                     "bad-checksum-every", "close-at"};
+                     "bad-checksum-every", "close-at", "link", "health", "baud"};
   c.run = runEmulate;
   return {c};
 }

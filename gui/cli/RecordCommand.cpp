@@ -40,6 +40,13 @@ int runRecord(const Args& args, Context& ctx) {
     if (!e) return fail(ctx, "record", "--hokuyo: " + e.error().message, kExitUsage);
     s.hokuyo = *e;
   }
+  s.rplidar = args.value("rplidar").value_or("");
+  if (const auto mode = args.value("rplidar-mode")) {
+    if (*mode != "scan" && *mode != "express") {
+      return fail(ctx, "record", "--rplidar-mode is scan or express, not '" + *mode + "'", kExitUsage);
+    }
+    s.rplidarExpress = *mode == "express";
+  }
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
   auto recorder = devices::Recorder::open(s);
   if (!recorder) return fail(ctx, "record", recorder.error());
@@ -53,6 +60,7 @@ int runRecord(const Args& args, Context& ctx) {
             << (*recorder)->vlp16PositionPort() << ")";
   }
   if (s.hokuyo) ctx.err << " hokuyo at " << s.hokuyo->text();
+  if (!s.rplidar.empty()) ctx.err << " rplidar on " << s.rplidar;
   ctx.err << (s.duration > 0 ? "" : ", Ctrl-C stops") << '\n';
   auto report = (*recorder)->run(ctx.progress);
   std::signal(SIGINT, SIG_DFL);
@@ -68,6 +76,11 @@ int runRecord(const Args& args, Context& ctx) {
   if (s.hokuyo) {
     ctx.out << "  hokuyo      " << r.hokuyoScans << " scans, " << r.hokuyoChecksumErrors
             << " dropped for a bad checksum, " << r.hokuyoConnections << " connection(s)\n";
+  }
+  if (!s.rplidar.empty()) {
+    ctx.out << "  rplidar     " << r.rplidarScans << " scans, " << r.rplidarBadNodes << " damaged nodes, "
+            << r.rplidarBadCapsules << " bad capsules, " << r.rplidarSkippedBytes << " stray bytes, "
+            << r.rplidarSessions << " opening(s) of the line, " << r.rplidarResets << " reset(s)\n";
   }
   ctx.out << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
           << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
@@ -93,10 +106,13 @@ std::vector<Command> recordCommands() {
   c.summary = "record live devices (or their emulators) to a crash-safe bag";
   c.help =
       "Usage: traverse record --out SESSION.bag [--vlp16 HOST:PORT] [--hokuyo HOST:PORT]\n"
+      "                       [--rplidar TTY [--rplidar-mode scan|express]]\n"
       "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
       "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
-      "its clock synchronised by TM) and /traverse/events (std_msgs/String JSON: connected,\n"
+      "its clock synchronised by TM), /scan_horizontal (sensor_msgs/LaserScan from an RPLidar A1\n"
+      "over serial, one message per revolution, as a simulated rover-2d session has it) and\n"
+      "/traverse/events (std_msgs/String JSON: connected,\n"
       "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
       "'traverse bag reindex' repairs such a bag. A device silent for 1 s is reported.\n"
@@ -105,9 +121,13 @@ std::vector<Command> recordCommands() {
       "  --vlp16 HOST:PORT        listen for VLP-16 data packets here (port default 2368)\n"
       "  --vlp16-position-port Q  its position packets (default 8308; -1: none)\n"
       "  --hokuyo HOST:PORT       a Hokuyo UTM-30LX's SCIP 2.0 TCP address (port default 10940)\n"
+      "  --rplidar TTY            an RPLidar A1's serial line (/dev/ttyUSB0, or the path\n"
+      "                           'traverse emulate rplidar' prints), 115200 8N1\n"
+      "  --rplidar-mode M         scan (5-byte nodes, default) or express (84-byte capsules)\n"
       "  --duration S             stop after S s (default: at Ctrl-C)\n"
       "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n";
-  c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "duration", "min-free"};
+  c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "rplidar", "rplidar-mode",
+                     "duration", "min-free"};
   c.run = runRecord;
   return {c};
 }
