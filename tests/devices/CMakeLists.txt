@@ -1,4 +1,5 @@
-# devices/: the VLP-16 emulator and the recorder over 127.0.0.1 (issue 12). Streams run at
+# devices/: the VLP-16, Hokuyo and RPLidar emulators and the recorder over 127.0.0.1 and
+# pseudo-terminals (issue 12). Streams run at
 # real rate, so every test has a timeout well above its run time (~20-60 s).
 # The recording + session IMU helper, also used by tests/bench/devices (bench_record).
 add_library(traverse_devices_testkit STATIC SessionImu.cpp)
@@ -6,7 +7,8 @@ target_include_directories(traverse_devices_testkit PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(traverse_devices_testkit PUBLIC traverse_devices traverse_bag)
 traverse_warnings(traverse_devices_testkit)
 
-add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp RecordHokuyoTest.cpp Loopback.cpp)
+add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp RecordHokuyoTest.cpp RecordRplidarTest.cpp
+  Loopback.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(devices_tests PRIVATE traverse_devices traverse_devices_testkit traverse_slam traverse_testsim
   traverse_testsupport nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -90,6 +90,16 @@ std::vector<ScanMessage> readScans(const std::string& bag) {
   return out;
 }
 
+std::vector<msg::LaserScan> readLaserScans(const std::string& bag, const std::string& topic) {
+  std::vector<msg::LaserScan> out;
+  readTopic(bag, topic, [&](const BagMessageView& m) {
+    auto scan = ros::decode<msg::LaserScan>(m.data, m.size);
+    ASSERT_TRUE(scan.ok()) << scan.error().message;
+    out.push_back(std::move(*scan));
+  });
+  return out;
+}
+
 std::vector<std::string> readEvents(const std::string& bag) {
   std::vector<std::string> out;
   readTopic(bag, "/traverse/events", [&](const BagMessageView& m) {

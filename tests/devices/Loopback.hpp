@@ -35,6 +35,9 @@ struct ScanMessage {
 };
 std::vector<ScanMessage> readScans(const std::string& bag);
 
+// Every sensor_msgs/LaserScan of `topic`, in order.
+std::vector<msg::LaserScan> readLaserScans(const std::string& bag, const std::string& topic);
+
 // Every /traverse/events message's JSON text.
 std::vector<std::string> readEvents(const std::string& bag);
 

@@ -20,22 +20,6 @@
 namespace traverse::test {
 namespace {
 
-std::vector<msg::LaserScan> recordedScans(const std::string& bagPath) {
-  std::vector<msg::LaserScan> out;
-  auto bag = BagReader::open(bagPath);
-  EXPECT_TRUE(bag.ok());
-  if (!bag.ok()) return out;
-  BagQuery q;
-  q.topics = {"/scan"};
-  EXPECT_TRUE(bag->read(q, [&](const BagMessageView& m) -> Status {
-                  auto s = ros::decode<msg::LaserScan>(m.data, m.size);
-                  if (!s) return s.error();
-                  out.push_back(std::move(*s));
-                  return {};
-                }).ok());
-  return out;
-}
-
 // Every range within the protocol's 1 mm (half of it after rounding), or no return on both.
 bool sameScan(const msg::LaserScan& a, const msg::LaserScan& b) {
   if (a.ranges.size() != b.ranges.size()) return false;
@@ -114,7 +98,7 @@ TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
   const auto& report = run.report;
   const auto* source = &run.source;
 
-  const auto recorded = recordedScans(bag);
+  const auto recorded = readLaserScans(bag, "/scan");
   std::cout << "emulator sent " << sent.scansSent << " scans (" << sent.badChecksums
             << " with a bad checksum, " << sent.silenced << " held back while silent); recorded "
             << recorded.size() << ", checksum errors " << report->hokuyoChecksumErrors << "\n";
