@@ -8,8 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <deque>
 #include <filesystem>
 #include <optional>
 #include <random>
@@ -126,7 +124,8 @@ class Emulator {
  public:
   Emulator(const std::vector<msg::LaserScan>& scans, const RplidarEmulatorSettings& s,
            const Progress& progress)
-      : s_(s), progress_(progress), samples_(flatten(scans, s.duration)), rng_(12) {
+      : s_(s), progress_(progress), samples_(flatten(scans, s.duration)), rng_(12),
+        health_(s.healthStatus) {
     if (!scans.empty() && scans.front().scanTime > 0) {
       report_.samplesPerScan = static_cast<double>(rplidarSamplesOf(scans.front()).size());
       report_.samplesPerSecond = report_.samplesPerScan / scans.front().scanTime;
@@ -209,7 +208,7 @@ class Emulator {
   }
 
   void answer(const RequestReader::Request& r) {
-    ++report_.commands;
+    ++report_.commands;  // an unknown one is ignored, as the A1 does
     switch (static_cast<RplidarCommand>(r.command)) {
       case RplidarCommand::Stop:
         mode_ = Mode::Idle;
@@ -256,7 +255,6 @@ class Emulator {
         break;
       }
       default:
-        --report_.commands;  // not one the A1 knows: ignored
         break;
     }
   }
@@ -330,20 +328,17 @@ class Emulator {
   const Progress& progress_;
   std::vector<Sample> samples_;
   std::mt19937 rng_;
+  std::uint8_t health_ = 0;  // what GET_HEALTH says
   RplidarEmulatorReport report_;
   Clock::time_point start_;
   std::optional<Pty> pty_;
   RequestReader requests_;
   Mode mode_ = Mode::Idle;
-  std::uint8_t health_ = 0;
   std::vector<RplidarNode> batch_;
   bool firstCapsule_ = false;
   std::size_t cursor_ = 0, sentUnits_ = 0;
   double credit_ = 0.0;  // [bytes] the line may carry now
   Bytes out_;
-
- public:
-  void setHealth(std::uint8_t h) { health_ = h; }
 };
 
 }  // namespace
@@ -381,7 +376,6 @@ Result<RplidarEmulatorReport> runRplidarEmulator(const std::vector<msg::LaserSca
                                                  const Progress& progress) {
   TRAVERSE_TRY(settings.validate());
   Emulator e(scans, settings, progress);
-  e.setHealth(settings.healthStatus);
   return e.run();
 }
 

@@ -2,7 +2,8 @@
 // pseudo-terminal, the driver and the recorder: the horizontal scanner of a simulated
 // rover-2d drive through lab-13m sent as SCAN nodes and as EXPRESS_SCAN capsules and
 // recorded as /scan_horizontal in the simulator's own form; health warnings and errors, a
-// 5 s silence, garbage and damaged nodes and capsules. Streams run at the line's real pace,
+// 5 s silence, garbage and damaged nodes and capsules; and the rover-2d SLAM with the
+// recorded scans against the SLAM of the session's own bag. Streams run at the line's real pace,
 // so each test takes its session's length (3-10 s) plus about a second.
 #include <gtest/gtest.h>
 
@@ -17,20 +18,32 @@
 #include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "devices/HokuyoEmulator.hpp"  // loadLaserScans
+#include "SessionImu.hpp"
 #include "devices/RplidarEmulator.hpp"
+#include "devices/Vlp16Scans.hpp"
+#include "io/bag/BagReader.hpp"
+#include "core/Trajectory.hpp"
+#include "slam/Evaluation.hpp"
+#include "slam/Slam.hpp"
 
 namespace traverse::test {
 namespace {
 
 // 10 s of the rover (lab-13m, rover-2d: 360 beams at 5.5 Hz), shared by every test here.
-const std::vector<msg::LaserScan>& roverScans() {
-  static const std::vector<msg::LaserScan> scans = [] {
+const std::string& roverSession() {
+  static const std::string session = [] {
     sim::SimulationSettings s;
     s.rig = "rover-2d";
     s.duration = 10.0;
     s.writeReference = false;
-    const std::string session = simulatedSession("lab-13m", s);
-    auto loaded = devices::loadLaserScans(session + "/recording.bag", "/scan_horizontal");
+    return simulatedSession("lab-13m", s);
+  }();
+  return session;
+}
+
+const std::vector<msg::LaserScan>& roverScans() {
+  static const std::vector<msg::LaserScan> scans = [] {
+    auto loaded = devices::loadLaserScans(roverSession() + "/recording.bag", "/scan_horizontal");
     EXPECT_TRUE(loaded.ok()) << loaded.error().message;
     return loaded.ok() ? *loaded : std::vector<msg::LaserScan>{};
   }();
@@ -120,6 +133,7 @@ bool sameScan(const msg::LaserScan& a, const msg::LaserScan& b, float tolerance)
 
 struct Matched {
   std::size_t first = 0, last = 0, count = 0;  // source indices of the first and last match
+  double offset = 0.0;                         // [s] mean recorded - simulated stamp
   double worstStamp = 0.0;                     // [s] stamp spacing against the simulation's
   double worstRange = 0.0;                     // [m]
 };
@@ -140,6 +154,7 @@ Matched matchScans(const std::vector<msg::LaserScan>& recorded, float tolerance,
     if (contiguous) {
       EXPECT_EQ(j, out.first + i) << "a scan is missing before recorded scan " << i;
     }
+    out.offset += (recorded[i].header.stamp.toSec() - source[j].header.stamp.toSec()) / recorded.size();
     const double dr = recorded[i].header.stamp.toSec() - recorded[0].header.stamp.toSec();
     const double ds = source[j].header.stamp.toSec() - source[out.first].header.stamp.toSec();
     if (contiguous) out.worstStamp = std::max(out.worstStamp, std::abs(dr - ds));
@@ -173,9 +188,11 @@ std::size_t countEvents(const std::string& bag, const std::string& name) {
 
 // SCAN nodes carry 1/64 degree and 1/4 mm: the simulation's 1-degree beams land on their own
 // bins and its 0.5 mm ranges come back exactly (float rounding aside); every revolution is
-// recorded, but the first (joined mid-turn) and the last (never ended by a next one).
+// recorded, but the first (joined mid-turn) and the last (never ended by a next one); and
+// the SLAM on them is the SLAM on the simulator's bag.
 TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
-  const std::string bag = scratchDir() + "/rplidar_scan.bag";
+  const std::string dir = scratchDir();
+  const std::string bag = dir + "/rplidar_scan.bag";
   devices::RplidarEmulatorSettings e;
   e.duration = 6.0;
   EmulatedRun run;
@@ -208,6 +225,53 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   // Switched on at each opening of the line, off at each session's end.
   EXPECT_GE(run.motor.on.load(), 1);
   EXPECT_EQ(run.motor.off.load(), run.motor.on.load());
+
+  // The rover-2d SLAM of the session with its horizontal scans replaced by the recorded
+  // ones (moved back onto the simulation's clock by the mean offset) equals the SLAM of the
+  // session's own bag over the same scans.
+  auto live = recorded;
+  for (auto& r : live) r.header.stamp = devices::rosTime(r.header.stamp.toSec() - m.offset);
+  const std::string merged = dir + "/rplidar_session.bag";
+  const auto replaced = replaceLaserScans(roverSession() + "/recording.bag", "/scan_horizontal", live, merged);
+  ASSERT_TRUE(replaced.ok()) << replaced.error().message;
+  auto simBag = BagReader::open(roverSession() + "/recording.bag");
+  ASSERT_TRUE(simBag.ok());
+  const double start = simBag->info().start.toSec();
+  const slam::SlamInterval window{roverScans()[m.first].header.stamp.toSec() - start - 0.05,
+                                  roverScans()[m.last].header.stamp.toSec() - start + 0.05};
+  auto truth = readTum(roverSession() + "/trajectory_gt.tum");
+  ASSERT_TRUE(truth.ok());
+  auto slamOf = [&](const std::string& bagPath, const std::string& out) {
+    slam::SlamConfig c;
+    c.profile = "rover-2d";
+    c.bagPath = bagPath;
+    c.intervals = {window};
+    auto r = slam::runSlam(c, dir + "/" + out);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    return r.ok() ? r->trajectory : Trajectory{};
+  };
+  const auto a = slamOf(roverSession() + "/recording.bag", "slam-sim");
+  const auto b = slamOf(merged, "slam-live");
+  ASSERT_EQ(a.poses().size(), b.poses().size());
+  ASSERT_GT(a.poses().size(), 25u);
+  double worst = 0, worstTime = 0;
+  for (std::size_t i = 0; i < a.poses().size(); ++i) {
+    worstTime = std::max(worstTime, std::abs(a.poses()[i].time - b.poses()[i].time));
+    worst = std::max(worst, (a.poses()[i].translation - b.poses()[i].translation).norm());
+  }
+  const auto ateA = slam::absoluteTrajectoryError(a, *truth);
+  const auto ateB = slam::absoluteTrajectoryError(b, *truth);
+  ASSERT_TRUE(ateA.ok() && ateB.ok());
+  std::cout << "rover-2d SLAM of " << a.poses().size() << " scans: ATE RMSE " << ateA->rmse * 1e3
+            << " mm on the simulator's bag, " << ateB->rmse * 1e3 << " mm with the recorded scans; poses at most "
+            << worst * 1e3 << " mm and " << worstTime * 1e3 << " ms apart\n";
+  // Measured: ATE RMSE 3.48 mm and 3.39 mm, poses at most 2.8 mm and 0.28 ms apart (the
+  // recorded stamps are the simulation's within 0.6 ms, which moves the matches a little).
+  // Bounds: 2 ms, 1 cm (3.5 times the measured), the RMSEs within 2 mm of each other.
+  EXPECT_LE(worstTime, 0.002);
+  EXPECT_LE(worst, 0.01);
+  EXPECT_LE(std::abs(ateA->rmse - ateB->rmse), 0.002);
+  EXPECT_LE(ateB->rmse, 0.02);
 }
 
 // EXPRESS_SCAN capsules carry whole mm: within 0.5 mm; every revolution but the first

@@ -1,6 +1,8 @@
 #include "SessionImu.hpp"
 
 #include <algorithm>
+#include <map>
+#include <optional>
 #include <vector>
 
 #include "devices/Vlp16Scans.hpp"
@@ -43,6 +45,42 @@ Status addSessionImu(const std::string& recording, const std::string& sessionBag
     items.push_back({m.time.toSec() + offset, imu, ros::encode(*i)});
     return {};
   }));
+  std::stable_sort(items.begin(), items.end(),
+                   [](const Item& a, const Item& b) { return a.time < b.time; });
+  for (const auto& i : items) TRAVERSE_TRY(writer->write(i.conn, devices::rosTime(i.time), i.bytes));
+  return writer->close();
+}
+
+Status replaceLaserScans(const std::string& sessionBag, const std::string& topic,
+                         const std::vector<msg::LaserScan>& scans, const std::string& out) {
+  auto writer = BagWriter::open(out);
+  if (!writer) return writer.error();
+  auto sim = BagReader::open(sessionBag);
+  if (!sim) return sim.error();
+  struct Item {
+    double time;
+    std::uint32_t conn;
+    std::vector<std::uint8_t> bytes;
+  };
+  std::vector<Item> items;
+  std::map<std::uint32_t, std::uint32_t> conns;  // the session's connection id -> out's
+  std::optional<std::uint32_t> scanConn;
+  TRAVERSE_TRY(sim->read(BagQuery{}, [&](const BagMessageView& m) -> Status {
+    const auto& c = *m.connection;
+    if (c.topic == topic) {
+      if (!scanConn) scanConn = writer->addConnection(c.topic, c.type, c.md5sum, c.messageDefinition, c.callerid);
+      return {};
+    }
+    auto it = conns.find(c.id);
+    if (it == conns.end()) {
+      it = conns.emplace(c.id, writer->addConnection(c.topic, c.type, c.md5sum, c.messageDefinition,
+                                                     c.callerid, c.latching)).first;
+    }
+    items.push_back({m.time.toSec(), it->second, std::vector<std::uint8_t>(m.data, m.data + m.size)});
+    return {};
+  }));
+  if (!scanConn) return Error::invalid(sessionBag + " has no " + topic);
+  for (const auto& s : scans) items.push_back({s.header.stamp.toSec() + s.scanTime, *scanConn, ros::encode(s)});
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.time < b.time; });
   for (const auto& i : items) TRAVERSE_TRY(writer->write(i.conn, devices::rosTime(i.time), i.bytes));

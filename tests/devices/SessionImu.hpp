@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/Result.hpp"
+#include "io/messages/Messages.hpp"
 
 namespace traverse::test {
 
@@ -14,6 +15,13 @@ namespace traverse::test {
 // `sessionBag` with its record time and header stamp moved by `offset` [s].
 Status addSessionImu(const std::string& recording, const std::string& sessionBag, double offset,
                      const std::string& out);
+
+// Writes `out`: every message of `sessionBag` but those on `topic`, and `scans` on `topic`
+// in their place, each recorded at its stamp + scan_time (as the simulator writes them): a
+// session whose horizontal scanner went through a device and its driver, the rest as
+// simulated, so a SLAM of it is compared with the SLAM of the session's own bag.
+Status replaceLaserScans(const std::string& sessionBag, const std::string& topic,
+                         const std::vector<msg::LaserScan>& scans, const std::string& out);
 
 // The first packet stamp of each /velodyne_packets scan of `bag` [s], and the bag's start.
 struct ScanStamps {
