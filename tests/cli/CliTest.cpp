@@ -73,6 +73,12 @@ TEST(Cli, RecordAndEmulateRefuseBadTargets) {
   EXPECT_EQ(r.code, 2);
   r = traverseCli({"emulate", "rplidar"});
   EXPECT_EQ(r.code, 2);
+  r = traverseCli({"emulate", "rplidar", "--from", pcap, "--health", "poor"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--health is good, warning or error"), std::string::npos) << r.err;
+  r = traverseCli({"record", "--out", "/tmp/never.bag", "--rplidar", "/dev/null", "--rplidar-mode", "fast"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   r = traverseCli({"emulate", "vlp16", "--from", "/nonexistent.pcap"});
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

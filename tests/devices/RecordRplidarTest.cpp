@@ -322,23 +322,30 @@ TEST(RecordRplidar, HealthWarningsAndErrorsAreHandled) {
   }
 }
 
-// Silent for 5 s from 2 s on: reported within 2 s (the recorder's 1 s silence and its 0.1 s
-// turn), the line reopened and scanning again within 2 s of the device's return, and the gap
-// in /traverse/events with its start and end.
-TEST(RecordRplidar, ASilenceIsReportedAndReconnected) {
-  const std::string bag = scratchDir() + "/rplidar_silent.bag";
+// Silent for 5 s from 1.5 s on: reported within 2 s (the recorder's 1 s silence and its
+// 0.1 s turn), the line reopened and scanning again within 2 s of the device's return, and
+// the gap in /traverse/events with its start and end. Then unplugged at 7.5 s for 1 s (the
+// pseudo-terminal closed, a new one behind the same link): a second gap, reconnected within
+// 2 s of the device coming back.
+TEST(RecordRplidar, ASilenceAndAnUnplugAreReportedAndReconnected) {
+  const std::string dir = scratchDir();
+  const std::string bag = dir + "/rplidar_silent.bag";
   devices::RplidarEmulatorSettings e;
   e.duration = 10.0;
-  e.silentAt = 2.0;
+  e.silentAt = 1.5;
   e.silentFor = 5.0;
+  e.closeAt = 7.5;
+  e.closeFor = 1.0;
+  e.link = dir + "/ttyRPLIDAR";
   EmulatedRun run;
   recordEmulatedRplidar(e, false, bag, run);
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
   const auto& report = *run.report;
-  ASSERT_GE(report.gaps.size(), 1u);
-  const auto gap = report.gaps[0];
+  ASSERT_GE(report.gaps.size(), 2u);
+  const auto gap = report.gaps[0], unplug = report.gaps[1];
   EXPECT_EQ(gap.device, "rplidar");
   ASSERT_GT(gap.end, 0.0);
+  ASSERT_GT(unplug.end, 0.0);
   double detected = 0, gapStart = 0, gapEnd = 0;
   for (const auto& text : readEvents(bag)) {
     if (text.find("\"silent\"") != std::string::npos && detected == 0) {
@@ -350,8 +357,9 @@ TEST(RecordRplidar, ASilenceIsReportedAndReconnected) {
     }
   }
   std::cout << "silence reported " << detected - gap.start << " s after the last scan; gap "
-            << gap.end - gap.start << " s for a 5 s silence; the line opened " << report.rplidarSessions
-            << " times\n";
+            << gap.end - gap.start << " s for a 5 s silence, " << unplug.end - unplug.start
+            << " s for a 1 s unplug; the line opened " << report.rplidarSessions << " times, "
+            << run.sent.ptys << " pseudo-terminals\n";
   EXPECT_LE(detected - gap.start, 2.0);
   EXPECT_GE(detected - gap.start, 1.0);
   EXPECT_DOUBLE_EQ(gapStart, gap.start);
@@ -360,7 +368,10 @@ TEST(RecordRplidar, ASilenceIsReportedAndReconnected) {
   // after it needs a reopened line, three replies and a whole revolution.
   EXPECT_GE(gap.end - gap.start, 5.0);
   EXPECT_LE(gap.end - gap.start, 5.0 + 2.0);
-  EXPECT_GE(report.rplidarSessions, 2u);
+  EXPECT_GE(unplug.end - unplug.start, 1.0);
+  EXPECT_LE(unplug.end - unplug.start, 1.0 + 2.0);
+  EXPECT_EQ(run.sent.ptys, 2u);
+  EXPECT_GE(report.rplidarSessions, 3u);
   const auto recorded = readLaserScans(bag, "/scan_horizontal");
   EXPECT_EQ(matchScans(recorded, 0.125e-3f + 1e-5f, false).count, recorded.size());
 }
