@@ -18,8 +18,10 @@ using sensors::RplidarCommand;
 using sensors::RplidarNode;
 using sensors::RplidarType;
 
+}  // namespace
+
 // One open line: requests out, the parser's responses and scans in.
-struct Line {
+struct RplidarDriver::Line {
   SerialPort port;
   sensors::RplidarParser parser;
   std::vector<std::vector<RplidarNode>> scans;  // completed, not yet taken
@@ -43,13 +45,14 @@ struct Line {
   }
 
   // The reply of `type` to `command`, within `seconds`; nullopt on a timeout or a hang-up.
-  std::optional<sensors::RplidarResponse> ask(RplidarCommand command, RplidarType type, double seconds,
-                                              const std::atomic<bool>& running) {
+  std::optional<sensors::RplidarResponse> ask(RplidarCommand command, RplidarType type,
+                                              double seconds, const std::atomic<bool>& running) {
     if (!port.write(sensors::rplidarRequest(command)).ok()) {
       failed = true;
       return std::nullopt;
     }
-    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(seconds));
     std::vector<sensors::RplidarResponse> responses;
     while (running && Clock::now() < until) {
       std::size_t got = 0;
@@ -72,6 +75,8 @@ struct Line {
   }
 };
 
+namespace {
+
 std::string hex(int v) {
   char text[8];
   std::snprintf(text, sizeof text, "0x%02X", v);
@@ -80,8 +85,8 @@ std::string hex(int v) {
 
 }  // namespace
 
-TimedLaserScan RplidarDriver::toLaserScan(const std::vector<RplidarNode>& nodes, double stamp, double period,
-                                          std::uint32_t seq, double arrival) const {
+TimedLaserScan RplidarDriver::toLaserScan(const std::vector<RplidarNode>& nodes, double stamp,
+                                          double period, std::uint32_t seq, double arrival) const {
   const int beams = settings_.beams;
   const double inc = 2 * M_PI / beams, incDeg = 360.0 / beams;
   TimedLaserScan out;
@@ -117,7 +122,9 @@ TimedLaserScan RplidarDriver::toLaserScan(const std::vector<RplidarNode>& nodes,
 
 RplidarDriver::RplidarDriver(RplidarDriverSettings settings)
     : settings_(std::move(settings)), queue_(settings_.queueCapacity) {}
-RplidarDriver::~RplidarDriver() { stop(); }
+RplidarDriver::~RplidarDriver() {
+  stop();
+}
 
 void RplidarDriver::start() {
   if (running_.exchange(true)) return;
@@ -143,7 +150,8 @@ void RplidarDriver::loop() {
   while (running_) {
     session();
     const auto until = Clock::now() + std::chrono::milliseconds(200);
-    while (running_ && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (running_ && Clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
 
@@ -158,33 +166,45 @@ void RplidarDriver::session() {
     report({"motor", st.error().message});
   }
   line.quiet();
+  if (auto periodUs = prepare(line)) stream(line, *periodUs * 1e-6);
+  if (!line.failed) (void)line.port.write(sensors::rplidarRequest(RplidarCommand::Stop));
+  (void)motor->setMotor(false);  // on a line that hung up this is all that can be done
+}
+
+std::optional<double> RplidarDriver::prepare(Line& line) {
   const double wait = settings_.replySeconds;
-  auto health = line.ask(RplidarCommand::GetHealth, RplidarType::Health, wait, running_);
-  auto h = health ? sensors::decodeRplidarHealth(*health) : Result<sensors::RplidarHealth>(Error::io("no reply"));
-  if (!h) return;  // silent or hung up: tried again
-  if (h->status == 1) report({"health_warning", "GET_HEALTH: warning, scanning on", 1, h->errorCode});
+  auto askHealth = [&]() -> Result<sensors::RplidarHealth> {
+    auto r = line.ask(RplidarCommand::GetHealth, RplidarType::Health, wait, running_);
+    if (!r) return Error::io("no reply to GET_HEALTH");
+    return sensors::decodeRplidarHealth(*r);
+  };
+  auto h = askHealth();
+  if (!h) return std::nullopt;  // silent or hung up: tried again
+  if (h->status == 1) {
+    report({"health_warning", "GET_HEALTH: warning, scanning on", 1, h->errorCode});
+  }
   if (h->status == 2) {
     report({"health_error", "GET_HEALTH: error, resetting the device", 2, h->errorCode});
     (void)line.port.write(sensors::rplidarRequest(RplidarCommand::Reset));
     ++resets_;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the boot banner
     line.quiet();
-    health = line.ask(RplidarCommand::GetHealth, RplidarType::Health, wait, running_);
-    h = health ? sensors::decodeRplidarHealth(*health) : Result<sensors::RplidarHealth>(Error::io("no reply"));
-    if (!h) return;
-    report({"reset", h->status == 2 ? "still in error after RESET: retrying" : "healthy after RESET",
+    h = askHealth();
+    if (!h) return std::nullopt;
+    report({"reset",
+            h->status == 2 ? "still in error after RESET: retrying" : "healthy after RESET",
             h->status, h->errorCode});
-    if (h->status == 2) return;
+    if (h->status == 2) return std::nullopt;
   }
   if (auto r = line.ask(RplidarCommand::GetInfo, RplidarType::Info, wait, running_)) {
     if (auto info = sensors::decodeRplidarInfo(*r)) {
       std::lock_guard<std::mutex> lock(mutex_);
-      device_ = "model " + hex(info->model) + ", firmware " + std::to_string(info->firmwareMajor) + "." +
-                std::to_string(info->firmwareMinor) + ", hardware " + std::to_string(info->hardware) +
-                ", serial " + info->serial;
+      device_ = "model " + hex(info->model) + ", firmware " + std::to_string(info->firmwareMajor) +
+                "." + std::to_string(info->firmwareMinor) + ", hardware " +
+                std::to_string(info->hardware) + ", serial " + info->serial;
     }
   } else if (line.failed) {
-    return;
+    return std::nullopt;
   }
   double periodUs = 500.0;  // the A1's nominal 2 kHz until the device says
   if (auto r = line.ask(RplidarCommand::GetSampleRate, RplidarType::SampleRate, wait, running_)) {
@@ -192,12 +212,16 @@ void RplidarDriver::session() {
       periodUs = settings_.express ? rate->expressUs : rate->standardUs;
     }
   } else if (line.failed) {
-    return;
+    return std::nullopt;
   }
-  const auto request = settings_.express ? sensors::rplidarRequest(RplidarCommand::ExpressScan, {0, 0, 0, 0, 0})
-                                         : sensors::rplidarRequest(RplidarCommand::Scan);
-  if (!line.port.write(request).ok()) return;
-  const double period = periodUs * 1e-6;
+  const auto request = settings_.express
+                           ? sensors::rplidarRequest(RplidarCommand::ExpressScan, {0, 0, 0, 0, 0})
+                           : sensors::rplidarRequest(RplidarCommand::Scan);
+  if (!line.port.write(request).ok()) return std::nullopt;
+  return periodUs;
+}
+
+void RplidarDriver::stream(Line& line, double period) {
   // The samples come at the ranging core's fixed period, so sample n was measured at
   // t0 + n * period. Each read gives t0 <= arrival - n_last * period (a read is only ever
   // late); the least of these over the last 10 s is t0, free of scheduling delays.
@@ -223,7 +247,8 @@ void RplidarDriver::session() {
         while (arrival - bounds.front().first > 10.0) bounds.pop_front();
       }
     }
-    if (std::chrono::duration<double>(Clock::now() - lastByte).count() > settings_.silenceSeconds) break;
+    if (std::chrono::duration<double>(Clock::now() - lastByte).count() > settings_.silenceSeconds)
+      break;
     badNodes_ += line.parser.badNodes() - seenBad;
     badCapsules_ += line.parser.badCapsules() - seenCapsules;
     skipped_ += line.parser.skippedBytes() - seenSkipped;
@@ -243,13 +268,12 @@ void RplidarDriver::session() {
         firstExpress = false;
         continue;
       }
-      queue_.push(toLaserScan(line.scans[k], t0 + static_cast<double>(firsts[k]) * period, period, seq++, arrival));
+      queue_.push(toLaserScan(line.scans[k], t0 + static_cast<double>(firsts[k]) * period, period,
+                              seq++, arrival));
       ++scans_;
     }
     line.scans.clear();
   }
-  if (!line.failed) (void)line.port.write(sensors::rplidarRequest(RplidarCommand::Stop));
-  (void)motor->setMotor(false);  // on a line that hung up this is all that can be done
 }
 
 }  // namespace traverse::devices

@@ -23,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -34,15 +35,15 @@
 namespace traverse::devices {
 
 struct RplidarDriverSettings {
-  std::string port;                  // the tty (/dev/ttyUSB0, an emulator's pty or link)
+  std::string port;  // the tty (/dev/ttyUSB0, an emulator's pty or link)
   int baud = 115200;
-  bool express = false;              // EXPRESS_SCAN capsules instead of SCAN nodes
+  bool express = false;  // EXPRESS_SCAN capsules instead of SCAN nodes
   std::string frameId = "laser_horizontal";
-  int beams = 360;                   // LaserScan beams per revolution
+  int beams = 360;                          // LaserScan beams per revolution
   double rangeMin = 0.15, rangeMax = 12.0;  // [m] the A1's data sheet
-  double silenceSeconds = 1.0;       // [s] without a byte while scanning: reopen the line
-  double replySeconds = 0.5;         // [s] to wait for a reply to a request
-  std::size_t queueCapacity = 2000;  // scans (6 min at 5.5 Hz)
+  double silenceSeconds = 1.0;              // [s] without a byte while scanning: reopen the line
+  double replySeconds = 0.5;                // [s] to wait for a reply to a request
+  std::size_t queueCapacity = 2000;         // scans (6 min at 5.5 Hz)
   // The motor switch of an opened port (default: its DTR line).
   std::function<std::unique_ptr<MotorControl>(SerialPort&)> motor;
 };
@@ -74,17 +75,21 @@ class RplidarDriver {
   std::string device() const;  // "model 0x18, firmware 1.29, hardware 7, serial ..." once known
 
  private:
+  struct Line;  // an open serial line and its parser
   void loop();
   void session();
+  std::optional<double> prepare(Line& line);  // health, info, sample period [µs]; scan started
+  void stream(Line& line, double period);     // revolutions until silence, hang-up or stop()
   void report(RplidarEvent e);
-  TimedLaserScan toLaserScan(const std::vector<sensors::RplidarNode>& nodes, double stamp, double period,
-                             std::uint32_t seq, double arrival) const;
+  TimedLaserScan toLaserScan(const std::vector<sensors::RplidarNode>& nodes, double stamp,
+                             double period, std::uint32_t seq, double arrival) const;
 
   RplidarDriverSettings settings_;
   BoundedQueue<TimedLaserScan> queue_;
   BoundedQueue<RplidarEvent> events_{256};
   std::atomic<bool> running_{false};
-  std::atomic<std::size_t> badNodes_{0}, badCapsules_{0}, skipped_{0}, sessions_{0}, resets_{0}, scans_{0};
+  std::atomic<std::size_t> badNodes_{0}, badCapsules_{0}, skipped_{0}, sessions_{0}, resets_{0},
+      scans_{0};
   mutable std::mutex mutex_;
   std::string device_;
   bool motorReported_ = false;

@@ -62,7 +62,7 @@ Result<Pty> openPty(const std::string& link) {
 
 struct Sample {
   RplidarNode node;
-  double due = 0.0;       // [s] from the start
+  double due = 0.0;  // [s] from the start
   bool lastOfScan = false;
 };
 
@@ -74,8 +74,9 @@ std::vector<Sample> flatten(const std::vector<msg::LaserScan>& scans, double dur
     const double t0 = s.header.stamp.toSec() - first;
     if (duration > 0 && t0 > duration) break;
     const auto nodes = rplidarSamplesOf(s);
-    const double dt = s.scanTime > 0 ? s.scanTime / static_cast<double>(std::max<std::size_t>(1, nodes.size()))
-                                     : static_cast<double>(s.timeIncrement);
+    const double dt = s.scanTime > 0
+                          ? s.scanTime / static_cast<double>(std::max<std::size_t>(1, nodes.size()))
+                          : static_cast<double>(s.timeIncrement);
     for (std::size_t j = 0; j < nodes.size(); ++j) {
       out.push_back({nodes[j], t0 + static_cast<double>(j) * dt, j + 1 == nodes.size()});
     }
@@ -108,7 +109,8 @@ class RequestReader {
       if (buffer_.size() < 3 || buffer_.size() < 4u + buffer_[2]) continue;
       std::uint8_t sum = 0;
       for (std::size_t k = 0; k + 1 < buffer_.size(); ++k) sum ^= buffer_[k];
-      if (sum == buffer_.back()) out.push_back({cmd, Bytes(buffer_.begin() + 3, buffer_.end() - 1)});
+      if (sum == buffer_.back())
+        out.push_back({cmd, Bytes(buffer_.begin() + 3, buffer_.end() - 1)});
       buffer_.clear();  // a request with a bad checksum is ignored, as the device does
     }
     return out;
@@ -118,13 +120,18 @@ class RequestReader {
   Bytes buffer_;
 };
 
-void append(Bytes& out, const Bytes& b) { out.insert(out.end(), b.begin(), b.end()); }
+void append(Bytes& out, const Bytes& b) {
+  out.insert(out.end(), b.begin(), b.end());
+}
 
 class Emulator {
  public:
   Emulator(const std::vector<msg::LaserScan>& scans, const RplidarEmulatorSettings& s,
            const Progress& progress)
-      : s_(s), progress_(progress), samples_(flatten(scans, s.duration)), rng_(12),
+      : s_(s),
+        progress_(progress),
+        samples_(flatten(scans, s.duration)),
+        rng_(12),
         health_(s.healthStatus) {
     if (!scans.empty() && scans.front().scanTime > 0) {
       report_.samplesPerScan = static_cast<double>(rplidarSamplesOf(scans.front()).size());
@@ -137,7 +144,9 @@ class Emulator {
     auto last = start_;
     while (!stopped() && cursor_ < samples_.size()) {
       const double t = now();
-      credit_ = std::min(credit_ + std::chrono::duration<double>(Clock::now() - last).count() * bytesPerSecond(), 512.0);
+      credit_ = std::min(
+          credit_ + std::chrono::duration<double>(Clock::now() - last).count() * bytesPerSecond(),
+          512.0);
       last = Clock::now();
       if (inside(t, s_.closeAt, s_.closeFor)) {
         unplug();
@@ -155,7 +164,8 @@ class Emulator {
         sendDue(t);
       }
       flush();
-      if (cursor_ % 256 == 0) progress_.report(static_cast<double>(cursor_) / samples_.size(), "sending scans");
+      if (cursor_ % 256 == 0)
+        progress_.report(static_cast<double>(cursor_) / samples_.size(), "sending scans");
     }
     unplug();
     report_.seconds = now();
@@ -168,7 +178,9 @@ class Emulator {
   bool stopped() const { return (s_.stop && s_.stop()) || progress_.cancelled(); }
   double now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   double bytesPerSecond() const { return s_.baud / 10.0; }
-  static bool inside(double t, double at, double length) { return at >= 0 && t >= at && t < at + length; }
+  static bool inside(double t, double at, double length) {
+    return at >= 0 && t >= at && t < at + length;
+  }
 
   Status plugIn() {
     auto p = openPty(s_.link);
@@ -218,8 +230,8 @@ class Emulator {
         ++report_.resets;
         if (health_ == 2) health_ = 0;  // the reset clears a hardware error
         out_.clear();
-        append(out_, Bytes{'R', 'P', ' ', 'L', 'I', 'D', 'A', 'R', ' ', 'S', 'y', 's', 't', 'e', 'm', '.',
-                           '\r', '\n'});
+        append(out_, Bytes{'R', 'P', ' ', 'L', 'I', 'D', 'A', 'R', ' ', 'S', 'y', 's', 't', 'e',
+                           'm', '.', '\r', '\n'});
         break;
       case RplidarCommand::Scan:
       case RplidarCommand::ForceScan:
@@ -227,7 +239,8 @@ class Emulator {
         mode_ = Mode::Scan;
         break;
       case RplidarCommand::ExpressScan:
-        append(out_, sensors::rplidarDescriptor(sensors::kRplidarCapsuleSize, true, RplidarType::ExpressCapsule));
+        append(out_, sensors::rplidarDescriptor(sensors::kRplidarCapsuleSize, true,
+                                                RplidarType::ExpressCapsule));
         mode_ = Mode::Express;
         batch_.clear();
         firstCapsule_ = true;
@@ -235,7 +248,8 @@ class Emulator {
       case RplidarCommand::GetInfo: {
         mode_ = Mode::Idle;
         append(out_, sensors::rplidarDescriptor(20, false, RplidarType::Info));
-        append(out_, Bytes{0x18, 29, 1, 7, 'T', 'R', 'A', 'V', 'E', 'R', 'S', 'E', '-', 'E', 'M', 'U', '-', 'A', '1', 0});
+        append(out_, Bytes{0x18, 29,  1,   7,   'T', 'R', 'A', 'V', 'E', 'R',
+                           'S',  'E', '-', 'E', 'M', 'U', '-', 'A', '1', 0});
         break;
       }
       case RplidarCommand::GetHealth:
@@ -259,9 +273,7 @@ class Emulator {
     }
   }
 
-  bool damageNext() {
-    return s_.badEvery > 0 && ++sentUnits_ % s_.badEvery == 0;
-  }
+  bool damageNext() { return s_.badEvery > 0 && ++sentUnits_ % s_.badEvery == 0; }
 
   void sendDue(double t) {
     while (cursor_ < samples_.size() && samples_[cursor_].due <= t) {
@@ -280,7 +292,8 @@ class Emulator {
         // A capsule goes out when its 32 samples are measured; the next capsule's start
         // angle is the next sample's (the device knows where it is turning to).
         if (batch_.size() == 32 && cursor_ + 1 < samples_.size()) {
-          auto c = sensors::rplidarCapsuleFor(batch_.data(), samples_[cursor_ + 1].node.angleDeg, firstCapsule_);
+          auto c = sensors::rplidarCapsuleFor(batch_.data(), samples_[cursor_ + 1].node.angleDeg,
+                                              firstCapsule_);
           firstCapsule_ = false;
           std::uint8_t b[sensors::kRplidarCapsuleSize];
           sensors::encodeRplidarCapsule(c, b);
@@ -303,8 +316,9 @@ class Emulator {
         }
       }
       if (mode_ != Mode::Idle) {
-        report_.worstLateness = std::max(report_.worstLateness,
-                                         t - sample.due + static_cast<double>(out_.size()) / bytesPerSecond());
+        report_.worstLateness =
+            std::max(report_.worstLateness,
+                     t - sample.due + static_cast<double>(out_.size()) / bytesPerSecond());
       }
       ++cursor_;
     }
@@ -347,7 +361,8 @@ std::vector<RplidarNode> rplidarSamplesOf(const msg::LaserScan& scan) {
   std::vector<RplidarNode> out;
   out.reserve(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double ccw = (scan.angleMin + static_cast<double>(i) * scan.angleIncrement) * 180.0 / M_PI;
+    const double ccw =
+        (scan.angleMin + static_cast<double>(i) * scan.angleIncrement) * 180.0 / M_PI;
     RplidarNode n;
     n.angleDeg = sensors::rplidarAngleQ6(-ccw) / 64.0;
     const float r = scan.ranges[i];
@@ -356,14 +371,16 @@ std::vector<RplidarNode> rplidarSamplesOf(const msg::LaserScan& scan) {
     n.quality = hit ? 47 : 0;
     out.push_back(n);
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const RplidarNode& a, const RplidarNode& b) { return a.angleDeg < b.angleDeg; });
+  std::stable_sort(out.begin(), out.end(), [](const RplidarNode& a, const RplidarNode& b) {
+    return a.angleDeg < b.angleDeg;
+  });
   if (!out.empty()) out.front().start = true;
   return out;
 }
 
 Status RplidarEmulatorSettings::validate() const {
-  if (!(baud >= 1200 && baud <= 1000000)) return Error::invalid("the baud rate must be 1200 .. 1000000");
+  if (!(baud >= 1200 && baud <= 1000000))
+    return Error::invalid("the baud rate must be 1200 .. 1000000");
   if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
   if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed line needs a length > 0 s");
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");

@@ -37,29 +37,29 @@ namespace traverse::devices {
 std::vector<sensors::RplidarNode> rplidarSamplesOf(const msg::LaserScan& scan);
 
 struct RplidarEmulatorSettings {
-  std::string link;                  // a symlink to the pty's slave (empty: none)
-  int baud = 115200;                 // the line's pace, 10 bits a byte
-  double silentAt = -1.0;            // [s] into the scans; negative: never
-  double silentFor = 0.0;            // [s]
-  double closeAt = -1.0;             // [s] into the scans: the pty closed (negative: never)
-  double closeFor = 0.0;             // [s] before a new pty is opened
-  std::size_t garbageEvery = 0;      // 37 random bytes after every Nth scan (0: never)
-  std::size_t badEvery = 0;          // every Nth node (check bit) or capsule (checksum) broken
-  std::uint8_t healthStatus = 0;     // GET_HEALTH: 0 good, 1 warning, 2 error (RESET clears it)
-  std::uint16_t healthError = 0;     // the error code sent with a status of 1 or 2
-  double duration = 0.0;             // [s] of scans to send; 0: all
+  std::string link;               // a symlink to the pty's slave (empty: none)
+  int baud = 115200;              // the line's pace, 10 bits a byte
+  double silentAt = -1.0;         // [s] into the scans; negative: never
+  double silentFor = 0.0;         // [s]
+  double closeAt = -1.0;          // [s] into the scans: the pty closed (negative: never)
+  double closeFor = 0.0;          // [s] before a new pty is opened
+  std::size_t garbageEvery = 0;   // 37 random bytes after every Nth scan (0: never)
+  std::size_t badEvery = 0;       // every Nth node (check bit) or capsule (checksum) broken
+  std::uint8_t healthStatus = 0;  // GET_HEALTH: 0 good, 1 warning, 2 error (RESET clears it)
+  std::uint16_t healthError = 0;  // the error code sent with a status of 1 or 2
+  double duration = 0.0;          // [s] of scans to send; 0: all
   std::function<bool()> stop;
   std::function<void(const std::string& tty)> ready;  // each time a pty is opened
   Status validate() const;
 };
 
 struct RplidarEmulatorReport {
-  std::size_t scansSent = 0;      // revolutions sent complete
+  std::size_t scansSent = 0;  // revolutions sent complete
   std::size_t samplesSent = 0, capsulesSent = 0, bytesSent = 0;
-  std::size_t damaged = 0;        // nodes or capsules sent broken
+  std::size_t damaged = 0;  // nodes or capsules sent broken
   std::size_t garbageBytes = 0, commands = 0, resets = 0, healthReplies = 0;
-  std::size_t ptys = 0;           // pseudo-terminals opened (1 + one per close)
-  std::size_t droppedBytes = 0;   // bytes no reader took (the host's buffer full)
+  std::size_t ptys = 0;          // pseudo-terminals opened (1 + one per close)
+  std::size_t droppedBytes = 0;  // bytes no reader took (the host's buffer full)
   double seconds = 0.0;
   double worstLateness = 0.0;     // [s] a sample waited for the line, at most
   double samplesPerSecond = 0.0;  // of the recording (beams / scan_time)

@@ -14,13 +14,20 @@ namespace {
 
 speed_t speedOf(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    default: return B0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    default:
+      return B0;
   }
 }
 
@@ -35,13 +42,15 @@ Result<SerialPort> SerialPort::open(const std::string& path, int baud) {
   if (fd < 0) return Error::io("cannot open " + path + " (" + lastSocketError() + ")");
   SerialPort port(fd);
   termios t{};
-  if (tcgetattr(fd, &t) != 0) return Error::io(path + " is no serial line (" + lastSocketError() + ")");
+  if (tcgetattr(fd, &t) != 0)
+    return Error::io(path + " is no serial line (" + lastSocketError() + ")");
   cfmakeraw(&t);  // no echo, no line editing, no CR/LF translation, 8 bits
   t.c_cflag &= ~static_cast<tcflag_t>(PARENB | CSTOPB | CSIZE | CRTSCTS);
   t.c_cflag |= CS8 | CLOCAL | CREAD;
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
-  if (cfsetispeed(&t, speed) != 0 || cfsetospeed(&t, speed) != 0 || tcsetattr(fd, TCSANOW, &t) != 0) {
+  if (cfsetispeed(&t, speed) != 0 || cfsetospeed(&t, speed) != 0 ||
+      tcsetattr(fd, TCSANOW, &t) != 0) {
     return Error::io("cannot set " + path + " to " + std::to_string(baud) + " 8N1 (" +
                      lastSocketError() + ")");
   }
@@ -96,7 +105,8 @@ void SerialPort::discardInput() {
 Status SerialPort::setDtr(bool asserted) {
   int bits = TIOCM_DTR;
   if (!fd_.valid() || ::ioctl(fd_.get(), asserted ? TIOCMBIS : TIOCMBIC, &bits) != 0) {
-    return Error::unsupported("the serial line has no DTR line to switch (" + lastSocketError() + ")");
+    return Error::unsupported("the serial line has no DTR line to switch (" + lastSocketError() +
+                              ")");
   }
   return {};
 }

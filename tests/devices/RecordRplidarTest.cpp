@@ -15,14 +15,14 @@
 #include <thread>
 
 #include "Loopback.hpp"
+#include "SessionImu.hpp"
 #include "SimSessions.hpp"
 #include "TestData.hpp"
+#include "core/Trajectory.hpp"
 #include "devices/HokuyoEmulator.hpp"  // loadLaserScans
-#include "SessionImu.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagReader.hpp"
-#include "core/Trajectory.hpp"
 #include "slam/Evaluation.hpp"
 #include "slam/Slam.hpp"
 
@@ -74,8 +74,8 @@ struct EmulatedRun {
 
 // The emulator with `e`'s faults on a pty, recorded into `bagPath` (express or SCAN mode);
 // the recorder stops 0.5 s after the emulator finishes (60 s at the most).
-void recordEmulatedRplidar(devices::RplidarEmulatorSettings e, bool express, const std::string& bagPath,
-                           EmulatedRun& run) {
+void recordEmulatedRplidar(devices::RplidarEmulatorSettings e, bool express,
+                           const std::string& bagPath, EmulatedRun& run) {
   std::mutex m;
   std::string tty;
   std::atomic<bool> done{false};
@@ -93,7 +93,8 @@ void recordEmulatedRplidar(devices::RplidarEmulatorSettings e, bool express, con
     std::lock_guard<std::mutex> lock(m);
     return tty;
   };
-  for (int i = 0; i < 200 && path().empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 200 && path().empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   devices::RecorderSettings rs;
   rs.out = bagPath;
   rs.rplidar = path();
@@ -104,7 +105,8 @@ void recordEmulatedRplidar(devices::RplidarEmulatorSettings e, bool express, con
   rs.stopRequested = [&] {
     const auto now = std::chrono::steady_clock::now();
     if (done && doneAt == std::chrono::steady_clock::time_point{}) doneAt = now;
-    return (done && now - doneAt > std::chrono::milliseconds(500)) || now - started > std::chrono::seconds(60);
+    return (done && now - doneAt > std::chrono::milliseconds(500)) ||
+           now - started > std::chrono::seconds(60);
   };
   if (rs.rplidar.empty()) {
     ADD_FAILURE() << "the emulator opened no pseudo-terminal within 2 s";
@@ -140,7 +142,8 @@ struct Matched {
 
 // Each recorded scan is a simulated one, in order; with `contiguous`, none skipped between
 // the first and the last (and the stamps compared throughout).
-Matched matchScans(const std::vector<msg::LaserScan>& recorded, float tolerance, bool contiguous = true) {
+Matched matchScans(const std::vector<msg::LaserScan>& recorded, float tolerance,
+                   bool contiguous = true) {
   const auto& source = roverScans();
   Matched out;
   std::size_t j = 0;
@@ -154,13 +157,15 @@ Matched matchScans(const std::vector<msg::LaserScan>& recorded, float tolerance,
     if (contiguous) {
       EXPECT_EQ(j, out.first + i) << "a scan is missing before recorded scan " << i;
     }
-    out.offset += (recorded[i].header.stamp.toSec() - source[j].header.stamp.toSec()) / recorded.size();
+    out.offset +=
+        (recorded[i].header.stamp.toSec() - source[j].header.stamp.toSec()) / recorded.size();
     const double dr = recorded[i].header.stamp.toSec() - recorded[0].header.stamp.toSec();
     const double ds = source[j].header.stamp.toSec() - source[out.first].header.stamp.toSec();
     if (contiguous) out.worstStamp = std::max(out.worstStamp, std::abs(dr - ds));
     for (std::size_t b = 0; b < recorded[i].ranges.size(); ++b) {
       if (std::isfinite(recorded[i].ranges[b])) {
-        out.worstRange = std::max(out.worstRange, double(std::abs(recorded[i].ranges[b] - source[j].ranges[b])));
+        out.worstRange =
+            std::max(out.worstRange, double(std::abs(recorded[i].ranges[b] - source[j].ranges[b])));
       }
     }
     out.last = j++;
@@ -182,7 +187,8 @@ void expectSimulatorForm(const msg::LaserScan& r, const msg::LaserScan& sim) {
 
 std::size_t countEvents(const std::string& bag, const std::string& name) {
   std::size_t n = 0;
-  for (const auto& e : readEvents(bag)) n += e.find("\"event\":\"" + name + "\"") != std::string::npos;
+  for (const auto& e : readEvents(bag))
+    n += e.find("\"event\":\"" + name + "\"") != std::string::npos;
   return n;
 }
 
@@ -200,11 +206,12 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
   const auto recorded = readLaserScans(bag, "/scan_horizontal");
   const auto& sent = run.sent;
-  std::cout << "emulator: " << sent.scansSent << " revolutions, " << sent.samplesSent << " samples, "
-            << sent.bytesSent << " bytes in " << sent.seconds << " s (" << sent.samplesPerSecond
-            << " samples/s, " << sent.samplesPerScan << " per revolution, line load "
-            << 100.0 * sent.bytesSent / sent.seconds / 11520.0 << " %, worst lateness "
-            << sent.worstLateness * 1e3 << " ms); recorded " << recorded.size() << "\n";
+  std::cout << "emulator: " << sent.scansSent << " revolutions, " << sent.samplesSent
+            << " samples, " << sent.bytesSent << " bytes in " << sent.seconds << " s ("
+            << sent.samplesPerSecond << " samples/s, " << sent.samplesPerScan
+            << " per revolution, line load " << 100.0 * sent.bytesSent / sent.seconds / 11520.0
+            << " %, worst lateness " << sent.worstLateness * 1e3 << " ms); recorded "
+            << recorded.size() << "\n";
   ASSERT_GT(recorded.size(), 25u);  // 6 s at 5.5 Hz = 33, less the start-up
   EXPECT_EQ(recorded.size() + 2, sent.scansSent);
   EXPECT_EQ(run.report->rplidarScans, recorded.size());
@@ -232,7 +239,8 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   auto live = recorded;
   for (auto& r : live) r.header.stamp = devices::rosTime(r.header.stamp.toSec() - m.offset);
   const std::string merged = dir + "/rplidar_session.bag";
-  const auto replaced = replaceLaserScans(roverSession() + "/recording.bag", "/scan_horizontal", live, merged);
+  const auto replaced =
+      replaceLaserScans(roverSession() + "/recording.bag", "/scan_horizontal", live, merged);
   ASSERT_TRUE(replaced.ok()) << replaced.error().message;
   auto simBag = BagReader::open(roverSession() + "/recording.bag");
   ASSERT_TRUE(simBag.ok());
@@ -263,8 +271,9 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   const auto ateB = slam::absoluteTrajectoryError(b, *truth);
   ASSERT_TRUE(ateA.ok() && ateB.ok());
   std::cout << "rover-2d SLAM of " << a.poses().size() << " scans: ATE RMSE " << ateA->rmse * 1e3
-            << " mm on the simulator's bag, " << ateB->rmse * 1e3 << " mm with the recorded scans; poses at most "
-            << worst * 1e3 << " mm and " << worstTime * 1e3 << " ms apart\n";
+            << " mm on the simulator's bag, " << ateB->rmse * 1e3
+            << " mm with the recorded scans; poses at most " << worst * 1e3 << " mm and "
+            << worstTime * 1e3 << " ms apart\n";
   // Measured: ATE RMSE 3.48 mm and 3.39 mm, poses at most 2.8 mm and 0.28 ms apart (the
   // recorded stamps are the simulation's within 0.6 ms, which moves the matches a little).
   // Bounds: 2 ms, 1 cm (3.5 times the measured), the RMSEs within 2 mm of each other.
@@ -285,14 +294,16 @@ TEST(RecordRplidar, ExpressCapsulesMatchTheSimulationEveryRevolution) {
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
   const auto recorded = readLaserScans(bag, "/scan_horizontal");
   std::cout << "emulator: " << run.sent.scansSent << " revolutions in " << run.sent.capsulesSent
-            << " capsules, " << run.sent.bytesSent << " bytes; recorded " << recorded.size() << "\n";
+            << " capsules, " << run.sent.bytesSent << " bytes; recorded " << recorded.size()
+            << "\n";
   ASSERT_GT(recorded.size(), 25u);
   EXPECT_EQ(recorded.size() + 2, run.sent.scansSent);
   EXPECT_EQ(run.report->rplidarBadCapsules, 0u);
   const auto m = matchScans(recorded, 0.5e-3f + 1e-5f);
   EXPECT_EQ(m.count, recorded.size());
   expectSimulatorForm(recorded.front(), roverScans().front());
-  std::cout << "express: within " << m.worstRange * 1e3 << " mm, stamps within " << m.worstStamp * 1e3 << " ms\n";
+  std::cout << "express: within " << m.worstRange * 1e3 << " mm, stamps within "
+            << m.worstStamp * 1e3 << " ms\n";
   EXPECT_LE(m.worstStamp, 0.005);  // as for SCAN nodes (measured 0.63 ms)
 }
 
@@ -309,8 +320,8 @@ TEST(RecordRplidar, HealthWarningsAndErrorsAreHandled) {
     recordEmulatedRplidar(e, false, bag, run);
     ASSERT_TRUE(run.report.ok()) << run.report.error().message;
     const auto recorded = readLaserScans(bag, "/scan_horizontal");
-    std::cout << "health " << int(status) << ": " << recorded.size() << " scans, " << run.sent.resets
-              << " reset(s)\n";
+    std::cout << "health " << int(status) << ": " << recorded.size() << " scans, "
+              << run.sent.resets << " reset(s)\n";
     EXPECT_GT(recorded.size(), 8u);  // 2.5 s at 5.5 Hz = 13, less the start-up
     EXPECT_EQ(countEvents(bag, status == 1 ? "health_warning" : "health_error"), 1u);
     EXPECT_EQ(run.report->rplidarResets, status == 2 ? 1u : 0u);
