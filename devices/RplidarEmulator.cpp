@@ -206,6 +206,7 @@ class Emulator {
   void skipDue(double t) {  // the scanner turns on while nothing is sent
     while (cursor_ < samples_.size() && samples_[cursor_].due <= t) ++cursor_;
     batch_.clear();
+    whole_ = false;
   }
 
   Status serveRequests(bool silent) {
@@ -221,6 +222,7 @@ class Emulator {
 
   void answer(const RequestReader::Request& r) {
     ++report_.commands;  // an unknown one is ignored, as the A1 does
+    whole_ = false;      // a revolution counts only if sent whole in one mode
     switch (static_cast<RplidarCommand>(r.command)) {
       case RplidarCommand::Stop:
         mode_ = Mode::Idle;
@@ -278,6 +280,7 @@ class Emulator {
   void sendDue(double t) {
     while (cursor_ < samples_.size() && samples_[cursor_].due <= t) {
       const Sample& sample = samples_[cursor_];
+      if (sample.node.start) whole_ = mode_ != Mode::Idle;
       if (mode_ == Mode::Scan) {
         std::uint8_t b[5];
         sensors::encodeRplidarNode(sample.node, b);
@@ -307,7 +310,7 @@ class Emulator {
           batch_.clear();
         }
       }
-      if (sample.lastOfScan && mode_ != Mode::Idle) {
+      if (sample.lastOfScan && mode_ != Mode::Idle && whole_) {
         ++report_.scansSent;
         if (s_.garbageEvery > 0 && report_.scansSent % s_.garbageEvery == 0) {
           std::uniform_int_distribution<int> byte(0, 255);
@@ -348,6 +351,7 @@ class Emulator {
   std::optional<Pty> pty_;
   RequestReader requests_;
   Mode mode_ = Mode::Idle;
+  bool whole_ = false;  // every sample of the revolution in progress was sent
   std::vector<RplidarNode> batch_;
   bool firstCapsule_ = false;
   std::size_t cursor_ = 0, sentUnits_ = 0;

@@ -54,7 +54,7 @@ struct RplidarEmulatorSettings {
 };
 
 struct RplidarEmulatorReport {
-  std::size_t scansSent = 0;  // revolutions sent complete
+  std::size_t scansSent = 0;  // revolutions sent whole (from their first sample, in one mode)
   std::size_t samplesSent = 0, capsulesSent = 0, bytesSent = 0;
   std::size_t damaged = 0;  // nodes or capsules sent broken
   std::size_t garbageBytes = 0, commands = 0, resets = 0, healthReplies = 0;

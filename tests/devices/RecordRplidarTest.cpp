@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -29,12 +30,12 @@
 namespace traverse::test {
 namespace {
 
-// 10 s of the rover (lab-13m, rover-2d: 360 beams at 5.5 Hz), shared by every test here.
+// 12 s of the rover (lab-13m, rover-2d: 360 beams at 5.5 Hz), shared by every test here.
 const std::string& roverSession() {
   static const std::string session = [] {
     sim::SimulationSettings s;
     s.rig = "rover-2d";
-    s.duration = 10.0;
+    s.duration = 12.0;
     s.writeReference = false;
     return simulatedSession("lab-13m", s);
   }();
@@ -194,7 +195,7 @@ std::size_t countEvents(const std::string& bag, const std::string& name) {
 
 // SCAN nodes carry 1/64 degree and 1/4 mm: the simulation's 1-degree beams land on their own
 // bins and its 0.5 mm ranges come back exactly (float rounding aside); every revolution is
-// recorded, but the first (joined mid-turn) and the last (never ended by a next one); and
+// recorded but the last (never ended by a next one); and
 // the SLAM on them is the SLAM on the simulator's bag.
 TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   const std::string dir = scratchDir();
@@ -213,7 +214,7 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
             << " %, worst lateness " << sent.worstLateness * 1e3 << " ms); recorded "
             << recorded.size() << "\n";
   ASSERT_GT(recorded.size(), 25u);  // 6 s at 5.5 Hz = 33, less the start-up
-  EXPECT_EQ(recorded.size() + 2, sent.scansSent);
+  EXPECT_EQ(recorded.size() + 1, sent.scansSent);  // all sent whole but the last
   EXPECT_EQ(run.report->rplidarScans, recorded.size());
   EXPECT_EQ(run.report->rplidarBadNodes, 0u);
   EXPECT_EQ(run.report->queueDrops, 0u);
@@ -283,8 +284,8 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   EXPECT_LE(ateB->rmse, 0.02);
 }
 
-// EXPRESS_SCAN capsules carry whole mm: within 0.5 mm; every revolution but the first
-// (begun where the capsules began) and the last.
+// EXPRESS_SCAN capsules carry whole mm: within 0.5 mm; every revolution sent whole but the
+// last.
 TEST(RecordRplidar, ExpressCapsulesMatchTheSimulationEveryRevolution) {
   const std::string bag = scratchDir() + "/rplidar_express.bag";
   devices::RplidarEmulatorSettings e;
@@ -297,7 +298,10 @@ TEST(RecordRplidar, ExpressCapsulesMatchTheSimulationEveryRevolution) {
             << " capsules, " << run.sent.bytesSent << " bytes; recorded " << recorded.size()
             << "\n";
   ASSERT_GT(recorded.size(), 25u);
-  EXPECT_EQ(recorded.size() + 2, run.sent.scansSent);
+  // All sent whole but the last; and the first too in the rare run whose capsules began
+  // exactly at a revolution's start (the driver leaves the first express revolution out).
+  EXPECT_GE(recorded.size() + 2, run.sent.scansSent);
+  EXPECT_LE(recorded.size() + 1, run.sent.scansSent);
   EXPECT_EQ(run.report->rplidarBadCapsules, 0u);
   const auto m = matchScans(recorded, 0.5e-3f + 1e-5f);
   EXPECT_EQ(m.count, recorded.size());
@@ -333,25 +337,29 @@ TEST(RecordRplidar, HealthWarningsAndErrorsAreHandled) {
   }
 }
 
-// Silent for 5 s from 1.5 s on: reported within 2 s (the recorder's 1 s silence and its
+// Silent for 5 s from 1 s on: reported within 2 s (the recorder's 1 s silence and its
 // 0.1 s turn), the line reopened and scanning again within 2 s of the device's return, and
-// the gap in /traverse/events with its start and end. Then unplugged at 7.5 s for 1 s (the
+// the gap in /traverse/events with its start and end. Then unplugged at 8.5 s for 1 s (the
 // pseudo-terminal closed, a new one behind the same link): a second gap, reconnected within
-// 2 s of the device coming back.
+// 2 s of the device coming back. The 2.5 s between the two leave room for the 2 s bound.
 TEST(RecordRplidar, ASilenceAndAnUnplugAreReportedAndReconnected) {
   const std::string dir = scratchDir();
   const std::string bag = dir + "/rplidar_silent.bag";
   devices::RplidarEmulatorSettings e;
-  e.duration = 10.0;
-  e.silentAt = 1.5;
+  e.duration = 11.0;
+  e.silentAt = 1.0;
   e.silentFor = 5.0;
-  e.closeAt = 7.5;
+  e.closeAt = 8.5;
   e.closeFor = 1.0;
   e.link = dir + "/ttyRPLIDAR";
   EmulatedRun run;
   recordEmulatedRplidar(e, false, bag, run);
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
   const auto& report = *run.report;
+  for (const auto& g : report.gaps) {
+    std::cout << std::fixed << std::setprecision(3) << "gap of " << g.device << " from " << g.start << " to " << g.end << " ("
+              << g.end - g.start << " s)\n";
+  }
   ASSERT_GE(report.gaps.size(), 2u);
   const auto gap = report.gaps[0], unplug = report.gaps[1];
   EXPECT_EQ(gap.device, "rplidar");
