@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/Command.hpp"
+#include "compare/CompareJson.hpp"
 #include "compare/DistanceStats.hpp"
 #include "compare/M3c2.hpp"
 #include "compare/Distances.hpp"
@@ -19,36 +20,6 @@ namespace traverse::cli {
 namespace {
 
 constexpr const char* kName = "compare";
-
-nlohmann::json statsJson(const compare::DistanceStats& s, const compare::DistanceResult& d,
-                         compare::DistanceModel model) {
-  nlohmann::json hist = nlohmann::json::array();
-  for (const auto& b : s.histogram) hist.push_back({{"from", b.from}, {"to", b.to}, {"count", b.count}});
-  return {{"model", compare::distanceModelName(model)},
-          {"points", s.count},
-          {"beyond", d.beyond},
-          {"model_fallbacks", d.modelFallbacks},
-          {"mean", s.mean},
-          {"std", s.std},
-          {"median", s.median},
-          {"rms", s.rms},
-          {"min", s.min},
-          {"max", s.max},
-          {"mostPopulated", {{"distance", s.mostPopulated.distance}, {"count", s.mostPopulated.count}}},
-          {"greatest", {{"distance", s.greatest.distance}, {"count", s.greatest.count}}},
-          {"significant_count", s.significantCount},
-          {"histogram", hist}};
-}
-
-nlohmann::json registrationJson(const compare::Registration& r) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 4; ++i) {
-    rows.push_back({r.T_a_b(i, 0), r.T_a_b(i, 1), r.T_a_b(i, 2), r.T_a_b(i, 3)});
-  }
-  return {{"rmse", r.rmse},         {"T_a_b", rows},           {"overlap", r.overlap},
-          {"iterations", r.iterations}, {"converged", r.converged}, {"samples", r.samples},
-          {"coarse", r.coarse}};
-}
 
 // --m3c2 NORMAL_R,PROJ_R,DEPTH: three radii/lengths in metres.
 bool m3c2Option(const Args& args, Context& ctx, compare::M3c2Settings& m) {
@@ -100,14 +71,6 @@ nlohmann::json m3c2Json(const compare::M3c2Result& r, const compare::M3c2Setting
   j["median"] = d[d.size() / 2];
   j["mean_lod95"] = lod / double(r.measured);
   return j;
-}
-
-// B moved into A's frame: world' = T * world, kept as T * origin + R * offset.
-void moveCloud(PointCloud& b, const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  for (auto& p : b.positions) p = R * p;
-  for (auto& n : b.normal) n = R * n;
-  b.origin = T * b.origin;
 }
 
 bool readSettings(const Args& args, Context& ctx, compare::DistanceSettings& d,
@@ -167,10 +130,10 @@ int runCompare(const Args& args, Context& ctx) {
   if (!a) return fail(ctx, kName, a.error().message);
   auto b = readInput(args.positional()[1], "B", ctx.progress);
   if (!b) return fail(ctx, kName, b.error().message);
-  nlohmann::json j;
-  j["a"] = args.positional()[0];
-  j["b"] = args.positional()[1];
-  j["registration"] = nullptr;
+  compare::CompareReport report;
+  report.a = args.positional()[0];
+  report.b = args.positional()[1];
+  report.model = ds.model;
   std::ostringstream summary;
   if (args.has("register")) {
     auto r = args.has("no-coarse")
@@ -178,8 +141,8 @@ int runCompare(const Args& args, Context& ctx) {
                                            ctx.progress.child(0.0, 0.5))
                  : compare::registerClouds(*a, *b, rs, ctx.progress.child(0.0, 0.5));
     if (!r) return fail(ctx, kName, r.error().message);
-    moveCloud(*b, r->T_a_b);
-    j["registration"] = registrationJson(*r);
+    compare::moveCloud(*b, r->T_a_b);
+    report.registration = *r;
     summary << "registration: rmse " << r->rmse << " m, overlap " << r->overlap * 100 << " %, "
             << r->iterations << " ICP iterations" << (r->converged ? "" : " (not converged)")
             << "\n";
@@ -188,7 +151,10 @@ int runCompare(const Args& args, Context& ctx) {
   if (!d) return fail(ctx, kName, d.error().message);
   auto s = compare::distanceStatistics(d->distance, ss);
   if (!s) return fail(ctx, kName, "no point of B lies within --max-distance of A");
-  j["distances"] = statsJson(*s, *d, ds.model);
+  report.beyond = d->beyond;
+  report.modelFallbacks = d->modelFallbacks;
+  report.stats = *s;
+  auto j = nlohmann::json::parse(compare::compareJson(report));
   if (args.has("m3c2")) {
     auto m = compare::m3c2(*a, *b, ms, ctx.progress);
     if (!m) return fail(ctx, kName, m.error().message);

@@ -1,45 +1,16 @@
 // traverse planes IN --out planes.json [--threshold M] [--min-area M2] [--cloud OUT.ply]
-#include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "cli/Command.hpp"
 #include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "segment/Planes.hpp"
+#include "segment/PlanesJson.hpp"
 
 namespace traverse::cli {
 namespace {
 
 constexpr const char* kName = "planes";
-
-nlohmann::json vec(const Eigen::Vector3d& v) {
-  return {v.x(), v.y(), v.z()};
-}
-
-// planes.json, in the cloud's world frame (the engine works on offsets from its origin).
-std::string planesJson(const segment::PlaneResult& r, const PointCloud& cloud,
-                       const segment::PlaneSettings& s) {
-  nlohmann::json planes = nlohmann::json::array();
-  for (const auto& p : r.planes) {
-    nlohmann::json hull = nlohmann::json::array();
-    for (const auto& q : p.hull) hull.push_back(vec(q + cloud.origin));
-    planes.push_back({{"id", p.id},
-                      {"class", segment::planeClassName(p.planeClass)},
-                      {"normal", vec(p.normal)},
-                      {"d", p.d + p.normal.dot(cloud.origin)},
-                      {"centroid", vec(p.centroid + cloud.origin)},
-                      {"inliers", p.inliers},
-                      {"rms", p.rms},
-                      {"area", p.area},
-                      {"width", p.width},
-                      {"height", p.height},
-                      {"hull", hull}});
-  }
-  nlohmann::json j = {{"points", cloud.size()},   {"assigned", r.assigned},
-                      {"threshold", s.threshold}, {"min_area", s.minArea},
-                      {"hull_kind", "cells"},     {"planes", planes}};
-  return j.dump(1) + "\n";
-}
 
 void summarise(const segment::PlaneResult& r, std::size_t points, std::ostream& out) {
   std::size_t count[5] = {};
@@ -66,7 +37,7 @@ int runPlanes(const Args& args, Context& ctx) {
   }
   auto r = segment::extractPlanes(cloud->positions, s, ctx.progress);
   if (!r) return fail(ctx, kName, r.error().message);
-  if (auto st = writeFileAtomically(*out, planesJson(*r, *cloud, s)); !st) {
+  if (auto st = writeFileAtomically(*out, segment::planesJson(*r, cloud->origin, cloud->size(), s)); !st) {
     return fail(ctx, kName, st.error().message);
   }
   if (const auto cloudOut = args.value("cloud")) {
