@@ -1,18 +1,24 @@
 # gui/window: the Qt 5.15 / VTK 9.1 main window (`traverse` with no subcommand).
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Concurrent)
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel GUISupportQt RenderingCore RenderingOpenGL2 InteractionStyle)
+  CommonCore CommonDataModel GUISupportQt RenderingAnnotation RenderingCore RenderingOpenGL2 InteractionStyle)
 
 add_library(traverse_window STATIC
+  BackgroundJob.cpp
   CloudLoader.cpp
   CloudView.cpp
   CloudViewPick.cpp
   ColourRange.cpp
+  JobControls.cpp
+  LayerChooser.cpp
   LayersDock.cpp
   RecentFiles.cpp
   MainWindow.cpp
   Window.cpp
   window.qrc
+  compare/CompareDock.cpp
+  compare/CompareFeature.cpp
+  compare/HistogramChart.cpp
   filters/FilterDialog.cpp
   filters/FilterFeature.cpp
   measure/MeasureFeature.cpp
@@ -23,6 +29,9 @@ add_library(traverse_window STATIC
   measure/SectionDock.cpp
   measure/SectionRunner.cpp
   measure/SectionView.cpp
+  planes/PlaneHighlight.cpp
+  planes/PlanesDock.cpp
+  planes/PlanesFeature.cpp
   project/ProjectFeature.cpp
   project/ViewStateIO.cpp
   project/WindowSettings.cpp
@@ -41,7 +50,7 @@ set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
-    traverse_project
+    traverse_project traverse_segment traverse_compare
   PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")

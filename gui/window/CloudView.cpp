@@ -12,6 +12,7 @@
 #include <vtkPoints.h>
 #include <vtkProperty.h>
 #include <vtkRenderStepsPass.h>
+#include <vtkTextProperty.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -27,7 +28,7 @@
 namespace traverse::gui {
 namespace {
 
-constexpr int kCategoryColours = 16;
+constexpr int kCategoryColours = 64;
 
 const char* arrayName(ColourMode mode) {
   switch (mode) {
@@ -37,6 +38,7 @@ const char* arrayName(ColourMode mode) {
     case ColourMode::Pose: return "pose";
     case ColourMode::Plane: return "plane";
     case ColourMode::Label: return "label";
+    case ColourMode::Distance: return "distance";
   }
   return "height";
 }
@@ -157,10 +159,27 @@ CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   impl_->categories->SetNumberOfTableValues(kCategoryColours + 1);
   impl_->categories->SetTableRange(0, kCategoryColours);
   impl_->categories->SetTableValue(0, 0.55, 0.55, 0.55);  // none (plane -1)
-  for (int k = 0; k < kCategoryColours; ++k) {  // hues spaced by the golden angle
-    const QColor c = QColor::fromHsvF(std::fmod(k * 0.618034, 1.0), 0.75, 0.95);
+  for (int k = 0; k < kCategoryColours; ++k) {  // hues spaced by the golden angle, 3 shades
+    const QColor c = QColor::fromHsvF(std::fmod(k * 0.618034, 1.0), k % 3 == 1 ? 0.5 : 0.8,
+                                      k % 3 == 2 ? 0.75 : 0.95);
     impl_->categories->SetTableValue(k + 1, c.redF(), c.greenF(), c.blueF());
   }
+  impl_->distanceLut->SetHueRange(0.667, 0.0);
+  impl_->distanceLut->SetNumberOfTableValues(256);
+  impl_->distanceLut->SetNanColor(0.55, 0.55, 0.55, 1.0);
+  impl_->distanceLut->Build();
+  impl_->colourBar->SetLookupTable(impl_->distanceLut);
+  impl_->colourBar->SetTitle("distance\n[m]");
+  impl_->colourBar->SetNumberOfLabels(6);
+  impl_->colourBar->SetLabelFormat("%.3g");
+  impl_->colourBar->SetPosition(0.88, 0.1);
+  impl_->colourBar->SetWidth(0.1);
+  impl_->colourBar->SetHeight(0.8);
+  impl_->colourBar->UnconstrainedFontSizeOn();
+  impl_->colourBar->GetTitleTextProperty()->SetFontSize(14);
+  impl_->colourBar->GetLabelTextProperty()->SetFontSize(12);
+  impl_->colourBar->SetVisibility(false);
+  impl_->renderer->AddActor2D(impl_->colourBar);
   impl_->clipPlane->SetNormal(0, 0, -1);
   vtkNew<vtkInteractorStyleTrackballCamera> style;
   style->AddObserver(vtkCommand::StartInteractionEvent, this, &CloudView::startInteraction);
@@ -272,18 +291,56 @@ bool CloudView::anyLayerHas(ColourMode mode) const {
 void CloudView::updateColours() {
   ColourRange range;
   const bool byCategory = categorical(impl_->mode);
+  const bool byDistance = impl_->mode == ColourMode::Distance;
+  bool distances = false;
   for (const auto& layer : impl_->layers) {
     auto* values = vtkFloatArray::SafeDownCast(
         layer.poly->GetPointData()->GetArray(arrayName(impl_->mode)));
     layer.mapper->SetScalarVisibility(values != nullptr);
-    layer.mapper->SetLookupTable(byCategory ? impl_->categories.Get() : impl_->lut.Get());
+    distances = distances || (values != nullptr && layer.visible);
+    layer.mapper->SetLookupTable(byCategory   ? impl_->categories.Get()
+                                 : byDistance ? impl_->distanceLut.Get()
+                                              : impl_->lut.Get());
     if (values != nullptr) layer.mapper->SelectColorArray(arrayName(impl_->mode));
-    if (values != nullptr && layer.visible && !byCategory) {
+    if (values != nullptr && layer.visible && !byCategory && !byDistance) {
       range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
     }
   }
   const auto [low, high] = range.range();
   impl_->lut->SetTableRange(low, high);
+  impl_->colourBar->SetVisibility(byDistance && distances);
+}
+
+bool CloudView::setLayerPlanes(int id, const std::vector<std::int32_t>& planeId) {
+  if (!impl_->validId(id)) return false;
+  auto& layer = impl_->layers[static_cast<std::size_t>(id)];
+  if (planeId.size() != layer.cloud->size()) return false;
+  layer.poly->GetPointData()->RemoveArray("plane");
+  addField(layer.poly->GetPointData(), "plane", planeId, planeId.size(),
+           [](std::int32_t v) { return categoryOf(v); });
+  updateColours();
+  render();
+  return true;
+}
+
+bool CloudView::setLayerDistances(int id, const std::vector<float>& distance, double low,
+                                  double high) {
+  if (!impl_->validId(id)) return false;
+  auto& layer = impl_->layers[static_cast<std::size_t>(id)];
+  if (distance.size() != layer.cloud->size()) return false;
+  layer.poly->GetPointData()->RemoveArray("distance");
+  addField(layer.poly->GetPointData(), "distance", distance, distance.size(),
+           [](float v) { return v; });
+  impl_->distanceLut->SetTableRange(low, high > low ? high : low + 1e-6);
+  updateColours();
+  render();
+  return true;
+}
+
+std::optional<std::pair<double, double>> CloudView::colourBarRange() const {
+  if (!impl_->colourBar->GetVisibility()) return std::nullopt;
+  const double* range = impl_->distanceLut->GetTableRange();
+  return std::pair{range[0], range[1]};
 }
 
 void CloudView::setPointSize(float pixels) {

@@ -7,7 +7,8 @@
 // clouds keep their precision. "VTK coordinates" below are world minus the scene origin.
 // Colouring maps height (world z), intensity or ring through one shared lookup table whose
 // range is the 2nd-98th percentile over the visible clouds; pose, plane and label are
-// categories (one colour per id, cycling through 16). Points are 2 px (3-4 px for sparse
+// categories (one colour per id, cycling through 64; none grey). Distance (a comparison's,
+// set per layer by setLayerDistances) has its own scale with a colour bar. Points are 2 px (3-4 px for sparse
 // clouds under 200 k points) unless a size is set.
 // Level of detail: when the visible layers hold more than `lodThreshold` points, a random
 // subset of about `lodThreshold` points is drawn while the camera moves; the full cloud is
@@ -18,8 +19,11 @@
 #include <QWidget>
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
 class vtkRenderer;
 class vtkRenderWindow;
@@ -30,7 +34,7 @@ struct PointCloud;
 
 namespace traverse::gui {
 
-enum class ColourMode { Height, Intensity, Ring, Pose, Plane, Label };
+enum class ColourMode { Height, Intensity, Ring, Pose, Plane, Label, Distance };
 enum class ViewDirection { Top, Front, Side, Iso };
 
 // A picked point of a layer: the cloud point nearest the click's ray on the nearest surface.
@@ -59,6 +63,17 @@ class CloudView : public QWidget {
   void setLayerVisible(int id, bool visible);
   bool layerVisible(int id) const;
   const PointCloud* layerCloud(int id) const;  // null for an unknown id
+
+  // Values a tool shows on a layer instead of its cloud's own field: a view mode, not an
+  // edit (the cloud is untouched; the mode's colouring comes back when it is chosen again).
+  // Plane ids (-1 none) for ColourMode::Plane; distances [m] (NaN: none, grey) for
+  // ColourMode::Distance on the scale [low, high] (shared by every layer, shown by the colour
+  // bar). False for an unknown id or a wrong length. replaceCloud() drops them. The
+  // level-of-detail subset drawn while the camera moves shows them in the layer's plain grey.
+  bool setLayerPlanes(int id, const std::vector<std::int32_t>& planeId);
+  bool setLayerDistances(int id, const std::vector<float>& distance, double low, double high);
+  // The colour bar's [low, high] [m] while it is shown (Distance mode with distances).
+  std::optional<std::pair<double, double>> colourBarRange() const;
 
   void setColourMode(ColourMode mode);
   ColourMode colourMode() const;

@@ -9,6 +9,7 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 #include <vtkSmartPointer.h>
 
 #include <Eigen/Core>
@@ -39,6 +40,8 @@ struct CloudView::Impl {
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkLookupTable> lut;         // continuous: height, intensity, ring
   vtkNew<vtkLookupTable> categories;  // pose, plane, label
+  vtkNew<vtkLookupTable> distanceLut;  // distance: fixed range, NaN grey
+  vtkNew<vtkScalarBarActor> colourBar;  // the distance scale, in Distance mode
   vtkNew<vtkPlane> clipPlane;
   std::vector<Layer> layers;
   Eigen::Vector3d sceneOrigin = Eigen::Vector3d::Zero();

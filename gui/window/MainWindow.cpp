@@ -22,9 +22,11 @@
 #include "LayersDock.hpp"
 #include "RecentFiles.hpp"
 #include "window/slam/SlamWorkspace.hpp"
+#include "window/compare/CompareFeature.hpp"
 #include "window/filters/FilterFeature.hpp"
 #include "window/measure/MeasureFeature.hpp"
 #include "window/measure/MeasurementStore.hpp"
+#include "window/planes/PlanesFeature.hpp"
 #include "window/project/ProjectFeature.hpp"
 #include "window/project/WindowSettings.hpp"
 #include "window/slam/SlamResult.hpp"
@@ -80,6 +82,8 @@ MainWindow::MainWindow(QWidget* parent)
   measure_ = installMeasuring(this);  // Edit, Measure menus; Measurements and Section docks
   project_ = new ProjectFeature(this, measure_);
   filters_ = new FilterFeature(this, toolsMenu_, measure_->store()->undoStack());
+  planes_ = new PlanesFeature(this, toolsMenu_);
+  compare_ = new CompareFeature(this, toolsMenu_);
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);

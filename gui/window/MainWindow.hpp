@@ -5,7 +5,8 @@
 // the UI thread. A SLAM result (a folder holding posetree.json, or that file) goes to the
 // SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks), whose
 // cloud is listed in the Layers dock too; a project folder (or its project.json) to the
-// ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature. The
+// ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature, Tools >
+// Planes… the PlanesFeature, Tools > Compare… the CompareFeature. The
 // window's geometry, docks and view preferences are restored at start and saved on close
 // (WindowSettings).
 // Threading: UI thread only.
@@ -20,9 +21,11 @@ namespace traverse::gui {
 
 class CloudLoader;
 class CloudView;
+class CompareFeature;
 class FilterFeature;
 class LayersDock;
 class MeasureFeature;
+class PlanesFeature;
 class ProjectFeature;
 class RecentFiles;
 class SlamWorkspace;
@@ -46,6 +49,8 @@ class MainWindow : public QMainWindow {
   MeasureFeature* measure() const { return measure_; }
   ProjectFeature* project() const { return project_; }
   FilterFeature* filters() const { return filters_; }
+  PlanesFeature* planes() const { return planes_; }
+  CompareFeature* compare() const { return compare_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -77,6 +82,8 @@ class MainWindow : public QMainWindow {
   MeasureFeature* measure_ = nullptr;
   ProjectFeature* project_ = nullptr;
   FilterFeature* filters_ = nullptr;
+  PlanesFeature* planes_ = nullptr;
+  CompareFeature* compare_ = nullptr;
   QMenu* fileMenu_ = nullptr;
   QMenu* toolsMenu_ = nullptr;
   QLabel* fileLabel_;

@@ -53,6 +53,15 @@ traverse_gui_test(filter TARGET gui_filter_tests
   SOURCES FilterWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_filters traverse_spatial traverse_sim traverse_cloudio)
 
+# Tools > Planes… on the simulated lab-13m (rows = engine/segment's, wall distances = truth).
+traverse_gui_test(planes TARGET gui_planes_tests
+  SOURCES PlanesWindowTest.cpp SimulatedLab.cpp LIBS traverse_segment traverse_sim traverse_cloudio)
+
+# Tools > Compare… on the simulated lab-13m and copies at a known offset (5 cm) and shift.
+traverse_gui_test(compare TARGET gui_compare_tests
+  SOURCES CompareWindowTest.cpp SimulatedLab.cpp
+  LIBS traverse_compare traverse_filters traverse_sim traverse_cloudio)
+
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
 

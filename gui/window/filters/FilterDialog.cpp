@@ -11,9 +11,10 @@
 #include <QLocale>
 #include <QPushButton>
 #include <QVBoxLayout>
-#include <QtConcurrent>
 
+#include "window/BackgroundJob.hpp"
 #include "window/CloudView.hpp"
+#include "window/LayerChooser.hpp"
 
 namespace traverse::gui {
 
@@ -47,7 +48,8 @@ FilterDialog::FilterDialog(CloudView* view, QWidget* parent)
       preview_(new QPushButton(tr("&Preview"), this)),
       apply_(new QPushButton(tr("&Apply"), this)),
       cancel_(new QPushButton(tr("&Cancel"), this)),
-      result_(new QLabel(this)) {
+      result_(new QLabel(this)),
+      job_(new BackgroundJob(this)) {
   setObjectName(QStringLiteral("filterDialog"));
   setWindowTitle(tr("Filter Cloud"));
   auto* layout = new QVBoxLayout(this);
@@ -85,19 +87,16 @@ FilterDialog::FilterDialog(CloudView* view, QWidget* parent)
   cancel_->setEnabled(false);
   connect(preview_, &QPushButton::clicked, this, [this] { start(false); });
   connect(apply_, &QPushButton::clicked, this, [this] { start(true); });
-  connect(cancel_, &QPushButton::clicked, this, [this] { progress_.cancel(); });
+  connect(cancel_, &QPushButton::clicked, job_, &BackgroundJob::cancel);
   connect(close, &QPushButton::clicked, this, &QDialog::hide);
   connect(layer_, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
           &FilterDialog::invalidate);
-  connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &FilterDialog::done);
+  connect(job_, &BackgroundJob::finished, this, &FilterDialog::done);
 }
 
-FilterDialog::~FilterDialog() {
-  if (running_) {
-    progress_.cancel();
-    watcher_.waitForFinished();
-  }
-}
+FilterDialog::~FilterDialog() = default;
+
+bool FilterDialog::busy() const { return job_->busy(); }
 
 void FilterDialog::addRow(Kind kind, const QString& label,
                           const std::vector<std::pair<QString, double>>& values, double step,
@@ -123,24 +122,11 @@ void FilterDialog::addRow(Kind kind, const QString& label,
 }
 
 void FilterDialog::refreshLayers() {
-  const int current = layerId();
-  layer_->blockSignals(true);
-  layer_->clear();
-  for (std::size_t id = 0; id < view_->layerCount(); ++id) {
-    const int layer = static_cast<int>(id);
-    if (!view_->layerVisible(layer)) continue;
-    layer_->addItem(tr("Layer %1 (%2 points)").arg(layer + 1).arg(count(view_->layerPointCount(layer))),
-                    layer);
-  }
-  const int index = layer_->findData(current);
-  layer_->setCurrentIndex(index >= 0 ? index : 0);
-  layer_->blockSignals(false);
+  fillLayerChooser(layer_, *view_);
   invalidate();
 }
 
-int FilterDialog::layerId() const {
-  return layer_->currentIndex() >= 0 ? layer_->currentData().toInt() : -1;
-}
+int FilterDialog::layerId() const { return chosenLayer(layer_); }
 
 std::vector<filters::FilterStep> FilterDialog::steps() const {
   std::vector<filters::FilterStep> out;
@@ -173,7 +159,7 @@ QDoubleSpinBox* FilterDialog::value(Kind kind, int index) const {
 void FilterDialog::invalidate() { previewOutcome_.reset(); }
 
 void FilterDialog::start(bool apply) {
-  if (running_) return;
+  if (job_->busy()) return;
   const int layer = layerId();
   const PointCloud* cloud = view_->layerCloud(layer);
   const auto chosen = steps();
@@ -188,7 +174,6 @@ void FilterDialog::start(bool apply) {
     invalidate();
     return;
   }
-  running_ = true;
   applyWhenDone_ = apply;
   jobLayer_ = layer;
   jobInput_ = std::make_shared<const PointCloud>(*cloud);
@@ -196,39 +181,30 @@ void FilterDialog::start(bool apply) {
   apply_->setEnabled(false);
   cancel_->setEnabled(true);
   result_->setText(tr("Filtering %1 points…").arg(count(cloud->size())));
-  progress_ = Progress();
-  const Progress progress = progress_;
   const auto input = jobInput_;
-  watcher_.setFuture(QtConcurrent::run([input, chosen, progress] {
-    auto out = std::make_shared<Result<FilterOutcome>>(Error::invalid("not run"));
+  jobOutcome_ = std::make_shared<Result<FilterOutcome>>(Error::invalid("not run"));
+  job_->start([input, chosen, out = jobOutcome_](const Progress& progress) -> Status {
     for (const auto& s : chosen) {
-      if (Status valid = s.validate(); !valid.ok()) {
-        *out = valid.error();
-        return out;
-      }
+      if (Status valid = s.validate(); !valid.ok()) return valid;
     }
     FilterOutcome o;
     auto filtered = filters::runFilters(*input, chosen, {}, &o.steps, progress);
-    if (!filtered) {
-      *out = filtered.error();
-      return out;
-    }
+    if (!filtered) return filtered.error();
     o.cloud = std::make_shared<const PointCloud>(std::move(*filtered));
     *out = std::move(o);
-    return out;
-  }));
+    return {};
+  });
 }
 
-void FilterDialog::done() {
-  running_ = false;
+void FilterDialog::done(const Status& status) {
   preview_->setEnabled(true);
   apply_->setEnabled(true);
   cancel_->setEnabled(false);
-  const Outcome outcome = watcher_.result();
-  if (!outcome->ok()) {
-    result_->setText(outcome->error().kind == ErrorKind::Cancelled
+  const Outcome outcome = std::move(jobOutcome_);
+  if (!status.ok()) {
+    result_->setText(status.error().kind == ErrorKind::Cancelled
                          ? tr("Cancelled; the layer is unchanged.")
-                         : QString::fromStdString(outcome->error().message));
+                         : QString::fromStdString(status.error().message));
     emit previewed(result_->text());
     return;
   }

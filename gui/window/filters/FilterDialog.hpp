@@ -9,7 +9,6 @@
 // Cancel stops a running job between steps and at the filters' cancellation points.
 // Threading: UI thread; the job reads a shared copy of the layer's cloud.
 #include <QDialog>
-#include <QFutureWatcher>
 #include <memory>
 #include <vector>
 
@@ -26,6 +25,7 @@ class QPushButton;
 
 namespace traverse::gui {
 
+class BackgroundJob;
 class CloudView;
 
 struct FilterOutcome {
@@ -38,7 +38,7 @@ class FilterDialog : public QDialog {
 
  public:
   FilterDialog(CloudView* view, QWidget* parent);
-  ~FilterDialog() override;  // cancels and waits for a running job
+  ~FilterDialog() override;  // the running job (a child) is cancelled and waited for
 
   void refreshLayers();  // the layer chooser lists the view's visible layers
   // The checked steps with their values (what Preview and Apply run).
@@ -49,7 +49,7 @@ class FilterDialog : public QDialog {
   QPushButton* previewButton() const { return preview_; }
   QPushButton* applyButton() const { return apply_; }
   QLabel* resultLabel() const { return result_; }
-  bool busy() const { return running_; }
+  bool busy() const;
 
  signals:
   void previewed(const QString& summary);  // also when a job failed or was cancelled
@@ -64,7 +64,7 @@ class FilterDialog : public QDialog {
               const std::vector<std::pair<QString, double>>& values, double step,
               bool checked);
   void start(bool apply);
-  void done();
+  void done(const Status& status);
   void invalidate();
   int layerId() const;
 
@@ -75,9 +75,8 @@ class FilterDialog : public QDialog {
   QPushButton* cancel_;
   QLabel* result_;
   std::vector<std::unique_ptr<Row>> rows_;
-  QFutureWatcher<Outcome> watcher_;
-  Progress progress_;
-  bool running_ = false;
+  BackgroundJob* job_;
+  Outcome jobOutcome_;
   bool applyWhenDone_ = false;
   int jobLayer_ = -1;
   std::shared_ptr<const PointCloud> jobInput_;
