@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "changes/Changes.hpp"
+#include "changes/ChangesFile.hpp"
 
 namespace traverse::changes {
 namespace {
@@ -72,6 +73,67 @@ PointCloud changesCloud(const Epoch& a, const Epoch& b, const ChangeResult& r) {
     out.color.push_back(colourOf(r.changes[r.changeOfB[i]].changeClass));
   }
   return out;
+}
+
+}  // namespace traverse::changes
+
+namespace traverse::changes {
+namespace {
+
+Eigen::Vector3d vec3(const nlohmann::json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
+
+}  // namespace
+
+Result<ChangeClass> parseChangeClass(const std::string& name) {
+  for (auto c : {ChangeClass::Added, ChangeClass::Removed, ChangeClass::Moved,
+                 ChangeClass::Unobserved}) {
+    if (name == changeClassName(c)) return c;
+  }
+  return Error::invalid("changes.json: unknown change class '" + name +
+                        "' (added, removed, moved or unobserved)");
+}
+
+Result<ChangesFile> readChangesJson(const std::string& text) {
+  ChangesFile file;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    if (!j.is_object() || !j.contains("changes") || !j["changes"].is_array()) {
+      return Error::invalid("changes.json: no \"changes\" list; is this a changes.json?");
+    }
+    file.voxel = j.value("voxel", 0.0);
+    file.levelOfDetection = j.value("levelOfDetection", 0.0);
+    if (j.contains("registration")) {
+      const auto& r = j["registration"];
+      file.registration.rmse = r.value("rmse", 0.0);
+      file.registration.fitness = r.value("fitness", 0.0);
+      if (r.contains("T_a_b")) {
+        for (int i = 0; i < 4; ++i) {
+          for (int k = 0; k < 4; ++k) file.registration.T_a_b(i, k) = r["T_a_b"].at(i).at(k).get<double>();
+        }
+      }
+    }
+    for (const auto& c : j["changes"]) {
+      Change change;
+      auto cls = parseChangeClass(c.at("class").get<std::string>());
+      if (!cls) return cls.error();
+      change.changeClass = *cls;
+      change.min = vec3(c.at("box").at("min"));
+      change.max = vec3(c.at("box").at("max"));
+      if (c.contains("from")) {
+        change.fromMin = vec3(c["from"].at("min"));
+        change.fromMax = vec3(c["from"].at("max"));
+      }
+      change.points = c.value("points", std::size_t{0});
+      change.volume = c.value("volume", 0.0);
+      change.cellVolume = c.value("cellVolume", 0.0);
+      file.changes.push_back(change);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Error::invalid(std::string("changes.json: ") + e.what());
+  }
+  return file;
 }
 
 }  // namespace traverse::changes

@@ -16,6 +16,9 @@ add_library(traverse_window STATIC
   MainWindow.cpp
   Window.cpp
   window.qrc
+  changes/ChangeBoxes.cpp
+  changes/ChangesDock.cpp
+  changes/ChangesFeature.cpp
   compare/CompareDock.cpp
   compare/CompareFeature.cpp
   compare/HistogramChart.cpp
@@ -50,7 +53,7 @@ set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
-    traverse_project traverse_segment traverse_compare
+    traverse_project traverse_segment traverse_compare traverse_changes
   PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")

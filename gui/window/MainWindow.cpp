@@ -22,6 +22,7 @@
 #include "LayersDock.hpp"
 #include "RecentFiles.hpp"
 #include "window/slam/SlamWorkspace.hpp"
+#include "window/changes/ChangesFeature.hpp"
 #include "window/compare/CompareFeature.hpp"
 #include "window/filters/FilterFeature.hpp"
 #include "window/measure/MeasureFeature.hpp"
@@ -84,6 +85,7 @@ MainWindow::MainWindow(QWidget* parent)
   filters_ = new FilterFeature(this, toolsMenu_, measure_->store()->undoStack());
   planes_ = new PlanesFeature(this, toolsMenu_);
   compare_ = new CompareFeature(this, toolsMenu_);
+  changes_ = new ChangesFeature(this, toolsMenu_);
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);

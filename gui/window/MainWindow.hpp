@@ -6,7 +6,8 @@
 // SlamWorkspace instead (Tools > SLAM Post-process…, Composition and Image Pair docks), whose
 // cloud is listed in the Layers dock too; a project folder (or its project.json) to the
 // ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature, Tools >
-// Planes… the PlanesFeature, Tools > Compare… the CompareFeature. The
+// Planes… the PlanesFeature, Tools > Compare… the CompareFeature, Tools > Changes… the
+// ChangesFeature. The
 // window's geometry, docks and view preferences are restored at start and saved on close
 // (WindowSettings).
 // Threading: UI thread only.
@@ -21,6 +22,7 @@ namespace traverse::gui {
 
 class CloudLoader;
 class CloudView;
+class ChangesFeature;
 class CompareFeature;
 class FilterFeature;
 class LayersDock;
@@ -51,6 +53,7 @@ class MainWindow : public QMainWindow {
   FilterFeature* filters() const { return filters_; }
   PlanesFeature* planes() const { return planes_; }
   CompareFeature* compare() const { return compare_; }
+  ChangesFeature* changes() const { return changes_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -84,6 +87,7 @@ class MainWindow : public QMainWindow {
   FilterFeature* filters_ = nullptr;
   PlanesFeature* planes_ = nullptr;
   CompareFeature* compare_ = nullptr;
+  ChangesFeature* changes_ = nullptr;
   QMenu* fileMenu_ = nullptr;
   QMenu* toolsMenu_ = nullptr;
   QLabel* fileLabel_;

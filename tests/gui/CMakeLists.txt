@@ -62,6 +62,10 @@ traverse_gui_test(compare TARGET gui_compare_tests
   SOURCES CompareWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_compare traverse_filters traverse_sim traverse_cloudio)
 
+# Tools > Changes…: a change folder (changes.json, changes.ply) as rows and coloured boxes.
+traverse_gui_test(changes TARGET gui_changes_tests
+  SOURCES ChangesWindowTest.cpp SimulatedLab.cpp LIBS traverse_changes traverse_sim traverse_cloudio)
+
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
 
