@@ -1,47 +1,49 @@
 #include "SectionRunner.hpp"
 
 #include <QProgressDialog>
-#include <QtConcurrent>
 #include <algorithm>
+
+#include "window/BackgroundJob.hpp"
 
 namespace traverse::gui {
 namespace {
 
 constexpr int kSteps = 1000;
 
-Result<SectionOutcome> runJob(const SectionRunner::Job& job, const Progress& progress) {
-  try {
-    auto section = job(progress.child(0.0, 0.7));
-    if (!section) return section.error();
-    if (progress.cancelled()) return Error::cancelled();
-    if (section->size() == 0) {
-      return Error::invalid("the section holds no points: try another height or line");
-    }
-    progress.report(0.7, "fitting wall lines");
-    auto walls = measure::extractWallLines(section->points);
-    if (!walls) return walls.error();
-    if (progress.cancelled()) return Error::cancelled();
-    progress.report(1.0, "done");
-    return SectionOutcome{std::make_shared<const measure::Section>(std::move(*section)),
-                          std::move(*walls)};
-  } catch (const std::exception& e) {  // the engine's contract says never; stay up anyway
-    return Error::invalid(std::string("the section failed: ") + e.what());
+Status runJob(const SectionRunner::Job& job, const Progress& progress, SectionOutcome& out) {
+  auto section = job(progress.child(0.0, 0.7));
+  if (!section) return section.error();
+  if (progress.cancelled()) return Error::cancelled();
+  if (section->size() == 0) {
+    return Error::invalid("the section holds no points: try another height or line");
   }
+  progress.report(0.7, "fitting wall lines");
+  auto walls = measure::extractWallLines(section->points);
+  if (!walls) return walls.error();
+  if (progress.cancelled()) return Error::cancelled();
+  progress.report(1.0, "done");
+  out = {std::make_shared<const measure::Section>(std::move(*section)), std::move(*walls)};
+  return {};
 }
 
 }  // namespace
 
-SectionRunner::SectionRunner(QWidget* dialogParent) : dialogParent_(dialogParent) {
-  connect(&watcher_, &QFutureWatcher<Outcome>::finished, this, &SectionRunner::done);
+SectionRunner::SectionRunner(QWidget* dialogParent)
+    : dialogParent_(dialogParent), job_(new BackgroundJob(this)) {
+  connect(job_, &BackgroundJob::finished, this, &SectionRunner::done);
+  connect(job_, &BackgroundJob::progressed, this, [this](double fraction, const QString& stage) {
+    if (dialog_ == nullptr || dialog_->wasCanceled()) return;
+    dialog_->setValue(std::min(static_cast<int>(fraction * kSteps), kSteps - 1));
+    if (!stage.isEmpty() && stage != QLatin1String("section")) dialog_->setLabelText(stage);
+  });
 }
 
-SectionRunner::~SectionRunner() {
-  progress_.cancel();
-  watcher_.waitForFinished();
-}
+SectionRunner::~SectionRunner() = default;  // the job (a child) cancels and waits
+
+bool SectionRunner::busy() const { return job_->busy(); }
 
 bool SectionRunner::start(const QString& label, Job job) {
-  if (running_) return false;
+  if (job_->busy()) return false;
   if (dialog_ == nullptr) {
     dialog_ = new QProgressDialog(dialogParent_);
     dialog_->setObjectName(QStringLiteral("sectionProgress"));
@@ -55,53 +57,32 @@ bool SectionRunner::start(const QString& label, Job job) {
   dialog_->reset();
   dialog_->setLabelText(label);
   dialog_->setValue(0);
-  running_ = true;
-  userCancelled_ = false;
-  silent_ = false;
-  QPointer<QProgressDialog> dialog = dialog_;
-  progress_ = Progress([dialog](double fraction, const std::string& stage) {
-    const int value = std::min(static_cast<int>(fraction * kSteps), kSteps - 1);
-    const QString text = QString::fromStdString(stage);
-    QMetaObject::invokeMethod(dialog, [dialog, value, text] {
-      if (dialog == nullptr || dialog->wasCanceled()) return;
-      dialog->setValue(value);
-      if (!text.isEmpty() && text != QLatin1String("section")) dialog->setLabelText(text);
-    }, Qt::QueuedConnection);
+  outcome_ = std::make_shared<SectionOutcome>();
+  job_->start([job = std::move(job), out = outcome_](const Progress& progress) {
+    return runJob(job, progress, *out);
   });
-  const Progress progress = progress_;
-  watcher_.setFuture(QtConcurrent::run([job = std::move(job), progress] {
-    return std::make_shared<Result<SectionOutcome>>(runJob(job, progress));
-  }));
   return true;
 }
 
-void SectionRunner::cancel() {
-  if (!running_) return;
-  userCancelled_ = true;
-  progress_.cancel();
-}
+void SectionRunner::cancel() { job_->cancel(); }
 
 void SectionRunner::cancelAndWait() {
-  if (!running_) return;
-  silent_ = true;
-  cancel();
-  watcher_.waitForFinished();
-  done();
-}
-
-void SectionRunner::done() {
-  if (!running_) return;  // cancelAndWait() finished it already
-  running_ = false;
+  if (!job_->busy()) return;
+  job_->cancelAndWait();
   dialog_->reset();
   dialog_->hide();
-  const Outcome outcome = watcher_.result();
-  if (silent_) return;
-  if (userCancelled_ || (!outcome->ok() && outcome->error().kind == ErrorKind::Cancelled)) {
+}
+
+void SectionRunner::done(const Status& status) {
+  dialog_->reset();
+  dialog_->hide();
+  const auto outcome = std::move(outcome_);
+  if (!status.ok() && status.error().kind == ErrorKind::Cancelled) {
     emit cancelled();
-  } else if (!outcome->ok()) {
-    emit failed(QString::fromStdString(outcome->error().message));
+  } else if (!status.ok()) {
+    emit failed(QString::fromStdString(status.error().message));
   } else {
-    emit finished(outcome->value());
+    emit finished(*outcome);
   }
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Runs a section cut and its wall-line fit on a worker thread (QtConcurrent) behind a
+// Runs a section cut and its wall-line fit on a worker thread (a BackgroundJob) behind a
 // QProgressDialog (object name "sectionProgress", shown after 300 ms) whose Cancel button
 // cancels the engine job through Progress::cancelled(). One job at a time.
 //
@@ -8,7 +8,6 @@
 // Threading: create and call on the UI thread; signals are emitted on the UI thread. The
 // destructor cancels and waits, so the data a job reads must outlive the runner or the job
 // must be waited for first (cancelAndWait()).
-#include <QFutureWatcher>
 #include <QObject>
 #include <QPointer>
 #include <functional>
@@ -24,6 +23,8 @@ class QProgressDialog;
 class QWidget;
 
 namespace traverse::gui {
+
+class BackgroundJob;
 
 struct SectionOutcome {
   std::shared_ptr<const measure::Section> section;
@@ -41,7 +42,7 @@ class SectionRunner : public QObject {
   ~SectionRunner() override;
 
   bool start(const QString& label, Job job);  // false while a job runs
-  bool busy() const { return running_; }
+  bool busy() const;
   void cancel();         // what the dialog's Cancel does
   void cancelAndWait();  // cancels and returns once the worker is done (no signal)
   QProgressDialog* dialog() const { return dialog_; }
@@ -52,16 +53,12 @@ class SectionRunner : public QObject {
   void cancelled();
 
  private:
-  using Outcome = std::shared_ptr<Result<SectionOutcome>>;
-  void done();
+  void done(const Status& status);
 
   QPointer<QWidget> dialogParent_;
   QProgressDialog* dialog_ = nullptr;
-  QFutureWatcher<Outcome> watcher_;
-  Progress progress_;
-  bool running_ = false;
-  bool userCancelled_ = false;
-  bool silent_ = false;
+  BackgroundJob* job_;
+  std::shared_ptr<SectionOutcome> outcome_;  // the running job's
 };
 
 }  // namespace traverse::gui
