@@ -17,7 +17,8 @@ endif()
 # on the window library and LIBS, under Xvfb. Its TIMEOUT 300 is a hang guard, not a speed
 # bound: measured in a full ctest -j2 run on this 2-core machine (Mesa llvmpipe), gui.window
 # 6.9 s, gui.measure 29.6 s, gui.slam 29.8 s, gui.project 6.5 s, gui.filter 10 s (issue 15
-# saw 102-108 s on a loaded machine), so a machine 3 times slower than that still passes.
+# saw 102-108 s on a loaded machine), gui.planes 27-38 s, gui.compare 35-75 s, gui.changes 10-16 s
+# (issue 13, a machine shared by four builds), so a machine 3 times slower still passes.
 function(traverse_gui_test name)
   cmake_parse_arguments(T "" "TARGET" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_TARGET} ${T_SOURCES} ImageChecks.cpp)
