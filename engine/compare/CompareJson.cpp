@@ -8,21 +8,23 @@ namespace {
 nlohmann::json statsJson(const CompareReport& r) {
   const DistanceStats& s = r.stats;
   nlohmann::json hist = nlohmann::json::array();
-  for (const auto& b : s.histogram) hist.push_back({{"from", b.from}, {"to", b.to}, {"count", b.count}});
-  return {{"model", distanceModelName(r.model)},
-          {"points", s.count},
-          {"beyond", r.beyond},
-          {"model_fallbacks", r.modelFallbacks},
-          {"mean", s.mean},
-          {"std", s.std},
-          {"median", s.median},
-          {"rms", s.rms},
-          {"min", s.min},
-          {"max", s.max},
-          {"mostPopulated", {{"distance", s.mostPopulated.distance}, {"count", s.mostPopulated.count}}},
-          {"greatest", {{"distance", s.greatest.distance}, {"count", s.greatest.count}}},
-          {"significant_count", s.significantCount},
-          {"histogram", hist}};
+  for (const auto& b : s.histogram)
+    hist.push_back({{"from", b.from}, {"to", b.to}, {"count", b.count}});
+  return {
+      {"model", distanceModelName(r.model)},
+      {"points", s.count},
+      {"beyond", r.beyond},
+      {"model_fallbacks", r.modelFallbacks},
+      {"mean", s.mean},
+      {"std", s.std},
+      {"median", s.median},
+      {"rms", s.rms},
+      {"min", s.min},
+      {"max", s.max},
+      {"mostPopulated", {{"distance", s.mostPopulated.distance}, {"count", s.mostPopulated.count}}},
+      {"greatest", {{"distance", s.greatest.distance}, {"count", s.greatest.count}}},
+      {"significant_count", s.significantCount},
+      {"histogram", hist}};
 }
 
 nlohmann::json registrationJson(const Registration& r) {
@@ -30,8 +32,9 @@ nlohmann::json registrationJson(const Registration& r) {
   for (int i = 0; i < 4; ++i) {
     rows.push_back({r.T_a_b(i, 0), r.T_a_b(i, 1), r.T_a_b(i, 2), r.T_a_b(i, 3)});
   }
-  return {{"rmse", r.rmse},         {"T_a_b", rows},           {"overlap", r.overlap},
-          {"iterations", r.iterations}, {"converged", r.converged}, {"samples", r.samples},
+  return {{"rmse", r.rmse},           {"T_a_b", rows},
+          {"overlap", r.overlap},     {"iterations", r.iterations},
+          {"converged", r.converged}, {"samples", r.samples},
           {"coarse", r.coarse}};
 }
 

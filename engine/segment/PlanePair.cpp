@@ -6,8 +6,7 @@
 namespace traverse::segment {
 
 PlanePairDistance planePairDistance(const Eigen::Vector3d& normal1, double d1,
-                                    const Eigen::Vector3d& normal2, double d2,
-                                    double parallelDeg) {
+                                    const Eigen::Vector3d& normal2, double d2, double parallelDeg) {
   PlanePairDistance out;
   const double n1 = normal1.norm(), n2 = normal2.norm();
   if (n1 == 0.0 || n2 == 0.0) {

@@ -5,7 +5,9 @@
 namespace traverse::segment {
 namespace {
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 }  // namespace
 
@@ -27,9 +29,8 @@ std::string planesJson(const PlaneResult& r, const Eigen::Vector3d& origin, std:
                       {"height", p.height},
                       {"hull", hull}});
   }
-  nlohmann::json j = {{"points", points},         {"assigned", r.assigned},
-                      {"threshold", s.threshold}, {"min_area", s.minArea},
-                      {"hull_kind", "cells"},     {"planes", planes}};
+  nlohmann::json j = {{"points", points},      {"assigned", r.assigned}, {"threshold", s.threshold},
+                      {"min_area", s.minArea}, {"hull_kind", "cells"},   {"planes", planes}};
   return j.dump(1) + "\n";
 }
 

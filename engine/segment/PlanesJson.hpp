@@ -12,7 +12,7 @@
 namespace traverse::segment {
 
 // The JSON text (ends in a newline). `points`: the cloud's size.
-std::string planesJson(const PlaneResult& result, const Eigen::Vector3d& origin,
-                       std::size_t points, const PlaneSettings& settings);
+std::string planesJson(const PlaneResult& result, const Eigen::Vector3d& origin, std::size_t points,
+                       const PlaneSettings& settings);
 
 }  // namespace traverse::segment

@@ -37,7 +37,8 @@ int runPlanes(const Args& args, Context& ctx) {
   }
   auto r = segment::extractPlanes(cloud->positions, s, ctx.progress);
   if (!r) return fail(ctx, kName, r.error().message);
-  if (auto st = writeFileAtomically(*out, segment::planesJson(*r, cloud->origin, cloud->size(), s)); !st) {
+  if (auto st = writeFileAtomically(*out, segment::planesJson(*r, cloud->origin, cloud->size(), s));
+      !st) {
     return fail(ctx, kName, st.error().message);
   }
   if (const auto cloudOut = args.value("cloud")) {

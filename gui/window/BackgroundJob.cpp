@@ -24,11 +24,14 @@ bool BackgroundJob::start(Work work) {
   // Reports come from the worker: queue them to this object's (the UI) thread.
   progress_ = Progress([self](double fraction, const std::string& stage) {
     const QString text = QString::fromStdString(stage);
-    QMetaObject::invokeMethod(self, [self, fraction, text] {
-      if (self != nullptr && self->running_ && !self->userCancelled_) {
-        emit self->progressed(fraction, text);
-      }
-    }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        self,
+        [self, fraction, text] {
+          if (self != nullptr && self->running_ && !self->userCancelled_) {
+            emit self->progressed(fraction, text);
+          }
+        },
+        Qt::QueuedConnection);
   });
   const Progress progress = progress_;
   watcher_.setFuture(QtConcurrent::run([work = std::move(work), progress] {

@@ -36,7 +36,9 @@ JobControls::JobControls(const QString& startText, BackgroundJob* job, QWidget* 
   });
 }
 
-void JobControls::setStatus(const QString& text) { status_->setText(text); }
+void JobControls::setStatus(const QString& text) {
+  status_->setText(text);
+}
 
 void JobControls::setRunning(bool running) {
   start_->setEnabled(!running);

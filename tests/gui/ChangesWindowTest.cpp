@@ -88,7 +88,8 @@ void ChangesWindowTest::initTestCase() {
   result_.levelOfDetection = 0.042;
   std::ofstream(scratch_.filePath(QStringLiteral("changes.json")).toStdString())
       << changes::changesJson(result_, changes::ChangeSettings{});
-  QVERIFY(writeCloudFile(scratch_.filePath(QStringLiteral("changes.ply")).toStdString(), lab->cloud).ok());
+  QVERIFY(writeCloudFile(scratch_.filePath(QStringLiteral("changes.ply")).toStdString(), lab->cloud)
+              .ok());
   window_ = std::make_unique<MainWindow>();
   window_->resize(1280, 1000);
   window_->show();
@@ -108,7 +109,8 @@ void ChangesWindowTest::folderOpensWithRowsAndColouredBoxes() {
   for (int row = 0; row < 4; ++row) {
     QCOMPARE(table->item(row, 0)->text(), QString::fromLatin1(names[row]));
     QCOMPARE(table->item(row, 1)->text(),
-             QLocale().toString(static_cast<qulonglong>(result_.changes[static_cast<std::size_t>(row)].points)));
+             QLocale().toString(
+                 static_cast<qulonglong>(result_.changes[static_cast<std::size_t>(row)].points)));
   }
   QCOMPARE(table->item(0, 3)->text(), QStringLiteral("2.50, 4.90, 0.90"));  // the box's centre
   QVERIFY(feature->dock()->summaryLabel()->text().contains(
@@ -123,9 +125,11 @@ void ChangesWindowTest::folderOpensWithRowsAndColouredBoxes() {
   feature->boxes()->clear();
   const QImage bare = window_->view()->grabImage();
   feature->boxes()->show(feature->file()->changes);
-  for (auto c : {ChangeClass::Added, ChangeClass::Removed, ChangeClass::Moved, ChangeClass::Unobserved}) {
+  for (auto c :
+       {ChangeClass::Added, ChangeClass::Removed, ChangeClass::Moved, ChangeClass::Unobserved}) {
     const QColor colour = ChangeBoxes::colourOf(c);
-    const auto n = static_cast<long>(pixelsNear(shot, colour)) - static_cast<long>(pixelsNear(bare, colour));
+    const auto n =
+        static_cast<long>(pixelsNear(shot, colour)) - static_cast<long>(pixelsNear(bare, colour));
     qInfo("%s: %ld pixels of its colour more with the boxes", changes::changeClassName(c), n);
     QVERIFY(n > 50);
   }

@@ -7,7 +7,6 @@
 // offset with its RMSE. Screenshots land in tests/gui/artifacts/ of the build folder.
 #include <QAction>
 #include <QApplication>
-#include <QTreeWidgetItem>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFile>
@@ -16,6 +15,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTreeWidgetItem>
 #include <cmath>
 #include <memory>
 
@@ -36,7 +36,7 @@
 
 namespace traverse::gui::test {
 
-constexpr float kOffset = 0.05f;  // [m] B's points off A's surface
+constexpr float kOffset = 0.05f;                  // [m] B's points off A's surface
 const Eigen::Vector3d kShift(0.05, -0.03, 0.02);  // [m] C = A + kShift
 
 class CompareWindowTest : public QObject {
@@ -146,8 +146,10 @@ void CompareWindowTest::offsetCloudShowsItsFiveCentimetres() {
   QVERIFY2(outcome != nullptr, qPrintable(status));
   QCOMPARE(feature_->outcomeLayer(), 1);
   const compare::DistanceStats& s = outcome->report.stats;
-  qInfo("mean %.5f m, std %.5f m, median %.5f m, rms %.5f m, min %.5f, max %.5f; %zu points, "
-        "%zu beyond", s.mean, s.std, s.median, s.rms, s.min, s.max, s.count, outcome->report.beyond);
+  qInfo(
+      "mean %.5f m, std %.5f m, median %.5f m, rms %.5f m, min %.5f, max %.5f; %zu points, "
+      "%zu beyond",
+      s.mean, s.std, s.median, s.rms, s.min, s.max, s.count, outcome->report.beyond);
   // The mean of a 5 cm offset: measured 0.04922 m, median 0.05000 m (points near an edge or a
   // corner lie nearer another face of A than their own); bounds 2 mm and 1 mm.
   QVERIFY(std::abs(s.mean - kOffset) < 0.002);
@@ -175,8 +177,7 @@ void CompareWindowTest::offsetCloudShowsItsFiveCentimetres() {
   QCOMPARE(bar->second, double(high));
   QCOMPARE(window_->view()->colourMode(), ColourMode::Distance);
   QVERIFY(feature_->colourAction()->isChecked());
-  QVERIFY(dock_->statsLabel()->text().contains(
-      QStringLiteral("mean ") + distanceText(s.mean)));
+  QVERIFY(dock_->statsLabel()->text().contains(QStringLiteral("mean ") + distanceText(s.mean)));
   QVERIFY(!window_->view()->layerCloud(1)->has(kScalar));  // a view mode: B is untouched
   showLayer(0, false);  // B alone, coloured by distance, the ceiling hidden to look in
   window_->view()->setClipAbove(2.0);
@@ -219,20 +220,23 @@ void CompareWindowTest::registerFirstRecoversAKnownShift() {
   const compare::Registration& r = *outcome->report.registration;
   const Eigen::Vector3d t = r.T_a_b.translation();
   const double angle = Eigen::AngleAxisd(r.T_a_b.linear()).angle() * 180 / M_PI;
-  qInfo("T_a_b translation (%.4f %.4f %.4f) m for (%.4f %.4f %.4f), rotation %.4f deg, "
-        "rmse %.4f m; mean distance after it %.5f m", t.x(), t.y(), t.z(), -kShift.x(),
-        -kShift.y(), -kShift.z(), angle, r.rmse, outcome->report.stats.mean);
+  qInfo(
+      "T_a_b translation (%.4f %.4f %.4f) m for (%.4f %.4f %.4f), rotation %.4f deg, "
+      "rmse %.4f m; mean distance after it %.5f m",
+      t.x(), t.y(), t.z(), -kShift.x(), -kShift.y(), -kShift.z(), angle, r.rmse,
+      outcome->report.stats.mean);
   // Bounds: 5 mm and 0.1 deg, the registration's own test bounds on lab clouds.
   QVERIFY((t + kShift).norm() < 0.005);
   QVERIFY(angle < 0.1);
   QVERIFY(r.rmse < 0.01);
   QVERIFY(outcome->report.stats.mean < 0.01);
-  QVERIFY2(dock_->registrationLabel()->text().contains(
-               QStringLiteral("RMSE ") + distanceText(r.rmse)),
-           qPrintable(dock_->registrationLabel()->text()));
-  QVERIFY(dock_->registrationLabel()->text().contains(
-      QStringLiteral("translation (%1, %2, %3) m")
-          .arg(t.x(), 0, 'f', 4).arg(t.y(), 0, 'f', 4).arg(t.z(), 0, 'f', 4)));
+  QVERIFY2(
+      dock_->registrationLabel()->text().contains(QStringLiteral("RMSE ") + distanceText(r.rmse)),
+      qPrintable(dock_->registrationLabel()->text()));
+  QVERIFY(dock_->registrationLabel()->text().contains(QStringLiteral("translation (%1, %2, %3) m")
+                                                          .arg(t.x(), 0, 'f', 4)
+                                                          .arg(t.y(), 0, 'f', 4)
+                                                          .arg(t.z(), 0, 'f', 4)));
   QCOMPARE(dock_->histogram()->totalCount(), c_.size());
   QApplication::processEvents();
   saveArtifact(dock_->grab().toImage(), QStringLiteral("compare-registered-dock"));
@@ -244,7 +248,8 @@ void CompareWindowTest::refusesOneLayerTwice() {
   const Status st = feature_->start();
   QVERIFY(!st.ok());
   QCOMPARE(QString::fromStdString(st.error().message),
-           QStringLiteral("Choose two different layers: the reference A and the compared B are the same."));
+           QStringLiteral(
+               "Choose two different layers: the reference A and the compared B are the same."));
   QCOMPARE(dock_->controls()->statusLabel()->text(), QString::fromStdString(st.error().message));
   // A cancelled comparison keeps the last result.
   choose(0, 2, false, compare::DistanceModel::Nearest);

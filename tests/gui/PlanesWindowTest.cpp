@@ -158,8 +158,8 @@ void PlanesWindowTest::rowsAreTheEnginesPlanesAndTheLayerIsColoured() {
     ++classes[static_cast<int>(planes[k].planeClass)];
   }
   QVERIFY(feature_->result()->planeId == engine_.planeId);
-  qInfo("%zu planes: %d floor, %d ceiling, %d wall, %d pillar, %d other", planes.size(),
-        classes[0], classes[1], classes[2], classes[3], classes[4]);
+  qInfo("%zu planes: %d floor, %d ceiling, %d wall, %d pillar, %d other", planes.size(), classes[0],
+        classes[1], classes[2], classes[3], classes[4]);
   QVERIFY(classes[0] >= 1 && classes[1] >= 1 && classes[2] >= 4);
   // The floor and the ceiling at the lab's levels, each wall face at its place (the
   // engine's own test bounds the reference cloud's offsets by 5 mm).
@@ -186,9 +186,9 @@ void PlanesWindowTest::twoOppositeWallsShowTheRoomsWidthAndLength() {
 
   clickRow(south->id);
   QCOMPARE(dock_->selectedPlanes(), std::vector<int>{south->id});
-  QVERIFY2(dock_->selectionLabel()->text().startsWith(
-               QStringLiteral("Plane %1 (wall)").arg(south->id)),
-           qPrintable(dock_->selectionLabel()->text()));
+  QVERIFY2(
+      dock_->selectionLabel()->text().startsWith(QStringLiteral("Plane %1 (wall)").arg(south->id)),
+      qPrintable(dock_->selectionLabel()->text()));
   QCOMPARE(feature_->highlight()->pointCount(), south->inliers);
   QVERIFY(!feature_->pairDistance().has_value());
 
@@ -210,8 +210,8 @@ void PlanesWindowTest::twoOppositeWallsShowTheRoomsWidthAndLength() {
   clickRow(east->id, Qt::ControlModifier);
   pair = feature_->pairDistance();
   QVERIFY(pair && pair->parallel);
-  qInfo("length: walls %d and %d, %.5f m apart (truth %.5f m)", west->id, east->id,
-        pair->distance, length);
+  qInfo("length: walls %d and %d, %.5f m apart (truth %.5f m)", west->id, east->id, pair->distance,
+        length);
   QVERIFY(std::abs(pair->distance - length) < 0.005);
 
   // A wall and the floor meet: the angle, no distance.
@@ -297,8 +297,9 @@ void PlanesWindowTest::refusesMissingEmptyAndTinyLayers() {
     return st.ok() ? QString() : QString::fromStdString(st.error().message);
   };
   const QString tooFew = refusal(tinyLayer);
-  QCOMPARE(tooFew, QStringLiteral("Layer %1 holds only 10 points; finding planes needs at least 100.")
-                       .arg(tinyLayer + 1));
+  QCOMPARE(tooFew,
+           QStringLiteral("Layer %1 holds only 10 points; finding planes needs at least 100.")
+               .arg(tinyLayer + 1));
   QCOMPARE(dock_->controls()->statusLabel()->text(), tooFew);
   QCOMPARE(refusal(emptyLayer), QStringLiteral("Layer %1 holds no points.").arg(emptyLayer + 1));
   view->setLayerVisible(tinyLayer, false);

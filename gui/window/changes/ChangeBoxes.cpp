@@ -40,7 +40,8 @@ struct Lines {
   // The 12 edges of the box [lo, hi], in VTK coordinates (world - scene origin).
   void box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const QColor& c) {
     auto corner = [&](int k) {
-      return Eigen::Vector3d(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+      return Eigen::Vector3d(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
+                             k & 4 ? hi.z() : lo.z());
     };
     for (int k = 0; k < 8; ++k) {
       for (int bit : {1, 2, 4}) {
@@ -64,10 +65,14 @@ struct Lines {
 
 QColor ChangeBoxes::colourOf(changes::ChangeClass c) {
   switch (c) {
-    case changes::ChangeClass::Added: return {40, 200, 60};
-    case changes::ChangeClass::Removed: return {230, 40, 40};
-    case changes::ChangeClass::Moved: return {255, 150, 20};
-    case changes::ChangeClass::Unobserved: return {150, 150, 150};
+    case changes::ChangeClass::Added:
+      return {40, 200, 60};
+    case changes::ChangeClass::Removed:
+      return {230, 40, 40};
+    case changes::ChangeClass::Moved:
+      return {255, 150, 20};
+    case changes::ChangeClass::Unobserved:
+      return {150, 150, 150};
   }
   return {150, 150, 150};
 }

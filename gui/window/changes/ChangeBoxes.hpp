@@ -22,7 +22,7 @@ class ChangeBoxes {
   ChangeBoxes& operator=(const ChangeBoxes&) = delete;
 
   void show(const std::vector<changes::Change>& changes);  // renders
-  void select(int index);                                   // -1: none; renders
+  void select(int index);                                  // -1: none; renders
   void clear();
   std::size_t boxCount() const { return boxes_; }  // drawn boxes (a moved change has two)
   static QColor colourOf(changes::ChangeClass c);

@@ -21,7 +21,10 @@ QTableWidgetItem* cell(const QString& text, bool number) {
 }
 
 QString triple(const Eigen::Vector3d& v) {
-  return QStringLiteral("%1, %2, %3").arg(v.x(), 0, 'f', 2).arg(v.y(), 0, 'f', 2).arg(v.z(), 0, 'f', 2);
+  return QStringLiteral("%1, %2, %3")
+      .arg(v.x(), 0, 'f', 2)
+      .arg(v.y(), 0, 'f', 2)
+      .arg(v.z(), 0, 'f', 2);
 }
 
 }  // namespace
@@ -73,11 +76,16 @@ void ChangesDock::showFile(const QString& path, const changes::ChangesFile& file
   setStatus(tr("%1: %2 added, %3 removed, %4 moved, %5 unobserved; registration RMSE %6 mm, "
                "level of detection %7 mm")
                 .arg(QFileInfo(path).fileName())
-                .arg(counts[0]).arg(counts[1]).arg(counts[2]).arg(counts[3])
+                .arg(counts[0])
+                .arg(counts[1])
+                .arg(counts[2])
+                .arg(counts[3])
                 .arg(file.registration.rmse * 1000, 0, 'f', 1)
                 .arg(file.levelOfDetection * 1000, 0, 'f', 1));
 }
 
-void ChangesDock::setStatus(const QString& text) { summary_->setText(text); }
+void ChangesDock::setStatus(const QString& text) {
+  summary_->setText(text);
+}
 
 }  // namespace traverse::gui

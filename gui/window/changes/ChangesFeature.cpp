@@ -53,7 +53,8 @@ void ChangesFeature::showDialog() {
 }
 
 Status ChangesFeature::open(const QString& path) {
-  const QString file = QFileInfo(path).isDir() ? QDir(path).filePath(QStringLiteral("changes.json")) : path;
+  const QString file =
+      QFileInfo(path).isDir() ? QDir(path).filePath(QStringLiteral("changes.json")) : path;
   QFile in(file);
   Result<changes::ChangesFile> read = Error::invalid("");
   if (!in.open(QIODevice::ReadOnly)) {
@@ -88,7 +89,8 @@ void ChangesFeature::draw() {
   waitingForCloud_ = false;
   if (file_ == nullptr) return;
   boxes_->show(file_->changes);
-  const QString message = tr("%1 changes from %2").arg(file_->changes.size()).arg(QFileInfo(path_).filePath());
+  const QString message =
+      tr("%1 changes from %2").arg(file_->changes.size()).arg(QFileInfo(path_).filePath());
   window_->statusBar()->showMessage(message);
   emit finished(message);
 }

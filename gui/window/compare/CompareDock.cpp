@@ -21,7 +21,9 @@ QString distanceText(double metres) {
 
 namespace {
 
-QString count(std::size_t n) { return QLocale().toString(static_cast<qulonglong>(n)); }
+QString count(std::size_t n) {
+  return QLocale().toString(static_cast<qulonglong>(n));
+}
 
 QLabel* textLabel(QWidget* parent, const QString& name) {
   auto* label = new QLabel(parent);
@@ -78,9 +80,15 @@ void CompareDock::refreshLayers() {
   if (fresh && compared_->count() > 1) compared_->setCurrentIndex(1);
 }
 
-int CompareDock::referenceLayer() const { return chosenLayer(reference_); }
-int CompareDock::comparedLayer() const { return chosenLayer(compared_); }
-bool CompareDock::registerFirst() const { return register_->isChecked(); }
+int CompareDock::referenceLayer() const {
+  return chosenLayer(reference_);
+}
+int CompareDock::comparedLayer() const {
+  return chosenLayer(compared_);
+}
+bool CompareDock::registerFirst() const {
+  return register_->isChecked();
+}
 
 compare::DistanceModel CompareDock::model() const {
   return static_cast<compare::DistanceModel>(model_->currentData().toInt());
@@ -94,11 +102,16 @@ void CompareDock::showResult(const std::optional<compare::Registration>& r,
     registration_->setText(
         tr("Registration: RMSE %1, overlap %2 %, %3 ICP iterations%4\n"
            "B → A: translation (%5, %6, %7) m, rotation %8° about (%9, %10, %11)")
-            .arg(distanceText(r->rmse)).arg(r->overlap * 100, 0, 'f', 1).arg(r->iterations)
+            .arg(distanceText(r->rmse))
+            .arg(r->overlap * 100, 0, 'f', 1)
+            .arg(r->iterations)
             .arg(r->converged ? QString() : tr(" (not converged)"))
-            .arg(t.x(), 0, 'f', 4).arg(t.y(), 0, 'f', 4).arg(t.z(), 0, 'f', 4)
+            .arg(t.x(), 0, 'f', 4)
+            .arg(t.y(), 0, 'f', 4)
+            .arg(t.z(), 0, 'f', 4)
             .arg(turn.angle() * 180 / M_PI, 0, 'f', 3)
-            .arg(turn.axis().x(), 0, 'f', 2).arg(turn.axis().y(), 0, 'f', 2)
+            .arg(turn.axis().x(), 0, 'f', 2)
+            .arg(turn.axis().y(), 0, 'f', 2)
             .arg(turn.axis().z(), 0, 'f', 2));
   } else {
     registration_->setText(tr("No registration: B as it lies."));
@@ -107,9 +120,11 @@ void CompareDock::showResult(const std::optional<compare::Registration>& r,
   stats_->setText(
       tr("%1 points of B (%2 beyond reach of A)\nmean %3, std %4, median %5, rms %6\n"
          "min %7, max %8\nmost populated < %9 (%10 points), greatest < %11 (%12 points)")
-          .arg(count(s.count), count(beyond), distanceText(s.mean), distanceText(s.std), distanceText(s.median),
-               distanceText(s.rms), distanceText(s.min), distanceText(s.max), distanceText(s.mostPopulated.distance))
-          .arg(count(s.mostPopulated.count), distanceText(s.greatest.distance), count(s.greatest.count)));
+          .arg(count(s.count), count(beyond), distanceText(s.mean), distanceText(s.std),
+               distanceText(s.median), distanceText(s.rms), distanceText(s.min),
+               distanceText(s.max), distanceText(s.mostPopulated.distance))
+          .arg(count(s.mostPopulated.count), distanceText(s.greatest.distance),
+               count(s.greatest.count)));
   save_->setEnabled(true);
 }
 

@@ -46,7 +46,9 @@ Status runComparison(const PointCloud& a, PointCloud b, bool registerFirst,
   return {};
 }
 
-QString layerName(int layer) { return QObject::tr("layer %1").arg(layer + 1); }
+QString layerName(int layer) {
+  return QObject::tr("layer %1").arg(layer + 1);
+}
 
 }  // namespace
 
@@ -59,8 +61,9 @@ CompareFeature::CompareFeature(MainWindow* window, QMenu* tools)
       dock_(new CompareDock(window->view(), job_, window)) {
   setObjectName(QStringLiteral("CompareFeature"));
   action_->setObjectName(QStringLiteral("compareAction"));
-  action_->setStatusTip(tr("Distances of one layer to another (C2C), with registration, a "
-                           "histogram and statistics"));
+  action_->setStatusTip(
+      tr("Distances of one layer to another (C2C), with registration, a "
+         "histogram and statistics"));
   // View > Colour by Distance, in the colour modes' group after Colour by Label.
   if (QAction* label = window->measure()->action(QStringLiteral("colourLabel"))) {
     colour_ = new QAction(tr("Colour by &Distance"), label->parent());
@@ -87,7 +90,9 @@ CompareFeature::CompareFeature(MainWindow* window, QMenu* tools)
   connect(job_, &BackgroundJob::finished, this, &CompareFeature::done);
 }
 
-CompareFeature::~CompareFeature() { job_->cancelAndWait(); }
+CompareFeature::~CompareFeature() {
+  job_->cancelAndWait();
+}
 
 void CompareFeature::showDock() {
   dock_->refreshLayers();
@@ -112,11 +117,14 @@ Status CompareFeature::start() {
   if (a == nullptr || b == nullptr) {
     refused = Error::invalid("Open two point clouds first: a comparison needs two visible layers.");
   } else if (layerA == layerB) {
-    refused = Error::invalid("Choose two different layers: the reference A and the compared B are the same.");
-  } else if (Status st = compare::checkCloud(*a, layerName(layerA).toStdString()); !st.ok()) {
-    refused = st;
-  } else if (Status st = compare::checkCloud(*b, layerName(layerB).toStdString()); !st.ok()) {
-    refused = st;
+    refused = Error::invalid(
+        "Choose two different layers: the reference A and the compared B are the same.");
+  } else if (Status checkA = compare::checkCloud(*a, layerName(layerA).toStdString());
+             !checkA.ok()) {
+    refused = checkA;
+  } else if (Status checkB = compare::checkCloud(*b, layerName(layerB).toStdString());
+             !checkB.ok()) {
+    refused = checkB;
   }
   if (!refused.ok()) {
     say(QString::fromStdString(refused.error().message));
@@ -128,10 +136,11 @@ Status CompareFeature::start() {
   running_->report.a = layerName(layerA).toStdString();
   running_->report.b = layerName(layerB).toStdString();
   dock_->controls()->setRunning(true);
-  dock_->controls()->setStatus(tr("Comparing %1 with %2…").arg(layerName(layerB), layerName(layerA)));
-  job_->start([a = std::make_shared<const PointCloud>(*a), b = std::make_shared<const PointCloud>(*b),
-               reg = dock_->registerFirst(), model = dock_->model(),
-               out = running_](const Progress& progress) -> Status {
+  dock_->controls()->setStatus(
+      tr("Comparing %1 with %2…").arg(layerName(layerB), layerName(layerA)));
+  job_->start([a = std::make_shared<const PointCloud>(*a),
+               b = std::make_shared<const PointCloud>(*b), reg = dock_->registerFirst(),
+               model = dock_->model(), out = running_](const Progress& progress) -> Status {
     return runComparison(*a, *b, reg, model, *out, progress);
   });
   return {};
@@ -163,23 +172,24 @@ void CompareFeature::done(const Status& status) {
   }
   dock_->showResult(outcome_->report.registration, s, outcome_->report.beyond);
   say(tr("%1 to %2: mean distance %3, rms %4 over %5 points")
-          .arg(QString::fromStdString(outcome_->report.b), QString::fromStdString(outcome_->report.a),
-               distanceText(s.mean), distanceText(s.rms),
-               QLocale().toString(static_cast<qulonglong>(s.count))));
+          .arg(QString::fromStdString(outcome_->report.b),
+               QString::fromStdString(outcome_->report.a), distanceText(s.mean),
+               distanceText(s.rms), QLocale().toString(static_cast<qulonglong>(s.count))));
 }
 
 Status CompareFeature::saveJson(const QString& path) const {
-  if (outcome_ == nullptr) return Error::invalid("compare two layers first: there is nothing to save");
+  if (outcome_ == nullptr)
+    return Error::invalid("compare two layers first: there is nothing to save");
   return writeFileAtomically(path.toStdString(), compare::compareJson(outcome_->report));
 }
 
 void CompareFeature::saveDialog() {
-  const QString path = QFileDialog::getSaveFileName(window_, tr("Save statistics"),
-                                                    QStringLiteral("stats.json"),
-                                                    tr("Statistics (*.json)"));
+  const QString path = QFileDialog::getSaveFileName(
+      window_, tr("Save statistics"), QStringLiteral("stats.json"), tr("Statistics (*.json)"));
   if (path.isEmpty()) return;
   const Status st = saveJson(path);
-  say(st.ok() ? tr("Statistics written to %1").arg(path) : QString::fromStdString(st.error().message));
+  say(st.ok() ? tr("Statistics written to %1").arg(path)
+              : QString::fromStdString(st.error().message));
 }
 
 }  // namespace traverse::gui

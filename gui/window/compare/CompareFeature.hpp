@@ -48,7 +48,7 @@ class CompareFeature : public QObject {
   Status start();  // what Compare does; an error when it cannot start (also shown)
   Status saveJson(const QString& path) const;
   const CompareOutcome* outcome() const { return outcome_.get(); }  // null before the first
-  int outcomeLayer() const { return outcomeLayer_; }                 // B's layer
+  int outcomeLayer() const { return outcomeLayer_; }                // B's layer
 
  signals:
   void finished(const QString& message);  // the status line: the result, an error, cancelled

@@ -16,7 +16,9 @@ void HistogramChart::setStats(const compare::DistanceStats& stats) {
   update();
 }
 
-void HistogramChart::clear() { setStats({}); }
+void HistogramChart::clear() {
+  setStats({});
+}
 
 std::size_t HistogramChart::totalCount() const {
   std::size_t total = 0;
@@ -49,7 +51,7 @@ void HistogramChart::paintEvent(QPaintEvent*) {
   }
   painter.setPen(palette().text().color());
   painter.drawLine(plot.bottomLeft(), plot.bottomRight());
-  const bool mm = top < 1.0;  // millimetres below a metre, like the dock's text
+  const bool mm = top < 1.0;      // millimetres below a metre, like the dock's text
   for (int k = 0; k <= 4; ++k) {  // five distance ticks from 0 to the top class's edge
     const double d = top * k / 4;
     const int x = xOf(d);
@@ -58,10 +60,10 @@ void HistogramChart::paintEvent(QPaintEvent*) {
     const int w = fm.horizontalAdvance(label);
     painter.drawText(std::clamp(x - w / 2, 0, width() - w), plot.bottom() + 4 + fm.ascent(), label);
   }
-  painter.drawText(plot.left(), fm.ascent() + 2,
-                   tr("%1 points in the fullest class; distance [%2]")
-                       .arg(QLocale().toString(static_cast<qulonglong>(highest)),
-                            mm ? tr("mm") : tr("m")));
+  painter.drawText(
+      plot.left(), fm.ascent() + 2,
+      tr("%1 points in the fullest class; distance [%2]")
+          .arg(QLocale().toString(static_cast<qulonglong>(highest)), mm ? tr("mm") : tr("m")));
   for (const auto& [value, colour, name] :
        {std::tuple{stats_.mean, QColor(220, 60, 50), tr("mean")},
         std::tuple{stats_.median, QColor(40, 160, 80), tr("median")}}) {

@@ -1,8 +1,8 @@
 #pragma once
 // The histogram of a comparison's distances, drawn with QPainter: one bar per class of
 // compare::DistanceStats' histogram (equal widths from 0 to the largest distance), the
-// distance axis below (millimetres below a metre), the largest class's count at the top left, and the mean
-// and median as vertical lines. Empty until setStats(). Threading: UI thread only.
+// distance axis below (millimetres below a metre), the largest class's count at the top left, and
+// the mean and median as vertical lines. Empty until setStats(). Threading: UI thread only.
 #include <QWidget>
 #include <vector>
 

@@ -23,7 +23,6 @@ struct PlaneHighlight::Vtk {
 
 namespace {
 
-
 void setPoly(vtkActor* actor, vtkPoints* points, vtkCellArray* verts, vtkCellArray* lines) {
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
@@ -67,7 +66,8 @@ void PlaneHighlight::show(const PointCloud& cloud, const segment::PlaneResult& r
   }
   std::vector<bool> chosen(result.planes.size(), false);
   for (int id : ids) {
-    if (id >= 0 && static_cast<std::size_t>(id) < chosen.size()) chosen[static_cast<std::size_t>(id)] = true;
+    if (id >= 0 && static_cast<std::size_t>(id) < chosen.size())
+      chosen[static_cast<std::size_t>(id)] = true;
   }
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> verts;

@@ -77,8 +77,12 @@ PlanesDock::PlanesDock(CloudView* view, BackgroundJob* job, QWidget* parent)
   connect(table_, &QTableWidget::itemSelectionChanged, this, &PlanesDock::selectionChanged);
 }
 
-void PlanesDock::refreshLayers() { fillLayerChooser(layer_, *view_); }
-int PlanesDock::layer() const { return chosenLayer(layer_); }
+void PlanesDock::refreshLayers() {
+  fillLayerChooser(layer_, *view_);
+}
+int PlanesDock::layer() const {
+  return chosenLayer(layer_);
+}
 
 segment::PlaneSettings PlanesDock::settings() const {
   segment::PlaneSettings s;
@@ -98,14 +102,16 @@ void PlanesDock::showPlanes(const std::vector<segment::Plane>& planes,
     const Eigen::Vector3d& n = p.normal;
     table_->setItem(row, kId, cell(QString::number(p.id), true));
     table_->item(row, kId)->setData(Qt::UserRole, p.id);
-    table_->setItem(row, kClass, cell(QString::fromLatin1(segment::planeClassName(p.planeClass)), false));
-    table_->setItem(row, kNormal, cell(QStringLiteral("%1, %2, %3")
-                                           .arg(n.x(), 0, 'f', 3)
-                                           .arg(n.y(), 0, 'f', 3)
-                                           .arg(n.z(), 0, 'f', 3), false));
+    table_->setItem(row, kClass,
+                    cell(QString::fromLatin1(segment::planeClassName(p.planeClass)), false));
+    table_->setItem(row, kNormal,
+                    cell(QStringLiteral("%1, %2, %3")
+                             .arg(n.x(), 0, 'f', 3)
+                             .arg(n.y(), 0, 'f', 3)
+                             .arg(n.z(), 0, 'f', 3),
+                         false));
     table_->setItem(row, kD, cell(QString::number(p.d + n.dot(origin), 'f', 3), true));
-    table_->setItem(row, kInliers,
-                    cell(locale.toString(static_cast<qulonglong>(p.inliers)), true));
+    table_->setItem(row, kInliers, cell(locale.toString(static_cast<qulonglong>(p.inliers)), true));
     table_->setItem(row, kRms, cell(QString::number(p.rms * 1000, 'f', 1), true));
     table_->setItem(row, kArea, cell(QString::number(p.area, 'f', 2), true));
   }
@@ -114,7 +120,9 @@ void PlanesDock::showPlanes(const std::vector<segment::Plane>& planes,
   setSelectionText(tr("Select a plane for its numbers, two for their distance."));
 }
 
-void PlanesDock::clearPlanes() { showPlanes({}, Eigen::Vector3d::Zero()); }
+void PlanesDock::clearPlanes() {
+  showPlanes({}, Eigen::Vector3d::Zero());
+}
 
 std::vector<int> PlanesDock::selectedPlanes() const {
   std::vector<int> ids;
@@ -124,6 +132,8 @@ std::vector<int> PlanesDock::selectedPlanes() const {
   return ids;
 }
 
-void PlanesDock::setSelectionText(const QString& text) { selection_->setText(text); }
+void PlanesDock::setSelectionText(const QString& text) {
+  selection_->setText(text);
+}
 
 }  // namespace traverse::gui

@@ -29,7 +29,7 @@ class PlanesDock : public QDockWidget {
   PlanesDock(CloudView* view, BackgroundJob* job, QWidget* parent);
 
   void refreshLayers();
-  int layer() const;                       // -1 when no layer is listed
+  int layer() const;                        // -1 when no layer is listed
   segment::PlaneSettings settings() const;  // the engine's defaults with the dock's two values
   // Fills the table (world frame: d + normal . origin); clears the selection line.
   void showPlanes(const std::vector<segment::Plane>& planes, const Eigen::Vector3d& origin);

@@ -23,13 +23,19 @@ namespace {
 // Fewer points than a handful of seed cells hold cannot give a plane of the least area.
 constexpr std::size_t kMinPoints = 100;
 
-QString count(std::size_t n) { return QLocale().toString(static_cast<qulonglong>(n)); }
+QString count(std::size_t n) {
+  return QLocale().toString(static_cast<qulonglong>(n));
+}
 
 QString classCounts(const segment::PlaneResult& r) {
   int n[5] = {};
   for (const auto& p : r.planes) ++n[static_cast<int>(p.planeClass)];
   return QObject::tr("%1 floor, %2 ceiling, %3 wall, %4 pillar, %5 other")
-      .arg(n[0]).arg(n[1]).arg(n[2]).arg(n[3]).arg(n[4]);
+      .arg(n[0])
+      .arg(n[1])
+      .arg(n[2])
+      .arg(n[3])
+      .arg(n[4]);
 }
 
 }  // namespace
@@ -43,8 +49,9 @@ PlanesFeature::PlanesFeature(MainWindow* window, QMenu* tools)
       highlight_(std::make_unique<PlaneHighlight>(window->view())) {
   setObjectName(QStringLiteral("PlanesFeature"));
   action_->setObjectName(QStringLiteral("planesAction"));
-  action_->setStatusTip(tr("Find the planes of a layer (floor, ceiling, walls, pillars) and "
-                           "measure between them"));
+  action_->setStatusTip(
+      tr("Find the planes of a layer (floor, ceiling, walls, pillars) and "
+         "measure between them"));
   window->addDockWidget(Qt::RightDockWidgetArea, dock_);
   // A tab beside the Measurements dock: the plane list needs the dock's full height.
   if (QDockWidget* measurements = window->measure()->measurementsDock()) {
@@ -58,7 +65,9 @@ PlanesFeature::PlanesFeature(MainWindow* window, QMenu* tools)
   connect(job_, &BackgroundJob::finished, this, &PlanesFeature::done);
 }
 
-PlanesFeature::~PlanesFeature() { job_->cancelAndWait(); }
+PlanesFeature::~PlanesFeature() {
+  job_->cancelAndWait();
+}
 
 void PlanesFeature::showDock() {
   dock_->refreshLayers();
@@ -84,7 +93,9 @@ Status PlanesFeature::find() {
     refused = Error::invalid(tr("Layer %1 holds no points.").arg(layer + 1).toStdString());
   } else if (cloud->size() < kMinPoints) {
     refused = Error::invalid(tr("Layer %1 holds only %2 points; finding planes needs at least %3.")
-                                 .arg(layer + 1).arg(cloud->size()).arg(kMinPoints)
+                                 .arg(layer + 1)
+                                 .arg(cloud->size())
+                                 .arg(kMinPoints)
                                  .toStdString());
   } else if (Status valid = dock_->settings().validate(); !valid.ok()) {
     refused = valid;
@@ -136,12 +147,15 @@ void PlanesFeature::done(const Status& status) {
   }
   dock_->showPlanes(result_->planes, resultCloud_->origin);
   if (result_->planes.empty()) {
-    say(tr("No plane of at least %1 m² in layer %2.").arg(resultSettings_.minArea).arg(resultLayer_ + 1));
+    say(tr("No plane of at least %1 m² in layer %2.")
+            .arg(resultSettings_.minArea)
+            .arg(resultLayer_ + 1));
     return;
   }
   say(tr("%1 planes in layer %2 (%3); %4 of %5 points on a plane")
-          .arg(result_->planes.size()).arg(resultLayer_ + 1).arg(classCounts(*result_),
-               count(result_->assigned), count(resultCloud_->size())));
+          .arg(result_->planes.size())
+          .arg(resultLayer_ + 1)
+          .arg(classCounts(*result_), count(result_->assigned), count(resultCloud_->size())));
 }
 
 void PlanesFeature::onSelection() {
@@ -158,40 +172,48 @@ void PlanesFeature::onSelection() {
     dock_->setSelectionText(
         tr("Plane %1 (%2): normal (%3, %4, %5), d %6 m; %7 points, rms %8 mm, area %9 m², "
            "%10 × %11 m")
-            .arg(p.id).arg(QString::fromLatin1(segment::planeClassName(p.planeClass)))
-            .arg(p.normal.x(), 0, 'f', 3).arg(p.normal.y(), 0, 'f', 3).arg(p.normal.z(), 0, 'f', 3)
-            .arg(p.d + p.normal.dot(origin), 0, 'f', 3).arg(count(p.inliers))
-            .arg(p.rms * 1000, 0, 'f', 1).arg(p.area, 0, 'f', 2)
-            .arg(p.width, 0, 'f', 2).arg(p.height, 0, 'f', 2));
+            .arg(p.id)
+            .arg(QString::fromLatin1(segment::planeClassName(p.planeClass)))
+            .arg(p.normal.x(), 0, 'f', 3)
+            .arg(p.normal.y(), 0, 'f', 3)
+            .arg(p.normal.z(), 0, 'f', 3)
+            .arg(p.d + p.normal.dot(origin), 0, 'f', 3)
+            .arg(count(p.inliers))
+            .arg(p.rms * 1000, 0, 'f', 1)
+            .arg(p.area, 0, 'f', 2)
+            .arg(p.width, 0, 'f', 2)
+            .arg(p.height, 0, 'f', 2));
   } else if (ids.size() == 2) {
     const segment::Plane &a = plane(ids[0]), &b = plane(ids[1]);
     pair_ = segment::planePairDistance(a.normal, a.d, b.normal, b.d, kParallelDeg);
-    dock_->setSelectionText(
-        pair_->parallel
-            ? tr("Planes %1 and %2: parallel (%3° apart), distance %4 m")
-                  .arg(a.id).arg(b.id).arg(pair_->angleDeg, 0, 'f', 2)
-                  .arg(pair_->distance, 0, 'f', 3)
-            : tr("Planes %1 and %2: not parallel, %3° apart")
-                  .arg(a.id).arg(b.id).arg(pair_->angleDeg, 0, 'f', 1));
+    dock_->setSelectionText(pair_->parallel
+                                ? tr("Planes %1 and %2: parallel (%3° apart), distance %4 m")
+                                      .arg(a.id)
+                                      .arg(b.id)
+                                      .arg(pair_->angleDeg, 0, 'f', 2)
+                                      .arg(pair_->distance, 0, 'f', 3)
+                                : tr("Planes %1 and %2: not parallel, %3° apart")
+                                      .arg(a.id)
+                                      .arg(b.id)
+                                      .arg(pair_->angleDeg, 0, 'f', 1));
   } else {
-    dock_->setSelectionText(ids.empty()
-                                ? tr("Select a plane for its numbers, two for their distance.")
-                                : tr("%1 planes selected; select two for their distance.")
-                                      .arg(ids.size()));
+    dock_->setSelectionText(
+        ids.empty() ? tr("Select a plane for its numbers, two for their distance.")
+                    : tr("%1 planes selected; select two for their distance.").arg(ids.size()));
   }
 }
 
 Status PlanesFeature::exportJson(const QString& path) const {
-  if (result_ == nullptr) return Error::invalid("find the planes first: there is nothing to export");
-  return writeFileAtomically(path.toStdString(),
-                             segment::planesJson(*result_, resultCloud_->origin,
-                                                 resultCloud_->size(), resultSettings_));
+  if (result_ == nullptr)
+    return Error::invalid("find the planes first: there is nothing to export");
+  return writeFileAtomically(
+      path.toStdString(),
+      segment::planesJson(*result_, resultCloud_->origin, resultCloud_->size(), resultSettings_));
 }
 
 void PlanesFeature::exportDialog() {
-  const QString path = QFileDialog::getSaveFileName(window_, tr("Export planes"),
-                                                    QStringLiteral("planes.json"),
-                                                    tr("Planes (*.json)"));
+  const QString path = QFileDialog::getSaveFileName(
+      window_, tr("Export planes"), QStringLiteral("planes.json"), tr("Planes (*.json)"));
   if (path.isEmpty()) return;
   const Status st = exportJson(path);
   say(st.ok() ? tr("Planes written to %1").arg(path) : QString::fromStdString(st.error().message));

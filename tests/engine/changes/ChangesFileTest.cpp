@@ -39,7 +39,8 @@ TEST(ChangesFile, ReadsBackWhatChangesJsonWrote) {
 TEST(ChangesFile, RefusesOtherText) {
   EXPECT_FALSE(readChangesJson("not json").ok());
   EXPECT_FALSE(readChangesJson("{\"planes\": []}").ok());
-  const auto bad = readChangesJson(R"({"changes": [{"class": "vanished", "box": {"min": [0,0,0], "max": [1,1,1]}}]})");
+  const auto bad = readChangesJson(
+      R"({"changes": [{"class": "vanished", "box": {"min": [0,0,0], "max": [1,1,1]}}]})");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("vanished"), std::string::npos);
 }
