@@ -17,7 +17,8 @@ endif()
 # on the window library and LIBS, under Xvfb. Its TIMEOUT 300 is a hang guard, not a speed
 # bound: measured in a full ctest -j2 run on this 2-core machine (Mesa llvmpipe), gui.window
 # 6.9 s, gui.measure 29.6 s, gui.slam 29.8 s, gui.project 6.5 s, gui.filter 10 s (issue 15
-# saw 102-108 s on a loaded machine), so a machine 3 times slower than that still passes.
+# saw 102-108 s on a loaded machine), gui.planes 27-38 s, gui.compare 35-75 s, gui.changes 10-16 s
+# (issue 13, a machine shared by four builds), so a machine 3 times slower still passes.
 function(traverse_gui_test name)
   cmake_parse_arguments(T "" "TARGET" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_TARGET} ${T_SOURCES} ImageChecks.cpp)
@@ -52,6 +53,19 @@ traverse_gui_test(slam TARGET gui_slam_tests
 traverse_gui_test(filter TARGET gui_filter_tests
   SOURCES FilterWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_filters traverse_spatial traverse_sim traverse_cloudio)
+
+# Tools > Planes… on the simulated lab-13m (rows = engine/segment's, wall distances = truth).
+traverse_gui_test(planes TARGET gui_planes_tests
+  SOURCES PlanesWindowTest.cpp SimulatedLab.cpp LIBS traverse_segment traverse_sim traverse_cloudio)
+
+# Tools > Compare… on the simulated lab-13m and copies at a known offset (5 cm) and shift.
+traverse_gui_test(compare TARGET gui_compare_tests
+  SOURCES CompareWindowTest.cpp SimulatedLab.cpp
+  LIBS traverse_compare traverse_filters traverse_sim traverse_cloudio)
+
+# Tools > Changes…: a change folder (changes.json, changes.ply) as rows and coloured boxes.
+traverse_gui_test(changes TARGET gui_changes_tests
+  SOURCES ChangesWindowTest.cpp SimulatedLab.cpp LIBS traverse_changes traverse_sim traverse_cloudio)
 
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
