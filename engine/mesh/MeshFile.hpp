@@ -1,0 +1,32 @@
+#pragma once
+// Named triangle meshes written and read through assimp (its exporter and importer stay in
+// MeshFile.cpp). The format is the path's extension:
+//   .obj   Wavefront OBJ, one object per mesh, its name ("Wall 3"), no .mtl
+//   .gltf  glTF 2.0 JSON + PATH-stem.bin beside it; .glb  binary glTF 2.0. One node and one
+//          mesh per mesh, both named; the root node turns our z up into glTF's y up
+//   .stl   binary STL, .ply  binary PLY: one mesh holding all (these formats keep no names)
+// Coordinates are written as 32-bit floats: keep them local (a plan's frame, a print's
+// millimetres), not georeferenced. .obj, .glb, .stl and .ply are written atomically
+// (core/AtomicFile); .gltf through assimp's own file output (two files).
+#include <string>
+#include <vector>
+
+#include "core/Result.hpp"
+#include "mesh/TriangleMesh.hpp"
+
+namespace traverse::mesh {
+
+enum class MeshFormat { Obj, Gltf, Glb, Stl, Ply, Unknown };
+MeshFormat meshFormatFromPath(const std::string& path);
+const char* meshFormatName(MeshFormat f);  // "OBJ", "glTF", "GLB", "STL", "PLY"
+
+// Writes the meshes into one file of the path's format; an Invalid error for an unknown
+// extension or no triangle at all, an Io error when the file cannot be written.
+Status writeMeshes(const std::string& path, const std::vector<TriangleMesh>& meshes);
+
+// The meshes of a file as assimp's importer reads it (any format it knows), each with its
+// node's transform applied (glTF's y up turned back into z up) and its node's or mesh's
+// name. Vertices are as the file shares them: weld before checking edges.
+Result<std::vector<TriangleMesh>> readMeshes(const std::string& path);
+
+}  // namespace traverse::mesh
