@@ -15,6 +15,7 @@
 #include "bim/PlanJson.hpp"
 #include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
+#include "MeshChecks.hpp"
 #include "ModelChecks.hpp"
 #include "PlanTruth.hpp"
 #include "SimSessions.hpp"
@@ -68,6 +69,8 @@ void planThroughSlam(const std::string& scene, Outcome& out) {
   ASSERT_TRUE(writeFileAtomically(dir + "/plan.json", planToJson(*plan)).ok());
   // Its IFC: our check passes, web-ifc cuts every opening (ModelChecks.hpp).
   ASSERT_NO_FATAL_FAILURE(test::checkModel(*plan, scene));
+  // Its meshes: one closed solid per element with the plan's volumes (MeshChecks.hpp).
+  ASSERT_NO_FATAL_FAILURE(test::checkMeshes(*plan, scene));
   out.plan = test::planInFrame(*plan, ate->T_truth_estimate);
   auto loaded = sim::loadScene(scene);
   ASSERT_TRUE(loaded.ok());
