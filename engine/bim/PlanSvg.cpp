@@ -105,8 +105,12 @@ void opening(std::ostream& s, const Paper& P, const Wall& w, const Opening& o) {
     << number(e.y(), 3) << "\"/>\n";
 }
 
-void dimension(std::ostream& s, const Paper& P, const Wall& w) {
-  const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
+// On the wall's side away from `centre` (the plan's middle): outer walls are dimensioned
+// outside the building.
+void dimension(std::ostream& s, const Paper& P, const Wall& w, const Eigen::Vector2d& centre) {
+  const Eigen::Vector2d u = w.direction();
+  Eigen::Vector2d n(-u.y(), u.x());
+  if (n.dot((w.start + w.end) / 2 - centre) < 0) n = -n;
   const Eigen::Vector2d off = n * (w.thickness / 2 + 0.5), tick = n * 0.1;
   const Eigen::Vector2d a = w.start + off, b = w.end + off;
   line(s, P, "dimension", a, b);
@@ -128,7 +132,8 @@ Result<std::string> planToSvg(const FloorPlan& plan, const SvgSettings& settings
                               SvgSummary* summary) {
   if (!(settings.scale > 0)) return Error::invalid("the drawing scale must be above 0");
   if (plan.walls.empty()) return Error::invalid("the plan has no wall to draw");
-  const Paper P(planBox(plan), settings.scale, 1.5);
+  const Eigen::AlignedBox2d box = planBox(plan);
+  const Paper P(box, settings.scale, 1.5);
   SvgSummary n;
   n.width = P.width(), n.height = P.height();
   std::ostringstream s;
@@ -170,7 +175,7 @@ Result<std::string> planToSvg(const FloorPlan& plan, const SvgSettings& settings
   s << "  </g>\n  <g id=\"dimensions\" stroke=\"black\" stroke-width=\"0.13\" font-size=\"1.8\" "
        "text-anchor=\"middle\">\n";
   for (const auto& w : plan.walls) {
-    dimension(s, P, w);
+    dimension(s, P, w, box.center());
     ++n.dimensions;
   }
   s << "  </g>\n</svg>\n";

@@ -12,8 +12,9 @@
 //                        its leaf and swing (<path class="swing">), for a window its pane line
 //   <g id="rooms">       per room a <polygon class="room"> and <text class="room-name"> with
 //                        its name and area ("Lab 71.50 m²") at its centroid
-//   <g id="dimensions">  per wall a <line class="dimension"> parallel to it, 0.5 m off its
-//                        +normal side, ticks at its ends and its length as <text> (3 decimals)
+//   <g id="dimensions">  per wall a <line class="dimension"> parallel to it, 0.5 m off its face
+//                        on the side away from the plan's centre (outer walls are dimensioned
+//                        outside), ticks at its ends and its length as <text> (3 decimals)
 // Text heights are paper sizes (2.5 mm names, 1.8 mm dimensions) whatever the scale.
 #include <cstddef>
 #include <string>

@@ -57,7 +57,7 @@ void checkMeshes(const FloorPlan& plan, const std::string& name) {
     total += volumes[k];
     triangles += (*model)[k].triangles.size();
   }
-  const std::string dir = scratchDir();
+  const std::string dir = testScratchDir("meshes");
   std::cout << name << ": " << model->size() << " elements, " << triangles << " triangles;";
   for (const char* ext : {"obj", "gltf", "glb", "stl", "ply"}) {
     const std::string path = dir + "/" + name + "." + ext;

@@ -9,6 +9,7 @@
 
 #include "bim/IfcCheck.hpp"
 #include "bim/IfcWriter.hpp"
+#include "MeshChecks.hpp"
 #include "core/AtomicFile.hpp"
 #include "NpmReaders.hpp"
 #include "TestData.hpp"
@@ -32,7 +33,7 @@ std::string writeIfc(const FloorPlan& plan, const std::string& name) {
   s.fileName = name + ".ifc";
   auto text = planToIfc(plan, s);
   EXPECT_TRUE(text.ok()) << text.error().message;
-  const std::string path = scratchDir() + "/" + name + ".ifc";
+  const std::string path = testScratchDir("ifc") + "/" + name + ".ifc";
   EXPECT_TRUE(writeFileAtomically(path, text ? *text : std::string()).ok());
   return path;
 }

@@ -7,7 +7,8 @@
 
 namespace traverse::test {
 
-// Writes the plan's IFC into the test's scratch folder as NAME.ifc; returns its path.
+// Writes the plan's IFC as <scratch>/<suite>.<test>.ifc/NAME.ifc (the test's own scratch folder,
+// a SLAM result, is left alone); returns its path.
 std::string writeIfc(const bim::FloorPlan& plan, const std::string& name);
 
 // writeIfc, then checkIfcFile (no error, no warning, the plan's entity counts) and web-ifc's
