@@ -171,12 +171,14 @@ TriangleMesh wallSolid(const Wall& wall, double floorZ, double thickness, double
     int& k = index[static_cast<std::size_t>((side * (nx + 1) + i) * (nz + 1) + j)];
     if (k < 0) {
       k = static_cast<int>(m.vertices.size());
-      const Eigen::Vector2d p = wall.start + u * xs[i] + n * (side ? thickness / 2 : -thickness / 2);
+      const Eigen::Vector2d p =
+          wall.start + u * xs[i] + n * (side ? thickness / 2 : -thickness / 2);
       m.vertices.emplace_back(p.x(), p.y(), floorZ + zs[j]);
     }
     return k;
   };
-  const Eigen::Vector3d along(u.x(), u.y(), 0), across(n.x(), n.y(), 0), up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d along(u.x(), u.y(), 0), across(n.x(), n.y(), 0),
+      up = Eigen::Vector3d::UnitZ();
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < nz; ++j) {
       if (!solid(i, j)) continue;
@@ -186,9 +188,13 @@ TriangleMesh wallSolid(const Wall& wall, double floorZ, double thickness, double
       }
       // A side of the cell facing air (an opening or the outside) is a face across the wall:
       // ends, top, bottom, jambs, sills and heads.
-      const struct { int di, dj, a0, b0, a1, b1; Eigen::Vector3d out; } sides[] = {
-          {-1, 0, 0, 0, 0, 1, -along}, {1, 0, 1, 0, 1, 1, along},
-          {0, -1, 0, 0, 1, 0, -up},    {0, 1, 0, 1, 1, 1, up}};
+      const struct {
+        int di, dj, a0, b0, a1, b1;
+        Eigen::Vector3d out;
+      } sides[] = {{-1, 0, 0, 0, 0, 1, -along},
+                   {1, 0, 1, 0, 1, 1, along},
+                   {0, -1, 0, 0, 1, 0, -up},
+                   {0, 1, 0, 1, 1, 1, up}};
       for (const auto& s : sides) {
         if (solid(i + s.di, j + s.dj)) continue;
         addQuad(m, corner(i + s.a0, j + s.b0, 0), corner(i + s.a1, j + s.b1, 0),
@@ -215,7 +221,8 @@ Result<std::vector<TriangleMesh>> planMeshes(const FloorPlan& plan, const ModelS
   }
   for (std::size_t k = 0; k < plan.columns.size(); ++k) {
     const auto& c = plan.columns[k];
-    out.push_back(prism(c.polygon, st.floor, st.floor + c.height, "Column " + std::to_string(k + 1)));
+    out.push_back(
+        prism(c.polygon, st.floor, st.floor + c.height, "Column " + std::to_string(k + 1)));
   }
   return out;
 }
@@ -244,7 +251,8 @@ Result<PrintResult> printMesh(const FloorPlan& plan, const PrintSettings& s) {
   }
   for (const auto& room : plan.rooms) parts.append(prism(room.polygon, floorZ - slab, floorZ, ""));
   if (plan.rooms.empty()) parts.append(prism(wallsRectangle(plan), floorZ - slab, floorZ, ""));
-  for (const auto& c : plan.columns) parts.append(prism(c.polygon, floorZ - slab, floorZ + c.height, ""));
+  for (const auto& c : plan.columns)
+    parts.append(prism(c.polygon, floorZ - slab, floorZ + c.height, ""));
   const Eigen::Vector3d lo = mesh::bounds(parts).min();
   for (auto& v : parts.vertices) v = (v - lo) * mm;
   r.modelSize = mesh::bounds(parts).sizes();

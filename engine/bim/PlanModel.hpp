@@ -56,8 +56,8 @@ struct PrintSettings {
 };
 
 struct PrintResult {
-  mesh::TriangleMesh mesh;   // [mm] lowest corner at the origin
-  mesh::SolidCheck check;    // of `mesh`
+  mesh::TriangleMesh mesh;                              // [mm] lowest corner at the origin
+  mesh::SolidCheck check;                               // of `mesh`
   Eigen::Vector3d size = Eigen::Vector3d::Zero();       // [mm] the print's bounding box
   Eigen::Vector3d modelSize = Eigen::Vector3d::Zero();  // [mm] the parts' before wrapping
   std::size_t thickened = 0;  // walls drawn thicker than the plan's to reach minWall

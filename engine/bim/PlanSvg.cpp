@@ -12,12 +12,23 @@ std::string escaped(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -55,7 +66,8 @@ class Paper {
   }
   std::string xy(const char* x, const char* y, const Eigen::Vector2d& p) const {
     const Eigen::Vector2d q = (*this)(p);
-    return std::string(" ") + x + "=\"" + number(q.x(), 3) + "\" " + y + "=\"" + number(q.y(), 3) + "\"";
+    return std::string(" ") + x + "=\"" + number(q.x(), 3) + "\" " + y + "=\"" + number(q.y(), 3) +
+           "\"";
   }
 
  private:
@@ -87,8 +99,9 @@ void line(std::ostream& s, const Paper& P, const char* cls, const Eigen::Vector2
 void opening(std::ostream& s, const Paper& P, const Wall& w, const Opening& o) {
   const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x()), h = n * (w.thickness / 2);
   const Eigen::Vector2d a = w.start + u * o.offset, b = a + u * o.width;
-  s << "    <polygon class=\"opening\" data-kind=\"" << openingKindName(o.kind) << "\" data-width=\""
-    << number(o.width, 3) << "\" points=\"" << P.points({a - h, b - h, b + h, a + h}) << "\"/>\n";
+  s << "    <polygon class=\"opening\" data-kind=\"" << openingKindName(o.kind)
+    << "\" data-width=\"" << number(o.width, 3) << "\" points=\""
+    << P.points({a - h, b - h, b + h, a + h}) << "\"/>\n";
   if (o.kind == Opening::Kind::Window) line(s, P, "pane", a, b);
   if (o.kind != Opening::Kind::Door) return;
   // The leaf open at right angles on the +normal side, hinged at the near jamb, and its swing.
@@ -121,9 +134,10 @@ void dimension(std::ostream& s, const Paper& P, const Wall& w, const Eigen::Vect
   double deg = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
   if (deg > 90) deg -= 180;  // text reads left to right or bottom to top
   if (deg <= -90) deg += 180;
-  s << "    <text class=\"dimension\" stroke=\"none\" fill=\"black\" x=\"" << number(at.x(), 3) << "\" y=\"" << number(at.y(), 3)
-    << "\" transform=\"rotate(" << number(deg, 3) << ' ' << number(at.x(), 3) << ' '
-    << number(at.y(), 3) << ")\">" << number(w.length(), 3) << "</text>\n";
+  s << "    <text class=\"dimension\" stroke=\"none\" fill=\"black\" x=\"" << number(at.x(), 3)
+    << "\" y=\"" << number(at.y(), 3) << "\" transform=\"rotate(" << number(deg, 3) << ' '
+    << number(at.x(), 3) << ' ' << number(at.y(), 3) << ")\">" << number(w.length(), 3)
+    << "</text>\n";
 }
 
 }  // namespace
@@ -139,10 +153,9 @@ Result<std::string> planToSvg(const FloorPlan& plan, const SvgSettings& settings
   std::ostringstream s;
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << number(n.width, 3)
-    << "mm\" height=\"" << number(n.height, 3) << "mm\" viewBox=\"0 0 " << number(n.width, 3)
-    << ' ' << number(n.height, 3) << "\" data-scale=\"" << settings.scale << "\">\n"
-    << "  <title>floor plan, 1 unit = 1 mm on paper, drawn at 1:" << settings.scale
-    << "</title>\n";
+    << "mm\" height=\"" << number(n.height, 3) << "mm\" viewBox=\"0 0 " << number(n.width, 3) << ' '
+    << number(n.height, 3) << "\" data-scale=\"" << settings.scale << "\">\n"
+    << "  <title>floor plan, 1 unit = 1 mm on paper, drawn at 1:" << settings.scale << "</title>\n";
   s << "  <g id=\"rooms\" fill=\"#eef3f8\" stroke=\"#7f9fbf\" stroke-width=\"0.18\">\n";
   for (const auto& r : plan.rooms) {
     s << "    <polygon class=\"room\" data-area=\"" << number(r.area, 3) << "\" points=\""
@@ -161,8 +174,8 @@ Result<std::string> planToSvg(const FloorPlan& plan, const SvgSettings& settings
     const auto& w = plan.walls[k];
     const Eigen::Vector2d u = w.direction(), h = Eigen::Vector2d(-u.y(), u.x()) * (w.thickness / 2);
     s << "    <polygon class=\"wall\" id=\"wall-" << k + 1 << "\" data-length=\""
-      << number(w.length(), 3) << "\" data-thickness=\"" << number(w.thickness, 3)
-      << "\" points=\"" << P.points({w.start - h, w.end - h, w.end + h, w.start + h}) << "\"/>\n";
+      << number(w.length(), 3) << "\" data-thickness=\"" << number(w.thickness, 3) << "\" points=\""
+      << P.points({w.start - h, w.end - h, w.end + h, w.start + h}) << "\"/>\n";
     ++n.walls;
   }
   s << "  </g>\n  <g id=\"openings\" fill=\"white\" stroke=\"black\" stroke-width=\"0.18\">\n";

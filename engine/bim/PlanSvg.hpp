@@ -30,7 +30,7 @@ struct SvgSettings {
 
 struct SvgSummary {
   std::size_t walls = 0, openings = 0, rooms = 0, dimensions = 0;  // per layer, its elements
-  double width = 0, height = 0;  // [mm] the page
+  double width = 0, height = 0;                                    // [mm] the page
 };
 
 // The SVG text; an Invalid error for a scale not above 0 or a plan without a wall.

@@ -1,11 +1,11 @@
 #include "mesh/MeshFile.hpp"
 
-#include <algorithm>
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <algorithm>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <memory>
 
 #include "core/AtomicFile.hpp"
@@ -31,8 +31,8 @@ aiMesh* toAssimp(const TriangleMesh& m) {
   a->mVertices = new aiVector3D[a->mNumVertices];
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
     const auto& v = m.vertices[i];
-    a->mVertices[i] = aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()),
-                                 static_cast<float>(v.z()));
+    a->mVertices[i] =
+        aiVector3D(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
   }
   a->mNumFaces = static_cast<unsigned>(m.triangles.size());
   a->mFaces = new aiFace[a->mNumFaces];
@@ -120,12 +120,18 @@ MeshFormat meshFormatFromPath(const std::string& path) {
 
 const char* meshFormatName(MeshFormat f) {
   switch (f) {
-    case MeshFormat::Obj: return "OBJ";
-    case MeshFormat::Gltf: return "glTF";
-    case MeshFormat::Glb: return "GLB";
-    case MeshFormat::Stl: return "STL";
-    case MeshFormat::Ply: return "PLY";
-    case MeshFormat::Unknown: break;
+    case MeshFormat::Obj:
+      return "OBJ";
+    case MeshFormat::Gltf:
+      return "glTF";
+    case MeshFormat::Glb:
+      return "GLB";
+    case MeshFormat::Stl:
+      return "STL";
+    case MeshFormat::Ply:
+      return "PLY";
+    case MeshFormat::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -133,8 +139,9 @@ const char* meshFormatName(MeshFormat f) {
 Status writeMeshes(const std::string& path, const std::vector<TriangleMesh>& meshes) {
   const MeshFormat f = meshFormatFromPath(path);
   if (f == MeshFormat::Unknown) {
-    return Error::invalid(path + ": the mesh format is chosen by the extension: .obj, .gltf, "
-                                 ".glb, .stl or .ply");
+    return Error::invalid(path +
+                          ": the mesh format is chosen by the extension: .obj, .gltf, "
+                          ".glb, .stl or .ply");
   }
   std::size_t triangles = 0;
   for (const auto& m : meshes) triangles += m.triangles.size();

@@ -15,7 +15,7 @@
 namespace traverse::mesh {
 
 struct TriangleMesh {
-  std::string name;                       // what a viewer lists ("Wall 3")
+  std::string name;  // what a viewer lists ("Wall 3")
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise from outside
 
@@ -34,10 +34,10 @@ Eigen::AlignedBox3d bounds(const TriangleMesh& m);
 TriangleMesh welded(const TriangleMesh& m);
 
 struct EdgeReport {
-  std::size_t edges = 0;       // undirected edges
-  std::size_t open = 0;        // used by one triangle only
-  std::size_t overused = 0;    // used by more than two triangles
-  std::size_t misoriented = 0; // used twice in the same direction (normals flipped)
+  std::size_t edges = 0;        // undirected edges
+  std::size_t open = 0;         // used by one triangle only
+  std::size_t overused = 0;     // used by more than two triangles
+  std::size_t misoriented = 0;  // used twice in the same direction (normals flipped)
   // Every edge shared by exactly two triangles, in opposite directions.
   bool closed() const { return edges > 0 && open == 0 && overused == 0 && misoriented == 0; }
 };

@@ -12,10 +12,10 @@
 namespace traverse::mesh {
 
 struct SolidCheck {
-  bool closed = false;           // CGAL::is_closed: no border edge
-  bool selfIntersects = true;    // Polygon_mesh_processing::does_self_intersect
-  bool boundsVolume = false;     // Polygon_mesh_processing::does_bound_a_volume
-  bool manifold = false;         // every triangle could be added to a halfedge mesh
+  bool closed = false;         // CGAL::is_closed: no border edge
+  bool selfIntersects = true;  // Polygon_mesh_processing::does_self_intersect
+  bool boundsVolume = false;   // Polygon_mesh_processing::does_bound_a_volume
+  bool manifold = false;       // every triangle could be added to a halfedge mesh
   bool ok() const { return manifold && closed && !selfIntersects && boundsVolume; }
 };
 

@@ -51,8 +51,8 @@ int writeIfc(const Args& args, Context& ctx, const bim::FloorPlan& plan, const s
     return it == check->counts.end() ? std::size_t{0} : it->second;
   };
   ctx.out << "IFC4: " << count("IFCWALL") << " walls, " << count("IFCOPENINGELEMENT")
-          << " openings (" << count("IFCDOOR") << " doors, " << count("IFCWINDOW")
-          << " windows), " << count("IFCSPACE") << " spaces, " << count("IFCSLAB") << " slabs, "
+          << " openings (" << count("IFCDOOR") << " doors, " << count("IFCWINDOW") << " windows), "
+          << count("IFCSPACE") << " spaces, " << count("IFCSLAB") << " slabs, "
           << count("IFCCOLUMN") << " columns\n";
   return kExitOk;
 }
@@ -82,8 +82,8 @@ int writeModel(Context& ctx, const bim::FloorPlan& plan, const std::vector<std::
   return kExitOk;
 }
 
-int writePrint(const Args& args, Context& ctx, const bim::FloorPlan& plan,
-               const std::string& path, double scale) {
+int writePrint(const Args& args, Context& ctx, const bim::FloorPlan& plan, const std::string& path,
+               double scale) {
   constexpr const char* kName = "export";
   if (mesh::meshFormatFromPath(path) != mesh::MeshFormat::Stl) {
     return fail(ctx, kName, "--print writes an STL file (.stl)", kExitUsage);
@@ -115,15 +115,17 @@ int runExport(const Args& args, Context& ctx) {
   std::vector<std::string> meshes;
   using mesh::MeshFormat;
   const std::pair<const char*, MeshFormat> kinds[] = {{"obj", MeshFormat::Obj},
-      {"gltf", MeshFormat::Gltf}, {"glb", MeshFormat::Glb}, {"stl", MeshFormat::Stl},
-      {"ply", MeshFormat::Ply}};
+                                                      {"gltf", MeshFormat::Gltf},
+                                                      {"glb", MeshFormat::Glb},
+                                                      {"stl", MeshFormat::Stl},
+                                                      {"ply", MeshFormat::Ply}};
   for (const auto& [flag, format] : kinds) {
     const std::string path = given(args, flag);
     if (path.empty()) continue;
     const MeshFormat f = mesh::meshFormatFromPath(path);
     if (f != format && !(format == MeshFormat::Gltf && f == MeshFormat::Glb)) {
-      return fail(ctx, kName, "--" + std::string(flag) + " " + path + ": give a ." + flag +
-                                  " file", kExitUsage);
+      return fail(ctx, kName, "--" + std::string(flag) + " " + path + ": give a ." + flag + " file",
+                  kExitUsage);
     }
     meshes.push_back(path);
   }
@@ -142,8 +144,8 @@ int runExport(const Args& args, Context& ctx) {
     bim::DxfSummary n;
     const std::string text = bim::planToDxf(*plan, &n);
     if (auto st = writeFileAtomically(dxf, text); !st) return fail(ctx, kName, st.error().message);
-    ctx.out << "DXF: " << n.walls << " wall lines, " << n.openings << " opening lines, "
-            << n.rooms << " room lines, " << n.texts << " room texts\n";
+    ctx.out << "DXF: " << n.walls << " wall lines, " << n.openings << " opening lines, " << n.rooms
+            << " room lines, " << n.texts << " room texts\n";
   }
   if (!svg.empty()) {
     if (const int rc = writeSvg(ctx, *plan, svg, scale); rc != kExitOk) return rc;
@@ -166,8 +168,8 @@ int runCheckIfc(const Args& args, Context& ctx) {
   for (const auto& [type, n] : r->counts) instances += n;
   for (const auto& w : r->warnings) ctx.out << "warning: " << w << '\n';
   for (const auto& e : r->errors) ctx.out << "error: " << e << '\n';
-  ctx.out << args.positional().front() << ": " << instances << " instances, "
-          << r->errors.size() << " errors, " << r->warnings.size() << " warnings\n";
+  ctx.out << args.positional().front() << ": " << instances << " instances, " << r->errors.size()
+          << " errors, " << r->warnings.size() << " warnings\n";
   if (!r->ok()) {
     return fail(ctx, kName, args.positional().front() + " fails the check: " + r->errors.front());
   }
@@ -203,8 +205,8 @@ std::vector<Command> exportCommands() {
       "  --scale N       1:N for --svg and --print (default 100)\n"
       "  --min-wall MM   the printer's thinnest wall (default 1 mm)\n"
       "  --name NAME     the project's name (default 'Traverse survey')\n";
-  e.flags.options = {"ifc", "dxf", "svg", "obj", "gltf", "glb", "stl", "ply", "print", "scale",
-                     "min-wall", "name"};
+  e.flags.options = {"ifc", "dxf", "svg",   "obj",   "gltf",     "glb",
+                     "stl", "ply", "print", "scale", "min-wall", "name"};
   e.run = runExport;
   Command c;
   c.name = "check-ifc";

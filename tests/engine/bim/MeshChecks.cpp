@@ -7,9 +7,9 @@
 #include <iostream>
 #include <map>
 
+#include "TestData.hpp"
 #include "bim/PlanModel.hpp"
 #include "mesh/MeshFile.hpp"
-#include "TestData.hpp"
 
 namespace traverse::test {
 

@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "bim/FloorPlan.hpp"
 #include "TestData.hpp"
+#include "bim/FloorPlan.hpp"
 
 namespace traverse::test {
 
@@ -17,7 +17,8 @@ namespace traverse::test {
 // second scratchDir() call it leaves the test's scratch folder (a SLAM result) alone.
 inline std::string testScratchDir(const std::string& what) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string test = info ? std::string(info->test_suite_name()) + "." + info->name() : "misc";
+  const std::string test =
+      info ? std::string(info->test_suite_name()) + "." + info->name() : "misc";
   return scratchDir(test + "." + what);
 }
 

@@ -9,15 +9,15 @@
 #include <filesystem>
 #include <iostream>
 
-#include "bim/PlanJson.hpp"
-#include "bim/PlanModel.hpp"
 #include "CliRun.hpp"
-#include "core/AtomicFile.hpp"
-#include "mesh/MeshFile.hpp"
-#include "mesh/Watertight.hpp"
 #include "MeshChecks.hpp"
 #include "ScenePlans.hpp"
 #include "TestData.hpp"
+#include "bim/PlanJson.hpp"
+#include "bim/PlanModel.hpp"
+#include "core/AtomicFile.hpp"
+#include "mesh/MeshFile.hpp"
+#include "mesh/Watertight.hpp"
 
 namespace traverse::bim {
 namespace {
@@ -101,8 +101,8 @@ TEST(PlanModel, ConcaveRoomSlabsAndColumnsAreClosedNamedAndExact) {
     EXPECT_NEAR(mesh::signedVolume(m), volumes[k], 1e-12) << m.name;
   }
   EXPECT_NEAR(volumes[1], 18 * 0.2, 1e-12);
-  EXPECT_NEAR(mesh::bounds((*meshes)[1]).max().z(), 1.5, 1e-12);   // under the floor
-  EXPECT_NEAR(mesh::bounds((*meshes)[2]).min().z(), 4.0, 1e-12);   // over the ceiling
+  EXPECT_NEAR(mesh::bounds((*meshes)[1]).max().z(), 1.5, 1e-12);  // under the floor
+  EXPECT_NEAR(mesh::bounds((*meshes)[2]).min().z(), 4.0, 1e-12);  // over the ceiling
   FloorPlan empty;
   EXPECT_FALSE(planMeshes(empty).ok());
 }
@@ -137,9 +137,10 @@ TEST(PlanModelCli, ExportWritesEveryMeshFormat) {
   EXPECT_EQ(gltf->size(), elements);
   EXPECT_EQ(test::traverseCli({"export", dir + "/plan.json", "--stl", dir + "/m.obj"}).code, 2);
   EXPECT_EQ(test::traverseCli({"export", dir + "/plan.json", "--print", dir + "/p.obj"}).code, 2);
-  EXPECT_EQ(test::traverseCli({"export", dir + "/plan.json", "--print", dir + "/p.stl",
-                               "--scale", "0"}).code,
-            2);
+  EXPECT_EQ(
+      test::traverseCli({"export", dir + "/plan.json", "--print", dir + "/p.stl", "--scale", "0"})
+          .code,
+      2);
   r = test::traverseCli({"export", dir + "/plan.json", "--obj", dir + "/missing/m.obj"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("traverse export: "), std::string::npos) << r.err;
@@ -171,11 +172,13 @@ Eigen::Vector3d printedSize(const FloorPlan& plan, double scale, double minWall,
 }
 
 // Triangles of `m` the segment a-b crosses (Moller-Trumbore).
-std::size_t crossings(const mesh::TriangleMesh& m, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+std::size_t crossings(const mesh::TriangleMesh& m, const Eigen::Vector3d& a,
+                      const Eigen::Vector3d& b) {
   std::size_t n = 0;
   const Eigen::Vector3d d = b - a;
   for (const auto& t : m.triangles) {
-    const Eigen::Vector3d p0 = m.vertices[t[0]], e1 = m.vertices[t[1]] - p0, e2 = m.vertices[t[2]] - p0;
+    const Eigen::Vector3d p0 = m.vertices[t[0]], e1 = m.vertices[t[1]] - p0,
+                          e2 = m.vertices[t[2]] - p0;
     const Eigen::Vector3d q = d.cross(e2);
     const double det = e1.dot(q);
     if (std::abs(det) < 1e-12) continue;

@@ -8,12 +8,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "bim/PlanJson.hpp"
-#include "bim/PlanSvg.hpp"
 #include "CliRun.hpp"
-#include "core/AtomicFile.hpp"
 #include "ScenePlans.hpp"
 #include "TestData.hpp"
+#include "bim/PlanJson.hpp"
+#include "bim/PlanSvg.hpp"
+#include "core/AtomicFile.hpp"
 
 namespace traverse::bim {
 namespace {
@@ -53,8 +53,7 @@ TEST(PlanSvg, Flat4RoomsAtOneToFiftyReadByPythonToScale) {
   ASSERT_EQ(r.code, 0) << r.err;
   std::cout << r.out;
   std::string text;
-  ASSERT_EQ(test::runCommand("python3 " + dir + "/read_svg.py " + dir + "/plan.svg 2>&1", &text),
-            0)
+  ASSERT_EQ(test::runCommand("python3 " + dir + "/read_svg.py " + dir + "/plan.svg 2>&1", &text), 0)
       << text;
   std::istringstream in(text);
   std::string groups, width, height;
@@ -95,9 +94,10 @@ TEST(PlanSvg, BadScaleAndEmptyPlansAreRefused) {
   EXPECT_FALSE(planToSvg(FloorPlan{}).ok());
   const std::string dir = test::scratchDir();
   ASSERT_TRUE(writeFileAtomically(dir + "/plan.json", planToJson(test::seedPlan("lab-13m"))).ok());
-  EXPECT_EQ(test::traverseCli({"export", dir + "/plan.json", "--svg", dir + "/p.svg", "--scale",
-                               "-5"}).code,
-            2);
+  EXPECT_EQ(
+      test::traverseCli({"export", dir + "/plan.json", "--svg", dir + "/p.svg", "--scale", "-5"})
+          .code,
+      2);
 }
 
 }  // namespace

@@ -52,7 +52,9 @@ FloorPlan scenePlan(const std::string& name, std::vector<Room> rooms) {
   for (const auto& b : scene->blocks) {
     if (b.surface != sim::SurfaceClass::Pillar) continue;
     Column c;
-    c.polygon = {{b.min.x(), b.min.y()}, {b.max.x(), b.min.y()}, {b.max.x(), b.max.y()},
+    c.polygon = {{b.min.x(), b.min.y()},
+                 {b.max.x(), b.min.y()},
+                 {b.max.x(), b.max.y()},
                  {b.min.x(), b.max.y()}};
     c.height = scene->ceilingHeight;
     plan.columns.push_back(c);
