@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 
 namespace traverse::mesh {
@@ -70,6 +71,24 @@ EdgeReport checkEdges(const TriangleMesh& m) {
     if (n == 2 && u[0] != 1) ++r.misoriented;
   }
   return r;
+}
+
+std::size_t segmentCrossings(const TriangleMesh& m, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b) {
+  // Moller-Trumbore: a hit at a fraction w in [0, 1] of the way from a to b.
+  std::size_t n = 0;
+  const Eigen::Vector3d d = b - a;
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d p0 = m.vertices[t[0]];
+    const Eigen::Vector3d e1 = m.vertices[t[1]] - p0, e2 = m.vertices[t[2]] - p0;
+    const Eigen::Vector3d q = d.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-15) continue;
+    const Eigen::Vector3d s = a - p0, r = s.cross(e1);
+    const double u = s.dot(q) / det, v = d.dot(r) / det, w = e2.dot(r) / det;
+    n += u >= 0 && v >= 0 && u + v <= 1 && w >= 0 && w <= 1;
+  }
+  return n;
 }
 
 }  // namespace traverse::mesh

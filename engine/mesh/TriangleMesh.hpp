@@ -45,4 +45,8 @@ struct EdgeReport {
 // The edges of `m` by vertex index (weld first when the vertices are not shared).
 EdgeReport checkEdges(const TriangleMesh& m);
 
+// Triangles of `m` the segment a-b crosses (a see-through test: 0 through a hole); O(n).
+std::size_t segmentCrossings(const TriangleMesh& m, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b);
+
 }  // namespace traverse::mesh

@@ -58,5 +58,6 @@ std::vector<Command> floorplanCommands();
 std::vector<Command> exportCommands();
 std::vector<Command> indexCommands();
 std::vector<Command> changesCommands();
+std::vector<Command> meshCommands();
 
 }  // namespace traverse::cli

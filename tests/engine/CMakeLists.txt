@@ -6,6 +6,7 @@ endforeach()
 add_subdirectory(segment)
 add_subdirectory(compare)
 add_subdirectory(bim)
+add_subdirectory(mesh)
 add_subdirectory(octree)
 add_subdirectory(changes)
 

@@ -171,24 +171,6 @@ Eigen::Vector3d printedSize(const FloorPlan& plan, double scale, double minWall,
   return {s.x(), s.y(), (top + std::max(slab, minWall / mm)) * mm};
 }
 
-// Triangles of `m` the segment a-b crosses (Moller-Trumbore).
-std::size_t crossings(const mesh::TriangleMesh& m, const Eigen::Vector3d& a,
-                      const Eigen::Vector3d& b) {
-  std::size_t n = 0;
-  const Eigen::Vector3d d = b - a;
-  for (const auto& t : m.triangles) {
-    const Eigen::Vector3d p0 = m.vertices[t[0]], e1 = m.vertices[t[1]] - p0,
-                          e2 = m.vertices[t[2]] - p0;
-    const Eigen::Vector3d q = d.cross(e2);
-    const double det = e1.dot(q);
-    if (std::abs(det) < 1e-12) continue;
-    const Eigen::Vector3d s = a - p0;
-    const double u = s.dot(q) / det, v = d.dot(s.cross(e1)) / det, w = e2.dot(s.cross(e1)) / det;
-    n += u >= 0 && v >= 0 && u + v <= 1 && w >= 0 && w <= 1;
-  }
-  return n;
-}
-
 // Every opening stays open in the print: a line across the wall through its middle crosses
 // nothing; through the wall beside it, the wall's two faces at least.
 void checkOpeningsKept(const FloorPlan& plan, const mesh::TriangleMesh& print, double scale,
@@ -205,7 +187,7 @@ void checkOpeningsKept(const FloorPlan& plan, const mesh::TriangleMesh& print, d
     for (const auto& o : w.openings) {
       const Eigen::Vector2d c = w.start + u * (o.offset + o.width / 2);
       const double z = floor + o.sill + o.height / 2;
-      const std::size_t hits = crossings(print, at(c - reach, z), at(c + reach, z));
+      const std::size_t hits = mesh::segmentCrossings(print, at(c - reach, z), at(c + reach, z));
       EXPECT_EQ(hits, 0u) << openingKindName(o.kind) << " at " << o.offset << " m is closed";
       open += hits == 0;
       ++openings;
@@ -223,7 +205,8 @@ void checkOpeningsKept(const FloorPlan& plan, const mesh::TriangleMesh& print, d
     if (w.length() - from > best) x = (from + w.length()) / 2;
     const Eigen::Vector2d c = w.start + u * x;
     const double z = floor + w.height / 2;
-    EXPECT_GE(crossings(print, at(c - reach, z), at(c + reach, z)), 2u) << "at " << x << " m";
+    EXPECT_GE(mesh::segmentCrossings(print, at(c - reach, z), at(c + reach, z)), 2u)
+        << "at " << x << " m";
   }
   std::cout << "  " << open << " of " << openings << " openings open in the print\n";
 }
