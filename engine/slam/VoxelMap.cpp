@@ -59,13 +59,17 @@ SweepPoints deskew(const SweepPoints& in, const Eigen::Isometry3d& motion, doubl
   return out;
 }
 
-VoxelMap::VoxelMap(double voxel, int maxPerVoxel)
-    : voxel_(voxel), maxPerVoxel_(maxPerVoxel), stride_(static_cast<std::size_t>(maxPerVoxel) + 1) {}
-
 namespace {
 // An unused point of a block: farther from any query than any radius.
 constexpr float kEmpty = 1e30f;
+// Points a cell keeps in its block (the SLAM's maps keep 20 per voxel: all in the block).
+constexpr int kBlockPoints = 32;
 }  // namespace
+
+VoxelMap::VoxelMap(double voxel, int maxPerVoxel)
+    : voxel_(voxel),
+      maxPerVoxel_(maxPerVoxel),
+      stride_(static_cast<std::size_t>(std::clamp(maxPerVoxel, 1, kBlockPoints)) + 1) {}
 
 void VoxelMap::insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_sensor) {
   const Eigen::Matrix3f R = T_map_sensor.linear().cast<float>();
@@ -80,6 +84,7 @@ void VoxelMap::insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_s
       cells_.emplace_back();
       blocks_.resize(blocks_.size() + stride_, Eigen::Vector3f::Constant(kEmpty));
       blocks_[c * stride_].setZero();
+      if (maxPerVoxel_ > kBlockPoints) overflow_.emplace_back();
     }
     auto& cell = cells_[c];
     if (touched.empty() || touched.back() != c) touched.push_back(c);
@@ -90,15 +95,24 @@ void VoxelMap::insert(const SweepPoints& sweep, const Eigen::Isometry3d& T_map_s
     if (static_cast<int>(cell.kept) >= maxPerVoxel_) continue;
     // Keep the cell's points spread out: skip near-duplicates of what it holds.
     Eigen::Vector3f* points = &blocks_[c * stride_ + 1];
+    const std::uint32_t inBlock = std::min<std::uint32_t>(cell.kept, stride_ - 1);
     bool close = false;
-    for (std::uint32_t j = 0; j < cell.kept; ++j) {
-      if ((points[j] - p).squaredNorm() < minGap * minGap) {
-        close = true;
-        break;
+    for (std::uint32_t j = 0; j < inBlock && !close; ++j) {
+      close = (points[j] - p).squaredNorm() < minGap * minGap;
+    }
+    if (cell.kept > inBlock) {
+      for (const auto& q : overflow_[c]) {
+        if (close) break;
+        close = (q - p).squaredNorm() < minGap * minGap;
       }
     }
     if (close) continue;
-    points[cell.kept++] = p;
+    if (inBlock < stride_ - 1) {
+      points[inBlock] = p;
+    } else {
+      overflow_[c].push_back(p);
+    }
+    ++cell.kept;
     ++count_;
   }
   std::sort(touched.begin(), touched.end());
@@ -135,9 +149,11 @@ void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
       cells_[c] = cells_[last];
       std::copy_n(blocks_.begin() + static_cast<std::ptrdiff_t>(last * stride_), stride_,
                   blocks_.begin() + static_cast<std::ptrdiff_t>(c * stride_));
+      if (!overflow_.empty()) overflow_[c] = std::move(overflow_[last]);
     }
     cells_.pop_back();
     blocks_.resize(last * stride_);
+    if (!overflow_.empty()) overflow_.pop_back();
   }
 }
 
@@ -162,6 +178,15 @@ VoxelMap::Hit VoxelMap::nearest(const Eigen::Vector3f& q, float maxDistance) con
           if (d2 < best) {
             best = d2;
             hit.point = block[i];
+            bestBlock = block;
+          }
+        }
+        if (overflow_.empty()) continue;
+        for (const auto& p : overflow_[at]) {
+          const float d2 = (p - q).squaredNorm();
+          if (d2 < best) {
+            best = d2;
+            hit.point = p;
             bestBlock = block;
           }
         }

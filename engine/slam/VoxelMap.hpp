@@ -50,6 +50,7 @@ class VoxelMap {
   void clear() {
     cells_.clear();
     blocks_.clear();
+    overflow_.clear();
     index_.clear();
     count_ = 0;
   }
@@ -69,9 +70,10 @@ class VoxelMap {
   double voxel() const { return voxel_; }
 
  private:
-  // A cell's moments (cold: read when points are added). Its normal and points live in
-  // blocks_, stride_ entries per cell: the normal, then up to maxPerVoxel points, the unused
-  // ones kEmpty; a query reads one block after one probe of index_.
+  // A cell's moments (cold: read when points are added). Its normal and first points live
+  // in blocks_, stride_ entries per cell: the normal, then up to kBlockPoints points, the
+  // unused ones kEmpty; a query reads one block after one probe of index_. A map allowing
+  // more points per voxel (an exact index) keeps the rest in overflow_, by cell.
   struct Cell {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
@@ -84,6 +86,7 @@ class VoxelMap {
   std::size_t stride_;
   std::vector<Cell> cells_;               // by index_'s dense index
   std::vector<Eigen::Vector3f> blocks_;   // by cell, stride_ each
+  std::vector<std::vector<Eigen::Vector3f>> overflow_;  // by cell, when maxPerVoxel > block
   spatial::KeyIndex index_;               // packVoxel key -> cell
   std::size_t count_ = 0;
 };

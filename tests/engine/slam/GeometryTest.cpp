@@ -119,6 +119,48 @@ TEST(VoxelMap, NearestFindsTheClosestPointWithinTheGate) {
   EXPECT_EQ(map.size(), 1u);
 }
 
+// A map used as an exact index (a million points allowed per voxel, more than a cell's block
+// holds) and a SLAM map (20 per voxel) answer as a brute-force search over what they kept, also
+// after far cells were dropped (the last cell then takes a dropped one's place).
+TEST(VoxelMap, NearestIsTheBruteForceNearestOfTheKeptPointsAtAnyPointsPerVoxel) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  SweepPoints cloud;
+  for (int i = 0; i < 20000; ++i) cloud.points.push_back({u(rng), u(rng), 0.3f * u(rng)});
+  for (const int perVoxel : {20, 1000000}) {
+    VoxelMap map(0.5, perVoxel);
+    map.insert(cloud, Eigen::Isometry3d::Identity());
+    if (perVoxel > 20) {
+      EXPECT_EQ(map.size(), cloud.size());  // nothing closer than 0.5 mm: every point kept
+    }
+    map.removeFar(Eigen::Vector3d(1.0, 0.0, 0.0), 2.5);
+    // The kept points: the map's answer to each cloud point at zero distance.
+    std::vector<Eigen::Vector3f> kept;
+    for (const auto& p : cloud.points) {
+      const auto hit = map.nearest(p, 1e-6f);
+      if (hit.found) kept.push_back(p);
+    }
+    EXPECT_EQ(kept.size(), map.size());
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3f q(u(rng), u(rng), 0.3f * u(rng));
+      float best = 0.3f * 0.3f;
+      const Eigen::Vector3f* want = nullptr;
+      for (const auto& p : kept) {
+        const float d2 = (p - q).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          want = &p;
+        }
+      }
+      const auto hit = map.nearest(q, 0.3f);
+      ASSERT_EQ(hit.found, want != nullptr);
+      if (want) {
+        ASSERT_EQ(hit.point, *want);
+      }
+    }
+  }
+}
+
 TEST(Icp, PointToPlaneRecoversASmallMotionInARoom) {
   const auto target = room(20000, 1);
   SweepPoints withNormals = target;
