@@ -8,6 +8,7 @@ traverse_engine_module(traverse_sensors
     VelodyneClock.cpp
     Scip2.cpp
     Rplidar.cpp
+    PanTilt.cpp
     PcapReader.cpp
     PcapWriter.cpp
     VelodynePcap.cpp

@@ -19,6 +19,6 @@ function(traverse_add_fuzzer name)
   endif()
 endfunction()
 
-foreach(target bag vlp16 cloud rosbag2 mcap scip2 rplidar ept)
+foreach(target bag vlp16 cloud rosbag2 mcap scip2 rplidar pantilt ept)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${target}.cmake)
 endforeach()

@@ -8,5 +8,6 @@ traverse_add_test(sensors_tests
     VelodyneClockTest.cpp
     Scip2Test.cpp
     RplidarTest.cpp
+    PanTiltTest.cpp
   LIBS traverse_sensors traverse_rosbag2
   LABELS sensors)
