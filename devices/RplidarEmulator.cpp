@@ -13,7 +13,7 @@
 #include <random>
 #include <thread>
 
-#include "devices/Socket.hpp"
+#include "devices/Pty.hpp"
 
 namespace traverse::devices {
 namespace {
@@ -23,42 +23,6 @@ using sensors::RplidarCommand;
 using sensors::RplidarNode;
 using sensors::RplidarType;
 using Bytes = std::vector<std::uint8_t>;
-
-// A pseudo-terminal pair. The emulator holds the slave open too (raw, so nothing written to
-// the master is echoed back as a "request", and the master never reads EIO while no driver
-// has it open).
-struct Pty {
-  SocketFd master, slave;
-  std::string path;
-};
-
-Result<Pty> openPty(const std::string& link) {
-  Pty p;
-  p.master = SocketFd(posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC));
-  if (!p.master.valid() || grantpt(p.master.get()) != 0 || unlockpt(p.master.get()) != 0) {
-    return Error::io("cannot open a pseudo-terminal (" + lastSocketError() + ")");
-  }
-  char name[128];
-  if (ptsname_r(p.master.get(), name, sizeof name) != 0) {
-    return Error::io("no name for the pseudo-terminal (" + lastSocketError() + ")");
-  }
-  p.path = name;
-  p.slave = SocketFd(::open(name, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
-  termios t{};
-  if (!p.slave.valid() || tcgetattr(p.slave.get(), &t) != 0) {
-    return Error::io("cannot open " + p.path + " (" + lastSocketError() + ")");
-  }
-  cfmakeraw(&t);
-  (void)tcsetattr(p.slave.get(), TCSANOW, &t);
-  (void)fcntl(p.master.get(), F_SETFL, fcntl(p.master.get(), F_GETFL) | O_NONBLOCK);
-  if (!link.empty()) {
-    std::error_code ec;
-    std::filesystem::remove(link, ec);
-    std::filesystem::create_symlink(p.path, link, ec);
-    if (ec) return Error::io("cannot link " + link + " to " + p.path + " (" + ec.message() + ")");
-  }
-  return p;
-}
 
 struct Sample {
   RplidarNode node;
@@ -195,10 +159,7 @@ class Emulator {
   void unplug() {
     if (!pty_) return;
     pty_.reset();  // the driver's reads now fail: the line hung up
-    if (!s_.link.empty()) {
-      std::error_code ec;
-      std::filesystem::remove(s_.link, ec);
-    }
+    removePtyLink(s_.link);
     mode_ = Mode::Idle;
     out_.clear();
   }
