@@ -12,8 +12,11 @@ add_library(traverse_devices STATIC
   HokuyoEmulator.cpp
   HokuyoDriver.cpp
   SerialPort.cpp
+  Pty.cpp
   RplidarEmulator.cpp
   RplidarDriver.cpp
+  PanTiltEmulator.cpp
+  PanTiltDriver.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors traverse_recording

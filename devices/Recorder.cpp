@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "devices/HokuyoDriver.hpp"
+#include "devices/PanTiltDriver.hpp"
 #include "devices/RplidarDriver.hpp"
 #include "devices/Vlp16Receiver.hpp"
 #include "devices/Vlp16Scans.hpp"
@@ -60,11 +61,12 @@ std::uint64_t freeBytes(const std::string& path) {
 
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
-  if (!vlp16 && !hokuyo && rplidar.empty()) {
-    return Error::invalid(
-        "give at least one device to record (--vlp16 HOST:PORT, --hokuyo HOST:PORT, --rplidar TTY)");
+  if (!vlp16 && !hokuyo && rplidar.empty() && pantilt.empty()) {
+    return Error::invalid("give at least one device to record (--vlp16 HOST:PORT, --hokuyo "
+                          "HOST:PORT, --rplidar TTY, --pantilt TTY)");
   }
   if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
+  if (!(pantiltResetSeconds >= 0.0)) return Error::invalid("the pan-tilt reset wait must be >= 0 s");
   if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
     return Error::invalid("the silence and flush times must be > 0 s");
   }
@@ -101,6 +103,10 @@ struct Recorder::Impl {
   std::unique_ptr<Vlp16Receiver> vlp16;
   std::unique_ptr<HokuyoDriver> hokuyo;
   std::unique_ptr<RplidarDriver> rplidar;
+  std::unique_ptr<PanTiltDriver> pantilt;
+  std::uint32_t pantiltConn = 0, packetLineConn = 0;
+  DeviceWatch pantiltWatch = named("pantilt");
+  std::size_t pantiltDamageSeen = 0;
   std::uint32_t packetConn = 0, eventConn = 0, scanConn = 0, rplidarConn = 0;
   DeviceWatch vlpWatch = named("vlp16"), hokuyoWatch = named("hokuyo"), rplidarWatch = named("rplidar");
   std::size_t hokuyoErrorsSeen = 0, rplidarDamageSeen = 0;
@@ -195,6 +201,42 @@ struct Recorder::Impl {
     TRAVERSE_TRY(alive(rplidarWatch, s.arrival));
     ++report.rplidarScans;
     return bag.write(rplidarConn, rosTime(s.arrival), ros::encode(s.scan));
+  }
+
+  Status onPanTilt(PanTiltItem& item) {
+    if (!pantiltWatch.connected) {
+      TRAVERSE_TRY(event({{"device", "pantilt"}, {"event", "connected"}, {"tty", settings.pantilt},
+                          {"info", pantilt->banner()}},
+                         item.arrival));
+    }
+    TRAVERSE_TRY(alive(pantiltWatch, item.arrival));
+    if (item.kind == PanTiltItem::Station) {
+      ++report.pantiltStations;
+      report.pantiltPoints += item.cloud.width * item.cloud.height;
+      return bag.write(pantiltConn, rosTime(item.arrival), ros::encode(item.cloud));
+    }
+    if (item.kind == PanTiltItem::Odometry) {
+      ++report.pantiltPackets;
+      return bag.write(packetLineConn, rosTime(item.arrival), encodeString(item.packet));
+    }
+    return {};
+  }
+
+  Status watchPanTilt() {
+    while (auto e = pantilt->events().pop(std::chrono::milliseconds(0))) {
+      progress->warn("pantilt: " + e->detail);
+      TRAVERSE_TRY(event({{"device", "pantilt"}, {"event", e->event}, {"detail", e->detail}}, e->time));
+    }
+    const std::size_t damage = pantilt->badChecksums() + pantilt->badLines();
+    if (damage > pantiltDamageSeen) {
+      TRAVERSE_TRY(event({{"device", "pantilt"}, {"event", "bad_lines"},
+                          {"bad_checksums", pantilt->badChecksums()}, {"bad_lines", pantilt->badLines()}},
+                         wallNow()));
+      pantiltDamageSeen = damage;
+    }
+    auto quiet = silence(pantiltWatch);
+    if (!quiet) return quiet.error();
+    return {};
   }
 
   // The driver's own events (health, reset, motor) and its count of damaged input.
@@ -319,6 +361,7 @@ struct Recorder::Impl {
       if (!quiet) return quiet.error();
     }
     if (rplidar) TRAVERSE_TRY(watchRplidar());
+    if (pantilt) TRAVERSE_TRY(watchPanTilt());
     return {};
   }
 
@@ -337,8 +380,14 @@ struct Recorder::Impl {
           any = true;
         }
       }
+      if (pantilt) {
+        while (auto s = pantilt->queue().pop(std::chrono::milliseconds(0))) {
+          TRAVERSE_TRY(onPanTilt(*s));
+          any = true;
+        }
+      }
       if (vlp16) {
-        if (auto d = vlp16->queue().pop(std::chrono::milliseconds(!hokuyo && !rplidar ? 20 : 2))) {
+        if (auto d = vlp16->queue().pop(std::chrono::milliseconds(!hokuyo && !rplidar && !pantilt ? 20 : 2))) {
           TRAVERSE_TRY(countDrops(*d));
           TRAVERSE_TRY(d->position ? onPosition(*d) : onData(*d));
           continue;
@@ -393,6 +442,17 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     impl->rplidarConn = impl->bag.addConnection(settings.rplidarTopic, laser.type, laser.md5sum,
                                                 laser.definition, "/traverse_record");
   }
+  if (!settings.pantilt.empty()) {
+    PanTiltDriverSettings ps;
+    ps.port = settings.pantilt;
+    ps.resetSeconds = settings.pantiltResetSeconds;
+    impl->pantilt = std::make_unique<PanTiltDriver>(ps);
+    const auto& cloud = ros::typeInfo<msg::PointCloud2>();
+    impl->pantiltConn = impl->bag.addConnection(settings.pantiltTopic, cloud.type, cloud.md5sum,
+                                                cloud.definition, "/traverse_record");
+    impl->packetLineConn = impl->bag.addConnection(settings.pantiltPacketTopic, "std_msgs/String",
+                                                   kStringMd5, "string data\n", "/traverse_record");
+  }
   impl->eventConn = impl->bag.addConnection("/traverse/events", "std_msgs/String", kStringMd5,
                                             "string data\n", "/traverse_record");
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
@@ -422,6 +482,10 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   if (r.rplidar) {
     started["rplidar"] = r.settings.rplidar;
     r.rplidar->start();
+  }
+  if (r.pantilt) {
+    started["pantilt"] = r.settings.pantilt;
+    r.pantilt->start();
   }
   TRAVERSE_TRY(r.event(started, startWall));
   auto lastFlush = Clock::now();
@@ -463,6 +527,9 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
       if (r.rplidar && !r.rplidarWatch.connected) {
         progress.warn("rplidar: no scans from " + r.settings.rplidar + " yet");
       }
+      if (r.pantilt && !r.pantiltWatch.connected) {
+        progress.warn("pantilt: no lines from " + r.settings.pantilt + " yet");
+      }
     }
     if (std::chrono::duration<double>(Clock::now() - lastFlush).count() >= r.settings.flushSeconds) {
       failure = r.bag.flush();
@@ -473,6 +540,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   if (r.vlp16) r.vlp16->stop();
   if (r.hokuyo) r.hokuyo->stop();
   if (r.rplidar) r.rplidar->stop();
+  if (r.pantilt) r.pantilt->stop();
   if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::milliseconds(300));  // what is queued
   if (failure.ok()) failure = r.writeScans(r.scans.finish());
   r.report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -493,6 +561,13 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
     r.report.rplidarSessions = r.rplidar->sessions();
     r.report.rplidarResets = r.rplidar->resets();
   }
+  if (r.pantilt) {
+    r.report.queueDrops += r.pantilt->queue().drops();
+    r.report.pantiltBadChecksums = r.pantilt->badChecksums();
+    r.report.pantiltBadLines = r.pantilt->badLines();
+    r.report.pantiltLostPoints = r.pantilt->lostPoints();
+    r.report.pantiltSessions = r.pantilt->sessions();
+  }
   r.report.hourRollovers = r.scans.clock().hourRollovers();
   r.report.clockResyncs = r.scans.clock().resyncs();
   if (failure.ok()) {
@@ -504,6 +579,8 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
                        {"queue_drops", r.report.queueDrops}, {"hokuyo_scans", r.report.hokuyoScans},
                        {"hokuyo_checksum_errors", r.report.hokuyoChecksumErrors},
                        {"rplidar_scans", r.report.rplidarScans},
+                       {"pantilt_stations", r.report.pantiltStations},
+                       {"pantilt_packets", r.report.pantiltPackets},
                        {"stopped_for_disk", r.report.stoppedForDisk},
                        {"gaps", r.report.gaps.size()}},
                       wallNow());

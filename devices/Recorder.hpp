@@ -10,11 +10,17 @@
 //                      the sensor's clock on the host's (TM sync), record time = arrival
 //   /scan_horizontal   sensor_msgs/LaserScan from an RPLidar A1 (serial), in the form of a
 //                      simulated rover-2d session's (RplidarDriver.hpp), record time = arrival
+//   /pantilt/points    sensor_msgs/PointCloud2 per station from a pan-tilt LiDAR-Lite
+//                      (serial 9600), in the form of a simulated static-pantilt session's
+//                      (PanTiltDriver.hpp), record time = arrival of the station's E line
+//   /odometry_packets  std_msgs/String "O,<cm>,<deg>" per odometry packet of the pan-tilt
+//                      platform, record time = arrival (what the pantilt SLAM dead-reckons)
 //   /traverse/events   std_msgs/String, one JSON object per event: recording_started,
 //                      connected, silent (gap_start, detected_at), reconnected (gap_start,
 //                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
 //                      clock_resync, health_warning / health_error / reset / motor
-//                      (RPLidar), recording_stopped (the totals)
+//                      (RPLidar), device_reset / points_lost / station_lost / no_banner /
+//                      bad_lines (pan-tilt), recording_stopped (the totals)
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
 // one revolution); `traverse bag reindex` indexes what was written.
@@ -50,6 +56,10 @@ struct RecorderSettings {
   std::string rplidarTopic = "/scan_horizontal";
   // The RPLidar's motor switch (default: the tty's DTR line; a test's own on a pty).
   std::function<std::unique_ptr<MotorControl>(SerialPort&)> rplidarMotor;
+  std::string pantilt;             // a pan-tilt LiDAR-Lite's tty (empty: none)
+  std::string pantiltTopic = "/pantilt/points";
+  std::string pantiltPacketTopic = "/odometry_packets";
+  double pantiltResetSeconds = 2.5;  // [s] the driver waits for the Arduino's boot banner
   double silenceSeconds = 1.0;     // [s] without packets = silent
   double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
   std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
@@ -61,7 +71,7 @@ struct RecorderSettings {
 };
 
 struct RecordedGap {
-  std::string device;  // "vlp16", "hokuyo", "rplidar"
+  std::string device;  // "vlp16", "hokuyo", "rplidar", "pantilt"
   double start = 0.0;  // [s] arrival of the last packet before the silence
   double end = 0.0;    // [s] arrival of the first packet after it; 0 while still silent
 };
@@ -82,6 +92,9 @@ struct RecordReport {
   std::size_t rplidarScans = 0;         // LaserScans written
   std::size_t rplidarBadNodes = 0, rplidarBadCapsules = 0, rplidarSkippedBytes = 0;
   std::size_t rplidarSessions = 0, rplidarResets = 0;  // tty opened; RESETs for a health error
+  std::size_t pantiltStations = 0, pantiltPoints = 0, pantiltPackets = 0;  // written
+  std::size_t pantiltBadChecksums = 0, pantiltBadLines = 0, pantiltLostPoints = 0;
+  std::size_t pantiltSessions = 0;  // tty opened
   int receiveBuffer = 0;            // [bytes] granted by the kernel
   double seconds = 0.0;             // [s] wall time recorded
   bool stoppedForDisk = false;      // stopped because the disk was nearly full
