@@ -1,6 +1,7 @@
 #include "devices/PanTiltEmulator.hpp"
 
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,7 +24,7 @@ using Clock = std::chrono::steady_clock;
 using sensors::PanTiltKind;
 constexpr double kDeg = M_PI / 180.0;
 constexpr std::size_t kTxBuffer = 64;  // the Uno's serial transmit buffer [bytes]
-constexpr double kArmWait = 1.0;       // [s] of survey time a stop waits for G
+constexpr double kArmWait = 1.0;       // [s] wall a stop waits for G
 constexpr double kHeartbeat = 0.5;     // [s] wall without a line before an H
 
 struct Event {
@@ -67,7 +68,7 @@ class Emulator {
   Result<PanTiltEmulatorReport> run() {
     start_ = Clock::now();
     auto last = start_;
-    while (!stopped() && cursor_ < events_.size()) {
+    while (!stopped() && (cursor_ < events_.size() || !out_.empty())) {  // the last bytes too
       const auto now = Clock::now();
       const double dt = std::chrono::duration<double>(now - last).count();
       last = now;
@@ -100,6 +101,7 @@ class Emulator {
       if (cursor_ % 128 == 0)
         progress_.report(static_cast<double>(cursor_) / events_.size(), "sending the survey");
     }
+    drain();
     unplug();
     report_.seconds = wall();
     report_.bytesPerSecond = open_ > 0 ? static_cast<double>(report_.bytesSent) / open_ : 0.0;
@@ -143,6 +145,20 @@ class Emulator {
     removePtyLink(s_.link);
     banner_ = active_ = false;
     out_.clear();
+  }
+
+  // A closed master hangs the line up and drops what the reader has not read yet: wait (1 s
+  // at most) until the host has taken the last lines, seen empty three times 20 ms apart
+  // (the kernel moves written bytes to the reader's queue a little later).
+  void drain() {
+    const auto until = Clock::now() + std::chrono::seconds(1);
+    int empty = 0;
+    while (pty_ && !stopped() && Clock::now() < until && empty < 3) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      int queued = 0;
+      if (::ioctl(pty_->slave.get(), FIONREAD, &queued) != 0) return;
+      empty = queued > 0 ? 0 : empty + 1;
+    }
   }
 
   void skipDue() {  // the survey goes on while the line is down
@@ -189,7 +205,7 @@ class Emulator {
   bool emit(const Event& e) {
     switch (e.kind) {
       case Event::Start:
-        if (!(scan_ && armed_) && clock_ - e.due < kArmWait) return false;  // waiting for G
+        if (!(scan_ && armed_) && clock_ - e.due < kArmWait * s_.speed) return false;  // waiting for G
         if (!scan_ || !armed_) {
           ++report_.stationsSkipped;
           return true;

@@ -1,4 +1,4 @@
-# devices/: the VLP-16, Hokuyo and RPLidar emulators and the recorder over 127.0.0.1 and
+# devices/: the VLP-16, Hokuyo, RPLidar and pan-tilt emulators and the recorder over 127.0.0.1 and
 # pseudo-terminals (issue 12). Streams run at
 # real rate, so every test has a timeout well above its run time (~20-60 s).
 # The recording + session IMU helper, also used by tests/bench/devices (bench_record).
@@ -8,6 +8,7 @@ target_link_libraries(traverse_devices_testkit PUBLIC traverse_devices traverse_
 traverse_warnings(traverse_devices_testkit)
 
 add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp RecordHokuyoTest.cpp RecordRplidarTest.cpp
+  RecordPanTiltTest.cpp
   Loopback.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(devices_tests PRIVATE traverse_devices traverse_devices_testkit traverse_slam traverse_testsim

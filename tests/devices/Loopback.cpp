@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include "SimSessions.hpp"
@@ -63,6 +64,45 @@ LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& rec
   EXPECT_TRUE(report.ok()) << report.error().message;
   if (report.ok()) run.recorded = *report;
   return run;
+}
+
+Result<devices::RecordReport> recordFromPty(
+    const std::function<void(const std::function<void(const std::string&)>& ready)>& emulate,
+    devices::RecorderSettings settings,
+    const std::function<void(devices::RecorderSettings&, const std::string& tty)>& attach,
+    double limitSeconds) {
+  std::mutex m;
+  std::string tty;
+  std::atomic<bool> done{false};
+  std::thread emulator([&] {
+    emulate([&](const std::string& path) {
+      std::lock_guard<std::mutex> lock(m);
+      if (tty.empty()) tty = path;
+    });
+    done = true;
+  });
+  auto path = [&] {
+    std::lock_guard<std::mutex> lock(m);
+    return tty;
+  };
+  for (int i = 0; i < 200 && path().empty() && !done; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  Result<devices::RecordReport> report = Error::io("the emulator opened no pseudo-terminal within 2 s");
+  if (!path().empty()) {
+    attach(settings, path());
+    const auto started = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point doneAt{};
+    settings.stopRequested = [&] {
+      const auto now = std::chrono::steady_clock::now();
+      if (done && doneAt == std::chrono::steady_clock::time_point{}) doneAt = now;
+      return (done && now - doneAt > std::chrono::milliseconds(500)) ||
+             now - started > std::chrono::duration<double>(limitSeconds);
+    };
+    auto recorder = devices::Recorder::open(settings);
+    report = recorder.ok() ? (*recorder)->run() : Result<devices::RecordReport>(recorder.error());
+  }
+  emulator.join();
+  return report;
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // Runs a VLP-16 emulator and the recorder against each other over 127.0.0.1 in one test
 // process: the recorder binds ephemeral ports, the emulator sends to them from a thread,
 // and the recording stops 1.5 s after the emulator's last packet.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,17 @@ struct LoopbackRun {
 LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
                                devices::Vlp16EmulatorSettings emulator, const std::string& bag,
                                bool positionPackets);
+
+// A serial device's emulator on a pseudo-terminal and the recorder against each other:
+// `emulate` runs on a thread and calls `ready` with each pty it opens; once the first is
+// known, `attach` names it in the recorder's settings and the recorder runs until 0.5 s
+// after the emulator returned (`limitSeconds` at the most). An error when the emulator
+// opened no pty within 2 s or the recorder failed.
+Result<devices::RecordReport> recordFromPty(
+    const std::function<void(const std::function<void(const std::string&)>& ready)>& emulate,
+    devices::RecorderSettings settings,
+    const std::function<void(devices::RecorderSettings&, const std::string& tty)>& attach,
+    double limitSeconds = 60.0);
 
 // Every /velodyne_packets scan of a bag, in order, with each message's record time.
 struct ScanMessage {

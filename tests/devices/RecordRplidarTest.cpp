@@ -77,46 +77,18 @@ struct EmulatedRun {
 // the recorder stops 0.5 s after the emulator finishes (60 s at the most).
 void recordEmulatedRplidar(devices::RplidarEmulatorSettings e, bool express,
                            const std::string& bagPath, EmulatedRun& run) {
-  std::mutex m;
-  std::string tty;
-  std::atomic<bool> done{false};
-  e.ready = [&](const std::string& path) {
-    std::lock_guard<std::mutex> lock(m);
-    if (tty.empty()) tty = path;
-  };
-  std::thread emulator([&] {
-    auto r = devices::runRplidarEmulator(roverScans(), e);
-    EXPECT_TRUE(r.ok()) << r.error().message;
-    if (r.ok()) run.sent = *r;
-    done = true;
-  });
-  auto path = [&] {
-    std::lock_guard<std::mutex> lock(m);
-    return tty;
-  };
-  for (int i = 0; i < 200 && path().empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   devices::RecorderSettings rs;
   rs.out = bagPath;
-  rs.rplidar = path();
   rs.rplidarExpress = express;
   rs.rplidarMotor = [&](devices::SerialPort&) { return std::make_unique<LoggedMotor>(run.motor); };
-  const auto started = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point doneAt{};
-  rs.stopRequested = [&] {
-    const auto now = std::chrono::steady_clock::now();
-    if (done && doneAt == std::chrono::steady_clock::time_point{}) doneAt = now;
-    return (done && now - doneAt > std::chrono::milliseconds(500)) ||
-           now - started > std::chrono::seconds(60);
-  };
-  if (rs.rplidar.empty()) {
-    ADD_FAILURE() << "the emulator opened no pseudo-terminal within 2 s";
-  } else if (auto recorder = devices::Recorder::open(rs); !recorder.ok()) {
-    run.report = recorder.error();
-  } else {
-    run.report = (*recorder)->run();
-  }
-  emulator.join();
+  run.report = recordFromPty(
+      [&](const std::function<void(const std::string&)>& ready) {
+        e.ready = ready;
+        auto r = devices::runRplidarEmulator(roverScans(), e);
+        EXPECT_TRUE(r.ok()) << r.error().message;
+        if (r.ok()) run.sent = *r;
+      },
+      rs, [](devices::RecorderSettings& s, const std::string& tty) { s.rplidar = tty; });
 }
 
 bool noReturn(float r, const msg::LaserScan& s) {
