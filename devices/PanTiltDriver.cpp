@@ -28,7 +28,7 @@ struct PanTiltDriver::Line {
   std::int32_t station = 0;
   double stationStamp = 0.0;
   PointCloud cloud;
-  double lastAlive = 0.0;
+  double lastAlive = 0.0, lastArm = 0.0;
 
   // Messages read within `ms`; sets `failed` when the line hung up.
   std::vector<sensors::PanTiltMessage> pump(int ms) {
@@ -43,7 +43,10 @@ struct PanTiltDriver::Line {
     failed = failed || !port.write(bytesOf(line)).ok();
     return !failed;
   }
-  bool arm() { return send(sensors::panTiltModes(true, true)) && send(sensors::panTiltStart()); }
+  bool arm() {
+    lastArm = wallNow();
+    return send(sensors::panTiltModes(true, true)) && send(sensors::panTiltStart());
+  }
 };
 
 PanTiltDriver::PanTiltDriver(PanTiltDriverSettings settings)
@@ -82,7 +85,7 @@ void PanTiltDriver::loop() {
 void PanTiltDriver::session() {
   auto opened = SerialPort::open(settings_.port, settings_.baud);
   if (!opened) return;  // unplugged: tried again
-  Line line{std::move(*opened), {}, {}, false, false, 0, 0.0, {}, 0.0};
+  Line line{std::move(*opened), {}, {}, false, false, 0, 0.0, {}, 0.0, 0.0};
   ++sessions_;
   line.port.discardInput();
   std::size_t seenSums = 0, seenBad = 0;
@@ -141,6 +144,11 @@ void PanTiltDriver::handle(Line& line, const sensors::PanTiltMessage& m, double 
       line.inStation = false;
       break;
     }
+    case PanTiltKind::Heartbeat:
+      // Idle between stations: the modes and G again, once a second, in case the device
+      // missed them (commands sent while it was stalled are lost).
+      if (!line.inStation && arrival - line.lastArm > 1.0) line.arm();
+      break;
     case PanTiltKind::StationStart:
       line.inStation = true;
       line.station = m.station;

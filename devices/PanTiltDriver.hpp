@@ -9,7 +9,9 @@
 // signal strength), header.seq the station's number, stamp the host time its S line
 // arrived; the next station is armed after every E. An O line becomes the packet text
 // "O,<cm>,<deg>" the simulator writes to /odometry_packets (and the pantilt SLAM reads),
-// stamped with its arrival. Any line keeps the device alive.
+// stamped with its arrival. Any line keeps the device alive; a heartbeat between stations
+// sends M,SO and G again (at most once a second: commands sent while the device was stalled
+// are lost).
 // Lines with a bad checksum or a malformed body are counted and skipped; an E whose count
 // differs from the points received is an event (points_lost), the station still published.
 // A banner mid-stream (the Uno rebooted) is an event and the modes are sent again. A line

@@ -205,7 +205,11 @@ class Emulator {
   bool emit(const Event& e) {
     switch (e.kind) {
       case Event::Start:
-        if (!(scan_ && armed_) && clock_ - e.due < kArmWait * s_.speed) return false;  // waiting for G
+        if (!(scan_ && armed_)) {  // waiting for G (the survey's clock stands meanwhile)
+          if (armWaitFrom_ < 0) armWaitFrom_ = wall();
+          if (wall() - armWaitFrom_ < kArmWait) return false;
+        }
+        armWaitFrom_ = -1.0;
         if (!scan_ || !armed_) {
           ++report_.stationsSkipped;
           return true;
@@ -275,7 +279,7 @@ class Emulator {
   std::size_t cursor_ = 0, lines_ = 0;
   std::int32_t points_ = 0;
   double clock_ = 0.0, credit_ = 0.0, bootUntil_ = 0.0, lastLine_ = 0.0;
-  double openedAt_ = 0.0, open_ = 0.0;
+  double openedAt_ = 0.0, open_ = 0.0, armWaitFrom_ = -1.0;
   bool booted_ = false, banner_ = false, held_ = false, mute_ = false;
   bool scan_ = false, odometry_ = false, armed_ = false, active_ = false;
 };

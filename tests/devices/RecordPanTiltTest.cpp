@@ -70,9 +70,8 @@ PanTiltRun recordEmulatedPanTilt(const devices::PanTiltSession& session,
     auto r = devices::loadPanTiltSession(bag);
     EXPECT_TRUE(r.ok()) << r.error().message;
     if (r.ok()) run.recorded = std::move(*r);
-    if (!r.ok() || getenv("PT_DEBUG")) {
+    if (!r.ok()) {  // what the recorder saw instead
       for (const auto& ev : readEvents(bag)) std::cout << "event: " << ev << "\n";
-      if (r.ok()) for (const auto& st : r->stations) std::cout << "station " << st.index << " " << st.cloud.size() << "\n";
     }
   }
   std::cout << "emulator: " << run.sent.stationsSent << " stations (" << run.sent.stationsSkipped
