@@ -1,11 +1,13 @@
 // traverse emulate vlp16 --from FILE: a VLP-16 on 127.0.0.1 sending a recording's packets;
 // emulate hokuyo (SCIP 2.0 over TCP) and emulate rplidar (a pseudo-terminal) likewise.
 #include <csignal>
+#include <tuple>
 #include <iomanip>
 #include <ostream>
 
 #include "cli/Command.hpp"
 #include "devices/HokuyoEmulator.hpp"
+#include "devices/PanTiltEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
 
@@ -132,14 +134,71 @@ int runRplidar(const Args& args, Context& ctx, const std::string& from) {
   return kExitOk;
 }
 
+int runPanTilt(const Args& args, Context& ctx, const std::string& from) {
+  devices::PanTiltEmulatorSettings s;
+  double baud = s.baud, garbage = 0, bad = 0;
+  if (!numberOption(args, "baud", baud, ctx, "emulate") ||
+      !numberOption(args, "speed", s.speed, ctx, "emulate") ||
+      !numberOption(args, "reset", s.resetSeconds, ctx, "emulate") ||
+      !numberOption(args, "duration", s.duration, ctx, "emulate") ||
+      !numberOption(args, "garbage-every", garbage, ctx, "emulate") ||
+      !numberOption(args, "bad-every", bad, ctx, "emulate")) {
+    return kExitUsage;
+  }
+  s.baud = static_cast<int>(baud);
+  s.garbageEvery = static_cast<std::size_t>(garbage);
+  s.badEvery = static_cast<std::size_t>(bad);
+  s.link = args.value("link").value_or("");
+  for (const auto& [name, at, length] :
+       {std::tuple{"silent-at", &s.silentAt, &s.silentFor}, std::tuple{"close-at", &s.closeAt, &s.closeFor}}) {
+    if (const auto v = args.value(name); v && !pairOption(*v, *at, *length)) {
+      return fail(ctx, "emulate", std::string("--") + name + " needs S,DUR (seconds, DUR > 0), not '" +
+                                      *v + "'", kExitUsage);
+    }
+  }
+  if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
+  auto session = devices::loadPanTiltSession(from);
+  if (!session) return fail(ctx, "emulate", session.error());
+  gStop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  s.stop = [] { return gStop != 0; };
+  s.ready = [&](const std::string& tty) {
+    ctx.err << "emulating a pan-tilt LiDAR-Lite scanner on " << tty << " (" << s.baud
+            << " baud) from " << from << " (" << session->stations.size() << " stations, "
+            << session->packets.size() << " odometry packets): traverse record --pantilt " << tty
+            << " ...\n";
+    ctx.err.flush();
+  };
+  auto report = devices::runPanTiltEmulator(*session, s, ctx.progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!report) return fail(ctx, "emulate", report.error());
+  const auto& r = *report;
+  ctx.out << std::fixed << std::setprecision(2) << "sent " << r.stationsSent << " stations ("
+          << r.pointsSent << " points), " << r.packetsSent << " odometry packets, " << r.bytesSent
+          << " bytes in " << r.seconds << " s (" << std::setprecision(0) << r.bytesPerSecond
+          << " bytes/s)";
+  if (r.stationsSkipped > 0) ctx.out << ", " << r.stationsSkipped << " stations not started";
+  if (r.damaged > 0) ctx.out << ", " << r.damaged << " bad checksums";
+  if (r.garbageBytes > 0) ctx.out << ", " << r.garbageBytes << " garbage bytes";
+  ctx.out << "; the line held the survey back " << std::setprecision(1) << r.lag << " s\n";
+  return kExitOk;
+}
+
 int runEmulate(const Args& args, Context& ctx) {
   const auto& pos = args.positional();
-  if (pos.size() != 1) return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo, rplidar)", kExitUsage);
-  if (pos[0] != "vlp16" && pos[0] != "hokuyo" && pos[0] != "rplidar") {
-    return fail(ctx, "emulate", "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo, rplidar)",
-                kExitUsage);
+  if (pos.size() != 1)
+    return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo, rplidar, pantilt)", kExitUsage);
+  if (pos[0] != "vlp16" && pos[0] != "hokuyo" && pos[0] != "rplidar" && pos[0] != "pantilt") {
+    return fail(ctx, "emulate",
+                "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo, rplidar, pantilt)", kExitUsage);
   }
   const auto from = args.value("from");
+  if (pos[0] == "pantilt") {
+    if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
+    return runPanTilt(args, ctx, *from);
+  }
   if (pos[0] == "rplidar") {
     if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
     return runRplidar(args, ctx, *from);
@@ -204,7 +263,7 @@ int runEmulate(const Args& args, Context& ctx) {
 std::vector<Command> emulateCommands() {
   Command c;
   c.name = "emulate";
-  c.summary = "run a device emulator on 127.0.0.1 or a pseudo-terminal (vlp16, hokuyo, rplidar)";
+  c.summary = "run a device emulator on 127.0.0.1 or a pseudo-terminal (vlp16, hokuyo, rplidar, pantilt)";
   c.help =
       "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
       "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
@@ -251,10 +310,28 @@ std::vector<Command> emulateCommands() {
       "  --bad-every N        every Nth node (check bit) or express capsule (checksum) broken\n"
       "  --health H           what GET_HEALTH reports: warning (kept), error (cleared by RESET)\n"
       "  --baud B             the line's pace (default 115200)\n"
-      "  --duration S         send only the first S s of scans\n";
+      "  --duration S         send only the first S s of scans\n\n"
+      "Usage: traverse emulate pantilt --from BAG [--link PATH] [--speed X] [--reset S]\n"
+      "                        [--silent-at S,DUR] [--close-at S,DUR] [--garbage-every N]\n"
+      "                        [--bad-every N] [--baud B] [--duration S]\n\n"
+      "Seed 001's pan-tilt LiDAR-Lite scanner (an Arduino, 9600 8N1) on a pseudo-terminal, whose\n"
+      "path is printed (give it to 'traverse record --pantilt'): the line protocol of\n"
+      "docs/acquisition.md, sending the stations (/pantilt/points) and odometry packets\n"
+      "(/odometry_packets) of BAG (a 'traverse simulate ... --rig static-pantilt' session) at\n"
+      "their pace, the line paced at the baud rate (960 bytes/s: ~40 points/s); it boots for\n"
+      "--reset s on each new pseudo-terminal and obeys M (modes) and G (start a station).\n"
+      "  --link PATH          keep a symlink PATH to the pseudo-terminal (it moves after --close-at)\n"
+      "  --speed X            run the survey and the line X times faster (default 1)\n"
+      "  --reset S            the Arduino's boot time after opening (default 2 s)\n"
+      "  --silent-at S,DUR    send and hear nothing from S s for DUR s (a stalled sketch)\n"
+      "  --close-at S,DUR     close the pseudo-terminal at S s for DUR s (unplugged)\n"
+      "  --garbage-every N    37 random bytes after every Nth line\n"
+      "  --bad-every N        every Nth line with a broken checksum\n"
+      "  --baud B             the line's pace (default 9600)\n"
+      "  --duration S         send only the first S s of the survey\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
-                     "bad-checksum-every", "close-at", "link", "health", "baud"};
+                     "bad-checksum-every", "close-at", "link", "health", "baud", "speed", "reset"};
   c.run = runEmulate;
   return {c};
 }

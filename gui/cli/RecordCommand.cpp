@@ -47,6 +47,8 @@ int runRecord(const Args& args, Context& ctx) {
     }
     s.rplidarExpress = *mode == "express";
   }
+  s.pantilt = args.value("pantilt").value_or("");
+  if (!numberOption(args, "pantilt-reset", s.pantiltResetSeconds, ctx, "record")) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
   auto recorder = devices::Recorder::open(s);
   if (!recorder) return fail(ctx, "record", recorder.error());
@@ -61,6 +63,7 @@ int runRecord(const Args& args, Context& ctx) {
   }
   if (s.hokuyo) ctx.err << " hokuyo at " << s.hokuyo->text();
   if (!s.rplidar.empty()) ctx.err << " rplidar on " << s.rplidar;
+  if (!s.pantilt.empty()) ctx.err << " pantilt on " << s.pantilt;
   ctx.err << (s.duration > 0 ? "" : ", Ctrl-C stops") << '\n';
   auto report = (*recorder)->run(ctx.progress);
   std::signal(SIGINT, SIG_DFL);
@@ -81,6 +84,12 @@ int runRecord(const Args& args, Context& ctx) {
     ctx.out << "  rplidar     " << r.rplidarScans << " scans, " << r.rplidarBadNodes << " damaged nodes, "
             << r.rplidarBadCapsules << " bad capsules, " << r.rplidarSkippedBytes << " stray bytes, "
             << r.rplidarSessions << " opening(s) of the line, " << r.rplidarResets << " reset(s)\n";
+  }
+  if (!s.pantilt.empty()) {
+    ctx.out << "  pantilt     " << r.pantiltStations << " stations (" << r.pantiltPoints << " points, "
+            << r.pantiltLostPoints << " lost), " << r.pantiltPackets << " odometry packets, "
+            << r.pantiltBadChecksums << " bad checksums, " << r.pantiltBadLines << " bad lines, "
+            << r.pantiltSessions << " opening(s) of the line\n";
   }
   ctx.out << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
           << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
@@ -107,11 +116,15 @@ std::vector<Command> recordCommands() {
   c.help =
       "Usage: traverse record --out SESSION.bag [--vlp16 HOST:PORT] [--hokuyo HOST:PORT]\n"
       "                       [--rplidar TTY [--rplidar-mode scan|express]]\n"
+      "                       [--pantilt TTY [--pantilt-reset S]]\n"
       "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
       "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
       "its clock synchronised by TM), /scan_horizontal (sensor_msgs/LaserScan from an RPLidar A1\n"
-      "over serial, one message per revolution, as a simulated rover-2d session has it) and\n"
+      "over serial, one message per revolution, as a simulated rover-2d session has it),\n"
+      "/pantilt/points (sensor_msgs/PointCloud2, one per station of a pan-tilt LiDAR-Lite\n"
+      "scanner over serial) and /odometry_packets (std_msgs/String 'O,cm,deg'), as a simulated\n"
+      "static-pantilt session has them, and\n"
       "/traverse/events (std_msgs/String JSON: connected,\n"
       "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
@@ -124,10 +137,13 @@ std::vector<Command> recordCommands() {
       "  --rplidar TTY            an RPLidar A1's serial line (/dev/ttyUSB0, or the path\n"
       "                           'traverse emulate rplidar' prints), 115200 8N1\n"
       "  --rplidar-mode M         scan (5-byte nodes, default) or express (84-byte capsules)\n"
+      "  --pantilt TTY            a pan-tilt LiDAR-Lite scanner's serial line (/dev/ttyACM0, or\n"
+      "                           the path 'traverse emulate pantilt' prints), 9600 8N1\n"
+      "  --pantilt-reset S        wait up to S s for its Arduino's boot banner (default 2.5)\n"
       "  --duration S             stop after S s (default: at Ctrl-C)\n"
       "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n";
   c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "rplidar", "rplidar-mode",
-                     "duration", "min-free"};
+                     "pantilt", "pantilt-reset", "duration", "min-free"};
   c.run = runRecord;
   return {c};
 }
