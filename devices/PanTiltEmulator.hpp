@@ -8,8 +8,8 @@
 // `resetSeconds` (the bootloader after the DTR reset a real Uno does when a host opens the
 // port, ~2 s), host bytes ignored, then the R banner; the survey's clock starts at the first
 // banner. Modes start off: M,S / M,O / M,SO turn on the stations / the odometry packets; a
-// station is scanned only when in scan mode and armed by a G (the device waits up to 1 s of
-// session time at a stop for it, then skips the station); an O packet outside odometry
+// station is scanned only when in scan mode and armed by a G (the device waits up to 1 s at a
+// stop for it, then skips the station); an O packet outside odometry
 // mode is not sent. An H line goes out after 0.5 s (wall) without a line.
 //
 // Pace: the line carries baud / 10 bytes/s (960 at 9600 baud) times `speed`; a line waits
