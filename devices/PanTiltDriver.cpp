@@ -14,7 +14,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using sensors::PanTiltKind;
 
-std::vector<std::uint8_t> bytesOf(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytesOf(const std::string& s) {
+  return {s.begin(), s.end()};
+}
 
 }  // namespace
 
@@ -51,7 +53,9 @@ struct PanTiltDriver::Line {
 
 PanTiltDriver::PanTiltDriver(PanTiltDriverSettings settings)
     : settings_(std::move(settings)), queue_(settings_.queueCapacity) {}
-PanTiltDriver::~PanTiltDriver() { stop(); }
+PanTiltDriver::~PanTiltDriver() {
+  stop();
+}
 
 void PanTiltDriver::start() {
   if (running_.exchange(true)) return;
@@ -166,9 +170,8 @@ void PanTiltDriver::handle(Line& line, const sensors::PanTiltMessage& m, double 
       const auto got = static_cast<std::int32_t>(line.cloud.size());
       if (m.points != got) {
         lost_ += static_cast<std::size_t>(std::max(0, m.points - got));
-        report({"points_lost", "station " + std::to_string(m.station) + ": " +
-                                   std::to_string(got) + " of " + std::to_string(m.points) +
-                                   " points received"});
+        report({"points_lost", "station " + std::to_string(m.station) + ": " + std::to_string(got) +
+                                   " of " + std::to_string(m.points) + " points received"});
       }
       msg::Header header;
       header.seq = static_cast<std::uint32_t>(m.station);

@@ -66,9 +66,9 @@ class PanTiltDriver {
   std::size_t badLines() const { return badLines_.load(); }
   std::size_t sessions() const { return sessions_.load(); }  // times the line was opened
   std::size_t stations() const { return stations_.load(); }
-  std::size_t points() const { return points_.load(); }      // in published stations
+  std::size_t points() const { return points_.load(); }  // in published stations
   std::size_t packets() const { return packets_.load(); }
-  std::size_t lostPoints() const { return lost_.load(); }   // E's count minus points received
+  std::size_t lostPoints() const { return lost_.load(); }  // E's count minus points received
   std::string banner() const;
 
  private:

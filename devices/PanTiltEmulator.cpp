@@ -47,22 +47,27 @@ std::vector<Event> timeline(const PanTiltSession& s, double duration) {
     for (std::size_t i = 0; i < n; ++i) {
       const float intensity = st.cloud.intensity.empty() ? 0.0f : st.cloud.intensity[i];
       const auto p = panTiltPointOf(st.cloud.positions[i], intensity);
-      if (p) out.push_back({Event::Point, st.start - t0 + dt * static_cast<double>(i), st.index, *p, {}});
+      if (p)
+        out.push_back(
+            {Event::Point, st.start - t0 + dt * static_cast<double>(i), st.index, *p, {}});
     }
     out.push_back({Event::End, st.end - t0, st.index, {}, {}});
   }
   for (const auto& p : s.packets) out.push_back({Event::Packet, p.time - t0, 0, {}, p.odometry});
-  std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.due < b.due; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Event& a, const Event& b) { return a.due < b.due; });
   if (duration > 0) {
-    out.erase(std::find_if(out.begin(), out.end(), [&](const Event& e) { return e.due > duration; }),
-              out.end());
+    out.erase(
+        std::find_if(out.begin(), out.end(), [&](const Event& e) { return e.due > duration; }),
+        out.end());
   }
   return out;
 }
 
 class Emulator {
  public:
-  Emulator(const PanTiltSession& session, const PanTiltEmulatorSettings& s, const Progress& progress)
+  Emulator(const PanTiltSession& session, const PanTiltEmulatorSettings& s,
+           const Progress& progress)
       : s_(s), progress_(progress), events_(timeline(session, s.duration)), rng_(21) {}
 
   Result<PanTiltEmulatorReport> run() {
@@ -294,7 +299,8 @@ std::optional<sensors::PanTiltPoint> panTiltPointOf(const Eigen::Vector3f& p, fl
   sensors::PanTiltPoint out;
   out.rangeCm = static_cast<std::int32_t>(cm);
   out.panCdeg = static_cast<std::int32_t>(std::lround(std::atan2(y, x) / kDeg * 100.0));
-  out.tiltCdeg = static_cast<std::int32_t>(std::lround(std::atan2(z, std::hypot(x, y)) / kDeg * 100.0));
+  out.tiltCdeg =
+      static_cast<std::int32_t>(std::lround(std::atan2(z, std::hypot(x, y)) / kDeg * 100.0));
   out.strength = static_cast<std::int32_t>(std::clamp(std::lround(intensity), 0L, 255L));
   return out;
 }
@@ -320,8 +326,8 @@ Result<PanTiltSession> loadPanTiltSession(const std::string& path, const std::st
       if (!msg) return msg.error();
       auto cloud = ros::toPointCloud(*msg);
       if (!cloud) return cloud.error();
-      out.stations.push_back({static_cast<std::int32_t>(msg->header.seq),
-                              msg->header.stamp.toSec(), m.time.toSec(), std::move(*cloud)});
+      out.stations.push_back({static_cast<std::int32_t>(msg->header.seq), msg->header.stamp.toSec(),
+                              m.time.toSec(), std::move(*cloud)});
       return {};
     }
     if (m.size < 4) return Error::format(path + ": an empty packet on " + packetTopic);
@@ -333,7 +339,8 @@ Result<PanTiltSession> loadPanTiltSession(const std::string& path, const std::st
     return {};
   });
   if (!st) return st.error();
-  if (out.stations.empty()) return Error::format(path + " holds no station clouds on " + cloudTopic);
+  if (out.stations.empty())
+    return Error::format(path + " holds no station clouds on " + cloudTopic);
   return out;
 }
 

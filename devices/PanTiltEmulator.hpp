@@ -60,17 +60,17 @@ std::optional<sensors::PanTiltPoint> panTiltPointOf(const Eigen::Vector3f& p, fl
 Eigen::Vector3f panTiltPosition(const sensors::PanTiltPoint& p);
 
 struct PanTiltEmulatorSettings {
-  std::string link;            // a symlink to the pty's slave (empty: none)
+  std::string link;  // a symlink to the pty's slave (empty: none)
   int baud = sensors::kPanTiltBaud;
-  double speed = 1.0;          // survey clock and line pace multiplier (1: real time)
-  double resetSeconds = 2.0;   // [s] wall, silent after each pty is opened (the Uno's boot)
-  double silentAt = -1.0;      // [s] wall from the start; negative: never
-  double silentFor = 0.0;      // [s]
-  double closeAt = -1.0;       // [s] wall from the start: the pty closed (negative: never)
-  double closeFor = 0.0;       // [s] before a new pty is opened
+  double speed = 1.0;            // survey clock and line pace multiplier (1: real time)
+  double resetSeconds = 2.0;     // [s] wall, silent after each pty is opened (the Uno's boot)
+  double silentAt = -1.0;        // [s] wall from the start; negative: never
+  double silentFor = 0.0;        // [s]
+  double closeAt = -1.0;         // [s] wall from the start: the pty closed (negative: never)
+  double closeFor = 0.0;         // [s] before a new pty is opened
   std::size_t garbageEvery = 0;  // 37 random bytes after every Nth line (0: never)
   std::size_t badEvery = 0;      // every Nth line's checksum broken (0: never)
-  double duration = 0.0;       // [s] of survey time to send; 0: all
+  double duration = 0.0;         // [s] of survey time to send; 0: all
   std::function<bool()> stop;
   std::function<void(const std::string& tty)> ready;  // each time a pty is opened
   Status validate() const;
@@ -81,8 +81,8 @@ struct PanTiltEmulatorReport {
   std::size_t pointsSent = 0, packetsSent = 0, packetsSkipped = 0;
   std::size_t linesSent = 0, heartbeats = 0, bytesSent = 0, droppedBytes = 0;
   std::size_t damaged = 0, garbageBytes = 0, commands = 0, ptys = 0, boots = 0;
-  double seconds = 0.0;  // [s] wall
-  double lag = 0.0;      // [s] of survey time the line held the device back, at the end
+  double seconds = 0.0;         // [s] wall
+  double lag = 0.0;             // [s] of survey time the line held the device back, at the end
   double bytesPerSecond = 0.0;  // [bytes/s] sent over the wall time the line was open
 };
 

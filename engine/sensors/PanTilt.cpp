@@ -119,7 +119,9 @@ std::string encodePanTilt(const PanTiltPoint& p) {
   return panTiltLine(b);
 }
 
-std::string encodePanTilt(const PanTiltOdometry& o) { return panTiltLine(o.text()); }
+std::string encodePanTilt(const PanTiltOdometry& o) {
+  return panTiltLine(o.text());
+}
 
 std::string panTiltStationStart(std::int32_t station) {
   return panTiltLine("S," + std::to_string(station));
@@ -129,16 +131,22 @@ std::string panTiltStationEnd(std::int32_t station, std::int32_t points) {
   return panTiltLine("E," + std::to_string(station) + "," + std::to_string(points));
 }
 
-std::string panTiltReady(std::string_view text) { return panTiltLine("R," + std::string(text)); }
+std::string panTiltReady(std::string_view text) {
+  return panTiltLine("R," + std::string(text));
+}
 
 std::string panTiltModes(bool scan, bool odometry) {
   return panTiltLine(std::string("M,") + (scan ? "S" : "") + (odometry ? "O" : "") +
                      (!scan && !odometry ? "-" : ""));
 }
 
-std::string panTiltHeartbeat() { return panTiltLine("H"); }
+std::string panTiltHeartbeat() {
+  return panTiltLine("H");
+}
 
-std::string panTiltStart() { return panTiltLine("G"); }
+std::string panTiltStart() {
+  return panTiltLine("G");
+}
 
 void PanTiltParser::endLine(std::vector<PanTiltMessage>& out) {
   std::string_view l = line_;

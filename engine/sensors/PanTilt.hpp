@@ -38,16 +38,25 @@ struct PanTiltOdometry {
   std::string text() const;      // "O,352.0,90.0": the body, as the simulator's packets
 };
 
-enum class PanTiltKind { Point, Odometry, StationStart, StationEnd, Ready, Heartbeat, Modes, Start };
+enum class PanTiltKind {
+  Point,
+  Odometry,
+  StationStart,
+  StationEnd,
+  Ready,
+  Heartbeat,
+  Modes,
+  Start
+};
 
 struct PanTiltMessage {
   PanTiltKind kind = PanTiltKind::Point;
-  PanTiltPoint point;        // Point
-  PanTiltOdometry odometry;  // Odometry
-  std::int32_t station = 0;  // StationStart, StationEnd
-  std::int32_t points = 0;   // StationEnd
+  PanTiltPoint point;                     // Point
+  PanTiltOdometry odometry;               // Odometry
+  std::int32_t station = 0;               // StationStart, StationEnd
+  std::int32_t points = 0;                // StationEnd
   bool scan = false, odometryOn = false;  // Modes
-  std::string text;          // Ready
+  std::string text;                       // Ready
 };
 
 // A body (no checksum, no line end) as a message; nullopt when it is none.
@@ -67,9 +76,9 @@ std::string panTiltStart();
 class PanTiltParser {
  public:
   std::vector<PanTiltMessage> feed(const std::uint8_t* data, std::size_t size);
-  std::size_t lines() const { return lines_; }            // good lines
-  std::size_t badChecksums() const { return badSums_; }   // well-formed, checksum wrong
-  std::size_t badLines() const { return badLines_; }      // no checksum, too long, malformed
+  std::size_t lines() const { return lines_; }           // good lines
+  std::size_t badChecksums() const { return badSums_; }  // well-formed, checksum wrong
+  std::size_t badLines() const { return badLines_; }     // no checksum, too long, malformed
   std::size_t bytes() const { return bytes_; }
 
  private:

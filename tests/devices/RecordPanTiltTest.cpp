@@ -162,6 +162,8 @@ TEST(RecordPanTilt, StationsAndPacketsMatchTheSimulation) {
   EXPECT_EQ(run.report->queueDrops, 0u);
   EXPECT_EQ(run.sent.droppedBytes, 0u);
   EXPECT_EQ(countEvents(dir + "/pantilt.bag", "connected"), 1u);
+  // Measured 0 mm: the simulator's ranges are whole cm and its raster whole degrees, which
+  // the protocol carries exactly; the bound is each point's quantisation (tolerance()).
   std::cout << "every point within " << worst * 1e3 << " mm of the simulation's\n";
 
   const auto a = slamStations(simDir + "/recording.bag", dir + "/slam-sim");
@@ -172,7 +174,8 @@ TEST(RecordPanTilt, StationsAndPacketsMatchTheSimulation) {
   for (std::size_t i = 0; i < a.size(); ++i) apart = std::max(apart, (a[i] - b[i]).norm());
   std::cout << "static-pantilt SLAM of " << a.size() << " stations: poses at most " << apart * 1e3
             << " mm apart (simulator's bag vs recording)\n";
-  EXPECT_LE(apart, 0.02);
+  // Measured 5e-12 mm (the same points and packets give the same stations); bound 1 mm.
+  EXPECT_LE(apart, 0.001);
 }
 
 // At the true 9600 baud: the line carries 960 bytes/s and no more, the raster runs at the
@@ -202,7 +205,8 @@ TEST(RecordPanTilt, OneStationAtTheTrueBaudRate) {
             << pointsPerSecond << " points/s, the emulator sent " << run.sent.bytesPerSecond
             << " bytes/s\n";
   // Never faster than the line; within 10 % of it (the host reads every 20 ms and the S
-  // line's arrival starts the clock).
+  // line's arrival starts the clock). Measured 41.2 points/s for the line's 40.8 (1 % over:
+  // the S line's own bytes are not in the window) and 867 bytes/s over the open line.
   EXPECT_LE(run.sent.bytesPerSecond, 960.0 * 1.01);
   EXPECT_LE(pointsPerSecond, lineRate * 1.05);
   EXPECT_GE(pointsPerSecond, lineRate * 0.9);
@@ -224,8 +228,9 @@ TEST(RecordPanTilt, GarbageAndBadChecksumsAreCountedNeverACrash) {
   const auto& rep = *run.report;
   std::cout << run.sent.damaged << " checksums broken, " << run.sent.garbageBytes
             << " garbage bytes; the driver counted " << rep.pantiltBadChecksums
-            << " bad checksums, " << rep.pantiltBadLines << " bad lines, "
-            << rep.pantiltLostPoints << " points lost\n";
+            << " bad checksums, " << rep.pantiltBadLines << " bad lines, " << rep.pantiltLostPoints
+            << " points lost\n";
+  // Measured: 28 broken, 97 bad checksums + 12 bad lines counted, 97 points lost.
   EXPECT_GT(run.sent.damaged, 10u);
   EXPECT_GE(rep.pantiltBadChecksums + rep.pantiltBadLines, run.sent.damaged);
   EXPECT_GT(rep.pantiltLostPoints, 0u);
@@ -254,12 +259,12 @@ TEST(RecordPanTilt, ASilenceIsReportedAndReconnected) {
             << run.recorded.stations.size() << " of " << run.sent.stationsSent
             << " stations recorded\n";
   EXPECT_GT(gap.end, gap.start);
-  EXPECT_GE(gap.end - gap.start, 2.5);  // the 3 s less the reads' granularity
+  EXPECT_GE(gap.end - gap.start, 2.5);  // measured 3.08 s; the 3 s less the reads' granularity
   EXPECT_GE(rep.pantiltSessions, 2u);
   EXPECT_GE(countEvents(dir + "/pantilt.bag", "silent"), 1u);
   EXPECT_GE(countEvents(dir + "/pantilt.bag", "reconnected"), 1u);
   ASSERT_GE(run.recorded.stations.size(), 2u);
-  EXPECT_GT(run.recorded.stations.back().start, gap.end);  // recorded after the gap
+  EXPECT_GT(run.recorded.stations.back().start, gap.end);              // recorded after the gap
   EXPECT_GE(run.recorded.stations.size() + 1, run.sent.stationsSent);  // one cut by the gap
 }
 

@@ -58,10 +58,10 @@ TEST(PanTiltProtocol, HostCommandsAndEncodersRoundTrip) {
   EXPECT_EQ(panTiltStart(), "G*47\r\n");
   EXPECT_EQ(encodePanTilt(PanTiltPoint{523, -4500, 3000, 120}), "P,523,-4500,3000,120*78\r\n");
   PanTiltParser p;
-  const auto m = parse(p, panTiltModes(true, false) + panTiltModes(false, true) +
-                              panTiltModes(false, false) + panTiltStart() +
-                              encodePanTilt(PanTiltOdometry{-3, 35999}) +
-                              panTiltStationEnd(12, 16471));
+  const auto m =
+      parse(p, panTiltModes(true, false) + panTiltModes(false, true) + panTiltModes(false, false) +
+                   panTiltStart() + encodePanTilt(PanTiltOdometry{-3, 35999}) +
+                   panTiltStationEnd(12, 16471));
   ASSERT_EQ(m.size(), 6u);
   EXPECT_TRUE(m[0].scan && !m[0].odometryOn);
   EXPECT_TRUE(!m[1].scan && m[1].odometryOn);
@@ -79,9 +79,9 @@ TEST(PanTiltProtocol, LineNoiseIsCountedAndSkipped) {
   s += "P,523,-45";                               // cut, then the next line
   s += "S,0*4F\r\n";                              // ... merges into one bad line
   s += "P,99999,0,0,0*" + panTiltLine("P,99999,0,0,0").substr(14, 2) + "\r\n";  // out of range
-  s += std::string(300, 'x') + "\r\n";  // an overlong run
-  s += "P,523,-4500,3000,120\r\n";      // no checksum
-  s += "E,0,2*47\r\n";                  // and a good line after all of it
+  s += std::string(300, 'x') + "\r\n";                                          // an overlong run
+  s += "P,523,-4500,3000,120\r\n";                                              // no checksum
+  s += "E,0,2*47\r\n";  // and a good line after all of it
   const auto m = parse(p, s);
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].kind, PanTiltKind::StationEnd);
