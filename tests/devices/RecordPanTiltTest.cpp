@@ -3,7 +3,7 @@
 // recorder: the stations and odometry packets of a simulated static-pantilt survey of
 // flat-4-rooms recorded as /pantilt/points and /odometry_packets in the simulator's own form,
 // and the static-pantilt SLAM on the recording against the SLAM on the simulator's bag; a
-// stretch at the true baud rate; garbage and bad checksums; a silence.
+// stretch at the true baud rate; garbage and bad checksums; a silence; an unplug.
 // 9600 baud is 960 bytes/s, about 40 points/s: one 5-degree station (up to 703 points) takes
 // ~18 s and the survey's 11 stations over 3 minutes, so the survey tests run the emulator at
 // 20 times the session's clock and the line's pace (SPEED below: 192,000 baud equivalent,
@@ -266,6 +266,39 @@ TEST(RecordPanTilt, ASilenceIsReportedAndReconnected) {
   ASSERT_GE(run.recorded.stations.size(), 2u);
   EXPECT_GT(run.recorded.stations.back().start, gap.end);              // recorded after the gap
   EXPECT_GE(run.recorded.stations.size() + 1, run.sent.stationsSent);  // one cut by the gap
+}
+
+// Unplugged for 1 s (the pty closed, a new one behind the same link): the Arduino boots
+// again, the driver opens the new line, waits for its banner, arms it, and records on.
+TEST(RecordPanTilt, AnUnplugIsReconnectedAfterTheBoot) {
+  const std::string dir = scratchDir();
+  const auto& sim = loaded(survey(5.0));
+  devices::PanTiltEmulatorSettings e;
+  e.speed = kSpeed;
+  e.resetSeconds = 0.3;
+  e.link = dir + "/pantilt0";
+  e.closeAt = 2.0;
+  e.closeFor = 1.0;
+  e.duration = sim.stations.at(6).end - sim.stations.front().start + 0.05;
+  auto run = recordEmulatedPanTilt(sim, e, dir + "/pantilt.bag");
+  ASSERT_TRUE(run.report.ok()) << run.report.error().message;
+  const auto& rep = *run.report;
+  ASSERT_GE(rep.gaps.size(), 1u);
+  const auto& gap = rep.gaps.front();
+  std::cout << "gap " << gap.end - gap.start << " s, " << rep.pantiltSessions << " sessions, "
+            << run.sent.ptys << " ptys, " << run.sent.boots << " boots, "
+            << run.recorded.stations.size() << " of " << run.sent.stationsSent
+            << " stations recorded\n";
+  EXPECT_EQ(run.sent.ptys, 2u);
+  EXPECT_EQ(run.sent.boots, 2u);
+  EXPECT_GE(rep.pantiltSessions, 2u);
+  // Measured 1.38 s: the 1 s unplug, the 0.3 s boot, the reopen; 6 of 6 stations (the
+  // unplug fell on a leg).
+  EXPECT_GE(gap.end - gap.start, 1.0);
+  EXPECT_GE(countEvents(dir + "/pantilt.bag", "reconnected"), 1u);
+  ASSERT_GE(run.recorded.stations.size(), 2u);
+  EXPECT_GT(run.recorded.stations.back().start, gap.end);
+  EXPECT_GE(run.recorded.stations.size() + 1, run.sent.stationsSent);  // one cut at most
 }
 
 }  // namespace
