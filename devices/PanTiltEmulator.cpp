@@ -260,16 +260,11 @@ class Emulator {
 
   // Writes what the line's pace allows; what the host's buffer cannot take is lost.
   void flush(double t) {
-    if (!pty_ || out_.empty()) return;
-    const auto n = std::min<std::size_t>(out_.size(), static_cast<std::size_t>(credit_));
-    if (n == 0) return;
-    const ssize_t w = ::write(pty_->master.get(), out_.data(), n);
-    const std::size_t written = w > 0 ? static_cast<std::size_t>(w) : 0;
-    report_.bytesSent += written;
-    if (written < n) report_.droppedBytes += n - written;
-    credit_ -= static_cast<double>(n);
-    out_.erase(out_.begin(), out_.begin() + static_cast<std::ptrdiff_t>(n));
-    lastLine_ = t;
+    if (!pty_) return;
+    const PacedWrite w = writePaced(*pty_, out_, credit_);
+    report_.bytesSent += w.sent;
+    report_.droppedBytes += w.dropped;
+    if (w.sent + w.dropped > 0) lastLine_ = t;
   }
 
   const PanTiltEmulatorSettings& s_;

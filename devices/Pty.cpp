@@ -4,6 +4,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -41,6 +42,18 @@ void removePtyLink(const std::string& link) {
   if (link.empty()) return;
   std::error_code ec;
   std::filesystem::remove(link, ec);
+}
+
+PacedWrite writePaced(const Pty& pty, std::vector<std::uint8_t>& out, double& credit) {
+  PacedWrite r;
+  const auto n = std::min<std::size_t>(out.size(), static_cast<std::size_t>(std::max(0.0, credit)));
+  if (n == 0) return r;
+  const ssize_t w = ::write(pty.master.get(), out.data(), n);
+  r.sent = w > 0 ? static_cast<std::size_t>(w) : 0;
+  r.dropped = n - r.sent;
+  credit -= static_cast<double>(n);
+  out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
+  return r;
 }
 
 }  // namespace traverse::devices

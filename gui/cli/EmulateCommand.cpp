@@ -1,9 +1,12 @@
 // traverse emulate vlp16 --from FILE: a VLP-16 on 127.0.0.1 sending a recording's packets;
 // emulate hokuyo (SCIP 2.0 over TCP) and emulate rplidar (a pseudo-terminal) likewise.
 #include <csignal>
-#include <tuple>
 #include <iomanip>
 #include <ostream>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "cli/Command.hpp"
 #include "devices/HokuyoEmulator.hpp"
@@ -25,6 +28,47 @@ bool pairOption(const std::string& text, double& a, double& b) {
          a >= 0 && b > 0;
 }
 
+template <class T, class = void>
+struct HasCloseWindow : std::false_type {};
+template <class T>
+struct HasCloseWindow<T, std::void_t<decltype(std::declval<T&>().closeAt)>> : std::true_type {};
+
+// The fault windows every emulator takes: --silent-at S,DUR and (when the device can be
+// unplugged) --close-at S,DUR. Settings without closeAt take only the first. False, with the
+// message written, on a malformed value.
+template <class Settings>
+bool faultWindows(const Args& args, Context& ctx, Settings& s) {
+  std::vector<std::tuple<const char*, double*, double*>> windows{{"silent-at", &s.silentAt, &s.silentFor}};
+  if constexpr (HasCloseWindow<Settings>::value) {
+    windows.emplace_back("close-at", &s.closeAt, &s.closeFor);
+  }
+  for (const auto& [name, at, length] : windows) {
+    if (const auto v = args.value(name); v && !pairOption(*v, *at, *length)) {
+      fail(ctx, "emulate",
+           std::string("--") + name + " needs S,DUR (seconds, DUR > 0), not '" + *v + "'", kExitUsage);
+      return false;
+    }
+  }
+  return true;
+}
+
+// Ctrl-C and SIGTERM end the emulation (its `stop` returns true) while this lives.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    gStop = 0;
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+  }
+  ~StopOnSignal() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  static bool stopped() { return gStop != 0; }
+};
+
 int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
   devices::HokuyoEmulatorSettings s;
   double port = 10940, bad = 0;
@@ -37,32 +81,17 @@ int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
   s.at.host = args.value("host").value_or("127.0.0.1");
   s.at.port = static_cast<std::uint16_t>(port);
   s.badChecksumEvery = static_cast<std::size_t>(bad);
-  if (const auto silent = args.value("silent-at")) {
-    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
-      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
-                  kExitUsage);
-    }
-  }
-  if (const auto closeAt = args.value("close-at")) {
-    if (!pairOption(*closeAt, s.closeAt, s.closeFor)) {
-      return fail(ctx, "emulate", "--close-at needs S,DUR (seconds, DUR > 0), not '" + *closeAt + "'",
-                  kExitUsage);
-    }
-  }
+  if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto scans = devices::loadLaserScans(from, args.value("topic").value_or(""));
   if (!scans) return fail(ctx, "emulate", scans.error());
-  gStop = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  s.stop = [] { return gStop != 0; };
+  const StopOnSignal signals;
+  s.stop = StopOnSignal::stopped;
   s.ready = [&](std::uint16_t p) {
     ctx.err << "emulating a UTM-30LX (SCIP 2.0) on 127.0.0.1:" << p << " from " << from << " ("
             << scans->size() << " scans)\n";
   };
   auto report = devices::runHokuyoEmulator(*scans, s, ctx.progress);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!report) return fail(ctx, "emulate", report.error());
   ctx.out << std::fixed << std::setprecision(2) << "sent " << report->scansSent << " scans to "
           << report->clients << " client(s) in " << report->seconds << " s";
@@ -93,33 +122,18 @@ int runRplidar(const Args& args, Context& ctx, const std::string& from) {
       return fail(ctx, "emulate", "--health is good, warning or error, not '" + *h + "'", kExitUsage);
     }
   }
-  if (const auto silent = args.value("silent-at")) {
-    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
-      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
-                  kExitUsage);
-    }
-  }
-  if (const auto closeAt = args.value("close-at")) {
-    if (!pairOption(*closeAt, s.closeAt, s.closeFor)) {
-      return fail(ctx, "emulate", "--close-at needs S,DUR (seconds, DUR > 0), not '" + *closeAt + "'",
-                  kExitUsage);
-    }
-  }
+  if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto scans = devices::loadLaserScans(from, args.value("topic").value_or("/scan_horizontal"));
   if (!scans) return fail(ctx, "emulate", scans.error());
-  gStop = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  s.stop = [] { return gStop != 0; };
+  const StopOnSignal signals;
+  s.stop = StopOnSignal::stopped;
   s.ready = [&](const std::string& tty) {
     ctx.err << "emulating an RPLidar A1 on " << tty << " (" << s.baud << " baud) from " << from
             << " (" << scans->size() << " scans): traverse record --rplidar " << tty << " ...\n";
     ctx.err.flush();
   };
   auto report = devices::runRplidarEmulator(*scans, s, ctx.progress);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!report) return fail(ctx, "emulate", report.error());
   const auto& r = *report;
   ctx.out << std::fixed << std::setprecision(2) << "sent " << r.scansSent << " scans ("
@@ -149,20 +163,12 @@ int runPanTilt(const Args& args, Context& ctx, const std::string& from) {
   s.garbageEvery = static_cast<std::size_t>(garbage);
   s.badEvery = static_cast<std::size_t>(bad);
   s.link = args.value("link").value_or("");
-  for (const auto& [name, at, length] :
-       {std::tuple{"silent-at", &s.silentAt, &s.silentFor}, std::tuple{"close-at", &s.closeAt, &s.closeFor}}) {
-    if (const auto v = args.value(name); v && !pairOption(*v, *at, *length)) {
-      return fail(ctx, "emulate", std::string("--") + name + " needs S,DUR (seconds, DUR > 0), not '" +
-                                      *v + "'", kExitUsage);
-    }
-  }
+  if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto session = devices::loadPanTiltSession(from);
   if (!session) return fail(ctx, "emulate", session.error());
-  gStop = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  s.stop = [] { return gStop != 0; };
+  const StopOnSignal signals;
+  s.stop = StopOnSignal::stopped;
   s.ready = [&](const std::string& tty) {
     ctx.err << "emulating a pan-tilt LiDAR-Lite scanner on " << tty << " (" << s.baud
             << " baud) from " << from << " (" << session->stations.size() << " stations, "
@@ -171,8 +177,6 @@ int runPanTilt(const Args& args, Context& ctx, const std::string& from) {
     ctx.err.flush();
   };
   auto report = devices::runPanTiltEmulator(*session, s, ctx.progress);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!report) return fail(ctx, "emulate", report.error());
   const auto& r = *report;
   ctx.out << std::fixed << std::setprecision(2) << "sent " << r.stationsSent << " stations ("
@@ -228,24 +232,15 @@ int runEmulate(const Args& args, Context& ctx) {
   s.garbageEvery = static_cast<std::size_t>(garbage);
   s.badEvery = static_cast<std::size_t>(bad);
   s.startDelay = delay;
-  if (const auto silent = args.value("silent-at")) {
-    if (!pairOption(*silent, s.silentAt, s.silentFor)) {
-      return fail(ctx, "emulate", "--silent-at needs S,DUR (seconds, DUR > 0), not '" + *silent + "'",
-                  kExitUsage);
-    }
-  }
+  if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto recording = devices::loadVlp16Recording(*from);
   if (!recording) return fail(ctx, "emulate", recording.error());
-  gStop = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  s.stop = [] { return gStop != 0; };
+  const StopOnSignal signals;
+  s.stop = StopOnSignal::stopped;
   ctx.err << "emulating a VLP-16 on " << s.data.text() << " from " << *from << " ("
           << recording->size() << " datagrams)\n";
   auto report = devices::runVlp16Emulator(*recording, s, ctx.progress);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!report) return fail(ctx, "emulate", report.error());
   ctx.out << std::fixed << std::setprecision(2) << "sent " << report->dataPackets
           << " data and " << report->positionPackets << " position packets in "
