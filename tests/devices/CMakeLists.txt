@@ -1,6 +1,8 @@
 # devices/: the VLP-16, Hokuyo, RPLidar and pan-tilt emulators and the recorder over 127.0.0.1 and
 # pseudo-terminals (issue 12). Streams run at
-# real rate, so every test has a timeout well above its run time (~20-60 s).
+# real rate, so every test has a timeout well above its run time (~20-60 s). They run alone
+# (RUN_SERIAL): their fault tests time reconnections against the 2 s bound, and a SLAM test
+# beside them on a 2-core machine once starved the RPLidar driver past it.
 # The recording + session IMU helper, also used by tests/bench/devices (bench_record).
 add_library(traverse_devices_testkit STATIC SessionImu.cpp)
 target_include_directories(traverse_devices_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,5 +20,5 @@ add_dependencies(devices_tests traverse)
 traverse_warnings(devices_tests)
 gtest_discover_tests(devices_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "devices" TIMEOUT 300
+  PROPERTIES LABELS "devices" TIMEOUT 300 RUN_SERIAL TRUE
              ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA};QT_QPA_PLATFORM=offscreen")

@@ -311,13 +311,13 @@ TEST(RecordRplidar, HealthWarningsAndErrorsAreHandled) {
 
 // Silent for 5 s from 2 s on: reported within 2 s (the recorder's 1 s silence and its
 // 0.1 s turn), the line reopened and scanning again within 2 s of the device's return, and
-// the gap in /traverse/events with its start and end. Then unplugged at 9.5 s for 1 s (the
+// the gap in /traverse/events with its start and end. Then unplugged at 9 s for 1 s (the
 // pseudo-terminal closed, a new one behind the same link): a second gap, reconnected within
-// 2 s of the device coming back. The 2.5 s between the two leave room for the 2 s bound. The
+// 2 s of the device coming back. The 2 s between the two leave room for the 2 s bound. The
 // silence starts 2 s in, not 1 s: on a loaded machine (a clean-clone run with two tests at
 // once) the driver's start (health, info, sample rate, SCAN, a whole revolution) once took
-// more than 1 s, so no scan came before the silence and it was no gap; 1.5 s of the 12 s
-// session remain after the unplug, as before.
+// more than 1 s, so no scan came before the silence and it was no gap; 2 s of the 12 s
+// session remain after the unplug (another clean-clone run reconnected later than 1.5 s).
 TEST(RecordRplidar, ASilenceAndAnUnplugAreReportedAndReconnected) {
   const std::string dir = scratchDir();
   const std::string bag = dir + "/rplidar_silent.bag";
@@ -325,7 +325,7 @@ TEST(RecordRplidar, ASilenceAndAnUnplugAreReportedAndReconnected) {
   e.duration = 12.0;  // the whole simulated session
   e.silentAt = 2.0;
   e.silentFor = 5.0;
-  e.closeAt = 9.5;
+  e.closeAt = 9.0;
   e.closeFor = 1.0;
   e.link = dir + "/ttyRPLIDAR";
   EmulatedRun run;
