@@ -48,26 +48,41 @@ std::vector<float> ringCurvature(const PointCloud& sweep, const std::vector<std:
 }
 
 // The points bucketed by cell: one probe of the key index per cell, then the cell's points
-// (in their input order) from one array.
+// (in their input order) from one array. Its tables live in a GridStorage the caller keeps
+// per thread, so a grid built per sweep allocates only when a sweep outgrows the last.
+struct GridStorage {
+  spatial::KeyIndex index;
+  std::vector<std::uint32_t> start;  // per cell, its first entry in order (+ end)
+  std::vector<std::uint32_t> order;  // point indices by cell, in input order within one
+  std::vector<std::uint32_t> cellOfPoint, count;
+};
+
 class Grid {
  public:
-  Grid(const std::vector<Eigen::Vector3f>& pts, double cell) : pts_(pts), cell_(cell) {
+  Grid(const std::vector<Eigen::Vector3f>& pts, double cell, GridStorage& storage)
+      : pts_(pts), cell_(cell), index_(storage.index), start_(storage.start),
+        order_(storage.order) {
+    index_.clear();
     index_.reserve(pts.size() / 4 + 1);
-    std::vector<std::uint32_t> cellOfPoint(pts.size());
-    std::vector<std::uint32_t> count;
+    auto& cellOfPoint = storage.cellOfPoint;
+    auto& count = storage.count;
+    cellOfPoint.resize(pts.size());
+    count.clear();
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const auto [c, added] = index_.insert(keyOf(pts[i]));
       if (added) count.push_back(0);
       ++count[c];
       cellOfPoint[i] = c;
     }
+    // start_ holds each cell's first entry, then (filling) its next free entry, then the end.
     start_.assign(count.size() + 1, 0);
     for (std::size_t c = 0; c < count.size(); ++c) start_[c + 1] = start_[c] + count[c];
     order_.resize(pts.size());
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      order_[fill[cellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
+      order_[start_[cellOfPoint[i]]++] = static_cast<std::uint32_t>(i);
     }
+    for (std::size_t c = count.size(); c > 0; --c) start_[c] = start_[c - 1];
+    start_[0] = 0;
   }
   template <class F>
   void around(const Eigen::Vector3f& q, F&& f) const {
@@ -88,9 +103,9 @@ class Grid {
   }
   const std::vector<Eigen::Vector3f>& pts_;
   double cell_;
-  spatial::KeyIndex index_;
-  std::vector<std::uint32_t> start_;  // per cell, its first entry in order_ (+ end)
-  std::vector<std::uint32_t> order_;  // point indices by cell, in input order within one
+  spatial::KeyIndex& index_;
+  std::vector<std::uint32_t>& start_;
+  std::vector<std::uint32_t>& order_;
 };
 
 Eigen::Vector3f planeNormal(const Grid& grid, const Eigen::Vector3f& q, float radius,
@@ -134,7 +149,8 @@ Eigen::Vector3f planeNormal(const Grid& grid, const Eigen::Vector3f& q, float ra
 std::vector<Eigen::Vector3f> estimateNormals(const std::vector<Eigen::Vector3f>& queries,
                                              const std::vector<Eigen::Vector3f>& support,
                                              double radius, int minInliers) {
-  const Grid grid(support, radius);
+  thread_local GridStorage storage;
+  const Grid grid(support, radius, storage);
   std::vector<Eigen::Vector3f> normals(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i) {
     normals[i] = planeNormal(grid, queries[i], static_cast<float>(radius), minInliers);
@@ -153,7 +169,8 @@ SweepFeatures extractFeatures(const PointCloud& sweep, const FeatureSettings& s)
     }
   }
   f.dense = voxelDownsample(all, s.denseVoxel);
-  const Grid grid(f.dense.points, s.normalRadius);
+  thread_local GridStorage storage;
+  const Grid grid(f.dense.points, s.normalRadius, storage);
   const float radius = static_cast<float>(s.normalRadius);
   auto add = [&](SweepPoints& to, std::uint32_t i, const Eigen::Vector3f& n) {
     to.points.push_back(sweep.positions[i]);
