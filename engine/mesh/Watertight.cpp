@@ -1,56 +1,19 @@
 #include "mesh/Watertight.hpp"
 
-// The only translation unit that includes CGAL (build time: STYLE.md rule 8).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+// One of the two CGAL units of engine/mesh (build time: STYLE.md rule 8).
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/alpha_wrap_3.h>
-#include <CGAL/boost/graph/helpers.h>
 #include <array>
 
+#include "mesh/internal/Surface.hpp"
+
 namespace traverse::mesh {
-namespace {
-
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Surface = CGAL::Surface_mesh<Point>;
+using internal::fromSurface;
+using internal::Point;
+using internal::Surface;
+using internal::toSurface;
 namespace PMP = CGAL::Polygon_mesh_processing;
-
-// `m` as a halfedge mesh; false when a triangle cannot be added (a non-manifold edge or
-// vertex, or a flipped neighbour).
-bool toSurface(const TriangleMesh& m, Surface& s) {
-  std::vector<Surface::Vertex_index> v;
-  v.reserve(m.vertices.size());
-  for (const auto& p : m.vertices) v.push_back(s.add_vertex(Point(p.x(), p.y(), p.z())));
-  bool all = true;
-  for (const auto& t : m.triangles) {
-    if (s.add_face(v[t[0]], v[t[1]], v[t[2]]) == Surface::null_face()) all = false;
-  }
-  return all;
-}
-
-TriangleMesh fromSurface(const Surface& s) {
-  TriangleMesh out;
-  std::vector<int> index(s.number_of_vertices() + s.number_of_removed_vertices(), -1);
-  for (const auto v : s.vertices()) {
-    index[v.idx()] = static_cast<int>(out.vertices.size());
-    const Point& p = s.point(v);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (const auto f : s.faces()) {
-    Eigen::Vector3i t;
-    int k = 0;
-    for (const auto v : CGAL::vertices_around_face(s.halfedge(f), s)) {
-      if (k < 3) t[k] = index[v.idx()];
-      ++k;
-    }
-    if (k == 3) out.triangles.push_back(t);
-  }
-  return out;
-}
-
-}  // namespace
 
 SolidCheck checkSolid(const TriangleMesh& m) {
   SolidCheck c;

@@ -1,21 +1,18 @@
 #include "mesh/internal/Reconstruct.hpp"
 
 #include <CGAL/Advancing_front_surface_reconstruction.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <algorithm>
 #include <array>
 
+#include "mesh/internal/Surface.hpp"
+
 namespace traverse::mesh::internal {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Surface = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMS = CGAL::Surface_mesh_simplification;
 
@@ -82,21 +79,8 @@ TriangleMesh decimated(const TriangleMesh& m, std::size_t faces) {
   SMS::Count_stop_predicate<Surface> stop(faces * 3 / 2);
   SMS::edge_collapse(s, stop);
   s.collect_garbage();
-  TriangleMesh out;
+  TriangleMesh out = fromSurface(s);
   out.name = m.name;
-  for (const auto v : s.vertices()) {
-    const Point& p = s.point(v);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (const auto f : s.faces()) {
-    Eigen::Vector3i t;
-    int k = 0;
-    for (const auto v : CGAL::vertices_around_face(s.halfedge(f), s)) {
-      if (k < 3) t[k] = static_cast<int>(v.idx());
-      ++k;
-    }
-    if (k == 3) out.triangles.push_back(t);
-  }
   return out;
 }
 
