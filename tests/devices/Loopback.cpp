@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "SimSessions.hpp"
@@ -147,6 +148,27 @@ std::vector<std::string> readEvents(const std::string& bag) {
     out.emplace_back(reinterpret_cast<const char*>(m.data) + 4, m.size - 4);
   });
   return out;
+}
+
+std::size_t countEvents(const std::string& bag, const std::string& name) {
+  std::size_t n = 0;
+  for (const auto& text : readEvents(bag)) n += nlohmann::json::parse(text)["event"] == name;
+  return n;
+}
+
+GapEvents firstGapEvents(const std::string& bag) {
+  GapEvents g;
+  for (const auto& text : readEvents(bag)) {
+    const auto ev = nlohmann::json::parse(text);
+    if (ev["event"] == "silent" && g.detectedAt == 0) {
+      g.silentFrom = ev["gap_start"];
+      g.detectedAt = ev["detected_at"];
+    } else if (ev["event"] == "reconnected" && g.reconnectedAt == 0) {
+      g.reconnectedFrom = ev["gap_start"];
+      g.reconnectedAt = ev["gap_end"];
+    }
+  }
+  return g;
 }
 
 }  // namespace traverse::test

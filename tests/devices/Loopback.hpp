@@ -53,4 +53,16 @@ std::vector<msg::LaserScan> readLaserScans(const std::string& bag, const std::st
 // Every /traverse/events message's JSON text.
 std::vector<std::string> readEvents(const std::string& bag);
 
+// How many /traverse/events messages are the event `name`.
+std::size_t countEvents(const std::string& bag, const std::string& name);
+
+// The first silence and the first reconnection /traverse/events reports (0 where none): the
+// silence's gap start (the last data before it) and when it was detected, and the
+// reconnection's gap start and end.
+struct GapEvents {
+  double silentFrom = 0.0, detectedAt = 0.0;
+  double reconnectedFrom = 0.0, reconnectedAt = 0.0;
+};
+GapEvents firstGapEvents(const std::string& bag);
+
 }  // namespace traverse::test

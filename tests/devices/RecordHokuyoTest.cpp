@@ -136,14 +136,8 @@ TEST(RecordHokuyo, ScansOverScipMatchTheSimulationAndFaultsAreRecorded) {
   EXPECT_EQ(gap.device, "hokuyo");
   std::cout << "gap " << gap.end - gap.start << " s\n";
   EXPECT_NEAR(gap.end - gap.start, 2.025, 0.1);  // the silence and one 25 ms scan period
-  double detected = 0;
-  for (const auto& text : readEvents(bag)) {
-    if (text.find("\"silent\"") != std::string::npos && detected == 0) {
-      const auto at = text.find("\"detected_at\":");
-      ASSERT_NE(at, std::string::npos);
-      detected = std::atof(text.c_str() + at + 14);
-    }
-  }
+  const double detected = firstGapEvents(bag).detectedAt;
+  ASSERT_GT(detected, 0.0);
   std::cout << "silence reported " << detected - gap.start << " s after the last scan\n";
   EXPECT_LE(detected - gap.start, 2.0);
   EXPECT_GE(detected - gap.start, 1.0);

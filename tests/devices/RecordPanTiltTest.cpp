@@ -26,6 +26,15 @@ namespace {
 
 constexpr double kSpeed = 20.0;  // SPEED: survey clock and line pace, times real
 
+// The emulator as these tests run it: `speed` times the true line and clock, and a 0.3 s boot
+// (a real Uno boots in ~2 s; the driver waits for the banner either way).
+devices::PanTiltEmulatorSettings emulatorAt(double speed) {
+  devices::PanTiltEmulatorSettings e;
+  e.speed = speed;
+  e.resetSeconds = 0.3;
+  return e;
+}
+
 std::string survey(double stepDeg) {
   sim::SimulationSettings s;
   s.rig = "static-pantilt";
@@ -80,13 +89,6 @@ PanTiltRun recordEmulatedPanTilt(const devices::PanTiltSession& session,
             << run.sent.bytesPerSecond << " bytes/s, survey lag " << run.sent.lag << " s); "
             << run.recorded.stations.size() << " stations recorded\n";
   return run;
-}
-
-std::size_t countEvents(const std::string& bag, const std::string& name) {
-  std::size_t n = 0;
-  for (const auto& e : readEvents(bag))
-    n += e.find("\"event\":\"" + name + "\"") != std::string::npos;
-  return n;
 }
 
 // The quantisation of a point: range 0.5 cm, pan and tilt 0.005 deg each (a 0.0071 deg
@@ -144,9 +146,7 @@ TEST(RecordPanTilt, StationsAndPacketsMatchTheSimulation) {
   const std::string dir = scratchDir();
   const std::string simDir = survey(5.0);
   const auto& sim = loaded(simDir);
-  devices::PanTiltEmulatorSettings e;
-  e.speed = kSpeed;
-  e.resetSeconds = 0.3;  // a real Uno boots ~2 s; the driver waits for the banner either way
+  auto e = emulatorAt(kSpeed);
   auto run = recordEmulatedPanTilt(sim, e, dir + "/pantilt.bag");
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
   ASSERT_EQ(sim.stations.size(), 11u);
@@ -185,8 +185,7 @@ TEST(RecordPanTilt, OneStationAtTheTrueBaudRate) {
   const auto& sim = loaded(survey(15.0));
   ASSERT_FALSE(sim.stations.empty());
   const auto& first = sim.stations.front();
-  devices::PanTiltEmulatorSettings e;
-  e.resetSeconds = 0.3;
+  auto e = emulatorAt(1.0);  // the true 9600 baud
   e.duration = first.end - first.start + 0.05;
   auto run = recordEmulatedPanTilt(sim, e, dir + "/pantilt.bag");
   ASSERT_TRUE(run.report.ok()) << run.report.error().message;
@@ -217,9 +216,7 @@ TEST(RecordPanTilt, OneStationAtTheTrueBaudRate) {
 TEST(RecordPanTilt, GarbageAndBadChecksumsAreCountedNeverACrash) {
   const std::string dir = scratchDir();
   const auto& sim = loaded(survey(5.0));
-  devices::PanTiltEmulatorSettings e;
-  e.speed = kSpeed;
-  e.resetSeconds = 0.3;
+  auto e = emulatorAt(kSpeed);
   e.garbageEvery = 40;
   e.badEvery = 97;
   e.duration = sim.stations.at(3).end - sim.stations.front().start + 0.05;
@@ -244,9 +241,7 @@ TEST(RecordPanTilt, GarbageAndBadChecksumsAreCountedNeverACrash) {
 TEST(RecordPanTilt, ASilenceIsReportedAndReconnected) {
   const std::string dir = scratchDir();
   const auto& sim = loaded(survey(5.0));
-  devices::PanTiltEmulatorSettings e;
-  e.speed = kSpeed;
-  e.resetSeconds = 0.3;
+  auto e = emulatorAt(kSpeed);
   e.silentAt = 2.0;
   e.silentFor = 3.0;
   e.duration = sim.stations.at(6).end - sim.stations.front().start + 0.05;
@@ -273,9 +268,7 @@ TEST(RecordPanTilt, ASilenceIsReportedAndReconnected) {
 TEST(RecordPanTilt, AnUnplugIsReconnectedAfterTheBoot) {
   const std::string dir = scratchDir();
   const auto& sim = loaded(survey(5.0));
-  devices::PanTiltEmulatorSettings e;
-  e.speed = kSpeed;
-  e.resetSeconds = 0.3;
+  auto e = emulatorAt(kSpeed);
   e.link = dir + "/pantilt0";
   e.closeAt = 2.0;
   e.closeFor = 1.0;

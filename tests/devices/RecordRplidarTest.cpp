@@ -158,13 +158,6 @@ void expectSimulatorForm(const msg::LaserScan& r, const msg::LaserScan& sim) {
   EXPECT_NEAR(r.scanTime, sim.scanTime, 0.001);  // 360 samples of GET_SAMPLERATE's 505 µs
 }
 
-std::size_t countEvents(const std::string& bag, const std::string& name) {
-  std::size_t n = 0;
-  for (const auto& e : readEvents(bag))
-    n += e.find("\"event\":\"" + name + "\"") != std::string::npos;
-  return n;
-}
-
 // SCAN nodes carry 1/64 degree and 1/4 mm: the simulation's 1-degree beams land on their own
 // bins and its 0.5 mm ranges come back exactly (float rounding aside); every revolution is
 // recorded but the last (never ended by a next one); and
@@ -341,24 +334,16 @@ TEST(RecordRplidar, ASilenceAndAnUnplugAreReportedAndReconnected) {
   EXPECT_EQ(gap.device, "rplidar");
   ASSERT_GT(gap.end, 0.0);
   ASSERT_GT(unplug.end, 0.0);
-  double detected = 0, gapStart = 0, gapEnd = 0;
-  for (const auto& text : readEvents(bag)) {
-    if (text.find("\"silent\"") != std::string::npos && detected == 0) {
-      detected = std::atof(text.c_str() + text.find("\"detected_at\":") + 14);
-    }
-    if (text.find("\"reconnected\"") != std::string::npos && gapEnd == 0) {
-      gapStart = std::atof(text.c_str() + text.find("\"gap_start\":") + 12);
-      gapEnd = std::atof(text.c_str() + text.find("\"gap_end\":") + 10);
-    }
-  }
+  const auto events = firstGapEvents(bag);
+  const double detected = events.detectedAt;
   std::cout << "silence reported " << detected - gap.start << " s after the last scan; gap "
             << gap.end - gap.start << " s for a 5 s silence, " << unplug.end - unplug.start
             << " s for a 1 s unplug; the line opened " << report.rplidarSessions << " times, "
             << run.sent.ptys << " pseudo-terminals\n";
   EXPECT_LE(detected - gap.start, 2.0);
   EXPECT_GE(detected - gap.start, 1.0);
-  EXPECT_DOUBLE_EQ(gapStart, gap.start);
-  EXPECT_DOUBLE_EQ(gapEnd, gap.end);
+  EXPECT_DOUBLE_EQ(events.reconnectedFrom, gap.start);
+  EXPECT_DOUBLE_EQ(events.reconnectedAt, gap.end);
   // The last scan before the silence ends up to one revolution (0.18 s) before it; the first
   // after it needs a reopened line, three replies and a whole revolution.
   EXPECT_GE(gap.end - gap.start, 5.0);

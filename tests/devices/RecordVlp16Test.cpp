@@ -269,19 +269,13 @@ TEST(RecordVlp16, SilenceGarbageAndBadPacketsAreReportedAndTheRestRecorded) {
   const auto gap = run.recorded.gaps[0];
   EXPECT_NEAR(gap.end - gap.start, 5.0, 0.1);  // a packet spacing and the host's scheduling
 
-  double silentAt = 0, detectedAt = 0, start = 0, end = 0;
+  const auto events = firstGapEvents(dir + "/faulty.bag");
+  const double silentAt = events.silentFrom, detectedAt = events.detectedAt;
+  const double start = events.reconnectedFrom, end = events.reconnectedAt;
   std::size_t bad = 0;
   for (const auto& text : readEvents(dir + "/faulty.bag")) {
     const auto ev = json::parse(text);
-    if (ev["event"] == "silent" && silentAt == 0) {
-      silentAt = ev["gap_start"];
-      detectedAt = ev["detected_at"];
-    } else if (ev["event"] == "reconnected") {
-      start = ev["gap_start"];
-      end = ev["gap_end"];
-    } else if (ev["event"] == "bad_packets") {
-      bad += ev["count"].get<std::size_t>();
-    }
+    if (ev["event"] == "bad_packets") bad += ev["count"].get<std::size_t>();
   }
   std::cout << "silence reported " << detectedAt - silentAt << " s after the last packet; gap "
             << end - start << " s\n";
