@@ -9,6 +9,7 @@ add_library(traverse_window STATIC
   CloudView.cpp
   CloudViewPick.cpp
   ColourRange.cpp
+  ViewOverlay.cpp
   JobControls.cpp
   LayerChooser.cpp
   LayersDock.cpp

@@ -62,8 +62,8 @@ bool writeJson(const QString& path, const QJsonObject& object) {
 
 // Pixels in the highlight colour: how much of the selection the view shows.
 double highlightFraction(const QImage& image) {
-  const QColor target = QColor::fromRgbF(PoseHighlight::kColour[0], PoseHighlight::kColour[1],
-                                         PoseHighlight::kColour[2]);
+  const QColor target = QColor::fromRgbF(kHighlightColour[0], kHighlightColour[1],
+                                         kHighlightColour[2]);
   std::size_t hits = 0;
   for (int y = 0; y < image.height(); ++y) {
     for (int x = 0; x < image.width(); ++x) {

@@ -8,7 +8,6 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
 #include "window/CloudView.hpp"
@@ -18,7 +17,6 @@ namespace traverse::gui {
 struct ChangeBoxes::Vtk {
   vtkNew<vtkActor> boxes;
   vtkNew<vtkActor> selected;
-  vtkRenderer* renderer = nullptr;
 };
 
 namespace {
@@ -77,31 +75,27 @@ QColor ChangeBoxes::colourOf(changes::ChangeClass c) {
   return {150, 150, 150};
 }
 
-ChangeBoxes::ChangeBoxes(CloudView* view) : view_(view), vtk_(std::make_unique<Vtk>()) {
-  vtk_->renderer = view->renderer();
+ChangeBoxes::ChangeBoxes(CloudView* view) : overlay_(view), vtk_(std::make_unique<Vtk>()) {
   vtk_->boxes->GetProperty()->SetLineWidth(2);
   vtk_->selected->GetProperty()->SetLineWidth(5);
   vtk_->boxes->PickableOff();
   vtk_->selected->PickableOff();
 }
 
-ChangeBoxes::~ChangeBoxes() {
-  if (view_ != nullptr) clear();
-}
+ChangeBoxes::~ChangeBoxes() = default;
 
 void ChangeBoxes::clear() {
   boxes_ = 0;
   changes_.clear();
-  if (view_ == nullptr) return;
-  vtk_->renderer->RemoveActor(vtk_->boxes);
-  vtk_->renderer->RemoveActor(vtk_->selected);
+  overlay_.hideAll();
 }
 
 void ChangeBoxes::show(const std::vector<changes::Change>& list) {
   clear();
-  if (view_ == nullptr) return;
+  CloudView* view = overlay_.view();
+  if (view == nullptr) return;
   changes_ = list;
-  const Eigen::Vector3d o = view_->sceneOrigin();
+  const Eigen::Vector3d o = view->sceneOrigin();
   Lines lines;
   for (const auto& c : changes_) {
     const QColor colour = colourOf(c.changeClass);
@@ -114,22 +108,23 @@ void ChangeBoxes::show(const std::vector<changes::Change>& list) {
     }
   }
   lines.into(vtk_->boxes);
-  vtk_->renderer->AddActor(vtk_->boxes);
-  view_->render();
+  overlay_.show(vtk_->boxes);
+  view->render();
 }
 
 void ChangeBoxes::select(int index) {
-  if (view_ == nullptr) return;
-  vtk_->renderer->RemoveActor(vtk_->selected);
+  CloudView* view = overlay_.view();
+  if (view == nullptr) return;
+  overlay_.hide(vtk_->selected);
   if (index >= 0 && static_cast<std::size_t>(index) < changes_.size()) {
     const auto& c = changes_[static_cast<std::size_t>(index)];
-    const Eigen::Vector3d o = view_->sceneOrigin();
+    const Eigen::Vector3d o = view->sceneOrigin();
     Lines lines;
     lines.box(c.min - o, c.max - o, Qt::white);
     lines.into(vtk_->selected);
-    vtk_->renderer->AddActor(vtk_->selected);
+    overlay_.show(vtk_->selected);
   }
-  view_->render();
+  view->render();
 }
 
 }  // namespace traverse::gui

@@ -2,13 +2,14 @@
 // Change clusters drawn over the cloud as wireframe boxes, one colour per class: added green,
 // removed red, moved orange (with its old box and a line from there), unobserved grey; the
 // selected change's box is drawn again, wider and white. One overlay of lines in the
-// CloudView, in A's world frame. Threading: UI thread only; holds the view weakly.
+// CloudView, in A's world frame. Threading: UI thread only; holds the view weakly
+// (ViewOverlay).
 #include <QColor>
-#include <QPointer>
 #include <memory>
 #include <vector>
 
 #include "changes/Changes.hpp"
+#include "window/ViewOverlay.hpp"
 
 namespace traverse::gui {
 
@@ -29,7 +30,7 @@ class ChangeBoxes {
 
  private:
   struct Vtk;
-  QPointer<CloudView> view_;
+  ViewOverlay overlay_;
   std::unique_ptr<Vtk> vtk_;
   std::vector<changes::Change> changes_;
   std::size_t boxes_ = 0;

@@ -2,23 +2,23 @@
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
+#include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderer.h>
 
 #include <algorithm>
 
 #include "window/CloudView.hpp"
+#include "window/VertexCells.hpp"
 
 namespace traverse::gui {
 
 struct PlaneHighlight::Vtk {
   vtkNew<vtkActor> points;
   vtkNew<vtkActor> outlines;
-  vtkRenderer* renderer = nullptr;
 };
 
 namespace {
@@ -36,9 +36,10 @@ void setPoly(vtkActor* actor, vtkPoints* points, vtkCellArray* verts, vtkCellArr
 
 }  // namespace
 
-PlaneHighlight::PlaneHighlight(CloudView* view) : view_(view), vtk_(std::make_unique<Vtk>()) {
-  vtk_->renderer = view->renderer();
-  vtk_->points->GetProperty()->SetColor(kColour[0], kColour[1], kColour[2]);
+PlaneHighlight::PlaneHighlight(CloudView* view)
+    : overlay_(view), vtk_(std::make_unique<Vtk>()) {
+  vtk_->points->GetProperty()->SetColor(kHighlightColour[0], kHighlightColour[1],
+                                        kHighlightColour[2]);
   vtk_->points->GetProperty()->SetPointSize(5);
   vtk_->outlines->GetProperty()->SetColor(1.0, 1.0, 1.0);
   vtk_->outlines->GetProperty()->SetLineWidth(3);
@@ -46,22 +47,20 @@ PlaneHighlight::PlaneHighlight(CloudView* view) : view_(view), vtk_(std::make_un
   vtk_->outlines->PickableOff();
 }
 
-PlaneHighlight::~PlaneHighlight() {
-  if (view_ != nullptr) clear();
-}
+PlaneHighlight::~PlaneHighlight() = default;
 
 void PlaneHighlight::clear() {
   points_ = 0;
-  if (view_ == nullptr) return;
-  vtk_->renderer->RemoveActor(vtk_->points);
-  vtk_->renderer->RemoveActor(vtk_->outlines);
+  overlay_.hideAll();
 }
 
 void PlaneHighlight::show(const PointCloud& cloud, const segment::PlaneResult& result,
                           const std::vector<int>& ids) {
   clear();
-  if (view_ == nullptr || ids.empty() || result.planeId.size() != cloud.size()) {
-    if (view_ != nullptr) view_->render();
+  CloudView* view = overlay_.view();
+  if (view == nullptr) return;
+  if (ids.empty() || result.planeId.size() != cloud.size()) {
+    view->render();
     return;
   }
   std::vector<bool> chosen(result.planes.size(), false);
@@ -69,16 +68,21 @@ void PlaneHighlight::show(const PointCloud& cloud, const segment::PlaneResult& r
     if (id >= 0 && static_cast<std::size_t>(id) < chosen.size())
       chosen[static_cast<std::size_t>(id)] = true;
   }
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> verts;
+  auto isChosen = [&](std::int32_t id) { return id >= 0 && chosen[static_cast<std::size_t>(id)]; };
+  const auto total = static_cast<vtkIdType>(
+      std::count_if(result.planeId.begin(), result.planeId.end(), isChosen));
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(total);
+  vtkIdType out = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const std::int32_t id = result.planeId[i];
-    if (id < 0 || !chosen[static_cast<std::size_t>(id)]) continue;
+    if (!isChosen(result.planeId[i])) continue;
     const Eigen::Vector3f& p = cloud.positions[i];
-    const vtkIdType k = points->InsertNextPoint(p.x(), p.y(), p.z());
-    verts->InsertNextCell(1, &k);
+    xyz->SetTuple3(out++, p.x(), p.y(), p.z());
   }
-  points_ = static_cast<std::size_t>(points->GetNumberOfPoints());
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  points_ = static_cast<std::size_t>(total);
   vtkNew<vtkPoints> corners;
   vtkNew<vtkCellArray> lines;
   for (const auto& plane : result.planes) {
@@ -89,15 +93,15 @@ void PlaneHighlight::show(const PointCloud& cloud, const segment::PlaneResult& r
     lines->InsertNextCell(n + 1);
     for (vtkIdType k = 0; k <= n; ++k) lines->InsertCellPoint(first + k % n);
   }
-  setPoly(vtk_->points, points, verts, nullptr);
+  setPoly(vtk_->points, points, vertexCells(total), nullptr);
   setPoly(vtk_->outlines, corners, nullptr, lines);
   // Local offsets of the layer's cloud, placed like the layer (cloud origin - scene origin).
-  const Eigen::Vector3d shift = cloud.origin - view_->sceneOrigin();
+  const Eigen::Vector3d shift = cloud.origin - view->sceneOrigin();
   for (vtkActor* actor : {vtk_->points.Get(), vtk_->outlines.Get()}) {
     actor->SetPosition(shift.x(), shift.y(), shift.z());
-    vtk_->renderer->AddActor(actor);
+    overlay_.show(actor);
   }
-  view_->render();
+  view->render();
 }
 
 }  // namespace traverse::gui

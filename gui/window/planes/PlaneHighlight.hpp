@@ -1,14 +1,14 @@
 #pragma once
 // The selected planes drawn over their layer: their points larger in one bright colour and
 // their outlines (the engine's hulls) as closed white lines, one overlay in the CloudView.
-// Threading: UI thread only. Holds the view weakly (it may go first).
-#include <QPointer>
+// Threading: UI thread only. Holds the view weakly (ViewOverlay).
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "core/PointCloud.hpp"
 #include "segment/Planes.hpp"
+#include "window/ViewOverlay.hpp"
 
 namespace traverse::gui {
 
@@ -17,7 +17,7 @@ class CloudView;
 class PlaneHighlight {
  public:
   explicit PlaneHighlight(CloudView* view);
-  ~PlaneHighlight();
+  ~PlaneHighlight();  // (the overlay takes its actors out)
   PlaneHighlight(const PlaneHighlight&) = delete;
   PlaneHighlight& operator=(const PlaneHighlight&) = delete;
 
@@ -27,11 +27,9 @@ class PlaneHighlight {
   void clear();
   std::size_t pointCount() const { return points_; }
 
-  static constexpr double kColour[3] = {1.0, 0.85, 0.1};  // the points (RGB 0..1)
-
  private:
   struct Vtk;
-  QPointer<CloudView> view_;
+  ViewOverlay overlay_;
   std::unique_ptr<Vtk> vtk_;
   std::size_t points_ = 0;
 };

@@ -1,9 +1,7 @@
 #include "PoseHighlight.hpp"
 
 #include <vtkActor.h>
-#include <vtkCellArray.h>
 #include <vtkFloatArray.h>
-#include <vtkIdTypeArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -11,27 +9,21 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderer.h>
-#include <vtkSmartPointer.h>
-#include <vtkWeakPointer.h>
-
-#include <numeric>
 
 #include "window/CloudView.hpp"
+#include "window/VertexCells.hpp"
 #include "window/ColourRange.hpp"
 
 namespace traverse::gui {
 
 struct PoseHighlight::Vtk {
-  vtkWeakPointer<vtkRenderer> renderer;  // the view's; null once the view is gone
   vtkNew<vtkPolyData> poly;
   vtkNew<vtkPolyDataMapper> mapper;
   vtkNew<vtkLookupTable> lut;
   vtkNew<vtkActor> actor;
 };
 
-PoseHighlight::PoseHighlight(CloudView* view) : view_(view), vtk_(std::make_unique<Vtk>()) {
-  vtk_->renderer = view->renderer();
+PoseHighlight::PoseHighlight(CloudView* view) : overlay_(view), vtk_(std::make_unique<Vtk>()) {
   vtkPolyData* poly_ = vtk_->poly;
   vtkPolyDataMapper* mapper_ = vtk_->mapper;
   vtkLookupTable* lut_ = vtk_->lut;
@@ -50,11 +42,7 @@ PoseHighlight::PoseHighlight(CloudView* view) : view_(view), vtk_(std::make_uniq
   actor_->SetVisibility(false);
 }
 
-PoseHighlight::~PoseHighlight() {
-  // Not through view_: the view may be half destroyed (its renderer gone, the QPointer not yet
-  // cleared). The weak pointer is null once the renderer is deleted.
-  if (vtkRenderer* renderer = vtk_->renderer) renderer->RemoveActor(vtk_->actor);
-}
+PoseHighlight::~PoseHighlight() = default;
 
 void PoseHighlight::clear() {
   vtk_->actor->SetVisibility(false);
@@ -63,7 +51,8 @@ void PoseHighlight::clear() {
 
 void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& nodes,
                          bool alone) {
-  if (view_ == nullptr || vtk_->renderer == nullptr) return;
+  CloudView* view = overlay_.view();
+  if (view == nullptr) return;
   const PointCloud& cloud = result.cloud;
   std::size_t total = 0;
   for (int n : nodes) total += result.nodes[static_cast<std::size_t>(n)].pointCount;
@@ -77,7 +66,7 @@ void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& n
   vtkNew<vtkFloatArray> height;
   height->SetName("height");
   height->SetNumberOfTuples(static_cast<vtkIdType>(total));
-  const Eigen::Vector3d shift = cloud.origin - view_->sceneOrigin();
+  const Eigen::Vector3d shift = cloud.origin - view->sceneOrigin();
   vtkIdType out = 0;
   for (int n : nodes) {
     const PoseNode& node = result.nodes[static_cast<std::size_t>(n)];
@@ -89,28 +78,24 @@ void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& n
   }
   vtkNew<vtkPoints> points;
   points->SetData(xyz);
-  vtkNew<vtkIdTypeArray> ids;
-  ids->SetNumberOfValues(static_cast<vtkIdType>(total));
-  std::iota(ids->GetPointer(0), ids->GetPointer(0) + total, vtkIdType{0});
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(1, ids);
   vtkPolyData* poly_ = vtk_->poly;
   vtkPolyDataMapper* mapper_ = vtk_->mapper;
   vtkActor* actor_ = vtk_->actor;
   poly_->Initialize();
   poly_->SetPoints(points);
-  poly_->SetVerts(verts);
+  poly_->SetVerts(vertexCells(static_cast<vtkIdType>(total)));
   poly_->GetPointData()->AddArray(height);
   ColourRange range;
   range.add(height->GetPointer(0), total);
   const auto [low, high] = range.range();
   vtk_->lut->SetTableRange(low, high);
   mapper_->SetScalarVisibility(alone);
-  actor_->GetProperty()->SetColor(kColour[0], kColour[1], kColour[2]);
+  actor_->GetProperty()->SetColor(kHighlightColour[0], kHighlightColour[1],
+                                  kHighlightColour[2]);
   actor_->GetProperty()->SetPointSize(alone ? 3.0f : 4.0f);
   actor_->SetPosition(shift.x(), shift.y(), shift.z());
   actor_->SetVisibility(true);
-  if (!vtk_->renderer->HasViewProp(actor_)) vtk_->renderer->AddActor(actor_);
+  overlay_.show(actor_);
   points_ = total;
 }
 

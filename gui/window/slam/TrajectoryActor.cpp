@@ -118,7 +118,7 @@ void TrajectoryActor::setSelected(const std::vector<int>& nodes) {
   for (vtkIdType i = 0; i < n; ++i) vtk_->markerColours->SetTypedTuple(i, kMarker);
   unsigned char highlight[3];
   for (int c = 0; c < 3; ++c) {
-    highlight[c] = static_cast<unsigned char>(PoseHighlight::kColour[c] * 255.0);
+    highlight[c] = static_cast<unsigned char>(kHighlightColour[c] * 255.0);
   }
   selected_ = 0;
   for (int node : nodes) {
