@@ -13,15 +13,15 @@ else()
   set(gui_display)
 endif()
 
-# One window test program: ctest gui.NAME, executable TARGET from SOURCES (+ ImageChecks.cpp)
-# on the window library and LIBS, under Xvfb. Its TIMEOUT 300 is a hang guard, not a speed
+# One window test program: ctest gui.NAME, executable TARGET from SOURCES (+ ImageChecks.cpp,
+# WindowFixture.cpp) on the window library and LIBS, under Xvfb. Its TIMEOUT 300 is a hang guard, not a speed
 # bound: measured in a full ctest -j2 run on this 2-core machine (Mesa llvmpipe), gui.window
 # 6.9 s, gui.measure 29.6 s, gui.slam 29.8 s, gui.project 6.5 s, gui.filter 10 s (issue 15
 # saw 102-108 s on a loaded machine), gui.planes 27-38 s, gui.compare 35-75 s, gui.changes 10-16 s
 # (issue 13, a machine shared by four builds), so a machine 3 times slower still passes.
 function(traverse_gui_test name)
   cmake_parse_arguments(T "" "TARGET" "SOURCES;LIBS" ${ARGN})
-  add_executable(${T_TARGET} ${T_SOURCES} ImageChecks.cpp)
+  add_executable(${T_TARGET} ${T_SOURCES} ImageChecks.cpp WindowFixture.cpp)
   set_target_properties(${T_TARGET} PROPERTIES AUTOMOC ON)
   target_link_libraries(${T_TARGET} PRIVATE traverse_window ${T_LIBS} Qt5::Test)
   target_include_directories(${T_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -63,7 +63,8 @@ traverse_gui_test(compare TARGET gui_compare_tests
   SOURCES CompareWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_compare traverse_filters traverse_sim traverse_cloudio)
 
-# Tools > Changes…: a change folder (changes.json, changes.ply) as rows and coloured boxes.
+# Tools > Changes…: a change folder (changes.json, changes.ply of a detectChanges run on two
+# epochs of the simulated lab) as rows and coloured boxes.
 traverse_gui_test(changes TARGET gui_changes_tests
   SOURCES ChangesWindowTest.cpp SimulatedLab.cpp LIBS traverse_changes traverse_sim traverse_cloudio)
 

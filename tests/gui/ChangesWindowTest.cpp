@@ -1,8 +1,10 @@
-// Tools > Changes… (issue 13): a change detection's folder (changes.json from the engine's
-// writer and its changes.ply) opens in the window: the cloud comes in as a layer, the dock
-// lists one row per change with its class, points and box, the boxes are drawn in their
-// class colours over the cloud (pixels of each colour on screen), and a file that is not a
-// changes.json is refused with one sentence. Screenshot in tests/gui/artifacts/.
+// Tools > Changes… (issue 13): a change detection's folder opens in the window. The folder is
+// what `traverse changes` writes (changes.json, changes.ply) for two epochs of the simulated
+// lab: epoch B has a table taken away, a chair moved 2 m and a cabinet added; detectChanges
+// runs on them here. The cloud comes in as a layer, the dock lists one row per change the
+// engine found with its class, points and box, the boxes are drawn in their class colours over
+// the cloud (pixels of each colour on screen), and a file that is not a changes.json is refused
+// with one sentence. Screenshot in tests/gui/artifacts/.
 #include <QAction>
 #include <QApplication>
 #include <QLabel>
@@ -15,8 +17,10 @@
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "changes/Changes.hpp"
+#include "changes/Epoch.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "window/CloudLoader.hpp"
 #include "window/CloudView.hpp"
@@ -47,14 +51,51 @@ class ChangesWindowTest : public QObject {
 
 namespace {
 
-Change box(ChangeClass c, Eigen::Vector3d min, Eigen::Vector3d max, std::size_t points) {
-  Change change;
-  change.changeClass = c;
-  change.min = min;
-  change.max = max;
-  change.points = points;
-  change.volume = (max - min).prod();
-  return change;
+using V = Eigen::Vector3f;
+
+// Samples the six faces of the box [lo, hi] every 3 cm into `pts`.
+void addBox(std::vector<V>& pts, const V& lo, const V& hi) {
+  constexpr float kStep = 0.03f;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (float a = lo[u]; a <= hi[u] + 1e-4f; a += kStep)
+      for (float b = lo[v]; b <= hi[v] + 1e-4f; b += kStep)
+        for (float side : {lo[axis], hi[axis]}) {
+          V p;
+          p[axis] = side;
+          p[u] = a;
+          p[v] = b;
+          pts.push_back(p);
+        }
+  }
+}
+
+// `room` (the lab's reference cloud, in its own frame) with `boxes` added, seen from the
+// middle of the lab.
+Result<changes::Epoch> epochOf(const PointCloud& room, const std::vector<std::pair<V, V>>& boxes,
+                               const std::string& name) {
+  PointCloud cloud;
+  cloud.origin = room.origin;
+  cloud.positions = room.positions;
+  for (const auto& [lo, hi] : boxes) {
+    addBox(cloud.positions, (lo.cast<double>() - room.origin).cast<float>(),
+           (hi.cast<double>() - room.origin).cast<float>());
+  }
+  const V middle = (Eigen::Vector3d(6.5, 2.75, 1.5) - room.origin).cast<float>();
+  std::vector<V> viewpoints(cloud.size(), middle);
+  return changes::makeEpoch(std::move(cloud), std::move(viewpoints), name);
+}
+
+// The change of class c whose box holds `inside` (world frame), or null.
+const Change* findChange(const std::vector<Change>& list, ChangeClass c, const V& inside) {
+  for (const auto& ch : list) {
+    const Eigen::Vector3d q = inside.cast<double>();
+    if (ch.changeClass == c && (q.array() >= ch.min.array()).all() &&
+        (q.array() <= ch.max.array()).all()) {
+      return &ch;
+    }
+  }
+  return nullptr;
 }
 
 // Pixels within 40 of `colour` in every channel.
@@ -76,24 +117,33 @@ void ChangesWindowTest::initTestCase() {
   QVERIFY(scratch_.isValid());
   auto lab = simulateLabReference();
   QVERIFY(lab.ok());
-  // Boxes in the lab (world frame, metres): a cabinet added, a table removed, a chair moved
-  // 2 m, and a box behind a closed door the first epoch never saw.
-  result_.changes = {box(ChangeClass::Added, {2, 4.5, 0}, {3, 5.3, 1.8}, 900),
-                     box(ChangeClass::Removed, {6, 1, 0}, {7.6, 1.8, 0.75}, 700),
-                     box(ChangeClass::Moved, {9, 3, 0}, {9.5, 3.5, 0.9}, 300),
-                     box(ChangeClass::Unobserved, {11.5, 0.3, 0}, {12.5, 1.3, 1.0}, 200)};
-  result_.changes[2].fromMin = {9, 1, 0};
-  result_.changes[2].fromMax = {9.5, 1.5, 0.9};
-  result_.registration.rmse = 0.012;
-  result_.levelOfDetection = 0.042;
+  // Furniture in the lab (world frame, metres): a table (A only), a chair moved 2 m from
+  // (9, 1) to (9, 3), a cabinet (B only).
+  const std::pair<V, V> table{{6.0f, 1.0f, 0.0f}, {7.6f, 1.8f, 0.75f}};
+  const std::pair<V, V> chairA{{9.0f, 1.0f, 0.0f}, {9.5f, 1.5f, 0.9f}};
+  const std::pair<V, V> chairB{{9.0f, 3.0f, 0.0f}, {9.5f, 3.5f, 0.9f}};
+  const std::pair<V, V> cabinet{{2.0f, 4.5f, 0.0f}, {3.0f, 5.3f, 1.8f}};
+  auto a = epochOf(lab->cloud, {table, chairA}, "A");
+  auto b = epochOf(lab->cloud, {chairB, cabinet}, "B");
+  QVERIFY(a.ok() && b.ok());
+  auto found = changes::detectChanges(*a, *b);
+  QVERIFY2(found.ok(), found.ok() ? "" : found.error().message.c_str());
+  result_ = std::move(*found);
+  for (const auto& c : result_.changes) {
+    qInfo("%s: %zu points, (%.2f %.2f %.2f) .. (%.2f %.2f %.2f)",
+          changes::changeClassName(c.changeClass), c.points, c.min.x(), c.min.y(), c.min.z(),
+          c.max.x(), c.max.y(), c.max.z());
+  }
+  QVERIFY(findChange(result_.changes, ChangeClass::Removed, {6.8f, 1.4f, 0.7f}) != nullptr);
+  QVERIFY(findChange(result_.changes, ChangeClass::Moved, {9.25f, 3.25f, 0.5f}) != nullptr);
+  QVERIFY(findChange(result_.changes, ChangeClass::Added, {2.5f, 4.9f, 0.9f}) != nullptr);
   std::ofstream(scratch_.filePath(QStringLiteral("changes.json")).toStdString())
       << changes::changesJson(result_, changes::ChangeSettings{});
-  QVERIFY(writeCloudFile(scratch_.filePath(QStringLiteral("changes.ply")).toStdString(), lab->cloud)
+  QVERIFY(writeCloudFile(scratch_.filePath(QStringLiteral("changes.ply")).toStdString(),
+                         changes::changesCloud(*a, *b, result_))
               .ok());
-  window_ = std::make_unique<MainWindow>();
-  window_->resize(1280, 1000);
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
 }
 
 void ChangesWindowTest::folderOpensWithRowsAndColouredBoxes() {
@@ -104,29 +154,41 @@ void ChangesWindowTest::folderOpensWithRowsAndColouredBoxes() {
   QVERIFY(finished.wait(60000));
   QCOMPARE(window_->view()->layerCount(), std::size_t{1});  // changes.ply came in
   QTableWidget* table = feature->dock()->table();
-  QCOMPARE(table->rowCount(), 4);
-  const char* names[] = {"added", "removed", "moved", "unobserved"};
-  for (int row = 0; row < 4; ++row) {
-    QCOMPARE(table->item(row, 0)->text(), QString::fromLatin1(names[row]));
+  const auto& found = result_.changes;
+  QCOMPARE(table->rowCount(), static_cast<int>(found.size()));
+  int counts[4] = {0, 0, 0, 0};
+  std::size_t boxes = 0;
+  for (int row = 0; row < table->rowCount(); ++row) {
+    const Change& c = found[static_cast<std::size_t>(row)];
+    QCOMPARE(table->item(row, 0)->text(), QString::fromLatin1(changes::changeClassName(c.changeClass)));
     QCOMPARE(table->item(row, 1)->text(),
-             QLocale().toString(
-                 static_cast<qulonglong>(result_.changes[static_cast<std::size_t>(row)].points)));
+             QLocale().toString(static_cast<qulonglong>(c.points)));
+    const Eigen::Vector3d centre = 0.5 * (c.min + c.max);
+    QCOMPARE(table->item(row, 3)->text(), QStringLiteral("%1, %2, %3")
+                                              .arg(centre.x(), 0, 'f', 2)
+                                              .arg(centre.y(), 0, 'f', 2)
+                                              .arg(centre.z(), 0, 'f', 2));
+    ++counts[static_cast<int>(c.changeClass)];
+    boxes += c.changeClass == ChangeClass::Moved ? 2 : 1;  // the moved one's old place too
   }
-  QCOMPARE(table->item(0, 3)->text(), QStringLiteral("2.50, 4.90, 0.90"));  // the box's centre
   QVERIFY(feature->dock()->summaryLabel()->text().contains(
-      QStringLiteral("1 added, 1 removed, 1 moved, 1 unobserved; registration RMSE 12.0 mm")));
-  QCOMPARE(feature->boxes()->boxCount(), std::size_t{5});  // the moved one's old place too
-  // Each class's colour is on screen where the boxes' lines are: pixels of that colour with
-  // the boxes drawn, less those of the cloud's own colouring without them. Measured 270
-  // (added), 270 (removed), 180 (moved), 377 (unobserved) in a top view; bound 50.
+      QStringLiteral("%1 added, %2 removed, %3 moved, %4 unobserved; registration RMSE %5 mm")
+          .arg(counts[0])
+          .arg(counts[1])
+          .arg(counts[2])
+          .arg(counts[3])
+          .arg(result_.registration.rmse * 1000, 0, 'f', 1)));
+  QCOMPARE(feature->boxes()->boxCount(), boxes);
+  // Each class found has its colour on screen where the boxes' lines are: pixels of that
+  // colour with the boxes drawn, less those of the cloud's own colouring without them.
+  // Measured 115 (added), 242 (removed), 107 (moved) in a top view; bound 50.
   window_->view()->setClipAbove(2.0);  // the boxes stand under the ceiling
   window_->view()->setViewDirection(ViewDirection::Top);
   const QImage shot = window_->view()->grabImage();
   feature->boxes()->clear();
   const QImage bare = window_->view()->grabImage();
   feature->boxes()->show(feature->file()->changes);
-  for (auto c :
-       {ChangeClass::Added, ChangeClass::Removed, ChangeClass::Moved, ChangeClass::Unobserved}) {
+  for (auto c : {ChangeClass::Added, ChangeClass::Removed, ChangeClass::Moved}) {
     const QColor colour = ChangeBoxes::colourOf(c);
     const auto n =
         static_cast<long>(pixelsNear(shot, colour)) - static_cast<long>(pixelsNear(bare, colour));
@@ -147,7 +209,8 @@ void ChangesWindowTest::refusesAFileThatIsNoChangesJson() {
   QCOMPARE(QString::fromStdString(st.error().message),
            QStringLiteral("changes.json: no \"changes\" list; is this a changes.json?"));
   QCOMPARE(feature->dock()->summaryLabel()->text(), QString::fromStdString(st.error().message));
-  QCOMPARE(feature->dock()->table()->rowCount(), 4);  // the last file stays shown
+  QCOMPARE(feature->dock()->table()->rowCount(),
+           static_cast<int>(result_.changes.size()));  // the last file stays shown
 }
 
 }  // namespace traverse::gui::test

@@ -21,6 +21,7 @@
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "compare/CompareJson.hpp"
 #include "filters/Normals.hpp"
@@ -65,15 +66,6 @@ class CompareWindowTest : public QObject {
   PointCloud a_, b_, c_;  // as the window read them
 };
 
-namespace {
-
-Result<PointCloud> writeAndRead(const QString& path, const PointCloud& cloud) {
-  TRAVERSE_TRY(writeCloudFile(path.toStdString(), cloud));
-  return readCloudFile(path.toStdString());
-}
-
-}  // namespace
-
 void CompareWindowTest::initTestCase() {
   QVERIFY(scratch_.isValid());
   auto lab = simulateLabReference();
@@ -103,14 +95,11 @@ void CompareWindowTest::initTestCase() {
   c_ = std::move(*rc);
   qInfo("A %zu points; B %zu points moved %.0f mm along their normals; C shifted", a_.size(),
         b_.size(), kOffset * 1000.0);
-  window_ = std::make_unique<MainWindow>();
-  window_->resize(1280, 1000);
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles({dir + QStringLiteral("/lab.ply"), dir + QStringLiteral("/lab-offset.ply"),
-                      dir + QStringLiteral("/lab-shifted.ply")});
-  QVERIFY(idle.wait(60000));
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
+  QVERIFY(openAndWait(*window_, {dir + QStringLiteral("/lab.ply"),
+                                 dir + QStringLiteral("/lab-offset.ply"),
+                                 dir + QStringLiteral("/lab-shifted.ply")}));
   QTRY_COMPARE_WITH_TIMEOUT(window_->view()->layerCount(), std::size_t{3}, 60000);
   feature_ = window_->compare();
   QVERIFY(feature_ != nullptr);

@@ -21,6 +21,7 @@
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "filters/CloudFilters.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -91,19 +92,13 @@ void FilterWindowTest::initTestCase() {
   QVERIFY2(cloud.ok(), cloud.ok() ? "" : cloud.error().message.c_str());
   cloud_ = std::move(*cloud);
   const QString path = scratch_.path() + QStringLiteral("/noisy-lab.ply");
-  const Status written = writeCloudFile(path.toStdString(), cloud_);
-  QVERIFY2(written.ok(), written.ok() ? "" : written.error().message.c_str());
-  auto reread = readCloudFile(path.toStdString());  // what the window reads (float positions)
-  QVERIFY(reread.ok());
+  auto reread = writeAndRead(path, cloud_);
+  QVERIFY2(reread.ok(), reread.ok() ? "" : reread.error().message.c_str());
   cloud_ = std::move(*reread);
   qInfo("lab-13m reference with %zu outliers: %zu points", outliers_, cloud_.size());
-  window_ = std::make_unique<MainWindow>();
-  window_->resize(1280, 1000);
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles({path});
-  QVERIFY(idle.wait(60000));
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
+  QVERIFY(openAndWait(*window_, {path}));
   QCOMPARE(window_->view()->layerPointCount(0), cloud_.size());
   QVERIFY(window_->filters() != nullptr);
   window_->filters()->filterAction()->trigger();

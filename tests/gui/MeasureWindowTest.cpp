@@ -21,6 +21,7 @@
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "sim/Simulator.hpp"
@@ -108,17 +109,13 @@ void MeasureWindowTest::initTestCase() {
   const Status simulated = simulateLab(scratch_.path(), lab_);
   QVERIFY2(simulated.ok(), simulated.ok() ? "" : simulated.error().message.c_str());
   qInfo("lab-13m reference: %zu points", lab_.points);
-  window_ = std::make_unique<MainWindow>();
-  window_->resize(1280, 1000);
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
   QApplication::setActiveWindow(window_.get());  // the menus' shortcuts reach it (no WM)
   QCOMPARE(QApplication::activeWindow(), window_.get());
   feature_ = window_->findChild<MeasureFeature*>();
   QVERIFY(feature_ != nullptr);
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles({lab_.cloudPath});
-  QVERIFY(idle.wait(60000));
+  QVERIFY(openAndWait(*window_, {lab_.cloudPath}));
   QCOMPARE(window_->view()->layerCount(), std::size_t{1});
   QCOMPARE(window_->view()->layerPointCount(0), lab_.points);
   lookIntoTheRoom();

@@ -20,6 +20,7 @@
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "segment/PlanesJson.hpp"
@@ -76,17 +77,12 @@ void PlanesWindowTest::initTestCase() {
   QVERIFY2(lab.ok(), lab.ok() ? "" : lab.error().message.c_str());
   truth_ = lab->truth;
   const QString path = scratch_.path() + QStringLiteral("/lab.ply");
-  QVERIFY(writeCloudFile(path.toStdString(), lab->cloud).ok());
-  auto reread = readCloudFile(path.toStdString());  // what the window reads (float positions)
+  auto reread = writeAndRead(path, lab->cloud);
   QVERIFY(reread.ok());
   cloud_ = std::move(*reread);
-  window_ = std::make_unique<MainWindow>();
-  window_->resize(1280, 1000);
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles({path});
-  QVERIFY(idle.wait(60000));
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
+  QVERIFY(openAndWait(*window_, {path}));
   QCOMPARE(window_->view()->layerPointCount(0), cloud_.size());
   feature_ = window_->planes();
   QVERIFY(feature_ != nullptr);

@@ -26,6 +26,7 @@
 #include <memory>
 
 #include "ImageChecks.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "core/PointCloud.hpp"
 #include "window/CloudLoader.hpp"
@@ -107,9 +108,7 @@ void ProjectWindowTest::newWindow() {
 }
 
 bool ProjectWindowTest::openAndWait(const QStringList& paths) {
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles(paths);
-  return idle.wait(60000);
+  return test::openAndWait(*window_, paths);
 }
 
 bool ProjectWindowTest::openProjectAndWait(const QString& path) {

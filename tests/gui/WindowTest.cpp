@@ -24,6 +24,7 @@
 #include "BagFixture.hpp"
 #include "io/recording/RecordingExport.hpp"
 #include "ImageChecks.hpp"
+#include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "window/CloudLoader.hpp"
@@ -78,9 +79,7 @@ void WindowTest::cleanup() {
 }
 
 bool WindowTest::openAndWait(const QStringList& paths) {
-  QSignalSpy idle(window_->loader(), &CloudLoader::idle);
-  window_->openFiles(paths);
-  if (!idle.wait(60000)) return false;
+  if (!test::openAndWait(*window_, paths)) return false;
   QTest::qWait(50);  // let the view repaint
   return true;
 }
