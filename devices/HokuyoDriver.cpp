@@ -21,25 +21,14 @@ HokuyoDriver::HokuyoDriver(HokuyoDriverSettings settings)
 HokuyoDriver::~HokuyoDriver() { stop(); }
 
 void HokuyoDriver::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { loop(); });
+  thread_.start([this] { session(); }, std::chrono::milliseconds(500));
 }
 
-void HokuyoDriver::stop() {
-  running_ = false;
-  if (thread_.joinable()) thread_.join();
-}
+void HokuyoDriver::stop() { thread_.stop(); }
 
-void HokuyoDriver::loop() {
-  while (running_) {
-    if (!session() || !running_) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  }
-}
-
-bool HokuyoDriver::session() {
+void HokuyoDriver::session() {
   auto stream = TcpStream::connect(settings_.at, 500);
-  if (!stream) return running_;
+  if (!stream) return;
   TcpStream s = std::move(*stream);
   ++connections_;
   sensors::ScipParser parser;
@@ -49,7 +38,7 @@ bool HokuyoDriver::session() {
   auto ask = [&](const std::string& command) -> std::optional<sensors::ScipReply> {
     if (!s.write(command + "\n").ok()) return std::nullopt;
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (running_ && std::chrono::steady_clock::now() < until) {
+    while (thread_.running() && std::chrono::steady_clock::now() < until) {
       auto n = s.read(buffer, sizeof buffer, 20);
       if (!n) return std::nullopt;
       for (auto& r : parser.feed(buffer, *n)) {
@@ -62,7 +51,7 @@ bool HokuyoDriver::session() {
   if (auto r = ask("PP")) {
     if (auto kv = sensors::scipKeyValues(*r)) pp = *kv;
   } else {
-    return running_;
+    return;
   }
   auto param = [&](const char* key, double fallback) {
     auto it = pp.find(key);
@@ -73,31 +62,31 @@ bool HokuyoDriver::session() {
   const double scanPeriod = 60.0 / std::max(1.0, param("SCAN", 2400));
   const double dmin = param("DMIN", 23) * 1e-3, dmax = param("DMAX", 60000) * 1e-3;
   // TM: the round trip with the least delay gives the offset.
-  if (!ask("TM0")) return running_;
+  if (!ask("TM0")) return;
   double best = 1e9, offset = 0;
   for (int i = 0; i < 5; ++i) {
     const double sent = wallNow();
     auto r = ask("TM1");
     const double got = wallNow();
-    if (!r) return running_;
+    if (!r) return;
     auto t = sensors::decodeTime(*r);
     if (t && got - sent < best) {
       best = got - sent;
       offset = 0.5 * (sent + got) - *t * 1e-3;
     }
   }
-  if (!ask("TM2")) return running_;
+  if (!ask("TM2")) return;
   offset_ = offset;
   roundTrip_ = best;
   const int first = static_cast<int>(amin), last = static_cast<int>(amax);
   char md[32];
   std::snprintf(md, sizeof md, "MD%04d%04d01000", first, last);
-  if (!ask(md)) return running_;
+  if (!ask(md)) return;
   const double step = 2.0 * M_PI / ares;
   double lastMs = -1, wraps = 0;
   std::uint32_t seq = 0;
   std::size_t seenErrors = parser.checksumErrors();
-  while (running_) {
+  while (thread_.running()) {
     auto n = s.read(buffer, sizeof buffer, 50);
     if (!n) break;  // closed: reconnect
     for (auto& r : parser.feed(buffer, *n)) {
@@ -134,7 +123,6 @@ bool HokuyoDriver::session() {
       queue_.push(std::move(out));
     }
   }
-  return running_;
 }
 
 }  // namespace traverse::devices

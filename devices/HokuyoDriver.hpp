@@ -11,10 +11,10 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "core/Result.hpp"
 #include "devices/BoundedQueue.hpp"
+#include "devices/SessionThread.hpp"
 #include "devices/TimedScan.hpp"
 #include "devices/Udp.hpp"
 #include "io/messages/Messages.hpp"
@@ -44,15 +44,13 @@ class HokuyoDriver {
   double syncRoundTrip() const { return roundTrip_.load(); }  // [s] of the best TM1
 
  private:
-  void loop();
-  bool session();  // one connection; false when stopped
+  void session();  // one connection
 
   HokuyoDriverSettings settings_;
   BoundedQueue<HokuyoScan> queue_;
-  std::atomic<bool> running_{false};
   std::atomic<std::size_t> checksumErrors_{0}, connections_{0}, scans_{0};
   std::atomic<double> offset_{0.0}, roundTrip_{0.0};
-  std::thread thread_;
+  SessionThread thread_;  // last: stopped before the members its sessions use go
 };
 
 }  // namespace traverse::devices

@@ -58,14 +58,10 @@ PanTiltDriver::~PanTiltDriver() {
 }
 
 void PanTiltDriver::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { loop(); });
+  thread_.start([this] { session(); }, std::chrono::milliseconds(200));
 }
 
-void PanTiltDriver::stop() {
-  running_ = false;
-  if (thread_.joinable()) thread_.join();
-}
+void PanTiltDriver::stop() { thread_.stop(); }
 
 std::string PanTiltDriver::banner() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -75,15 +71,6 @@ std::string PanTiltDriver::banner() const {
 void PanTiltDriver::report(PanTiltEvent e) {
   e.time = wallNow();
   events_.push(std::move(e));
-}
-
-void PanTiltDriver::loop() {
-  while (running_) {
-    session();
-    const auto until = Clock::now() + std::chrono::milliseconds(200);
-    while (running_ && Clock::now() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
 }
 
 void PanTiltDriver::session() {
@@ -104,7 +91,7 @@ void PanTiltDriver::session() {
                                             std::chrono::duration<double>(settings_.resetSeconds));
   bool ready = false;
   std::vector<sensors::PanTiltMessage> early;
-  while (running_ && !ready && !line.failed && Clock::now() < bootUntil) {
+  while (thread_.running() && !ready && !line.failed && Clock::now() < bootUntil) {
     for (auto& m : line.pump(20)) {
       if (m.kind == PanTiltKind::Ready) {
         ready = true;
@@ -114,12 +101,12 @@ void PanTiltDriver::session() {
       }
     }
   }
-  if (!running_ || line.failed) return;
+  if (!thread_.running() || line.failed) return;
   if (!ready) report({"no_banner", "no banner within the reset time: commanding it anyway"});
   if (!line.arm()) return;
   for (const auto& m : early) handle(line, m, wallNow());
   auto lastLine = Clock::now();
-  while (running_ && !line.failed) {
+  while (thread_.running() && !line.failed) {
     const auto messages = line.pump(20);
     const double arrival = wallNow();
     if (!messages.empty()) lastLine = Clock::now();

@@ -20,10 +20,10 @@
 #include <atomic>
 #include <mutex>
 #include <string>
-#include <thread>
 
 #include "devices/BoundedQueue.hpp"
 #include "devices/SerialPort.hpp"
+#include "devices/SessionThread.hpp"
 #include "devices/TimedScan.hpp"
 #include "io/messages/Messages.hpp"
 #include "sensors/PanTilt.hpp"
@@ -73,7 +73,6 @@ class PanTiltDriver {
 
  private:
   struct Line;
-  void loop();
   void session();
   void handle(Line& line, const sensors::PanTiltMessage& m, double arrival);
   void report(PanTiltEvent e);
@@ -81,12 +80,11 @@ class PanTiltDriver {
   PanTiltDriverSettings settings_;
   BoundedQueue<PanTiltItem> queue_;
   BoundedQueue<PanTiltEvent> events_{256};
-  std::atomic<bool> running_{false};
   std::atomic<std::size_t> badSums_{0}, badLines_{0}, sessions_{0}, stations_{0}, points_{0},
       packets_{0}, lost_{0};
   mutable std::mutex mutex_;
   std::string banner_;
-  std::thread thread_;
+  SessionThread thread_;  // last: stopped before the members its sessions use go
 };
 
 }  // namespace traverse::devices

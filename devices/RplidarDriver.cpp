@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <thread>
 
 #include "devices/Vlp16Scans.hpp"  // rosTime
 #include "sensors/Rplidar.hpp"
@@ -127,14 +128,10 @@ RplidarDriver::~RplidarDriver() {
 }
 
 void RplidarDriver::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { loop(); });
+  thread_.start([this] { session(); }, std::chrono::milliseconds(200));
 }
 
-void RplidarDriver::stop() {
-  running_ = false;
-  if (thread_.joinable()) thread_.join();
-}
+void RplidarDriver::stop() { thread_.stop(); }
 
 std::string RplidarDriver::device() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -144,15 +141,6 @@ std::string RplidarDriver::device() const {
 void RplidarDriver::report(RplidarEvent e) {
   e.time = wallNow();
   events_.push(std::move(e));
-}
-
-void RplidarDriver::loop() {
-  while (running_) {
-    session();
-    const auto until = Clock::now() + std::chrono::milliseconds(200);
-    while (running_ && Clock::now() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
 }
 
 void RplidarDriver::session() {
@@ -174,7 +162,7 @@ void RplidarDriver::session() {
 std::optional<double> RplidarDriver::prepare(Line& line) {
   const double wait = settings_.replySeconds;
   auto askHealth = [&]() -> Result<sensors::RplidarHealth> {
-    auto r = line.ask(RplidarCommand::GetHealth, RplidarType::Health, wait, running_);
+    auto r = line.ask(RplidarCommand::GetHealth, RplidarType::Health, wait, thread_.running());
     if (!r) return Error::io("no reply to GET_HEALTH");
     return sensors::decodeRplidarHealth(*r);
   };
@@ -196,7 +184,7 @@ std::optional<double> RplidarDriver::prepare(Line& line) {
             h->status, h->errorCode});
     if (h->status == 2) return std::nullopt;
   }
-  if (auto r = line.ask(RplidarCommand::GetInfo, RplidarType::Info, wait, running_)) {
+  if (auto r = line.ask(RplidarCommand::GetInfo, RplidarType::Info, wait, thread_.running())) {
     if (auto info = sensors::decodeRplidarInfo(*r)) {
       std::lock_guard<std::mutex> lock(mutex_);
       device_ = "model " + hex(info->model) + ", firmware " + std::to_string(info->firmwareMajor) +
@@ -207,7 +195,7 @@ std::optional<double> RplidarDriver::prepare(Line& line) {
     return std::nullopt;
   }
   double periodUs = 500.0;  // the A1's nominal 2 kHz until the device says
-  if (auto r = line.ask(RplidarCommand::GetSampleRate, RplidarType::SampleRate, wait, running_)) {
+  if (auto r = line.ask(RplidarCommand::GetSampleRate, RplidarType::SampleRate, wait, thread_.running())) {
     if (auto rate = sensors::decodeRplidarSampleRate(*r)) {
       periodUs = settings_.express ? rate->expressUs : rate->standardUs;
     }
@@ -232,7 +220,7 @@ void RplidarDriver::stream(Line& line, double period) {
   std::uint32_t seq = 0;
   auto lastByte = Clock::now();
   std::size_t seenBad = 0, seenCapsules = 0, seenSkipped = 0;
-  while (running_) {
+  while (thread_.running()) {
     std::size_t got = 0;
     if (!line.pump(20, got, nullptr)) break;  // hung up: reopen
     const double arrival = wallNow();

@@ -25,10 +25,10 @@
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include "devices/BoundedQueue.hpp"
 #include "devices/SerialPort.hpp"
+#include "devices/SessionThread.hpp"
 #include "devices/TimedScan.hpp"
 #include "sensors/Rplidar.hpp"
 
@@ -76,7 +76,6 @@ class RplidarDriver {
 
  private:
   struct Line;  // an open serial line and its parser
-  void loop();
   void session();
   std::optional<double> prepare(Line& line);  // health, info, sample period [µs]; scan started
   void stream(Line& line, double period);     // revolutions until silence, hang-up or stop()
@@ -87,13 +86,12 @@ class RplidarDriver {
   RplidarDriverSettings settings_;
   BoundedQueue<TimedLaserScan> queue_;
   BoundedQueue<RplidarEvent> events_{256};
-  std::atomic<bool> running_{false};
   std::atomic<std::size_t> badNodes_{0}, badCapsules_{0}, skipped_{0}, sessions_{0}, resets_{0},
       scans_{0};
   mutable std::mutex mutex_;
   std::string device_;
   bool motorReported_ = false;
-  std::thread thread_;
+  SessionThread thread_;  // last: stopped before the members its sessions use go
 };
 
 }  // namespace traverse::devices
