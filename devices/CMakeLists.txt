@@ -17,6 +17,11 @@ add_library(traverse_devices STATIC
   RplidarDriver.cpp
   PanTiltEmulator.cpp
   PanTiltDriver.cpp
+  recorder/SessionBag.cpp
+  recorder/Vlp16Session.cpp
+  recorder/HokuyoSession.cpp
+  recorder/RplidarSession.cpp
+  recorder/PanTiltSession.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors traverse_recording

@@ -24,6 +24,8 @@
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
 // one revolution); `traverse bag reindex` indexes what was written.
+// Each device's part (its driver, topics, events and totals) is a DeviceSession in
+// devices/recorder/, over the SessionBag they share (the bag, the events, the liveness).
 // A device silent for `silenceSeconds` is reported (Progress::warn and an event) within
 // silenceSeconds + 0.1 s, and its return as a reconnection with the gap's start and end.
 #include <cstdint>

@@ -1,0 +1,114 @@
+// The pan-tilt LiDAR-Lite's part of a recording: one PointCloud2 per station on
+// settings.pantiltTopic (record time = arrival of the station's E line) and each odometry
+// packet as std_msgs/String "O,<cm>,<deg>" on settings.pantiltPacketTopic, in the form of a
+// simulated static-pantilt session's; events: connected (the banner), the driver's own
+// (device_reset / points_lost / station_lost / no_banner), bad_lines, silent / reconnected.
+#include <nlohmann/json.hpp>
+
+#include "devices/PanTiltDriver.hpp"
+#include "devices/recorder/DeviceSession.hpp"
+#include "devices/recorder/SessionBag.hpp"
+#include "io/messages/RosSerialization.hpp"
+
+namespace traverse::devices {
+namespace {
+
+using nlohmann::json;
+
+class PanTiltSession : public DeviceSession {
+ public:
+  explicit PanTiltSession(SessionBag& bag) : bag_(bag) {
+    const auto& s = bag.settings();
+    PanTiltDriverSettings ps;
+    ps.port = s.pantilt;
+    ps.resetSeconds = s.pantiltResetSeconds;
+    driver_ = std::make_unique<PanTiltDriver>(ps);
+    const auto& cloud = ros::typeInfo<msg::PointCloud2>();
+    cloudConn_ = bag.addConnection(s.pantiltTopic, cloud.type, cloud.md5sum, cloud.definition);
+    packetConn_ = bag.addConnection(s.pantiltPacketTopic, "std_msgs/String", kStringMd5,
+                                    "string data\n");
+  }
+
+  void start(json& started) override {
+    started["pantilt"] = bag_.settings().pantilt;
+    driver_->start();
+  }
+
+  Result<bool> pump(std::chrono::milliseconds wait) override {
+    bool any = false;
+    while (auto s = driver_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
+      TRAVERSE_TRY(onItem(*s));
+      any = true;
+    }
+    return any;
+  }
+
+  Status watch() override {
+    while (auto e = driver_->events().pop(std::chrono::milliseconds(0))) {
+      bag_.progress().warn("pantilt: " + e->detail);
+      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", e->event}, {"detail", e->detail}},
+                              e->time));
+    }
+    const std::size_t damage = driver_->badChecksums() + driver_->badLines();
+    if (damage > damageSeen_) {
+      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", "bad_lines"},
+                               {"bad_checksums", driver_->badChecksums()},
+                               {"bad_lines", driver_->badLines()}},
+                              wallNow()));
+      damageSeen_ = damage;
+    }
+    auto quiet = bag_.silence(watch_);
+    if (!quiet) return quiet.error();
+    return {};
+  }
+
+  std::string notHeardFrom() const override {
+    return watch_.connected ? "" : "pantilt: no lines from " + bag_.settings().pantilt + " yet";
+  }
+
+  void stop() override { driver_->stop(); }
+
+  void addTotals(RecordReport& report) const override {
+    report.queueDrops += driver_->queue().drops();
+    report.pantiltBadChecksums = driver_->badChecksums();
+    report.pantiltBadLines = driver_->badLines();
+    report.pantiltLostPoints = driver_->lostPoints();
+    report.pantiltSessions = driver_->sessions();
+  }
+
+ private:
+  Status onItem(const PanTiltItem& item) {
+    if (!watch_.connected) {
+      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", "connected"},
+                               {"tty", bag_.settings().pantilt}, {"info", driver_->banner()}},
+                              item.arrival));
+    }
+    TRAVERSE_TRY(bag_.alive(watch_, item.arrival));
+    auto& report = bag_.report();
+    if (item.kind == PanTiltItem::Station) {
+      ++report.pantiltStations;
+      report.pantiltPoints += item.cloud.width * item.cloud.height;
+      return bag_.write(cloudConn_, item.arrival, ros::encode(item.cloud));
+    }
+    if (item.kind == PanTiltItem::Odometry) {
+      ++report.pantiltPackets;
+      return bag_.write(packetConn_, item.arrival, encodeString(item.packet));
+    }
+    return {};
+  }
+
+  SessionBag& bag_;
+  std::unique_ptr<PanTiltDriver> driver_;
+  std::uint32_t cloudConn_ = 0, packetConn_ = 0;
+  DeviceWatch watch_{"pantilt"};
+  std::size_t damageSeen_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<DeviceSession> panTiltSession(const RecorderSettings& settings, SessionBag& bag) {
+  if (settings.pantilt.empty()) return nullptr;
+  return std::make_unique<PanTiltSession>(bag);
+}
+
+}  // namespace traverse::devices

@@ -1,0 +1,94 @@
+#include "devices/recorder/SessionBag.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <nlohmann/json.hpp>
+
+#include "devices/Vlp16Scans.hpp"  // rosTime
+
+namespace traverse::devices {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+std::vector<std::uint8_t> encodeString(const std::string& text) {
+  std::vector<std::uint8_t> out(4 + text.size());
+  const auto n = static_cast<std::uint32_t>(text.size());
+  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
+  std::copy(text.begin(), text.end(), out.begin() + 4);
+  return out;
+}
+
+std::string clockText(double t) {
+  const auto secs = static_cast<std::time_t>(std::floor(t));
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char text[32];
+  std::snprintf(text, sizeof text, "%02d:%02d:%06.3f UTC", tm.tm_hour, tm.tm_min,
+                tm.tm_sec + (t - std::floor(t)));
+  return text;
+}
+
+SessionBag::SessionBag(BagWriter bag, const RecorderSettings& settings)
+    : bag_(std::move(bag)), settings_(settings) {
+  eventConn_ = addConnection("/traverse/events", "std_msgs/String", kStringMd5, "string data\n");
+}
+
+std::uint32_t SessionBag::addConnection(const std::string& topic, const std::string& type,
+                                        const std::string& md5sum, const std::string& definition) {
+  return bag_.addConnection(topic, type, md5sum, definition, "/traverse_record");
+}
+
+Status SessionBag::write(std::uint32_t connection, double time,
+                         const std::vector<std::uint8_t>& data) {
+  return bag_.write(connection, rosTime(time), data);
+}
+
+Status SessionBag::event(const json& e, double time) {
+  json out = e;
+  out["t"] = time;
+  ++report_.events;
+  return bag_.write(eventConn_, rosTime(time), encodeString(out.dump()));
+}
+
+Status SessionBag::alive(DeviceWatch& w, double arrival) {
+  w.connected = true;
+  if (w.silent) {
+    w.silent = false;
+    for (auto it = report_.gaps.rbegin(); it != report_.gaps.rend(); ++it) {
+      if (it->device == w.name && it->end == 0.0) {
+        it->end = arrival;
+        const double gap = arrival - it->start;
+        TRAVERSE_TRY(event({{"device", w.name}, {"event", "reconnected"}, {"gap_start", it->start},
+                            {"gap_end", arrival}, {"gap_s", gap}},
+                           arrival));
+        char text[64];
+        std::snprintf(text, sizeof text, "%.2f", gap);
+        progress_->warn(w.name + ": data again at " + clockText(arrival) + " after a gap of " +
+                        text + " s");
+        break;
+      }
+    }
+  }
+  w.last = Clock::now();
+  w.lastArrival = arrival;
+  return {};
+}
+
+Result<bool> SessionBag::silence(DeviceWatch& w) {
+  if (!w.connected || w.silent ||
+      std::chrono::duration<double>(Clock::now() - w.last).count() <= settings_.silenceSeconds) {
+    return false;
+  }
+  w.silent = true;
+  report_.gaps.push_back({w.name, w.lastArrival, 0.0});
+  const double now = wallNow();
+  TRAVERSE_TRY(event({{"device", w.name}, {"event", "silent"}, {"gap_start", w.lastArrival},
+                      {"detected_at", now}},
+                     now));
+  progress_->warn(w.name + ": no data since " + clockText(w.lastArrival));
+  return true;
+}
+
+}  // namespace traverse::devices

@@ -1,0 +1,73 @@
+#pragma once
+// What every device's recording session shares (Recorder.hpp): the bag being written, its
+// /traverse/events topic (std_msgs/String, one JSON object per event), the session report
+// and the liveness of each device. A device is connected at its first data, silent after
+// RecorderSettings::silenceSeconds of wall time without any (a `silent` event with the gap's
+// start and the time it was detected, and a Progress warning), and reconnected at its next
+// data (a `reconnected` event with the gap's start, end and length; the gap in the report).
+// Used by the recorder's thread only (not thread-safe, like BagWriter).
+#include <chrono>
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+#include "devices/Recorder.hpp"
+#include "devices/TimedScan.hpp"  // wallNow
+#include "io/bag/BagWriter.hpp"
+
+namespace traverse::devices {
+
+// std_msgs/String (ROS1: a uint32 length and the bytes) and its type's md5sum.
+constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
+std::vector<std::uint8_t> encodeString(const std::string& text);
+
+// "HH:MM:SS.mmm UTC" of a host time [s since 1970], for warnings.
+std::string clockText(double t);
+
+// A device's liveness: silent after `silenceSeconds` without data, back at the next.
+struct DeviceWatch {
+  explicit DeviceWatch(std::string deviceName) : name(std::move(deviceName)) {}
+  std::string name;  // "vlp16", "hokuyo", ...: the events' and gaps' device
+  bool connected = false, silent = false;
+  std::chrono::steady_clock::time_point last;
+  double lastArrival = 0.0;  // [s since 1970]
+};
+
+class SessionBag {
+ public:
+  // Adds /traverse/events to `bag`.
+  SessionBag(BagWriter bag, const RecorderSettings& settings);
+
+  // A connection of the bag (caller id /traverse_record).
+  std::uint32_t addConnection(const std::string& topic, const std::string& type,
+                              const std::string& md5sum, const std::string& definition);
+  // `time` is the record time [s since 1970]; `data` a ROS1-serialised message.
+  Status write(std::uint32_t connection, double time, const std::vector<std::uint8_t>& data);
+  // One /traverse/events message: `e` (which names its "device" and "event") with "t": time.
+  Status event(const nlohmann::json& e, double time);
+
+  // Data from the device at `arrival`: connected, or back after a silence (the gap's end).
+  Status alive(DeviceWatch& w, double arrival);
+  // True when `w` has just gone silent (the event is written).
+  Result<bool> silence(DeviceWatch& w);
+
+  Status flush() { return bag_.flush(); }
+  Status close() { return bag_.close(); }
+
+  const RecorderSettings& settings() const { return settings_; }
+  RecordReport& report() { return report_; }
+  const Progress& progress() const { return *progress_; }
+  void setProgress(const Progress& progress) { progress_ = &progress; }
+
+ private:
+  BagWriter bag_;
+  const RecorderSettings& settings_;
+  RecordReport report_;
+  const Progress* progress_ = &Progress::none();
+  std::uint32_t eventConn_ = 0;
+};
+
+}  // namespace traverse::devices
