@@ -12,6 +12,7 @@
 #include "devices/recorder/DeviceSession.hpp"
 #include "devices/recorder/SessionBag.hpp"
 #include "devices/recorder/Vlp16Session.hpp"
+#include "devices/recorder/WebcamSession.hpp"
 #include "io/recording/RecordingExport.hpp"
 
 namespace traverse::devices {
@@ -39,14 +40,36 @@ std::string journalPath(const std::string& out) {
   return mcap ? out + ".bag" : out;
 }
 
+bool plainName(const std::string& name) {
+  return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+         });
+}
+
 }  // namespace
+
+std::string webcamTopic(const std::string& name) { return "/camera/" + name + "/image_raw/compressed"; }
 
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
-  if (!vlp16 && !hokuyo && rplidar.empty() && pantilt.empty()) {
+  if (!vlp16 && !hokuyo && rplidar.empty() && pantilt.empty() && webcams.empty()) {
     return Error::invalid("give at least one device to record (--vlp16 HOST:PORT, --hokuyo "
-                          "HOST:PORT, --rplidar TTY, --pantilt TTY)");
+                          "HOST:PORT, --rplidar TTY, --pantilt TTY, --webcam SOURCE)");
   }
+  for (std::size_t i = 0; i < webcams.size(); ++i) {
+    if (webcams[i].source.empty()) return Error::invalid("a webcam needs a device, file or URL");
+    if (!plainName(webcams[i].name)) {
+      return Error::invalid("the webcam name '" + webcams[i].name +
+                            "' is not letters, digits and _ (front, back)");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (webcams[j].name == webcams[i].name) {
+        return Error::invalid("two webcams are named '" + webcams[i].name + "'");
+      }
+    }
+  }
+  if (webcamQuality < 1 || webcamQuality > 100) return Error::invalid("the JPEG quality is 1 to 100");
   if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
   if (!(pantiltResetSeconds >= 0.0)) return Error::invalid("the pan-tilt reset wait must be >= 0 s");
   if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
@@ -154,6 +177,8 @@ Status Recorder::Impl::recordUntilStopped(const Progress& progress, Clock::time_
 // The recording_stopped event with the session's totals.
 Status Recorder::Impl::stopped() {
   const RecordReport& r = bag.report();
+  json cameraFrames = json::object();
+  for (const auto& c : r.cameras) cameraFrames[c.name] = c.frames;
   return bag.event({{"device", "recorder"}, {"event", "recording_stopped"},
                     {"seconds", r.seconds}, {"data_packets", r.dataPackets},
                     {"position_packets", r.positionPackets}, {"scans", r.scans},
@@ -161,7 +186,7 @@ Status Recorder::Impl::stopped() {
                     {"queue_drops", r.queueDrops}, {"hokuyo_scans", r.hokuyoScans},
                     {"hokuyo_checksum_errors", r.hokuyoChecksumErrors},
                     {"rplidar_scans", r.rplidarScans}, {"pantilt_stations", r.pantiltStations},
-                    {"pantilt_packets", r.pantiltPackets},
+                    {"pantilt_packets", r.pantiltPackets}, {"camera_frames", cameraFrames},
                     {"stopped_for_disk", r.stoppedForDisk}, {"gaps", r.gaps.size()}},
                    wallNow());
 }
@@ -174,6 +199,12 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     if (!v) return v.error();
     vlp16 = std::move(*v);
   }
+  std::vector<std::unique_ptr<WebcamSession>> webcams;
+  for (std::size_t i = 0; i < settings.webcams.size(); ++i) {
+    auto w = WebcamSession::open(settings, i);
+    if (!w) return w.error();
+    webcams.push_back(std::move(*w));
+  }
   auto bag = BagWriter::open(journalPath(settings.out));
   if (!bag) return bag.error();
   auto impl = std::make_unique<Impl>(settings, std::move(*bag));
@@ -181,6 +212,10 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
   if (impl->vlp16) impl->vlp16->attach(impl->bag);
   for (auto make : {hokuyoSession, rplidarSession, panTiltSession}) {
     if (auto s = make(impl->settings, impl->bag)) impl->polled.push_back(std::move(s));
+  }
+  for (auto& w : webcams) {
+    w->attach(impl->bag);
+    impl->polled.push_back(std::move(w));
   }
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
 }

@@ -15,6 +15,10 @@
 //                      (PanTiltDriver.hpp), record time = arrival of the station's E line
 //   /odometry_packets  std_msgs/String "O,<cm>,<deg>" per odometry packet of the pan-tilt
 //                      platform, record time = arrival (what the pantilt SLAM dead-reckons)
+//   /camera/<name>/image_raw/compressed  sensor_msgs/CompressedImage (JPEG) per frame of a
+//                      webcam, a video file or a stream (Webcam.hpp), stamped at its grab on
+//                      the host clock, frame camera_<name>: front and back as the simulator
+//                      writes the backpack's cameras (what the SLAM's image pairs come from)
 //   /traverse/events   std_msgs/String, one JSON object per event: recording_started,
 //                      connected, silent (gap_start, detected_at), reconnected (gap_start,
 //                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
@@ -42,6 +46,14 @@
 
 namespace traverse::devices {
 
+// One camera of the recording: a V4L2 device ("0", "/dev/video0"), a video file or a URL,
+// and the name its topic and frame take ("front", "back": letters, digits and _).
+struct WebcamInput {
+  std::string source;
+  std::string name;
+};
+std::string webcamTopic(const std::string& name);  // "/camera/<name>/image_raw/compressed"
+
 struct RecorderSettings {
   // The recording to write: a ROS 1 bag, or an MCAP file (a name ending in .mcap). An MCAP
   // recording is journalled crash-safely to OUT.bag while it runs and written as MCAP at a
@@ -62,6 +74,8 @@ struct RecorderSettings {
   std::string pantiltTopic = "/pantilt/points";
   std::string pantiltPacketTopic = "/odometry_packets";
   double pantiltResetSeconds = 2.5;  // [s] the driver waits for the Arduino's boot banner
+  std::vector<WebcamInput> webcams;  // names unique
+  int webcamQuality = 85;          // JPEG quality 1..100 (the simulator's cameras: 85)
   double silenceSeconds = 1.0;     // [s] without packets = silent
   double flushSeconds = 0.5;       // [s] of wall time between chunk flushes
   std::size_t queueCapacity = 30000;  // datagrams between receiver and writer
@@ -73,9 +87,20 @@ struct RecorderSettings {
 };
 
 struct RecordedGap {
-  std::string device;  // "vlp16", "hokuyo", "rplidar", "pantilt"
+  std::string device;  // "vlp16", "hokuyo", "rplidar", "pantilt", "webcam_<name>"
   double start = 0.0;  // [s] arrival of the last packet before the silence
   double end = 0.0;    // [s] arrival of the first packet after it; 0 while still silent
+};
+
+struct RecordedCamera {
+  std::string name, source, topic;
+  std::size_t frames = 0;     // CompressedImages written
+  std::size_t grabbed = 0;    // frames the camera delivered
+  std::size_t drops = 0;      // dropped for a full queue (encoder's or recorder's), counted
+  std::size_t badFrames = 0;  // grabbed but not decodable or encodable
+  std::size_t openings = 0;   // 1 + times a lost camera was opened again
+  int width = 0, height = 0;  // [px] as opened
+  double rate = 0.0;          // [Hz] a file's pace or a device's announced rate (0: unknown)
 };
 
 struct RecordReport {
@@ -84,7 +109,7 @@ struct RecordReport {
   std::size_t scans = 0;            // VelodyneScan messages written
   std::size_t badPackets = 0;       // datagrams that are no data packet (not recorded)
   std::size_t kernelDrops = 0;      // datagrams the kernel dropped (SO_RXQ_OVFL)
-  std::size_t queueDrops = 0;       // datagrams dropped because the queue was full
+  std::size_t queueDrops = 0;       // messages dropped because a queue was full (all devices)
   std::size_t events = 0;           // /traverse/events messages
   std::size_t queueHighWater = 0;   // most datagrams waiting at once
   std::size_t hourRollovers = 0, clockResyncs = 0;
@@ -102,6 +127,7 @@ struct RecordReport {
   bool stoppedForDisk = false;      // stopped because the disk was nearly full
   double firstArrival = 0.0, lastArrival = 0.0;  // [s] of the data packets
   std::vector<RecordedGap> gaps;
+  std::vector<RecordedCamera> cameras;  // in settings.webcams order
 };
 
 class Recorder {

@@ -13,6 +13,7 @@
 #include "devices/PanTiltEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
+#include "devices/WebcamVideo.hpp"
 
 namespace traverse::cli {
 namespace {
@@ -190,15 +191,38 @@ int runPanTilt(const Args& args, Context& ctx, const std::string& from) {
   return kExitOk;
 }
 
+// The webcam emulator is a file: a bag's camera frames as videos 'record --webcam' plays.
+int runWebcam(const Args& args, Context& ctx, const std::string& from) {
+  const auto out = args.value("out");
+  if (!out || out->empty()) return fail(ctx, "emulate", "give --out DIR for the videos", kExitUsage);
+  auto videos = devices::writeCameraVideos(from, *out, ctx.progress);
+  if (!videos) return fail(ctx, "emulate", videos.error());
+  std::string flags;
+  for (const auto& v : *videos) {
+    ctx.out << std::fixed << std::setprecision(2) << "wrote " << v.path << ": " << v.frames
+            << " frames " << v.width << "x" << v.height << " at " << v.rate << " Hz from " << v.topic
+            << '\n';
+    flags += " --webcam " + v.path;
+  }
+  ctx.out << "record them with: traverse record ..." << flags << '\n';
+  return kExitOk;
+}
+
 int runEmulate(const Args& args, Context& ctx) {
   const auto& pos = args.positional();
   if (pos.size() != 1)
-    return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo, rplidar, pantilt)", kExitUsage);
-  if (pos[0] != "vlp16" && pos[0] != "hokuyo" && pos[0] != "rplidar" && pos[0] != "pantilt") {
+    return fail(ctx, "emulate", "give one DEVICE (vlp16, hokuyo, rplidar, pantilt, webcam)", kExitUsage);
+  if (pos[0] != "vlp16" && pos[0] != "hokuyo" && pos[0] != "rplidar" && pos[0] != "pantilt" &&
+      pos[0] != "webcam") {
     return fail(ctx, "emulate",
-                "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo, rplidar, pantilt)", kExitUsage);
+                "unknown device '" + pos[0] + "' (devices: vlp16, hokuyo, rplidar, pantilt, webcam)",
+                kExitUsage);
   }
   const auto from = args.value("from");
+  if (pos[0] == "webcam") {
+    if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
+    return runWebcam(args, ctx, *from);
+  }
   if (pos[0] == "pantilt") {
     if (!from || from->empty()) return fail(ctx, "emulate", "give --from BAG", kExitUsage);
     return runPanTilt(args, ctx, *from);
@@ -258,7 +282,7 @@ int runEmulate(const Args& args, Context& ctx) {
 std::vector<Command> emulateCommands() {
   Command c;
   c.name = "emulate";
-  c.summary = "run a device emulator on 127.0.0.1 or a pseudo-terminal (vlp16, hokuyo, rplidar, pantilt)";
+  c.summary = "run a device emulator on 127.0.0.1 or a pseudo-terminal (vlp16, hokuyo, rplidar, pantilt, webcam)";
   c.help =
       "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
       "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
@@ -323,10 +347,17 @@ std::vector<Command> emulateCommands() {
       "  --garbage-every N    37 random bytes after every Nth line\n"
       "  --bad-every N        every Nth line with a broken checksum\n"
       "  --baud B             the line's pace (default 9600)\n"
-      "  --duration S         send only the first S s of the survey\n";
+      "  --duration S         send only the first S s of the survey\n\n"
+      "Usage: traverse emulate webcam --from BAG --out DIR\n\n"
+      "Webcams as video files: every sensor_msgs/CompressedImage topic of BAG (a 'traverse\n"
+      "simulate' backpack session's front and back cameras) written to DIR/<camera>.avi,\n"
+      "Motion-JPEG at the topic's frame rate. 'traverse record --webcam DIR/front.avi' plays\n"
+      "such a file like a live camera: paced at its rate, each frame stamped when grabbed.\n"
+      "  --out DIR            where to write the videos\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
-                     "bad-checksum-every", "close-at", "link", "health", "baud", "speed", "reset"};
+                     "bad-checksum-every", "close-at", "link", "health", "baud", "speed", "reset",
+                     "out"};
   c.run = runEmulate;
   return {c};
 }

@@ -1,4 +1,5 @@
 // traverse record --out SESSION.bag --vlp16 HOST:PORT: record live devices crash-safely.
+#include <cctype>
 #include <csignal>
 #include <iomanip>
 #include <ostream>
@@ -11,6 +12,31 @@ namespace {
 
 volatile std::sig_atomic_t gStop = 0;
 void onSignal(int) { gStop = 1; }
+
+// --webcam SOURCE[:NAME], repeatable: unnamed ones are front, back, camera3, ... in order.
+bool webcamOptions(const Args& args, devices::RecorderSettings& s, Context& ctx) {
+  const char* defaults[] = {"front", "back"};
+  for (const auto& v : args.values("webcam")) {
+    devices::WebcamInput w{v, ""};
+    const auto colon = v.rfind(':');
+    if (colon != std::string::npos && colon > 0) {
+      const std::string name = v.substr(colon + 1);
+      const bool plain = !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
+                         name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                "0123456789_") == std::string::npos;
+      if (plain) w = {v.substr(0, colon), name};
+    }
+    if (w.name.empty()) {
+      const std::size_t i = s.webcams.size();
+      w.name = i < 2 ? defaults[i] : "camera" + std::to_string(i + 1);
+    }
+    s.webcams.push_back(w);
+  }
+  double quality = s.webcamQuality;
+  if (!numberOption(args, "webcam-quality", quality, ctx, "record")) return false;
+  s.webcamQuality = static_cast<int>(quality);
+  return true;
+}
 
 int runRecord(const Args& args, Context& ctx) {
   if (!args.positional().empty()) {
@@ -49,6 +75,7 @@ int runRecord(const Args& args, Context& ctx) {
   }
   s.pantilt = args.value("pantilt").value_or("");
   if (!numberOption(args, "pantilt-reset", s.pantiltResetSeconds, ctx, "record")) return kExitUsage;
+  if (!webcamOptions(args, s, ctx)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
   auto recorder = devices::Recorder::open(s);
   if (!recorder) return fail(ctx, "record", recorder.error());
@@ -64,6 +91,7 @@ int runRecord(const Args& args, Context& ctx) {
   if (s.hokuyo) ctx.err << " hokuyo at " << s.hokuyo->text();
   if (!s.rplidar.empty()) ctx.err << " rplidar on " << s.rplidar;
   if (!s.pantilt.empty()) ctx.err << " pantilt on " << s.pantilt;
+  for (const auto& w : s.webcams) ctx.err << " webcam " << w.name << " from " << w.source;
   ctx.err << (s.duration > 0 ? "" : ", Ctrl-C stops") << '\n';
   auto report = (*recorder)->run(ctx.progress);
   std::signal(SIGINT, SIG_DFL);
@@ -91,6 +119,11 @@ int runRecord(const Args& args, Context& ctx) {
             << r.pantiltBadChecksums << " bad checksums, " << r.pantiltBadLines << " bad lines, "
             << r.pantiltSessions << " opening(s) of the line\n";
   }
+  for (const auto& c : r.cameras) {
+    ctx.out << "  webcam " << c.name << ": " << c.frames << " frames " << c.width << "x" << c.height << " on " << c.topic << ", " << c.drops
+            << " dropped for a full queue, " << c.badFrames << " bad, " << c.openings
+            << " opening(s) of " << c.source << '\n';
+  }
   ctx.out << "  drops       " << r.kernelDrops << " by the kernel, " << r.queueDrops
           << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
           << r.receiveBuffer / 1024 << " KiB)\n"
@@ -117,6 +150,7 @@ std::vector<Command> recordCommands() {
       "Usage: traverse record --out SESSION.bag [--vlp16 HOST:PORT] [--hokuyo HOST:PORT]\n"
       "                       [--rplidar TTY [--rplidar-mode scan|express]]\n"
       "                       [--pantilt TTY [--pantilt-reset S]]\n"
+      "                       [--webcam SOURCE[:NAME]]... [--webcam-quality Q]\n"
       "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
       "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
@@ -124,7 +158,9 @@ std::vector<Command> recordCommands() {
       "over serial, one message per revolution, as a simulated rover-2d session has it),\n"
       "/pantilt/points (sensor_msgs/PointCloud2, one per station of a pan-tilt LiDAR-Lite\n"
       "scanner over serial) and /odometry_packets (std_msgs/String 'O,cm,deg'), as a simulated\n"
-      "static-pantilt session has them, and\n"
+      "static-pantilt session has them, /camera/NAME/image_raw/compressed\n"
+      "(sensor_msgs/CompressedImage JPEG per webcam frame, stamped when it was grabbed), as a\n"
+      "simulated backpack session has its front and back cameras (the SLAM's image pairs), and\n"
       "/traverse/events (std_msgs/String JSON: connected,\n"
       "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
@@ -140,10 +176,16 @@ std::vector<Command> recordCommands() {
       "  --pantilt TTY            a pan-tilt LiDAR-Lite scanner's serial line (/dev/ttyACM0, or\n"
       "                           the path 'traverse emulate pantilt' prints), 9600 8N1\n"
       "  --pantilt-reset S        wait up to S s for its Arduino's boot banner (default 2.5)\n"
+      "  --webcam SOURCE[:NAME]   a webcam: a V4L2 device (0, /dev/video0), a video file (played\n"
+      "                           at its frame rate like a live camera: 'traverse emulate webcam'\n"
+      "                           makes one from a simulated session) or a URL (rtsp://...);\n"
+      "                           repeatable; NAME front (the first by default), back (the\n"
+      "                           second), or any letters, digits and _\n"
+      "  --webcam-quality Q       JPEG quality of the recorded frames, 1-100 (default 85)\n"
       "  --duration S             stop after S s (default: at Ctrl-C)\n"
       "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n";
   c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "rplidar", "rplidar-mode",
-                     "pantilt", "pantilt-reset", "duration", "min-free"};
+                     "pantilt", "pantilt-reset", "webcam", "webcam-quality", "duration", "min-free"};
   c.run = runRecord;
   return {c};
 }

@@ -1,0 +1,29 @@
+#pragma once
+// The webcam emulator: a recording's camera frames as video files a Webcam (Webcam.hpp)
+// plays like a live camera. Every sensor_msgs/CompressedImage topic of a bag (a simulated
+// backpack session's /camera/front and /camera/back, rendered with their known blur) goes
+// to <outDir>/<camera>.avi (images::cameraName: front.avi, back.avi), Motion-JPEG in AVI
+// (cv::VideoWriter; Debian's OpenCV writes it without FFmpeg), frames in stamp order at the
+// topic's rate: (frames - 1) / (last stamp - first stamp). MJPG re-encodes each frame (the
+// writer's quality, 95): the content and size are the simulator's, the bytes are not.
+// A topic whose frames change size, or that does not decode, is an error naming it.
+#include <string>
+#include <vector>
+
+#include "core/Progress.hpp"
+#include "core/Result.hpp"
+
+namespace traverse::devices {
+
+struct CameraVideo {
+  std::string topic, path;
+  std::size_t frames = 0;
+  int width = 0, height = 0;  // [px]
+  double rate = 0.0;          // [Hz] the file's frame rate
+  double firstStamp = 0.0;    // [s] of its first frame in the bag
+};
+
+Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bag, const std::string& outDir,
+                                                   const Progress& progress = Progress::none());
+
+}  // namespace traverse::devices

@@ -1,0 +1,108 @@
+#include "devices/recorder/WebcamSession.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "io/messages/RosSerialization.hpp"
+
+namespace traverse::devices {
+
+using nlohmann::json;
+
+Result<std::unique_ptr<WebcamSession>> WebcamSession::open(const RecorderSettings& settings,
+                                                           std::size_t index) {
+  const WebcamInput& input = settings.webcams.at(index);
+  WebcamSettings ws;
+  ws.source = input.source;
+  ws.frameId = "camera_" + input.name;
+  ws.jpegQuality = settings.webcamQuality;
+  auto camera = Webcam::open(ws);
+  if (!camera) return Error{camera.error().kind, "--webcam " + input.name + ": " + camera.error().message};
+  return std::unique_ptr<WebcamSession>(new WebcamSession(input, std::move(*camera)));
+}
+
+WebcamSession::WebcamSession(WebcamInput input, std::unique_ptr<Webcam> camera)
+    : input_(std::move(input)), camera_(std::move(camera)), watch_("webcam_" + input_.name) {}
+
+void WebcamSession::attach(SessionBag& bag) {
+  bag_ = &bag;
+  const auto& type = ros::typeInfo<msg::CompressedImage>();
+  conn_ = bag.addConnection(webcamTopic(input_.name), type.type, type.md5sum, type.definition);
+}
+
+void WebcamSession::start(json& started) {
+  started[watch_.name] = input_.source;
+  camera_->start();
+}
+
+Result<bool> WebcamSession::pump(std::chrono::milliseconds wait) {
+  bool any = false;
+  while (auto f = camera_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
+    TRAVERSE_TRY(onFrame(*f));
+    any = true;
+  }
+  return any;
+}
+
+Status WebcamSession::onFrame(const WebcamFrame& f) {
+  if (!watch_.connected) {
+    TRAVERSE_TRY(bag_->event({{"device", watch_.name}, {"event", "connected"},
+                              {"source", input_.source}, {"backend", camera_->backend()},
+                              {"width", f.width}, {"height", f.height},
+                              {"rate", camera_->rate()}},
+                             f.arrival));
+  }
+  TRAVERSE_TRY(bag_->alive(watch_, f.arrival));
+  ++frames_;
+  return bag_->write(conn_, f.arrival, ros::encode(f.image));
+}
+
+Status WebcamSession::watch() {
+  while (auto e = camera_->events().pop(std::chrono::milliseconds(0))) {
+    bag_->progress().warn(watch_.name + ": " + e->detail);
+    TRAVERSE_TRY(bag_->event({{"device", watch_.name}, {"event", e->event}, {"detail", e->detail}},
+                             e->time));
+  }
+  auto drops = [&](std::size_t total, std::size_t& seen, const char* stage) -> Status {
+    if (total <= seen) return {};
+    const std::size_t n = total - seen;
+    seen = total;
+    bag_->progress().warn(watch_.name + ": " + std::to_string(n) + " frame(s) dropped: the " +
+                          stage + "'s queue was full");
+    return bag_->event({{"device", watch_.name}, {"event", "queue_drops"}, {"stage", stage},
+                        {"count", n}, {"total", total}},
+                       wallNow());
+  };
+  TRAVERSE_TRY(drops(camera_->captureDrops(), captureDropsSeen_, "encoder"));
+  TRAVERSE_TRY(drops(camera_->queue().drops(), queueDropsSeen_, "recorder"));
+  if (camera_->badFrames() > badSeen_) {
+    badSeen_ = camera_->badFrames();
+    TRAVERSE_TRY(bag_->event({{"device", watch_.name}, {"event", "bad_frames"}, {"total", badSeen_}},
+                             wallNow()));
+  }
+  auto quiet = bag_->silence(watch_);
+  if (!quiet) return quiet.error();
+  return {};
+}
+
+std::string WebcamSession::notHeardFrom() const {
+  return watch_.connected ? "" : watch_.name + ": no frames from " + input_.source + " yet";
+}
+
+void WebcamSession::addTotals(RecordReport& report) const {
+  RecordedCamera c;
+  c.name = input_.name;
+  c.source = input_.source;
+  c.topic = webcamTopic(input_.name);
+  c.frames = frames_;
+  c.grabbed = camera_->grabbed();
+  c.drops = camera_->captureDrops() + camera_->queue().drops();
+  c.badFrames = camera_->badFrames();
+  c.openings = camera_->openings();
+  c.width = camera_->width();
+  c.height = camera_->height();
+  c.rate = camera_->rate();
+  report.queueDrops += c.drops;
+  report.cameras.push_back(c);
+}
+
+}  // namespace traverse::devices
