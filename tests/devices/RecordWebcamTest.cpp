@@ -1,0 +1,314 @@
+// Issue 12: webcams in acquisition. A simulated backpack walk's front and back camera frames
+// (engine/sim CameraModel: ray-cast scene, known motion blur) are written as Motion-JPEG
+// videos (`traverse emulate webcam`'s writer) and played by `traverse record --webcam` like
+// two live cameras, beside the VLP-16 emulator streaming the same walk's packets over
+// 127.0.0.1. The recording's frames come at the file's rate, stamped at their grab, hold
+// the simulator's pictures, read back in python3-rosbag, and give the SLAM's keyframes their
+// front/back image pairs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "Loopback.hpp"
+#include "SimSessions.hpp"
+#include "TestData.hpp"
+#include "devices/Udp.hpp"
+#include "devices/Webcam.hpp"
+#include "devices/WebcamVideo.hpp"
+#include "images/Focus.hpp"
+#include "io/bag/BagReader.hpp"
+#include "io/messages/RosSerialization.hpp"
+#include "slam/Slam.hpp"
+
+namespace traverse::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kWalkSeconds = 8.0;    // the simulated walk: 40 frames per camera at 5 Hz
+constexpr double kRecordSeconds = 6.0;  // `traverse record --duration`: the files outlast it
+
+// corridor-55m, backpack-vlp16 with its two 640x480 cameras at 5 Hz, raw packets only.
+std::string cameraWalkSession() {
+  sim::SimulationSettings s;
+  s.rig = "backpack-vlp16";
+  s.duration = kWalkSeconds;
+  s.seed = 1;
+  s.writeReference = false;
+  s.cameras.enabled = true;
+  s.velodynePoints = false;
+  s.velodynePackets = true;
+  return simulatedSession("corridor-55m", s);
+}
+
+struct Frame {
+  msg::CompressedImage image;
+  double recordTime = 0.0;
+};
+
+std::map<std::string, std::vector<Frame>> readFrames(const std::string& bag) {
+  std::map<std::string, std::vector<Frame>> out;
+  auto reader = BagReader::open(bag);
+  EXPECT_TRUE(reader.ok()) << reader.error().message;
+  if (!reader.ok()) return out;
+  BagQuery q;
+  for (const auto& t : reader->info().topics) {
+    if (t.type == "sensor_msgs/CompressedImage") q.topics.insert(t.topic);
+  }
+  auto st = reader->read(q, [&](const BagMessageView& m) -> Status {
+    auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
+    if (!image) return image.error();
+    out[m.connection->topic].push_back({std::move(*image), m.time.toSec()});
+    return {};
+  });
+  EXPECT_TRUE(st.ok()) << st.error().message;
+  return out;
+}
+
+images::GreyImage grey(const msg::CompressedImage& image) {
+  auto g = images::decodeGrey(image.data.data(), image.data.size(), "frame");
+  EXPECT_TRUE(g.ok()) << g.error().message;
+  return g.ok() ? *g : images::GreyImage{};
+}
+
+// [dB] of b against a (same size), 8-bit peak.
+double psnr(const images::GreyImage& a, const images::GreyImage& b) {
+  double se = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = double(a.pixels[i]) - double(b.pixels[i]);
+    se += d * d;
+  }
+  const double mse = se / double(a.pixels.size());
+  return mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99.0;
+}
+
+std::uint16_t freePort() {
+  auto probe = devices::UdpReceiver::bind({"127.0.0.1", 0});
+  EXPECT_TRUE(probe.ok());
+  return probe.ok() ? probe->port() : 0;
+}
+
+TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
+  const std::string session = cameraWalkSession();
+  const std::string dir = scratchDir();
+  const std::string exe = TRAVERSE_EXE;
+
+  // The webcam emulator: the walk's frames as videos, through the CLI the demo uses.
+  std::string out;
+  ASSERT_EQ(runCommand(exe + " emulate webcam --from " + session + "/recording.bag --out " + dir +
+                           "/videos",
+                       &out),
+            0)
+      << out;
+  auto videos = devices::writeCameraVideos(session + "/recording.bag", dir + "/check");
+  ASSERT_TRUE(videos.ok()) << videos.error().message;
+  ASSERT_EQ(videos->size(), 2u);
+  for (const auto& v : *videos) {
+    EXPECT_NEAR(v.rate, 5.0, 1e-6) << v.topic;  // the simulator's camera rate
+    EXPECT_EQ(v.width, 640);
+    EXPECT_EQ(v.height, 480);
+    EXPECT_EQ(v.frames, 40u) << v.topic;  // every frame of 8 s at 5 Hz whose exposure fits
+  }
+
+  auto source = devices::loadVlp16Recording(session + "/recording.bag");
+  ASSERT_TRUE(source.ok()) << source.error().message;
+  const std::uint16_t port = freePort();
+  const std::string bag = dir + "/live.bag";
+  int recordExit = -1;
+  std::thread recorder([&] {
+    recordExit = runCommand(exe + " record --out " + bag + " --vlp16 127.0.0.1:" +
+                            std::to_string(port) + " --vlp16-position-port -1 --webcam " + dir +
+                            "/videos/front.avi:front --webcam " + dir + "/videos/back.avi" +
+                            " --duration " + std::to_string(kRecordSeconds) + " > " + dir +
+                            "/record.log 2>&1");
+  });
+  for (int i = 0; i < 200 && !fs::exists(bag); ++i) {  // the devices open before the bag
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const bool opened = fs::exists(bag);
+  if (opened) {
+    devices::Vlp16EmulatorSettings e;
+    e.data = {"127.0.0.1", port};
+    e.positionPort = -1;
+    e.duration = kRecordSeconds;
+    auto sent = devices::runVlp16Emulator(*source, e);
+    EXPECT_TRUE(sent.ok()) << sent.error().message;
+  }
+  recorder.join();  // `traverse record` ends by itself at --duration
+  const std::string log = commandOutput("cat " + dir + "/record.log");
+  std::cout << log;
+  ASSERT_TRUE(opened) << log;
+  ASSERT_EQ(recordExit, 0) << log;
+
+  const auto frames = readFrames(bag);
+  ASSERT_EQ(frames.size(), 2u);
+  const auto truth = readFrames(session + "/recording.bag");
+  for (const std::string name : {"front", "back"}) {
+    const std::string topic = "/camera/" + name + "/image_raw/compressed";
+    ASSERT_EQ(frames.count(topic), 1u) << topic;
+    const auto& f = frames.at(topic);
+    // Rate x duration: 6 s at 5 Hz is 30 frames (31 with both ends); measured 31, bound
+    // 27..31 (a stalled grab is not caught up: up to 10 % fewer on a loaded machine).
+    EXPECT_GE(f.size(), 27u) << topic;
+    EXPECT_LE(f.size(), 31u) << topic;
+    double worst = 0, sum = 0, lowest = 99, neighbour = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const auto& m = f[i].image;
+      EXPECT_EQ(m.format, "jpeg");
+      EXPECT_EQ(m.header.frameId, "camera_" + name);
+      EXPECT_EQ(m.header.seq, i) << "frames are played in order, none lost";
+      EXPECT_DOUBLE_EQ(f[i].recordTime, m.header.stamp.toSec());
+      const auto g = grey(m);
+      EXPECT_EQ(g.width, 640);
+      EXPECT_EQ(g.height, 480);
+      // The picture is the simulator's frame of the same index (MJPG at 95, then the
+      // recorder's JPEG at 85). Measured >= 41.4 dB (against the next frame <= 29.0 dB),
+      // bound 35 dB.
+      ASSERT_LT(i, truth.at(topic).size());
+      lowest = std::min(lowest, psnr(grey(truth.at(topic)[i].image), g));
+      if (i + 1 < truth.at(topic).size()) {  // the next frame: what an off-by-one would match
+        neighbour = std::max(neighbour, psnr(grey(truth.at(topic)[i + 1].image), g));
+      }
+      if (i > 0) {
+        const double dt = m.header.stamp.toSec() - f[i - 1].image.header.stamp.toSec();
+        EXPECT_GT(dt, 0.0) << "stamps are monotonic";
+        worst = std::max(worst, std::abs(dt - 0.2));
+        sum += dt;
+      }
+    }
+    const double mean = sum / double(f.size() - 1);
+    std::cout << topic << ": " << f.size() << " frames, mean interval " << mean * 1e3
+              << " ms, worst off the 200 ms interval by " << worst * 1e3 << " ms, lowest PSNR "
+              << lowest << " dB against the simulator's frame (highest against the next frame "
+              << neighbour << " dB)\n";
+    EXPECT_NEAR(mean, 0.2, 0.005);  // measured 199.94 ms, bound 200 +- 5 ms
+    EXPECT_LT(worst, 0.08);         // measured 5.9-7.3 ms, bound 80 ms (40 % of the interval)
+    EXPECT_GT(lowest, 35.0);
+    EXPECT_GT(lowest, neighbour);  // each frame is its own source frame, not a neighbour
+  }
+
+  // Each camera's connection is an event with what was opened.
+  std::size_t connected = 0;
+  for (const auto& text : readEvents(bag)) {
+    const json e = json::parse(text);
+    if (e.at("event") == "connected" && e.at("device").get<std::string>().rfind("webcam_", 0) == 0) {
+      ++connected;
+      EXPECT_EQ(e.at("width"), 640);
+      EXPECT_EQ(e.at("height"), 480);
+      EXPECT_DOUBLE_EQ(e.at("rate").get<double>(), 5.0);
+    }
+  }
+  EXPECT_EQ(connected, 2u);
+
+  // python3-rosbag reads the camera messages as sensor_msgs/CompressedImage.
+  const std::string script =
+      "import rosbag, sys\n"
+      "b = rosbag.Bag(sys.argv[1])\n"
+      "n = {}\n"
+      "for topic, m, t in b.read_messages():\n"
+      "    if m._type == 'sensor_msgs/CompressedImage':\n"
+      "        assert m.format == 'jpeg' and bytes(m.data[:2]) == b'\\xff\\xd8'\n"
+      "        n[topic] = n.get(topic, 0) + 1\n"
+      "print(n.get('/camera/front/image_raw/compressed', 0), n.get('/camera/back/image_raw/compressed', 0))\n";
+  std::ofstream(dir + "/count.py") << script;
+  std::size_t pyFront = 0, pyBack = 0;
+  std::istringstream(commandOutput("/usr/bin/python3 " + dir + "/count.py " + bag)) >> pyFront >> pyBack;
+  EXPECT_EQ(pyFront, frames.at("/camera/front/image_raw/compressed").size());
+  EXPECT_EQ(pyBack, frames.at("/camera/back/image_raw/compressed").size());
+
+  // The SLAM of the recording (LiDAR only: the recorder has no IMU) picks each keyframe's
+  // front and back image from the recorded frames.
+  slam::SlamConfig c;
+  c.bagPath = bag;
+  c.topic = "/velodyne_packets";
+  c.useImu = false;
+  c.removeReflections = false;
+  auto result = slam::runSlam(c, dir + "/slam");
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  std::ifstream treeFile(dir + "/slam/posetree.json");
+  const json tree = json::parse(treeFile);
+  const auto& keyframes = tree.at("keyframes");
+  ASSERT_GE(keyframes.size(), 3u);  // ~5 s at 1.4 m/s, a node per metre
+  std::size_t pairs = 0;
+  for (const auto& k : keyframes) {
+    std::set<std::string> cams;
+    for (const auto& [camera, im] : k.at("images").items()) {
+      cams.insert(camera);
+      EXPECT_EQ(im.at("topic"), "/camera/" + camera + "/image_raw/compressed");
+      EXPECT_TRUE(fs::exists(dir + "/slam/" + im.at("file").get<std::string>()));
+      // the chosen frame is one the recorder wrote
+      const auto& recorded = frames.at(im.at("topic").get<std::string>());
+      const double stamp = im.at("stamp").get<double>();
+      EXPECT_TRUE(std::any_of(recorded.begin(), recorded.end(), [&](const Frame& f) {
+        return std::abs(f.image.header.stamp.toSec() - stamp) < 1e-6;
+      })) << camera << " at " << stamp;
+    }
+    pairs += cams == std::set<std::string>{"back", "front"} ? 1 : 0;
+  }
+  std::cout << keyframes.size() << " keyframes, " << pairs << " with a front/back image pair\n";
+  EXPECT_EQ(pairs, keyframes.size());
+}
+
+// The driver alone: a file played at 40 Hz ends with an event after its 40 frames; a
+// recorder's queue of 5 that nobody empties keeps 5 and counts the other 35 as drops.
+TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
+  const std::string session = cameraWalkSession();
+  const std::string dir = scratchDir();
+  auto videos = devices::writeCameraVideos(session + "/recording.bag", dir);
+  ASSERT_TRUE(videos.ok()) << videos.error().message;
+  devices::WebcamSettings ws;
+  ws.source = videos->front().path;
+  ws.fileRate = 40.0;
+  ws.queueCapacity = 5;
+  ws.captureQueue = 64;  // the encoder may lag: not this test's drops
+  auto camera = devices::Webcam::open(ws);
+  ASSERT_TRUE(camera.ok()) << camera.error().message;
+  EXPECT_EQ((*camera)->kind(), devices::WebcamSourceKind::File);
+  EXPECT_EQ((*camera)->width(), 640);
+  EXPECT_DOUBLE_EQ((*camera)->rate(), 40.0);
+  (*camera)->start();
+  std::optional<devices::WebcamEvent> ended;
+  for (int i = 0; i < 100 && !ended; ++i) ended = (*camera)->events().pop(std::chrono::milliseconds(50));
+  (*camera)->stop();
+  ASSERT_TRUE(ended.has_value());
+  EXPECT_EQ(ended->event, "ended");
+  EXPECT_EQ((*camera)->grabbed(), 40u);
+  EXPECT_EQ((*camera)->encoded(), 40u);
+  EXPECT_EQ((*camera)->captureDrops(), 0u);
+  EXPECT_EQ((*camera)->queue().drops(), 35u);
+  std::size_t kept = 0;
+  while ((*camera)->queue().pop(std::chrono::milliseconds(0))) ++kept;
+  EXPECT_EQ(kept, 5u);
+}
+
+TEST(RecordWebcam, ADeviceThatDoesNotOpenIsOneClearSentence) {
+  const std::string dir = scratchDir();
+  const std::string exe = TRAVERSE_EXE;
+  std::string out;
+  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/a.bag --webcam /dev/video97 --duration 1",
+                       &out),
+            1);
+  EXPECT_NE(out.find("cannot open the webcam '/dev/video97'"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_FALSE(fs::exists(dir + "/a.bag"));
+  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/b.bag --webcam " + dir + "/none.avi", &out), 1);
+  EXPECT_NE(out.find("no video file"), std::string::npos) << out;
+  std::ofstream(dir + "/text.avi") << "not a video\n";
+  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/c.bag --webcam " + dir + "/text.avi", &out), 1);
+  EXPECT_NE(out.find("holds no video"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace traverse::test
