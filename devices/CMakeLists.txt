@@ -26,6 +26,7 @@ add_library(traverse_devices STATIC
   recorder/PanTiltSession.cpp
   Webcam.cpp
   WebcamVideo.cpp
+  WebcamStream.cpp
   recorder/WebcamSession.cpp
   Recorder.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})

@@ -40,16 +40,16 @@ std::string journalPath(const std::string& out) {
   return mcap ? out + ".bag" : out;
 }
 
-bool plainName(const std::string& name) {
+}  // namespace
+
+std::string webcamTopic(const std::string& name) { return "/camera/" + name + "/image_raw/compressed"; }
+
+bool isWebcamName(const std::string& name) {
   return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
          std::all_of(name.begin(), name.end(), [](char c) {
            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
          });
 }
-
-}  // namespace
-
-std::string webcamTopic(const std::string& name) { return "/camera/" + name + "/image_raw/compressed"; }
 
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
@@ -59,7 +59,7 @@ Status RecorderSettings::validate() const {
   }
   for (std::size_t i = 0; i < webcams.size(); ++i) {
     if (webcams[i].source.empty()) return Error::invalid("a webcam needs a device, file or URL");
-    if (!plainName(webcams[i].name)) {
+    if (!isWebcamName(webcams[i].name)) {
       return Error::invalid("the webcam name '" + webcams[i].name +
                             "' is not letters, digits and _ (front, back)");
     }

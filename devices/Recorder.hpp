@@ -53,6 +53,7 @@ struct WebcamInput {
   std::string name;
 };
 std::string webcamTopic(const std::string& name);  // "/camera/<name>/image_raw/compressed"
+bool isWebcamName(const std::string& name);        // a letter, then letters, digits and _
 
 struct RecorderSettings {
   // The recording to write: a ROS 1 bag, or an MCAP file (a name ending in .mcap). An MCAP

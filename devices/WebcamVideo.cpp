@@ -13,40 +13,42 @@
 namespace traverse::devices {
 namespace {
 
-struct Frame {
-  double stamp = 0.0;
-  std::vector<std::uint8_t> jpeg;
-};
-
-Result<std::vector<Frame>> readFrames(const BagReader& bag, const std::string& topic) {
-  std::vector<Frame> frames;
+Result<CameraFrames> readFrames(const BagReader& bag, const std::string& topic) {
+  std::vector<std::pair<double, std::vector<std::uint8_t>>> frames;
   BagQuery q;
   q.topics = {topic};
   auto st = bag.read(q, [&](const BagMessageView& m) -> Status {
     auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
     if (!image) return Error::format(topic + ": " + image.error().message);
-    frames.push_back({image->header.stamp.toSec(), std::move(image->data)});
+    frames.emplace_back(image->header.stamp.toSec(), std::move(image->data));
     return {};
   });
   if (!st) return st.error();
   std::stable_sort(frames.begin(), frames.end(),
-                   [](const Frame& a, const Frame& b) { return a.stamp < b.stamp; });
-  return frames;
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  CameraFrames out;
+  out.topic = topic;
+  for (auto& [stamp, bytes] : frames) {
+    out.stamps.push_back(stamp);
+    out.images.push_back(std::move(bytes));
+  }
+  const double span = out.stamps.empty() ? 0.0 : out.stamps.back() - out.stamps.front();
+  out.rate = out.stamps.size() > 1 && span > 0 ? static_cast<double>(out.stamps.size() - 1) / span : 1.0;
+  return out;
 }
 
-Result<CameraVideo> writeVideo(const std::vector<Frame>& frames, const std::string& topic,
-                               const std::string& path) {
+Result<CameraVideo> writeVideo(const CameraFrames& frames, const std::string& path) {
   CameraVideo v;
-  v.topic = topic;
+  v.topic = frames.topic;
   v.path = path;
-  v.firstStamp = frames.front().stamp;
-  const double span = frames.back().stamp - frames.front().stamp;
-  v.rate = frames.size() > 1 && span > 0 ? static_cast<double>(frames.size() - 1) / span : 1.0;
+  v.firstStamp = frames.stamps.front();
+  v.rate = frames.rate;
   cv::VideoWriter writer;
-  for (const auto& f : frames) {
-    const cv::Mat image = cv::imdecode(f.jpeg, cv::IMREAD_COLOR);
+  for (std::size_t i = 0; i < frames.images.size(); ++i) {
+    const double stamp = frames.stamps[i];
+    const cv::Mat image = cv::imdecode(frames.images[i], cv::IMREAD_COLOR);
     if (image.empty()) {
-      return Error::format(topic + ": the frame at " + std::to_string(f.stamp) + " s does not decode");
+      return Error::format(v.topic + ": the frame at " + std::to_string(stamp) + " s does not decode");
     }
     if (!writer.isOpened()) {
       v.width = image.cols;
@@ -57,7 +59,7 @@ Result<CameraVideo> writeVideo(const std::vector<Frame>& frames, const std::stri
       }
     }
     if (image.cols != v.width || image.rows != v.height) {
-      return Error::format(topic + ": the frames change size at " + std::to_string(f.stamp) + " s");
+      return Error::format(v.topic + ": the frames change size at " + std::to_string(stamp) + " s");
     }
     writer.write(image);
     ++v.frames;
@@ -67,6 +69,20 @@ Result<CameraVideo> writeVideo(const std::vector<Frame>& frames, const std::stri
 }
 
 }  // namespace
+
+Result<CameraFrames> loadCameraFrames(const std::string& bagPath, const std::string& topic) {
+  auto bag = BagReader::open(bagPath);
+  if (!bag) return bag.error();
+  std::string use = topic;
+  for (const auto& cam : images::cameraTopics(*bag)) {
+    if (use.empty() && cam.type == "sensor_msgs/CompressedImage") use = cam.topic;
+  }
+  if (use.empty()) return Error::invalid(bagPath + " holds no sensor_msgs/CompressedImage topic");
+  auto frames = readFrames(*bag, use);
+  if (!frames) return frames.error();
+  if (frames->images.empty()) return Error::invalid(bagPath + " has no frames on " + use);
+  return frames;
+}
 
 Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bagPath,
                                                    const std::string& outDir,
@@ -82,8 +98,8 @@ Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bagPath,
     if (progress.cancelled()) return Error::cancelled();
     auto frames = readFrames(*bag, cam.topic);
     if (!frames) return frames.error();
-    if (frames->empty()) continue;
-    auto video = writeVideo(*frames, cam.topic, outDir + "/" + cam.camera + ".avi");
+    if (frames->images.empty()) continue;
+    auto video = writeVideo(*frames, outDir + "/" + cam.camera + ".avi");
     if (!video) return video.error();
     out.push_back(*video);
   }

@@ -13,6 +13,7 @@
 #include "devices/PanTiltEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
+#include "devices/WebcamStream.hpp"
 #include "devices/WebcamVideo.hpp"
 
 namespace traverse::cli {
@@ -191,10 +192,46 @@ int runPanTilt(const Args& args, Context& ctx, const std::string& from) {
   return kExitOk;
 }
 
-// The webcam emulator is a file: a bag's camera frames as videos 'record --webcam' plays.
+// A network camera on 127.0.0.1 serving one camera topic as Motion-JPEG over HTTP.
+int serveWebcam(const Args& args, Context& ctx, const std::string& from) {
+  devices::WebcamStreamSettings s;
+  double port = 8080;
+  if (!numberOption(args, "serve", port, ctx, "emulate") ||
+      !numberOption(args, "duration", s.duration, ctx, "emulate")) {
+    return kExitUsage;
+  }
+  if (port > 65535) return fail(ctx, "emulate", "the port is 0 to 65535", kExitUsage);
+  s.at.port = static_cast<std::uint16_t>(port);
+  if (!faultWindows(args, ctx, s)) return kExitUsage;
+  if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
+  auto frames = devices::loadCameraFrames(from, args.value("topic").value_or(""));
+  if (!frames) return fail(ctx, "emulate", frames.error());
+  const StopOnSignal signals;
+  s.stop = StopOnSignal::stopped;
+  s.ready = [&](std::uint16_t p) {
+    ctx.err << "emulating a network camera on http://127.0.0.1:" << p << "/ from " << frames->topic
+            << " (" << frames->images.size() << " frames at " << frames->rate
+            << " Hz): traverse record --webcam http://127.0.0.1:" << p << "/ ...\n";
+    ctx.err.flush();
+  };
+  auto report = devices::runWebcamStream(*frames, s, ctx.progress);
+  if (!report) return fail(ctx, "emulate", report.error());
+  ctx.out << std::fixed << std::setprecision(2) << "sent " << report->framesSent << " frames to "
+          << report->clients << " client(s) in " << report->seconds << " s";
+  if (report->silenced > 0) ctx.out << ", " << report->silenced << " held back while silent";
+  if (report->refused > 0) ctx.out << ", " << report->refused << " client(s) hung up on while closed";
+  ctx.out << '\n';
+  return kExitOk;
+}
+
+// The webcam emulator: a bag's camera frames as videos 'record --webcam' plays (--out), or
+// one camera served over HTTP (--serve).
 int runWebcam(const Args& args, Context& ctx, const std::string& from) {
+  if (args.has("serve")) return serveWebcam(args, ctx, from);
   const auto out = args.value("out");
-  if (!out || out->empty()) return fail(ctx, "emulate", "give --out DIR for the videos", kExitUsage);
+  if (!out || out->empty()) {
+    return fail(ctx, "emulate", "give --out DIR for the videos, or --serve PORT", kExitUsage);
+  }
   auto videos = devices::writeCameraVideos(from, *out, ctx.progress);
   if (!videos) return fail(ctx, "emulate", videos.error());
   std::string flags;
@@ -348,16 +385,26 @@ std::vector<Command> emulateCommands() {
       "  --bad-every N        every Nth line with a broken checksum\n"
       "  --baud B             the line's pace (default 9600)\n"
       "  --duration S         send only the first S s of the survey\n\n"
-      "Usage: traverse emulate webcam --from BAG --out DIR\n\n"
+      "Usage: traverse emulate webcam --from BAG --out DIR\n"
+      "       traverse emulate webcam --from BAG --serve PORT [--topic T] [--silent-at S,DUR]\n"
+      "                        [--close-at S,DUR] [--duration S]\n\n"
       "Webcams as video files: every sensor_msgs/CompressedImage topic of BAG (a 'traverse\n"
       "simulate' backpack session's front and back cameras) written to DIR/<camera>.avi,\n"
       "Motion-JPEG at the topic's frame rate. 'traverse record --webcam DIR/front.avi' plays\n"
       "such a file like a live camera: paced at its rate, each frame stamped when grabbed.\n"
-      "  --out DIR            where to write the videos\n";
+      "With --serve, a network camera on 127.0.0.1: one topic's frames as Motion-JPEG over\n"
+      "HTTP (multipart/x-mixed-replace) at their rate, for 'traverse record --webcam\n"
+      "http://127.0.0.1:PORT/'.\n"
+      "  --out DIR            where to write the videos\n"
+      "  --serve PORT         serve over HTTP on this port (0: any, printed)\n"
+      "  --topic T            the camera topic to serve (default: the bag's first)\n"
+      "  --silent-at S,DUR    send no frame from S s for DUR s (a stalled camera)\n"
+      "  --close-at S,DUR     hang up at S s and on every client for DUR s (unplugged)\n"
+      "  --duration S         serve only the first S s of frames\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
                      "bad-checksum-every", "close-at", "link", "health", "baud", "speed", "reset",
-                     "out"};
+                     "out", "serve"};
   c.run = runEmulate;
   return {c};
 }

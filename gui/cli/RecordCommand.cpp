@@ -1,5 +1,5 @@
-// traverse record --out SESSION.bag --vlp16 HOST:PORT: record live devices crash-safely.
-#include <cctype>
+// traverse record --out SESSION.bag --vlp16 HOST:PORT [--webcam SOURCE]...: record live
+// devices crash-safely.
 #include <csignal>
 #include <iomanip>
 #include <ostream>
@@ -21,10 +21,7 @@ bool webcamOptions(const Args& args, devices::RecorderSettings& s, Context& ctx)
     const auto colon = v.rfind(':');
     if (colon != std::string::npos && colon > 0) {
       const std::string name = v.substr(colon + 1);
-      const bool plain = !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
-                         name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                "0123456789_") == std::string::npos;
-      if (plain) w = {v.substr(0, colon), name};
+      if (devices::isWebcamName(name)) w = {v.substr(0, colon), name};
     }
     if (w.name.empty()) {
       const std::size_t i = s.webcams.size();
@@ -159,10 +156,10 @@ std::vector<Command> recordCommands() {
       "/pantilt/points (sensor_msgs/PointCloud2, one per station of a pan-tilt LiDAR-Lite\n"
       "scanner over serial) and /odometry_packets (std_msgs/String 'O,cm,deg'), as a simulated\n"
       "static-pantilt session has them, /camera/NAME/image_raw/compressed\n"
-      "(sensor_msgs/CompressedImage JPEG per webcam frame, stamped when it was grabbed), as a\n"
-      "simulated backpack session has its front and back cameras (the SLAM's image pairs), and\n"
-      "/traverse/events (std_msgs/String JSON: connected,\n"
-      "silent, reconnected with the gap's start and end, drops, bad packets, PPS state).\n"
+      "(sensor_msgs/CompressedImage, a JPEG per webcam frame stamped at its grab, as a\n"
+      "simulated backpack session has its front and back cameras: the SLAM's image pairs),\n"
+      "and /traverse/events (std_msgs/String JSON: connected, silent, reconnected with the\n"
+      "gap's start and end, drops, bad packets, PPS state, a webcam's end or loss).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
       "'traverse bag reindex' repairs such a bag. A device silent for 1 s is reported.\n"
       "  --out FILE               the bag to write, or an MCAP file (FILE.mcap: journalled\n"

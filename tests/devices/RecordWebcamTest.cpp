@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +28,9 @@
 #include "TestData.hpp"
 #include "devices/Udp.hpp"
 #include "devices/Webcam.hpp"
+#include "devices/WebcamStream.hpp"
 #include "devices/WebcamVideo.hpp"
+#include "devices/TimedScan.hpp"
 #include "images/Focus.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -291,6 +296,96 @@ TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
   std::size_t kept = 0;
   while ((*camera)->queue().pop(std::chrono::milliseconds(0))) ++kept;
   EXPECT_EQ(kept, 5u);
+}
+
+// A network camera (the walk's front frames as Motion-JPEG over HTTP on 127.0.0.1, the
+// emulator `traverse emulate webcam --serve` runs) unplugged 2.5 s in for 2.5 s: the lost
+// stream is an event, the silence is reported within 2 s, the camera is opened again within
+// 2 s of coming back, the gap is recorded with its start and end, the rest recorded.
+TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
+  const std::string session = cameraWalkSession();
+  const std::string bag = scratchDir() + "/stream.bag";
+  auto frames = devices::loadCameraFrames(session + "/recording.bag", "/camera/front/image_raw/compressed");
+  ASSERT_TRUE(frames.ok()) << frames.error().message;
+  devices::WebcamStreamSettings es;
+  es.at = {"127.0.0.1", 0};
+  es.closeAt = 2.5;
+  es.closeFor = 2.5;
+  std::mutex m;
+  std::condition_variable listening;
+  std::uint16_t port = 0;
+  double startedAt = 0;
+  std::atomic<bool> done{false};
+  es.ready = [&](std::uint16_t p) {
+    std::lock_guard<std::mutex> lock(m);
+    port = p;
+    startedAt = devices::wallNow();
+    listening.notify_all();
+  };
+  devices::WebcamStreamReport served;
+  std::thread emulator([&] {
+    auto r = devices::runWebcamStream(*frames, es);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (r.ok()) served = *r;
+    done = true;
+  });
+  {
+    std::unique_lock<std::mutex> lock(m);
+    listening.wait_for(lock, std::chrono::seconds(5), [&] { return port != 0; });
+  }
+  ASSERT_NE(port, 0);
+  devices::RecorderSettings rs;
+  rs.out = bag;
+  rs.webcams = {{"http://127.0.0.1:" + std::to_string(port) + "/", "front"}};
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  rs.stopRequested = [&] { return done.load() || std::chrono::steady_clock::now() > deadline; };
+  auto recorder = devices::Recorder::open(rs);
+  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
+  auto report = (*recorder)->run();
+  emulator.join();
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  ASSERT_EQ(report->cameras.size(), 1u);
+  const auto& cam = report->cameras[0];
+  const double backAt = startedAt + es.closeAt + es.closeFor;
+  // The events of the unplug (the end of the stream, as the emulator stops, may add a lost).
+  std::map<std::string, json> seen;
+  std::size_t lost = 0;
+  for (const auto& text : readEvents(bag)) {
+    const json e = json::parse(text);
+    if (e.at("device") != "webcam_front") continue;
+    const double t = e.at("t").get<double>();
+    if (e.at("event") == "lost" && t > startedAt + es.closeAt - 0.1 && t < backAt) ++lost;
+    if (!seen.count(e.at("event").get<std::string>())) seen[e.at("event").get<std::string>()] = e;
+  }
+  EXPECT_EQ(lost, 1u);
+  ASSERT_EQ(seen.count("reopened"), 1u);
+  ASSERT_EQ(seen.count("silent"), 1u);
+  ASSERT_EQ(seen.count("reconnected"), 1u);
+  const json& silent = seen.at("silent");
+  const json& back = seen.at("reconnected");
+  const double reported = silent.at("detected_at").get<double>() - silent.at("gap_start").get<double>();
+  const double reopened = back.at("gap_end").get<double>() - backAt;
+  std::cout << "served " << served.framesSent << " frames to " << served.clients << " client(s) ("
+            << served.refused << " hung up on while unplugged); recorded " << cam.frames
+            << " in " << cam.openings << " openings; silence reported " << reported
+            << " s after the last frame, frames again " << reopened << " s after the camera was back"
+            << ", gap " << back.at("gap_s").get<double>() << " s\n";
+  EXPECT_LT(reported, 2.0);  // measured ~1.1 s (the 1 s silence + the writer's turn)
+  EXPECT_LT(reopened, 2.0);  // measured ~1 s (the driver retries every 1 s)
+  EXPECT_GT(reopened, -0.1);
+  EXPECT_EQ(cam.openings, 2u);
+  EXPECT_EQ(cam.drops, 0u);
+  // Every frame served was recorded, but for one in flight when the emulator stopped.
+  EXPECT_LE(cam.frames, served.framesSent);
+  EXPECT_GE(cam.frames + 1, served.framesSent);
+  ASSERT_EQ(report->gaps.size(), 1u);
+  EXPECT_GT(report->gaps[0].end, report->gaps[0].start);
+  const auto recorded = readFrames(bag).at("/camera/front/image_raw/compressed");
+  EXPECT_EQ(recorded.size(), cam.frames);
+  for (std::size_t i = 1; i < recorded.size(); ++i) {
+    EXPECT_GT(recorded[i].image.header.stamp.toSec(), recorded[i - 1].image.header.stamp.toSec());
+  }
+  EXPECT_EQ(grey(recorded.back().image).width, 640);
 }
 
 TEST(RecordWebcam, ADeviceThatDoesNotOpenIsOneClearSentence) {
