@@ -3,7 +3,7 @@
 #include <sys/statvfs.h>
 
 #include <algorithm>
-#include <cctype>
+#include <cctype>  // tolower
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -42,36 +42,17 @@ std::string journalPath(const std::string& out) {
 
 }  // namespace
 
-std::string webcamTopic(const std::string& name) { return "/camera/" + name + "/image_raw/compressed"; }
-
-bool isWebcamName(const std::string& name) {
-  return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
-         std::all_of(name.begin(), name.end(), [](char c) {
-           return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-         });
-}
-
 Status RecorderSettings::validate() const {
   if (out.empty()) return Error::invalid("give the bag to write (--out)");
   if (!vlp16 && !hokuyo && rplidar.empty() && pantilt.empty() && webcams.empty()) {
-    return Error::invalid("give at least one device to record (--vlp16 HOST:PORT, --hokuyo "
-                          "HOST:PORT, --rplidar TTY, --pantilt TTY, --webcam SOURCE)");
+    return Error::invalid(
+        "give at least one device to record (--vlp16 HOST:PORT, --hokuyo "
+        "HOST:PORT, --rplidar TTY, --pantilt TTY, --webcam SOURCE)");
   }
-  for (std::size_t i = 0; i < webcams.size(); ++i) {
-    if (webcams[i].source.empty()) return Error::invalid("a webcam needs a device, file or URL");
-    if (!isWebcamName(webcams[i].name)) {
-      return Error::invalid("the webcam name '" + webcams[i].name +
-                            "' is not letters, digits and _ (front, back)");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (webcams[j].name == webcams[i].name) {
-        return Error::invalid("two webcams are named '" + webcams[i].name + "'");
-      }
-    }
-  }
-  if (webcamQuality < 1 || webcamQuality > 100) return Error::invalid("the JPEG quality is 1 to 100");
+  TRAVERSE_TRY(validateWebcams(*this));
   if (!(duration >= 0.0)) return Error::invalid("the duration must be >= 0 s");
-  if (!(pantiltResetSeconds >= 0.0)) return Error::invalid("the pan-tilt reset wait must be >= 0 s");
+  if (!(pantiltResetSeconds >= 0.0))
+    return Error::invalid("the pan-tilt reset wait must be >= 0 s");
   if (!(silenceSeconds > 0.0) || !(flushSeconds > 0.0)) {
     return Error::invalid("the silence and flush times must be > 0 s");
   }
@@ -82,7 +63,7 @@ Status RecorderSettings::validate() const {
 struct Recorder::Impl {
   RecorderSettings settings;
   SessionBag bag;
-  std::unique_ptr<Vlp16Session> vlp16;  // waited on between the others' turns
+  std::unique_ptr<Vlp16Session> vlp16;                 // waited on between the others' turns
   std::vector<std::unique_ptr<DeviceSession>> polled;  // the scanners
 
   Impl(const RecorderSettings& s, BagWriter b) : settings(s), bag(std::move(b), settings) {}
@@ -127,10 +108,12 @@ struct Recorder::Impl {
     const std::uint64_t left = freeBytes(settings.out);
     if (left >= settings.minFreeBytes) return false;
     bag.report().stoppedForDisk = true;
-    bag.progress().warn("stopping: only " + std::to_string(left >> 20) + " MiB left on the disk of " +
-                        settings.out + " (the limit is " +
+    bag.progress().warn("stopping: only " + std::to_string(left >> 20) +
+                        " MiB left on the disk of " + settings.out + " (the limit is " +
                         std::to_string(settings.minFreeBytes >> 20) + " MiB)");
-    TRAVERSE_TRY(bag.event({{"device", "recorder"}, {"event", "disk_low"}, {"free_bytes", left},
+    TRAVERSE_TRY(bag.event({{"device", "recorder"},
+                            {"event", "disk_low"},
+                            {"free_bytes", left},
                             {"limit_bytes", settings.minFreeBytes}},
                            wallNow()));
     return true;
@@ -179,15 +162,23 @@ Status Recorder::Impl::stopped() {
   const RecordReport& r = bag.report();
   json cameraFrames = json::object();
   for (const auto& c : r.cameras) cameraFrames[c.name] = c.frames;
-  return bag.event({{"device", "recorder"}, {"event", "recording_stopped"},
-                    {"seconds", r.seconds}, {"data_packets", r.dataPackets},
-                    {"position_packets", r.positionPackets}, {"scans", r.scans},
-                    {"bad_packets", r.badPackets}, {"kernel_drops", r.kernelDrops},
-                    {"queue_drops", r.queueDrops}, {"hokuyo_scans", r.hokuyoScans},
+  return bag.event({{"device", "recorder"},
+                    {"event", "recording_stopped"},
+                    {"seconds", r.seconds},
+                    {"data_packets", r.dataPackets},
+                    {"position_packets", r.positionPackets},
+                    {"scans", r.scans},
+                    {"bad_packets", r.badPackets},
+                    {"kernel_drops", r.kernelDrops},
+                    {"queue_drops", r.queueDrops},
+                    {"hokuyo_scans", r.hokuyoScans},
                     {"hokuyo_checksum_errors", r.hokuyoChecksumErrors},
-                    {"rplidar_scans", r.rplidarScans}, {"pantilt_stations", r.pantiltStations},
-                    {"pantilt_packets", r.pantiltPackets}, {"camera_frames", cameraFrames},
-                    {"stopped_for_disk", r.stoppedForDisk}, {"gaps", r.gaps.size()}},
+                    {"rplidar_scans", r.rplidarScans},
+                    {"pantilt_stations", r.pantiltStations},
+                    {"pantilt_packets", r.pantiltPackets},
+                    {"camera_frames", cameraFrames},
+                    {"stopped_for_disk", r.stoppedForDisk},
+                    {"gaps", r.gaps.size()}},
                    wallNow());
 }
 
@@ -223,7 +214,9 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
 Recorder::Recorder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Recorder::~Recorder() = default;
 
-std::uint16_t Recorder::vlp16Port() const { return impl_->vlp16 ? impl_->vlp16->dataPort() : 0; }
+std::uint16_t Recorder::vlp16Port() const {
+  return impl_->vlp16 ? impl_->vlp16->dataPort() : 0;
+}
 int Recorder::vlp16PositionPort() const {
   return impl_->vlp16 ? impl_->vlp16->positionPort() : -1;
 }
@@ -238,7 +231,8 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   Status failure = r.bag.event(started, startWall);
   if (failure.ok()) failure = r.recordUntilStopped(progress, start);
   for (auto* s : r.sessions()) s->stop();
-  if (failure.ok()) failure = r.drain(Clock::now() + std::chrono::milliseconds(300));  // what is queued
+  if (failure.ok())
+    failure = r.drain(Clock::now() + std::chrono::milliseconds(300));  // what is queued
   for (auto* s : r.sessions()) {
     if (failure.ok()) failure = s->finish();
   }

@@ -44,7 +44,8 @@ bool openCapture(cv::VideoCapture& cap, const std::string& source, WebcamSourceK
 // Sleeps until `t` in steps of at most 50 ms; false when `running` went false first.
 bool sleepUntil(Clock::time_point t, const std::atomic<bool>& running) {
   while (running && Clock::now() < t) {
-    std::this_thread::sleep_for(std::min<Clock::duration>(t - Clock::now(), std::chrono::milliseconds(50)));
+    std::this_thread::sleep_for(
+        std::min<Clock::duration>(t - Clock::now(), std::chrono::milliseconds(50)));
   }
   return running;
 }
@@ -69,7 +70,8 @@ Status WebcamSettings::validate() const {
   if (captureQueue == 0 || queueCapacity == 0) {
     return Error::invalid("the webcam's queues need room for at least one frame");
   }
-  if (!(fileRate >= 0.0 && fileRate <= 240.0)) return Error::invalid("the file rate is 0 to 240 Hz");
+  if (!(fileRate >= 0.0 && fileRate <= 240.0))
+    return Error::invalid("the file rate is 0 to 240 Hz");
   if (!(reopenSeconds > 0.0)) return Error::invalid("the reopen interval must be > 0 s");
   return {};
 }
@@ -79,8 +81,9 @@ Result<std::unique_ptr<Webcam>> Webcam::open(const WebcamSettings& settings) {
   const auto kind = webcamSourceKind(settings.source);
   std::error_code ec;
   if (kind == WebcamSourceKind::File && !std::filesystem::is_regular_file(settings.source, ec)) {
-    return Error::io("no video file '" + settings.source + "' (a webcam is a device "
-                           "index or /dev/videoN, a stream a URL)");
+    return Error::io("no video file '" + settings.source +
+                     "' (a webcam is a device "
+                     "index or /dev/videoN, a stream a URL)");
   }
   auto capture = std::make_unique<Capture>(settings.captureQueue);
   if (!openCapture(capture->cap, settings.source, kind) ||
@@ -108,13 +111,18 @@ Webcam::Webcam(const WebcamSettings& settings, std::unique_ptr<Capture> capture)
   height_ = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
   const double fps = cap.get(cv::CAP_PROP_FPS);
   rate_ = std::isfinite(fps) && fps > 0 && fps <= 240 ? fps : 0.0;
-  if (kind_ == WebcamSourceKind::File) rate_ = settings.fileRate > 0 ? settings.fileRate : (rate_ > 0 ? rate_ : 30.0);
+  if (kind_ == WebcamSourceKind::File)
+    rate_ = settings.fileRate > 0 ? settings.fileRate : (rate_ > 0 ? rate_ : 30.0);
   backend_ = cap.getBackendName();
 }
 
-Webcam::~Webcam() { stop(); }
+Webcam::~Webcam() {
+  stop();
+}
 
-std::size_t Webcam::captureDrops() const { return capture_->raw.drops(); }
+std::size_t Webcam::captureDrops() const {
+  return capture_->raw.drops();
+}
 
 void Webcam::start() {
   if (capturing_.exchange(true)) return;
@@ -170,8 +178,8 @@ void Webcam::captureLoop() {
       }
       char every[32];
       std::snprintf(every, sizeof every, "%.1f s", settings_.reopenSeconds);
-      report("lost", "no frame from " + settings_.source + " (unplugged?); opening it again every " +
-                         every);
+      report("lost", "no frame from " + settings_.source +
+                         " (unplugged?); opening it again every " + every);
       if (!reopen()) break;
       continue;
     }

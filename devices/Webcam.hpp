@@ -32,7 +32,7 @@ enum class WebcamSourceKind { Device, File, Url };
 WebcamSourceKind webcamSourceKind(const std::string& source);
 
 struct WebcamSettings {
-  std::string source;              // see webcamSourceKind()
+  std::string source;  // see webcamSourceKind()
   std::string frameId = "camera_front";
   int jpegQuality = 85;            // 1..100 (the simulator's cameras use 85)
   std::size_t captureQueue = 8;    // raw frames waiting for the encoder (~0.9 MB each at 640x480)
@@ -43,9 +43,10 @@ struct WebcamSettings {
 };
 
 struct WebcamFrame {
-  msg::CompressedImage image;  // format "jpeg", header.stamp = arrival, header.seq = the grab's number
-  int width = 0, height = 0;   // [px] of the frame encoded
-  double arrival = 0.0;        // [s since 1970] host time its grab returned
+  msg::CompressedImage
+      image;  // format "jpeg", header.stamp = arrival, header.seq = the grab's number
+  int width = 0, height = 0;  // [px] of the frame encoded
+  double arrival = 0.0;       // [s since 1970] host time its grab returned
 };
 
 // ended (a file's last frame was played), lost, reopened.
@@ -69,12 +70,14 @@ class Webcam {
   std::size_t grabbed() const { return grabbed_.load(); }
   std::size_t encoded() const { return encoded_.load(); }
   std::size_t captureDrops() const;  // raw frames dropped: the encoder was behind
-  std::size_t badFrames() const { return bad_.load(); }  // grabbed, not decodable or encodable
+  std::size_t badFrames() const { return bad_.load(); }      // grabbed, not decodable or encodable
   std::size_t openings() const { return openings_.load(); }  // 1 + times reopened
   WebcamSourceKind kind() const { return kind_; }
-  int width() const { return width_; }    // [px] as opened
+  int width() const { return width_; }  // [px] as opened
   int height() const { return height_; }
-  double rate() const { return rate_; }   // [Hz] a file's pace, a device's announced rate (0: unknown)
+  double rate() const {
+    return rate_;
+  }  // [Hz] a file's pace, a device's announced rate (0: unknown)
   const std::string& backend() const { return backend_; }  // "V4L2", "FFMPEG", ...
 
   struct Capture;

@@ -13,7 +13,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr const char* kBoundary = "traverseframe";
 
-bool within(double t, double at, double length) { return at >= 0 && t >= at && t < at + length; }
+bool within(double t, double at, double length) {
+  return at >= 0 && t >= at && t < at + length;
+}
 
 // The HTTP response head, once the client's request has come (at most 0.5 s).
 bool answer(TcpStream& client) {
@@ -33,8 +35,10 @@ bool answer(TcpStream& client) {
 }
 
 std::string part(const std::vector<std::uint8_t>& image) {
-  std::string out = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                    std::to_string(image.size()) + "\r\n\r\n";
+  std::string out =
+      std::string("--") + kBoundary +
+      "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(image.size()) +
+      "\r\n\r\n";
   out.append(image.begin(), image.end());
   out += "\r\n";
   return out;
@@ -43,7 +47,8 @@ std::string part(const std::vector<std::uint8_t>& image) {
 }  // namespace
 
 Status WebcamStreamSettings::validate() const {
-  if (!isLoopback(at.host)) return Error::invalid("the emulated camera listens on 127.0.0.0/8 only");
+  if (!isLoopback(at.host))
+    return Error::invalid("the emulated camera listens on 127.0.0.0/8 only");
   if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
   if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed link needs a length > 0 s");
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");

@@ -33,7 +33,8 @@ Result<CameraFrames> readFrames(const BagReader& bag, const std::string& topic) 
     out.images.push_back(std::move(bytes));
   }
   const double span = out.stamps.empty() ? 0.0 : out.stamps.back() - out.stamps.front();
-  out.rate = out.stamps.size() > 1 && span > 0 ? static_cast<double>(out.stamps.size() - 1) / span : 1.0;
+  out.rate =
+      out.stamps.size() > 1 && span > 0 ? static_cast<double>(out.stamps.size() - 1) / span : 1.0;
   return out;
 }
 
@@ -48,7 +49,8 @@ Result<CameraVideo> writeVideo(const CameraFrames& frames, const std::string& pa
     const double stamp = frames.stamps[i];
     const cv::Mat image = cv::imdecode(frames.images[i], cv::IMREAD_COLOR);
     if (image.empty()) {
-      return Error::format(v.topic + ": the frame at " + std::to_string(stamp) + " s does not decode");
+      return Error::format(v.topic + ": the frame at " + std::to_string(stamp) +
+                           " s does not decode");
     }
     if (!writer.isOpened()) {
       v.width = image.cols;
@@ -101,6 +103,7 @@ Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bagPath,
     if (frames->images.empty()) continue;
     auto video = writeVideo(*frames, outDir + "/" + cam.camera + ".avi");
     if (!video) return video.error();
+    video->camera = cam.camera;
     out.push_back(*video);
   }
   if (out.empty()) return Error::invalid(bagPath + " holds no sensor_msgs/CompressedImage frames");

@@ -18,6 +18,7 @@ namespace traverse::devices {
 
 struct CameraVideo {
   std::string topic, path;
+  std::string camera;  // images::cameraName of the topic: "front"
   std::size_t frames = 0;
   int width = 0, height = 0;  // [px]
   double rate = 0.0;          // [Hz] the file's frame rate
@@ -27,14 +28,15 @@ struct CameraVideo {
 // One camera topic's frames: JPEG (or PNG) bytes in stamp order, and the topic's rate.
 struct CameraFrames {
   std::string topic;
-  std::vector<double> stamps;                    // [s] header stamps
-  std::vector<std::vector<std::uint8_t>> images; // as in the bag
+  std::vector<double> stamps;                     // [s] header stamps
+  std::vector<std::vector<std::uint8_t>> images;  // as in the bag
   double rate = 0.0;  // [Hz] (frames - 1) / (last stamp - first stamp); 1 for a single frame
 };
 // `topic` empty: the bag's first CompressedImage topic. An error when there is none or it is empty.
 Result<CameraFrames> loadCameraFrames(const std::string& bag, const std::string& topic = {});
 
-Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bag, const std::string& outDir,
+Result<std::vector<CameraVideo>> writeCameraVideos(const std::string& bag,
+                                                   const std::string& outDir,
                                                    const Progress& progress = Progress::none());
 
 }  // namespace traverse::devices

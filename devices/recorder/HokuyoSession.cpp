@@ -20,8 +20,8 @@ class HokuyoSession : public DeviceSession {
     hs.at = *bag.settings().hokuyo;
     driver_ = std::make_unique<HokuyoDriver>(hs);
     const auto& laser = ros::typeInfo<msg::LaserScan>();
-    conn_ = bag.addConnection(bag.settings().hokuyoTopic, laser.type, laser.md5sum,
-                              laser.definition);
+    conn_ =
+        bag.addConnection(bag.settings().hokuyoTopic, laser.type, laser.md5sum, laser.definition);
   }
 
   void start(json& started) override {
@@ -41,8 +41,10 @@ class HokuyoSession : public DeviceSession {
   Status watch() override {
     const std::size_t errors = driver_->checksumErrors();
     if (errors > errorsSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"}, {"event", "checksum_errors"},
-                               {"count", errors - errorsSeen_}, {"total", errors}},
+      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"},
+                               {"event", "checksum_errors"},
+                               {"count", errors - errorsSeen_},
+                               {"total", errors}},
                               wallNow()));
       errorsSeen_ = errors;
     }
@@ -52,7 +54,8 @@ class HokuyoSession : public DeviceSession {
   }
 
   std::string notHeardFrom() const override {
-    return watch_.connected ? "" : "hokuyo: no scans from " + bag_.settings().hokuyo->text() + " yet";
+    return watch_.connected ? ""
+                            : "hokuyo: no scans from " + bag_.settings().hokuyo->text() + " yet";
   }
 
   void stop() override { driver_->stop(); }
@@ -66,7 +69,8 @@ class HokuyoSession : public DeviceSession {
  private:
   Status onScan(const HokuyoScan& s) {
     if (!watch_.connected) {
-      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"}, {"event", "connected"},
+      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"},
+                               {"event", "connected"},
                                {"endpoint", bag_.settings().hokuyo->text()},
                                {"clock_offset", driver_->clockOffset()},
                                {"sync_round_trip", driver_->syncRoundTrip()}},

@@ -25,8 +25,8 @@ class PanTiltSession : public DeviceSession {
     driver_ = std::make_unique<PanTiltDriver>(ps);
     const auto& cloud = ros::typeInfo<msg::PointCloud2>();
     cloudConn_ = bag.addConnection(s.pantiltTopic, cloud.type, cloud.md5sum, cloud.definition);
-    packetConn_ = bag.addConnection(s.pantiltPacketTopic, "std_msgs/String", kStringMd5,
-                                    "string data\n");
+    packetConn_ =
+        bag.addConnection(s.pantiltPacketTopic, "std_msgs/String", kStringMd5, "string data\n");
   }
 
   void start(json& started) override {
@@ -46,12 +46,13 @@ class PanTiltSession : public DeviceSession {
   Status watch() override {
     while (auto e = driver_->events().pop(std::chrono::milliseconds(0))) {
       bag_.progress().warn("pantilt: " + e->detail);
-      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", e->event}, {"detail", e->detail}},
-                              e->time));
+      TRAVERSE_TRY(
+          bag_.event({{"device", "pantilt"}, {"event", e->event}, {"detail", e->detail}}, e->time));
     }
     const std::size_t damage = driver_->badChecksums() + driver_->badLines();
     if (damage > damageSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", "bad_lines"},
+      TRAVERSE_TRY(bag_.event({{"device", "pantilt"},
+                               {"event", "bad_lines"},
                                {"bad_checksums", driver_->badChecksums()},
                                {"bad_lines", driver_->badLines()}},
                               wallNow()));
@@ -79,8 +80,10 @@ class PanTiltSession : public DeviceSession {
  private:
   Status onItem(const PanTiltItem& item) {
     if (!watch_.connected) {
-      TRAVERSE_TRY(bag_.event({{"device", "pantilt"}, {"event", "connected"},
-                               {"tty", bag_.settings().pantilt}, {"info", driver_->banner()}},
+      TRAVERSE_TRY(bag_.event({{"device", "pantilt"},
+                               {"event", "connected"},
+                               {"tty", bag_.settings().pantilt},
+                               {"info", driver_->banner()}},
                               item.arrival));
     }
     TRAVERSE_TRY(bag_.alive(watch_, item.arrival));

@@ -55,7 +55,8 @@ class RplidarSession : public DeviceSession {
     const std::size_t damage =
         driver_->badNodes() + driver_->badCapsules() + driver_->skippedBytes();
     if (damage > damageSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "rplidar"}, {"event", "bad_data"},
+      TRAVERSE_TRY(bag_.event({{"device", "rplidar"},
+                               {"event", "bad_data"},
                                {"bad_nodes", driver_->badNodes()},
                                {"bad_capsules", driver_->badCapsules()},
                                {"skipped_bytes", driver_->skippedBytes()}},
@@ -86,7 +87,8 @@ class RplidarSession : public DeviceSession {
   Status onScan(const TimedLaserScan& s) {
     if (!watch_.connected) {
       const auto& settings = bag_.settings();
-      TRAVERSE_TRY(bag_.event({{"device", "rplidar"}, {"event", "connected"},
+      TRAVERSE_TRY(bag_.event({{"device", "rplidar"},
+                               {"event", "connected"},
                                {"tty", settings.rplidar},
                                {"mode", settings.rplidarExpress ? "express" : "scan"},
                                {"info", driver_->device()}},

@@ -60,8 +60,11 @@ Status SessionBag::alive(DeviceWatch& w, double arrival) {
       if (it->device == w.name && it->end == 0.0) {
         it->end = arrival;
         const double gap = arrival - it->start;
-        TRAVERSE_TRY(event({{"device", w.name}, {"event", "reconnected"}, {"gap_start", it->start},
-                            {"gap_end", arrival}, {"gap_s", gap}},
+        TRAVERSE_TRY(event({{"device", w.name},
+                            {"event", "reconnected"},
+                            {"gap_start", it->start},
+                            {"gap_end", arrival},
+                            {"gap_s", gap}},
                            arrival));
         char text[64];
         std::snprintf(text, sizeof text, "%.2f", gap);
@@ -84,9 +87,9 @@ Result<bool> SessionBag::silence(DeviceWatch& w) {
   w.silent = true;
   report_.gaps.push_back({w.name, w.lastArrival, 0.0});
   const double now = wallNow();
-  TRAVERSE_TRY(event({{"device", w.name}, {"event", "silent"}, {"gap_start", w.lastArrival},
-                      {"detected_at", now}},
-                     now));
+  TRAVERSE_TRY(event(
+      {{"device", w.name}, {"event", "silent"}, {"gap_start", w.lastArrival}, {"detected_at", now}},
+      now));
   progress_->warn(w.name + ": no data since " + clockText(w.lastArrival));
   return true;
 }

@@ -25,8 +25,8 @@ Vlp16Session::Vlp16Session(std::unique_ptr<Vlp16Receiver> receiver)
 void Vlp16Session::attach(SessionBag& bag) {
   bag_ = &bag;
   const auto& scanType = ros::typeInfo<msg::VelodyneScan>();
-  packetConn_ = bag.addConnection("/velodyne_packets", scanType.type, scanType.md5sum,
-                                  scanType.definition);
+  packetConn_ =
+      bag.addConnection("/velodyne_packets", scanType.type, scanType.md5sum, scanType.definition);
 }
 
 void Vlp16Session::start(json& started) {
@@ -67,7 +67,8 @@ Status Vlp16Session::onData(const Vlp16Datagram& d) {
   }
   if (!watch_.connected) {
     auto h = sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size());
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "connected"},
+    TRAVERSE_TRY(bag_->event({{"device", "vlp16"},
+                              {"event", "connected"},
                               {"endpoint", bag_->settings().vlp16->text()},
                               {"product_id", h->productId},
                               {"return_mode", sensors::returnModeName(h->returnMode)},
@@ -80,9 +81,9 @@ Status Vlp16Session::onData(const Vlp16Datagram& d) {
   TRAVERSE_TRY(writeScans(scans_.add(d.bytes.data(), d.arrival)));
   if (scans_.clock().resyncs() > resyncsSeen_) {
     resyncsSeen_ = scans_.clock().resyncs();
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "clock_resync"},
-                              {"offset", scans_.clock().offset()}},
-                             d.arrival));
+    TRAVERSE_TRY(bag_->event(
+        {{"device", "vlp16"}, {"event", "clock_resync"}, {"offset", scans_.clock().offset()}},
+        d.arrival));
   }
   return {};
 }
@@ -98,8 +99,10 @@ Status Vlp16Session::onPosition(const Vlp16Datagram& d) {
   ++report.positionPackets;
   if (!pps_ || *pps_ != p->pps) {
     pps_ = p->pps;
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "pps"},
-                              {"state", sensors::ppsStatusName(p->pps)}, {"nmea", p->nmea}},
+    TRAVERSE_TRY(bag_->event({{"device", "vlp16"},
+                              {"event", "pps"},
+                              {"state", sensors::ppsStatusName(p->pps)},
+                              {"nmea", p->nmea}},
                              d.arrival));
   }
   return {};
@@ -113,7 +116,9 @@ Status Vlp16Session::countDrops(const Vlp16Datagram& d) {
     seen = d.kernelDrops;
     report.kernelDrops += n;
     bag_->progress().warn("vlp16: the kernel dropped " + std::to_string(n) + " packet(s)");
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "kernel_drops"}, {"count", n},
+    TRAVERSE_TRY(bag_->event({{"device", "vlp16"},
+                              {"event", "kernel_drops"},
+                              {"count", n},
                               {"port", d.position ? "position" : "data"},
                               {"total", report.kernelDrops}},
                              d.arrival));
@@ -127,15 +132,18 @@ Status Vlp16Session::watch() {
   if (drops > queueDropsSeen_) {
     const std::size_t n = drops - queueDropsSeen_;
     queueDropsSeen_ = drops;
-    bag_->progress().warn("vlp16: " + std::to_string(n) + " packet(s) dropped: the recorder's "
+    bag_->progress().warn("vlp16: " + std::to_string(n) +
+                          " packet(s) dropped: the recorder's "
                           "queue was full (the disk is too slow?)");
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "queue_drops"}, {"count", n},
-                              {"total", drops}},
-                             wallNow()));
+    TRAVERSE_TRY(
+        bag_->event({{"device", "vlp16"}, {"event", "queue_drops"}, {"count", n}, {"total", drops}},
+                    wallNow()));
   }
   if (badSinceEvent_ > 0) {
-    TRAVERSE_TRY(bag_->event({{"device", "vlp16"}, {"event", "bad_packets"},
-                              {"count", badSinceEvent_}, {"total", report.badPackets}},
+    TRAVERSE_TRY(bag_->event({{"device", "vlp16"},
+                              {"event", "bad_packets"},
+                              {"count", badSinceEvent_},
+                              {"total", report.badPackets}},
                              wallNow()));
     badSinceEvent_ = 0;
   }

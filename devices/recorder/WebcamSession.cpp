@@ -1,5 +1,7 @@
 #include "devices/recorder/WebcamSession.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <nlohmann/json.hpp>
 
 #include "io/messages/RosSerialization.hpp"
@@ -7,6 +9,37 @@
 namespace traverse::devices {
 
 using nlohmann::json;
+
+std::string webcamTopic(const std::string& name) {
+  return "/camera/" + name + "/image_raw/compressed";
+}
+
+bool isWebcamName(const std::string& name) {
+  return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+         });
+}
+
+Status validateWebcams(const RecorderSettings& settings) {
+  const auto& webcams = settings.webcams;
+  for (std::size_t i = 0; i < webcams.size(); ++i) {
+    if (webcams[i].source.empty()) return Error::invalid("a webcam needs a device, file or URL");
+    if (!isWebcamName(webcams[i].name)) {
+      return Error::invalid("the webcam name '" + webcams[i].name +
+                            "' is not letters, digits and _ (front, back)");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (webcams[j].name == webcams[i].name) {
+        return Error::invalid("two webcams are named '" + webcams[i].name + "'");
+      }
+    }
+  }
+  if (settings.webcamQuality < 1 || settings.webcamQuality > 100) {
+    return Error::invalid("the JPEG quality is 1 to 100");
+  }
+  return {};
+}
 
 Result<std::unique_ptr<WebcamSession>> WebcamSession::open(const RecorderSettings& settings,
                                                            std::size_t index) {
@@ -16,7 +49,8 @@ Result<std::unique_ptr<WebcamSession>> WebcamSession::open(const RecorderSetting
   ws.frameId = "camera_" + input.name;
   ws.jpegQuality = settings.webcamQuality;
   auto camera = Webcam::open(ws);
-  if (!camera) return Error{camera.error().kind, "--webcam " + input.name + ": " + camera.error().message};
+  if (!camera)
+    return Error{camera.error().kind, "--webcam " + input.name + ": " + camera.error().message};
   return std::unique_ptr<WebcamSession>(new WebcamSession(input, std::move(*camera)));
 }
 
@@ -45,9 +79,12 @@ Result<bool> WebcamSession::pump(std::chrono::milliseconds wait) {
 
 Status WebcamSession::onFrame(const WebcamFrame& f) {
   if (!watch_.connected) {
-    TRAVERSE_TRY(bag_->event({{"device", watch_.name}, {"event", "connected"},
-                              {"source", input_.source}, {"backend", camera_->backend()},
-                              {"width", f.width}, {"height", f.height},
+    TRAVERSE_TRY(bag_->event({{"device", watch_.name},
+                              {"event", "connected"},
+                              {"source", input_.source},
+                              {"backend", camera_->backend()},
+                              {"width", f.width},
+                              {"height", f.height},
                               {"rate", camera_->rate()}},
                              f.arrival));
   }
@@ -68,16 +105,19 @@ Status WebcamSession::watch() {
     seen = total;
     bag_->progress().warn(watch_.name + ": " + std::to_string(n) + " frame(s) dropped: the " +
                           stage + "'s queue was full");
-    return bag_->event({{"device", watch_.name}, {"event", "queue_drops"}, {"stage", stage},
-                        {"count", n}, {"total", total}},
+    return bag_->event({{"device", watch_.name},
+                        {"event", "queue_drops"},
+                        {"stage", stage},
+                        {"count", n},
+                        {"total", total}},
                        wallNow());
   };
   TRAVERSE_TRY(drops(camera_->captureDrops(), captureDropsSeen_, "encoder"));
   TRAVERSE_TRY(drops(camera_->queue().drops(), queueDropsSeen_, "recorder"));
   if (camera_->badFrames() > badSeen_) {
     badSeen_ = camera_->badFrames();
-    TRAVERSE_TRY(bag_->event({{"device", watch_.name}, {"event", "bad_frames"}, {"total", badSeen_}},
-                             wallNow()));
+    TRAVERSE_TRY(bag_->event(
+        {{"device", watch_.name}, {"event", "bad_frames"}, {"total", badSeen_}}, wallNow()));
   }
   auto quiet = bag_->silence(watch_);
   if (!quiet) return quiet.error();

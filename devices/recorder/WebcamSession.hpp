@@ -15,6 +15,10 @@
 
 namespace traverse::devices {
 
+// settings.webcams and webcamQuality: each with a source and a plain name (isWebcamName),
+// no name twice, the quality 1..100.
+Status validateWebcams(const RecorderSettings& settings);
+
 class WebcamSession : public DeviceSession {
  public:
   // Opens the camera (before the bag is opened: one that does not open leaves no bag).

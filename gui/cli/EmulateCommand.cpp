@@ -10,6 +10,7 @@
 
 #include "cli/Command.hpp"
 #include "devices/HokuyoEmulator.hpp"
+#include "devices/Recorder.hpp"  // isWebcamName
 #include "devices/PanTiltEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
@@ -239,7 +240,7 @@ int runWebcam(const Args& args, Context& ctx, const std::string& from) {
     ctx.out << std::fixed << std::setprecision(2) << "wrote " << v.path << ": " << v.frames
             << " frames " << v.width << "x" << v.height << " at " << v.rate << " Hz from " << v.topic
             << '\n';
-    flags += " --webcam " + v.path;
+    flags += " --webcam " + v.path + (devices::isWebcamName(v.camera) ? ":" + v.camera : "");
   }
   ctx.out << "record them with: traverse record ..." << flags << '\n';
   return kExitOk;

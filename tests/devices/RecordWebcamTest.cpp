@@ -9,28 +9,27 @@
 
 #include <algorithm>
 #include <atomic>
-#include <condition_variable>
-#include <mutex>
-#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "Loopback.hpp"
 #include "SimSessions.hpp"
 #include "TestData.hpp"
+#include "devices/TimedScan.hpp"
 #include "devices/Udp.hpp"
 #include "devices/Webcam.hpp"
 #include "devices/WebcamStream.hpp"
 #include "devices/WebcamVideo.hpp"
-#include "devices/TimedScan.hpp"
 #include "images/Focus.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -133,11 +132,11 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
   const std::string bag = dir + "/live.bag";
   int recordExit = -1;
   std::thread recorder([&] {
-    recordExit = runCommand(exe + " record --out " + bag + " --vlp16 127.0.0.1:" +
-                            std::to_string(port) + " --vlp16-position-port -1 --webcam " + dir +
-                            "/videos/front.avi:front --webcam " + dir + "/videos/back.avi" +
-                            " --duration " + std::to_string(kRecordSeconds) + " > " + dir +
-                            "/record.log 2>&1");
+    recordExit =
+        runCommand(exe + " record --out " + bag + " --vlp16 127.0.0.1:" + std::to_string(port) +
+                   " --vlp16-position-port -1 --webcam " + dir +
+                   "/videos/front.avi:front --webcam " + dir + "/videos/back.avi" + " --duration " +
+                   std::to_string(kRecordSeconds) + " > " + dir + "/record.log 2>&1");
   });
   for (int i = 0; i < 200 && !fs::exists(bag); ++i) {  // the devices open before the bag
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -208,7 +207,8 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
   std::size_t connected = 0;
   for (const auto& text : readEvents(bag)) {
     const json e = json::parse(text);
-    if (e.at("event") == "connected" && e.at("device").get<std::string>().rfind("webcam_", 0) == 0) {
+    if (e.at("event") == "connected" &&
+        e.at("device").get<std::string>().rfind("webcam_", 0) == 0) {
       ++connected;
       EXPECT_EQ(e.at("width"), 640);
       EXPECT_EQ(e.at("height"), 480);
@@ -226,10 +226,12 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
       "    if m._type == 'sensor_msgs/CompressedImage':\n"
       "        assert m.format == 'jpeg' and bytes(m.data[:2]) == b'\\xff\\xd8'\n"
       "        n[topic] = n.get(topic, 0) + 1\n"
-      "print(n.get('/camera/front/image_raw/compressed', 0), n.get('/camera/back/image_raw/compressed', 0))\n";
+      "print(n.get('/camera/front/image_raw/compressed', 0), "
+      "n.get('/camera/back/image_raw/compressed', 0))\n";
   std::ofstream(dir + "/count.py") << script;
   std::size_t pyFront = 0, pyBack = 0;
-  std::istringstream(commandOutput("/usr/bin/python3 " + dir + "/count.py " + bag)) >> pyFront >> pyBack;
+  std::istringstream(commandOutput("/usr/bin/python3 " + dir + "/count.py " + bag)) >> pyFront >>
+      pyBack;
   EXPECT_EQ(pyFront, frames.at("/camera/front/image_raw/compressed").size());
   EXPECT_EQ(pyBack, frames.at("/camera/back/image_raw/compressed").size());
 
@@ -256,9 +258,10 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
       // the chosen frame is one the recorder wrote
       const auto& recorded = frames.at(im.at("topic").get<std::string>());
       const double stamp = im.at("stamp").get<double>();
-      EXPECT_TRUE(std::any_of(recorded.begin(), recorded.end(), [&](const Frame& f) {
-        return std::abs(f.image.header.stamp.toSec() - stamp) < 1e-6;
-      })) << camera << " at " << stamp;
+      EXPECT_TRUE(std::any_of(
+          recorded.begin(), recorded.end(),
+          [&](const Frame& f) { return std::abs(f.image.header.stamp.toSec() - stamp) < 1e-6; }))
+          << camera << " at " << stamp;
     }
     pairs += cams == std::set<std::string>{"back", "front"} ? 1 : 0;
   }
@@ -285,7 +288,8 @@ TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
   EXPECT_DOUBLE_EQ((*camera)->rate(), 40.0);
   (*camera)->start();
   std::optional<devices::WebcamEvent> ended;
-  for (int i = 0; i < 100 && !ended; ++i) ended = (*camera)->events().pop(std::chrono::milliseconds(50));
+  for (int i = 0; i < 100 && !ended; ++i)
+    ended = (*camera)->events().pop(std::chrono::milliseconds(50));
   (*camera)->stop();
   ASSERT_TRUE(ended.has_value());
   EXPECT_EQ(ended->event, "ended");
@@ -305,7 +309,8 @@ TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
 TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
   const std::string session = cameraWalkSession();
   const std::string bag = scratchDir() + "/stream.bag";
-  auto frames = devices::loadCameraFrames(session + "/recording.bag", "/camera/front/image_raw/compressed");
+  auto frames =
+      devices::loadCameraFrames(session + "/recording.bag", "/camera/front/image_raw/compressed");
   ASSERT_TRUE(frames.ok()) << frames.error().message;
   devices::WebcamStreamSettings es;
   es.at = {"127.0.0.1", 0};
@@ -363,12 +368,14 @@ TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
   ASSERT_EQ(seen.count("reconnected"), 1u);
   const json& silent = seen.at("silent");
   const json& back = seen.at("reconnected");
-  const double reported = silent.at("detected_at").get<double>() - silent.at("gap_start").get<double>();
+  const double reported =
+      silent.at("detected_at").get<double>() - silent.at("gap_start").get<double>();
   const double reopened = back.at("gap_end").get<double>() - backAt;
   std::cout << "served " << served.framesSent << " frames to " << served.clients << " client(s) ("
-            << served.refused << " hung up on while unplugged); recorded " << cam.frames
-            << " in " << cam.openings << " openings; silence reported " << reported
-            << " s after the last frame, frames again " << reopened << " s after the camera was back"
+            << served.refused << " hung up on while unplugged); recorded " << cam.frames << " in "
+            << cam.openings << " openings; silence reported " << reported
+            << " s after the last frame, frames again " << reopened
+            << " s after the camera was back"
             << ", gap " << back.at("gap_s").get<double>() << " s\n";
   EXPECT_LT(reported, 2.0);  // measured ~1.1 s (the 1 s silence + the writer's turn)
   EXPECT_LT(reopened, 2.0);  // measured ~1 s (the driver retries every 1 s)
@@ -392,16 +399,18 @@ TEST(RecordWebcam, ADeviceThatDoesNotOpenIsOneClearSentence) {
   const std::string dir = scratchDir();
   const std::string exe = TRAVERSE_EXE;
   std::string out;
-  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/a.bag --webcam /dev/video97 --duration 1",
-                       &out),
-            1);
+  EXPECT_EQ(
+      runCommand(exe + " record --out " + dir + "/a.bag --webcam /dev/video97 --duration 1", &out),
+      1);
   EXPECT_NE(out.find("cannot open the webcam '/dev/video97'"), std::string::npos) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_FALSE(fs::exists(dir + "/a.bag"));
-  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/b.bag --webcam " + dir + "/none.avi", &out), 1);
+  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/b.bag --webcam " + dir + "/none.avi", &out),
+            1);
   EXPECT_NE(out.find("no video file"), std::string::npos) << out;
   std::ofstream(dir + "/text.avi") << "not a video\n";
-  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/c.bag --webcam " + dir + "/text.avi", &out), 1);
+  EXPECT_EQ(runCommand(exe + " record --out " + dir + "/c.bag --webcam " + dir + "/text.avi", &out),
+            1);
   EXPECT_NE(out.find("holds no video"), std::string::npos) << out;
 }
 
