@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "devices/Socket.hpp"  // isLoopback
@@ -65,7 +66,8 @@ Result<WebcamStreamReport> runWebcamStream(const CameraFrames& frames,
   if (settings.ready) settings.ready(server->port());
   WebcamStreamReport report;
   const auto start = Clock::now();
-  double end = static_cast<double>(frames.images.size()) / frames.rate;
+  double end = settings.loop ? std::numeric_limits<double>::infinity()
+                             : static_cast<double>(frames.images.size()) / frames.rate;
   if (settings.duration > 0) end = std::min(end, settings.duration);
   TcpStream client;
   std::size_t next = 0;  // the next frame to send
@@ -91,7 +93,7 @@ Result<WebcamStreamReport> runWebcamStream(const CameraFrames& frames,
       if (within(t, settings.silentAt, settings.silentFor)) {
         ++report.silenced;
       } else if (client.open()) {
-        if (client.write(part(frames.images[due])).ok()) {
+        if (client.write(part(frames.images[due % frames.images.size()])).ok()) {
           ++report.framesSent;
         } else {
           client.close();  // the client went away; the next one gets the frame due then

@@ -25,7 +25,8 @@ struct WebcamStreamSettings {
   double silentFor = 0.0;          // [s]
   double closeAt = -1.0;           // [s] after the start; negative: never
   double closeFor = 0.0;           // [s]
-  double duration = 0.0;           // [s] of frames to serve; 0: all
+  double duration = 0.0;           // [s] of frames to serve; 0: all (with loop: until stop())
+  bool loop = false;               // after the last frame, the first again (a soak's camera)
   std::function<bool()> stop;
   std::function<void(std::uint16_t port)> ready;  // called once listening
   Status validate() const;

@@ -203,6 +203,7 @@ int serveWebcam(const Args& args, Context& ctx, const std::string& from) {
   }
   if (port > 65535) return fail(ctx, "emulate", "the port is 0 to 65535", kExitUsage);
   s.at.port = static_cast<std::uint16_t>(port);
+  s.loop = args.has("loop");
   if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto frames = devices::loadCameraFrames(from, args.value("topic").value_or(""));
@@ -388,7 +389,7 @@ std::vector<Command> emulateCommands() {
       "  --duration S         send only the first S s of the survey\n\n"
       "Usage: traverse emulate webcam --from BAG --out DIR\n"
       "       traverse emulate webcam --from BAG --serve PORT [--topic T] [--silent-at S,DUR]\n"
-      "                        [--close-at S,DUR] [--duration S]\n\n"
+      "                        [--close-at S,DUR] [--duration S] [--loop]\n\n"
       "Webcams as video files: every sensor_msgs/CompressedImage topic of BAG (a 'traverse\n"
       "simulate' backpack session's front and back cameras) written to DIR/<camera>.avi,\n"
       "Motion-JPEG at the topic's frame rate. 'traverse record --webcam DIR/front.avi' plays\n"
@@ -401,11 +402,13 @@ std::vector<Command> emulateCommands() {
       "  --topic T            the camera topic to serve (default: the bag's first)\n"
       "  --silent-at S,DUR    send no frame from S s for DUR s (a stalled camera)\n"
       "  --close-at S,DUR     hang up at S s and on every client for DUR s (unplugged)\n"
-      "  --duration S         serve only the first S s of frames\n";
+      "  --duration S         serve only the first S s of frames\n"
+      "  --loop               start again after the last frame (until --duration or Ctrl-C)\n";
   c.flags.options = {"from", "port", "position-port", "host", "rate", "silent-at",
                      "garbage-every", "bad-every", "duration", "delay", "topic",
                      "bad-checksum-every", "close-at", "link", "health", "baud", "speed", "reset",
                      "out", "serve"};
+  c.flags.switches = {"loop"};
   c.run = runEmulate;
   return {c};
 }

@@ -1,4 +1,4 @@
-// bench_record [--duration S] [--dir DIR] [--rate X] [--no-slam]
+// bench_record [--duration S] [--dir DIR] [--rate X] [--no-slam] [--webcams]
 //
 // The issue-12 soak, first part: simulates corridor-55m for S seconds (default 60) as raw
 // VLP-16 packets into DIR (reused when it already holds recording.bag), streams them with
@@ -7,10 +7,14 @@
 // the kernel and queue drops, the queue's high water, and the CPU time the recording took;
 // then the SLAM of the recording (with the session's IMU moved onto the host clock, as in
 // tests/devices) against the SLAM of the simulator's own bag, on the same sweeps: ATE RMSE
-// of both (the issue asks for a difference within 1 mm).
+// of both (the issue asks for a difference within 1 mm). With --webcams, two network cameras
+// beside it (WebcamStream on 127.0.0.1: an 8 s simulated walk's front and back 640x480
+// frames at 5 Hz, looped, as Motion-JPEG over HTTP) recorded with --webcam: frames per
+// camera against rate x duration, their drops, and the CPU with them.
 #include <sys/resource.h>
 
 #include <atomic>
+#include <memory>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +24,7 @@
 
 #include "devices/Recorder.hpp"
 #include "devices/Vlp16Emulator.hpp"
+#include "devices/WebcamStream.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
 #include "SessionImu.hpp"
@@ -36,14 +41,66 @@ double cpuSeconds() {
   getrusage(RUSAGE_SELF, &u);
   return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
+// Two looping HTTP cameras of an 8 s simulated walk's front and back frames; their URLs.
+struct Cameras {
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> threads;
+  std::vector<devices::WebcamInput> inputs;
+  ~Cameras() {
+    stop = true;
+    for (auto& t : threads) t.join();
+  }
+};
+
+bool startCameras(const std::string& dir, Cameras& cams) {
+  const std::string session = dir + "/cameras";
+  if (!std::filesystem::exists(session + "/recording.bag")) {
+    sim::SimulationSettings s;
+    s.rig = "backpack-vlp16";
+    s.duration = 8.0;
+    s.writeReference = false;
+    s.velodynePoints = false;
+    s.velodynePackets = true;
+    if (auto r = sim::simulate("corridor-55m", session, s); !r) {
+      std::cerr << r.error().message << '\n';
+      return false;
+    }
+  }
+  for (const std::string name : {"front", "back"}) {
+    auto frames = devices::loadCameraFrames(session + "/recording.bag",
+                                            "/camera/" + name + "/image_raw/compressed");
+    if (!frames) {
+      std::cerr << frames.error().message << '\n';
+      return false;
+    }
+    auto port = std::make_shared<std::atomic<int>>(0);
+    cams.threads.emplace_back([&cams, port, f = std::move(*frames)] {
+      devices::WebcamStreamSettings ws;
+      ws.at = {"127.0.0.1", 0};
+      ws.loop = true;
+      ws.stop = [&cams] { return cams.stop.load(); };
+      ws.ready = [port](std::uint16_t p) { *port = p; };
+      auto r = devices::runWebcamStream(f, ws);
+      if (!r) std::cerr << r.error().message << '\n';
+    });
+    for (int i = 0; i < 500 && *port == 0; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (*port == 0) return false;
+    cams.inputs.push_back({"http://127.0.0.1:" + std::to_string(port->load()) + "/", name});
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   double duration = 60, rate = 1;
   std::string dir = "/tmp/bench_record";
-  bool slamToo = true;
+  bool slamToo = true, webcams = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-slam")) slamToo = false;
+    if (!std::strcmp(argv[i], "--webcams")) webcams = true;
   }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
@@ -79,6 +136,11 @@ int main(int argc, char** argv) {
   rs.stopRequested = [&] {
     return sent && std::chrono::steady_clock::now() - sentAt > std::chrono::milliseconds(1500);
   };
+  Cameras cameras;
+  if (webcams) {
+    if (!startCameras(dir, cameras)) return 1;
+    rs.webcams = cameras.inputs;
+  }
   auto recorder = devices::Recorder::open(rs);
   if (!recorder) {
     std::cerr << recorder.error().message << '\n';
@@ -131,9 +193,16 @@ int main(int argc, char** argv) {
             << "kernel drops " << r.kernelDrops << ", queue drops " << r.queueDrops
             << ", queue high water " << r.queueHighWater << " of " << rs.queueCapacity
             << ", receive buffer " << r.receiveBuffer / 1024 << " KiB\n"
-            << "CPU (emulator + receiver + writer): " << cpu << " s for " << r.seconds
-            << " s, " << 100 * cpu / r.seconds << " % of one core\n";
-  const bool recordedAll = mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0;
+            << "CPU (emulator + receiver + writer" << (webcams ? " + 2 HTTP cameras, their capture and JPEG" : "")
+            << "): " << cpu << " s for " << r.seconds << " s, " << 100 * cpu / r.seconds
+            << " % of one core\n";
+  for (const auto& c : r.cameras) {
+    std::cout << "webcam " << c.name << ": " << c.frames << " frames (5 Hz x " << r.seconds
+              << " s = " << 5 * r.seconds << "), " << c.drops << " dropped, " << c.badFrames
+              << " bad, " << c.openings << " opening(s)\n";
+  }
+  bool recordedAll = mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0;
+  for (const auto& c : r.cameras) recordedAll = recordedAll && c.drops == 0 && c.openings == 1;
   if (!slamToo) return recordedAll ? 0 : 1;
 
   // The SLAM on the same sweeps: the simulator's bag starts at its first IMU message, after
