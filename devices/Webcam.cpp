@@ -28,13 +28,17 @@ bool allDigits(const std::string& s) {
 }
 
 // Opens `source` as its kind says; false when OpenCV cannot.
-bool openCapture(cv::VideoCapture& cap, const std::string& source, WebcamSourceKind kind) {
+bool openCapture(cv::VideoCapture& cap, const WebcamSettings& settings, WebcamSourceKind kind) {
+  const std::string& source = settings.source;
   switch (kind) {
     case WebcamSourceKind::Device:
       return allDigits(source) ? cap.open(std::stoi(source), cv::CAP_V4L2)
                                : cap.open(source, cv::CAP_V4L2);
-    case WebcamSourceKind::Url:
-      return cap.open(source, cv::CAP_FFMPEG);
+    case WebcamSourceKind::Url: {
+      const int ms = static_cast<int>(settings.streamTimeout * 1000);
+      return cap.open(source, cv::CAP_FFMPEG,
+                      {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, ms, cv::CAP_PROP_READ_TIMEOUT_MSEC, ms});
+    }
     case WebcamSourceKind::File:
       return cap.open(source, cv::CAP_ANY);
   }
@@ -73,6 +77,7 @@ Status WebcamSettings::validate() const {
   if (!(fileRate >= 0.0 && fileRate <= 240.0))
     return Error::invalid("the file rate is 0 to 240 Hz");
   if (!(reopenSeconds > 0.0)) return Error::invalid("the reopen interval must be > 0 s");
+  if (!(streamTimeout >= 0.1)) return Error::invalid("the stream timeout must be >= 0.1 s");
   return {};
 }
 
@@ -86,7 +91,7 @@ Result<std::unique_ptr<Webcam>> Webcam::open(const WebcamSettings& settings) {
                      "index or /dev/videoN, a stream a URL)");
   }
   auto capture = std::make_unique<Capture>(settings.captureQueue);
-  if (!openCapture(capture->cap, settings.source, kind) ||
+  if (!openCapture(capture->cap, settings, kind) ||
       capture->cap.get(cv::CAP_PROP_FRAME_WIDTH) <= 0) {
     switch (kind) {
       case WebcamSourceKind::Device:
@@ -149,7 +154,7 @@ bool Webcam::reopen() {
       std::chrono::duration<double>(settings_.reopenSeconds));
   while (capturing_) {
     if (!sleepUntil(Clock::now() + interval, capturing_)) return false;
-    if (openCapture(cap, settings_.source, kind_) && cap.get(cv::CAP_PROP_FRAME_WIDTH) > 0) {
+    if (openCapture(cap, settings_, kind_) && cap.get(cv::CAP_PROP_FRAME_WIDTH) > 0) {
       ++openings_;
       report("reopened", settings_.source + " delivers again");
       return true;

@@ -13,7 +13,9 @@
 // not caught up in a burst, the next frame is due one interval after the late one. At its
 // end an `ended` event and the capture stops. A device or stream that stops delivering (a
 // camera unplugged) is a `lost` event, then opened again every `reopenSeconds` until stop()
-// (a `reopened` event when it is back); nothing crashes, the recorder sees the gap.
+// (a `reopened` event when it is back); nothing crashes, the recorder sees the gap. A stream
+// that stalls is lost after `streamTimeout` (FFmpeg's read timeout), which also bounds how
+// long stop() waits for its grab; a V4L2 device's grab is bounded by OpenCV's own timeout.
 // OpenCV stays in Webcam.cpp.
 #include <atomic>
 #include <cstdint>
@@ -39,6 +41,7 @@ struct WebcamSettings {
   std::size_t queueCapacity = 64;  // encoded frames waiting for the recorder
   double fileRate = 0.0;           // [Hz] a file's pace; 0: its own rate (30 when it has none)
   double reopenSeconds = 1.0;      // [s] between attempts to open a lost device or stream again
+  double streamTimeout = 2.0;      // [s] a URL's open and read timeout: a stalled stream is lost
   Status validate() const;
 };
 

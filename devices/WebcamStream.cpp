@@ -76,6 +76,10 @@ Result<WebcamStreamReport> runWebcamStream(const CameraFrames& frames,
     if (t >= end || progress.cancelled() || (settings.stop && settings.stop())) break;
     const bool closed = within(t, settings.closeAt, settings.closeFor);
     if (closed && client.open()) client.close();
+    if (client.open()) {  // a client that hung up (also while silent) frees the camera
+      std::uint8_t ignored[256];
+      if (!client.read(ignored, sizeof ignored, 0)) client.close();
+    }
     if (!client.open()) {
       auto c = server->accept(10);
       if (c && c->open()) {

@@ -4,7 +4,8 @@
 // mjpg-streamer serve, and what OpenCV's FFmpeg backend reads from http://HOST:PORT/), the
 // frames of a recording's camera topic (loadCameraFrames) at their rate. The camera runs on
 // whether watched or not: frame k is due at k / rate s after the start, and a client that
-// connects late gets the frame due then. One client at a time; a second is hung up on.
+// connects late gets the frame due then. One client at a time (a second waits until the
+// first hangs up, which is noticed within a frame even while silent).
 // Misbehaving: silent for a while (nothing sent, the connection kept: a stalled camera),
 // the link closed for a while (the client hung up on, and every new one until it is over:
 // unplugged). Runs on the calling thread until the frames (or `duration`) end, or stop().

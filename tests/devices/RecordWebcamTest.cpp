@@ -302,65 +302,87 @@ TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
   EXPECT_EQ(kept, 5u);
 }
 
-// A network camera (the walk's front frames as Motion-JPEG over HTTP on 127.0.0.1, the
-// emulator `traverse emulate webcam --serve` runs) unplugged 2.5 s in for 2.5 s: the lost
-// stream is an event, the silence is reported within 2 s, the camera is opened again within
-// 2 s of coming back, the gap is recorded with its start and end, the rest recorded.
-TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
-  const std::string session = cameraWalkSession();
-  const std::string bag = scratchDir() + "/stream.bag";
-  auto frames =
-      devices::loadCameraFrames(session + "/recording.bag", "/camera/front/image_raw/compressed");
-  ASSERT_TRUE(frames.ok()) << frames.error().message;
-  devices::WebcamStreamSettings es;
+// The walk's front frames served as Motion-JPEG over HTTP on 127.0.0.1 (the emulator
+// `traverse emulate webcam --serve` runs) and recorded with --webcam URL until it ends.
+struct StreamRun {
+  Result<devices::RecordReport> report = Error::invalid("not run");
+  devices::WebcamStreamReport served;
+  double startedAt = 0;  // [s since 1970] the emulated camera's start
+  std::map<std::string, json> first;  // webcam_front's first event of each kind
+  std::vector<json> events;           // all of webcam_front's
+};
+
+StreamRun recordStream(devices::WebcamStreamSettings es, const std::string& bag) {
+  StreamRun run;
+  auto frames = devices::loadCameraFrames(cameraWalkSession() + "/recording.bag",
+                                          "/camera/front/image_raw/compressed");
+  EXPECT_TRUE(frames.ok()) << frames.error().message;
+  if (!frames.ok()) return run;
   es.at = {"127.0.0.1", 0};
-  es.closeAt = 2.5;
-  es.closeFor = 2.5;
   std::mutex m;
   std::condition_variable listening;
   std::uint16_t port = 0;
-  double startedAt = 0;
   std::atomic<bool> done{false};
   es.ready = [&](std::uint16_t p) {
     std::lock_guard<std::mutex> lock(m);
     port = p;
-    startedAt = devices::wallNow();
+    run.startedAt = devices::wallNow();
     listening.notify_all();
   };
-  devices::WebcamStreamReport served;
   std::thread emulator([&] {
     auto r = devices::runWebcamStream(*frames, es);
     EXPECT_TRUE(r.ok()) << r.error().message;
-    if (r.ok()) served = *r;
+    if (r.ok()) run.served = *r;
     done = true;
   });
   {
     std::unique_lock<std::mutex> lock(m);
     listening.wait_for(lock, std::chrono::seconds(5), [&] { return port != 0; });
   }
-  ASSERT_NE(port, 0);
   devices::RecorderSettings rs;
   rs.out = bag;
   rs.webcams = {{"http://127.0.0.1:" + std::to_string(port) + "/", "front"}};
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   rs.stopRequested = [&] { return done.load() || std::chrono::steady_clock::now() > deadline; };
   auto recorder = devices::Recorder::open(rs);
-  ASSERT_TRUE(recorder.ok()) << recorder.error().message;
-  auto report = (*recorder)->run();
+  if (recorder.ok()) {
+    run.report = (*recorder)->run();
+  } else {
+    run.report = recorder.error();
+  }
   emulator.join();
+  if (!run.report.ok()) return run;
+  for (const auto& text : readEvents(bag)) {
+    const json e = json::parse(text);
+    if (e.at("device") != "webcam_front") continue;
+    run.events.push_back(e);
+    run.first.emplace(e.at("event").get<std::string>(), e);
+  }
+  return run;
+}
+
+// The camera unplugged 2.5 s in for 2.5 s: the lost stream is an event, the silence is
+// reported within 2 s, the camera is opened again within 2 s of coming back, the gap is
+// recorded with its start and end, the rest recorded.
+TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
+  const std::string bag = scratchDir() + "/stream.bag";
+  devices::WebcamStreamSettings es;
+  es.closeAt = 2.5;
+  es.closeFor = 2.5;
+  const StreamRun run = recordStream(es, bag);
+  const auto& report = run.report;
+  const auto& served = run.served;
+  const double startedAt = run.startedAt;
   ASSERT_TRUE(report.ok()) << report.error().message;
   ASSERT_EQ(report->cameras.size(), 1u);
   const auto& cam = report->cameras[0];
   const double backAt = startedAt + es.closeAt + es.closeFor;
   // The events of the unplug (the end of the stream, as the emulator stops, may add a lost).
-  std::map<std::string, json> seen;
+  const auto& seen = run.first;
   std::size_t lost = 0;
-  for (const auto& text : readEvents(bag)) {
-    const json e = json::parse(text);
-    if (e.at("device") != "webcam_front") continue;
+  for (const auto& e : run.events) {
     const double t = e.at("t").get<double>();
     if (e.at("event") == "lost" && t > startedAt + es.closeAt - 0.1 && t < backAt) ++lost;
-    if (!seen.count(e.at("event").get<std::string>())) seen[e.at("event").get<std::string>()] = e;
   }
   EXPECT_EQ(lost, 1u);
   ASSERT_EQ(seen.count("reopened"), 1u);
@@ -377,8 +399,8 @@ TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
             << " s after the last frame, frames again " << reopened
             << " s after the camera was back"
             << ", gap " << back.at("gap_s").get<double>() << " s\n";
-  EXPECT_LT(reported, 2.0);  // measured ~1.1 s (the 1 s silence + the writer's turn)
-  EXPECT_LT(reopened, 2.0);  // measured ~1 s (the driver retries every 1 s)
+  EXPECT_LT(reported, 2.0);  // measured 1.03-1.04 s (the 1 s silence + the writer's turn)
+  EXPECT_LT(reopened, 2.0);  // measured 0.60-0.61 s (the driver retries every 1 s)
   EXPECT_GT(reopened, -0.1);
   EXPECT_EQ(cam.openings, 2u);
   EXPECT_EQ(cam.drops, 0u);
@@ -393,6 +415,42 @@ TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
     EXPECT_GT(recorded[i].image.header.stamp.toSec(), recorded[i - 1].image.header.stamp.toSec());
   }
   EXPECT_EQ(grey(recorded.back().image).width, 640);
+}
+
+// The camera stalls 2 s in for 3 s (the connection open, no frame): the recorder reports the
+// silence within 2 s, the driver gives the stream up after its 2 s read timeout (lost) and
+// opens it again; frames are recorded again within 2 s of the camera's return.
+TEST(RecordWebcam, AStalledNetworkCameraIsLostAndReopened) {
+  const std::string bag = scratchDir() + "/stalled.bag";
+  devices::WebcamStreamSettings es;
+  es.silentAt = 2.0;
+  es.silentFor = 3.0;
+  const StreamRun run = recordStream(es, bag);
+  ASSERT_TRUE(run.report.ok()) << run.report.error().message;
+  const auto& cam = run.report->cameras.at(0);
+  ASSERT_EQ(run.first.count("silent"), 1u);
+  ASSERT_EQ(run.first.count("lost"), 1u);
+  ASSERT_EQ(run.first.count("reopened"), 1u);
+  ASSERT_EQ(run.first.count("reconnected"), 1u);
+  const json& silent = run.first.at("silent");
+  const double lastFrame = silent.at("gap_start").get<double>();
+  const double reported = silent.at("detected_at").get<double>() - lastFrame;
+  const double lostAfter = run.first.at("lost").at("t").get<double>() - lastFrame;
+  const double backAt = run.startedAt + es.silentAt + es.silentFor;
+  const double again = run.first.at("reconnected").at("gap_end").get<double>() - backAt;
+  std::cout << "served " << run.served.framesSent << " frames (" << run.served.silenced
+            << " held back), recorded " << cam.frames << " in " << cam.openings
+            << " openings; silence reported " << reported << " s after the last frame, the stream "
+            << "given up " << lostAfter << " s after it, frames again " << again
+            << " s after the camera's return\n";
+  EXPECT_LT(reported, 2.0);   // measured 1.03 s, bound 2 s
+  EXPECT_GT(lostAfter, 1.5);  // measured 2.01 s: the 2 s read timeout, not before
+  EXPECT_LT(lostAfter, 3.0);
+  EXPECT_LT(again, 2.0);      // measured 0.002 s (the reopened stream was waiting), bound 2 s
+  EXPECT_GT(again, -0.1);
+  EXPECT_EQ(cam.openings, 2u);
+  EXPECT_EQ(cam.drops, 0u);
+  EXPECT_EQ(run.report->gaps.size(), 1u);
 }
 
 TEST(RecordWebcam, ADeviceThatDoesNotOpenIsOneClearSentence) {
