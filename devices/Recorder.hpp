@@ -24,7 +24,8 @@
 //                      gap_end, gap_s), kernel_drops, queue_drops, bad_packets, pps,
 //                      clock_resync, health_warning / health_error / reset / motor
 //                      (RPLidar), device_reset / points_lost / station_lost / no_banner /
-//                      bad_lines (pan-tilt), recording_stopped (the totals)
+//                      bad_lines (pan-tilt), ended / lost / reopened / bad_frames
+//                      (webcams), recording_stopped (the totals)
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
 // one revolution); `traverse bag reindex` indexes what was written.
