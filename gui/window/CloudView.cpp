@@ -149,6 +149,10 @@ float pointSizeFor(std::size_t points) {
 
 CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   impl_->widget = new QVTKOpenGLNativeWidget(this);
+  // No multisampling: in software GL (Mesa llvmpipe) a 4x multisampled frame buffer cost
+  // 130 ms a frame before any point was drawn, and twice the time per point; 2-px points
+  // gain nothing visible from it.
+  impl_->window->SetMultiSamples(0);
   impl_->widget->setRenderWindow(impl_->window);
   const QColor bg = backgroundColour();
   impl_->renderer->SetBackground(bg.redF(), bg.greenF(), bg.blueF());
@@ -468,6 +472,7 @@ QImage CloudView::grabImage() {
   render();
   vtkNew<vtkWindowToImageFilter> filter;
   filter->SetInput(impl_->window);
+  filter->ShouldRerenderOff();  // just rendered: a second render doubled the time
   filter->SetInputBufferTypeToRGB();
   filter->ReadFrontBufferOff();
   filter->Update();

@@ -4,7 +4,9 @@
 // ceiling, walls and scattered clutter) with intensity, seen from the iso view.
 //   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [--lod N] [--frames K] [MILLIONS...]
 // --lod sets the level-of-detail subset (the view's default otherwise; the window uses
-// 300 k), --frames the frames whose median is reported (5).
+// 300 k), --frames the frames whose median is reported (5). Frames are wall time and, in
+// brackets, the process's CPU time (all threads) over the frame.
+#include <sys/resource.h>
 #include <QApplication>
 #include <QTest>
 #include <algorithm>
@@ -52,15 +54,31 @@ PointCloud hall(std::size_t n) {
   return cloud;
 }
 
-double medianFrame(gui::CloudView& view, int frames) {
-  std::vector<double> times;
+// CPU time of the whole process (every thread, llvmpipe's included) [s]: on a loaded
+// machine it says what a frame costs better than the wall clock does.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+struct Frame {
+  double wall = 0, cpu = 0;  // [s] medians
+};
+
+Frame medianFrame(gui::CloudView& view, int frames) {
+  std::vector<double> times, cpu;
   for (int k = 0; k < frames; ++k) {
     const auto t0 = Clock::now();
+    const double c0 = cpuSeconds();
     view.grabImage();  // renders and reads back: the frame is finished, not just queued
     times.push_back(seconds(t0));
+    cpu.push_back(cpuSeconds() - c0);
   }
   std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(cpu.begin(), cpu.end());
+  return {times[times.size() / 2], cpu[cpu.size() / 2]};
 }
 
 }  // namespace
@@ -100,17 +118,18 @@ int main(int argc, char** argv) {
     const double add = seconds(t0);
     cloud = PointCloud();  // the view holds its own copy
     view.setInteracting(false);
-    const double still = medianFrame(view, frames);
+    const Frame still = medianFrame(view, frames);
     view.setInteracting(true);
-    const double moving = medianFrame(view, frames);
+    const Frame moving = medianFrame(view, frames);
     const std::size_t drawn = view.drawnPointCount();
     view.setInteracting(false);
     t0 = Clock::now();
     const auto hit = view.pick(QPoint(640, 400));
     const double pick = seconds(t0);
-    std::printf("%5.1f M points: add %.2f s, still frame %.0f ms, moving frame %.0f ms "
-                "(%zu points drawn), pick %.0f ms%s\n",
-                m, add, still * 1e3, moving * 1e3, drawn, pick * 1e3, hit ? "" : " (no hit)");
+    std::printf("%5.1f M points: add %.2f s, still frame %.0f ms (cpu %.0f), moving frame %.0f ms "
+                "(cpu %.0f; %zu points drawn), pick %.0f ms%s\n",
+                m, add, still.wall * 1e3, still.cpu * 1e3, moving.wall * 1e3, moving.cpu * 1e3,
+                drawn, pick * 1e3, hit ? "" : " (no hit)");
     std::fflush(stdout);
   }
   return 0;
