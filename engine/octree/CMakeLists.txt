@@ -7,6 +7,7 @@ traverse_engine_module(traverse_octree
     EptBuilder.cpp
     EptFormat.cpp
     EptReader.cpp
+    NodeSelection.cpp
     internal/Build.cpp
   DEPS traverse_core traverse_cloudio
   PRIVATE_DEPS traverse_spatial nlohmann_json::nlohmann_json)
