@@ -7,6 +7,7 @@ add_library(traverse_window STATIC
   BackgroundJob.cpp
   CloudLoader.cpp
   CloudView.cpp
+  CloudViewOctree.cpp
   CloudViewPick.cpp
   ColourRange.cpp
   JobControls.cpp
@@ -32,6 +33,9 @@ add_library(traverse_window STATIC
   measure/SectionDock.cpp
   measure/SectionRunner.cpp
   measure/SectionView.cpp
+  octree/OctreeLayer.cpp
+  octree/PointBudgetMenu.cpp
+  octree/TileLoader.cpp
   planes/PlaneHighlight.cpp
   planes/PlanesDock.cpp
   planes/PlanesFeature.cpp
@@ -53,7 +57,7 @@ set_target_properties(traverse_window PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
-    traverse_project traverse_segment traverse_compare traverse_changes
+    traverse_project traverse_segment traverse_compare traverse_changes traverse_octree
   PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")

@@ -9,6 +9,7 @@
 
 #include "io/cloud/CloudFile.hpp"
 #include "io/recording/RecordingClouds.hpp"
+#include "octree/EptReader.hpp"
 
 namespace traverse::gui {
 namespace {
@@ -47,6 +48,15 @@ Result<LoadedFile> loadCloud(const QString& path, const Progress& progress) {
   return file;
 }
 
+Result<LoadedFile> loadEpt(const QString& path, const Progress& progress) {
+  auto reader = octree::EptReader::open(path.toStdString(), progress);
+  if (!reader.ok()) return reader.error();
+  LoadedFile file;
+  file.path = path;
+  file.octree = std::make_shared<const octree::EptReader>(std::move(reader).value());
+  return file;
+}
+
 }  // namespace
 
 // Warnings arrive on the worker thread; the UI thread takes them when the job ends.
@@ -75,7 +85,7 @@ CloudLoader::~CloudLoader() {
 
 QString CloudLoader::fileDialogFilter() {
   return tr("Point clouds and recordings (*.ply *.pcd *.las *.laz *.xyz *.csv *.txt *.bag *.mcap "
-            "*.db3 *.pcap metadata.yaml);;All files (*)");
+            "*.db3 *.pcap metadata.yaml ept.json);;All files (*)");
 }
 
 bool CloudLoader::isBag(const QString& path) {
@@ -87,9 +97,16 @@ bool CloudLoader::isBag(const QString& path) {
   return false;
 }
 
+bool CloudLoader::isEpt(const QString& path) {
+  const QFileInfo info(path);
+  if (info.isDir()) return QFileInfo(info.filePath() + QStringLiteral("/ept.json")).isFile();
+  return info.fileName() == QLatin1String("ept.json");
+}
+
 Result<LoadedFile> CloudLoader::load(const QString& path, std::size_t maxBagClouds,
                                      const Progress& progress) {
   try {
+    if (isEpt(path)) return loadEpt(path, progress);
     return isBag(path) ? loadBag(path, maxBagClouds, progress) : loadCloud(path, progress);
   } catch (const std::exception& e) {  // the engine's contract says never; stay up anyway
     return Error::invalid(QFileInfo(path).fileName().toStdString() + ": " + e.what());

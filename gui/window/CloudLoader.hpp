@@ -4,7 +4,9 @@
 // (non-blocking) QMessageBox with the engine's one-sentence message and reported by failed().
 //
 // The kind of file comes from its extension: ".bag" is read with readBagClouds (at most
-// maxBagClouds() clouds), anything else with readCloudFile. Threading: create and call on the
+// maxBagClouds() clouds), an EPT folder (or its ept.json) is opened with octree::EptReader
+// (its description and hierarchy; the tiles load as the view needs them), anything else
+// with readCloudFile. Threading: create and call on the
 // UI thread; the signals are emitted on the UI thread.
 #include <QFutureWatcher>
 #include <QObject>
@@ -40,6 +42,7 @@ class CloudLoader : public QObject {
   // The filter of the File > Open dialog.
   static QString fileDialogFilter();
   static bool isBag(const QString& path);
+  static bool isEpt(const QString& path);  // an EPT folder or its ept.json
   // The job itself (runs on a worker thread; also callable directly).
   static Result<LoadedFile> load(const QString& path, std::size_t maxBagClouds,
                                  const Progress& progress);

@@ -22,6 +22,7 @@
 #include <numeric>
 #include <random>
 
+#include "CloudPoly.hpp"
 #include "CloudViewImpl.hpp"
 #include "ColourRange.hpp"
 
@@ -147,6 +148,12 @@ float pointSizeFor(std::size_t points) {
 
 }  // namespace
 
+vtkSmartPointer<vtkPolyData> makeCloudPoly(const PointCloud& cloud, double zShift) {
+  return makePoly(cloud, zShift);
+}
+
+float automaticPointSize(std::size_t points) { return pointSizeFor(points); }
+
 CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   impl_->widget = new QVTKOpenGLNativeWidget(this);
   // No multisampling: in software GL (Mesa llvmpipe) a 4x multisampled frame buffer cost
@@ -234,7 +241,7 @@ int CloudView::addCloud(const PointCloud& cloud) {
 }
 
 bool CloudView::replaceCloud(int id, const PointCloud& cloud) {
-  if (!impl_->validId(id)) return false;
+  if (!impl_->validId(id) || impl_->layers[static_cast<std::size_t>(id)].octree) return false;
   auto& layer = impl_->layers[static_cast<std::size_t>(id)];
   layer.cloud = std::make_shared<const PointCloud>(cloud);
   layer.shift = cloud.origin - impl_->sceneOrigin;
@@ -265,6 +272,7 @@ void CloudView::setLayerVisible(int id, bool visible) {
   auto& layer = impl_->layers[static_cast<std::size_t>(id)];
   layer.visible = visible;
   layer.actor->SetVisibility(visible);
+  if (layer.octree) layer.octree->setVisible(visible);
   updateColours();
   render();
 }
@@ -288,6 +296,7 @@ ColourMode CloudView::colourMode() const { return impl_->mode; }
 bool CloudView::anyLayerHas(ColourMode mode) const {
   for (const auto& layer : impl_->layers) {
     if (layer.poly->GetPointData()->GetArray(arrayName(mode)) != nullptr) return true;
+    if (layer.octree && layer.octree->hasArray(arrayName(mode))) return true;
   }
   return false;
 }
@@ -309,7 +318,11 @@ void CloudView::updateColours() {
     if (values != nullptr && layer.visible && !byCategory && !byDistance) {
       range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
     }
+    if (layer.octree && layer.visible && !byCategory && !byDistance) {
+      layer.octree->addRange(range, arrayName(impl_->mode));
+    }
   }
+  applyOctreeStyle();
   const auto [low, high] = range.range();
   impl_->lut->SetTableRange(low, high);
   impl_->colourBar->SetVisibility(byDistance && distances);
@@ -353,6 +366,7 @@ void CloudView::setPointSize(float pixels) {
     layer.actor->GetProperty()->SetPointSize(
         impl_->pointSize > 0 ? impl_->pointSize : pointSizeFor(layer.cloud->size()));
   }
+  applyOctreeStyle();
   render();
 }
 
@@ -382,6 +396,7 @@ void CloudView::setClipAbove(std::optional<double> z) {
     layer.mapper->RemoveAllClippingPlanes();
     if (z) layer.mapper->AddClippingPlane(impl_->clipPlane);
   }
+  applyOctreeStyle();
   render();
 }
 
@@ -419,6 +434,10 @@ std::size_t CloudView::drawnPointCount() const {
   std::size_t total = 0;
   for (const auto& layer : impl_->layers) {
     if (!layer.visible) continue;
+    if (layer.octree) {
+      total += layer.octree->drawnPoints();
+      continue;
+    }
     const auto& poly = layer.showingSample ? layer.samplePoly : layer.poly;
     total += static_cast<std::size_t>(poly->GetNumberOfPoints());
   }
@@ -426,7 +445,7 @@ std::size_t CloudView::drawnPointCount() const {
 }
 
 void CloudView::resetView() {
-  impl_->renderer->ResetCamera();
+  resetCameraToScene();
   render();
 }
 
@@ -443,7 +462,7 @@ void CloudView::setViewDirection(ViewDirection direction) {
   camera->SetFocalPoint(0, 0, 0);
   camera->SetPosition(toEye.x(), toEye.y(), toEye.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
-  impl_->renderer->ResetCamera();
+  resetCameraToScene();
   render();
 }
 
@@ -451,13 +470,15 @@ std::size_t CloudView::layerCount() const { return impl_->layers.size(); }
 
 std::size_t CloudView::layerPointCount(int id) const {
   if (!impl_->validId(id)) return 0;
-  return impl_->layers[static_cast<std::size_t>(id)].cloud->size();
+  const auto& layer = impl_->layers[static_cast<std::size_t>(id)];
+  return layer.octree ? static_cast<std::size_t>(layer.octree->totalPoints()) : layer.cloud->size();
 }
 
 std::size_t CloudView::renderedPointCount() const {
   std::size_t total = 0;
   for (const auto& layer : impl_->layers) {
-    if (layer.visible) total += layer.cloud->size();
+    if (!layer.visible) continue;
+    total += layer.octree ? static_cast<std::size_t>(layer.octree->totalPoints()) : layer.cloud->size();
   }
   return total;
 }

@@ -13,6 +13,11 @@
 // Level of detail: when the visible layers hold more than `lodThreshold` points, a random
 // subset of about `lodThreshold` points is drawn while the camera moves; the full cloud is
 // drawn when it stops. Eye-dome lighting (vtkEDLShading) shades depth edges when on.
+// Indexed clouds (EPT folders, addOctree) are layers too: window/octree/OctreeLayer draws the
+// nodes chosen for the camera within the point budget (setPointBudget), coarse while the
+// camera moves, and reads the others off the UI thread; their tiles take the same colouring,
+// point size, clipping and eye-dome lighting, and picking reads every tile near the ray so
+// that it returns the full-resolution point.
 // Threading: UI thread only.
 #include <QImage>
 #include <QPointF>
@@ -28,11 +33,18 @@
 class vtkRenderer;
 class vtkRenderWindow;
 
+#include "window/octree/PointBudget.hpp"
+
 namespace traverse {
 struct PointCloud;
 }
+namespace traverse::octree {
+class EptReader;
+}
 
 namespace traverse::gui {
+
+class OctreeLayer;
 
 enum class ColourMode { Height, Intensity, Ring, Pose, Plane, Label, Distance };
 enum class ViewDirection { Top, Front, Side, Iso };
@@ -40,7 +52,7 @@ enum class ViewDirection { Top, Front, Side, Iso };
 // A picked point of a layer: the cloud point nearest the click's ray on the nearest surface.
 struct CloudPick {
   int layer = -1;
-  std::size_t index = 0;                          // in the layer's cloud
+  std::size_t index = 0;                          // in the layer's cloud (indexed: in its tile)
   Eigen::Vector3d world = Eigen::Vector3d::Zero();  // [m] world (cloud origin added)
   double rayDistance = 0.0;                       // [m] of the point from the ray
 };
@@ -56,13 +68,19 @@ class CloudView : public QWidget {
   // caller may drop the cloud afterwards. The camera is reset when it is the first visible
   // layer.
   int addCloud(const PointCloud& cloud);
+  // Adds an indexed cloud as a new layer (its id); tiles load in the background.
+  int addOctree(std::shared_ptr<const octree::EptReader> reader);
+  void setPointBudget(const PointBudget& budget);  // for every indexed layer
+  PointBudget pointBudget() const;
+  OctreeLayer* octreeLayer(int id) const;  // null unless layer `id` is indexed
   void removeAll();
   // Gives layer `id` new points (a filter's result, or its undo): the layer keeps its place,
   // visibility and colouring; the data is copied once. False for an unknown id.
   bool replaceCloud(int id, const PointCloud& cloud);
   void setLayerVisible(int id, bool visible);
   bool layerVisible(int id) const;
-  const PointCloud* layerCloud(int id) const;  // null for an unknown id
+  // Null for an unknown id; an indexed layer gives an empty cloud (its points stay on disk).
+  const PointCloud* layerCloud(int id) const;
 
   // Values a tool shows on a layer instead of its cloud's own field: a view mode, not an
   // edit (the cloud is untouched; the mode's colouring comes back when it is chosen again).
@@ -117,12 +135,18 @@ class CloudView : public QWidget {
   vtkRenderer* renderer() const;  // for overlays (VTK coordinates)
   void render();
 
+ signals:
+  void statusMessage(const QString& sentence);  // e.g. a tile of an indexed cloud is damaged
+
  private:
   struct Impl;
   void updateColours();
   void applyLod();
   void startInteraction();
   void endInteraction();
+  void refreshOctrees();
+  void applyOctreeStyle();
+  void resetCameraToScene();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -19,6 +19,9 @@
 
 #include "CloudView.hpp"
 #include "core/PointCloud.hpp"
+#include "window/octree/OctreeLayer.hpp"
+
+class QTimer;
 
 namespace traverse::gui {
 
@@ -33,6 +36,7 @@ struct CloudView::Impl {
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // cloud origin - scene origin
     bool visible = true;
     bool showingSample = false;
+    std::unique_ptr<OctreeLayer> octree;  // an indexed cloud: `cloud` and `poly` stay empty
   };
 
   QVTKOpenGLNativeWidget* widget = nullptr;
@@ -51,6 +55,8 @@ struct CloudView::Impl {
   std::optional<double> clipAbove;
   std::size_t lodThreshold = 2000000;
   bool interacting = false;
+  PointBudget budget;
+  QTimer* renderSoon = nullptr;  // coalesces the frames asked for by arriving tiles
 
   bool validId(int id) const { return id >= 0 && static_cast<std::size_t>(id) < layers.size(); }
 };

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "CloudViewImpl.hpp"
 
@@ -31,9 +32,39 @@ Eigen::Vector3d displayToWorld(vtkRenderer* renderer, double x, double y, double
 struct Candidate {
   double t = 0, offPixels = 0;
   int layer = -1;
+  const PointCloud* cloud = nullptr;  // the layer's cloud or an indexed layer's tile
   std::size_t index = 0;
   double offMetres = 0;
 };
+
+// The points of `cloud` within the ray's tolerance; `base` = cloud origin - scene origin -
+// ray origin (a point in the ray's frame is p + base).
+void addCandidates(const PointCloud& cloud, const Eigen::Vector3d& base, const Ray& ray,
+                   double clipZ, int layer, std::vector<Candidate>& candidates) {
+  const auto& positions = cloud.positions;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Eigen::Vector3d q = positions[i].cast<double>() + base;
+    const double t = q.dot(ray.direction);
+    if (t <= 0) continue;
+    const double tol = ray.toleranceAt(t);
+    const double off2 = q.squaredNorm() - t * t;
+    if (off2 > tol * tol) continue;
+    if (q.z() + ray.origin.z() > clipZ) continue;
+    const double off = std::sqrt(std::max(0.0, off2));
+    candidates.push_back({t, off / tol, layer, &cloud, i, off});
+  }
+}
+
+// Whether a cube (VTK coordinates) may hold points within the ray's tolerance: its bounding
+// sphere against the cone.
+bool cubeMeetsRay(const Bounds& cube, const Ray& ray) {
+  const Eigen::Vector3d q = 0.5 * (cube.min + cube.max) - ray.origin;
+  const double radius = 0.5 * (cube.max - cube.min).norm();
+  const double t = q.dot(ray.direction);
+  if (t + radius <= 0) return false;
+  const double off = std::sqrt(std::max(0.0, q.squaredNorm() - t * t));
+  return off <= radius + ray.toleranceAt(std::max(0.0, t + radius));
+}
 
 }  // namespace
 
@@ -62,21 +93,26 @@ std::optional<CloudPick> CloudView::pick(const QPoint& pos, double pixelToleranc
   const double clipZ = impl_->clipAbove ? *impl_->clipAbove - impl_->sceneOrigin.z()
                                         : std::numeric_limits<double>::infinity();
   std::vector<Candidate> candidates;
+  std::vector<std::shared_ptr<const PointCloud>> tiles;  // keeps the tiles read for the pick
   for (std::size_t l = 0; l < impl_->layers.size(); ++l) {
     const auto& layer = impl_->layers[l];
     if (!layer.visible) continue;
-    const Eigen::Vector3d base = layer.shift - ray.origin;  // point in ray frame = p + base
-    const auto& positions = layer.cloud->positions;
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      const Eigen::Vector3d q = positions[i].cast<double>() + base;
-      const double t = q.dot(ray.direction);
-      if (t <= 0) continue;
-      const double tol = ray.toleranceAt(t);
-      const double off2 = q.squaredNorm() - t * t;
-      if (off2 > tol * tol) continue;
-      if (q.z() + ray.origin.z() > clipZ) continue;
-      const double off = std::sqrt(std::max(0.0, off2));
-      candidates.push_back({t, off / tol, static_cast<int>(l), i, off});
+    if (!layer.octree) {
+      addCandidates(*layer.cloud, layer.shift - ray.origin, ray, clipZ, static_cast<int>(l),
+                    candidates);
+      continue;
+    }
+    // Every node near the ray, at every depth: the cloud at full resolution there.
+    const Eigen::Vector3d origin = impl_->sceneOrigin;
+    for (auto& tile : layer.octree->tilesWhere([&](const Bounds& world) {
+           Bounds cube;
+           cube.min = world.min - origin;
+           cube.max = world.max - origin;
+           return cubeMeetsRay(cube, ray);
+         })) {
+      addCandidates(*tile, tile->origin - origin - ray.origin, ray, clipZ, static_cast<int>(l),
+                    candidates);
+      tiles.push_back(std::move(tile));
     }
   }
   // The front-most point in the innermost ring that holds any: what the cursor is on. (The
@@ -92,7 +128,7 @@ std::optional<CloudPick> CloudView::pick(const QPoint& pos, double pixelToleranc
   CloudPick result;
   result.layer = best->layer;
   result.index = best->index;
-  result.world = impl_->layers[static_cast<std::size_t>(best->layer)].cloud->world(best->index);
+  result.world = best->cloud->world(best->index);
   result.rayDistance = best->offMetres;
   return result;
 }

@@ -2,9 +2,14 @@
 // What CloudLoader hands to the window: the clouds of one file, read off the UI thread.
 #include <QString>
 #include <QStringList>
+#include <memory>
 #include <vector>
 
 #include "io/bag/BagClouds.hpp"
+
+namespace traverse::octree {
+class EptReader;
+}
 
 namespace traverse::gui {
 
@@ -17,6 +22,8 @@ struct LoadedFile {
   std::vector<StampedCloud> clouds;
   bool moreInFile = false;  // a bag held more clouds than the loader's limit
   QStringList warnings;     // recoverable problems the reader reported
+  // An EPT folder (indexed cloud): its reader, opened; `clouds` stays empty.
+  std::shared_ptr<const octree::EptReader> octree;
 };
 
 }  // namespace traverse::gui

@@ -27,6 +27,7 @@
 #include "window/filters/FilterFeature.hpp"
 #include "window/measure/MeasureFeature.hpp"
 #include "window/measure/MeasurementStore.hpp"
+#include "window/octree/PointBudgetMenu.hpp"
 #include "window/planes/PlanesFeature.hpp"
 #include "window/project/ProjectFeature.hpp"
 #include "window/project/WindowSettings.hpp"
@@ -41,7 +42,7 @@ QStringList localFiles(const QMimeData* mime) {
   for (const QUrl& url : mime->urls()) {
     const QString path = url.toLocalFile();
     if (url.isLocalFile() && (QFileInfo(path).isFile() || isSlamResult(path) ||
-                              ProjectFeature::isProjectPath(path))) {
+                              CloudLoader::isEpt(path) || ProjectFeature::isProjectPath(path))) {
       paths << path;
     }
   }
@@ -71,6 +72,9 @@ MainWindow::MainWindow(QWidget* parent)
   connect(loader_, &CloudLoader::loaded, this, &MainWindow::onLoaded);
   connect(loader_, &CloudLoader::cancelled, this, [this](const QString& path) {
     statusBar()->showMessage(tr("Opening %1 was cancelled").arg(QFileInfo(path).fileName()));
+  });
+  connect(view_, &CloudView::statusMessage, this, [this](const QString& s) {
+    statusBar()->showMessage(s);
   });
   connect(layers_, &LayersDock::layerVisibilityChanged, this, &MainWindow::onLayerVisibility);
   connect(slam_, &SlamWorkspace::resultShown, this, &MainWindow::onSlamResultShown);
@@ -136,6 +140,7 @@ void MainWindow::createViewMenu() {
     });
     action->setShortcut(key++);
   }
+  addPointBudgetMenu(menu, view_);
   menu->addSeparator();
   menu->addAction(layers_->toggleViewAction());
 }
@@ -195,8 +200,9 @@ void MainWindow::onLoaded(const LoadedFile& file) {
   std::vector<int> ids;
   ids.reserve(file.clouds.size());
   for (const StampedCloud& cloud : file.clouds) ids.push_back(view_->addCloud(cloud.cloud));
+  if (file.octree) ids.push_back(view_->addOctree(file.octree));
   layers_->addFile(file, ids);
-  if (!file.clouds.empty()) recent_->add(file.path);
+  if (!ids.empty()) recent_->add(file.path);
   fileLabel_->setText(QFileInfo(file.path).fileName());
   QStringList notes = file.warnings;
   if (file.moreInFile) {

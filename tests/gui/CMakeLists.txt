@@ -67,6 +67,11 @@ traverse_gui_test(compare TARGET gui_compare_tests
 traverse_gui_test(changes TARGET gui_changes_tests
   SOURCES ChangesWindowTest.cpp SimulatedLab.cpp LIBS traverse_changes traverse_sim traverse_cloudio)
 
+# An indexed cloud (EPT of the simulated lab-13m): picks equal the whole cloud's, the point
+# budget coarse to fine, damaged tiles.
+traverse_gui_test(octree TARGET gui_octree_tests
+  SOURCES OctreeWindowTest.cpp SimulatedLab.cpp LIBS traverse_octree traverse_sim traverse_cloudio)
+
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
 

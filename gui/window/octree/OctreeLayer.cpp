@@ -1,0 +1,234 @@
+#include "OctreeLayer.hpp"
+
+#include <vtkActor.h>
+#include <vtkFloatArray.h>
+#include <vtkPlane.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarsToColors.h>
+
+#include <algorithm>
+#include <utility>
+
+#include "TileLoader.hpp"
+#include "octree/EptReader.hpp"
+#include "window/ColourRange.hpp"
+
+namespace traverse::gui {
+namespace {
+
+// Memory of a resident tile: its decoded fields, the VTK arrays (height and the colouring
+// fields as floats, 4-byte ids) and what the GL driver keeps (float positions, RGBA colours).
+std::size_t tileBytes(const PointCloud& cloud, vtkPolyData* poly) {
+  const std::size_t n = cloud.size();
+  std::size_t bytes = n * (sizeof(Eigen::Vector3f) + 4 /* ids */ + 16 /* GL copy */ + 4 /* RGBA */);
+  bytes += cloud.intensity.size() * 4 + cloud.time.size() * 4 + cloud.label.size() * 2 +
+           cloud.color.size() * 3;
+  vtkPointData* data = poly->GetPointData();
+  for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
+    if (auto* array = data->GetArray(a)) bytes += static_cast<std::size_t>(array->GetDataSize()) * 4;
+  }
+  return bytes;
+}
+
+}  // namespace
+
+struct OctreeLayer::Tile {
+  std::shared_ptr<const PointCloud> cloud;
+  vtkSmartPointer<vtkPolyData> poly;
+  vtkSmartPointer<vtkActor> actor;
+  std::size_t bytes = 0;
+  std::uint64_t lastUsed = 0;
+};
+
+OctreeLayer::OctreeLayer(std::shared_ptr<const octree::EptReader> reader, vtkRenderer* renderer,
+                         const Eigen::Vector3d& shift)
+    : reader_(std::move(reader)),
+      renderer_(renderer),
+      shift_(shift),
+      tree_(reader_->nodes(), reader_->info().span) {
+  // The worker's results come back through this object's event queue (dropped if it is gone).
+  loader_ = std::make_unique<TileLoader>(reader_, shift_.z(), [this](LoadedTile tile) {
+    QMetaObject::invokeMethod(this, [this, t = std::move(tile)]() mutable { receive(std::move(t)); },
+                              Qt::QueuedConnection);
+  });
+}
+
+OctreeLayer::~OctreeLayer() {
+  loader_.reset();  // joins the worker before the tiles go
+  for (const auto& [node, tile] : tiles_) renderer_->RemoveActor(tile->actor);
+}
+
+std::uint64_t OctreeLayer::totalPoints() const { return reader_->hierarchyPoints(); }
+
+Bounds OctreeLayer::sceneBounds() const {
+  const Eigen::Vector3d centre = 0.5 * (reader_->info().bounds.min + reader_->info().bounds.max);
+  const Eigen::Vector3d origin = centre - shift_;  // the scene origin
+  Bounds b = reader_->info().boundsConforming;
+  if (b.empty()) b = reader_->info().bounds;
+  b.min -= origin;
+  b.max -= origin;
+  return b;
+}
+
+bool OctreeLayer::hasArray(const char* name) const {
+  const std::string n = name;
+  if (n == "height") return true;
+  if (n == "intensity") return reader_->info().find("Intensity") >= 0;
+  if (n == "label") return reader_->info().find("Classification") >= 0;
+  return false;
+}
+
+void OctreeLayer::setBudget(const PointBudget& budget) {
+  budget_ = budget;
+  evict();
+}
+
+void OctreeLayer::update(const octree::ViewVolume& view, bool moving) {
+  ++frame_;
+  if (!visible_) return;
+  const std::uint64_t points = moving ? budget_.moving : budget_.still;
+  chosen_ = tree_.select(view, {std::max<std::uint64_t>(1, points), 1.0}).nodes;
+  std::vector<TileLoader::Request> missing;
+  for (std::size_t node : chosen_) {
+    if (tiles_.count(node) == 0 && failed_.count(node) == 0) {
+      missing.push_back({node, tree_.nodes()[node].key});
+    }
+  }
+  loader_->request(std::move(missing));
+  showChosen();
+}
+
+void OctreeLayer::showChosen() {
+  for (auto& [node, tile] : tiles_) tile->actor->SetVisibility(false);
+  drawn_ = 0;
+  if (!visible_) return;
+  for (std::size_t node : chosen_) {
+    auto it = tiles_.find(node);
+    if (it == tiles_.end()) continue;
+    it->second->actor->SetVisibility(true);
+    it->second->lastUsed = frame_;
+    drawn_ += it->second->cloud->size();
+  }
+}
+
+void OctreeLayer::setVisible(bool visible) {
+  visible_ = visible;
+  if (!visible) loader_->request({});
+  showChosen();
+}
+
+void OctreeLayer::setStyle(const TileStyle& style) {
+  style_ = style;
+  for (auto& [node, tile] : tiles_) styleTile(*tile);
+}
+
+void OctreeLayer::styleTile(Tile& tile) const {
+  auto* mapper = vtkPolyDataMapper::SafeDownCast(tile.actor->GetMapper());
+  const bool has = style_.array != nullptr &&
+                   tile.poly->GetPointData()->GetArray(style_.array) != nullptr;
+  mapper->SetScalarVisibility(has);
+  if (style_.lut != nullptr) mapper->SetLookupTable(style_.lut);
+  if (has) mapper->SelectColorArray(style_.array);
+  mapper->RemoveAllClippingPlanes();
+  if (style_.clip != nullptr) mapper->AddClippingPlane(style_.clip);
+  tile.actor->GetProperty()->SetPointSize(style_.pointSize);
+}
+
+void OctreeLayer::addRange(ColourRange& range, const char* array) const {
+  for (const auto& [node, tile] : tiles_) {
+    if (!tile->actor->GetVisibility() && tree_.nodes()[node].key.d > 0) continue;
+    auto* values = vtkFloatArray::SafeDownCast(tile->poly->GetPointData()->GetArray(array));
+    if (values != nullptr) {
+      range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
+    }
+  }
+}
+
+std::size_t OctreeLayer::pendingTiles() const {
+  std::size_t pending = 0;
+  for (std::size_t node : chosen_) {
+    if (tiles_.count(node) == 0 && failed_.count(node) == 0) ++pending;
+  }
+  return pending;
+}
+
+void OctreeLayer::receive(LoadedTile loaded) {
+  if (!loaded.cloud) {
+    if (failed_.insert(loaded.node).second) {
+      emit problem(QString::fromStdString(loaded.error) +
+                   tr(" The rest of the cloud is shown."));
+    }
+    return;
+  }
+  if (tiles_.count(loaded.node) != 0) return;
+  auto owned = std::make_unique<Tile>();
+  Tile& tile = *owned;
+  tile.cloud = std::move(loaded.cloud);
+  tile.poly = std::move(loaded.poly);
+  tile.bytes = tileBytes(*tile.cloud, tile.poly);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(tile.poly);
+  mapper->UseLookupTableScalarRangeOn();
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->StaticOn();  // the tile never changes: no pipeline checks each frame
+  tile.actor = vtkSmartPointer<vtkActor>::New();
+  tile.actor->SetMapper(mapper);
+  tile.actor->SetPosition(shift_.x(), shift_.y(), shift_.z());
+  tile.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);
+  tile.actor->SetVisibility(false);
+  tile.lastUsed = frame_;
+  styleTile(tile);
+  renderer_->AddActor(tile.actor);
+  bytes_ += tile.bytes;
+  tiles_.emplace(loaded.node, std::move(owned));
+  showChosen();
+  evict();
+  emit tileArrived();
+}
+
+void OctreeLayer::evict() {
+  const std::size_t limit = budget_.memoryMb * std::size_t{1024 * 1024};
+  if (bytes_ <= limit) return;
+  std::vector<std::pair<std::uint64_t, std::size_t>> order;  // last use, node
+  for (const auto& [node, tile] : tiles_) {
+    if (tree_.nodes()[node].key.d > 0 && !tile->actor->GetVisibility()) {
+      order.emplace_back(tile->lastUsed, node);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [used, node] : order) {
+    if (bytes_ <= limit) break;
+    auto it = tiles_.find(node);
+    renderer_->RemoveActor(it->second->actor);
+    bytes_ -= it->second->bytes;
+    tiles_.erase(it);
+  }
+}
+
+std::vector<std::shared_ptr<const PointCloud>> OctreeLayer::tilesWhere(
+    const std::function<bool(const Bounds& worldCube)>& meets) const {
+  std::vector<std::shared_ptr<const PointCloud>> result;
+  std::vector<std::size_t> stack;
+  for (std::size_t i = 0; i < tree_.nodes().size(); ++i) {
+    if (tree_.nodes()[i].key.d == 0) stack.push_back(i);
+  }
+  while (!stack.empty()) {
+    const std::size_t node = stack.back();
+    stack.pop_back();
+    if (!meets(tree_.nodes()[node].bounds)) continue;  // nor do its children (inside its cube)
+    for (std::size_t child : tree_.children(node)) stack.push_back(child);
+    if (auto it = tiles_.find(node); it != tiles_.end()) {
+      result.push_back(it->second->cloud);
+    } else if (failed_.count(node) == 0) {
+      auto cloud = reader_->readNode(tree_.nodes()[node].key);
+      if (cloud.ok()) result.push_back(std::make_shared<const PointCloud>(std::move(cloud).value()));
+    }
+  }
+  return result;
+}
+
+}  // namespace traverse::gui

@@ -1,0 +1,63 @@
+#include "TileLoader.hpp"
+
+#include <vtkPolyData.h>
+
+#include <utility>
+
+#include "window/CloudPoly.hpp"
+#include "octree/EptReader.hpp"
+
+namespace traverse::gui {
+
+TileLoader::TileLoader(std::shared_ptr<const octree::EptReader> reader, double zShift, Done done)
+    : reader_(std::move(reader)), zShift_(zShift), done_(std::move(done)),
+      worker_([this] { run(); }) {}
+
+TileLoader::~TileLoader() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    queue_.clear();
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void TileLoader::request(std::vector<Request> tiles) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.assign(tiles.begin(), tiles.end());
+  }
+  wake_.notify_all();
+}
+
+std::size_t TileLoader::queued() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
+}
+
+void TileLoader::run() {
+  for (;;) {
+    Request next{};
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      next = queue_.front();
+      queue_.pop_front();
+    }
+    LoadedTile tile;
+    tile.node = next.node;
+    auto cloud = reader_->readNode(next.key);
+    if (cloud.ok()) {
+      auto points = std::make_shared<const PointCloud>(std::move(cloud).value());
+      tile.poly = makeCloudPoly(*points, zShift_);
+      tile.cloud = std::move(points);
+    } else {
+      tile.error = cloud.error().message;
+    }
+    done_(std::move(tile));
+  }
+}
+
+}  // namespace traverse::gui

@@ -1,0 +1,207 @@
+// An indexed cloud (EPT) in the window, end to end on the simulated lab-13m: the reference
+// cloud is written as PLY and indexed with octree::buildEpt; the window opens both (the PLY
+// whole, the EPT folder as an indexed layer) and must pick the same points at the same
+// screen positions (the EPT keeps positions to 0.1 mm), draw within its point budget, coarse
+// while moving and finer once still, and show a damaged index (a truncated tile, a tile the
+// hierarchy lists but that is missing) with a one-sentence message and the rest of the cloud.
+#include <QApplication>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTest>
+#include <filesystem>
+#include <memory>
+
+#include "ImageChecks.hpp"
+#include "SimulatedLab.hpp"
+#include "WindowTestMain.hpp"
+#include "io/cloud/CloudFile.hpp"
+#include "octree/EptBuilder.hpp"
+#include "octree/EptReader.hpp"
+#include "window/CloudLoader.hpp"
+#include "window/CloudView.hpp"
+#include "window/MainWindow.hpp"
+#include "window/octree/OctreeLayer.hpp"
+
+namespace traverse::gui::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Renders until the indexed layer has every tile its selection asks for (bounded: 60 s).
+bool settle(CloudView& view, const OctreeLayer& layer) {
+  for (int i = 0; i < 1200; ++i) {
+    view.render();
+    if (layer.pendingTiles() == 0) return true;
+    QTest::qWait(50);
+  }
+  return false;
+}
+
+}  // namespace
+
+class OctreeWindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase();
+  void picksEqualTheFullCloud();
+  void drawsWithinTheBudgetCoarseToFine();
+  void damagedTilesAreReportedAndTheRestShown();
+
+ private:
+  // Opens `paths` in a fresh window whose view has `budget` (and is moving if `moving`)
+  // from its first frame.
+  std::unique_ptr<MainWindow> openWindow(const QStringList& paths, const PointBudget& budget,
+                                         bool moving = false);
+
+  QTemporaryDir dir_;
+  QString plyPath_, eptPath_;
+  std::size_t points_ = 0;
+};
+
+void OctreeWindowTest::initTestCase() {
+  QVERIFY(dir_.isValid());
+  auto lab = simulateLabReference();
+  QVERIFY2(lab.ok(), lab.ok() ? "" : lab.error().message.c_str());
+  points_ = lab->cloud.size();
+  plyPath_ = dir_.filePath(QStringLiteral("lab.ply"));
+  eptPath_ = dir_.filePath(QStringLiteral("lab-ept"));
+  QVERIFY(writeCloudFile(plyPath_.toStdString(), lab->cloud).ok());
+  // Span 32: several levels for a lab of this size, so the budget has nodes to choose from.
+  octree::IndexSettings settings;
+  settings.span = 32;
+  settings.memoryMb = 512;
+  auto report = octree::buildEpt({plyPath_.toStdString()}, eptPath_.toStdString(), settings);
+  QVERIFY2(report.ok(), report.ok() ? "" : report.error().message.c_str());
+  QCOMPARE(report->points, std::uint64_t(points_));
+  qInfo("lab: %zu points, EPT of %zu nodes, depth %d", points_, report->nodes, report->depth);
+  QVERIFY(report->depth >= 3);
+}
+
+std::unique_ptr<MainWindow> OctreeWindowTest::openWindow(const QStringList& paths,
+                                                         const PointBudget& budget, bool moving) {
+  auto window = std::make_unique<MainWindow>();
+  window->view()->setPointBudget(budget);
+  window->view()->setInteracting(moving);
+  window->resize(1280, 800);
+  window->show();
+  if (!QTest::qWaitForWindowExposed(window.get())) return nullptr;
+  QSignalSpy idle(window->loader(), &CloudLoader::idle);
+  window->openFiles(paths);
+  if (!idle.wait(60000)) return nullptr;
+  return window;
+}
+
+void OctreeWindowTest::picksEqualTheFullCloud() {
+  // A small budget: what is drawn is coarse, the pick must still find the full-resolution point.
+  auto window = openWindow({plyPath_, eptPath_}, {20000, 5000, 256});
+  QVERIFY(window != nullptr);
+  CloudView* view = window->view();
+  QCOMPARE(view->layerCount(), std::size_t{2});
+  OctreeLayer* octree = view->octreeLayer(1);
+  QVERIFY(octree != nullptr);
+  QVERIFY(view->octreeLayer(0) == nullptr);
+  QCOMPARE(view->layerPointCount(1), points_);
+  QVERIFY(settle(*view, *octree));
+  QVERIFY(octree->drawnPoints() <= 20000);
+  QVERIFY(octree->drawnPoints() < points_ / 4);
+  // Where 16 points of the whole cloud appear on the screen (evenly spread over the cloud).
+  const PointCloud& full = *view->layerCloud(0);
+  const QSize size = view->renderWidget()->size();
+  int tried = 0, hits = 0;
+  for (std::size_t k = 0; k < 16; ++k) {
+    const auto at = view->worldToWidget(full.world(k * full.size() / 16 + 7));
+    if (!at || at->x() < 0 || at->y() < 0 || at->x() >= size.width() || at->y() >= size.height()) {
+      continue;
+    }
+    ++tried;
+    const QPoint pixel = at->toPoint();
+    view->setLayerVisible(1, false);
+    view->setLayerVisible(0, true);
+    const auto whole = view->pick(pixel);
+    view->setLayerVisible(0, false);
+    view->setLayerVisible(1, true);
+    const auto indexed = view->pick(pixel);
+    QCOMPARE(indexed.has_value(), whole.has_value());
+    if (!whole) continue;
+    ++hits;
+    QCOMPARE(whole->layer, 0);
+    QCOMPARE(indexed->layer, 1);
+    // Same point: the EPT rounds each coordinate to 0.1 mm (at most 0.05 mm off an axis,
+    // 0.087 mm in all): bound 0.1 mm.
+    const double apart = (indexed->world - whole->world).norm();
+    QVERIFY2(apart < 1e-4, qPrintable(QStringLiteral("at (%1, %2): %3 m apart")
+                                          .arg(pixel.x()).arg(pixel.y()).arg(apart)));
+  }
+  qInfo("%d of %d picks hit; each the same point in both layers", hits, tried);
+  QVERIFY(tried >= 12);   // the iso view shows the whole lab
+  QVERIFY(hits == tried);  // a point's own screen position always holds a point
+}
+
+void OctreeWindowTest::drawsWithinTheBudgetCoarseToFine() {
+  const PointBudget budget{150000, 15000, 256};
+  auto window = openWindow({eptPath_}, budget, true);  // moving from the first frame
+  QVERIFY(window != nullptr);
+  CloudView* view = window->view();
+  OctreeLayer* octree = view->octreeLayer(0);
+  QVERIFY(octree != nullptr);
+  QVERIFY(settle(*view, *octree));
+  const std::size_t moving = octree->drawnPoints();
+  QVERIFY(moving > 0);
+  QVERIFY(moving <= budget.moving);
+  view->setInteracting(false);
+  view->render();
+  const std::size_t first = octree->drawnPoints();  // before the finer tiles arrive
+  QVERIFY(settle(*view, *octree));
+  const std::size_t still = octree->drawnPoints();
+  qInfo("drawn: moving %zu, still at once %zu, still refined %zu of %zu (budget %llu / %llu)",
+        moving, first, still, points_, static_cast<unsigned long long>(budget.still),
+        static_cast<unsigned long long>(budget.moving));
+  QVERIFY(still <= budget.still);
+  QVERIFY(still > moving);
+  QVERIFY(still > first);  // the still frame grew as tiles came in (coarse to fine)
+  QCOMPARE(view->drawnPointCount(), still);
+  // Colour by intensity works on the tiles; the picture shows the lab.
+  view->setColourMode(ColourMode::Intensity);
+  const QImage image = view->grabImage();
+  QVERIFY(nonBackgroundFraction(image, CloudView::backgroundColour()) > 0.05);
+  QVERIFY(saturatedFraction(image) > 0.02);
+  view->setColourMode(ColourMode::Height);
+  view->setEyeDomeLighting(true);
+  const QImage edl = view->grabImage();
+  QVERIFY(nonBackgroundFraction(edl, CloudView::backgroundColour()) > 0.05);
+  QVERIFY(!saveArtifact(window->grab().toImage(), QStringLiteral("octree_lab_still")).isEmpty());
+}
+
+void OctreeWindowTest::damagedTilesAreReportedAndTheRestShown() {
+  const fs::path damaged = fs::path(dir_.filePath(QStringLiteral("damaged-ept")).toStdString());
+  fs::copy(eptPath_.toStdString(), damaged, fs::copy_options::recursive);
+  // Depth 1 tiles: one truncated by 5 bytes, one deleted (the hierarchy still lists it).
+  std::vector<fs::path> depth1;
+  for (const auto& entry : fs::directory_iterator(damaged / "ept-data")) {
+    if (entry.path().filename().string().rfind("1-", 0) == 0) depth1.push_back(entry.path());
+  }
+  std::sort(depth1.begin(), depth1.end());
+  QVERIFY(depth1.size() >= 2);
+  fs::resize_file(depth1[0], fs::file_size(depth1[0]) - 5);
+  fs::remove(depth1[1]);
+  auto window = openWindow({QString::fromStdString(damaged.string())}, {400000, 40000, 256});
+  QVERIFY(window != nullptr);
+  CloudView* view = window->view();
+  OctreeLayer* octree = view->octreeLayer(0);
+  QVERIFY(octree != nullptr);
+  QVERIFY(settle(*view, *octree));
+  QTest::qWait(200);  // the last problem's queued message
+  const QString message = window->statusBar()->currentMessage();
+  qInfo("status: %s", qPrintable(message));
+  QVERIFY(message.contains(QStringLiteral("ept-data/1-")));
+  QVERIFY(message.contains(QStringLiteral("rest of the cloud is shown")));
+  QVERIFY(octree->drawnPoints() > points_ / 10);
+  QVERIFY(nonBackgroundFraction(view->grabImage(), CloudView::backgroundColour()) > 0.05);
+}
+
+}  // namespace traverse::gui::test
+
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::OctreeWindowTest)
+#include "OctreeWindowTest.moc"
