@@ -14,7 +14,7 @@ void addPointBudgetMenu(QMenu* viewMenu, CloudView* view) {
     std::uint64_t still, moving;
   };
   const PointBudget defaults;
-  for (const Choice c : {Choice{300000, 50000}, Choice{defaults.still, defaults.moving},
+  for (const Choice c : {Choice{300000, 40000}, Choice{defaults.still, defaults.moving},
                          Choice{2000000, 300000}, Choice{5000000, 500000}}) {
     QAction* a = menu->addAction(QMenu::tr("%1 k points, %2 k while moving")
                                      .arg(c.still / 1000)

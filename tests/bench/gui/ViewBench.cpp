@@ -3,6 +3,10 @@
 // to add the cloud and to pick a point. The cloud is a synthetic 60 x 20 x 3 m hall (floor,
 // ceiling, walls and scattered clutter) with intensity, seen from the iso view.
 //   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [--lod N] [--frames K] [MILLIONS...]
+// With --ept [--whole-up-to M] it opens a generated building as an EPT index and (up to M
+// millions, 10 by default) as the whole cloud, side by side (EptViewBench.cpp): index time,
+// first frame, refinement, still and moving frames (the camera turning 1 degree a frame),
+// pick, resident memory.
 // --lod sets the level-of-detail subset (the view's default otherwise; the window uses
 // 300 k), --frames the frames whose median is reported (5). Frames are wall time and, in
 // brackets, the process's CPU time (all threads) over the frame.
@@ -18,18 +22,17 @@
 #include <string>
 #include <vector>
 
+#include "EptViewBench.hpp"
 #include "core/PointCloud.hpp"
 #include "window/CloudView.hpp"
 #include "window/Window.hpp"
 
 using namespace traverse;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::Frame;
+using bench::seconds;
 
 namespace {
-
-double seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 PointCloud hall(std::size_t n) {
   PointCloud cloud;
@@ -54,6 +57,14 @@ PointCloud hall(std::size_t n) {
   return cloud;
 }
 
+}  // namespace
+
+namespace traverse::bench {
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
 // CPU time of the whole process (every thread, llvmpipe's included) [s]: on a loaded
 // machine it says what a frame costs better than the wall clock does.
 double cpuSeconds() {
@@ -63,13 +74,10 @@ double cpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-struct Frame {
-  double wall = 0, cpu = 0;  // [s] medians
-};
-
-Frame medianFrame(gui::CloudView& view, int frames) {
+Frame medianFrame(gui::CloudView& view, int frames, const std::function<void()>& before) {
   std::vector<double> times, cpu;
   for (int k = 0; k < frames; ++k) {
+    if (before) before();
     const auto t0 = Clock::now();
     const double c0 = cpuSeconds();
     view.grabImage();  // renders and reads back: the frame is finished, not just queued
@@ -81,7 +89,7 @@ Frame medianFrame(gui::CloudView& view, int frames) {
   return {times[times.size() / 2], cpu[cpu.size() / 2]};
 }
 
-}  // namespace
+}  // namespace traverse::bench
 
 int main(int argc, char** argv) {
   gui::useVtkSurfaceFormat();
@@ -89,10 +97,16 @@ int main(int argc, char** argv) {
   std::vector<double> millions;
   long lod = -1;
   int frames = 5;
+  bool ept = false;
+  double wholeUpTo = 10.0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--lod" && i + 1 < argc) {
       lod = std::atol(argv[++i]);
+    } else if (arg == "--ept") {
+      ept = true;
+    } else if (arg == "--whole-up-to" && i + 1 < argc) {
+      wholeUpTo = std::atof(argv[++i]);
     } else if (arg == "--frames" && i + 1 < argc) {
       frames = std::max(1, std::atoi(argv[++i]));
     } else {
@@ -109,6 +123,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("view 1280 x 800, level-of-detail subset %zu points\n", view.lodThreshold());
+  if (ept) {
+    bench::runEptBench(view, millions, frames, wholeUpTo);
+    return 0;
+  }
   for (double m : millions) {
     const auto n = static_cast<std::size_t>(m * 1e6);
     PointCloud cloud = hall(n);
@@ -118,9 +136,9 @@ int main(int argc, char** argv) {
     const double add = seconds(t0);
     cloud = PointCloud();  // the view holds its own copy
     view.setInteracting(false);
-    const Frame still = medianFrame(view, frames);
+    const Frame still = bench::medianFrame(view, frames, {});
     view.setInteracting(true);
-    const Frame moving = medianFrame(view, frames);
+    const Frame moving = bench::medianFrame(view, frames, {});
     const std::size_t drawn = view.drawnPointCount();
     view.setInteracting(false);
     t0 = Clock::now();
