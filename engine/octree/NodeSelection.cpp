@@ -52,9 +52,10 @@ bool intersects(const Bounds& box, const ViewVolume& view) {
   return true;
 }
 
-NodeSelection NodeTree::select(const ViewVolume& view, const NodeSelectionSettings& settings) const {
+NodeSelection NodeTree::select(const ViewVolume& view,
+                               const NodeSelectionSettings& settings) const {
   using Entry = std::pair<double, std::size_t>;  // screen size, node
-  std::priority_queue<Entry> queue;                // largest first; ties: higher index first
+  std::priority_queue<Entry> queue;              // largest first; ties: higher index first
   auto push = [&](std::size_t node) {
     if (intersects(nodes_[node].bounds, view)) {
       queue.emplace(projectedSize(nodes_[node].bounds, view), node);

@@ -1,8 +1,8 @@
 // CloudView's indexed-cloud layers: adding them, the camera's view volume for their node
 // selection (before every frame), the frames their arriving tiles ask for, their style.
-#include <QTimer>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
+#include <QTimer>
 
 #include <algorithm>
 #include <cmath>
@@ -99,7 +99,9 @@ void CloudView::setPointBudget(const PointBudget& budget) {
   render();
 }
 
-PointBudget CloudView::pointBudget() const { return impl_->budget; }
+PointBudget CloudView::pointBudget() const {
+  return impl_->budget;
+}
 
 OctreeLayer* CloudView::octreeLayer(int id) const {
   return impl_->validId(id) ? impl_->layers[static_cast<std::size_t>(id)].octree.get() : nullptr;
@@ -135,8 +137,8 @@ void CloudView::applyOctreeStyle() {
   for (const auto& layer : impl_->layers) {
     if (!layer.octree) continue;
     TileStyle style;
-    style.lut = byCategory ? static_cast<vtkScalarsToColors*>(impl_->categories.Get())
-                           : impl_->lut.Get();
+    style.lut =
+        byCategory ? static_cast<vtkScalarsToColors*>(impl_->categories.Get()) : impl_->lut.Get();
     style.array = layer.octree->hasArray(array) ? array : nullptr;
     style.pointSize = impl_->pointSize > 0 ? impl_->pointSize : automaticPointSize(1000000);
     style.clip = impl_->clipAbove ? impl_->clipPlane.Get() : nullptr;

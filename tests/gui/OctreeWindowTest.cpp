@@ -131,11 +131,13 @@ void OctreeWindowTest::picksEqualTheFullCloud() {
     // Same point: the EPT rounds each coordinate to 0.1 mm (at most 0.05 mm off an axis,
     // 0.087 mm in all): bound 0.1 mm.
     const double apart = (indexed->world - whole->world).norm();
-    QVERIFY2(apart < 1e-4, qPrintable(QStringLiteral("at (%1, %2): %3 m apart")
-                                          .arg(pixel.x()).arg(pixel.y()).arg(apart)));
+    QVERIFY2(
+        apart < 1e-4,
+        qPrintable(
+            QStringLiteral("at (%1, %2): %3 m apart").arg(pixel.x()).arg(pixel.y()).arg(apart)));
   }
   qInfo("%d of %d picks hit; each the same point in both layers", hits, tried);
-  QVERIFY(tried >= 12);   // the iso view shows the whole lab
+  QVERIFY(tried >= 12);    // the iso view shows the whole lab
   QVERIFY(hits == tried);  // a point's own screen position always holds a point
 }
 

@@ -29,7 +29,8 @@ std::size_t tileBytes(const PointCloud& cloud, vtkPolyData* poly) {
            cloud.color.size() * 3;
   vtkPointData* data = poly->GetPointData();
   for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
-    if (auto* array = data->GetArray(a)) bytes += static_cast<std::size_t>(array->GetDataSize()) * 4;
+    if (auto* array = data->GetArray(a))
+      bytes += static_cast<std::size_t>(array->GetDataSize()) * 4;
   }
   return bytes;
 }
@@ -52,8 +53,9 @@ OctreeLayer::OctreeLayer(std::shared_ptr<const octree::EptReader> reader, vtkRen
       tree_(reader_->nodes(), reader_->info().span) {
   // The worker's results come back through this object's event queue (dropped if it is gone).
   loader_ = std::make_unique<TileLoader>(reader_, shift_.z(), [this](LoadedTile tile) {
-    QMetaObject::invokeMethod(this, [this, t = std::move(tile)]() mutable { receive(std::move(t)); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, t = std::move(tile)]() mutable { receive(std::move(t)); },
+        Qt::QueuedConnection);
   });
 }
 
@@ -62,7 +64,9 @@ OctreeLayer::~OctreeLayer() {
   for (const auto& [node, tile] : tiles_) renderer_->RemoveActor(tile->actor);
 }
 
-std::uint64_t OctreeLayer::totalPoints() const { return reader_->hierarchyPoints(); }
+std::uint64_t OctreeLayer::totalPoints() const {
+  return reader_->hierarchyPoints();
+}
 
 Bounds OctreeLayer::sceneBounds() const {
   const Eigen::Vector3d centre = 0.5 * (reader_->info().bounds.min + reader_->info().bounds.max);
@@ -128,8 +132,8 @@ void OctreeLayer::setStyle(const TileStyle& style) {
 
 void OctreeLayer::styleTile(Tile& tile) const {
   auto* mapper = vtkPolyDataMapper::SafeDownCast(tile.actor->GetMapper());
-  const bool has = style_.array != nullptr &&
-                   tile.poly->GetPointData()->GetArray(style_.array) != nullptr;
+  const bool has =
+      style_.array != nullptr && tile.poly->GetPointData()->GetArray(style_.array) != nullptr;
   mapper->SetScalarVisibility(has);
   if (style_.lut != nullptr) mapper->SetLookupTable(style_.lut);
   if (has) mapper->SelectColorArray(style_.array);
@@ -159,8 +163,7 @@ std::size_t OctreeLayer::pendingTiles() const {
 void OctreeLayer::receive(LoadedTile loaded) {
   if (!loaded.cloud) {
     if (failed_.insert(loaded.node).second) {
-      emit problem(QString::fromStdString(loaded.error) +
-                   tr(" The rest of the cloud is shown."));
+      emit problem(QString::fromStdString(loaded.error) + tr(" The rest of the cloud is shown."));
     }
     return;
   }
@@ -225,7 +228,8 @@ std::vector<std::shared_ptr<const PointCloud>> OctreeLayer::tilesWhere(
       result.push_back(it->second->cloud);
     } else if (failed_.count(node) == 0) {
       auto cloud = reader_->readNode(tree_.nodes()[node].key);
-      if (cloud.ok()) result.push_back(std::make_shared<const PointCloud>(std::move(cloud).value()));
+      if (cloud.ok())
+        result.push_back(std::make_shared<const PointCloud>(std::move(cloud).value()));
     }
   }
   return result;

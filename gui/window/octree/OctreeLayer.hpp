@@ -41,13 +41,12 @@ class ColourRange;
 class TileLoader;
 struct LoadedTile;
 
-
 // What the layer's tiles are coloured and drawn with (CloudView's current settings).
 struct TileStyle {
   vtkScalarsToColors* lut = nullptr;
   const char* array = nullptr;  // point array to colour by; null: plain grey
   float pointSize = 2.0f;
-  vtkPlane* clip = nullptr;     // hides the points above it; null: none
+  vtkPlane* clip = nullptr;  // hides the points above it; null: none
 };
 
 class OctreeLayer : public QObject {
@@ -74,7 +73,7 @@ class OctreeLayer : public QObject {
   // Adds the values of `array` of the tiles shown (the root's at least) to `range`.
   void addRange(ColourRange& range, const char* array) const;
 
-  std::size_t drawnPoints() const { return drawn_; }   // of the last update
+  std::size_t drawnPoints() const { return drawn_; }  // of the last update
   std::size_t residentTiles() const { return tiles_.size(); }
   std::size_t residentBytes() const { return bytes_; }
   std::size_t pendingTiles() const;  // chosen, not read yet (queued or being read)

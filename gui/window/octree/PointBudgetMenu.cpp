@@ -16,9 +16,8 @@ void addPointBudgetMenu(QMenu* viewMenu, CloudView* view) {
   const PointBudget defaults;
   for (const Choice c : {Choice{300000, 40000}, Choice{defaults.still, defaults.moving},
                          Choice{2000000, 300000}, Choice{5000000, 500000}}) {
-    QAction* a = menu->addAction(QMenu::tr("%1 k points, %2 k while moving")
-                                     .arg(c.still / 1000)
-                                     .arg(c.moving / 1000));
+    QAction* a = menu->addAction(
+        QMenu::tr("%1 k points, %2 k while moving").arg(c.still / 1000).arg(c.moving / 1000));
     a->setObjectName(QStringLiteral("pointBudget%1").arg(c.still));
     a->setCheckable(true);
     group->addAction(a);

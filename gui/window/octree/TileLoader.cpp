@@ -4,13 +4,15 @@
 
 #include <utility>
 
-#include "window/CloudPoly.hpp"
 #include "octree/EptReader.hpp"
+#include "window/CloudPoly.hpp"
 
 namespace traverse::gui {
 
 TileLoader::TileLoader(std::shared_ptr<const octree::EptReader> reader, double zShift, Done done)
-    : reader_(std::move(reader)), zShift_(zShift), done_(std::move(done)),
+    : reader_(std::move(reader)),
+      zShift_(zShift),
+      done_(std::move(done)),
       worker_([this] { run(); }) {}
 
 TileLoader::~TileLoader() {

@@ -4,11 +4,11 @@
 // into memory, CloudView::addCloud with the level-of-detail subset while moving).
 #include "EptViewBench.hpp"
 
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 #include <QApplication>
 #include <QDir>
 #include <QTest>
-#include <vtkCamera.h>
-#include <vtkRenderer.h>
 
 #include <malloc.h>
 #include <sys/wait.h>
@@ -90,7 +90,8 @@ void benchEpt(gui::CloudView& view, double m, const std::string& ept, int frames
   auto t0 = Clock::now();
   auto reader = octree::EptReader::open(ept);
   if (!reader.ok()) return;
-  const int id = view.addOctree(std::make_shared<const octree::EptReader>(std::move(reader).value()));
+  const int id =
+      view.addOctree(std::make_shared<const octree::EptReader>(std::move(reader).value()));
   gui::OctreeLayer& layer = *view.octreeLayer(id);
   for (int i = 0; i < 6000 && layer.drawnPoints() == 0; ++i) QTest::qWait(5);
   view.grabImage();  // the first frame with points in it
@@ -109,13 +110,13 @@ void benchEpt(gui::CloudView& view, double m, const std::string& ept, int frames
   t0 = Clock::now();
   const auto hit = view.pick(QPoint(640, 400));
   const double pick = seconds(t0);
-  std::printf("%5.1f M EPT:   first frame %.2f s (%zu points), "
-              "refined %.2f s; still frame %.0f ms (cpu %.0f; %zu drawn), moving frame %.0f ms "
-              "(cpu %.0f; %zu drawn), pick %.0f ms%s, tiles %.0f MB, resident %.0f MB\n",
-              m, first, firstDrawn, refined, still.wall * 1e3,
-              still.cpu * 1e3, stillDrawn, moving.wall * 1e3, moving.cpu * 1e3, movingDrawn,
-              pick * 1e3, hit ? "" : " (no hit)", layer.residentBytes() / 1048576.0,
-              residentMb());
+  std::printf(
+      "%5.1f M EPT:   first frame %.2f s (%zu points), "
+      "refined %.2f s; still frame %.0f ms (cpu %.0f; %zu drawn), moving frame %.0f ms "
+      "(cpu %.0f; %zu drawn), pick %.0f ms%s, tiles %.0f MB, resident %.0f MB\n",
+      m, first, firstDrawn, refined, still.wall * 1e3, still.cpu * 1e3, stillDrawn,
+      moving.wall * 1e3, moving.cpu * 1e3, movingDrawn, pick * 1e3, hit ? "" : " (no hit)",
+      layer.residentBytes() / 1048576.0, residentMb());
   std::fflush(stdout);
   view.removeAll();
 }
@@ -140,11 +141,12 @@ void benchWhole(gui::CloudView& view, double m, const std::string& ply, int fram
   t0 = Clock::now();
   const auto hit = view.pick(QPoint(640, 400));
   const double pick = seconds(t0);
-  std::printf("%5.1f M whole: read %.1f s, add (first frame) %.2f s; still frame %.0f ms "
-              "(cpu %.0f), moving frame %.0f ms (cpu %.0f; %zu drawn), pick %.0f ms%s, "
-              "resident %.0f MB\n",
-              m, read, add, still.wall * 1e3, still.cpu * 1e3, moving.wall * 1e3,
-              moving.cpu * 1e3, movingDrawn, pick * 1e3, hit ? "" : " (no hit)", residentMb());
+  std::printf(
+      "%5.1f M whole: read %.1f s, add (first frame) %.2f s; still frame %.0f ms "
+      "(cpu %.0f), moving frame %.0f ms (cpu %.0f; %zu drawn), pick %.0f ms%s, "
+      "resident %.0f MB\n",
+      m, read, add, still.wall * 1e3, still.cpu * 1e3, moving.wall * 1e3, moving.cpu * 1e3,
+      movingDrawn, pick * 1e3, hit ? "" : " (no hit)", residentMb());
   std::fflush(stdout);
   view.removeAll();
 }
@@ -153,15 +155,15 @@ void benchWhole(gui::CloudView& view, double m, const std::string& ply, int fram
 
 void runEptBench(gui::CloudView& view, const std::vector<double>& millions, int frames,
                  double wholeUpTo) {
-  const QString dir = QDir::temp().filePath(QStringLiteral("traverse-view-bench-%1")
-                                                .arg(QApplication::applicationPid()));
+  const QString dir = QDir::temp().filePath(
+      QStringLiteral("traverse-view-bench-%1").arg(QApplication::applicationPid()));
   QDir().mkpath(dir);
   const gui::PointBudget budget = view.pointBudget();
-  std::printf("EPT budget %llu points still, %llu moving, %zu MB of tiles; resident before "
-              "any cloud %.0f MB; work folder %s\n",
-              static_cast<unsigned long long>(budget.still),
-              static_cast<unsigned long long>(budget.moving), budget.memoryMb, residentMb(),
-              qPrintable(dir));
+  std::printf(
+      "EPT budget %llu points still, %llu moving, %zu MB of tiles; resident before "
+      "any cloud %.0f MB; work folder %s\n",
+      static_cast<unsigned long long>(budget.still), static_cast<unsigned long long>(budget.moving),
+      budget.memoryMb, residentMb(), qPrintable(dir));
   for (double m : millions) {
     const std::string ply = (dir + QStringLiteral("/building.ply")).toStdString();
     const std::string ept = (dir + QStringLiteral("/building-ept")).toStdString();

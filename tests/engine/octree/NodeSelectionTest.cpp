@@ -37,8 +37,8 @@ ViewVolume lookingAlongX(const Eigen::Vector3d& eye) {
   ViewVolume v;
   v.eye = eye;
   const double s = std::sqrt(0.5);
-  const Eigen::Vector3d normals[] = {{s, s, 0}, {s, -s, 0}, {s, 0, s}, {s, 0, -s},
-                                     {1, 0, 0}, {1, 0, 0}};
+  const Eigen::Vector3d normals[] = {{s, s, 0},  {s, -s, 0}, {s, 0, s},
+                                     {s, 0, -s}, {1, 0, 0},  {1, 0, 0}};
   for (int i = 0; i < 6; ++i) {
     v.planes[std::size_t(i)].head<3>() = normals[i];
     v.planes[std::size_t(i)].w() = -normals[i].dot(eye);
