@@ -22,6 +22,7 @@
 #include "window/CloudView.hpp"
 #include "window/MainWindow.hpp"
 #include "window/octree/OctreeLayer.hpp"
+#include "window/project/ProjectFeature.hpp"
 
 namespace traverse::gui::test {
 namespace {
@@ -48,6 +49,7 @@ class OctreeWindowTest : public QObject {
   void picksEqualTheFullCloud();
   void drawsWithinTheBudgetCoarseToFine();
   void damagedTilesAreReportedAndTheRestShown();
+  void aProjectKeepsTheIndexedLayer();
 
  private:
   // Opens `paths` in a fresh window whose view has `budget` (and is moving if `moving`)
@@ -201,6 +203,25 @@ void OctreeWindowTest::damagedTilesAreReportedAndTheRestShown() {
   QVERIFY(message.contains(QStringLiteral("rest of the cloud is shown")));
   QVERIFY(octree->drawnPoints() > points_ / 10);
   QVERIFY(nonBackgroundFraction(view->grabImage(), CloudView::backgroundColour()) > 0.05);
+}
+
+void OctreeWindowTest::aProjectKeepsTheIndexedLayer() {
+  const QString folder = dir_.filePath(QStringLiteral("survey"));
+  {
+    auto window = openWindow({eptPath_}, {100000, 10000, 256});
+    QVERIFY(window != nullptr);
+    const Status saved = window->project()->saveTo(folder);
+    QVERIFY2(saved.ok(), saved.ok() ? "" : saved.error().message.c_str());
+  }
+  auto window = std::make_unique<MainWindow>();
+  window->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window.get()));
+  QSignalSpy opened(window->project(), &ProjectFeature::opened);
+  QVERIFY(window->project()->open(folder));
+  QVERIFY(opened.count() == 1 || opened.wait(60000));
+  QCOMPARE(window->view()->layerCount(), std::size_t{1});
+  QVERIFY(window->view()->octreeLayer(0) != nullptr);
+  QCOMPARE(window->view()->layerPointCount(0), points_);
 }
 
 }  // namespace traverse::gui::test

@@ -37,7 +37,9 @@ ProjectFeature::ProjectFeature(MainWindow* window, MeasureFeature* measure)
   setObjectName(QStringLiteral("ProjectFeature"));
   CloudLoader* loader = window->loader();
   connect(loader, &CloudLoader::loaded, this, [this](const LoadedFile& file) {
-    if (!file.clouds.empty()) onFileLoaded(file.path, file.kind == LoadedFile::Kind::Bag);
+    if (!file.clouds.empty() || file.octree) {
+      onFileLoaded(file.path, file.kind == LoadedFile::Kind::Bag);
+    }
   });
   SlamResultLoader* slamLoader = window->slam()->loader();
   connect(window->slam(), &SlamWorkspace::resultShown, this, &ProjectFeature::onSlamResult);
