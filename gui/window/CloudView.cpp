@@ -153,6 +153,8 @@ vtkSmartPointer<vtkPolyData> makeCloudPoly(const PointCloud& cloud, double zShif
 }
 
 float automaticPointSize(std::size_t points) { return pointSizeFor(points); }
+const char* colourArrayName(ColourMode mode) { return arrayName(mode); }
+bool categoricalColours(ColourMode mode) { return categorical(mode); }
 
 CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   impl_->widget = new QVTKOpenGLNativeWidget(this);

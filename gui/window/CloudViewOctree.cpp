@@ -130,10 +130,8 @@ void CloudView::refreshOctrees() {
 
 void CloudView::applyOctreeStyle() {
   const ColourMode mode = impl_->mode;
-  const bool byCategory =
-      mode == ColourMode::Pose || mode == ColourMode::Plane || mode == ColourMode::Label;
-  const char* names[] = {"height", "intensity", "ring", "pose", "plane", "label", "distance"};
-  const char* array = names[static_cast<int>(mode)];
+  const bool byCategory = categoricalColours(mode);
+  const char* array = colourArrayName(mode);
   for (const auto& layer : impl_->layers) {
     if (!layer.octree) continue;
     TileStyle style;

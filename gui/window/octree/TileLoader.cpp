@@ -28,7 +28,10 @@ TileLoader::~TileLoader() {
 void TileLoader::request(std::vector<Request> tiles) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.assign(tiles.begin(), tiles.end());
+    queue_.clear();
+    for (const Request& r : tiles) {
+      if (r.node != reading_) queue_.push_back(r);  // the one being read arrives anyway
+    }
   }
   wake_.notify_all();
 }
@@ -47,6 +50,7 @@ void TileLoader::run() {
       if (stop_) return;
       next = queue_.front();
       queue_.pop_front();
+      reading_ = next.node;
     }
     LoadedTile tile;
     tile.node = next.node;
@@ -59,6 +63,8 @@ void TileLoader::run() {
       tile.error = cloud.error().message;
     }
     done_(std::move(tile));
+    std::lock_guard<std::mutex> lock(mutex_);
+    reading_ = static_cast<std::size_t>(-1);
   }
 }
 

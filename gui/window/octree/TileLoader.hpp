@@ -63,6 +63,7 @@ class TileLoader {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Request> queue_;
+  std::size_t reading_ = static_cast<std::size_t>(-1);  // the node being read, if any
   bool stop_ = false;
   std::thread worker_;
 };
