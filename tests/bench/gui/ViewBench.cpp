@@ -3,8 +3,14 @@
 // to add the cloud and to pick a point. The cloud is a synthetic 60 x 20 x 3 m hall (floor,
 // ceiling, walls and scattered clutter) with intensity, seen from the iso view.
 //   xvfb-run -a -s "-screen 0 1600x1000x24" bench_gui_view [--lod N] [--frames K] [MILLIONS...]
+// With --ept [--whole-up-to M] it opens a generated building as an EPT index and (up to M
+// millions, 10 by default) as the whole cloud, side by side (EptViewBench.cpp): index time,
+// first frame, refinement, still and moving frames (the camera turning 1 degree a frame),
+// pick, resident memory.
 // --lod sets the level-of-detail subset (the view's default otherwise; the window uses
-// 300 k), --frames the frames whose median is reported (5).
+// 300 k), --frames the frames whose median is reported (5). Frames are wall time and, in
+// brackets, the process's CPU time (all threads) over the frame.
+#include <sys/resource.h>
 #include <QApplication>
 #include <QTest>
 #include <algorithm>
@@ -16,18 +22,17 @@
 #include <string>
 #include <vector>
 
+#include "EptViewBench.hpp"
 #include "core/PointCloud.hpp"
 #include "window/CloudView.hpp"
 #include "window/Window.hpp"
 
 using namespace traverse;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::Frame;
+using bench::seconds;
 
 namespace {
-
-double seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 PointCloud hall(std::size_t n) {
   PointCloud cloud;
@@ -52,18 +57,39 @@ PointCloud hall(std::size_t n) {
   return cloud;
 }
 
-double medianFrame(gui::CloudView& view, int frames) {
-  std::vector<double> times;
-  for (int k = 0; k < frames; ++k) {
-    const auto t0 = Clock::now();
-    view.grabImage();  // renders and reads back: the frame is finished, not just queued
-    times.push_back(seconds(t0));
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+}  // namespace
+
+namespace traverse::bench {
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-}  // namespace
+// CPU time of the whole process (every thread, llvmpipe's included) [s]: on a loaded
+// machine it says what a frame costs better than the wall clock does.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+Frame medianFrame(gui::CloudView& view, int frames, const std::function<void()>& before) {
+  std::vector<double> times, cpu;
+  for (int k = 0; k < frames; ++k) {
+    if (before) before();
+    const auto t0 = Clock::now();
+    const double c0 = cpuSeconds();
+    view.grabImage();  // renders and reads back: the frame is finished, not just queued
+    times.push_back(seconds(t0));
+    cpu.push_back(cpuSeconds() - c0);
+  }
+  std::sort(times.begin(), times.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {times[times.size() / 2], cpu[cpu.size() / 2]};
+}
+
+}  // namespace traverse::bench
 
 int main(int argc, char** argv) {
   gui::useVtkSurfaceFormat();
@@ -71,10 +97,16 @@ int main(int argc, char** argv) {
   std::vector<double> millions;
   long lod = -1;
   int frames = 5;
+  bool ept = false;
+  double wholeUpTo = 10.0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--lod" && i + 1 < argc) {
       lod = std::atol(argv[++i]);
+    } else if (arg == "--ept") {
+      ept = true;
+    } else if (arg == "--whole-up-to" && i + 1 < argc) {
+      wholeUpTo = std::atof(argv[++i]);
     } else if (arg == "--frames" && i + 1 < argc) {
       frames = std::max(1, std::atoi(argv[++i]));
     } else {
@@ -91,6 +123,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("view 1280 x 800, level-of-detail subset %zu points\n", view.lodThreshold());
+  if (ept) {
+    bench::runEptBench(view, millions, frames, wholeUpTo);
+    return 0;
+  }
   for (double m : millions) {
     const auto n = static_cast<std::size_t>(m * 1e6);
     PointCloud cloud = hall(n);
@@ -100,17 +136,18 @@ int main(int argc, char** argv) {
     const double add = seconds(t0);
     cloud = PointCloud();  // the view holds its own copy
     view.setInteracting(false);
-    const double still = medianFrame(view, frames);
+    const Frame still = bench::medianFrame(view, frames, {});
     view.setInteracting(true);
-    const double moving = medianFrame(view, frames);
+    const Frame moving = bench::medianFrame(view, frames, {});
     const std::size_t drawn = view.drawnPointCount();
     view.setInteracting(false);
     t0 = Clock::now();
     const auto hit = view.pick(QPoint(640, 400));
     const double pick = seconds(t0);
-    std::printf("%5.1f M points: add %.2f s, still frame %.0f ms, moving frame %.0f ms "
-                "(%zu points drawn), pick %.0f ms%s\n",
-                m, add, still * 1e3, moving * 1e3, drawn, pick * 1e3, hit ? "" : " (no hit)");
+    std::printf("%5.1f M points: add %.2f s, still frame %.0f ms (cpu %.0f), moving frame %.0f ms "
+                "(cpu %.0f; %zu points drawn), pick %.0f ms%s\n",
+                m, add, still.wall * 1e3, still.cpu * 1e3, moving.wall * 1e3, moving.cpu * 1e3,
+                drawn, pick * 1e3, hit ? "" : " (no hit)");
     std::fflush(stdout);
   }
   return 0;
