@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
+#include <cmath>
 #include <memory>
+#include <sstream>
 
 #include "core/AtomicFile.hpp"
 
@@ -174,6 +176,36 @@ Result<std::vector<TriangleMesh>> readMeshes(const std::string& path) {
   std::vector<TriangleMesh> out;
   collect(*s, *s->mRootNode, aiMatrix4x4(), out);
   return out;
+}
+
+Result<std::vector<TriangleMesh>> readModel(const std::string& path, double scale) {
+  if (meshFormatFromPath(path) == MeshFormat::Unknown) {
+    return Error::invalid(path + ": is no mesh file (give an OBJ, glTF, GLB, STL or PLY model; "
+                          "IFC is not read, export the model as OBJ or glTF from the BIM tool)");
+  }
+  if (!(scale > 0) || !std::isfinite(scale)) return Error::invalid("the model scale must be > 0");
+  auto meshes = readMeshes(path);
+  if (!meshes) return meshes.error();
+  std::vector<TriangleMesh> out;
+  for (auto& m : *meshes) {
+    if (m.triangles.empty()) continue;
+    for (auto& v : m.vertices) v *= scale;
+    out.push_back(std::move(m));
+  }
+  if (out.empty()) return Error::invalid(path + ": holds no triangle (an empty mesh)");
+  return out;
+}
+
+std::string metreWarning(const Eigen::AlignedBox3d& box, const std::string& what,
+                         const std::string& fix) {
+  if (box.isEmpty()) return {};
+  const Eigen::Vector3d size = box.sizes();
+  if (size.maxCoeff() <= 500.0) return {};
+  std::ostringstream out;
+  out.precision(4);
+  out << what << " is " << size.x() << " x " << size.y() << " x " << size.z()
+      << " units: if it is in millimetres, give " << fix << " 0.001";
+  return out.str();
 }
 
 }  // namespace traverse::mesh

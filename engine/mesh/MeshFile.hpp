@@ -24,6 +24,19 @@ const char* meshFormatName(MeshFormat f);  // "OBJ", "glTF", "GLB", "STL", "PLY"
 // extension or no triangle at all, an Io error when the file cannot be written.
 Status writeMeshes(const std::string& path, const std::vector<TriangleMesh>& meshes);
 
+// A design model (the simulator's `--model`, as-built's DESIGN): readMeshes of an OBJ, glTF,
+// GLB, STL or PLY file, the meshes without a triangle left out, each vertex times `scale`
+// (model units to metres). Invalid for another extension (IFC is not read: Debian has no
+// IFC geometry reader), Format for a file assimp cannot read, Invalid when no triangle is
+// left.
+Result<std::vector<TriangleMesh>> readModel(const std::string& path, double scale = 1.0);
+
+// One sentence when a model meant in metres looks like millimetres (its box is wider than
+// 500 along an axis: a building's interior rarely is), naming `what` and the flag `fix` that
+// scales it; empty otherwise.
+std::string metreWarning(const Eigen::AlignedBox3d& box, const std::string& what,
+                         const std::string& fix);
+
 // The meshes of a file as assimp's importer reads it (any format it knows), each with its
 // node's transform applied (glTF's y up turned back into z up) and its node's or mesh's
 // name. Vertices are as the file shares them: weld before checking edges.

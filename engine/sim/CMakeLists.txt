@@ -1,6 +1,7 @@
 # engine/sim: simulated surveys with ground truth (scenes, sensor models, walks, outputs).
 # Ray casting uses Embree 3 (Debian libembree-dev), scene JSON nlohmann-json, camera images
-# OpenCV; all stay private. The built-in scenes in resources/scenes/*.json are compiled in.
+# OpenCV; all stay private. The built-in scenes in resources/scenes/*.json are compiled in;
+# design models (ModelScene.cpp, simulate --model) are read through engine/mesh.
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -43,7 +44,8 @@ traverse_engine_module(traverse_sim
     Truth.cpp
     Simulator.cpp
     SettingsJson.cpp
+    ModelScene.cpp
     ${traverse_embedded_scenes}
-  DEPS traverse_core traverse_messages
+  DEPS traverse_core traverse_messages traverse_mesh
   PRIVATE_DEPS traverse_bag traverse_cloudio traverse_sensors embree nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)

@@ -13,8 +13,9 @@ namespace traverse::sim {
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  // Per quad: unit normal (xyz) and offset (w) of its plane, n . x = w, in double.
+  // Per face: unit normal (xyz) and offset (w) of its plane, n . x = w, in double.
   std::vector<Eigen::Vector4d> planes;
+  std::vector<unsigned> faceOf;  // Embree primitive -> face
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -23,14 +24,18 @@ struct RayCaster::Impl {
 
 namespace {
 
-// Embree wants the triangle buffers filled in place; two triangles per quad.
-void fillGeometry(RTCGeometry geometry, const SceneMesh& mesh) {
-  const std::size_t quads = mesh.quads.size();
+// Embree wants the triangle buffers filled in place: two triangles per rectangle, one per
+// triangle face; `faceOf` maps each Embree primitive back to its face.
+void fillGeometry(RTCGeometry geometry, const SceneMesh& mesh, std::vector<unsigned>& faceOf) {
+  const std::size_t faces = mesh.quads.size();
+  faceOf.clear();
+  faceOf.reserve(mesh.triangleCount());
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), quads * 4));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), quads * 2));
-  for (std::size_t q = 0; q < quads; ++q) {
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), faces * 4));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.triangleCount()));
+  for (std::size_t q = 0; q < faces; ++q) {
     const auto& quad = mesh.quads[q];
     const Eigen::Vector3d corners[4] = {quad.corner, quad.corner + quad.edgeU,
                                         quad.corner + quad.edgeU + quad.edgeV,
@@ -40,7 +45,12 @@ void fillGeometry(RTCGeometry geometry, const SceneMesh& mesh) {
     }
     const auto base = static_cast<unsigned>(q * 4);
     const unsigned tri[6] = {base, base + 1, base + 2, base, base + 2, base + 3};
-    for (int k = 0; k < 6; ++k) idx[q * 6 + k] = tri[k];
+    const unsigned triangle[3] = {base, base + 1, base + 3};
+    const unsigned* first = quad.triangle ? triangle : tri;
+    for (int t = 0; t < (quad.triangle ? 1 : 2); ++t) {
+      for (int k = 0; k < 3; ++k) idx[faceOf.size() * 3 + k] = first[t * 3 + k];
+      faceOf.push_back(static_cast<unsigned>(q));
+    }
   }
 }
 
@@ -66,11 +76,12 @@ void toRtc(const Ray& r, RTCRayHit& rh) {
 // distance and normal are only used to know which triangle was hit: both are recomputed from
 // the quad's plane in double, the same on every x86-64 CPU. Otherwise a texel boundary or a
 // range quantum flips with the CPU (whole simulated images differed between AVX2 and AVX-512).
-Hit fromRtc(const RTCRayHit& rh, const Ray& ray, const std::vector<Eigen::Vector4d>& planes) {
+Hit fromRtc(const RTCRayHit& rh, const Ray& ray, const std::vector<Eigen::Vector4d>& planes,
+             const std::vector<unsigned>& faceOf) {
   Hit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
-  h.triangle = rh.hit.primID;
-  const Eigen::Vector4d& plane = planes[rh.hit.primID / 2];
+  h.face = faceOf[rh.hit.primID];
+  const Eigen::Vector4d& plane = planes[h.face];
   const Eigen::Vector3d n = plane.head<3>();
   const double along = n.dot(ray.direction.cast<double>());
   const double t = (plane.w() - n.dot(ray.origin.cast<double>())) / along;
@@ -99,7 +110,7 @@ Result<std::unique_ptr<RayCaster>> RayCaster::create(const SceneMesh& mesh) {
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneBuildQuality(impl.scene, RTC_BUILD_QUALITY_HIGH);
   RTCGeometry geometry = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  fillGeometry(geometry, caster->mesh_);
+  fillGeometry(geometry, caster->mesh_, impl.faceOf);
   impl.planes.reserve(caster->mesh_.quads.size());
   for (const auto& q : caster->mesh_.quads) {
     const Eigen::Vector3d n = q.normal();
@@ -126,7 +137,7 @@ void RayCaster::cast(const Ray* rays, Hit* hits, std::size_t count) const {
     for (std::size_t i = 0; i < n; ++i) toRtc(rays[begin + i], batch[i]);
     rtcIntersect1M(impl_->scene, &context, batch, static_cast<unsigned>(n), sizeof(RTCRayHit));
     for (std::size_t i = 0; i < n; ++i) {
-      hits[begin + i] = fromRtc(batch[i], rays[begin + i], impl_->planes);
+      hits[begin + i] = fromRtc(batch[i], rays[begin + i], impl_->planes, impl_->faceOf);
     }
   }
   if (crowd_.empty()) return;
@@ -139,7 +150,7 @@ void RayCaster::cast(const Ray* rays, Hit* hits, std::size_t count) const {
     if (!p.hit() || (h.hit() && p.distance >= h.distance)) continue;
     h.distance = p.distance;
     h.person = p.person;
-    h.triangle = 0;
+    h.face = 0;
     h.normal = p.normal;
   }
 }

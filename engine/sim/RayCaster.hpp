@@ -28,7 +28,7 @@ struct Ray {
 
 struct Hit {
   float distance = -1.0f;  // [m] along the ray; < 0 when nothing was hit within range
-  unsigned triangle = 0;   // SceneMesh triangle index (meaningless when person >= 0)
+  unsigned face = 0;       // SceneMesh face (quads) index (meaningless when person >= 0)
   int person = -1;         // index into the crowd's people when a person was hit
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal (either side)
   bool hit() const { return distance >= 0.0f; }
@@ -56,7 +56,7 @@ class RayCaster {
 
   // The surface class of a hit: Person for a person, else the triangle's class.
   SurfaceClass surfaceOf(const Hit& hit) const {
-    return hit.person >= 0 ? SurfaceClass::Person : mesh_.surfaceOfTriangle(hit.triangle);
+    return hit.person >= 0 ? SurfaceClass::Person : mesh_.surfaceOfFace(hit.face);
   }
 
   const SceneMesh& mesh() const { return mesh_; }

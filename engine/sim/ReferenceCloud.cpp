@@ -16,23 +16,27 @@ struct Sampler {
   const ReferenceSettings& s;
   double sinMaxElevation;
 
-  // Can a viewpoint see point p on a surface with outward normal n?
-  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+  // Can a viewpoint see point p on a surface with outward normal n (either side when
+  // `twoSided`)?
+  bool visible(const Eigen::Vector3d& p, const Eigen::Vector3d& n, bool twoSided,
                std::vector<std::pair<double, int>>& scratch) const {
     scratch.clear();
     for (int v = 0; v < static_cast<int>(views.size()); ++v) {
       const Eigen::Vector3d d = views[v] - p;
       const double dist = d.norm();
-      if (dist > s.maxRange || dist < 1e-3 || d.dot(n) <= 1e-4 * dist) continue;
+      const double facing = twoSided ? std::abs(d.dot(n)) : d.dot(n);
+      if (dist > s.maxRange || dist < 1e-3 || facing <= 1e-4 * dist) continue;
       if (std::abs(d.z()) > sinMaxElevation * dist) continue;
       scratch.emplace_back(dist, v);
     }
     const auto k = std::min<std::size_t>(scratch.size(), static_cast<std::size_t>(s.candidates));
     std::partial_sort(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k),
                       scratch.end());
-    const Eigen::Vector3f from = (p + n * 0.002).cast<float>();
     for (std::size_t i = 0; i < k; ++i) {
-      if (!caster.occluded(from, views[scratch[i].second].cast<float>(), 0.001f)) return true;
+      const Eigen::Vector3d& view = views[scratch[i].second];
+      const double side = (view - p).dot(n) >= 0 ? 1.0 : -1.0;
+      const Eigen::Vector3f from = (p + n * (0.002 * side)).cast<float>();
+      if (!caster.occluded(from, view.cast<float>(), 0.001f)) return true;
     }
     return false;
   }
@@ -44,7 +48,7 @@ struct Sampler {
     const double radius = (q.edgeU + q.edgeV).norm() / 2;
     for (const auto& v : views) {
       const Eigen::Vector3d d = v - centre;
-      if (d.dot(n) > 1e-4 && d.norm() - radius <= s.maxRange) return true;
+      if ((q.twoSided || d.dot(n) > 1e-4) && d.norm() - radius <= s.maxRange) return true;
     }
     return false;
   }
@@ -58,9 +62,10 @@ struct Sampler {
     std::vector<std::pair<double, int>> scratch;
     for (int i = 0; i < nu; ++i) {
       for (int j = 0; j < nv; ++j) {
-        const Eigen::Vector3d p =
-            q.corner + q.edgeU * ((i + 0.5) / nu) + q.edgeV * ((j + 0.5) / nv);
-        if (!visible(p, n, scratch)) continue;
+        const double u = (i + 0.5) / nu, v = (j + 0.5) / nv;
+        if (q.triangle && u + v > 1.0) continue;  // the other half of the parallelogram
+        const Eigen::Vector3d p = q.corner + q.edgeU * u + q.edgeV * v;
+        if (!visible(p, n, q.twoSided, scratch)) continue;
         out.positions.push_back(p.cast<float>());
         out.label.push_back(static_cast<std::uint16_t>(q.surface));
       }

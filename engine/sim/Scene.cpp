@@ -252,6 +252,22 @@ void parseEpochs(const json& j, Scene& s) {
   }
 }
 
+ScenePath parsePath(const json& j) {
+  ScenePath p;
+  p.path = parseList<Eigen::Vector2d>(j, "path", vec2);
+  if (p.path.size() < 2) fail("path", "needs at least two points");
+  if (j.contains("stations")) {
+    if (!j["stations"].is_array()) fail("stations", "must be a list of path vertex indices");
+    for (const auto& v : j["stations"]) {
+      if (!v.is_number_unsigned() || v.get<std::size_t>() >= p.path.size()) {
+        fail("stations", "must list indices of path vertices");
+      }
+      p.stations.push_back(v.get<std::size_t>());
+    }
+  }
+  return p;
+}
+
 Scene parseSceneJson(const json& j) {
   if (!j.is_object()) fail("the document", "must be a JSON object");
   Scene s;
@@ -274,18 +290,10 @@ Scene parseSceneJson(const json& j) {
   s.blocks = parseList<Block>(j, "blocks", parseBlock);
   s.truth = parseList<TruthDimension>(j, "truth", parseTruth);
   s.people = parseList<Person>(j, "people", parsePerson);
-  s.path = parseList<Eigen::Vector2d>(j, "path", vec2);
   if (s.walls.empty()) fail("walls", "must list at least one wall");
-  if (s.path.size() < 2) fail("path", "needs at least two points");
-  if (j.contains("stations")) {
-    if (!j["stations"].is_array()) fail("stations", "must be a list of path vertex indices");
-    for (const auto& v : j["stations"]) {
-      if (!v.is_number_unsigned() || v.get<std::size_t>() >= s.path.size()) {
-        fail("stations", "must list indices of path vertices");
-      }
-      s.stations.push_back(v.get<std::size_t>());
-    }
-  }
+  auto walk = parsePath(j);
+  s.path = std::move(walk.path);
+  s.stations = std::move(walk.stations);
   parseEpochs(j, s);
   return s;
 }
@@ -379,6 +387,29 @@ Result<Scene> parseScene(const std::string& text, const std::string& where) {
     return Error::format(where + ": " + e.message);
   } catch (const json::exception& e) {
     return Error::format(where + ": not valid scene JSON (" + std::string(e.what()) + ")");
+  }
+}
+
+Result<ScenePath> loadScenePath(const std::string& nameOrPath) {
+  const bool isFile = nameOrPath.size() > 5 &&
+                      nameOrPath.compare(nameOrPath.size() - 5, 5, ".json") == 0;
+  if (!isFile) {
+    auto scene = loadScene(nameOrPath);
+    if (!scene) return scene.error();
+    return ScenePath{scene->path, scene->stations};
+  }
+  std::ifstream in(nameOrPath, std::ios::binary);
+  if (!in) return Error::io("cannot open path file '" + nameOrPath + "'");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    const json j = json::parse(buffer.str());
+    if (!j.is_object()) fail("the document", "must be a JSON object");
+    return parsePath(j);
+  } catch (const SceneError& e) {
+    return Error::format(nameOrPath + ": " + e.message);
+  } catch (const json::exception& e) {
+    return Error::format(nameOrPath + ": not valid path JSON (" + std::string(e.what()) + ")");
   }
 }
 

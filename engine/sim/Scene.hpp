@@ -10,12 +10,15 @@
 // documented in resources/scenes/README.md.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/Result.hpp"
 
 namespace traverse::sim {
+
+struct SceneMesh;
 
 // Surface classes, also written as the `label` field of gt_cloud.ply.
 enum class SurfaceClass : std::uint16_t {
@@ -129,6 +132,9 @@ struct Scene {
   int epoch = 1;                     // the epoch this geometry shows (sceneAtEpoch)
   std::vector<SceneChange> changes;  // every change of every epoch > 1, in file order
   std::vector<EpochPath> epochPaths;
+  // A design model's surfaces (ModelScene.hpp): when set, the scene is these triangles and
+  // has no walls, slabs or blocks of its own (walls, blocks, people and truth stay empty).
+  std::shared_ptr<const SceneMesh> surfaces;
 
   Eigen::AlignedBox2d footprint() const;  // bounds of the walls' outer faces
 };
@@ -156,5 +162,15 @@ std::vector<SceneSummary> builtinScenes();
 
 // A built-in scene by name, or a scene file when `nameOrPath` ends in ".json".
 Result<Scene> loadScene(const std::string& nameOrPath);
+
+// A walk: the operator's path in the floor plane [m] and the stop-and-go stations.
+struct ScenePath {
+  std::vector<Eigen::Vector2d> path;  // >= 2 points
+  std::vector<std::size_t> stations;  // path vertices (empty: every vertex)
+};
+
+// The walk of a built-in scene (by name) or of a .json file holding the scene JSON's "path"
+// and optional "stations" keys (a scene file is such a file; nothing else is needed).
+Result<ScenePath> loadScenePath(const std::string& nameOrPath);
 
 }  // namespace traverse::sim

@@ -64,6 +64,12 @@ void appendWall(SceneMesh& mesh, const Wall& w, double floorZ, double height) {
 
 }  // namespace
 
+std::size_t SceneMesh::triangleCount() const {
+  std::size_t n = 0;
+  for (const auto& q : quads) n += q.triangle ? 1 : 2;
+  return n;
+}
+
 double SceneMesh::area() const {
   double a = 0;
   for (const auto& q : quads) a += q.area();
@@ -78,6 +84,7 @@ void appendBox(SceneMesh& mesh, const Eigen::Vector3d& min, const Eigen::Vector3
 }
 
 SceneMesh buildSceneMesh(const Scene& scene) {
+  if (scene.surfaces) return *scene.surfaces;
   SceneMesh mesh;
   const auto fp = scene.footprint();
   const double z0 = scene.floorZ;

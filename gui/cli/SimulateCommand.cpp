@@ -1,4 +1,6 @@
 // traverse simulate SCENE --out DIR: a simulated survey with exact ground truth.
+// traverse simulate --model FILE --out DIR [--path P] [--model-scale S] [--floor Z]: of a
+// design model.
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -7,6 +9,7 @@
 
 #include "cli/Command.hpp"
 #include "io/recording/RecordingExport.hpp"
+#include "sim/ModelScene.hpp"
 #include "sim/Simulator.hpp"
 
 namespace traverse::cli {
@@ -67,11 +70,43 @@ std::vector<std::string> sceneArguments(const Args& args, bool& packetsOnly) {
   return rest;
 }
 
+// --model FILE: the design model as the scene (its warnings go to the error stream).
+Result<sim::Scene> modelScene(const Args& args, Context& ctx) {
+  sim::ModelSceneSettings ms;
+  ms.path = args.value("path").value_or("");
+  if (!numberOption(args, "model-scale", ms.scale, ctx, "simulate") ||
+      !numberOption(args, "floor", ms.floorZ, ctx, "simulate", false)) {
+    return Error::invalid("");
+  }
+  auto model = sim::loadModelScene(*args.value("model"), ms);
+  if (!model) return model.error();
+  for (const auto& w : model->warnings) ctx.err << "traverse simulate: warning: " << w << '\n';
+  ctx.out << "model " << model->scene.name << ": " << model->elements << " elements, "
+          << model->faces << " triangles, floor at " << model->scene.floorZ << " m"
+          << (model->defaultPath ? ", default walk along its longer axis" : "") << '\n';
+  return std::move(model->scene);
+}
+
+Result<sim::SimulationReport> simulateModel(const Args& args, const std::string& out,
+                                            const sim::SimulationSettings& settings,
+                                            Context& ctx) {
+  auto scene = modelScene(args, ctx);
+  if (!scene) return scene.error();
+  auto session = sim::Session::create(*scene, settings);
+  if (!session) return session.error();
+  return (*session)->record(out, ctx.progress);
+}
+
 int runSimulate(const Args& args, Context& ctx) {
   if (args.has("list")) return listScenes(ctx);
   bool packetsOnly = false;
   const auto scenes = sceneArguments(args, packetsOnly);
-  if (scenes.size() != 1) {
+  const bool model = args.has("model");
+  if (!model && args.has("path")) return fail(ctx, "simulate", "--path needs --model", kExitUsage);
+  if (model && !scenes.empty()) {
+    return fail(ctx, "simulate", "give a SCENE or --model FILE, not both", kExitUsage);
+  }
+  if (!model && scenes.size() != 1) {
     return fail(ctx, "simulate", "give one SCENE (a built-in name or a .json file)", kExitUsage);
   }
   const auto out = args.value("out");
@@ -116,8 +151,12 @@ int runSimulate(const Args& args, Context& ctx) {
   if (auto st = settings.validate(); !st) {
     return fail(ctx, "simulate", st.error().message, kExitUsage);
   }
-  auto report = sim::simulate(scenes.front(), *out, settings, ctx.progress);
-  if (!report) return fail(ctx, "simulate", report.error());
+  auto report = model ? simulateModel(args, *out, settings, ctx)
+                      : sim::simulate(scenes.front(), *out, settings, ctx.progress);
+  if (!report) {
+    if (report.error().message.empty()) return kExitUsage;  // a bad number, already reported
+    return fail(ctx, "simulate", report.error());
+  }
   if (format != "bag") {
     // The walk is written as a ROS 1 bag, then message for message in the asked format.
     namespace fs = std::filesystem;
@@ -157,6 +196,8 @@ std::vector<Command> simulateCommands() {
       "                         [--loss occlusion|spin|jump[,...]] [--no-cameras]\n"
       "                         [--epoch E] [--pantilt-step DEG] [--no-people]\n"
       "                         [--packets [only]] [--format bag|rosbag2|mcap|pcap]\n"
+      "       traverse simulate --model FILE --out DIR [--path P] [--model-scale S]\n"
+      "                         [--floor Z] [--rig R] [...the flags above]\n"
       "       traverse simulate --list\n\n"
       "Walks an operator through SCENE (a built-in name, see --list, or a scene .json\n"
       "file) and writes into DIR:\n"
@@ -179,6 +220,20 @@ std::vector<Command> simulateCommands() {
       "  stations.json      static-pantilt: station scan windows, true poses, odometry packets\n"
       "  gt_cloud.ply       dense labelled reference of the surfaces the sensor could see\n"
       "  --list             print the built-in scenes with their rigs\n"
+      "  --model FILE       survey a design model instead of a scene: any OBJ, glTF, GLB, STL\n"
+      "                     or PLY mesh (IFC is not read: Debian has no IFC geometry reader;\n"
+      "                     export OBJ or glTF from the BIM tool). Every triangle is a surface,\n"
+      "                     labelled by its element's name (door, window, column, glass) or\n"
+      "                     its normal (floor, ceiling, wall); gt_cloud.ply samples them. No\n"
+      "                     truth dimensions, no people. Metres; a model wider than 500 units\n"
+      "                     is warned as looking like millimetres\n"
+      "  --model-scale S    model units to metres (0.001 for millimetres; default 1)\n"
+      "  --path P           the walk through the model: a built-in scene's name (its path) or\n"
+      "                     a .json file with the scene JSON's \"path\": [[x, y], ...] and\n"
+      "                     optional \"stations\" (a scene file is one); default: a straight\n"
+      "                     walk along the model box's longer horizontal axis through the\n"
+      "                     middle of the other, from 10 % to 90 % of its length\n"
+      "  --floor Z          the floor top [m] (default: the lowest large face facing up)\n"
       "  --rig R            rig to simulate (default: the scene's first simulated rig;\n"
       "                     this build simulates backpack-vlp16, rover-2d, hokuyo-3 and\n"
       "                     static-pantilt)\n"
@@ -208,8 +263,9 @@ std::vector<Command> simulateCommands() {
       "  --no-people        survey the scene without its walking people (hall-glass has four;\n"
       "                     they are never part of gt_cloud.ply or truth.json)\n";
   c.flags.switches = {"list", "no-reference", "no-cameras", "no-people", "packets"};
-  c.flags.options = {"out",   "rig",   "duration",     "seed",  "threads",
-                     "loss",  "epoch", "pantilt-step", "format"};
+  c.flags.options = {"out",   "rig",   "duration",     "seed",   "threads", "loss",
+                     "epoch", "model", "model-scale",  "path",   "floor",   "pantilt-step",
+                     "format"};
   c.run = runSimulate;
   return {c};
 }

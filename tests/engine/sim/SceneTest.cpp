@@ -166,7 +166,7 @@ TEST(SceneTest, OpeningsAreHolesAtTheirHeight) {
   EXPECT_NEAR(wall.distance, 0.9, 1e-5);  // centre line at y=0, 0.2 m thick
   const Hit beside = (*caster)->cast(Ray{{1.0f, 1.0f, 1.0f}, down, 5.0f, 0});
   ASSERT_TRUE(beside.hit());
-  EXPECT_EQ((*caster)->mesh().surfaceOfTriangle(beside.triangle), SurfaceClass::Wall);
+  EXPECT_EQ((*caster)->mesh().surfaceOfFace(beside.face), SurfaceClass::Wall);
 }
 
 TEST(SceneTest, BadScenesGiveOneSentenceNamingThePlace) {
