@@ -14,10 +14,10 @@
 namespace traverse::sim {
 namespace {
 
-constexpr double kLevelStep = 0.01;      // [m] height bins of the floor search
-constexpr double kLevelShare = 0.3;      // of the largest level's area
-constexpr double kFacingUp = 0.9;        // |n.z| of a horizontal face
-constexpr double kMinArea = 1e-12;       // [m^2] smaller triangles are degenerate
+constexpr double kLevelStep = 0.01;  // [m] height bins of the floor search
+constexpr double kLevelShare = 0.3;  // of the largest level's area
+constexpr double kFacingUp = 0.9;    // |n.z| of a horizontal face
+constexpr double kMinArea = 1e-12;   // [m^2] smaller triangles are degenerate
 
 bool contains(const std::string& lower, const char* word) {
   return lower.find(word) != std::string::npos;
@@ -98,7 +98,8 @@ Result<ModelScene> modelScene(const std::vector<mesh::TriangleMesh>& meshes,
   s.floorZ = std::isnan(settings.floorZ) ? lowestLargeLevel(levels.up, -1e300) : settings.floorZ;
   if (std::isnan(s.floorZ)) {
     s.floorZ = out.bounds.min().z();
-    out.warnings.push_back(name + " has no horizontal face facing up: the floor is taken at its "
+    out.warnings.push_back(name +
+                           " has no horizontal face facing up: the floor is taken at its "
                            "lowest point (give --floor Z)");
   }
   const double ceiling = lowestLargeLevel(levels.down, s.floorZ + 0.5);

@@ -23,7 +23,8 @@ std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
                      filterCommands, sectionCommands, planesCommands, compareCommands,
-                     floorplanCommands, exportCommands, meshCommands, changesCommands, indexCommands,
+                     floorplanCommands, exportCommands, meshCommands, asbuiltCommands, changesCommands,
+                     indexCommands,
                      recordCommands, emulateCommands}) {
     auto cmds = group();
     all.insert(all.end(), cmds.begin(), cmds.end());

@@ -59,5 +59,6 @@ std::vector<Command> exportCommands();
 std::vector<Command> indexCommands();
 std::vector<Command> changesCommands();
 std::vector<Command> meshCommands();
+std::vector<Command> asbuiltCommands();
 
 }  // namespace traverse::cli

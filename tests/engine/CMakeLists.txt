@@ -9,6 +9,7 @@ add_subdirectory(bim)
 add_subdirectory(mesh)
 add_subdirectory(octree)
 add_subdirectory(changes)
+add_subdirectory(asbuilt)
 
 # The CPU-independence check (issue: figures that held on one CPU only).
 add_test(NAME isa.same_figures_with_sse2_kernels
