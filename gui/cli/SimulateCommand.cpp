@@ -71,13 +71,7 @@ std::vector<std::string> sceneArguments(const Args& args, bool& packetsOnly) {
 }
 
 // --model FILE: the design model as the scene (its warnings go to the error stream).
-Result<sim::Scene> modelScene(const Args& args, Context& ctx) {
-  sim::ModelSceneSettings ms;
-  ms.path = args.value("path").value_or("");
-  if (!numberOption(args, "model-scale", ms.scale, ctx, "simulate") ||
-      !numberOption(args, "floor", ms.floorZ, ctx, "simulate", false)) {
-    return Error::invalid("");
-  }
+Result<sim::Scene> modelScene(const Args& args, const sim::ModelSceneSettings& ms, Context& ctx) {
   auto model = sim::loadModelScene(*args.value("model"), ms);
   if (!model) return model.error();
   for (const auto& w : model->warnings) ctx.err << "traverse simulate: warning: " << w << '\n';
@@ -87,10 +81,11 @@ Result<sim::Scene> modelScene(const Args& args, Context& ctx) {
   return std::move(model->scene);
 }
 
-Result<sim::SimulationReport> simulateModel(const Args& args, const std::string& out,
+Result<sim::SimulationReport> simulateModel(const Args& args, const sim::ModelSceneSettings& ms,
+                                            const std::string& out,
                                             const sim::SimulationSettings& settings,
                                             Context& ctx) {
-  auto scene = modelScene(args, ctx);
+  auto scene = modelScene(args, ms, ctx);
   if (!scene) return scene.error();
   auto session = sim::Session::create(*scene, settings);
   if (!session) return session.error();
@@ -151,12 +146,15 @@ int runSimulate(const Args& args, Context& ctx) {
   if (auto st = settings.validate(); !st) {
     return fail(ctx, "simulate", st.error().message, kExitUsage);
   }
-  auto report = model ? simulateModel(args, *out, settings, ctx)
-                      : sim::simulate(scenes.front(), *out, settings, ctx.progress);
-  if (!report) {
-    if (report.error().message.empty()) return kExitUsage;  // a bad number, already reported
-    return fail(ctx, "simulate", report.error());
+  sim::ModelSceneSettings ms;
+  ms.path = args.value("path").value_or("");
+  if (!numberOption(args, "model-scale", ms.scale, ctx, "simulate") ||
+      !numberOption(args, "floor", ms.floorZ, ctx, "simulate", false)) {
+    return kExitUsage;
   }
+  auto report = model ? simulateModel(args, ms, *out, settings, ctx)
+                      : sim::simulate(scenes.front(), *out, settings, ctx.progress);
+  if (!report) return fail(ctx, "simulate", report.error());
   if (format != "bag") {
     // The walk is written as a ROS 1 bag, then message for message in the asked format.
     namespace fs = std::filesystem;

@@ -91,8 +91,8 @@ TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
   // Measured: the transform recovered to 1.4 mm and 0.017 deg (the moved wall's points are
   // a minority the robust kernel lets go), then Wall 2 at +4.62 cm and every other element
   // within 0.36 cm; bounds 5 mm, 0.05 deg, 5 +- 1 cm and 1 cm. The plane-based coarse
-  // alignment finds no shared planes here (the design sample's faces come out in pieces:
-  // see docs/asbuilt.md), so this is ICP from the survey as it lies, and says so.
+  // alignment finds no shared planes on this VLP-16 survey (six planes, a sparse floor: see
+  // docs/asbuilt.md), so this is ICP from the survey as it lies, and it says so.
   EXPECT_FALSE(r->registration->coarse);
   ASSERT_EQ(r->warnings.size(), 1u);
   EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
