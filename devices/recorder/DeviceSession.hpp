@@ -37,6 +37,18 @@ class DeviceSession {
   virtual void addTotals(RecordReport& report) const = 0;
 };
 
+// Every item `queue` (a driver's BoundedQueue) holds, the first waited for up to `wait`, each
+// through `handle` (returning a Status); true when there was any. How pump() reads a driver.
+template <class Queue, class Handle>
+Result<bool> drainQueue(Queue& queue, std::chrono::milliseconds wait, Handle&& handle) {
+  bool any = false;
+  while (auto item = queue.pop(any ? std::chrono::milliseconds(0) : wait)) {
+    TRAVERSE_TRY(handle(*item));
+    any = true;
+  }
+  return any;
+}
+
 // The sessions of the serial and TCP scanners, when their device is in the settings (else
 // null). Each adds its topics to `bag` now; the driver starts at start().
 std::unique_ptr<DeviceSession> hokuyoSession(const RecorderSettings& settings, SessionBag& bag);

@@ -30,24 +30,12 @@ class HokuyoSession : public DeviceSession {
   }
 
   Result<bool> pump(std::chrono::milliseconds wait) override {
-    bool any = false;
-    while (auto s = driver_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
-      TRAVERSE_TRY(onScan(*s));
-      any = true;
-    }
-    return any;
+    return drainQueue(driver_->queue(), wait, [this](const auto& x) { return onScan(x); });
   }
 
   Status watch() override {
-    const std::size_t errors = driver_->checksumErrors();
-    if (errors > errorsSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"},
-                               {"event", "checksum_errors"},
-                               {"count", errors - errorsSeen_},
-                               {"total", errors}},
-                              wallNow()));
-      errorsSeen_ = errors;
-    }
+    TRAVERSE_TRY(bag_.countGrew(driver_->checksumErrors(), errorsSeen_,
+                                {{"device", "hokuyo"}, {"event", "checksum_errors"}}));
     auto quiet = bag_.silence(watch_);
     if (!quiet) return quiet.error();
     return {};
@@ -68,15 +56,11 @@ class HokuyoSession : public DeviceSession {
 
  private:
   Status onScan(const HokuyoScan& s) {
-    if (!watch_.connected) {
-      TRAVERSE_TRY(bag_.event({{"device", "hokuyo"},
-                               {"event", "connected"},
-                               {"endpoint", bag_.settings().hokuyo->text()},
+    TRAVERSE_TRY(bag_.arrived(watch_,
+                              {{"endpoint", bag_.settings().hokuyo->text()},
                                {"clock_offset", driver_->clockOffset()},
                                {"sync_round_trip", driver_->syncRoundTrip()}},
                               s.arrival));
-    }
-    TRAVERSE_TRY(bag_.alive(watch_, s.arrival));
     ++bag_.report().hokuyoScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }

@@ -25,8 +25,8 @@ class PanTiltSession : public DeviceSession {
     driver_ = std::make_unique<PanTiltDriver>(ps);
     const auto& cloud = ros::typeInfo<msg::PointCloud2>();
     cloudConn_ = bag.addConnection(s.pantiltTopic, cloud.type, cloud.md5sum, cloud.definition);
-    packetConn_ =
-        bag.addConnection(s.pantiltPacketTopic, "std_msgs/String", kStringMd5, "string data\n");
+    const auto& line = ros::stringTypeInfo();
+    packetConn_ = bag.addConnection(s.pantiltPacketTopic, line.type, line.md5sum, line.definition);
   }
 
   void start(json& started) override {
@@ -35,12 +35,7 @@ class PanTiltSession : public DeviceSession {
   }
 
   Result<bool> pump(std::chrono::milliseconds wait) override {
-    bool any = false;
-    while (auto s = driver_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
-      TRAVERSE_TRY(onItem(*s));
-      any = true;
-    }
-    return any;
+    return drainQueue(driver_->queue(), wait, [this](const auto& x) { return onItem(x); });
   }
 
   Status watch() override {
@@ -49,15 +44,11 @@ class PanTiltSession : public DeviceSession {
       TRAVERSE_TRY(
           bag_.event({{"device", "pantilt"}, {"event", e->event}, {"detail", e->detail}}, e->time));
     }
-    const std::size_t damage = driver_->badChecksums() + driver_->badLines();
-    if (damage > damageSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "pantilt"},
-                               {"event", "bad_lines"},
-                               {"bad_checksums", driver_->badChecksums()},
-                               {"bad_lines", driver_->badLines()}},
-                              wallNow()));
-      damageSeen_ = damage;
-    }
+    TRAVERSE_TRY(bag_.countGrew(driver_->badChecksums() + driver_->badLines(), damageSeen_,
+                                {{"device", "pantilt"},
+                                 {"event", "bad_lines"},
+                                 {"bad_checksums", driver_->badChecksums()},
+                                 {"bad_lines", driver_->badLines()}}));
     auto quiet = bag_.silence(watch_);
     if (!quiet) return quiet.error();
     return {};
@@ -79,14 +70,8 @@ class PanTiltSession : public DeviceSession {
 
  private:
   Status onItem(const PanTiltItem& item) {
-    if (!watch_.connected) {
-      TRAVERSE_TRY(bag_.event({{"device", "pantilt"},
-                               {"event", "connected"},
-                               {"tty", bag_.settings().pantilt},
-                               {"info", driver_->banner()}},
-                              item.arrival));
-    }
-    TRAVERSE_TRY(bag_.alive(watch_, item.arrival));
+    TRAVERSE_TRY(bag_.arrived(
+        watch_, {{"tty", bag_.settings().pantilt}, {"info", driver_->banner()}}, item.arrival));
     auto& report = bag_.report();
     if (item.kind == PanTiltItem::Station) {
       ++report.pantiltStations;
@@ -95,7 +80,7 @@ class PanTiltSession : public DeviceSession {
     }
     if (item.kind == PanTiltItem::Odometry) {
       ++report.pantiltPackets;
-      return bag_.write(packetConn_, item.arrival, encodeString(item.packet));
+      return bag_.write(packetConn_, item.arrival, ros::encodeString(item.packet));
     }
     return {};
   }

@@ -33,12 +33,7 @@ class RplidarSession : public DeviceSession {
   }
 
   Result<bool> pump(std::chrono::milliseconds wait) override {
-    bool any = false;
-    while (auto s = driver_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
-      TRAVERSE_TRY(onScan(*s));
-      any = true;
-    }
-    return any;
+    return drainQueue(driver_->queue(), wait, [this](const auto& x) { return onScan(x); });
   }
 
   // The driver's own events (health, reset, motor) and its count of damaged input.
@@ -52,17 +47,13 @@ class RplidarSession : public DeviceSession {
       bag_.progress().warn("rplidar: " + e->detail);
       TRAVERSE_TRY(bag_.event(j, e->time));
     }
-    const std::size_t damage =
-        driver_->badNodes() + driver_->badCapsules() + driver_->skippedBytes();
-    if (damage > damageSeen_) {
-      TRAVERSE_TRY(bag_.event({{"device", "rplidar"},
-                               {"event", "bad_data"},
-                               {"bad_nodes", driver_->badNodes()},
-                               {"bad_capsules", driver_->badCapsules()},
-                               {"skipped_bytes", driver_->skippedBytes()}},
-                              wallNow()));
-      damageSeen_ = damage;
-    }
+    TRAVERSE_TRY(bag_.countGrew(
+        driver_->badNodes() + driver_->badCapsules() + driver_->skippedBytes(), damageSeen_,
+        {{"device", "rplidar"},
+         {"event", "bad_data"},
+         {"bad_nodes", driver_->badNodes()},
+         {"bad_capsules", driver_->badCapsules()},
+         {"skipped_bytes", driver_->skippedBytes()}}));
     auto quiet = bag_.silence(watch_);
     if (!quiet) return quiet.error();
     return {};
@@ -85,16 +76,12 @@ class RplidarSession : public DeviceSession {
 
  private:
   Status onScan(const TimedLaserScan& s) {
-    if (!watch_.connected) {
-      const auto& settings = bag_.settings();
-      TRAVERSE_TRY(bag_.event({{"device", "rplidar"},
-                               {"event", "connected"},
-                               {"tty", settings.rplidar},
+    const auto& settings = bag_.settings();
+    TRAVERSE_TRY(bag_.arrived(watch_,
+                              {{"tty", settings.rplidar},
                                {"mode", settings.rplidarExpress ? "express" : "scan"},
                                {"info", driver_->device()}},
                               s.arrival));
-    }
-    TRAVERSE_TRY(bag_.alive(watch_, s.arrival));
     ++bag_.report().rplidarScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }

@@ -6,19 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "devices/Vlp16Scans.hpp"  // rosTime
+#include "io/messages/RosSerialization.hpp"
 
 namespace traverse::devices {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-std::vector<std::uint8_t> encodeString(const std::string& text) {
-  std::vector<std::uint8_t> out(4 + text.size());
-  const auto n = static_cast<std::uint32_t>(text.size());
-  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
-  std::copy(text.begin(), text.end(), out.begin() + 4);
-  return out;
-}
 
 std::string clockText(double t) {
   const auto secs = static_cast<std::time_t>(std::floor(t));
@@ -32,7 +25,8 @@ std::string clockText(double t) {
 
 SessionBag::SessionBag(BagWriter bag, const RecorderSettings& settings)
     : bag_(std::move(bag)), settings_(settings) {
-  eventConn_ = addConnection("/traverse/events", "std_msgs/String", kStringMd5, "string data\n");
+  const auto& text = ros::stringTypeInfo();
+  eventConn_ = addConnection("/traverse/events", text.type, text.md5sum, text.definition);
 }
 
 std::uint32_t SessionBag::addConnection(const std::string& topic, const std::string& type,
@@ -49,7 +43,24 @@ Status SessionBag::event(const json& e, double time) {
   json out = e;
   out["t"] = time;
   ++report_.events;
-  return bag_.write(eventConn_, rosTime(time), encodeString(out.dump()));
+  return bag_.write(eventConn_, rosTime(time), ros::encodeString(out.dump()));
+}
+
+Status SessionBag::arrived(DeviceWatch& w, nlohmann::json details, double arrival) {
+  if (!w.connected) {
+    details["device"] = w.name;
+    details["event"] = "connected";
+    TRAVERSE_TRY(event(details, arrival));
+  }
+  return alive(w, arrival);
+}
+
+Status SessionBag::countGrew(std::size_t total, std::size_t& seen, nlohmann::json e) {
+  if (total <= seen) return {};
+  e["count"] = total - seen;
+  e["total"] = total;
+  seen = total;
+  return event(e, wallNow());
 }
 
 Status SessionBag::alive(DeviceWatch& w, double arrival) {

@@ -20,10 +20,6 @@
 
 namespace traverse::devices {
 
-// std_msgs/String (ROS1: a uint32 length and the bytes) and its type's md5sum.
-constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
-std::vector<std::uint8_t> encodeString(const std::string& text);
-
 // "HH:MM:SS.mmm UTC" of a host time [s since 1970], for warnings.
 std::string clockText(double t);
 
@@ -51,6 +47,13 @@ class SessionBag {
 
   // Data from the device at `arrival`: connected, or back after a silence (the gap's end).
   Status alive(DeviceWatch& w, double arrival);
+  // Data from the device at `arrival`: the first time, its "connected" event (`details`, to
+  // which the device and the event's name are added), then alive().
+  Status arrived(DeviceWatch& w, nlohmann::json details, double arrival);
+  // `total` is one of the driver's running counts (damaged input, drops): once it has grown
+  // past `seen`, the event `e` (naming its device and event) with "count" (the growth) and
+  // "total" at wallNow(), and `seen` = `total`.
+  Status countGrew(std::size_t total, std::size_t& seen, nlohmann::json e);
   // True when `w` has just gone silent (the event is written).
   Result<bool> silence(DeviceWatch& w);
 

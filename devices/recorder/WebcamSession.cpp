@@ -69,26 +69,17 @@ void WebcamSession::start(json& started) {
 }
 
 Result<bool> WebcamSession::pump(std::chrono::milliseconds wait) {
-  bool any = false;
-  while (auto f = camera_->queue().pop(any ? std::chrono::milliseconds(0) : wait)) {
-    TRAVERSE_TRY(onFrame(*f));
-    any = true;
-  }
-  return any;
+  return drainQueue(camera_->queue(), wait, [this](const auto& x) { return onFrame(x); });
 }
 
 Status WebcamSession::onFrame(const WebcamFrame& f) {
-  if (!watch_.connected) {
-    TRAVERSE_TRY(bag_->event({{"device", watch_.name},
-                              {"event", "connected"},
-                              {"source", input_.source},
+  TRAVERSE_TRY(bag_->arrived(watch_,
+                             {{"source", input_.source},
                               {"backend", camera_->backend()},
                               {"width", f.width},
                               {"height", f.height},
                               {"rate", camera_->rate()}},
                              f.arrival));
-  }
-  TRAVERSE_TRY(bag_->alive(watch_, f.arrival));
   ++frames_;
   return bag_->write(conn_, f.arrival, ros::encode(f.image));
 }
@@ -100,25 +91,17 @@ Status WebcamSession::watch() {
                              e->time));
   }
   auto drops = [&](std::size_t total, std::size_t& seen, const char* stage) -> Status {
-    if (total <= seen) return {};
-    const std::size_t n = total - seen;
-    seen = total;
-    bag_->progress().warn(watch_.name + ": " + std::to_string(n) + " frame(s) dropped: the " +
-                          stage + "'s queue was full");
-    return bag_->event({{"device", watch_.name},
-                        {"event", "queue_drops"},
-                        {"stage", stage},
-                        {"count", n},
-                        {"total", total}},
-                       wallNow());
+    if (total > seen) {
+      bag_->progress().warn(watch_.name + ": " + std::to_string(total - seen) +
+                            " frame(s) dropped: the " + stage + "'s queue was full");
+    }
+    return bag_->countGrew(total, seen,
+                           {{"device", watch_.name}, {"event", "queue_drops"}, {"stage", stage}});
   };
   TRAVERSE_TRY(drops(camera_->captureDrops(), captureDropsSeen_, "encoder"));
   TRAVERSE_TRY(drops(camera_->queue().drops(), queueDropsSeen_, "recorder"));
-  if (camera_->badFrames() > badSeen_) {
-    badSeen_ = camera_->badFrames();
-    TRAVERSE_TRY(bag_->event(
-        {{"device", watch_.name}, {"event", "bad_frames"}, {"total", badSeen_}}, wallNow()));
-  }
+  TRAVERSE_TRY(bag_->countGrew(camera_->badFrames(), badSeen_,
+                               {{"device", watch_.name}, {"event", "bad_frames"}}));
   auto quiet = bag_->silence(watch_);
   if (!quiet) return quiet.error();
   return {};

@@ -45,16 +45,6 @@ Result<std::string> chooseRig(const Scene& scene, const std::string& wanted) {
   return known.front();
 }
 
-// std_msgs/String (ROS1: a uint32 length and the bytes), for seed 001's raw packet lines.
-constexpr const char* kStringMd5 = "992ce8a1687cec8c8bd883ec73ca41d1";
-std::vector<std::uint8_t> encodeString(const std::string& text) {
-  std::vector<std::uint8_t> out(4 + text.size());
-  const auto n = static_cast<std::uint32_t>(text.size());
-  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
-  std::copy(text.begin(), text.end(), out.begin() + 4);
-  return out;
-}
-
 template <class M>
 std::uint32_t connect(BagWriter& bag, const std::string& topic, bool latching = false) {
   const auto& info = ros::typeInfo<M>();
@@ -160,9 +150,11 @@ void panTiltStreams(const Session& session, BagWriter& bag, BagOutput& out,
     pending.push_back({m.header.stamp.toSec(), odomConn, ros::encode(m)});
     ++out.odometry;
   }
-  const auto lineConn = bag.addConnection("/odometry_packets", "std_msgs/String", kStringMd5,
-                                          "string data\n", "/traverse_sim");
-  for (const auto& p : packets) pending.push_back({p.time, lineConn, encodeString(p.line())});
+  // std_msgs/String: seed 001's raw packet lines.
+  const auto& line = ros::stringTypeInfo();
+  const auto lineConn =
+      bag.addConnection("/odometry_packets", line.type, line.md5sum, line.definition, "/traverse_sim");
+  for (const auto& p : packets) pending.push_back({p.time, lineConn, ros::encodeString(p.line())});
 }
 
 // IMU, cameras, scans and odometry as time-ordered pending messages.

@@ -3,6 +3,8 @@
 // Assumes a little-endian host (x86-64, arm64), like the ROS1 wire format itself.
 #include "io/messages/RosSerialization.hpp"
 
+#include <algorithm>
+
 #include "io/messages/WireFormat.hpp"
 
 namespace traverse::ros {
@@ -333,6 +335,19 @@ Result<msg::TFMessage> decode(const std::uint8_t* data, std::size_t size) {
     readQuat(r, t.transform.rotation);
   }
   return finish(r, std::move(m));
+}
+
+const TypeInfo& stringTypeInfo() {
+  static const TypeInfo info{"std_msgs/String", "992ce8a1687cec8c8bd883ec73ca41d1", "string data\n"};
+  return info;
+}
+
+std::vector<std::uint8_t> encodeString(const std::string& text) {
+  std::vector<std::uint8_t> out(4 + text.size());
+  const auto n = static_cast<std::uint32_t>(text.size());
+  for (std::size_t i = 0; i < 4; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
+  std::copy(text.begin(), text.end(), out.begin() + 4);
+  return out;
 }
 
 }  // namespace traverse::ros

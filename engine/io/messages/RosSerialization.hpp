@@ -40,6 +40,11 @@ Result<M> decode(const std::vector<std::uint8_t>& bytes) {
   return decode<M>(bytes.data(), bytes.size());
 }
 
+// std_msgs/String ("string data": a uint32 length and the bytes; Messages.hpp has no struct
+// for it): the raw lines of a serial sensor in a bag.
+const TypeInfo& stringTypeInfo();
+std::vector<std::uint8_t> encodeString(const std::string& text);
+
 // Reads just the std_msgs/Header at the start of a message (every stamped type starts with
 // one); cheap way to get the stamp/frame without decoding the payload.
 Result<msg::Header> decodeHeader(const std::uint8_t* data, std::size_t size);
