@@ -231,9 +231,12 @@ int CloudView::addCloud(const PointCloud& cloud) {
   layer.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);  // when the field is absent
   impl_->renderer->AddActor(layer.actor);
   impl_->layers.push_back(std::move(layer));
+  return shownLastLayer(firstVisible);
+}
+
+int CloudView::shownLastLayer(bool firstVisible) {
   updateColours();
   const int id = static_cast<int>(impl_->layers.size() - 1);
-  // A survey is read best from above at an angle: the top view of a room shows its ceiling.
   if (firstVisible) {
     setViewDirection(ViewDirection::Iso);
   } else {

@@ -140,6 +140,9 @@ class CloudView : public QWidget {
 
  private:
   struct Impl;
+  // After a layer was appended: colours, then the first visible layer framed from above at an
+  // angle (the top view of a room shows its ceiling), another one rendered. The layer's id.
+  int shownLastLayer(bool firstVisible);
   void updateColours();
   void applyLod();
   void startInteraction();

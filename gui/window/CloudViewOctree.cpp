@@ -81,14 +81,7 @@ int CloudView::addOctree(std::shared_ptr<const octree::EptReader> reader) {
   });
   connect(octree, &OctreeLayer::problem, this, &CloudView::statusMessage);
   impl_->layers.push_back(std::move(layer));
-  updateColours();
-  const int id = static_cast<int>(impl_->layers.size() - 1);
-  if (firstVisible) {
-    setViewDirection(ViewDirection::Iso);
-  } else {
-    render();
-  }
-  return id;
+  return shownLastLayer(firstVisible);
 }
 
 void CloudView::setPointBudget(const PointBudget& budget) {
