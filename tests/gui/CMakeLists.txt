@@ -24,7 +24,8 @@ function(traverse_gui_test name)
   add_executable(${T_TARGET} ${T_SOURCES} ImageChecks.cpp WindowFixture.cpp)
   set_target_properties(${T_TARGET} PROPERTIES AUTOMOC ON)
   target_link_libraries(${T_TARGET} PRIVATE traverse_window ${T_LIBS} Qt5::Test)
-  target_include_directories(${T_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${T_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                              ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${T_TARGET} PRIVATE
     TRAVERSE_SHARED_DATA_DEFAULT="${TRAVERSE_SHARED_DATA}"
     TRAVERSE_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/artifacts")

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 
+#include "BoxSamples.hpp"
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
 #include "WindowFixture.hpp"
@@ -53,23 +54,6 @@ namespace {
 
 using V = Eigen::Vector3f;
 
-// Samples the six faces of the box [lo, hi] every 3 cm into `pts`.
-void addBox(std::vector<V>& pts, const V& lo, const V& hi) {
-  constexpr float kStep = 0.03f;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    for (float a = lo[u]; a <= hi[u] + 1e-4f; a += kStep)
-      for (float b = lo[v]; b <= hi[v] + 1e-4f; b += kStep)
-        for (float side : {lo[axis], hi[axis]}) {
-          V p;
-          p[axis] = side;
-          p[u] = a;
-          p[v] = b;
-          pts.push_back(p);
-        }
-  }
-}
-
 // `room` (the lab's reference cloud, in its own frame) with `boxes` added, seen from the
 // middle of the lab.
 Result<changes::Epoch> epochOf(const PointCloud& room, const std::vector<std::pair<V, V>>& boxes,
@@ -78,8 +62,8 @@ Result<changes::Epoch> epochOf(const PointCloud& room, const std::vector<std::pa
   cloud.origin = room.origin;
   cloud.positions = room.positions;
   for (const auto& [lo, hi] : boxes) {
-    addBox(cloud.positions, (lo.cast<double>() - room.origin).cast<float>(),
-           (hi.cast<double>() - room.origin).cast<float>());
+    traverse::test::addBoxFaces(cloud.positions, (lo.cast<double>() - room.origin).cast<float>(),
+                                (hi.cast<double>() - room.origin).cast<float>());
   }
   const V middle = (Eigen::Vector3d(6.5, 2.75, 1.5) - room.origin).cast<float>();
   std::vector<V> viewpoints(cloud.size(), middle);

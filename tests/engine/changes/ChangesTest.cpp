@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "BoxSamples.hpp"
 #include "TestData.hpp"
 #include "changes/Changes.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -17,21 +18,7 @@ namespace {
 
 using V = Eigen::Vector3f;
 
-// Samples the six faces of the box [lo, hi] every `step` metres.
-void addBox(std::vector<V>& pts, const V& lo, const V& hi, float step = 0.03f) {
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    for (float a = lo[u]; a <= hi[u] + 1e-4f; a += step)
-      for (float b = lo[v]; b <= hi[v] + 1e-4f; b += step)
-        for (float side : {lo[axis], hi[axis]}) {
-          V p;
-          p[axis] = side;
-          p[u] = a;
-          p[v] = b;
-          pts.push_back(p);
-        }
-  }
-}
+void addBox(std::vector<V>& pts, const V& lo, const V& hi) { test::addBoxFaces(pts, lo, hi); }
 
 Epoch epochOf(const std::vector<V>& pts, const V& viewpoint, const std::string& name) {
   PointCloud c;
