@@ -13,17 +13,16 @@
 #include <vtkProperty.h>
 #include <vtkRenderStepsPass.h>
 #include <vtkTextProperty.h>
-#include <vtkTypeInt32Array.h>
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <numeric>
 #include <random>
 
 #include "CloudPoly.hpp"
 #include "CloudViewImpl.hpp"
+#include "VertexCells.hpp"
 #include "ColourRange.hpp"
 
 namespace traverse::gui {
@@ -70,21 +69,6 @@ vtkSmartPointer<vtkPoints> makePoints(const PointCloud& cloud) {
   return points;
 }
 
-// One poly-vertex cell holding every point, with 32-bit ids: 4 bytes a point.
-vtkSmartPointer<vtkCellArray> makeVertices(std::size_t n) {
-  vtkNew<vtkTypeInt32Array> offsets;
-  offsets->SetNumberOfValues(n > 0 ? 2 : 1);
-  offsets->SetValue(0, 0);
-  if (n > 0) offsets->SetValue(1, static_cast<std::int32_t>(n));
-  vtkNew<vtkTypeInt32Array> connectivity;
-  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
-  std::int32_t* ids = connectivity->GetPointer(0);
-  std::iota(ids, ids + n, std::int32_t{0});
-  auto cells = vtkSmartPointer<vtkCellArray>::New();
-  cells->SetData(offsets, connectivity);
-  return cells;
-}
-
 template <class T, class F>
 void addField(vtkPointData* data, const char* name, const std::vector<T>& values, std::size_t n,
               F&& toFloat) {
@@ -118,7 +102,7 @@ void addScalars(vtkPointData* data, const PointCloud& cloud, double zShift) {
 vtkSmartPointer<vtkPolyData> makePoly(const PointCloud& cloud, double zShift) {
   auto poly = vtkSmartPointer<vtkPolyData>::New();
   poly->SetPoints(makePoints(cloud));
-  poly->SetVerts(makeVertices(cloud.size()));
+  poly->SetVerts(vertexCells(cloud.size()));
   addScalars(poly->GetPointData(), cloud, zShift);
   return poly;
 }

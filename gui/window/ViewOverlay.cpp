@@ -1,14 +1,15 @@
 #include "ViewOverlay.hpp"
 
 #include <vtkActor.h>
-#include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkSmartPointer.h>
 #include <vtkWeakPointer.h>
 
 #include <QPointer>
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -57,12 +58,17 @@ void ViewOverlay::hideAll() {
   held_->shown.clear();
 }
 
-vtkSmartPointer<vtkCellArray> vertexCells(vtkIdType n) {
-  vtkNew<vtkIdTypeArray> ids;
-  ids->SetNumberOfValues(n);
-  std::iota(ids->GetPointer(0), ids->GetPointer(0) + n, vtkIdType{0});
+vtkSmartPointer<vtkCellArray> vertexCells(std::size_t n) {
+  vtkNew<vtkTypeInt32Array> offsets;
+  offsets->SetNumberOfValues(n > 0 ? 2 : 1);
+  offsets->SetValue(0, 0);
+  if (n > 0) offsets->SetValue(1, static_cast<std::int32_t>(n));
+  vtkNew<vtkTypeInt32Array> connectivity;
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
+  std::int32_t* ids = connectivity->GetPointer(0);
+  std::iota(ids, ids + n, std::int32_t{0});
   auto cells = vtkSmartPointer<vtkCellArray>::New();
-  cells->SetData(1, ids);
+  cells->SetData(offsets, connectivity);
   return cells;
 }
 

@@ -93,7 +93,7 @@ void PlaneHighlight::show(const PointCloud& cloud, const segment::PlaneResult& r
     lines->InsertNextCell(n + 1);
     for (vtkIdType k = 0; k <= n; ++k) lines->InsertCellPoint(first + k % n);
   }
-  setPoly(vtk_->points, points, vertexCells(total), nullptr);
+  setPoly(vtk_->points, points, vertexCells(static_cast<std::size_t>(total)), nullptr);
   setPoly(vtk_->outlines, corners, nullptr, lines);
   // Local offsets of the layer's cloud, placed like the layer (cloud origin - scene origin).
   const Eigen::Vector3d shift = cloud.origin - view->sceneOrigin();

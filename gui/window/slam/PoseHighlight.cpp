@@ -83,7 +83,7 @@ void PoseHighlight::show(const SlamResultData& result, const std::vector<int>& n
   vtkActor* actor_ = vtk_->actor;
   poly_->Initialize();
   poly_->SetPoints(points);
-  poly_->SetVerts(vertexCells(static_cast<vtkIdType>(total)));
+  poly_->SetVerts(vertexCells(total));
   poly_->GetPointData()->AddArray(height);
   ColourRange range;
   range.add(height->GetPointer(0), total);
