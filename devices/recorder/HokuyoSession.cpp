@@ -56,11 +56,14 @@ class HokuyoSession : public DeviceSession {
 
  private:
   Status onScan(const HokuyoScan& s) {
-    TRAVERSE_TRY(bag_.arrived(watch_,
-                              {{"endpoint", bag_.settings().hokuyo->text()},
-                               {"clock_offset", driver_->clockOffset()},
-                               {"sync_round_trip", driver_->syncRoundTrip()}},
-                              s.arrival));
+    TRAVERSE_TRY(bag_.arrived(
+        watch_,
+        [&] {
+          return json{{"endpoint", bag_.settings().hokuyo->text()},
+                      {"clock_offset", driver_->clockOffset()},
+                      {"sync_round_trip", driver_->syncRoundTrip()}};
+        },
+        s.arrival));
     ++bag_.report().hokuyoScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }

@@ -71,7 +71,9 @@ class PanTiltSession : public DeviceSession {
  private:
   Status onItem(const PanTiltItem& item) {
     TRAVERSE_TRY(bag_.arrived(
-        watch_, {{"tty", bag_.settings().pantilt}, {"info", driver_->banner()}}, item.arrival));
+        watch_,
+        [&] { return json{{"tty", bag_.settings().pantilt}, {"info", driver_->banner()}}; },
+        item.arrival));
     auto& report = bag_.report();
     if (item.kind == PanTiltItem::Station) {
       ++report.pantiltStations;

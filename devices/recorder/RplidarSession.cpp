@@ -76,12 +76,15 @@ class RplidarSession : public DeviceSession {
 
  private:
   Status onScan(const TimedLaserScan& s) {
-    const auto& settings = bag_.settings();
-    TRAVERSE_TRY(bag_.arrived(watch_,
-                              {{"tty", settings.rplidar},
-                               {"mode", settings.rplidarExpress ? "express" : "scan"},
-                               {"info", driver_->device()}},
-                              s.arrival));
+    TRAVERSE_TRY(bag_.arrived(
+        watch_,
+        [&] {
+          const auto& settings = bag_.settings();
+          return json{{"tty", settings.rplidar},
+                      {"mode", settings.rplidarExpress ? "express" : "scan"},
+                      {"info", driver_->device()}};
+        },
+        s.arrival));
     ++bag_.report().rplidarScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }

@@ -46,13 +46,10 @@ Status SessionBag::event(const json& e, double time) {
   return bag_.write(eventConn_, rosTime(time), ros::encodeString(out.dump()));
 }
 
-Status SessionBag::arrived(DeviceWatch& w, nlohmann::json details, double arrival) {
-  if (!w.connected) {
-    details["device"] = w.name;
-    details["event"] = "connected";
-    TRAVERSE_TRY(event(details, arrival));
-  }
-  return alive(w, arrival);
+Status SessionBag::connected(const DeviceWatch& w, nlohmann::json details, double arrival) {
+  details["device"] = w.name;
+  details["event"] = "connected";
+  return event(details, arrival);
 }
 
 Status SessionBag::countGrew(std::size_t total, std::size_t& seen, nlohmann::json e) {

@@ -47,9 +47,14 @@ class SessionBag {
 
   // Data from the device at `arrival`: connected, or back after a silence (the gap's end).
   Status alive(DeviceWatch& w, double arrival);
-  // Data from the device at `arrival`: the first time, its "connected" event (`details`, to
-  // which the device and the event's name are added), then alive().
-  Status arrived(DeviceWatch& w, nlohmann::json details, double arrival);
+  // Data from the device at `arrival`: the first time, its "connected" event (what `details()`
+  // returns, a JSON object, with the device and the event's name added: built only then, not
+  // per message), then alive().
+  template <class Details>
+  Status arrived(DeviceWatch& w, const Details& details, double arrival) {
+    if (!w.connected) TRAVERSE_TRY(connected(w, details(), arrival));
+    return alive(w, arrival);
+  }
   // `total` is one of the driver's running counts (damaged input, drops): once it has grown
   // past `seen`, the event `e` (naming its device and event) with "count" (the growth) and
   // "total" at wallNow(), and `seen` = `total`.
@@ -66,6 +71,8 @@ class SessionBag {
   void setProgress(const Progress& progress) { progress_ = &progress; }
 
  private:
+  Status connected(const DeviceWatch& w, nlohmann::json details, double arrival);
+
   BagWriter bag_;
   const RecorderSettings& settings_;
   RecordReport report_;

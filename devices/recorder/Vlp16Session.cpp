@@ -65,15 +65,16 @@ Status Vlp16Session::onData(const Vlp16Datagram& d) {
     ++badSinceEvent_;
     return {};
   }
-  nlohmann::json details;
-  if (!watch_.connected) {
-    auto h = sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size());
-    details = {{"endpoint", bag_->settings().vlp16->text()},
-               {"product_id", h->productId},
-               {"return_mode", sensors::returnModeName(h->returnMode)},
-               {"receive_buffer", receiver_->receiveBufferBytes()}};
-  }
-  TRAVERSE_TRY(bag_->arrived(watch_, std::move(details), d.arrival));
+  TRAVERSE_TRY(bag_->arrived(
+      watch_,
+      [&] {
+        auto h = sensors::readDataPacketHeader(d.bytes.data(), d.bytes.size());
+        return nlohmann::json{{"endpoint", bag_->settings().vlp16->text()},
+                              {"product_id", h->productId},
+                              {"return_mode", sensors::returnModeName(h->returnMode)},
+                              {"receive_buffer", receiver_->receiveBufferBytes()}};
+      },
+      d.arrival));
   if (report.firstArrival == 0.0) report.firstArrival = d.arrival;
   report.lastArrival = d.arrival;
   TRAVERSE_TRY(writeScans(scans_.add(d.bytes.data(), d.arrival)));

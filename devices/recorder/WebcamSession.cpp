@@ -73,13 +73,16 @@ Result<bool> WebcamSession::pump(std::chrono::milliseconds wait) {
 }
 
 Status WebcamSession::onFrame(const WebcamFrame& f) {
-  TRAVERSE_TRY(bag_->arrived(watch_,
-                             {{"source", input_.source},
-                              {"backend", camera_->backend()},
-                              {"width", f.width},
-                              {"height", f.height},
-                              {"rate", camera_->rate()}},
-                             f.arrival));
+  TRAVERSE_TRY(bag_->arrived(
+      watch_,
+      [&] {
+        return json{{"source", input_.source},
+                    {"backend", camera_->backend()},
+                    {"width", f.width},
+                    {"height", f.height},
+                    {"rate", camera_->rate()}};
+      },
+      f.arrival));
   ++frames_;
   return bag_->write(conn_, f.arrival, ros::encode(f.image));
 }
