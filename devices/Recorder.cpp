@@ -65,15 +65,12 @@ struct Recorder::Impl {
   SessionBag bag;
   std::unique_ptr<Vlp16Session> vlp16;                 // waited on between the others' turns
   std::vector<std::unique_ptr<DeviceSession>> polled;  // the scanners
+  std::vector<DeviceSession*> all;                     // vlp16 (if any), then polled
 
   Impl(const RecorderSettings& s, BagWriter b) : settings(s), bag(std::move(b), settings) {}
 
-  std::vector<DeviceSession*> sessions() const {
-    std::vector<DeviceSession*> all;
-    if (vlp16) all.push_back(vlp16.get());
-    for (const auto& s : polled) all.push_back(s.get());
-    return all;
-  }
+  // Every session, in a fixed order (the loop turns walk it ~500 times a second).
+  const std::vector<DeviceSession*>& sessions() const { return all; }
 
   Status watch() {
     for (auto* s : sessions()) TRAVERSE_TRY(s->watch());
@@ -208,6 +205,8 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     w->attach(impl->bag);
     impl->polled.push_back(std::move(w));
   }
+  if (impl->vlp16) impl->all.push_back(impl->vlp16.get());
+  for (const auto& s : impl->polled) impl->all.push_back(s.get());
   return std::unique_ptr<Recorder>(new Recorder(std::move(impl)));
 }
 
