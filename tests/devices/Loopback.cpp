@@ -42,9 +42,7 @@ LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& rec
   rs.vlp16 = devices::Endpoint{"127.0.0.1", 0};
   rs.vlp16PositionPort = positionPackets ? 0 : -1;
   const auto deadline = nowMs() + 1000 * 600;  // a bound should the emulator never finish
-  rs.stopRequested = [&] {
-    return (sent && nowMs() - sentAtMs > 1500) || nowMs() > deadline;
-  };
+  rs.stopRequested = [&] { return (sent && nowMs() - sentAtMs > 1500) || nowMs() > deadline; };
   auto recorder = devices::Recorder::open(rs);
   EXPECT_TRUE(recorder.ok()) << recorder.error().message;
   if (!recorder.ok()) return run;
@@ -88,7 +86,8 @@ Result<devices::RecordReport> recordFromPty(
   };
   for (int i = 0; i < 200 && path().empty() && !done; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  Result<devices::RecordReport> report = Error::io("the emulator opened no pseudo-terminal within 2 s");
+  Result<devices::RecordReport> report =
+      Error::io("the emulator opened no pseudo-terminal within 2 s");
   if (!path().empty()) {
     attach(settings, path());
     const auto started = std::chrono::steady_clock::now();
@@ -127,6 +126,16 @@ std::vector<ScanMessage> readScans(const std::string& bag) {
     auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
     ASSERT_TRUE(scan.ok()) << scan.error().message;
     out.push_back({m.time.toSec(), std::move(*scan)});
+  });
+  return out;
+}
+
+std::vector<ImageMessage> readImages(const std::string& bag, const std::string& topic) {
+  std::vector<ImageMessage> out;
+  readTopic(bag, topic, [&](const BagMessageView& m) {
+    auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
+    ASSERT_TRUE(image.ok()) << image.error().message;
+    out.push_back({m.time.toSec(), std::move(*image)});
   });
   return out;
 }

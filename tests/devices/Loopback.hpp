@@ -50,6 +50,13 @@ std::vector<ScanMessage> readScans(const std::string& bag);
 // Every sensor_msgs/LaserScan of `topic`, in order.
 std::vector<msg::LaserScan> readLaserScans(const std::string& bag, const std::string& topic);
 
+// Every sensor_msgs/CompressedImage of `topic`, in order, with each message's record time.
+struct ImageMessage {
+  double recordTime = 0.0;
+  msg::CompressedImage image;
+};
+std::vector<ImageMessage> readImages(const std::string& bag, const std::string& topic);
+
 // Every /traverse/events message's JSON text.
 std::vector<std::string> readEvents(const std::string& bag);
 

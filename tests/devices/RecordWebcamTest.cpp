@@ -57,32 +57,13 @@ std::string cameraWalkSession() {
   return simulatedSession("corridor-55m", s);
 }
 
-struct Frame {
-  msg::CompressedImage image;
-  double recordTime = 0.0;
-};
-
-std::map<std::string, std::vector<Frame>> readFrames(const std::string& bag) {
-  std::map<std::string, std::vector<Frame>> out;
-  auto reader = BagReader::open(bag);
-  EXPECT_TRUE(reader.ok()) << reader.error().message;
-  if (!reader.ok()) return out;
-  BagQuery q;
-  for (const auto& t : reader->info().topics) {
-    if (t.type == "sensor_msgs/CompressedImage") q.topics.insert(t.topic);
-  }
-  auto st = reader->read(q, [&](const BagMessageView& m) -> Status {
-    auto image = ros::decode<msg::CompressedImage>(m.data, m.size);
-    if (!image) return image.error();
-    out[m.connection->topic].push_back({std::move(*image), m.time.toSec()});
-    return {};
-  });
-  EXPECT_TRUE(st.ok()) << st.error().message;
-  return out;
+// The image topic of camera `name` as the simulator and the recorder write it.
+std::string cameraTopic(const std::string& name) {
+  return "/camera/" + name + "/image_raw/compressed";
 }
 
-images::GreyImage grey(const msg::CompressedImage& image) {
-  auto g = images::decodeGrey(image.data.data(), image.data.size(), "frame");
+images::GreyImage grey(const std::vector<std::uint8_t>& jpeg) {
+  auto g = images::decodeGrey(jpeg.data(), jpeg.size(), "frame");
   EXPECT_TRUE(g.ok()) << g.error().message;
   return g.ok() ? *g : images::GreyImage{};
 }
@@ -156,17 +137,24 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
   ASSERT_TRUE(opened) << log;
   ASSERT_EQ(recordExit, 0) << log;
 
-  const auto frames = readFrames(bag);
-  ASSERT_EQ(frames.size(), 2u);
-  const auto truth = readFrames(session + "/recording.bag");
+  std::map<std::string, std::vector<ImageMessage>> frames;
   for (const std::string name : {"front", "back"}) {
-    const std::string topic = "/camera/" + name + "/image_raw/compressed";
-    ASSERT_EQ(frames.count(topic), 1u) << topic;
-    const auto& f = frames.at(topic);
-    // Rate x duration: 6 s at 5 Hz is 30 frames (31 with both ends); measured 31, bound
-    // 27..31 (a stalled grab is not caught up: up to 10 % fewer on a loaded machine).
-    EXPECT_GE(f.size(), 27u) << topic;
-    EXPECT_LE(f.size(), 31u) << topic;
+    const std::string topic = cameraTopic(name);
+    const auto& f = frames[topic] = readImages(bag, topic);
+    ASSERT_GE(f.size(), 2u) << topic;
+    // The video's frames (loadCameraFrames: the order the emulator wrote them), decoded once.
+    auto source = devices::loadCameraFrames(session + "/recording.bag", topic);
+    ASSERT_TRUE(source.ok()) << source.error().message;
+    std::vector<images::GreyImage> truth;
+    for (const auto& jpeg : source->images) truth.push_back(grey(jpeg));
+    // None lost (seq == index below), so the count is the span's at 5 Hz; the span is the
+    // recording's: measured 31 frames over 6.0 s for --duration 6. Bound: the span within
+    // -1.0 / +0.5 s of the duration (the cameras start after the bag opens and stop up to a
+    // loop turn and the VLP-16 receiver's join after it: a loaded machine shifts both ends).
+    const double span = f.back().image.header.stamp.toSec() - f.front().image.header.stamp.toSec();
+    EXPECT_EQ(f.size(), 1 + static_cast<std::size_t>(std::lround(span / 0.2))) << topic;
+    EXPECT_GE(span, kRecordSeconds - 1.0) << topic;
+    EXPECT_LE(span, kRecordSeconds + 0.5) << topic;
     double worst = 0, sum = 0, lowest = 99, neighbour = 0;
     for (std::size_t i = 0; i < f.size(); ++i) {
       const auto& m = f[i].image;
@@ -174,16 +162,16 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
       EXPECT_EQ(m.header.frameId, "camera_" + name);
       EXPECT_EQ(m.header.seq, i) << "frames are played in order, none lost";
       EXPECT_DOUBLE_EQ(f[i].recordTime, m.header.stamp.toSec());
-      const auto g = grey(m);
+      const auto g = grey(m.data);
       EXPECT_EQ(g.width, 640);
       EXPECT_EQ(g.height, 480);
       // The picture is the simulator's frame of the same index (MJPG at 95, then the
       // recorder's JPEG at 85). Measured >= 41.4 dB (against the next frame <= 29.0 dB),
       // bound 35 dB.
-      ASSERT_LT(i, truth.at(topic).size());
-      lowest = std::min(lowest, psnr(grey(truth.at(topic)[i].image), g));
-      if (i + 1 < truth.at(topic).size()) {  // the next frame: what an off-by-one would match
-        neighbour = std::max(neighbour, psnr(grey(truth.at(topic)[i + 1].image), g));
+      ASSERT_LT(i, truth.size());
+      lowest = std::min(lowest, psnr(truth[i], g));
+      if (i + 1 < truth.size()) {  // the next frame: what an off-by-one would match
+        neighbour = std::max(neighbour, psnr(truth[i + 1], g));
       }
       if (i > 0) {
         const double dt = m.header.stamp.toSec() - f[i - 1].image.header.stamp.toSec();
@@ -197,8 +185,10 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
               << " ms, worst off the 200 ms interval by " << worst * 1e3 << " ms, lowest PSNR "
               << lowest << " dB against the simulator's frame (highest against the next frame "
               << neighbour << " dB)\n";
-    EXPECT_NEAR(mean, 0.2, 0.005);  // measured 199.94 ms, bound 200 +- 5 ms
-    EXPECT_LT(worst, 0.08);         // measured 5.9-7.3 ms, bound 80 ms (40 % of the interval)
+    // Measured 199.8-199.94 ms; bound 200 +- 10 ms (a stall is not caught up, so a loaded
+    // machine lengthens the mean before it drops frames).
+    EXPECT_NEAR(mean, 0.2, 0.010);
+    EXPECT_LT(worst, 0.08);  // measured 5.9-7.3 ms, bound 80 ms (40 % of the interval)
     EXPECT_GT(lowest, 35.0);
     EXPECT_GT(lowest, neighbour);  // each frame is its own source frame, not a neighbour
   }
@@ -232,8 +222,8 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
   std::size_t pyFront = 0, pyBack = 0;
   std::istringstream(commandOutput("/usr/bin/python3 " + dir + "/count.py " + bag)) >> pyFront >>
       pyBack;
-  EXPECT_EQ(pyFront, frames.at("/camera/front/image_raw/compressed").size());
-  EXPECT_EQ(pyBack, frames.at("/camera/back/image_raw/compressed").size());
+  EXPECT_EQ(pyFront, frames.at(cameraTopic("front")).size());
+  EXPECT_EQ(pyBack, frames.at(cameraTopic("back")).size());
 
   // The SLAM of the recording (LiDAR only: the recorder has no IMU) picks each keyframe's
   // front and back image from the recorded frames.
@@ -253,14 +243,15 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
     std::set<std::string> cams;
     for (const auto& [camera, im] : k.at("images").items()) {
       cams.insert(camera);
-      EXPECT_EQ(im.at("topic"), "/camera/" + camera + "/image_raw/compressed");
+      EXPECT_EQ(im.at("topic"), cameraTopic(camera));
       EXPECT_TRUE(fs::exists(dir + "/slam/" + im.at("file").get<std::string>()));
       // the chosen frame is one the recorder wrote
       const auto& recorded = frames.at(im.at("topic").get<std::string>());
       const double stamp = im.at("stamp").get<double>();
-      EXPECT_TRUE(std::any_of(
-          recorded.begin(), recorded.end(),
-          [&](const Frame& f) { return std::abs(f.image.header.stamp.toSec() - stamp) < 1e-6; }))
+      EXPECT_TRUE(std::any_of(recorded.begin(), recorded.end(),
+                              [&](const ImageMessage& f) {
+                                return std::abs(f.image.header.stamp.toSec() - stamp) < 1e-6;
+                              }))
           << camera << " at " << stamp;
     }
     pairs += cams == std::set<std::string>{"back", "front"} ? 1 : 0;
@@ -307,7 +298,7 @@ TEST(RecordWebcam, AFileThatEndsIsAnEventAndAFullQueueCountsItsDrops) {
 struct StreamRun {
   Result<devices::RecordReport> report = Error::invalid("not run");
   devices::WebcamStreamReport served;
-  double startedAt = 0;  // [s since 1970] the emulated camera's start
+  double startedAt = 0;               // [s since 1970] the emulated camera's start
   std::map<std::string, json> first;  // webcam_front's first event of each kind
   std::vector<json> events;           // all of webcam_front's
 };
@@ -409,12 +400,12 @@ TEST(RecordWebcam, ANetworkCameraUnpluggedIsReportedAndReopened) {
   EXPECT_GE(cam.frames + 1, served.framesSent);
   ASSERT_EQ(report->gaps.size(), 1u);
   EXPECT_GT(report->gaps[0].end, report->gaps[0].start);
-  const auto recorded = readFrames(bag).at("/camera/front/image_raw/compressed");
+  const auto recorded = readImages(bag, cameraTopic("front"));
   EXPECT_EQ(recorded.size(), cam.frames);
   for (std::size_t i = 1; i < recorded.size(); ++i) {
     EXPECT_GT(recorded[i].image.header.stamp.toSec(), recorded[i - 1].image.header.stamp.toSec());
   }
-  EXPECT_EQ(grey(recorded.back().image).width, 640);
+  EXPECT_EQ(grey(recorded.back().image.data).width, 640);
 }
 
 // The camera stalls 2 s in for 3 s (the connection open, no frame): the recorder reports the
@@ -446,7 +437,7 @@ TEST(RecordWebcam, AStalledNetworkCameraIsLostAndReopened) {
   EXPECT_LT(reported, 2.0);   // measured 1.03 s, bound 2 s
   EXPECT_GT(lostAfter, 1.5);  // measured 2.01 s: the 2 s read timeout, not before
   EXPECT_LT(lostAfter, 3.0);
-  EXPECT_LT(again, 2.0);      // measured 0.002 s (the reopened stream was waiting), bound 2 s
+  EXPECT_LT(again, 2.0);  // measured 0.002 s (the reopened stream was waiting), bound 2 s
   EXPECT_GT(again, -0.1);
   EXPECT_EQ(cam.openings, 2u);
   EXPECT_EQ(cam.drops, 0u);

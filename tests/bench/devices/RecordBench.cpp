@@ -46,6 +46,7 @@ struct Cameras {
   std::atomic<bool> stop{false};
   std::vector<std::thread> threads;
   std::vector<devices::WebcamInput> inputs;
+  double rate = 0.0;  // [Hz] of the frames served (the simulator's cameras)
   ~Cameras() {
     stop = true;
     for (auto& t : threads) t.join();
@@ -73,6 +74,7 @@ bool startCameras(const std::string& dir, Cameras& cams) {
       std::cerr << frames.error().message << '\n';
       return false;
     }
+    cams.rate = frames->rate;
     auto port = std::make_shared<std::atomic<int>>(0);
     cams.threads.emplace_back([&cams, port, f = std::move(*frames)] {
       devices::WebcamStreamSettings ws;
@@ -197,12 +199,17 @@ int main(int argc, char** argv) {
             << "): " << cpu << " s for " << r.seconds << " s, " << 100 * cpu / r.seconds
             << " % of one core\n";
   for (const auto& c : r.cameras) {
-    std::cout << "webcam " << c.name << ": " << c.frames << " frames (5 Hz x " << r.seconds
-              << " s = " << 5 * r.seconds << "), " << c.drops << " dropped, " << c.badFrames
-              << " bad, " << c.openings << " opening(s)\n";
+    std::cout << "webcam " << c.name << ": " << c.frames << " frames (" << cameras.rate << " Hz x "
+              << r.seconds << " s = " << cameras.rate * r.seconds << "), " << c.drops
+              << " dropped, " << c.badFrames << " bad, " << c.openings << " opening(s)\n";
   }
   bool recordedAll = mismatches == 0 && k == source->size() && r.kernelDrops + r.queueDrops == 0;
-  for (const auto& c : r.cameras) recordedAll = recordedAll && c.drops == 0 && c.openings == 1;
+  // A camera kept up: no drop, one opening, and rate x duration frames within 10 % (measured
+  // 160 and 161 for 5 Hz x 32.1 s).
+  for (const auto& c : r.cameras) {
+    recordedAll = recordedAll && c.drops == 0 && c.openings == 1 &&
+                  double(c.frames) >= 0.9 * cameras.rate * r.seconds;
+  }
   if (!slamToo) return recordedAll ? 0 : 1;
 
   // The SLAM on the same sweeps: the simulator's bag starts at its first IMU message, after
