@@ -6,7 +6,6 @@
 #include <map>
 
 #include "devices/Tcp.hpp"
-#include "devices/Vlp16Scans.hpp"
 #include "sensors/Scip2.hpp"
 
 namespace traverse::devices {
@@ -105,7 +104,7 @@ void HokuyoDriver::session() {
       out.arrival = wallNow();
       auto& m = out.scan;
       m.header.seq = seq++;
-      m.header.stamp = rosTime(offset + ms * 1e-3);
+      m.header.stamp = msg::Time::fromSec(offset + ms * 1e-3);
       m.header.frameId = settings_.frameId;
       m.angleMin = static_cast<float>((scan->startStep - afrt) * step);
       m.angleMax = static_cast<float>((scan->endStep - afrt) * step);

@@ -5,7 +5,6 @@
 
 #include "core/PointCloud.hpp"
 #include "devices/PanTiltEmulator.hpp"  // panTiltPosition
-#include "devices/Vlp16Scans.hpp"       // rosTime
 #include "io/messages/PointCloudConversion.hpp"
 
 namespace traverse::devices {
@@ -162,7 +161,7 @@ void PanTiltDriver::handle(Line& line, const sensors::PanTiltMessage& m, double 
       }
       msg::Header header;
       header.seq = static_cast<std::uint32_t>(m.station);
-      header.stamp = rosTime(line.stationStamp);
+      header.stamp = msg::Time::fromSec(line.stationStamp);
       header.frameId = settings_.frameId;
       PanTiltItem item;
       item.kind = PanTiltItem::Station;

@@ -8,7 +8,6 @@
 #include <optional>
 #include <thread>
 
-#include "devices/Vlp16Scans.hpp"  // rosTime
 #include "sensors/Rplidar.hpp"
 
 namespace traverse::devices {
@@ -95,7 +94,7 @@ TimedLaserScan RplidarDriver::toLaserScan(const std::vector<RplidarNode>& nodes,
   auto& m = out.scan;
   const double scanTime = static_cast<double>(nodes.size()) * period;
   m.header.seq = seq;
-  m.header.stamp = rosTime(stamp);
+  m.header.stamp = msg::Time::fromSec(stamp);
   m.header.frameId = settings_.frameId;
   m.angleMin = static_cast<float>(-M_PI);
   m.angleMax = static_cast<float>(-M_PI + (beams - 1) * inc);

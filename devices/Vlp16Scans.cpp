@@ -5,10 +5,6 @@
 
 namespace traverse::devices {
 
-msg::Time rosTime(double seconds) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * 1e9)));
-}
-
 std::vector<CompletedScan> Vlp16ScanAssembler::add(const std::uint8_t* data, double arrival) {
   const int azimuth = data[2] | data[3] << 8;
   const std::uint32_t micros = data[1200] | data[1201] << 8 | data[1202] << 16 |
@@ -46,7 +42,7 @@ std::vector<CompletedScan> Vlp16ScanAssembler::release(bool all) {
   for (auto& h : held_) {
     auto& packets = h.scan.scan.packets;
     for (std::size_t i = 0; i < packets.size(); ++i) {
-      packets[i].stamp = rosTime(h.times[i] + clock_.offset());
+      packets[i].stamp = msg::Time::fromSec(h.times[i] + clock_.offset());
     }
     h.scan.scan.header.stamp = packets.back().stamp;
     out.push_back(std::move(h.scan));

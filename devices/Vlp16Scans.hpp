@@ -56,6 +56,4 @@ class Vlp16ScanAssembler {
   std::uint32_t seq_ = 0;
 };
 
-msg::Time rosTime(double seconds);
-
 }  // namespace traverse::devices

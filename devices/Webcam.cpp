@@ -10,7 +10,6 @@
 #include <opencv2/videoio.hpp>
 
 #include "devices/TimedScan.hpp"   // wallNow
-#include "devices/Vlp16Scans.hpp"  // rosTime
 
 namespace traverse::devices {
 namespace {
@@ -218,7 +217,7 @@ void Webcam::encodeLoop() {
       continue;
     }
     out.image.header.seq = f->seq;
-    out.image.header.stamp = rosTime(f->arrival);
+    out.image.header.stamp = msg::Time::fromSec(f->arrival);
     out.image.header.frameId = settings_.frameId;
     out.image.format = "jpeg";
     out.width = f->image.cols;

@@ -5,7 +5,6 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
-#include "devices/Vlp16Scans.hpp"  // rosTime
 #include "io/messages/RosSerialization.hpp"
 
 namespace traverse::devices {
@@ -36,14 +35,14 @@ std::uint32_t SessionBag::addConnection(const std::string& topic, const std::str
 
 Status SessionBag::write(std::uint32_t connection, double time,
                          const std::vector<std::uint8_t>& data) {
-  return bag_.write(connection, rosTime(time), data);
+  return bag_.write(connection, msg::Time::fromSec(time), data);
 }
 
 Status SessionBag::event(const json& e, double time) {
   json out = e;
   out["t"] = time;
   ++report_.events;
-  return bag_.write(eventConn_, rosTime(time), ros::encodeString(out.dump()));
+  return bag_.write(eventConn_, msg::Time::fromSec(time), ros::encodeString(out.dump()));
 }
 
 Status SessionBag::connected(const DeviceWatch& w, nlohmann::json details, double arrival) {

@@ -14,10 +14,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-msg::Time rosTime(double t) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-}
-
 Eigen::Isometry3d mountPose(const Eigen::Vector3d& t, double yawDeg, bool vertical) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translate(t);
@@ -116,7 +112,7 @@ msg::LaserScan HokuyoModel::scan(std::size_t index) const {
   msg::LaserScan out;
   const double start = firstScanTime_ + static_cast<double>(index) * s.scanTime();
   out.header.seq = static_cast<std::uint32_t>(index);
-  out.header.stamp = rosTime(start);
+  out.header.stamp = msg::Time::fromSec(start);
   out.header.frameId = mount_.frameId;
   out.angleMin = static_cast<float>(s.angleMin());
   out.angleMax = static_cast<float>(-s.angleMin());

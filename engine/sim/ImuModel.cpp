@@ -6,14 +6,6 @@
 #include "sim/Random.hpp"
 
 namespace traverse::sim {
-namespace {
-
-msg::Time toRosTime(double t) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-}
-
-}  // namespace
-
 Status ImuSettings::validate() const {
   if (!(rate > 0 && rate <= 2000)) return Error::invalid("the IMU rate must be in (0, 2000] Hz");
   if (gyroNoise < 0 || gyroBias < 0 || gyroBiasWalk < 0 || accelNoise < 0 || accelBias < 0 ||
@@ -52,7 +44,7 @@ std::vector<msg::Imu> simulateImu(const Trajectory& traj, const ImuSettings& s,
     const Eigen::Vector3d f = force + accelBias + randomVector(s.accelNoise);
     msg::Imu m;
     m.header.seq = seq;
-    m.header.stamp = toRosTime(t);
+    m.header.stamp = msg::Time::fromSec(t);
     m.header.frameId = frameId;
     m.orientationCovariance[0] = -1.0;
     m.angularVelocity = {w.x(), w.y(), w.z()};

@@ -15,10 +15,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kSampleStep = 0.1;  // [s] between trajectory samples
 
-msg::Time rosTime(double t) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-}
-
 double wrap(double a) {
   return std::atan2(std::sin(a), std::cos(a));
 }
@@ -255,7 +251,7 @@ std::vector<msg::Odometry> packetOdometry(const std::vector<OdometryPacket>& pac
     }
     msg::Odometry o;
     o.header.seq = static_cast<std::uint32_t>(k);
-    o.header.stamp = rosTime(t);
+    o.header.stamp = msg::Time::fromSec(t);
     o.header.frameId = "odom";
     o.childFrameId = "pantilt";
     o.position = {x, y, 0.0};

@@ -13,10 +13,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-msg::Time rosTime(double t) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-}
-
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
@@ -75,7 +71,7 @@ msg::TFMessage roverTfStatic(const RoverMountSettings& m, double stamp) {
   for (const auto& [frame, T] : roverFrames(m)) {
     const Eigen::Quaterniond q(T.linear());
     const Eigen::Vector3d& p = T.translation();
-    tf.transforms.push_back({{0, rosTime(stamp), "base_link"}, frame,
+    tf.transforms.push_back({{0, msg::Time::fromSec(stamp), "base_link"}, frame,
                              {{p.x(), p.y(), p.z()}, {q.x(), q.y(), q.z(), q.w()}}});
   }
   return tf;
@@ -139,7 +135,7 @@ msg::LaserScan RplidarModel::scan(std::size_t index, const std::string& frameId)
   msg::LaserScan out;
   const double start = firstScanTime_ + static_cast<double>(index) * s.scanTime();
   out.header.seq = static_cast<std::uint32_t>(index);
-  out.header.stamp = rosTime(start);
+  out.header.stamp = msg::Time::fromSec(start);
   out.header.frameId = frameId;
   out.angleIncrement = static_cast<float>(2 * kPi / s.beams);
   out.angleMin = static_cast<float>(-kPi);
@@ -211,7 +207,7 @@ std::vector<msg::Odometry> simulateOdometry(const Trajectory& traj, const Odomet
     yaw = wrap(yaw + dyaw);
     msg::Odometry o;
     o.header.seq = seq;
-    o.header.stamp = rosTime(t);
+    o.header.stamp = msg::Time::fromSec(t);
     o.header.frameId = "odom";
     o.childFrameId = "base_link";
     o.position = {x, y, 0.0};

@@ -23,10 +23,6 @@ namespace {
 constexpr const char* kLidarFrame = "velodyne";
 constexpr std::size_t kMaxThreads = 64;
 
-msg::Time rosTime(double t) {
-  return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-}
-
 Result<std::string> chooseRig(const Scene& scene, const std::string& wanted) {
   const auto& known = simulatedRigs();
   auto simulated = [&](const std::string& r) {
@@ -57,7 +53,7 @@ std::uint32_t connect(BagWriter& bag, const std::string& topic, bool latching = 
 Status writeTfStatic(const Session& session, BagWriter& bag) {
   const double start = session.groundTruth().startTime();
   const auto tf = roverTfStatic(session.settings().roverMount, start);
-  return bag.write(connect<msg::TFMessage>(bag, "/tf_static", true), rosTime(start),
+  return bag.write(connect<msg::TFMessage>(bag, "/tf_static", true), msg::Time::fromSec(start),
                    ros::encode(tf));
 }
 
@@ -136,7 +132,7 @@ void panTiltStreams(const Session& session, BagWriter& bag, BagOutput& out,
     const auto scan = session.panTilt()->scan(station);
     msg::Header header;
     header.seq = static_cast<std::uint32_t>(station.index);
-    header.stamp = rosTime(station.start);
+    header.stamp = msg::Time::fromSec(station.start);
     header.frameId = "pantilt";
     const auto message = ros::toPointCloud2(scan.cloud, header);
     pending.push_back({station.end, cloudConn, ros::encode(message)});
@@ -182,7 +178,7 @@ std::vector<Pending> sideStreams(const Session& session, BagWriter& bag, BagOutp
     for (std::size_t i = 0; i < out.frames.size(); ++i) {
       msg::CompressedImage image;
       image.header.seq = static_cast<std::uint32_t>(out.frames[i].index);
-      image.header.stamp = rosTime(out.frames[i].stamp);
+      image.header.stamp = msg::Time::fromSec(out.frames[i].stamp);
       image.header.frameId = out.frames[i].frameId;
       image.format = "jpeg";
       image.data = out.frames[i].jpeg;
@@ -233,7 +229,7 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
         ++out.skipped;
         continue;
       }
-      TRAVERSE_TRY(bag.write(pending[next].connection, rosTime(pending[next].time),
+      TRAVERSE_TRY(bag.write(pending[next].connection, msg::Time::fromSec(pending[next].time),
                              pending[next].bytes));
     }
     return Status::success();
@@ -254,16 +250,16 @@ Result<BagOutput> writeBag(const Session& session, const std::string& path,
       }
       msg::Header header;
       header.seq = static_cast<std::uint32_t>(sweep.index);
-      header.stamp = rosTime(sweep.startTime);
+      header.stamp = msg::Time::fromSec(sweep.startTime);
       header.frameId = kLidarFrame;
       if (points) {
         const auto message = ros::toPointCloud2(sweep.cloud, header);
-        TRAVERSE_TRY(bag.write(cloudConn, rosTime(published), ros::encode(message)));
+        TRAVERSE_TRY(bag.write(cloudConn, msg::Time::fromSec(published), ros::encode(message)));
       }
       if (packets) {
         auto scan = sweepPackets(sweep, s.lidar, kLidarFrame);
         if (!scan) return scan.error();
-        TRAVERSE_TRY(bag.write(packetConn, rosTime(published), ros::encode(*scan)));
+        TRAVERSE_TRY(bag.write(packetConn, msg::Time::fromSec(published), ros::encode(*scan)));
         out.packets += scan->packets.size();
       }
       out.points += sweep.cloud.size();

@@ -24,11 +24,8 @@ Result<msg::VelodyneScan> sweepPackets(const Sweep& sweep, const Vlp16Settings& 
   scan.header.seq = static_cast<std::uint32_t>(sweep.index);
   scan.header.frameId = frameId;
   scan.packets.resize(packets.size());
-  auto rosTime = [](double t) {
-    return msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
-  };
   for (std::size_t i = 0; i < packets.size(); ++i) {
-    scan.packets[i].stamp = rosTime(packets[i].stamp);
+    scan.packets[i].stamp = msg::Time::fromSec(packets[i].stamp);
     scan.packets[i].data = packets[i].data;
   }
   if (!scan.packets.empty()) scan.header.stamp = scan.packets.back().stamp;

@@ -22,7 +22,6 @@
 #include "core/Trajectory.hpp"
 #include "devices/HokuyoEmulator.hpp"  // loadLaserScans
 #include "devices/RplidarEmulator.hpp"
-#include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagReader.hpp"
 #include "slam/Evaluation.hpp"
 #include "slam/Slam.hpp"
@@ -203,7 +202,7 @@ TEST(RecordRplidar, ScanNodesMatchTheSimulationEveryRevolution) {
   // ones (moved back onto the simulation's clock by the mean offset) equals the SLAM of the
   // session's own bag over the same scans.
   auto live = recorded;
-  for (auto& r : live) r.header.stamp = devices::rosTime(r.header.stamp.toSec() - m.offset);
+  for (auto& r : live) r.header.stamp = msg::Time::fromSec(r.header.stamp.toSec() - m.offset);
   const std::string merged = dir + "/rplidar_session.bag";
   const auto replaced =
       replaceLaserScans(roverSession() + "/recording.bag", "/scan_horizontal", live, merged);

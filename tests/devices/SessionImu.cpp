@@ -5,7 +5,6 @@
 #include <optional>
 #include <vector>
 
-#include "devices/Vlp16Scans.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/bag/BagWriter.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -41,13 +40,14 @@ Status addSessionImu(const std::string& recording, const std::string& sessionBag
   TRAVERSE_TRY(sim->read(q, [&](const BagMessageView& m) -> Status {
     auto i = ros::decode<msg::Imu>(m.data, m.size);
     if (!i) return i.error();
-    i->header.stamp = devices::rosTime(i->header.stamp.toSec() + offset);
+    i->header.stamp = msg::Time::fromSec(i->header.stamp.toSec() + offset);
     items.push_back({m.time.toSec() + offset, imu, ros::encode(*i)});
     return {};
   }));
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.time < b.time; });
-  for (const auto& i : items) TRAVERSE_TRY(writer->write(i.conn, devices::rosTime(i.time), i.bytes));
+  for (const auto& i : items)
+    TRAVERSE_TRY(writer->write(i.conn, msg::Time::fromSec(i.time), i.bytes));
   return writer->close();
 }
 
@@ -83,7 +83,8 @@ Status replaceLaserScans(const std::string& sessionBag, const std::string& topic
   for (const auto& s : scans) items.push_back({s.header.stamp.toSec() + s.scanTime, *scanConn, ros::encode(s)});
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.time < b.time; });
-  for (const auto& i : items) TRAVERSE_TRY(writer->write(i.conn, devices::rosTime(i.time), i.bytes));
+  for (const auto& i : items)
+    TRAVERSE_TRY(writer->write(i.conn, msg::Time::fromSec(i.time), i.bytes));
   return writer->close();
 }
 

@@ -2,7 +2,9 @@
 // ROS message types Traverse reads and writes, as plain structs (field names as in the
 // .msg files, in camelCase). Serialisation lives beside this header: ROS1 (bag v2.0) in
 // RosSerialization.hpp, ROS 2 CDR in engine/io/rosbag2.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +19,10 @@ struct Time {
   static Time fromNsec(std::uint64_t ns) {
     return {static_cast<std::uint32_t>(ns / 1000000000ull),
             static_cast<std::uint32_t>(ns % 1000000000ull)};
+  }
+  // `seconds` (since 1970, or a simulation's clock) rounded to the nanosecond; before 0: 0.
+  static Time fromSec(double seconds) {
+    return fromNsec(static_cast<std::uint64_t>(std::llround(std::max(0.0, seconds) * 1e9)));
   }
   bool operator==(const Time& o) const { return sec == o.sec && nsec == o.nsec; }
   bool operator<(const Time& o) const { return toNsec() < o.toNsec(); }

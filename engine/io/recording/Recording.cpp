@@ -203,7 +203,7 @@ class PcapRecording : public Recording {
       lastAzimuth = azimuth;
       auto& scan = rec->sweeps_.back();
       msg::VelodynePacket p;
-      p.stamp = msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(d->timeSec * 1e9)));
+      p.stamp = msg::Time::fromSec(d->timeSec);
       std::copy(d->data, d->data + 1206, p.data.begin());
       scan.packets.push_back(p);
     }

@@ -210,7 +210,7 @@ TEST(ImageSelection, SkipsCorruptFramesWithAWarningAndWritesRawFramesAsJpeg) {
   std::vector<std::vector<std::uint8_t>> frontBytes;
   auto jpeg = [&](double t, std::vector<std::uint8_t> bytes) {
     msg::CompressedImage m;
-    m.header.stamp = msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
+    m.header.stamp = msg::Time::fromSec(t);
     m.format = "jpeg";
     m.data = std::move(bytes);
     frontBytes.push_back(m.data);
@@ -218,7 +218,7 @@ TEST(ImageSelection, SkipsCorruptFramesWithAWarningAndWritesRawFramesAsJpeg) {
   };
   auto raw = [&](double t, const cv::Mat& bgr, std::size_t rows) {
     msg::Image m;
-    m.header.stamp = msg::Time::fromNsec(static_cast<std::uint64_t>(std::llround(t * 1e9)));
+    m.header.stamp = msg::Time::fromSec(t);
     m.width = static_cast<std::uint32_t>(bgr.cols);
     m.height = static_cast<std::uint32_t>(bgr.rows);
     m.encoding = "bgr8";
