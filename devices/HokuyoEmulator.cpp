@@ -4,6 +4,7 @@
 #include <cmath>
 #include <thread>
 
+#include "devices/FaultWindow.hpp"
 #include "devices/Tcp.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -90,8 +91,8 @@ Result<std::vector<msg::LaserScan>> loadLaserScans(const std::string& path, cons
 
 Status HokuyoEmulatorSettings::validate() const {
   if (!isLoopback(at.host)) return Error::invalid("the emulator listens on 127.0.0.1 only");
-  if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
-  if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed link needs a length > 0 s");
+  TRAVERSE_TRY(checkFaultWindow(silentAt, silentFor, "a silence"));
+  TRAVERSE_TRY(checkFaultWindow(closeAt, closeFor, "a closed link"));
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");
   return {};
 }
@@ -124,7 +125,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
   // The link is closed while the recording's time is inside [closeAt, closeAt + closeFor).
   auto closed = [&] {
     const double now = std::chrono::duration<double>(Clock::now() - start).count();
-    return s.closeAt >= 0 && now >= s.closeAt && now < s.closeAt + s.closeFor;
+    return inFaultWindow(now, s.closeAt, s.closeFor);
   };
   while (!stopped() && !over()) {
     auto accepted = server->accept(100);
@@ -229,7 +230,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
       // Scans fall due on the recording's clock whether or not MD is running.
       while (alive && !over() && Clock::now() >= due(next)) {
         const double at = scans[next].header.stamp.toSec() - first;
-        const bool silent = s.silentAt >= 0 && at >= s.silentAt && at < s.silentAt + s.silentFor;
+        const bool silent = inFaultWindow(at, s.silentAt, s.silentFor);
         if (md.active && silent) ++report.silenced;
         if (md.active && !silent) {
           const bool broken = s.badChecksumEvery > 0 && (report.scansSent + 1) % s.badChecksumEvery == 0;

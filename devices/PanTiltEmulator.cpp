@@ -12,6 +12,7 @@
 #include <random>
 #include <thread>
 
+#include "devices/FaultWindow.hpp"
 #include "devices/Pty.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/PointCloudConversion.hpp"
@@ -81,14 +82,14 @@ class Emulator {
       if (booted_) (held_ ? report_.lag : clock_) += dt * s_.speed;
       held_ = false;
       const double t = wall();
-      if (inside(t, s_.closeAt, s_.closeFor)) {
+      if (inFaultWindow(t, s_.closeAt, s_.closeFor)) {
         unplug();
         skipDue();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
       if (!pty_) TRAVERSE_TRY(plugIn(t));
-      const bool silent = inside(t, s_.silentAt, s_.silentFor);
+      const bool silent = inFaultWindow(t, s_.silentAt, s_.silentFor);
       serveCommands(silent || t < bootUntil_);
       if (t < bootUntil_) continue;
       if (!banner_) boot(t);
@@ -117,9 +118,6 @@ class Emulator {
   bool stopped() const { return (s_.stop && s_.stop()) || progress_.cancelled(); }
   double wall() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   double pace() const { return s_.baud / 10.0 * s_.speed; }  // [bytes/s]
-  static bool inside(double t, double at, double length) {
-    return at >= 0 && t >= at && t < at + length;
-  }
 
   Status plugIn(double t) {
     auto p = openPty(s_.link);
@@ -344,8 +342,8 @@ Status PanTiltEmulatorSettings::validate() const {
     return Error::invalid("the baud rate must be 1200 .. 1000000");
   if (!(speed >= 1.0 && speed <= 1000.0)) return Error::invalid("the speed must be 1 .. 1000");
   if (!(resetSeconds >= 0 && resetSeconds <= 30)) return Error::invalid("the reset is 0 .. 30 s");
-  if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
-  if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed line needs a length > 0 s");
+  TRAVERSE_TRY(checkFaultWindow(silentAt, silentFor, "a silence"));
+  TRAVERSE_TRY(checkFaultWindow(closeAt, closeFor, "a closed line"));
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");
   return {};
 }

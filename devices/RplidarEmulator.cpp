@@ -13,6 +13,7 @@
 #include <random>
 #include <thread>
 
+#include "devices/FaultWindow.hpp"
 #include "devices/Pty.hpp"
 
 namespace traverse::devices {
@@ -112,14 +113,14 @@ class Emulator {
           credit_ + std::chrono::duration<double>(Clock::now() - last).count() * bytesPerSecond(),
           512.0);
       last = Clock::now();
-      if (inside(t, s_.closeAt, s_.closeFor)) {
+      if (inFaultWindow(t, s_.closeAt, s_.closeFor)) {
         unplug();
         skipDue(t);
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
       if (!pty_) TRAVERSE_TRY(plugIn());
-      const bool silent = inside(t, s_.silentAt, s_.silentFor);
+      const bool silent = inFaultWindow(t, s_.silentAt, s_.silentFor);
       TRAVERSE_TRY(serveRequests(silent));
       if (silent) {
         skipDue(t);
@@ -142,9 +143,6 @@ class Emulator {
   bool stopped() const { return (s_.stop && s_.stop()) || progress_.cancelled(); }
   double now() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   double bytesPerSecond() const { return s_.baud / 10.0; }
-  static bool inside(double t, double at, double length) {
-    return at >= 0 && t >= at && t < at + length;
-  }
 
   Status plugIn() {
     auto p = openPty(s_.link);
@@ -341,8 +339,8 @@ std::vector<RplidarNode> rplidarSamplesOf(const msg::LaserScan& scan) {
 Status RplidarEmulatorSettings::validate() const {
   if (!(baud >= 1200 && baud <= 1000000))
     return Error::invalid("the baud rate must be 1200 .. 1000000");
-  if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
-  if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed line needs a length > 0 s");
+  TRAVERSE_TRY(checkFaultWindow(silentAt, silentFor, "a silence"));
+  TRAVERSE_TRY(checkFaultWindow(closeAt, closeFor, "a closed line"));
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");
   if (healthStatus > 2) return Error::invalid("the health status is 0, 1 or 2");
   return {};

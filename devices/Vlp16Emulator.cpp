@@ -1,4 +1,5 @@
 #include "devices/Vlp16Emulator.hpp"
+#include "devices/FaultWindow.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -74,9 +75,7 @@ Status Vlp16EmulatorSettings::validate() const {
     return Error::invalid("the emulator sends to 127.0.0.1 only, not to '" + data.host + "'");
   }
   if (!(rate > 0.0 && rate <= 100.0)) return Error::invalid("the rate must be in (0, 100]");
-  if (silentAt >= 0.0 && !(silentFor > 0.0)) {
-    return Error::invalid("a silence needs a length > 0 s");
-  }
+  TRAVERSE_TRY(checkFaultWindow(silentAt, silentFor, "a silence"));
   if (!(duration >= 0.0) || !(startDelay >= 0.0)) {
     return Error::invalid("the duration and start delay must be >= 0 s");
   }
@@ -117,7 +116,7 @@ Result<Vlp16EmulatorReport> runVlp16Emulator(const std::vector<EmulatedDatagram>
     if (i % 1000 == 0) {
       progress.report(static_cast<double>(i) / recording.size(), "sending VLP-16 packets");
     }
-    if (s.silentAt >= 0 && at >= s.silentAt && at < s.silentAt + s.silentFor) {
+    if (inFaultWindow(at, s.silentAt, s.silentFor)) {
       ++report.silenced;
       continue;
     }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <thread>
 
+#include "devices/FaultWindow.hpp"
 #include "devices/Socket.hpp"  // isLoopback
 #include "devices/Tcp.hpp"
 
@@ -13,10 +14,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr const char* kBoundary = "traverseframe";
-
-bool within(double t, double at, double length) {
-  return at >= 0 && t >= at && t < at + length;
-}
 
 // The HTTP response head, once the client's request has come (at most 0.5 s).
 bool answer(TcpStream& client) {
@@ -50,8 +47,8 @@ std::string part(const std::vector<std::uint8_t>& image) {
 Status WebcamStreamSettings::validate() const {
   if (!isLoopback(at.host))
     return Error::invalid("the emulated camera listens on 127.0.0.0/8 only");
-  if (silentAt >= 0 && !(silentFor > 0)) return Error::invalid("a silence needs a length > 0 s");
-  if (closeAt >= 0 && !(closeFor > 0)) return Error::invalid("a closed link needs a length > 0 s");
+  TRAVERSE_TRY(checkFaultWindow(silentAt, silentFor, "a silence"));
+  TRAVERSE_TRY(checkFaultWindow(closeAt, closeFor, "a closed link"));
   if (!(duration >= 0)) return Error::invalid("the duration must be >= 0 s");
   return {};
 }
@@ -74,7 +71,7 @@ Result<WebcamStreamReport> runWebcamStream(const CameraFrames& frames,
   for (;;) {
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     if (t >= end || progress.cancelled() || (settings.stop && settings.stop())) break;
-    const bool closed = within(t, settings.closeAt, settings.closeFor);
+    const bool closed = inFaultWindow(t, settings.closeAt, settings.closeFor);
     if (closed && client.open()) client.close();
     if (client.open()) {  // a client that hung up (also while silent) frees the camera
       std::uint8_t ignored[256];
@@ -94,7 +91,7 @@ Result<WebcamStreamReport> runWebcamStream(const CameraFrames& frames,
     const auto due = static_cast<std::size_t>(std::floor(t * frames.rate));
     if (due >= next) {
       next = due + 1;
-      if (within(t, settings.silentAt, settings.silentFor)) {
+      if (inFaultWindow(t, settings.silentAt, settings.silentFor)) {
         ++report.silenced;
       } else if (client.open()) {
         if (client.write(part(frames.images[due % frames.images.size()])).ok()) {
