@@ -1,8 +1,10 @@
 #include "SimSessions.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -55,6 +57,30 @@ std::vector<std::string> split(const std::string& list) {
   return out;
 }
 
+// Sessions of an earlier simulator build are never read again (the key hashes the build):
+// each is 0.1-0.4 GB, and a day of rebuilds left 58 of them. Their `complete` file names the
+// build that made them; those of another build go, with the SLAM results the change tests
+// cached from them (<work>/changes-slam/<session>), and so do the half-built folders of
+// processes that are gone.
+void pruneOtherBuilds(const fs::path& base, const std::string& buildId) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(base, ec)) {
+    const std::string name = entry.path().filename().string();
+    const auto building = name.find(".building.");
+    bool stale = false;
+    if (building != std::string::npos) {
+      const long pid = std::strtol(name.c_str() + building + 10, nullptr, 10);
+      stale = pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    } else if (std::ifstream complete(entry.path() / "complete"); complete) {
+      std::string ok, id;
+      complete >> ok >> id;
+      stale = id != buildId;
+      if (stale) fs::remove_all(fs::path(workDir()) / "changes-slam" / name, ec);
+    }
+    if (stale) fs::remove_all(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
 const std::string& simulatorBuildId() {
@@ -80,6 +106,7 @@ std::string simulatedSession(const std::string& scene, const sim::SimulationSett
   const std::string data = (base / (name + "-" + f.hex())).string();
   if (fs::exists(data + "/complete")) return data;
   fs::create_directories(base);
+  pruneOtherBuilds(base, simulatorBuildId());
   const std::string building = data + ".building." + std::to_string(::getpid());
   fs::remove_all(building);
   auto r = sim::simulate(scene, building, settings);
@@ -88,7 +115,7 @@ std::string simulatedSession(const std::string& scene, const sim::SimulationSett
     return building;
   }
   std::ofstream(building + "/settings.json") << sim::settingsJson(settings) << "\n";
-  std::ofstream(building + "/complete") << "ok\n";
+  std::ofstream(building + "/complete") << "ok " << simulatorBuildId() << "\n";
   std::error_code ec;
   fs::rename(building, data, ec);  // another process may have won the race: its copy is equal
   if (ec) fs::remove_all(building, ec);

@@ -21,7 +21,29 @@ std::string realData(const std::string& relative) {
 
 std::string workDir() { return TRAVERSE_TEST_WORK_DIR; }
 
-std::string scratchDir(const std::string& name) {
+namespace {
+
+// The scratch folders this process made. At exit the process's own (processScratchDir) go
+// always; a test's go when every test of the process passed, so a green run leaves no
+// outputs behind (a suite run wrote ~2 GB of them) and a red one keeps them to look at.
+struct ScratchFolders {
+  std::vector<std::string> always, ifPassed;
+};
+
+ScratchFolders& scratchFolders() {
+  static ScratchFolders folders;
+  return folders;
+}
+
+void removeScratchFolders() {
+  if (const char* keep = std::getenv("TRAVERSE_KEEP_SCRATCH"); keep && *keep) return;
+  std::error_code ec;
+  for (const auto& f : scratchFolders().always) std::filesystem::remove_all(f, ec);
+  if (!::testing::UnitTest::GetInstance()->Passed()) return;
+  for (const auto& f : scratchFolders().ifPassed) std::filesystem::remove_all(f, ec);
+}
+
+std::string makeScratchDir(const std::string& name, bool always) {
   // A second run of the same test beside the first (the CPU-independence check) tags its
   // folders so the two never clear each other's.
   const char* tag = std::getenv("TRAVERSE_SCRATCH_TAG");
@@ -29,26 +51,20 @@ std::string scratchDir(const std::string& name) {
   const auto dir = std::filesystem::path(workDir()) / "scratch" / folder;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  auto& folders = scratchFolders();
+  // Made before the first registration, the gtest singleton outlives the handler.
+  ::testing::UnitTest::GetInstance();
+  if (folders.always.empty() && folders.ifPassed.empty()) std::atexit(removeScratchFolders);
+  (always ? folders.always : folders.ifPassed).push_back(dir.string());
   return dir.string();
 }
 
-namespace {
-std::vector<std::string>& processFolders() {
-  static std::vector<std::string> folders;
-  return folders;
-}
-void removeProcessFolders() {
-  if (const char* keep = std::getenv("TRAVERSE_KEEP_SCRATCH"); keep && *keep) return;
-  std::error_code ec;
-  for (const auto& f : processFolders()) std::filesystem::remove_all(f, ec);
-}
 }  // namespace
 
+std::string scratchDir(const std::string& name) { return makeScratchDir(name, false); }
+
 std::string processScratchDir(const std::string& name) {
-  const std::string dir = scratchDir(name + "." + std::to_string(::getpid()));
-  if (processFolders().empty()) std::atexit(removeProcessFolders);
-  processFolders().push_back(dir);
-  return dir;
+  return makeScratchDir(name + "." + std::to_string(::getpid()), true);
 }
 
 std::string scratchDir() {

@@ -13,8 +13,10 @@ std::string realData(const std::string& relative);
 // and nothing is left in the machine's temporary folder.
 std::string workDir();
 
-// A fresh empty folder for the running test (<work>/scratch/<suite>.<test>), removed at the
-// start of the next run of the same test; `name` replaces the test's name (outside a test).
+// A fresh empty folder for the running test (<work>/scratch/<suite>.<test>); `name` replaces
+// the test's name (outside a test). Removed when the process exits with every test passed
+// (kept when one failed, or with TRAVERSE_KEEP_SCRATCH=1), else at the start of the next run
+// of the same test.
 std::string scratchDir();
 std::string scratchDir(const std::string& name);
 
