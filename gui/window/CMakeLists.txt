@@ -59,7 +59,7 @@ target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
     traverse_project traverse_segment traverse_compare traverse_changes traverse_octree
-  PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
+  PRIVATE Qt5::Concurrent traverse_io traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <utility>
 
+#include "io/FileKind.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "io/recording/RecordingClouds.hpp"
 #include "octree/EptReader.hpp"
@@ -98,9 +99,7 @@ bool CloudLoader::isBag(const QString& path) {
 }
 
 bool CloudLoader::isEpt(const QString& path) {
-  const QFileInfo info(path);
-  if (info.isDir()) return QFileInfo(info.filePath() + QStringLiteral("/ept.json")).isFile();
-  return info.fileName() == QLatin1String("ept.json");
+  return detectFileKind(path.toStdString()) == FileKind::Ept;
 }
 
 Result<LoadedFile> CloudLoader::load(const QString& path, std::size_t maxBagClouds,

@@ -42,7 +42,7 @@ class CloudLoader : public QObject {
   // The filter of the File > Open dialog.
   static QString fileDialogFilter();
   static bool isBag(const QString& path);
-  static bool isEpt(const QString& path);  // an EPT folder or its ept.json
+  static bool isEpt(const QString& path);  // an EPT folder or its ept.json (detectFileKind)
   // The job itself (runs on a worker thread; also callable directly).
   static Result<LoadedFile> load(const QString& path, std::size_t maxBagClouds,
                                  const Progress& progress);
