@@ -31,6 +31,14 @@ Result<std::string> readText(const fs::path& path, const std::string& shown) {
   return text;
 }
 
+// Fills `bytes` from the start of `path`; false when they cannot all be read.
+bool readBytes(const std::string& path, std::vector<std::uint8_t>& bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  const bool ok = f && std::fread(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (f) std::fclose(f);
+  return ok;
+}
+
 bool intersects(const Bounds& a, const Bounds& b) {
   return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
 }
@@ -107,12 +115,17 @@ Result<EptReader> EptReader::open(const std::string& path, const Progress& progr
     r.warnings_.push_back("the hierarchy lists " + formatCount(listed) + " points, ept.json says " +
                           formatCount(r.info_.points));
   }
-  const int t = r.info_.find("GpsTime");
-  if (t >= 0 && r.info_.dataType == "binary" && r.find(EptKey{})) {
-    auto root = r.readNode(EptKey{});
-    if (root && !root->time.empty()) {
-      const double first = double(root->time[0]);
-      if (std::abs(first) >= 1e5) r.timeBase_ = std::floor(first);
+  const EptNode* root = r.find(EptKey{});
+  if (r.info_.find("GpsTime") >= 0 && r.info_.dataType == "binary" && root && root->points > 0) {
+    // The time base from the root tile's first point: one record read and decoded, not the tile.
+    auto file = r.tileFile(*root);
+    std::vector<std::uint8_t> record(r.info_.pointSize());
+    auto first = file && readBytes(*file, record)
+                     ? decodeBinaryTile(r.info_, record.data(), record.size(), 1, 0.0, root->key.name())
+                     : Result<PointCloud>(Error::io("cannot read the root tile"));
+    if (first && !first->time.empty()) {
+      const double t0 = double(first->time[0]);
+      if (std::abs(t0) >= 1e5) r.timeBase_ = std::floor(t0);
     }
   }
   for (const auto& w : r.warnings_) progress.warn(w);
@@ -150,25 +163,29 @@ Result<PointCloud> EptReader::readNode(const EptKey& key) const {
     return empty;
   }
   const std::string shown = "ept-data/" + key.name() + ".bin";
-  const fs::path file = fs::path(dir_) / "ept-data" / (key.name() + ".bin");
+  auto file = tileFile(*node);
+  if (!file) return file.error();
+  std::vector<std::uint8_t> bytes(std::uint64_t(node->points) * info_.pointSize());
+  if (!readBytes(*file, bytes)) return Error::io("cannot read " + shown);
+  return decodeBinaryTile(info_, bytes.data(), bytes.size(), node->points, timeBase_, shown);
+}
+
+Result<std::string> EptReader::tileFile(const EptNode& node) const {
+  const std::string shown = "ept-data/" + node.key.name() + ".bin";
+  const fs::path file = fs::path(dir_) / "ept-data" / (node.key.name() + ".bin");
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
-    return Error::format(shown + " is missing (the hierarchy lists " + formatCount(std::uint64_t(node->points)) +
+    return Error::format(shown + " is missing (the hierarchy lists " + formatCount(std::uint64_t(node.points)) +
                          " points there)");
   }
   const auto size = fs::file_size(file, ec);
-  const std::uint64_t expected = std::uint64_t(node->points) * info_.pointSize();
+  const std::uint64_t expected = std::uint64_t(node.points) * info_.pointSize();
   if (ec || size != expected) {
     return Error::format(shown + " holds " + formatCount(size) + " bytes, not the " + formatCount(expected) +
-                         " of its " + formatCount(std::uint64_t(node->points)) + " points (" +
+                         " of its " + formatCount(std::uint64_t(node.points)) + " points (" +
                          (size < expected ? "truncated" : "too long") + ")");
   }
-  std::vector<std::uint8_t> bytes(size);
-  std::FILE* f = std::fopen(file.c_str(), "rb");
-  const bool ok = f && std::fread(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  if (f) std::fclose(f);
-  if (!ok) return Error::io("cannot read " + shown);
-  return decodeBinaryTile(info_, bytes.data(), bytes.size(), node->points, timeBase_, shown);
+  return file.string();
 }
 
 Result<EptQueryResult> EptReader::query(const EptQuery& q, const Progress& progress) const {

@@ -55,6 +55,10 @@ class EptReader {
   Result<EptQueryResult> query(const EptQuery& q, const Progress& progress = Progress::none()) const;
 
  private:
+  // ept-data/KEY.bin of `node` when its size is the hierarchy's count of points (else the
+  // error readNode reports).
+  Result<std::string> tileFile(const EptNode& node) const;
+
   std::string dir_;
   EptInfo info_;
   std::vector<EptNode> nodes_;
