@@ -59,6 +59,9 @@ struct CloudView::Impl {
   QTimer* renderSoon = nullptr;  // coalesces the frames asked for by arriving tiles
 
   bool validId(int id) const { return id >= 0 && static_cast<std::size_t>(id) < layers.size(); }
+  // The shown props' bounds widened by every visible indexed cloud's box (its tiles count
+  // before they arrive); false when no indexed cloud is visible (CloudViewOctree.cpp).
+  bool sceneBounds(double bounds[6]) const;
 };
 
 }  // namespace traverse::gui

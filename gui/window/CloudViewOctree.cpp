@@ -106,11 +106,18 @@ void CloudView::refreshOctrees() {
   const octree::ViewVolume view =
       viewVolume(impl_->renderer, impl_->window->GetSize(), impl_->sceneOrigin);
   double bounds[6];
-  impl_->renderer->ComputeVisiblePropBounds(bounds);
-  bool any = false;
+  const bool any = impl_->sceneBounds(bounds);  // before the updates, as the props stood
   for (const auto& layer : impl_->layers) {
+    if (layer.octree && layer.visible) layer.octree->update(view, impl_->interacting);
+  }
+  if (any) impl_->renderer->ResetCameraClippingRange(bounds);
+}
+
+bool CloudView::Impl::sceneBounds(double bounds[6]) const {
+  renderer->ComputeVisiblePropBounds(bounds);
+  bool any = false;
+  for (const auto& layer : layers) {
     if (!layer.octree || !layer.visible) continue;
-    layer.octree->update(view, impl_->interacting);
     const Bounds b = layer.octree->sceneBounds();
     for (int a = 0; a < 3; ++a) {
       bounds[2 * a] = std::min(bounds[2 * a], b.min[a]);
@@ -118,7 +125,7 @@ void CloudView::refreshOctrees() {
     }
     any = true;
   }
-  if (any) impl_->renderer->ResetCameraClippingRange(bounds);
+  return any;
 }
 
 void CloudView::applyOctreeStyle() {
@@ -140,15 +147,7 @@ void CloudView::applyOctreeStyle() {
 // ResetCamera() sees only the props shown; an indexed cloud's box counts before its tiles do.
 void CloudView::resetCameraToScene() {
   double bounds[6];
-  impl_->renderer->ComputeVisiblePropBounds(bounds);
-  for (const auto& layer : impl_->layers) {
-    if (!layer.octree || !layer.visible) continue;
-    const Bounds b = layer.octree->sceneBounds();
-    for (int a = 0; a < 3; ++a) {
-      bounds[2 * a] = std::min(bounds[2 * a], b.min[a]);
-      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], b.max[a]);
-    }
-  }
+  impl_->sceneBounds(bounds);
   if (bounds[0] <= bounds[1]) {
     impl_->renderer->ResetCamera(bounds);
   } else {
