@@ -338,6 +338,15 @@ Column column(const EptInfo& info, const char* name) {
 
 }  // namespace
 
+std::uint32_t tileFields(const EptInfo& info) {
+  std::uint32_t fields = 0;
+  if (info.find("Intensity") >= 0) fields |= kIntensity;
+  if (info.find("Classification") >= 0) fields |= kLabel;
+  if (info.find("GpsTime") >= 0) fields |= kTime;
+  if (info.find("Red") >= 0 && info.find("Green") >= 0 && info.find("Blue") >= 0) fields |= kColor;
+  return fields;
+}
+
 Result<PointCloud> decodeBinaryTile(const EptInfo& info, const std::uint8_t* data,
                                     std::size_t size, std::int64_t expectedPoints,
                                     double timeBase, const std::string& name) {
@@ -363,13 +372,8 @@ Result<PointCloud> decodeBinaryTile(const EptInfo& info, const std::uint8_t* dat
   const bool rgb = cr.dim >= 0 && cg.dim >= 0 && cb.dim >= 0;
   PointCloud cloud;
   cloud.origin = 0.5 * (info.bounds.min + info.bounds.max);
-  std::uint32_t fields = 0;
-  if (ci.dim >= 0) fields |= kIntensity;
-  if (cc.dim >= 0) fields |= kLabel;
-  if (ct.dim >= 0) fields |= kTime;
-  if (rgb) fields |= kColor;
   cloud.resize(n);
-  cloud.setFields(fields);  // a field is present when it has the points' length
+  cloud.setFields(tileFields(info));  // a field is present when it has the points' length
   auto value = [&](const Column& c, const std::uint8_t* rec) {
     const EptDimension& d = info.schema[static_cast<std::size_t>(c.dim)];
     return readValue(d, rec + c.offset) * d.scale + d.offset;

@@ -79,5 +79,7 @@ std::string hierarchyJsonText(const Hierarchy& hierarchy);
 Result<PointCloud> decodeBinaryTile(const EptInfo& info, const std::uint8_t* data,
                                     std::size_t size, std::int64_t expectedPoints,
                                     double timeBase, const std::string& name);
+// The CloudField bits of the fields decodeBinaryTile gives a tile of `info`'s schema.
+std::uint32_t tileFields(const EptInfo& info);
 
 }  // namespace traverse::octree

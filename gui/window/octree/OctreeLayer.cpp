@@ -81,8 +81,10 @@ Bounds OctreeLayer::sceneBounds() const {
 bool OctreeLayer::hasArray(const char* name) const {
   const std::string n = name;
   if (n == "height") return true;
-  if (n == "intensity") return reader_->info().find("Intensity") >= 0;
-  if (n == "label") return reader_->info().find("Classification") >= 0;
+  // The tile polygons carry makeCloudPoly's arrays of the fields the tiles decode to.
+  const std::uint32_t fields = octree::tileFields(reader_->info());
+  if (n == "intensity") return (fields & kIntensity) != 0;
+  if (n == "label") return (fields & kLabel) != 0;
   return false;
 }
 
