@@ -30,23 +30,6 @@ namespace {
 
 constexpr int kCategoryColours = 64;
 
-const char* arrayName(ColourMode mode) {
-  switch (mode) {
-    case ColourMode::Height: return "height";
-    case ColourMode::Intensity: return "intensity";
-    case ColourMode::Ring: return "ring";
-    case ColourMode::Pose: return "pose";
-    case ColourMode::Plane: return "plane";
-    case ColourMode::Label: return "label";
-    case ColourMode::Distance: return "distance";
-  }
-  return "height";
-}
-
-bool categorical(ColourMode mode) {
-  return mode == ColourMode::Pose || mode == ColourMode::Plane || mode == ColourMode::Label;
-}
-
 vtkSmartPointer<vtkFloatArray> floatArray(const char* name, std::size_t n) {
   auto array = vtkSmartPointer<vtkFloatArray>::New();
   array->SetName(name);
@@ -99,14 +82,6 @@ void addScalars(vtkPointData* data, const PointCloud& cloud, double zShift) {
   addField(data, "label", cloud.label, n, [](std::uint16_t v) { return categoryOf(v); });
 }
 
-vtkSmartPointer<vtkPolyData> makePoly(const PointCloud& cloud, double zShift) {
-  auto poly = vtkSmartPointer<vtkPolyData>::New();
-  poly->SetPoints(makePoints(cloud));
-  poly->SetVerts(vertexCells(cloud.size()));
-  addScalars(poly->GetPointData(), cloud, zShift);
-  return poly;
-}
-
 // About `count` points drawn evenly at random (one per stride, jittered): no visible pattern.
 std::shared_ptr<PointCloud> randomSubset(const PointCloud& cloud, std::size_t count) {
   auto sample = std::make_shared<PointCloud>();
@@ -122,23 +97,40 @@ std::shared_ptr<PointCloud> randomSubset(const PointCloud& cloud, std::size_t co
   return sample;
 }
 
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> makeCloudPoly(const PointCloud& cloud, double zShift) {
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(makePoints(cloud));
+  poly->SetVerts(vertexCells(cloud.size()));
+  addScalars(poly->GetPointData(), cloud, zShift);
+  return poly;
+}
+
+const char* colourArrayName(ColourMode mode) {
+  switch (mode) {
+    case ColourMode::Height: return "height";
+    case ColourMode::Intensity: return "intensity";
+    case ColourMode::Ring: return "ring";
+    case ColourMode::Pose: return "pose";
+    case ColourMode::Plane: return "plane";
+    case ColourMode::Label: return "label";
+    case ColourMode::Distance: return "distance";
+  }
+  return "height";
+}
+
+bool categoricalColours(ColourMode mode) {
+  return mode == ColourMode::Pose || mode == ColourMode::Plane || mode == ColourMode::Label;
+}
+
 // 2 px points for real scans; sparse clouds (a few thousand points, e.g. a thinned LAS tile)
 // get bigger points so they do not vanish in a full-screen view.
-float pointSizeFor(std::size_t points) {
+float automaticPointSize(std::size_t points) {
   if (points < 20000) return 4.0f;
   if (points < 200000) return 3.0f;
   return 2.0f;
 }
-
-}  // namespace
-
-vtkSmartPointer<vtkPolyData> makeCloudPoly(const PointCloud& cloud, double zShift) {
-  return makePoly(cloud, zShift);
-}
-
-float automaticPointSize(std::size_t points) { return pointSizeFor(points); }
-const char* colourArrayName(ColourMode mode) { return arrayName(mode); }
-bool categoricalColours(ColourMode mode) { return categorical(mode); }
 
 CloudView::CloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   impl_->widget = new QVTKOpenGLNativeWidget(this);
@@ -197,10 +189,10 @@ int CloudView::addCloud(const PointCloud& cloud) {
   Impl::Layer layer;
   layer.cloud = std::make_shared<const PointCloud>(cloud);
   layer.shift = cloud.origin - impl_->sceneOrigin;
-  layer.poly = makePoly(*layer.cloud, layer.shift.z());
+  layer.poly = makeCloudPoly(*layer.cloud, layer.shift.z());
   if (impl_->lodThreshold > 0 && cloud.size() > impl_->lodThreshold) {
     layer.sample = randomSubset(*layer.cloud, impl_->lodThreshold);
-    layer.samplePoly = makePoly(*layer.sample, layer.shift.z());
+    layer.samplePoly = makeCloudPoly(*layer.sample, layer.shift.z());
   }
   layer.mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   layer.mapper->SetInputData(layer.poly);
@@ -211,7 +203,7 @@ int CloudView::addCloud(const PointCloud& cloud) {
   layer.actor->SetMapper(layer.mapper);
   layer.actor->SetPosition(layer.shift.x(), layer.shift.y(), layer.shift.z());
   layer.actor->GetProperty()->SetPointSize(
-      impl_->pointSize > 0 ? impl_->pointSize : pointSizeFor(cloud.size()));
+      impl_->pointSize > 0 ? impl_->pointSize : automaticPointSize(cloud.size()));
   layer.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);  // when the field is absent
   impl_->renderer->AddActor(layer.actor);
   impl_->layers.push_back(std::move(layer));
@@ -234,17 +226,19 @@ bool CloudView::replaceCloud(int id, const PointCloud& cloud) {
   auto& layer = impl_->layers[static_cast<std::size_t>(id)];
   layer.cloud = std::make_shared<const PointCloud>(cloud);
   layer.shift = cloud.origin - impl_->sceneOrigin;
-  layer.poly = makePoly(*layer.cloud, layer.shift.z());
+  layer.poly = makeCloudPoly(*layer.cloud, layer.shift.z());
   layer.sample.reset();
   layer.samplePoly = nullptr;
   if (impl_->lodThreshold > 0 && cloud.size() > impl_->lodThreshold) {
     layer.sample = randomSubset(*layer.cloud, impl_->lodThreshold);
-    layer.samplePoly = makePoly(*layer.sample, layer.shift.z());
+    layer.samplePoly = makeCloudPoly(*layer.sample, layer.shift.z());
   }
   layer.showingSample = false;
   layer.mapper->SetInputData(layer.poly);
   layer.actor->SetPosition(layer.shift.x(), layer.shift.y(), layer.shift.z());
-  if (impl_->pointSize <= 0) layer.actor->GetProperty()->SetPointSize(pointSizeFor(cloud.size()));
+  if (impl_->pointSize <= 0) {
+    layer.actor->GetProperty()->SetPointSize(automaticPointSize(cloud.size()));
+  }
   updateColours();
   render();
   return true;
@@ -284,31 +278,31 @@ ColourMode CloudView::colourMode() const { return impl_->mode; }
 
 bool CloudView::anyLayerHas(ColourMode mode) const {
   for (const auto& layer : impl_->layers) {
-    if (layer.poly->GetPointData()->GetArray(arrayName(mode)) != nullptr) return true;
-    if (layer.octree && layer.octree->hasArray(arrayName(mode))) return true;
+    if (layer.poly->GetPointData()->GetArray(colourArrayName(mode)) != nullptr) return true;
+    if (layer.octree && layer.octree->hasArray(colourArrayName(mode))) return true;
   }
   return false;
 }
 
 void CloudView::updateColours() {
   ColourRange range;
-  const bool byCategory = categorical(impl_->mode);
+  const bool byCategory = categoricalColours(impl_->mode);
   const bool byDistance = impl_->mode == ColourMode::Distance;
   bool distances = false;
   for (const auto& layer : impl_->layers) {
     auto* values = vtkFloatArray::SafeDownCast(
-        layer.poly->GetPointData()->GetArray(arrayName(impl_->mode)));
+        layer.poly->GetPointData()->GetArray(colourArrayName(impl_->mode)));
     layer.mapper->SetScalarVisibility(values != nullptr);
     distances = distances || (values != nullptr && layer.visible);
     layer.mapper->SetLookupTable(byCategory   ? impl_->categories.Get()
                                  : byDistance ? impl_->distanceLut.Get()
                                               : impl_->lut.Get());
-    if (values != nullptr) layer.mapper->SelectColorArray(arrayName(impl_->mode));
+    if (values != nullptr) layer.mapper->SelectColorArray(colourArrayName(impl_->mode));
     if (values != nullptr && layer.visible && !byCategory && !byDistance) {
       range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
     }
     if (layer.octree && layer.visible && !byCategory && !byDistance) {
-      layer.octree->addRange(range, arrayName(impl_->mode));
+      layer.octree->addRange(range, colourArrayName(impl_->mode));
     }
   }
   applyOctreeStyle();
@@ -353,7 +347,7 @@ void CloudView::setPointSize(float pixels) {
   impl_->pointSize = std::max(0.0f, pixels);
   for (const auto& layer : impl_->layers) {
     layer.actor->GetProperty()->SetPointSize(
-        impl_->pointSize > 0 ? impl_->pointSize : pointSizeFor(layer.cloud->size()));
+        impl_->pointSize > 0 ? impl_->pointSize : automaticPointSize(layer.cloud->size()));
   }
   applyOctreeStyle();
   render();
