@@ -121,7 +121,7 @@ Result<EptReader> EptReader::open(const std::string& path, const Progress& progr
     auto file = r.tileFile(*root);
     std::vector<std::uint8_t> record(r.info_.pointSize());
     auto first = file && readBytes(*file, record)
-                     ? decodeBinaryTile(r.info_, record.data(), record.size(), 1, 0.0, root->key.name())
+                     ? decodeBinaryTile(r.info_, record.data(), record.size(), 1, 0.0, *file)
                      : Result<PointCloud>(Error::io("cannot read the root tile"));
     if (first && !first->time.empty()) {
       const double t0 = double(first->time[0]);
