@@ -97,7 +97,9 @@ void OctreeLayer::update(const octree::ViewVolume& view, bool moving) {
   ++frame_;
   if (!visible_) return;
   const std::uint64_t points = moving ? budget_.moving : budget_.still;
-  chosen_ = tree_.select(view, {std::max<std::uint64_t>(1, points), 1.0}).nodes;
+  octree::NodeSelectionSettings settings;
+  settings.pointBudget = std::max<std::uint64_t>(1, points);
+  chosen_ = tree_.select(view, settings).nodes;
   std::vector<TileLoader::Request> missing;
   for (std::size_t node : chosen_) {
     if (tiles_.count(node) == 0 && failed_.count(node) == 0) {

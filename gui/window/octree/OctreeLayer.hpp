@@ -58,14 +58,11 @@ class OctreeLayer : public QObject {
               const Eigen::Vector3d& shift);
   ~OctreeLayer() override;
 
-  const octree::EptReader& reader() const { return *reader_; }
-  const Eigen::Vector3d& shift() const { return shift_; }
   std::uint64_t totalPoints() const;
   Bounds sceneBounds() const;  // the points' box in VTK coordinates (world - scene origin)
   bool hasArray(const char* name) const;  // the colouring arrays its tiles carry
 
   void setBudget(const PointBudget& budget);
-  const PointBudget& budget() const { return budget_; }
   // `view` in world coordinates.
   void update(const octree::ViewVolume& view, bool moving);
   void setVisible(bool visible);

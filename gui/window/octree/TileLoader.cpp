@@ -36,11 +36,6 @@ void TileLoader::request(std::vector<Request> tiles) {
   wake_.notify_all();
 }
 
-std::size_t TileLoader::queued() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return queue_.size();
-}
-
 void TileLoader::run() {
   for (;;) {
     Request next{};

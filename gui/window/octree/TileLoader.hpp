@@ -52,7 +52,6 @@ class TileLoader {
   TileLoader& operator=(const TileLoader&) = delete;
 
   void request(std::vector<Request> tiles);
-  std::size_t queued() const;
 
  private:
   void run();
@@ -60,7 +59,7 @@ class TileLoader {
   std::shared_ptr<const octree::EptReader> reader_;
   double zShift_;
   Done done_;
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Request> queue_;
   std::size_t reading_ = static_cast<std::size_t>(-1);  // the node being read, if any
