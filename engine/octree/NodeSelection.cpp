@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <queue>
 #include <utility>
 
@@ -19,15 +18,23 @@ Status NodeSelectionSettings::validate() const {
 
 NodeTree::NodeTree(std::vector<EptNode> nodes, int span)
     : nodes_(std::move(nodes)), children_(nodes_.size()), span_(std::max(1, span)) {
-  std::map<EptKey, std::size_t> index;
-  for (std::size_t i = 0; i < nodes_.size(); ++i) index.emplace(nodes_[i].key, i);
+  const auto byKey = [](const EptNode& a, const EptNode& b) { return a.key < b.key; };
+  if (!std::is_sorted(nodes_.begin(), nodes_.end(), byKey)) {
+    std::stable_sort(nodes_.begin(), nodes_.end(), byKey);
+  }
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const EptKey& key = nodes_[i].key;
-    const auto parent = key.d > 0 ? index.find(key.parent()) : index.end();
-    if (parent == index.end()) {
+    auto parent = nodes_.end();
+    if (key.d > 0) {
+      const EptKey up = key.parent();
+      parent = std::lower_bound(nodes_.begin(), nodes_.end(), up,
+                                [](const EptNode& n, const EptKey& k) { return n.key < k; });
+      if (parent != nodes_.end() && !(parent->key == up)) parent = nodes_.end();
+    }
+    if (parent == nodes_.end()) {
       roots_.push_back(i);
     } else {
-      children_[parent->second].push_back(i);
+      children_[static_cast<std::size_t>(parent - nodes_.begin())].push_back(i);
     }
   }
 }

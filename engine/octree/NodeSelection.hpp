@@ -44,10 +44,13 @@ struct NodeSelection {
 // The node list with parent/child links, built once per octree.
 class NodeTree {
  public:
+  // `nodes` sorted by key, as EptReader::nodes() gives them (sorted here otherwise).
   NodeTree(std::vector<EptNode> nodes, int span);
 
   const std::vector<EptNode>& nodes() const { return nodes_; }
   const std::vector<std::size_t>& children(std::size_t node) const { return children_[node]; }
+  // The nodes whose parent is not listed (normally only 0-0-0-0): select() starts there.
+  const std::vector<std::size_t>& roots() const { return roots_; }
   NodeSelection select(const ViewVolume& view, const NodeSelectionSettings& settings) const;
 
  private:

@@ -219,10 +219,7 @@ void OctreeLayer::evict() {
 std::vector<std::shared_ptr<const PointCloud>> OctreeLayer::tilesWhere(
     const std::function<bool(const Bounds& worldCube)>& meets) const {
   std::vector<std::shared_ptr<const PointCloud>> result;
-  std::vector<std::size_t> stack;
-  for (std::size_t i = 0; i < tree_.nodes().size(); ++i) {
-    if (tree_.nodes()[i].key.d == 0) stack.push_back(i);
-  }
+  std::vector<std::size_t> stack = tree_.roots();  // as select() starts
   while (!stack.empty()) {
     const std::size_t node = stack.back();
     stack.pop_back();
