@@ -75,8 +75,8 @@ int CloudView::addOctree(std::shared_ptr<const octree::EptReader> reader) {
   layer.octree = std::make_unique<OctreeLayer>(std::move(reader), impl_->renderer, layer.shift);
   layer.octree->setBudget(impl_->budget);
   OctreeLayer* octree = layer.octree.get();
-  connect(octree, &OctreeLayer::tileArrived, this, [this, octree] {
-    if (octree->residentTiles() == 1) updateColours();  // the root: the colour range
+  connect(octree, &OctreeLayer::tileArrived, this, [this](bool root) {
+    if (root) updateColours();  // the colour range from the root's values
     if (!impl_->renderSoon->isActive()) impl_->renderSoon->start();
   });
   connect(octree, &OctreeLayer::problem, this, &CloudView::statusMessage);

@@ -102,9 +102,7 @@ void OctreeLayer::update(const octree::ViewVolume& view, bool moving) {
   chosen_ = tree_.select(view, settings).nodes;
   std::vector<TileLoader::Request> missing;
   for (std::size_t node : chosen_) {
-    if (tiles_.count(node) == 0 && failed_.count(node) == 0) {
-      missing.push_back({node, tree_.nodes()[node].key});
-    }
+    if (needsRead(node)) missing.push_back({node, tree_.nodes()[node].key});
   }
   loader_->request(std::move(missing));
   showChosen();
@@ -157,11 +155,12 @@ void OctreeLayer::addRange(ColourRange& range, const char* array) const {
 }
 
 std::size_t OctreeLayer::pendingTiles() const {
-  std::size_t pending = 0;
-  for (std::size_t node : chosen_) {
-    if (tiles_.count(node) == 0 && failed_.count(node) == 0) ++pending;
-  }
-  return pending;
+  return static_cast<std::size_t>(
+      std::count_if(chosen_.begin(), chosen_.end(), [this](std::size_t n) { return needsRead(n); }));
+}
+
+bool OctreeLayer::needsRead(std::size_t node) const {
+  return tiles_.count(node) == 0 && failed_.count(node) == 0;
 }
 
 void OctreeLayer::receive(LoadedTile loaded) {
@@ -194,7 +193,7 @@ void OctreeLayer::receive(LoadedTile loaded) {
   tiles_.emplace(loaded.node, std::move(owned));
   showChosen();
   evict();
-  emit tileArrived();
+  emit tileArrived(tree_.nodes()[loaded.node].key == octree::EptKey{});
 }
 
 void OctreeLayer::evict() {

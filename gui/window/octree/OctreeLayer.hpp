@@ -80,7 +80,7 @@ class OctreeLayer : public QObject {
       const std::function<bool(const Bounds& worldCube)>& meets) const;
 
  signals:
-  void tileArrived();
+  void tileArrived(bool root);  // root: the tile is the octree's root (0-0-0-0)
   void problem(const QString& sentence);
 
  private:
@@ -89,6 +89,7 @@ class OctreeLayer : public QObject {
   void styleTile(Tile& tile) const;
   void showChosen();
   void evict();
+  bool needsRead(std::size_t node) const;  // neither resident nor failed
 
   std::shared_ptr<const octree::EptReader> reader_;
   vtkRenderer* renderer_;
