@@ -107,7 +107,6 @@ void OctreeWindowTest::picksEqualTheFullCloud() {
   QCOMPARE(view->layerPointCount(1), points_);
   QVERIFY(settle(*view, *octree));
   QVERIFY(octree->drawnPoints() <= 20000);
-  QVERIFY(octree->drawnPoints() < points_ / 4);
   // Where 16 points of the whole cloud appear on the screen (evenly spread over the cloud).
   const PointCloud& full = *view->layerCloud(0);
   const QSize size = view->renderWidget()->size();

@@ -94,9 +94,10 @@ TEST(NodeSelection, RefinesNearTheEyeAndSkipsWhatIsOutOfView) {
 
 TEST(NodeSelection, StopsRefiningBelowAPixelOfSpacing) {
   const NodeTree tree(fullTree(5, 10), kSpan);
-  // From 2 km the root cube (64 m) looks 32 px wide: spacing 2 px (refined); depth 1 cubes
-  // 16.1 px (1.006 px, refined); depth 2 cubes 8 px (0.5 px: not refined).
-  const ViewVolume view = lookingAlongX({-2000, 32, 32});
+  // From 1.9 km the root cube (64 m) looks 34.1 px wide: spacing (edge / span 16) 2.13 px
+  // (refined); the nearest depth 1 cubes 16.9 px, 1.06 px (refined, 6 % above the 1 px
+  // limit); depth 2 cubes 8.4 px, 0.53 px (not refined).
+  const ViewVolume view = lookingAlongX({-1900, 32, 32});
   const NodeSelection s = tree.select(view, {10000000, 1.0});
   int deepest = 0;
   for (std::size_t i : s.nodes) deepest = std::max(deepest, tree.nodes()[i].key.d);
