@@ -11,7 +11,6 @@
 // beside it (WebcamStream on 127.0.0.1: an 8 s simulated walk's front and back 640x480
 // frames at 5 Hz, looped, as Motion-JPEG over HTTP) recorded with --webcam: frames per
 // camera against rate x duration, their drops, and the CPU with them.
-#include <sys/resource.h>
 
 #include <atomic>
 #include <memory>
@@ -22,6 +21,7 @@
 #include <iostream>
 #include <thread>
 
+#include "BenchClock.hpp"
 #include "devices/Recorder.hpp"
 #include "devices/Vlp16Emulator.hpp"
 #include "devices/WebcamStream.hpp"
@@ -36,11 +36,7 @@
 using namespace traverse;
 
 namespace {
-double cpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+using bench::cpuSeconds;
 // Two looping HTTP cameras of an 8 s simulated walk's front and back frames; their URLs.
 struct Cameras {
   std::atomic<bool> stop{false};

@@ -15,7 +15,6 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include <random>
 #include <string>
 
+#include "BenchClock.hpp"
 #include "filters/CloudFilters.hpp"
 #include "io/cloud/CloudFile.hpp"
 
@@ -32,12 +32,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using traverse::PointCloud;
 
-double cpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+using traverse::bench::cpuSeconds;
 
 double lastCpu = 0;  // CPU seconds (both threads, user + system) of the last seconds() call
 

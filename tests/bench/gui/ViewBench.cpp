@@ -10,7 +10,6 @@
 // --lod sets the level-of-detail subset (the view's default otherwise; the window uses
 // 300 k), --frames the frames whose median is reported (5). Frames are wall time and, in
 // brackets, the process's CPU time (all threads) over the frame.
-#include <sys/resource.h>
 #include <QApplication>
 #include <QTest>
 #include <algorithm>
@@ -22,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "BenchClock.hpp"  // cpuSeconds: every thread, llvmpipe's included
 #include "EptViewBench.hpp"
 #include "core/PointCloud.hpp"
 #include "window/CloudView.hpp"
@@ -63,15 +63,6 @@ namespace traverse::bench {
 
 double seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-// CPU time of the whole process (every thread, llvmpipe's included) [s]: on a loaded
-// machine it says what a frame costs better than the wall clock does.
-double cpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 Frame medianFrame(gui::CloudView& view, int frames, const std::function<void()>& before) {
