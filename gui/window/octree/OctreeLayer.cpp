@@ -81,8 +81,10 @@ Bounds OctreeLayer::sceneBounds() const {
 bool OctreeLayer::hasArray(const char* name) const {
   const std::string n = name;
   if (n == "height") return true;
-  if (n == "intensity") return reader_->info().find("Intensity") >= 0;
-  if (n == "label") return reader_->info().find("Classification") >= 0;
+  // The tile polygons carry makeCloudPoly's arrays of the fields the tiles decode to.
+  const std::uint32_t fields = octree::tileFields(reader_->info());
+  if (n == "intensity") return (fields & kIntensity) != 0;
+  if (n == "label") return (fields & kLabel) != 0;
   return false;
 }
 
@@ -95,12 +97,12 @@ void OctreeLayer::update(const octree::ViewVolume& view, bool moving) {
   ++frame_;
   if (!visible_) return;
   const std::uint64_t points = moving ? budget_.moving : budget_.still;
-  chosen_ = tree_.select(view, {std::max<std::uint64_t>(1, points), 1.0}).nodes;
+  octree::NodeSelectionSettings settings;
+  settings.pointBudget = std::max<std::uint64_t>(1, points);
+  chosen_ = tree_.select(view, settings).nodes;
   std::vector<TileLoader::Request> missing;
   for (std::size_t node : chosen_) {
-    if (tiles_.count(node) == 0 && failed_.count(node) == 0) {
-      missing.push_back({node, tree_.nodes()[node].key});
-    }
+    if (needsRead(node)) missing.push_back({node, tree_.nodes()[node].key});
   }
   loader_->request(std::move(missing));
   showChosen();
@@ -153,11 +155,12 @@ void OctreeLayer::addRange(ColourRange& range, const char* array) const {
 }
 
 std::size_t OctreeLayer::pendingTiles() const {
-  std::size_t pending = 0;
-  for (std::size_t node : chosen_) {
-    if (tiles_.count(node) == 0 && failed_.count(node) == 0) ++pending;
-  }
-  return pending;
+  return static_cast<std::size_t>(
+      std::count_if(chosen_.begin(), chosen_.end(), [this](std::size_t n) { return needsRead(n); }));
+}
+
+bool OctreeLayer::needsRead(std::size_t node) const {
+  return tiles_.count(node) == 0 && failed_.count(node) == 0;
 }
 
 void OctreeLayer::receive(LoadedTile loaded) {
@@ -190,7 +193,7 @@ void OctreeLayer::receive(LoadedTile loaded) {
   tiles_.emplace(loaded.node, std::move(owned));
   showChosen();
   evict();
-  emit tileArrived();
+  emit tileArrived(tree_.nodes()[loaded.node].key == octree::EptKey{});
 }
 
 void OctreeLayer::evict() {
@@ -215,10 +218,7 @@ void OctreeLayer::evict() {
 std::vector<std::shared_ptr<const PointCloud>> OctreeLayer::tilesWhere(
     const std::function<bool(const Bounds& worldCube)>& meets) const {
   std::vector<std::shared_ptr<const PointCloud>> result;
-  std::vector<std::size_t> stack;
-  for (std::size_t i = 0; i < tree_.nodes().size(); ++i) {
-    if (tree_.nodes()[i].key.d == 0) stack.push_back(i);
-  }
+  std::vector<std::size_t> stack = tree_.roots();  // as select() starts
   while (!stack.empty()) {
     const std::size_t node = stack.back();
     stack.pop_back();

@@ -58,14 +58,11 @@ class OctreeLayer : public QObject {
               const Eigen::Vector3d& shift);
   ~OctreeLayer() override;
 
-  const octree::EptReader& reader() const { return *reader_; }
-  const Eigen::Vector3d& shift() const { return shift_; }
   std::uint64_t totalPoints() const;
   Bounds sceneBounds() const;  // the points' box in VTK coordinates (world - scene origin)
   bool hasArray(const char* name) const;  // the colouring arrays its tiles carry
 
   void setBudget(const PointBudget& budget);
-  const PointBudget& budget() const { return budget_; }
   // `view` in world coordinates.
   void update(const octree::ViewVolume& view, bool moving);
   void setVisible(bool visible);
@@ -83,7 +80,7 @@ class OctreeLayer : public QObject {
       const std::function<bool(const Bounds& worldCube)>& meets) const;
 
  signals:
-  void tileArrived();
+  void tileArrived(bool root);  // root: the tile is the octree's root (0-0-0-0)
   void problem(const QString& sentence);
 
  private:
@@ -92,6 +89,7 @@ class OctreeLayer : public QObject {
   void styleTile(Tile& tile) const;
   void showChosen();
   void evict();
+  bool needsRead(std::size_t node) const;  // neither resident nor failed
 
   std::shared_ptr<const octree::EptReader> reader_;
   vtkRenderer* renderer_;
