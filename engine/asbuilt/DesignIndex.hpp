@@ -9,7 +9,9 @@
 //
 // Frame: the model's metres. Cost: building O(n log n) for n triangles; a query O(log n).
 // Thread-safety: after create() every query may run on any number of threads at once.
-// Deterministic: equal distances go to the lower triangle index.
+// Deterministic for a given tree (the same design, so the same tree): a point equally near
+// two triangles gets the one CGAL's traversal keeps, the same on every run and thread; which
+// one (not necessarily the lower index) is CGAL's choice.
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
