@@ -35,8 +35,8 @@ Eigen::Vector3d designNormal(const mesh::TriangleMesh& m) {
   for (const auto& t : m.triangles) {
     const Eigen::Vector3d& a = m.vertices[t[0]];
     const Eigen::Vector3d c = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a);
+    if (mesh::isDegenerate(c)) continue;
     const double area = c.norm() / 2;
-    if (!(area > 1e-12)) continue;
     const Eigen::Vector3d n = canonical(c.normalized());
     auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& k) {
       return std::abs(k.sum.normalized().dot(n)) > kSameDirection;
@@ -135,7 +135,7 @@ PointCloud sampleDesign(const std::vector<mesh::TriangleMesh>& design, double sp
       const Eigen::Vector3d& a = m.vertices[t[0]];
       const Eigen::Vector3d u = m.vertices[t[1]] - a, v = m.vertices[t[2]] - a;
       const Eigen::Vector3d c = u.cross(v);
-      if (!(c.norm() > 1e-12)) continue;
+      if (mesh::isDegenerate(c)) continue;
       const Eigen::Vector3f n = c.normalized().cast<float>();
       const int nu = std::max(1, static_cast<int>(std::ceil(u.norm() / spacing)));
       const int nv = std::max(1, static_cast<int>(std::ceil(v.norm() / spacing)));

@@ -23,6 +23,13 @@ struct TriangleMesh {
   void append(const TriangleMesh& other);
 };
 
+// A triangle with no face to measure against or sample (collinear or repeated vertices):
+// its area, |edgeCross| / 2 with edgeCross = (b - a) x (c - a), is at most 1e-12 square
+// units (or not a number).
+inline bool isDegenerate(const Eigen::Vector3d& edgeCross) {
+  return !(edgeCross.norm() / 2 > 1e-12);
+}
+
 // The enclosed volume by the divergence theorem: positive for a closed mesh oriented
 // outward; for an open mesh a number without meaning.
 double signedVolume(const TriangleMesh& m);

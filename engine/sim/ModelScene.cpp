@@ -17,7 +17,6 @@ namespace {
 constexpr double kLevelStep = 0.01;  // [m] height bins of the floor search
 constexpr double kLevelShare = 0.3;  // of the largest level's area
 constexpr double kFacingUp = 0.9;    // |n.z| of a horizontal face
-constexpr double kMinArea = 1e-12;   // [m^2] smaller triangles are degenerate
 
 bool contains(const std::string& lower, const char* word) {
   return lower.find(word) != std::string::npos;
@@ -76,7 +75,7 @@ Result<ModelScene> modelScene(const std::vector<mesh::TriangleMesh>& meshes,
       const Eigen::Vector3d& a = m.vertices[t[0]];
       const Eigen::Vector3d u = m.vertices[t[1]] - a, v = m.vertices[t[2]] - a;
       const Eigen::Vector3d cross = u.cross(v);
-      if (!(cross.norm() > 2 * kMinArea)) continue;
+      if (mesh::isDegenerate(cross)) continue;
       Quad face{a, u, v, modelSurface(m.name, cross.normalized())};
       face.triangle = true;
       face.twoSided = true;
