@@ -27,7 +27,6 @@ Point point(const Eigen::Vector3d& v) {
 struct DesignIndex::Impl {
   std::vector<Triangle> triangles;
   std::vector<int> element;             // per triangle
-  std::vector<std::size_t> index;       // per triangle: its index over all elements
   std::vector<Eigen::Vector3d> normal;  // per triangle, unit
   Tree tree;
 };
@@ -39,19 +38,16 @@ Result<std::unique_ptr<DesignIndex>> DesignIndex::create(
     const std::vector<mesh::TriangleMesh>& design) {
   std::unique_ptr<DesignIndex> out(new DesignIndex());
   Impl& impl = *out->impl_;
-  std::size_t k = 0;
   for (std::size_t e = 0; e < design.size(); ++e) {
     const auto& m = design[e];
     for (const auto& t : m.triangles) {
       const Eigen::Vector3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
       const Eigen::Vector3d n = (b - a).cross(c - a);
-      if (n.norm() > 1e-12) {  // degenerate triangles have no face to be off from
+      if (!mesh::isDegenerate(n)) {  // degenerate triangles have no face to be off from
         impl.triangles.emplace_back(point(a), point(b), point(c));
         impl.element.push_back(static_cast<int>(e));
-        impl.index.push_back(k);
         impl.normal.push_back(n.normalized());
       }
-      ++k;
     }
   }
   if (impl.triangles.empty())
@@ -62,17 +58,12 @@ Result<std::unique_ptr<DesignIndex>> DesignIndex::create(
   return out;
 }
 
-std::size_t DesignIndex::triangles() const {
-  return impl_->triangles.size();
-}
-
 NearestFace DesignIndex::nearest(const Eigen::Vector3d& p) const {
   const auto [q, it] = impl_->tree.closest_point_and_primitive(point(p));
   const auto t = static_cast<std::size_t>(it - impl_->triangles.begin());
   NearestFace f;
   f.point = {q.x(), q.y(), q.z()};
   f.element = impl_->element[t];
-  f.triangle = impl_->index[t];
   f.normal = impl_->normal[t];
   const Eigen::Vector3d d = p - f.point;
   const double length = d.norm();

@@ -22,9 +22,8 @@
 namespace traverse::asbuilt {
 
 struct NearestFace {
-  double distance = 0.0;     // [m] signed: + in front of the face, - behind it
-  int element = -1;          // index of the element (mesh) the triangle belongs to
-  std::size_t triangle = 0;  // over all elements, in their order
+  double distance = 0.0;  // [m] signed: + in front of the face, - behind it
+  int element = -1;       // index of the element (mesh) the triangle belongs to
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit outward normal of that triangle
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   // [m] the nearest point on it
 };
@@ -38,7 +37,6 @@ class DesignIndex {
   DesignIndex& operator=(const DesignIndex&) = delete;
 
   NearestFace nearest(const Eigen::Vector3d& p) const;
-  std::size_t triangles() const;
 
  private:
   struct Impl;

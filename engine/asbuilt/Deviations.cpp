@@ -55,12 +55,13 @@ Eigen::Vector3d designNormal(const mesh::TriangleMesh& m) {
   return canonical(best->sum.normalized());
 }
 
-double median(std::vector<double> v) {
+// Reorders v.
+double median(std::vector<float>& v) {
   if (v.empty()) return kNaN;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   if (v.size() % 2 == 1) return *mid;
-  return (*mid + *std::max_element(v.begin(), mid)) / 2;
+  return (double(*mid) + double(*std::max_element(v.begin(), mid))) / 2;
 }
 
 // "+y" for an axis, "(0.71, 0.71, 0.00)" otherwise.
@@ -83,36 +84,37 @@ void judge(ElementDeviation& e, const DeviationSettings& s) {
                directionText(e.medianOffset > 0 ? e.normal : Eigen::Vector3d(-e.normal)) + ")";
 }
 
-// Every element's figures from the points nearest to it.
-void summarise(const std::vector<mesh::TriangleMesh>& design, const std::vector<NearestFace>& near,
+// Every element's figures from its points' distances and offsets (NaN: not on a face along
+// +-N); r.elements[e].normal already set.
+void summarise(const std::vector<mesh::TriangleMesh>& design, const std::vector<float>& offset,
                const DeviationSettings& s, DeviationResult& r) {
   const std::size_t n = design.size();
-  std::vector<std::vector<double>> offsets(n), distances(n);
-  r.elements.resize(n);
-  for (std::size_t e = 0; e < n; ++e) {
-    r.elements[e].name =
-        design[e].name.empty() ? "element " + std::to_string(e + 1) : design[e].name;
-    r.elements[e].normal = designNormal(design[e]);
-  }
-  for (std::size_t i = 0; i < near.size(); ++i) {
+  struct Sums {
+    double sum = 0, sq = 0, off = 0;
+    std::size_t points = 0;
+  };
+  std::vector<Sums> sums(n);
+  std::vector<std::vector<float>> offsets(n);  // for the median
+  for (std::size_t i = 0; i < offset.size(); ++i) {
     if (r.element[i] < 0) continue;
     const auto e = static_cast<std::size_t>(r.element[i]);
-    distances[e].push_back(near[i].distance);
-    const double along = near[i].normal.dot(r.elements[e].normal);
-    if (std::abs(along) > kAlongNormal)
-      offsets[e].push_back(along > 0 ? near[i].distance : -near[i].distance);
+    const double d = r.distance[i];
+    sums[e].sum += d, sums[e].sq += d * d, ++sums[e].points;
+    if (!std::isnan(offset[i])) {
+      sums[e].off += offset[i];
+      offsets[e].push_back(offset[i]);
+    }
   }
   for (std::size_t e = 0; e < n; ++e) {
     ElementDeviation& d = r.elements[e];
-    d.points = distances[e].size();
+    d.name = design[e].name.empty() ? "element " + std::to_string(e + 1) : design[e].name;
+    d.points = sums[e].points;
     d.offsetPoints = offsets[e].size();
-    double sum = 0, sq = 0, off = 0;
-    for (const double v : distances[e]) sum += v, sq += v * v;
-    for (const double v : offsets[e]) off += v;
-    d.meanDistance = d.points ? sum / double(d.points) : kNaN;
-    d.rms = d.points ? std::sqrt(sq / double(d.points)) : kNaN;
-    d.meanOffset = d.offsetPoints ? off / double(d.offsetPoints) : kNaN;
-    d.medianOffset = median(std::move(offsets[e]));
+    d.meanDistance = d.points ? sums[e].sum / double(d.points) : kNaN;
+    d.rms = d.points ? std::sqrt(sums[e].sq / double(d.points)) : kNaN;
+    d.meanOffset = d.offsetPoints ? sums[e].off / double(d.offsetPoints) : kNaN;
+    d.medianOffset = median(offsets[e]);
+    std::vector<float>().swap(offsets[e]);  // freed as soon as used
     judge(d, s);
   }
 }
@@ -189,27 +191,39 @@ Result<DeviationResult> compareToDesign(PointCloud& survey,
     compare::moveCloud(survey, reg->T_a_b);
     r.registration = *reg;
   }
+  r.elements.resize(design.size());
+  for (std::size_t e = 0; e < design.size(); ++e) r.elements[e].normal = designNormal(design[e]);
   const Progress measuring = progress.child(settings.registerSurvey ? 0.5 : 0.0, 1.0);
-  std::vector<NearestFace> near(survey.size());
+  // Per point: its signed distance, element and offset along the element's N (NaN when its
+  // face is not within 30 degrees of +-N), each worker writing its own slots.
+  r.distance.resize(survey.size());
+  r.element.resize(survey.size());
+  std::vector<float> offset(survey.size());
   const DesignIndex& tree = **index;
+  const auto measure = [&](std::size_t i) {
+    const NearestFace f = tree.nearest(survey.world(i));
+    if (!(std::abs(f.distance) <= settings.maxDistance)) {
+      r.distance[i] = std::nanf("");
+      r.element[i] = -1;
+      offset[i] = std::nanf("");
+      return;
+    }
+    r.distance[i] = static_cast<float>(f.distance);
+    r.element[i] = f.element;
+    const double along = f.normal.dot(r.elements[static_cast<std::size_t>(f.element)].normal);
+    offset[i] = std::abs(along) > kAlongNormal
+                    ? static_cast<float>(along > 0 ? f.distance : -f.distance)
+                    : std::nanf("");
+  };
   for (std::size_t begin = 0; begin < survey.size(); begin += kBlock) {
     if (measuring.cancelled()) return Error::cancelled();
     const std::size_t end = std::min(survey.size(), begin + kBlock);
     parallelFor(
-        end - begin,
-        [&](std::size_t k) { near[begin + k] = tree.nearest(survey.world(begin + k)); },
-        settings.threads);
+        end - begin, [&](std::size_t k) { measure(begin + k); }, settings.threads);
     measuring.report(double(end) / double(survey.size()), "measuring against the design");
   }
-  r.distance.resize(survey.size());
-  r.element.resize(survey.size());
-  for (std::size_t i = 0; i < survey.size(); ++i) {
-    const bool within = std::abs(near[i].distance) <= settings.maxDistance;
-    r.distance[i] = within ? static_cast<float>(near[i].distance) : std::nanf("");
-    r.element[i] = within ? near[i].element : -1;
-    if (!within) ++r.beyond;
-  }
-  summarise(design, near, settings, r);
+  r.beyond = static_cast<std::size_t>(std::count(r.element.begin(), r.element.end(), -1));
+  summarise(design, offset, settings, r);
   return r;
 }
 

@@ -29,7 +29,9 @@
 //
 // Frames: the survey's world coordinates and the design's metres, the same frame (or
 // registered). Threads: points are measured on `threads` workers, each into its own slot:
-// the same result on any number. Progress: report()/cancelled() between blocks.
+// the same result on any number. Progress: report()/cancelled() between blocks. Memory:
+// the result's 8 bytes a point, and up to 8 more while it is summed up (one offset a point,
+// and a copy of them per element for the medians).
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <optional>
