@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "asbuilt/DesignIndex.hpp"
-#include "compare/CoarseAlignment.hpp"
 #include "compare/CompareJson.hpp"
 #include "compare/Distances.hpp"
 #include "core/Parallel.hpp"
@@ -171,23 +170,15 @@ Result<DeviationResult> compareToDesign(PointCloud& survey,
   DeviationResult r;
   if (settings.registerSurvey) {
     const PointCloud samples = sampleDesign(design, settings.sampleSpacing);
-    Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
-    bool coarse = false;
-    if (settings.coarse) {
-      auto c = compare::coarseAlignment(samples, survey, {}, progress.child(0.0, 0.2));
-      if (c) {
-        initial = c->T_a_b;
-        coarse = true;
-      } else if (c.error().kind != ErrorKind::Invalid) {  // cancelled: not "no planes"
-        return c.error();
-      } else {
-        r.warnings.push_back(c.error().message + ": ICP from the survey as it lies");
-      }
-    }
-    auto reg = compare::registerClouds(samples, survey, initial, settings.registration,
-                                       progress.child(0.2, 0.5));
+    compare::RegistrationSettings rs = settings.registration;
+    rs.icpWhenNoCoarse = true;
+    auto reg = settings.coarse
+                   ? compare::registerClouds(samples, survey, rs, progress.child(0.0, 0.5))
+                   : compare::registerClouds(samples, survey, Eigen::Isometry3d::Identity(), rs,
+                                             progress.child(0.2, 0.5));
     if (!reg) return reg.error();
-    reg->coarse = coarse;
+    if (!reg->warning.empty())
+      r.warnings.push_back(reg->warning + ": ICP from the survey as it lies");
     compare::moveCloud(survey, reg->T_a_b);
     r.registration = *reg;
   }

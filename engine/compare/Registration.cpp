@@ -283,9 +283,14 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
                                     const Progress& progress) {
   TRAVERSE_TRY(settings.validate());
   auto coarse = coarseAlignment(a, b, {}, progress.child(0.0, 0.4));
-  if (!coarse) return coarse.error();
-  auto r = registerClouds(a, b, coarse->T_a_b, settings, progress.child(0.4, 1.0));
-  if (r) r->coarse = true;
+  if (!coarse && !(settings.icpWhenNoCoarse && coarse.error().kind == ErrorKind::Invalid)) {
+    return coarse.error();  // also a cancel
+  }
+  const Eigen::Isometry3d initial = coarse ? coarse->T_a_b : Eigen::Isometry3d::Identity();
+  auto r = registerClouds(a, b, initial, settings, progress.child(0.4, 1.0));
+  if (!r) return r;
+  r->coarse = coarse.ok();
+  if (!coarse) r->warning = coarse.error().message;
   return r;
 }
 

@@ -27,6 +27,7 @@
 // per iteration; a cancel returns Error::cancelled().
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <string>
 
 #include "core/PointCloud.hpp"
 #include "core/Progress.hpp"
@@ -46,6 +47,9 @@ struct RegistrationSettings {
   double stopRotation = 1e-6;       // [rad] > 0, converged below this step...
   double stopTranslation = 1e-5;    // [m] > 0, ...and this one
   int threads = 2;                  // >= 1
+  // No initial guess, and the coarse alignment finds nothing (Error::invalid): ICP from the
+  // identity (B as it lies) instead of the error, the reason in Registration::warning.
+  bool icpWhenNoCoarse = false;
   Status validate() const;
 };
 
@@ -57,6 +61,7 @@ struct Registration {
   bool converged = false;
   std::size_t samples = 0;  // B's points used
   bool coarse = false;      // the initial transform came from the coarse alignment
+  std::string warning;      // icpWhenNoCoarse used: why the coarse alignment was left out
 };
 
 // ICP from `initial` (T_a_b's first guess). Error::invalid for bad settings, an empty or
@@ -66,7 +71,8 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
                                     const RegistrationSettings& settings,
                                     const Progress& progress = Progress::none());
 
-// No initial guess: coarseAlignment (CoarseAlignment.hpp), then ICP from it.
+// No initial guess: coarseAlignment (CoarseAlignment.hpp), then ICP from it; when it finds
+// nothing, its error, or with icpWhenNoCoarse ICP from the identity (coarse false, warning).
 Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
                                     const RegistrationSettings& settings,
                                     const Progress& progress = Progress::none());

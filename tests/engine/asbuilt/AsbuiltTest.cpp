@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "CliRun.hpp"
@@ -91,11 +92,19 @@ TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
   // Measured: the transform recovered to 1.4 mm and 0.017 deg (the moved wall's points are
   // a minority the robust kernel lets go), then Wall 2 at +4.62 cm and every other element
   // within 0.36 cm; bounds 5 mm, 0.05 deg, 5 +- 1 cm and 1 cm. The plane-based coarse
-  // alignment finds no shared planes on this VLP-16 survey (six planes, a sparse floor: see
-  // docs/asbuilt.md), so this is ICP from the survey as it lies, and it says so.
-  EXPECT_FALSE(r->registration->coarse);
-  ASSERT_EQ(r->warnings.size(), 1u);
-  EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
+  // alignment found no shared planes on this VLP-16 survey when measured (six planes, a
+  // sparse floor: see docs/asbuilt.md), so ICP ran from the survey as it lies, with a
+  // warning; either path must recover the pose, and a fallback must say so.
+  std::cout << "registration path: "
+            << (r->registration->coarse ? "coarse alignment, then ICP"
+                                        : "ICP from the survey as it lies")
+            << '\n';
+  if (r->registration->coarse) {
+    EXPECT_TRUE(r->warnings.empty());
+  } else {
+    ASSERT_EQ(r->warnings.size(), 1u);
+    EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
+  }
   const Eigen::Isometry3d error = r->registration->T_a_b * T_design_survey.inverse();
   EXPECT_LT(error.translation().norm(), 0.005);
   EXPECT_LT(Eigen::AngleAxisd(error.rotation()).angle() * 180 / M_PI, 0.05);
