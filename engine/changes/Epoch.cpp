@@ -81,10 +81,11 @@ Result<Epoch> loadEpoch(const std::string& path, const Progress& progress) {
   fs::path dir = fs::path(path).parent_path();
   if (fs::is_directory(path, ec)) {
     dir = path;
-    cloudPath = (dir / "cloud.ply").string();
-    if (!fs::exists(cloudPath, ec) || !fs::exists(dir / "posetree.json", ec)) {
+    auto slamCloud = cloudPathOf(path);
+    if (!slamCloud || !fs::exists(dir / "posetree.json", ec)) {
       return Error::invalid(path + ": is no SLAM result (needs cloud.ply and posetree.json)");
     }
+    cloudPath = *slamCloud;
   }
   const std::string treePath = (dir / "posetree.json").string();
   if (!fs::exists(treePath, ec)) {

@@ -34,12 +34,7 @@ struct Source {
 Result<std::string> resolveInput(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error::io("no such file '" + path + "'");
-  if (fs::is_directory(path, ec)) {
-    const fs::path cloud = fs::path(path) / "cloud.ply";
-    if (fs::exists(cloud, ec)) return cloud.string();
-    return Error::invalid("'" + path + "' is a folder without cloud.ply (not a SLAM result)");
-  }
-  return path;
+  return cloudPathOf(path);
 }
 
 // Pass 1: each source's header, and its bounds (streamed when the header has none).

@@ -1,7 +1,6 @@
 // traverse asbuilt SURVEY DESIGN --out deviations.csv [--json F] [--cloud OUT.ply]
 //                  [--register [--no-coarse]] [--max-distance M] [--threshold M]
 //                  [--model-scale S] [--threads N]
-#include <filesystem>
 #include <iomanip>
 #include <ostream>
 
@@ -15,14 +14,6 @@ namespace traverse::cli {
 namespace {
 
 constexpr const char* kName = "asbuilt";
-
-// A cloud file, or a SLAM result folder's cloud.ply.
-std::string surveyFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return (std::filesystem::path(path) / "cloud.ply").string();
-  return path;
-}
 
 bool readSettings(const Args& args, Context& ctx, asbuilt::DeviationSettings& s, double& scale) {
   double threads = s.threads;
@@ -83,7 +74,9 @@ int runAsbuilt(const Args& args, Context& ctx) {
   asbuilt::DeviationSettings s;
   double scale = 1.0;
   if (!readSettings(args, ctx, s, scale)) return kExitUsage;
-  const std::string surveyPath = surveyFile(args.positional()[0]);
+  const auto surveyFile = cloudPathOf(args.positional()[0]);  // a cloud or a SLAM folder
+  if (!surveyFile) return fail(ctx, kName, surveyFile.error().message);
+  const std::string surveyPath = *surveyFile;
   const std::string designPath = args.positional()[1];
   auto design = mesh::readModel(designPath, scale);
   if (!design) return fail(ctx, kName, design.error().message);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <filesystem>
 
 #include "io/cloud/CloudWriter.hpp"
 #include "io/cloud/internal/Formats.hpp"
@@ -213,6 +214,16 @@ Status convertCloudFile(const std::string& in, const std::string& out,
                                  1 << 20, progress));
   if (progress.cancelled()) return Error::cancelled();
   return writer.close();
+}
+
+Result<std::string> cloudPathOf(const std::string& fileOrSlamFolder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(fileOrSlamFolder, ec)) return fileOrSlamFolder;
+  const fs::path cloud = fs::path(fileOrSlamFolder) / "cloud.ply";
+  if (fs::exists(cloud, ec)) return cloud.string();
+  return Error::invalid("'" + fileOrSlamFolder +
+                        "' is a folder without cloud.ply (not a SLAM result)");
 }
 
 }  // namespace traverse

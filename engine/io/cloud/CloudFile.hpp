@@ -67,4 +67,9 @@ Result<PointCloud> readCloudBuffer(const void* data, std::size_t size, const std
 // has none).
 Result<std::string> describeCloudFile(const std::string& path);
 
+// The cloud a user names: a file as it is (whether it exists is the reader's business), a
+// SLAM result folder's cloud.ply, else Error::invalid "'DIR' is a folder without cloud.ply
+// (not a SLAM result)".
+Result<std::string> cloudPathOf(const std::string& fileOrSlamFolder);
+
 }  // namespace traverse

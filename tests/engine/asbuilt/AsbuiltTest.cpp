@@ -173,7 +173,10 @@ TEST(AsbuiltCli, SimulatedAsBuiltAgainstTheDesign) {
   }
   run =
       test::traverseCli({"asbuilt", dir + "/survey", dir + "/design.obj", "--out", dir + "/x.csv"});
-  EXPECT_NE(run.code, 0);  // a folder that is no SLAM result: no cloud.ply
+  EXPECT_EQ(run.code, 1);  // a folder that is no SLAM result: no cloud.ply
+  EXPECT_NE(run.err.find("is a folder without cloud.ply (not a SLAM result)"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
   EXPECT_EQ(test::traverseCli({"asbuilt", dir + "/design.obj", "--out", dir + "/x.csv"}).code, 2);
   EXPECT_EQ(test::traverseCli({"asbuilt", "a.ply", "b.obj"}).code, 2);
 }
