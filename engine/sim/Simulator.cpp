@@ -577,13 +577,18 @@ Result<SimulationReport> Session::record(const std::string& outDir,
   return report;
 }
 
+Result<SimulationReport> simulate(const Scene& scene, const std::string& outDir,
+                                  const SimulationSettings& settings, const Progress& progress) {
+  auto session = Session::create(scene, settings);
+  if (!session) return session.error();
+  return (*session)->record(outDir, progress);
+}
+
 Result<SimulationReport> simulate(const std::string& sceneNameOrPath, const std::string& outDir,
                                   const SimulationSettings& settings, const Progress& progress) {
   auto scene = loadScene(sceneNameOrPath);
   if (!scene) return scene.error();
-  auto session = Session::create(*scene, settings);
-  if (!session) return session.error();
-  return (*session)->record(outDir, progress);
+  return simulate(*scene, outDir, settings, progress);
 }
 
 }  // namespace traverse::sim

@@ -172,7 +172,12 @@ class Session {
   std::unique_ptr<PanTiltModel> pantilt_;
 };
 
-// loadScene + Session::create + record.
+// Session::create + record.
+Result<SimulationReport> simulate(const Scene& scene, const std::string& outDir,
+                                  const SimulationSettings& settings,
+                                  const Progress& progress = Progress::none());
+
+// loadScene, then the above.
 Result<SimulationReport> simulate(const std::string& sceneNameOrPath, const std::string& outDir,
                                   const SimulationSettings& settings,
                                   const Progress& progress = Progress::none());

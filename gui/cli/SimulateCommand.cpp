@@ -81,23 +81,16 @@ Result<sim::Scene> modelScene(const Args& args, const sim::ModelSceneSettings& m
   return std::move(model->scene);
 }
 
-Result<sim::SimulationReport> simulateModel(const Args& args, const sim::ModelSceneSettings& ms,
-                                            const std::string& out,
-                                            const sim::SimulationSettings& settings,
-                                            Context& ctx) {
-  auto scene = modelScene(args, ms, ctx);
-  if (!scene) return scene.error();
-  auto session = sim::Session::create(*scene, settings);
-  if (!session) return session.error();
-  return (*session)->record(out, ctx.progress);
-}
-
 int runSimulate(const Args& args, Context& ctx) {
   if (args.has("list")) return listScenes(ctx);
   bool packetsOnly = false;
   const auto scenes = sceneArguments(args, packetsOnly);
   const bool model = args.has("model");
-  if (!model && args.has("path")) return fail(ctx, "simulate", "--path needs --model", kExitUsage);
+  for (const char* modelOnly : {"path", "model-scale", "floor"}) {
+    if (!model && args.has(modelOnly)) {
+      return fail(ctx, "simulate", std::string("--") + modelOnly + " needs --model", kExitUsage);
+    }
+  }
   if (model && !scenes.empty()) {
     return fail(ctx, "simulate", "give a SCENE or --model FILE, not both", kExitUsage);
   }
@@ -152,8 +145,12 @@ int runSimulate(const Args& args, Context& ctx) {
       !numberOption(args, "floor", ms.floorZ, ctx, "simulate", false)) {
     return kExitUsage;
   }
-  auto report = model ? simulateModel(args, ms, *out, settings, ctx)
-                      : sim::simulate(scenes.front(), *out, settings, ctx.progress);
+  auto report = [&]() -> Result<sim::SimulationReport> {
+    if (!model) return sim::simulate(scenes.front(), *out, settings, ctx.progress);
+    auto scene = modelScene(args, ms, ctx);
+    if (!scene) return scene.error();
+    return sim::simulate(*scene, *out, settings, ctx.progress);
+  }();
   if (!report) return fail(ctx, "simulate", report.error());
   if (format != "bag") {
     // The walk is written as a ROS 1 bag, then message for message in the asked format.
@@ -261,9 +258,8 @@ std::vector<Command> simulateCommands() {
       "  --no-people        survey the scene without its walking people (hall-glass has four;\n"
       "                     they are never part of gt_cloud.ply or truth.json)\n";
   c.flags.switches = {"list", "no-reference", "no-cameras", "no-people", "packets"};
-  c.flags.options = {"out",   "rig",   "duration",     "seed",   "threads", "loss",
-                     "epoch", "model", "model-scale",  "path",   "floor",   "pantilt-step",
-                     "format"};
+  c.flags.options = {"out",   "rig",         "duration", "seed",  "threads",      "loss",  "epoch",
+                     "model", "model-scale", "path",     "floor", "pantilt-step", "format"};
   c.run = runSimulate;
   return {c};
 }

@@ -138,6 +138,13 @@ TEST(ModelSimulationCli, SimulateModelAndBadModels) {
   r = test::traverseCli({"simulate", "--model", dir + "/model.ifc", "--out", dir + "/bad"});
   EXPECT_NE(r.err.find("IFC is not read"), std::string::npos) << r.err;
   EXPECT_EQ(test::traverseCli({"simulate", "lab-13m", "--path", "x.json", "--out", dir}).code, 2);
+  for (const char* modelOnly : {"--model-scale", "--floor"}) {  // ignored without --model
+    SCOPED_TRACE(modelOnly);
+    r = test::traverseCli({"simulate", "lab-13m", modelOnly, "0.5", "--out", dir});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(std::string(modelOnly) + " needs --model"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
   EXPECT_EQ(
       test::traverseCli({"simulate", "lab-13m", "--model", dir + "/lab.obj", "--out", dir}).code,
       2);
