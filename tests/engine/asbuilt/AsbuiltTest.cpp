@@ -29,20 +29,25 @@ struct Built {
   PointCloud survey;
 };
 
-// The design, and a survey of the building as built (the moved wall), in the design's frame.
-Built builtLab(const std::string& dir) {
-  Built b;
-  b.design = test::labModel(dir + "/design.obj");
-  test::labModel(dir + "/built.obj", kMovedWall, kShift);
-  sim::ModelSceneSettings ms;
-  ms.path = "lab-13m";
-  auto built = sim::loadModelScene(dir + "/built.obj", ms);
-  EXPECT_TRUE(built.ok());
-  if (!built) return b;
-  auto session = sim::Session::create(built->scene, test::quickSettings(12.0));
-  EXPECT_TRUE(session.ok());
-  if (session) b.survey = test::worldSweeps(**session, 4);
-  return b;
+// The design, and a survey of the building as built (the moved wall), in the design's frame:
+// simulated once per test process (a copy for each test, which may move its survey).
+Built builtLab() {
+  static const Built once = [] {
+    Built b;
+    const std::string dir = test::scratchDir("built-lab");
+    b.design = test::labModel("");  // lab-13m as drawn
+    test::labModel(dir + "/built.obj", kMovedWall, kShift);
+    sim::ModelSceneSettings ms;
+    ms.path = "lab-13m";
+    auto built = sim::loadModelScene(dir + "/built.obj", ms);
+    EXPECT_TRUE(built.ok());
+    if (!built) return b;
+    auto session = sim::Session::create(built->scene, test::quickSettings(12.0));
+    EXPECT_TRUE(session.ok());
+    if (session) b.survey = test::worldSweeps(**session, 4);
+    return b;
+  }();
+  return once;
 }
 
 void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
@@ -50,7 +55,7 @@ void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
   for (std::size_t k = 0; k < r.elements.size(); ++k) {
     const auto& e = r.elements[k];
     SCOPED_TRACE(e.name);
-    ASSERT_GT(e.offsetPoints, 1000u);
+    ASSERT_GT(e.offsetPoints, 1000u);  // measured 5169 at least (Column 1), bound 1000
     if (static_cast<int>(k) == kMovedWall) {
       EXPECT_EQ(e.name, "Wall 2");
       EXPECT_NEAR(e.normal.y(), 1.0, 1e-9);
@@ -66,8 +71,8 @@ void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
 }
 
 TEST(Asbuilt, AWallBuiltFiveCentimetresOffShowsAtFiveAndNoOtherElement) {
-  auto b = builtLab(test::scratchDir());
-  ASSERT_GT(b.survey.size(), 300000u);
+  auto b = builtLab();
+  ASSERT_GT(b.survey.size(), 300000u);  // measured 811902, bound 300000
   auto r = asbuilt::compareToDesign(b.survey, b.design);
   ASSERT_TRUE(r.ok()) << r.error().message;
   // Measured: Wall 2 at +4.94 cm, every other element within 0.03 cm (the median of the
@@ -78,7 +83,7 @@ TEST(Asbuilt, AWallBuiltFiveCentimetresOffShowsAtFiveAndNoOtherElement) {
 }
 
 TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
-  auto b = builtLab(test::scratchDir());
+  auto b = builtLab();
   // The survey as a scanner in its own frame would give it: 10 cm and 2 degrees off.
   const Eigen::Isometry3d T_design_survey =
       Eigen::Translation3d(0.08, -0.06, 0.0) *

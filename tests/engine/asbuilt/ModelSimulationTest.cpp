@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 
 #include "CliRun.hpp"
 #include "Surveys.hpp"
@@ -23,6 +24,15 @@ double shareWithin(const PointCloud& cloud, const asbuilt::DesignIndex& design, 
     if (std::abs(design.nearest(cloud.world(i)).distance) <= tolerance) ++in;
   }
   return cloud.empty() ? 0.0 : double(in) / double(cloud.size());
+}
+
+// The largest |distance| of the cloud's points to the design's triangles.
+double largestDistance(const PointCloud& cloud, const asbuilt::DesignIndex& design) {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    largest = std::max(largest, std::abs(design.nearest(cloud.world(i)).distance));
+  }
+  return largest;
 }
 
 std::unique_ptr<sim::Session> session(const sim::Scene& scene, double duration) {
@@ -62,13 +72,17 @@ TEST(ModelSimulation, LabModelIsSurveyedLikeItsSceneAndTheScansLieOnIt) {
 
   auto design = asbuilt::DesignIndex::create(meshes);
   ASSERT_TRUE(design.ok());
-  // The reference cloud samples the model's triangles: all on it (measured 100 % within
-  // 1 mm, float coordinates); the scene's reference also holds its furniture, door leaf
-  // and panes, which the plan does not (measured 90.5 % on the model, bound 85 %).
+  // The reference cloud samples the model's triangles: all on it (measured: the farthest
+  // point 3.8e-7 m from the model, float coordinates; bound 1 mm); the scene's reference also
+  // holds its furniture, door leaf and panes, which the plan does not (measured 90.5 % on
+  // the model, bound 85 %).
   auto reference = onModel->referenceCloud();
   ASSERT_TRUE(reference.ok());
-  ASSERT_GT(reference->size(), 500000u);
-  EXPECT_EQ(shareWithin(*reference, **design, 1e-3), 1.0);
+  ASSERT_GT(reference->size(), 500000u);  // measured 1406311, bound 500000
+  const double farthest = largestDistance(*reference, **design);
+  std::cout << "reference: " << reference->size() << " points, the farthest " << farthest
+            << " m from the model\n";
+  EXPECT_LT(farthest, 1e-3);
   auto sceneReference = onScene->referenceCloud();
   ASSERT_TRUE(sceneReference.ok());
   const double sceneShare = shareWithin(*sceneReference, **design, 0.01);
@@ -78,7 +92,7 @@ TEST(ModelSimulation, LabModelIsSurveyedLikeItsSceneAndTheScansLieOnIt) {
   // The VLP-16's scans put into the world with the true poses: 1 cm plus 3 sigma of range
   // noise (4.5 cm) holds 99 % (measured 99.993 %, bound 99 %).
   const auto scans = test::worldSweeps(*onModel, 10);
-  ASSERT_GT(scans.size(), 100000u);
+  ASSERT_GT(scans.size(), 100000u);  // measured 324913, bound 100000
   EXPECT_GT(shareWithin(scans, **design, 0.055), 0.99);
 }
 

@@ -13,7 +13,8 @@
 namespace traverse::test {
 
 // lab-13m as drawn (ScenePlans.hpp), with wall `wall` moved `shift` metres along its normal
-// (left of start -> end) when shift != 0, written as OBJ to `path`; returns its meshes.
+// (left of start -> end) when shift != 0, written as OBJ to `path` (unless empty); returns its
+// meshes.
 std::vector<mesh::TriangleMesh> labModel(const std::string& path, int wall = 0, double shift = 0.0);
 
 // The backpack rig without cameras for `duration` seconds along lab-13m's path.
