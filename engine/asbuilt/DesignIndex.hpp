@@ -9,7 +9,9 @@
 //
 // Frame: the model's metres. Cost: building O(n log n) for n triangles; a query O(log n).
 // Thread-safety: after create() every query may run on any number of threads at once.
-// Deterministic: equal distances go to the lower triangle index.
+// Deterministic for a given tree (the same design, so the same tree): a point equally near
+// two triangles gets the one CGAL's traversal keeps, the same on every run and thread; which
+// one (not necessarily the lower index) is CGAL's choice.
 #include <Eigen/Core>
 #include <memory>
 #include <vector>
@@ -20,9 +22,8 @@
 namespace traverse::asbuilt {
 
 struct NearestFace {
-  double distance = 0.0;     // [m] signed: + in front of the face, - behind it
-  int element = -1;          // index of the element (mesh) the triangle belongs to
-  std::size_t triangle = 0;  // over all elements, in their order
+  double distance = 0.0;  // [m] signed: + in front of the face, - behind it
+  int element = -1;       // index of the element (mesh) the triangle belongs to
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit outward normal of that triangle
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   // [m] the nearest point on it
 };
@@ -36,7 +37,6 @@ class DesignIndex {
   DesignIndex& operator=(const DesignIndex&) = delete;
 
   NearestFace nearest(const Eigen::Vector3d& p) const;
-  std::size_t triangles() const;
 
  private:
   struct Impl;

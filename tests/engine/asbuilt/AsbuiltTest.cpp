@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "CliRun.hpp"
@@ -28,20 +29,25 @@ struct Built {
   PointCloud survey;
 };
 
-// The design, and a survey of the building as built (the moved wall), in the design's frame.
-Built builtLab(const std::string& dir) {
-  Built b;
-  b.design = test::labModel(dir + "/design.obj");
-  test::labModel(dir + "/built.obj", kMovedWall, kShift);
-  sim::ModelSceneSettings ms;
-  ms.path = "lab-13m";
-  auto built = sim::loadModelScene(dir + "/built.obj", ms);
-  EXPECT_TRUE(built.ok());
-  if (!built) return b;
-  auto session = sim::Session::create(built->scene, test::quickSettings(12.0));
-  EXPECT_TRUE(session.ok());
-  if (session) b.survey = test::worldSweeps(**session, 4);
-  return b;
+// The design, and a survey of the building as built (the moved wall), in the design's frame:
+// simulated once per test process (a copy for each test, which may move its survey).
+Built builtLab() {
+  static const Built once = [] {
+    Built b;
+    const std::string dir = test::scratchDir("built-lab");
+    b.design = test::labModel("");  // lab-13m as drawn
+    test::labModel(dir + "/built.obj", kMovedWall, kShift);
+    sim::ModelSceneSettings ms;
+    ms.path = "lab-13m";
+    auto built = sim::loadModelScene(dir + "/built.obj", ms);
+    EXPECT_TRUE(built.ok());
+    if (!built) return b;
+    auto session = sim::Session::create(built->scene, test::quickSettings(12.0));
+    EXPECT_TRUE(session.ok());
+    if (session) b.survey = test::worldSweeps(**session, 4);
+    return b;
+  }();
+  return once;
 }
 
 void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
@@ -49,7 +55,7 @@ void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
   for (std::size_t k = 0; k < r.elements.size(); ++k) {
     const auto& e = r.elements[k];
     SCOPED_TRACE(e.name);
-    ASSERT_GT(e.offsetPoints, 1000u);
+    ASSERT_GT(e.offsetPoints, 1000u);  // measured 5169 at least (Column 1), bound 1000
     if (static_cast<int>(k) == kMovedWall) {
       EXPECT_EQ(e.name, "Wall 2");
       EXPECT_NEAR(e.normal.y(), 1.0, 1e-9);
@@ -65,8 +71,8 @@ void expectOnlyTheMovedWallOff(const asbuilt::DeviationResult& r) {
 }
 
 TEST(Asbuilt, AWallBuiltFiveCentimetresOffShowsAtFiveAndNoOtherElement) {
-  auto b = builtLab(test::scratchDir());
-  ASSERT_GT(b.survey.size(), 300000u);
+  auto b = builtLab();
+  ASSERT_GT(b.survey.size(), 300000u);  // measured 811902, bound 300000
   auto r = asbuilt::compareToDesign(b.survey, b.design);
   ASSERT_TRUE(r.ok()) << r.error().message;
   // Measured: Wall 2 at +4.94 cm, every other element within 0.03 cm (the median of the
@@ -77,7 +83,7 @@ TEST(Asbuilt, AWallBuiltFiveCentimetresOffShowsAtFiveAndNoOtherElement) {
 }
 
 TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
-  auto b = builtLab(test::scratchDir());
+  auto b = builtLab();
   // The survey as a scanner in its own frame would give it: 10 cm and 2 degrees off.
   const Eigen::Isometry3d T_design_survey =
       Eigen::Translation3d(0.08, -0.06, 0.0) *
@@ -91,11 +97,19 @@ TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
   // Measured: the transform recovered to 1.4 mm and 0.017 deg (the moved wall's points are
   // a minority the robust kernel lets go), then Wall 2 at +4.62 cm and every other element
   // within 0.36 cm; bounds 5 mm, 0.05 deg, 5 +- 1 cm and 1 cm. The plane-based coarse
-  // alignment finds no shared planes on this VLP-16 survey (six planes, a sparse floor: see
-  // docs/asbuilt.md), so this is ICP from the survey as it lies, and it says so.
-  EXPECT_FALSE(r->registration->coarse);
-  ASSERT_EQ(r->warnings.size(), 1u);
-  EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
+  // alignment found no shared planes on this VLP-16 survey when measured (six planes, a
+  // sparse floor: see docs/asbuilt.md), so ICP ran from the survey as it lies, with a
+  // warning; either path must recover the pose, and a fallback must say so.
+  std::cout << "registration path: "
+            << (r->registration->coarse ? "coarse alignment, then ICP"
+                                        : "ICP from the survey as it lies")
+            << '\n';
+  if (r->registration->coarse) {
+    EXPECT_TRUE(r->warnings.empty());
+  } else {
+    ASSERT_EQ(r->warnings.size(), 1u);
+    EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
+  }
   const Eigen::Isometry3d error = r->registration->T_a_b * T_design_survey.inverse();
   EXPECT_LT(error.translation().norm(), 0.005);
   EXPECT_LT(Eigen::AngleAxisd(error.rotation()).angle() * 180 / M_PI, 0.05);
@@ -164,7 +178,10 @@ TEST(AsbuiltCli, SimulatedAsBuiltAgainstTheDesign) {
   }
   run =
       test::traverseCli({"asbuilt", dir + "/survey", dir + "/design.obj", "--out", dir + "/x.csv"});
-  EXPECT_NE(run.code, 0);  // a folder that is no SLAM result: no cloud.ply
+  EXPECT_EQ(run.code, 1);  // a folder that is no SLAM result: no cloud.ply
+  EXPECT_NE(run.err.find("is a folder without cloud.ply (not a SLAM result)"), std::string::npos)
+      << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
   EXPECT_EQ(test::traverseCli({"asbuilt", dir + "/design.obj", "--out", dir + "/x.csv"}).code, 2);
   EXPECT_EQ(test::traverseCli({"asbuilt", "a.ply", "b.obj"}).code, 2);
 }
