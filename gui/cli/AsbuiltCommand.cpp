@@ -6,6 +6,7 @@
 
 #include "asbuilt/Deviations.hpp"
 #include "cli/Command.hpp"
+#include "cli/InputCloud.hpp"
 #include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "mesh/MeshFile.hpp"
@@ -85,9 +86,8 @@ int runAsbuilt(const Args& args, Context& ctx) {
   if (auto w = mesh::metreWarning(box, "the design " + designPath, "--model-scale"); !w.empty()) {
     ctx.err << "traverse asbuilt: warning: " << w << '\n';
   }
-  auto survey = readCloudFile(surveyPath, ctx.progress.child(0.0, 0.1));
+  auto survey = readInputCloud(surveyPath, "to compare", ctx.progress.child(0.0, 0.1));
   if (!survey) return fail(ctx, kName, survey.error().message);
-  if (survey->empty()) return fail(ctx, kName, surveyPath + ": holds no points to compare");
   auto r = asbuilt::compareToDesign(*survey, *design, s, ctx.progress.child(0.1, 0.9));
   if (!r) return fail(ctx, kName, r.error().message);
   for (const auto& w : r->warnings) ctx.err << "traverse asbuilt: warning: " << w << '\n';

@@ -12,6 +12,7 @@ add_library(traverse_cli STATIC
   FilterCommand.cpp
   FloorplanCommand.cpp
   IndexCommand.cpp
+  InputCloud.cpp
   InfoCommand.cpp
   MeshCommand.cpp
   PlanesCommand.cpp

@@ -49,6 +49,7 @@ void printUsage(std::ostream& os, const std::vector<Command>& cmds) {
   os << "\nGlobal flags:\n"
         "  -h, --help      this text; 'traverse COMMAND --help' for a command's flags\n"
         "  --version       print the version\n\n"
+        "A cloud IN is a cloud file or a SLAM result folder (its cloud.ply is read).\n"
         "Exit codes: 0 success, 1 the work failed (bad or damaged input), 2 usage error.\n";
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/Command.hpp"
+#include "cli/InputCloud.hpp"
 #include "compare/CompareJson.hpp"
 #include "compare/DistanceStats.hpp"
 #include "compare/M3c2.hpp"
@@ -100,12 +101,10 @@ bool readSettings(const Args& args, Context& ctx, compare::DistanceSettings& d,
   return true;
 }
 
-Result<PointCloud> readInput(const std::string& path, const std::string& what,
-                             const Progress& progress) {
-  auto cloud = readCloudFile(path, progress);
+Result<PointCloud> readInput(const std::string& path, const Progress& progress) {
+  auto cloud = readInputCloud(path, "", progress);
   if (!cloud) return cloud.error();
   if (auto st = compare::checkCloud(*cloud, path); !st) return st.error();
-  (void)what;
   return cloud;
 }
 
@@ -126,9 +125,9 @@ int runCompare(const Args& args, Context& ctx) {
   if (args.has("m3c2-cloud") && !args.has("m3c2")) {
     return fail(ctx, kName, "--m3c2-cloud needs --m3c2", kExitUsage);
   }
-  auto a = readInput(args.positional()[0], "A", ctx.progress);
+  auto a = readInput(args.positional()[0], ctx.progress);
   if (!a) return fail(ctx, kName, a.error().message);
-  auto b = readInput(args.positional()[1], "B", ctx.progress);
+  auto b = readInput(args.positional()[1], ctx.progress);
   if (!b) return fail(ctx, kName, b.error().message);
   compare::CompareReport report;
   report.a = args.positional()[0];

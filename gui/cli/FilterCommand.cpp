@@ -12,6 +12,7 @@
 #include <ostream>
 
 #include "cli/Command.hpp"
+#include "cli/InputCloud.hpp"
 #include "filters/CloudFilters.hpp"
 #include "filters/Normals.hpp"
 #include "filters/Reflections.hpp"
@@ -239,7 +240,7 @@ int runFilter(const Args& args, Context& ctx) {
   if (!steps->empty() && reflections) {
     return fail(ctx, kName, "run --reflections on its own (it writes two clouds)", kExitUsage);
   }
-  auto cloud = readCloudFile(args.positional().front(), ctx.progress);
+  auto cloud = readInputCloud(args.positional().front(), "to filter", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);
   if (reflections) return runReflections(args, *cloud, *out, ctx);
   return runSteps(args, std::move(*cloud), *steps, *out, ctx);
@@ -258,8 +259,10 @@ int runNormals(const Args& args, Context& ctx) {
     return kExitUsage;
   }
   settings.scales = static_cast<int>(scales);
-  const std::string in = args.positional().front();
-  auto cloud = readCloudFile(in, ctx.progress);
+  const auto resolved = cloudPathOf(args.positional().front());  // a cloud or a SLAM folder
+  if (!resolved) return fail(ctx, kNormals, resolved.error().message);
+  const std::string in = *resolved;  // the poses beside it are the SLAM run's
+  auto cloud = readInputCloud(in, "to estimate normals of", ctx.progress);
   if (!cloud) return fail(ctx, kNormals, cloud.error().message);
   std::map<std::uint32_t, Eigen::Vector3d> sensors;
   const std::string besideIn = (std::filesystem::path(in).parent_path() / "posetree.json").string();

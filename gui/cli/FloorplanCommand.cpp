@@ -6,6 +6,7 @@
 #include "bim/FloorPlan.hpp"
 #include "bim/PlanJson.hpp"
 #include "cli/Command.hpp"
+#include "cli/InputCloud.hpp"
 #include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
 
@@ -46,10 +47,11 @@ int runFloorplan(const Args& args, Context& ctx) {
     return kExitUsage;
   }
   if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
-  const std::string in = args.positional().front();
-  auto cloud = readCloudFile(in, ctx.progress);
+  const auto resolved = cloudPathOf(args.positional().front());  // a cloud or a SLAM folder
+  if (!resolved) return fail(ctx, kName, resolved.error().message);
+  const std::string in = *resolved;  // the poses beside it are the SLAM run's
+  auto cloud = readInputCloud(in, "to make a floor plan of", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);
-  if (cloud->empty()) return fail(ctx, kName, in + " holds no points to make a floor plan of");
   std::string poses = args.value("poses").value_or("");
   if (poses.empty() && cloud->has(kPoseId)) poses = poseTreeBeside(in);
   std::vector<Eigen::Vector3f> viewpoints;

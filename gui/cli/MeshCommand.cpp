@@ -3,7 +3,7 @@
 #include <ostream>
 
 #include "cli/Command.hpp"
-#include "io/cloud/CloudFile.hpp"
+#include "cli/InputCloud.hpp"
 #include "mesh/CloudMesh.hpp"
 #include "mesh/MeshFile.hpp"
 
@@ -26,7 +26,7 @@ int runMesh(const Args& args, Context& ctx) {
   if (!numberOption(args, "target-faces", faces, ctx, kName)) return kExitUsage;
   s.targetFaces = static_cast<std::size_t>(faces);
   if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
-  auto cloud = readCloudFile(args.positional().front(), ctx.progress);
+  auto cloud = readInputCloud(args.positional().front(), "to mesh", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error());
   auto r = mesh::meshCloud(*cloud, s, ctx.progress);
   if (!r) return fail(ctx, kName, r.error());

@@ -2,6 +2,7 @@
 #include <ostream>
 
 #include "cli/Command.hpp"
+#include "cli/InputCloud.hpp"
 #include "core/AtomicFile.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "segment/Planes.hpp"
@@ -30,11 +31,8 @@ int runPlanes(const Args& args, Context& ctx) {
     return kExitUsage;
   }
   if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
-  auto cloud = readCloudFile(args.positional().front(), ctx.progress);
+  auto cloud = readInputCloud(args.positional().front(), "to find planes in", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);
-  if (cloud->empty()) {
-    return fail(ctx, kName, args.positional().front() + " holds no points to find planes in");
-  }
   auto r = segment::extractPlanes(cloud->positions, s, ctx.progress);
   if (!r) return fail(ctx, kName, r.error().message);
   if (auto st = writeFileAtomically(*out, segment::planesJson(*r, cloud->origin, cloud->size(), s));

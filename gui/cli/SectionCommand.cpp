@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "cli/Command.hpp"
-#include "io/cloud/CloudFile.hpp"
+#include "cli/InputCloud.hpp"
 #include "measure/Section.hpp"
 #include "measure/SectionExport.hpp"
 #include "measure/WallLines.hpp"
@@ -93,7 +93,7 @@ int runSection(const Args& args, Context& ctx) {
   measure::DrawingOptions drawing;
   if (!numberOption(args, "cell", drawing.cell, ctx, kName, false)) return kExitUsage;
   if (!(drawing.cell >= 0)) return fail(ctx, kName, "--cell must be >= 0", kExitUsage);
-  auto cloud = readCloudFile(args.positional().front(), ctx.progress);
+  auto cloud = readInputCloud(args.positional().front(), "to cut a section of", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);
   bool usage = false;
   auto section = cut(args, *cloud, ctx, usage);

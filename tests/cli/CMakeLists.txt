@@ -1,6 +1,6 @@
 find_package(nlohmann_json 3 REQUIRED)
 traverse_add_test(cli_tests
-  SOURCES CliTest.cpp CompareCliTest.cpp
+  SOURCES CliTest.cpp CompareCliTest.cpp InputCloudTest.cpp
   LIBS traverse_cli nlohmann_json::nlohmann_json
   LABELS "unit;cli")
 # The real binary, as a user runs it: exit codes and the one-line errors.

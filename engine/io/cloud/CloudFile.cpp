@@ -222,8 +222,8 @@ Result<std::string> cloudPathOf(const std::string& fileOrSlamFolder) {
   if (!fs::is_directory(fileOrSlamFolder, ec)) return fileOrSlamFolder;
   const fs::path cloud = fs::path(fileOrSlamFolder) / "cloud.ply";
   if (fs::exists(cloud, ec)) return cloud.string();
-  return Error::invalid("'" + fileOrSlamFolder +
-                        "' is a folder without cloud.ply (not a SLAM result)");
+  return Error::io("'" + fileOrSlamFolder +
+                   "' is a folder without cloud.ply (not a SLAM result)");
 }
 
 }  // namespace traverse
