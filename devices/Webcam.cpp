@@ -102,12 +102,13 @@ Result<std::unique_ptr<Webcam>> Webcam::open(const WebcamSettings& settings) {
         return Error::format("'" + settings.source + "' holds no video OpenCV can decode");
     }
   }
-  return std::unique_ptr<Webcam>(new Webcam(settings, std::move(capture)));
+  return std::unique_ptr<Webcam>(new Webcam(settings, kind, std::move(capture)));
 }
 
-Webcam::Webcam(const WebcamSettings& settings, std::unique_ptr<Capture> capture)
+Webcam::Webcam(const WebcamSettings& settings, WebcamSourceKind kind,
+               std::unique_ptr<Capture> capture)
     : settings_(settings),
-      kind_(webcamSourceKind(settings.source)),
+      kind_(kind),
       capture_(std::move(capture)),
       queue_(settings.queueCapacity) {
   auto& cap = capture_->cap;

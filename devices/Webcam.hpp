@@ -86,7 +86,7 @@ class Webcam {
   struct Capture;
 
  private:
-  Webcam(const WebcamSettings& settings, std::unique_ptr<Capture> capture);
+  Webcam(const WebcamSettings& settings, WebcamSourceKind kind, std::unique_ptr<Capture> capture);
   void captureLoop();
   void encodeLoop();
   bool reopen();
