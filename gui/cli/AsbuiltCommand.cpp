@@ -16,14 +16,6 @@ namespace {
 
 constexpr const char* kName = "asbuilt";
 
-// A cloud file, or a SLAM result folder's cloud.ply.
-std::string surveyFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return (std::filesystem::path(path) / "cloud.ply").string();
-  return path;
-}
-
 bool readSettings(const Args& args, Context& ctx, asbuilt::DeviationSettings& s, double& scale) {
   double threads = s.threads;
   if (!numberOption(args, "max-distance", s.maxDistance, ctx, kName) ||
@@ -83,7 +75,7 @@ int runAsbuilt(const Args& args, Context& ctx) {
   asbuilt::DeviationSettings s;
   double scale = 1.0;
   if (!readSettings(args, ctx, s, scale)) return kExitUsage;
-  const std::string surveyPath = surveyFile(args.positional()[0]);
+  const std::string surveyPath = cloudInput(args.positional()[0]);
   const std::string designPath = args.positional()[1];
   auto design = mesh::readModel(designPath, scale);
   if (!design) return fail(ctx, kName, design.error().message);

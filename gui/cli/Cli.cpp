@@ -22,7 +22,8 @@ namespace {
 std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
-                     filterCommands, sectionCommands, planesCommands, compareCommands,
+                     filterCommands, sectionCommands, planesCommands, labelsCommands,
+                     compareCommands,
                      floorplanCommands, exportCommands, meshCommands, asbuiltCommands, changesCommands,
                      indexCommands,
                      recordCommands, emulateCommands}) {
@@ -100,6 +101,14 @@ class StderrProgress {
 int fail(Context& ctx, const std::string& command, const std::string& message, int code) {
   ctx.err << "traverse " << command << ": " << message << '\n';
   return code;
+}
+
+std::string cloudInput(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return (std::filesystem::path(path) / "cloud.ply").string();
+  }
+  return path;
 }
 
 int fail(Context& ctx, const std::string& command, const Error& error) {

@@ -39,6 +39,9 @@ int fail(Context& ctx, const std::string& command, const std::string& message,
 bool numberOption(const Args& args, const std::string& flag, double& value, Context& ctx,
                   const std::string& command, bool nonNegative = true);
 
+// A cloud file, or a SLAM result folder's cloud.ply (`traverse slam --out` folders).
+std::string cloudInput(const std::string& path);
+
 // Reports an engine error: an Invalid one (the user asked for something impossible, such as
 // an unknown scene) is a usage error (2); any other is a failed job (1).
 int fail(Context& ctx, const std::string& command, const Error& error);
@@ -51,6 +54,7 @@ std::vector<Command> sectionCommands();
 std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
+std::vector<Command> labelsCommands();
 std::vector<Command> compareCommands();
 std::vector<Command> emulateCommands();
 std::vector<Command> recordCommands();

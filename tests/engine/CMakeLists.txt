@@ -4,6 +4,7 @@ foreach(dir spatial filters io/bag io/cloud io/rosbag2 io/mcap io/recording io/m
   add_subdirectory(${dir})
 endforeach()
 add_subdirectory(segment)
+add_subdirectory(labels)
 add_subdirectory(compare)
 add_subdirectory(bim)
 add_subdirectory(mesh)
