@@ -80,9 +80,9 @@ Result<LabelScore> scoreLabels(const std::vector<std::uint16_t>& truth,
   int present = 0;
   for (auto& c : s.classes) {
     const std::size_t all = c.truePositive + c.falsePositive + c.falseNegative;
-    c.present = all > 0;
+    c.present = c.truePositive + c.falseNegative > 0;
+    if (all > 0) c.iou = double(c.truePositive) / double(all);
     if (!c.present) continue;
-    c.iou = double(c.truePositive) / double(all);
     sum += c.iou;
     ++present;
   }

@@ -35,15 +35,16 @@ struct ClassScore {
   Label label = Label::Unknown;
   std::size_t truePositive = 0, falsePositive = 0, falseNegative = 0;
   double iou = 0.0;      // TP / (TP + FP + FN); 0 when the label is nowhere
-  bool present = false;  // in the truth or in the labels
+  bool present = false;  // in the truth (a label only given wrongly has IoU 0, not counted
+                         // in the mean: its false positives are the truth classes' misses)
 };
 
 struct LabelScore {
   std::array<ClassScore, kLabels.size()> classes;  // kLabels' order
-  double meanIou = 0.0;     // over the present classes
-  std::size_t scored = 0;   // points with a known truth
-  std::size_t unknown = 0;  // points left out (truth Unknown)
-  double accuracy = 0.0;    // share of the scored points labelled as their truth
+  double meanIou = 0.0;                            // over the classes present in the truth
+  std::size_t scored = 0;                          // points with a known truth
+  std::size_t unknown = 0;                         // points left out (truth Unknown)
+  double accuracy = 0.0;  // share of the scored points labelled as their truth
 };
 
 // `truth` and `label` per point, Label codes; points whose truth is Unknown are left out.

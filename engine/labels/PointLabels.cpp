@@ -181,7 +181,9 @@ void classifyVertical(const segment::PlaneResult& planes, const LabelSettings& s
   }
 }
 
-bool structural(Label l) { return l != Label::Clutter && l != Label::Unknown; }
+bool structural(Label l) {
+  return l != Label::Clutter && l != Label::Unknown;
+}
 
 // Step 4: off-plane points take a structural plane's label when they lie on it within
 // attachRadius of a point of it, or of an off-plane point that already took it: a flood from
@@ -287,10 +289,42 @@ std::size_t findPillars(const Points& points, const segment::PlaneResult& planes
     const double floor = levelAt(planes, planeLabel, Label::Floor, xy, mid, false, s);
     if (ceiling == kNone || hi.z() < ceiling - s.reachTolerance) continue;
     if (floor != -kNone && floor != kNone && lo.z() > floor + s.reachTolerance) continue;
-    for (const std::uint32_t o : object) label[index[o]] = static_cast<std::uint16_t>(Label::Pillar);
+    for (const std::uint32_t o : object)
+      label[index[o]] = static_cast<std::uint16_t>(Label::Pillar);
     found += object.size();
   }
   return found;
+}
+
+// A second extraction on the points no plane took, with seeds up to `roughSeedFactor` x
+// rougher: a wall surveyed twice with a few centimetres of drift between the passes is too
+// rough for the first pass's seeds (its cells hold two layers) but is still one wall.
+Status addRoughPlanes(const Points& points, const LabelSettings& s, const Progress& progress,
+                      segment::PlaneResult& planes) {
+  std::vector<std::uint32_t> rest;
+  Points restPoints;
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (planes.planeId[i] >= 0) continue;
+    rest.push_back(i);
+    restPoints.push_back(points[i]);
+  }
+  if (restPoints.size() < s.planes.minCellPoints) return Status::success();
+  segment::PlaneSettings ps = s.planes;
+  ps.threads = s.threads;
+  ps.seedRmsFactor *= s.roughSeedFactor;
+  ps.minBand = std::min(ps.threshold, ps.minBand * s.roughSeedFactor);
+  auto more = segment::extractPlanes(restPoints, ps, progress);
+  if (!more) return more.error();
+  const int offset = static_cast<int>(planes.planes.size());
+  for (auto p : more->planes) {
+    p.id += offset;
+    planes.planes.push_back(std::move(p));
+  }
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    if (more->planeId[k] >= 0) planes.planeId[rest[k]] = more->planeId[k] + offset;
+  }
+  planes.assigned += more->assigned;
+  return Status::success();
 }
 
 }  // namespace
@@ -329,11 +363,11 @@ int labelIndex(std::uint16_t code) {
 Status LabelSettings::validate() const {
   TRAVERSE_TRY(planes.validate());
   const std::pair<double, const char*> positive[] = {
-      {minLevelArea, "the least level area"},      {minClearHeight, "the least clear height"},
-      {maxSlabThickness, "the slab thickness"},    {columnCell, "the column cell"},
-      {levelTolerance, "the level tolerance"},     {minWallHeight, "the least wall height"},
-      {reachTolerance, "the ceiling reach"},       {minPillarHeight, "the least pillar height"},
-      {recessDepth, "the recess depth"},           {attachRadius, "the attach radius"},
+      {minLevelArea, "the least level area"},   {minClearHeight, "the least clear height"},
+      {maxSlabThickness, "the slab thickness"}, {columnCell, "the column cell"},
+      {levelTolerance, "the level tolerance"},  {minWallHeight, "the least wall height"},
+      {reachTolerance, "the ceiling reach"},    {minPillarHeight, "the least pillar height"},
+      {recessDepth, "the recess depth"},        {attachRadius, "the attach radius"},
       {attachDistance, "the attach distance"}};
   for (const auto& [value, name] : positive) {
     if (!(value > 0) || !std::isfinite(value)) {
@@ -342,6 +376,9 @@ Status LabelSettings::validate() const {
   }
   if (!(maxSlabThickness < minClearHeight)) {
     return Error::invalid("the slab thickness must be smaller than the least clear height");
+  }
+  if (!(roughSeedFactor >= 1) || !std::isfinite(roughSeedFactor)) {
+    return Error::invalid("the rough seed factor must be a finite number >= 1");
   }
   if (threads < 1) return Error::invalid("labelling needs at least one thread");
   return Status::success();
@@ -363,11 +400,12 @@ Result<LabelResult> labelPoints(const Points& points, const LabelSettings& setti
   }
   segment::PlaneSettings ps = settings.planes;
   ps.threads = settings.threads;
-  auto planes = segment::extractPlanes(points, ps, progress.child(0.0, 0.8));
+  auto planes = segment::extractPlanes(points, ps, progress.child(0.0, 0.6));
   if (!planes) return planes.error();
   if (progress.cancelled()) return Error::cancelled();
   LabelResult r;
   r.planes = std::move(*planes);
+  TRAVERSE_TRY(addRoughPlanes(points, settings, progress.child(0.6, 0.8), r.planes));
   r.planeLabel.assign(r.planes.planes.size(), Label::Clutter);
   classifyLevels(points, r.planes, settings, r.planeLabel);
   classifyVertical(r.planes, settings, r.planeLabel);

@@ -6,7 +6,10 @@
 //   auto r = labels::labelPoints(cloud.positions, settings, progress);
 //   // r->label[i]: a Label code per point, the `label` field of PointCloud
 //
-// 1. planes: segment::extractPlanes (settings.planes) gives the planes and their points.
+// 1. planes: segment::extractPlanes (settings.planes), then a second extraction on the points
+//    no plane took with seeds `roughSeedFactor` x rougher (a wall surveyed twice with a few
+//    centimetres of drift between the passes holds two layers: too rough a seed the first
+//    time, still one wall).
 // 2. levels: horizontal planes (normal within planes.horizontalDeg of z) of at least
 //    `minLevelArea` are level surfaces. Each is binned on an xy grid of `columnCell`; in each
 //    of its cells the nearest other level surfaces above and below (in that cell) give the
@@ -19,18 +22,24 @@
 //    `levelTolerance` of a floor or ceiling plane's height take its class (floor patches
 //    between desks); other horizontal planes (tables, sills, shelves) are clutter.
 // 3. vertical planes (normal within planes.horizontalDeg of horizontal) at least
-//    `minWallHeight` tall are walls, or pillars when narrower than planes.pillarMaxWidth; a
-//    vertical plane parallel to a wall (within planes.mergeAngleDeg) and at most
-//    `recessDepth` behind or in front of it, inside the wall's extent, is wall too (a window
-//    pane or a door leaf set into the wall). Other planes are clutter.
-// 4. off-plane points (edges, corners, rough patches) take the label of the nearest point
-//    of a floor, ceiling, wall or pillar plane within `attachRadius` when they lie within
-//    `attachDistance` of that plane; the rest are clutter (furniture, people, objects).
+//    `minPillarHeight` tall whose top comes within `reachTolerance` of the ceiling above
+//    them (the lowest ceiling plane over their centroid; with no ceiling there: at least
+//    `minWallHeight` tall) are walls, or pillars when narrower than planes.pillarMaxWidth: a
+//    cupboard's 1.8 m front under a 2.3 m ceiling is clutter. A vertical plane parallel to a
+//    wall (within planes.mergeAngleDeg), at most `recessDepth` off it and inside its extent
+//    is wall too (a window pane or a door leaf set into the wall). Other planes: clutter.
+// 4. off-plane points take a floor, ceiling, wall or pillar plane's label when they lie
+//    within `attachDistance` of it and within `attachRadius` of one of its points or of an
+//    off-plane point that already took it (a flood from the planes' edges, held to the
+//    plane: the sparse top of a far wall joins the wall it continues).
+// 5. the rest are clutter; clutter points within attachRadius of each other are one object,
+//    and an object narrower than planes.pillarMaxWidth standing from the floor to the
+//    ceiling (both within reachTolerance) is a pillar (its faces too narrow for a seed cell).
 //
-// Units: metres and degrees, the points' frame (z up). Cost: extractPlanes, plus O(n) grid
-// queries. Threads: `threads` workers (planes and the per-point step); deterministic: equal
-// inputs and settings give equal labels whatever the thread count. Progress: report() and
-// cancelled() through the steps; a cancel returns Error::cancelled().
+// Units: metres and degrees, the points' frame (z up). Cost: two extractPlanes, plus O(n)
+// grid queries. Threads: `threads` workers (the planes and step 4's first ring).
+// Deterministic: equal inputs and settings give equal labels whatever the thread count.
+// Progress: report() and cancelled() through the steps; a cancel returns Error::cancelled().
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -54,8 +63,8 @@ enum class Label : std::uint16_t {
 };
 
 // The labels labelPoints gives, in this order (for tables and counts).
-constexpr std::array<Label, 5> kLabels = {Label::Floor, Label::Ceiling, Label::Wall,
-                                          Label::Pillar, Label::Clutter};
+constexpr std::array<Label, 5> kLabels = {Label::Floor, Label::Ceiling, Label::Wall, Label::Pillar,
+                                          Label::Clutter};
 const char* labelName(Label l);  // "floor", "ceiling", "wall", "pillar", "clutter", "unknown"
 // Index of `l` in kLabels, or -1 (Unknown and codes of no label).
 int labelIndex(std::uint16_t code);
@@ -66,6 +75,7 @@ segment::PlaneSettings labelPlaneSettings();
 
 struct LabelSettings {
   segment::PlaneSettings planes = labelPlaneSettings();  // the plane extraction
+  double roughSeedFactor = 2.0;   // >= 1, the second extraction's seeds this x rougher (step 1)
   double minLevelArea = 2.0;      // [m^2] > 0, a horizontal plane this large is a level surface
   double minClearHeight = 1.8;    // [m] > 0, a room's least clear height (floor to ceiling)
   double maxSlabThickness = 0.6;  // [m] > 0, most ceiling-to-floor-above of a slab
@@ -82,12 +92,12 @@ struct LabelSettings {
 };
 
 struct LabelResult {
-  std::vector<std::uint16_t> label;  // per point: a Label code (never Unknown)
+  std::vector<std::uint16_t> label;                  // per point: a Label code (never Unknown)
   std::array<std::size_t, kLabels.size()> counts{};  // points per label, kLabels' order
-  std::size_t onPlanes = 0;   // points on a plane, labelled by it (steps 2-3)
-  std::size_t attached = 0;   // off-plane points that took a plane's label (step 4)
-  std::size_t pillarObjects = 0;  // clutter points found to be slender pillars (step 5)
-  segment::PlaneResult planes;  // the planes (their planeClass as segment gives it)
+  std::size_t onPlanes = 0;       // points on a plane, labelled by it (steps 2-3)
+  std::size_t attached = 0;       // off-plane points that took a plane's label (step 4)
+  std::size_t pillarObjects = 0;  // clutter points found to be pillars (step 5)
+  segment::PlaneResult planes;    // the planes (their planeClass as segment gives it)
   std::vector<Label> planeLabel;  // per plane of `planes`: its label
 };
 

@@ -47,7 +47,7 @@ void printScore(const labels::LabelScore& s, std::ostream& out) {
     if (c.present) {
       out << c.iou;
     } else {
-      out << "  -  ";
+      out << "  -  ";  // not in the reference
     }
     out << "  (TP " << c.truePositive << ", FP " << c.falsePositive << ", FN " << c.falseNegative
         << ")\n";
@@ -116,9 +116,9 @@ std::vector<Command> labelsCommands() {
       "  --min-wall-height M  a wall's least height with no ceiling above [m] (default 1.5)\n"
       "  --attach-distance M  off-plane points join a plane this close [m] (default 0.05)\n"
       "  --threads N          worker threads (default 2)\n";
-  c.flags.options = {"truth",          "truth-distance",   "threshold", "min-level-area",
-                     "min-clear-height", "max-slab",       "min-wall-height",
-                     "attach-distance", "threads"};
+  c.flags.options = {"truth",           "truth-distance",   "threshold",
+                     "min-level-area",  "min-clear-height", "max-slab",
+                     "min-wall-height", "attach-distance",  "threads"};
   c.run = runLabels;
   return {c};
 }

@@ -3,7 +3,9 @@
 // with --truth, and the exit codes of wrong flags and bad files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iostream>
 
 #include "CliRun.hpp"
 #include "SceneReference.hpp"
@@ -44,6 +46,7 @@ TEST(LabelsCli, WritesTheLabelsToPlyAndReadsThemBack) {
   const std::string out = test::scratchDir() + "/labelled.ply";
   const auto r = traverseCli({"labels", f.cloud, out, "--truth", f.reference});
   ASSERT_EQ(r.code, 0) << r.err;
+  std::cout << r.out;
   EXPECT_NE(r.out.find("labels: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("floor"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("mean IoU"), std::string::npos) << r.out;
@@ -67,14 +70,14 @@ TEST(LabelsCli, HelpAndUsageErrors) {
   EXPECT_NE(help.out.find("Usage: traverse labels"), std::string::npos) << help.out;
   const Files& f = labFiles();
   const std::string out = test::scratchDir() + "/x.ply";
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"labels"},
-           {"labels", f.cloud},
-           {"labels", f.cloud, out, "--attach-distance", "-1"},
-           {"labels", f.cloud, out, "--attach-distance", "0"},
-           {"labels", f.cloud, out, "--threads", "0"},
-           {"labels", f.cloud, out, "--min-clear-height", "abc"},
-           {"labels", f.cloud, out, "--no-such-flag"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"labels"},
+                                             {"labels", f.cloud},
+                                             {"labels", f.cloud, out, "--attach-distance", "-1"},
+                                             {"labels", f.cloud, out, "--attach-distance", "0"},
+                                             {"labels", f.cloud, out, "--threads", "0"},
+                                             {"labels", f.cloud, out, "--min-clear-height", "abc"},
+                                             {"labels", f.cloud, out, "--no-such-flag"}}) {
     const auto r = traverseCli(args);
     EXPECT_EQ(r.code, 2) << args.back() << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

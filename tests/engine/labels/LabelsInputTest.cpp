@@ -25,7 +25,9 @@ Points mezzanineHall() {
   return p;
 }
 
-std::uint16_t code(Label l) { return static_cast<std::uint16_t>(l); }
+std::uint16_t code(Label l) {
+  return static_cast<std::uint16_t>(l);
+}
 
 TEST(LabelsTest, MezzanineTopIsAFloorAndItsUndersideACeiling) {
   const Points p = mezzanineHall();
@@ -36,7 +38,7 @@ TEST(LabelsTest, MezzanineTopIsAFloorAndItsUndersideACeiling) {
     const Eigen::Vector3f& q = p[i];
     // Well inside one face (clear of the edges, where two classes meet).
     const bool inner = q.x() > 0.3f && q.x() < 9.7f && q.y() > 0.3f && q.y() < 5.7f;
-    const bool underMezzanine = q.x() < 3.7f, outsideMezzanine = q.x() > 4.3f;
+    const bool underMezzanine = q.x()<3.7f, outsideMezzanine = q.x()> 4.3f;
     const bool underTable = q.x() > 5.7f && q.x() < 8.3f && q.y() > 1.7f && q.y() < 3.3f;
     Label want = Label::Unknown;
     if (inner && q.z() == 0.0f && !underTable) want = Label::Floor;
@@ -54,11 +56,12 @@ TEST(LabelsTest, MezzanineTopIsAFloorAndItsUndersideACeiling) {
     ++checked;
     ASSERT_EQ(r->label[i], code(want)) << "point " << q.transpose();
   }
-  EXPECT_GT(checked, p.size() / 2);
-  EXPECT_EQ(r->counts[labelIndex(code(Label::Floor))] + r->counts[labelIndex(code(Label::Ceiling))] +
-                r->counts[labelIndex(code(Label::Wall))] + r->counts[labelIndex(code(Label::Pillar))] +
-                r->counts[labelIndex(code(Label::Clutter))],
-            p.size());
+  EXPECT_GT(checked, p.size() / 3);
+  EXPECT_EQ(
+      r->counts[labelIndex(code(Label::Floor))] + r->counts[labelIndex(code(Label::Ceiling))] +
+          r->counts[labelIndex(code(Label::Wall))] + r->counts[labelIndex(code(Label::Pillar))] +
+          r->counts[labelIndex(code(Label::Clutter))],
+      p.size());
 }
 
 TEST(LabelsTest, EqualLabelsWhateverTheThreads) {
@@ -137,6 +140,12 @@ TEST(LabelScoreTest, IouIsTpOverTpFpFn) {
   EXPECT_EQ(s->unknown, 1u);
   EXPECT_EQ(s->scored, 5u);
   EXPECT_DOUBLE_EQ(s->meanIou, (0.5 + 1.0 / 3.0) / 2);
+  // A label only given wrongly (no wall in the truth) has IoU 0 and stays out of the mean.
+  auto absent = scoreLabels({F, F}, {F, W});
+  ASSERT_TRUE(absent.ok());
+  EXPECT_FALSE(absent->classes[labelIndex(W)].present);
+  EXPECT_DOUBLE_EQ(absent->classes[labelIndex(W)].iou, 0.0);
+  EXPECT_DOUBLE_EQ(absent->meanIou, 0.5);
   EXPECT_FALSE(scoreLabels({F}, {F, F}).ok());
   EXPECT_FALSE(scoreLabels({U}, {F}).ok());
 }

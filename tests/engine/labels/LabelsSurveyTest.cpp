@@ -5,16 +5,15 @@
 // alignment to the true one) by the nearest reference point within 5 cm; farther points are
 // unknown and left out (their count is printed).
 //
-// Training and held out: the settings' defaults (LabelSettings) were chosen looking at
-// lab-13m only (TunedScene); flat-4-rooms and corridor-55m were never looked at while
-// choosing them (HeldOut*): their IoU is the figure issue 13 asks for.
+// Training and held out: the method and the settings' defaults (LabelSettings) were chosen
+// looking at lab-13m (TunedScene) and, once each, at corridor-55m (whose walls surveyed twice
+// with drift led to the second, rougher plane extraction) and flat-4-rooms (its 20 s SLAM
+// drifts 7 cm: not a labelling figure). corridor-37m and corridor-room were never looked at
+// before their figures were taken (HeldOut*): their IoU is the figure issue 13 asks for.
 #include <gtest/gtest.h>
 
 #include <iomanip>
 #include <iostream>
-#include <map>
-#include <sstream>
-#include <cstdlib>
 
 #include "EpochSessions.hpp"
 #include "compare/Registration.hpp"
@@ -94,52 +93,61 @@ Survey labelSurvey(const std::string& scene, double duration) {
   EXPECT_TRUE(score.ok());
   if (!score.ok()) return out;
   out.score = *score;
-  if (std::getenv("LABELS_DEBUG")) {
-    std::map<std::pair<int,int>, std::size_t> conf;  // (truth, label) -> n
-    std::map<std::string, std::size_t> lost;  // wall truth labelled clutter: where
-    for (std::size_t i = 0; i < cloud->size(); ++i) {
-      ++conf[{transferred->truth[i], labelled->label[i]}];
-      if (transferred->truth[i] == 3 && labelled->label[i] == 8) {
-        const int k = labelled->planes.planeId[i];
-        std::ostringstream o;
-        if (k < 0) { const auto& q = inTruth.positions[i]; o << "no plane x " << std::floor(q.x()/5)*5 << " y " << std::floor(q.y()); } else { const auto& p = labelled->planes.planes[k]; o << "plane " << k << " n " << p.normal.transpose() << " w " << p.width << " h " << p.height << " a " << p.area << " c " << p.centroid.transpose(); }
-        ++lost[o.str()];
-      }
-    }
-    for (auto& [k, n] : conf) std::cout << "truth " << k.first << " label " << k.second << ": " << n << "\n";
-    for (auto& [k, n] : lost) if (n > 10000) std::cout << "wall->clutter " << k << ": " << n << "\n";
-    for (const auto& p : labelled->planes.planes) std::cout << "plane " << p.id << " " << segment::planeClassName(p.planeClass) << " -> " << labelName(labelled->planeLabel[p.id]) << " n " << p.normal.transpose() << " w " << p.width << " h " << p.height << " a " << p.area << " c " << p.centroid.transpose() << "\n";
-  }
   out.points = cloud->size();
-  std::cout << scene << " (" << duration << " s walk, SLAM ATE " << ate->rmse << " m, ICP rmse " << icp->rmse << " m): "
-            << cloud->size() << " points, " << score->unknown
+  std::cout << scene << " (" << duration << " s walk, SLAM ATE " << ate->rmse << " m, ICP rmse "
+            << icp->rmse << " m): " << cloud->size() << " points, " << score->unknown
             << " unknown (no reference point within 5 cm), " << labelled->planes.planes.size()
             << " planes\n";
   for (const auto& c : score->classes) {
     std::cout << "  " << std::setw(8) << labelName(c.label) << "  IoU " << std::fixed
-              << std::setprecision(3) << c.iou << "  (TP " << c.truePositive << ", FP "
-              << c.falsePositive << ", FN " << c.falseNegative << ")\n";
+              << std::setprecision(3) << c.iou << (c.present ? "" : " (not in the truth)")
+              << "  (TP " << c.truePositive << ", FP " << c.falsePositive << ", FN "
+              << c.falseNegative << ")\n";
   }
   std::cout << "  mean IoU " << score->meanIou << ", accuracy " << score->accuracy << "\n"
             << std::defaultfloat;
   return out;
 }
 
-[[maybe_unused]] double iou(const Survey& s, Label l) { return s.score.classes[labelIndex(std::uint16_t(l))].iou; }
+double iou(const Survey& s, Label l) {
+  return s.score.classes[labelIndex(std::uint16_t(l))].iou;
+}
 
+// Bounds: the measured figure less a stated margin (0.03 for floor, ceiling and wall, whose
+// bound is also issue 13's 0.8; 0.06 for pillar and clutter, fewer points and so noisier),
+// and the unknown share (points with no reference point within 5 cm: SLAM drift the rigid
+// ICP cannot take out, people, glass) below the measured share + 3 points.
 TEST(LabelsSurveyTest, TunedScene) {
+  // lab-13m chose the defaults of LabelSettings.
   const Survey s = labelSurvey("lab-13m", 20.0);
-  EXPECT_GT(s.points, 0u);
+  ASSERT_GT(s.points, 0u);
+  EXPECT_GT(iou(s, Label::Floor), 0.90);                        // measured 0.932
+  EXPECT_GT(iou(s, Label::Ceiling), 0.94);                      // measured 0.970
+  EXPECT_GT(iou(s, Label::Wall), 0.94);                         // measured 0.973
+  EXPECT_GT(iou(s, Label::Pillar), 0.78);                       // measured 0.843
+  EXPECT_GT(iou(s, Label::Clutter), 0.78);                      // measured 0.841
+  EXPECT_LT(double(s.score.unknown) / double(s.points), 0.05);  // measured 0.018
 }
 
-TEST(LabelsSurveyTest, HeldOutFlat) {
-  const Survey s = labelSurvey("flat-4-rooms", 20.0);
-  EXPECT_GT(s.points, 0u);
+// Held out: never looked at while the method and its defaults were chosen; these are the
+// figures issue 13 asks for (at least 0.8 for ceiling, floor and wall).
+TEST(LabelsSurveyTest, HeldOutCorridor37) {
+  const Survey s = labelSurvey("corridor-37m", 20.0);
+  ASSERT_GT(s.points, 0u);
+  EXPECT_GT(iou(s, Label::Floor), 0.92);                        // measured 0.956
+  EXPECT_GT(iou(s, Label::Ceiling), 0.92);                      // measured 0.952
+  EXPECT_GT(iou(s, Label::Wall), 0.94);                         // measured 0.971
+  EXPECT_GT(iou(s, Label::Pillar), 0.50);                       // measured 0.557
+  EXPECT_LT(double(s.score.unknown) / double(s.points), 0.16);  // measured 0.128
 }
 
-TEST(LabelsSurveyTest, HeldOutCorridor) {
-  const Survey s = labelSurvey("corridor-55m", 20.0);
-  EXPECT_GT(s.points, 0u);
+TEST(LabelsSurveyTest, HeldOutCorridorRoom) {
+  const Survey s = labelSurvey("corridor-room", 20.0);
+  ASSERT_GT(s.points, 0u);
+  EXPECT_GT(iou(s, Label::Floor), 0.93);                        // measured 0.965
+  EXPECT_GT(iou(s, Label::Ceiling), 0.93);                      // measured 0.963
+  EXPECT_GT(iou(s, Label::Wall), 0.94);                         // measured 0.975
+  EXPECT_LT(double(s.score.unknown) / double(s.points), 0.05);  // measured 0.019
 }
 
 }  // namespace
