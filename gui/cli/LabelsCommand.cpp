@@ -1,10 +1,11 @@
-// traverse labels IN OUT [--truth REFERENCE] [--truth-distance M] [--threshold M]
+// traverse labels IN OUT [--truth REFERENCE [--register]] [--truth-distance M] [--threshold M]
 //                 [--min-level-area M2] [--min-clear-height M] [--max-slab M]
 //                 [--min-wall-height M] [--attach-distance M] [--threads N]
 #include <iomanip>
 #include <ostream>
 
 #include "cli/Command.hpp"
+#include "compare/Registration.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "labels/LabelScore.hpp"
 #include "labels/PointLabels.hpp"
@@ -85,7 +86,20 @@ int runLabels(const Args& args, Context& ctx) {
   }
   printCounts(*r, ctx.out);
   if (reference.empty()) return kExitOk;
-  auto moved = labels::transferLabels(reference, labelled, truthDistance);
+  // --register: IN onto the reference first (a SLAM result is in its own levelled frame).
+  PointCloud scored = labelled;
+  if (args.has("register")) {
+    auto reg =
+        compare::registerClouds(reference, labelled, compare::RegistrationSettings{}, ctx.progress);
+    if (!reg) return fail(ctx, kName, "registration onto the reference: " + reg.error().message);
+    for (std::size_t i = 0; i < scored.size(); ++i) {
+      scored.positions[i] = (reg->T_a_b * labelled.world(i)).cast<float>();
+    }
+    scored.origin.setZero();
+    ctx.out << "registered onto the reference: rmse " << reg->rmse << " m, overlap " << reg->overlap
+            << "\n";
+  }
+  auto moved = labels::transferLabels(reference, scored, truthDistance);
   if (!moved) return fail(ctx, kName, moved.error());
   auto score = labels::scoreLabels(moved->truth, r->label);
   if (!score) return fail(ctx, kName, score.error().message);
@@ -100,14 +114,17 @@ std::vector<Command> labelsCommands() {
   c.name = kName;
   c.summary = "label every point floor, ceiling, wall, pillar or clutter";
   c.help =
-      "Usage: traverse labels IN OUT [--truth REFERENCE] [--truth-distance M] [--threshold M]\n"
-      "                       [--min-level-area M2] [--min-clear-height M] [--max-slab M]\n"
-      "                       [--min-wall-height M] [--attach-distance M] [--threads N]\n\n"
+      "Usage: traverse labels IN OUT [--truth REFERENCE [--register]] [--truth-distance M]\n"
+      "                       [--threshold M] [--min-level-area M2] [--min-clear-height M]\n"
+      "                       [--max-slab M] [--min-wall-height M] [--attach-distance M]\n"
+      "                       [--threads N]\n\n"
       "IN is a levelled (z up) cloud or a SLAM result folder (its cloud.ply); OUT is IN with a\n"
       "label per point (PLY `label`, LAS classification): 1 floor, 2 ceiling, 3 wall,\n"
       "4 pillar, 8 clutter (the simulator's codes). Method: docs/labels.md.\n\n"
       "  --truth REF          a labelled reference in IN's frame (the simulator's gt_cloud.ply):\n"
       "                       prints the IoU per label\n"
+      "  --register           first register IN onto REF (plane-based coarse alignment, then\n"
+      "                       ICP): for a SLAM result of a simulated session\n"
       "  --truth-distance M   farther from every reference point is unknown [m] (default 0.05)\n"
       "  --threshold M        the planes' consensus band [m] (default 0.10)\n"
       "  --min-level-area M2  least area of a floor or ceiling plane [m2] (default 2)\n"
@@ -119,6 +136,7 @@ std::vector<Command> labelsCommands() {
   c.flags.options = {"truth",           "truth-distance",   "threshold",
                      "min-level-area",  "min-clear-height", "max-slab",
                      "min-wall-height", "attach-distance",  "threads"};
+  c.flags.switches = {"register"};
   c.run = runLabels;
   return {c};
 }

@@ -6,6 +6,7 @@ traverse_add_test(labels_tests
   LABELS unit)
 target_include_directories(labels_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../changes)
 traverse_add_test(labels_cli_tests
-  SOURCES LabelsCliTest.cpp
-  LIBS traverse_labels traverse_cli traverse_cloudio
+  SOURCES LabelsCliTest.cpp ../changes/EpochSessions.cpp
+  LIBS traverse_labels traverse_cli traverse_slam traverse_cloudio
   LABELS cli)
+target_include_directories(labels_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../changes)

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "CliRun.hpp"
+#include "EpochSessions.hpp"
 #include "SceneReference.hpp"
 #include "TestData.hpp"
 #include "io/cloud/CloudFile.hpp"
@@ -41,6 +42,14 @@ const Files& labFiles() {
   return files;
 }
 
+// The printed IoU of `name` ("  wall     0.973  (TP ..."), or -1.
+double printedIou(const std::string& out, const std::string& name) {
+  const std::string key = "\n  " + name + " ";
+  const auto at = out.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stod(out.substr(at + key.size()));
+}
+
 TEST(LabelsCli, WritesTheLabelsToPlyAndReadsThemBack) {
   const Files& f = labFiles();
   const std::string out = test::scratchDir() + "/labelled.ply";
@@ -62,6 +71,50 @@ TEST(LabelsCli, WritesTheLabelsToPlyAndReadsThemBack) {
     EXPECT_NE(r.out.find(std::string("  ") + name), std::string::npos) << name << "\n" << r.out;
   }
   EXPECT_NE(r.out.find(" 0 unknown"), std::string::npos) << r.out;
+  // The noise-free reference: measured floor 0.982, ceiling 0.987, wall 0.954 (bounds 0.03
+  // below).
+  EXPECT_GT(printedIou(r.out, "floor"), 0.95);
+  EXPECT_GT(printedIou(r.out, "ceiling"), 0.95);
+  EXPECT_GT(printedIou(r.out, "wall"), 0.92);
+}
+
+// A SLAM result folder as IN, scored against its session's reference after --register (the
+// SLAM's frame is its own): the figures of LabelsSurveyTest.TunedScene (measured floor 0.932,
+// ceiling 0.970, wall 0.973; bounds 0.03 below).
+TEST(LabelsCli, RegistersASlamResultOntoItsReference) {
+  sim::SimulationSettings s;
+  s.seed = 1;
+  s.rig = "backpack-vlp16";
+  s.duration = 20.0;
+  s.cameras.enabled = false;
+  const test::EpochSession run = test::slamSession("lab-13m", s);
+  const std::string out = test::scratchDir() + "/labelled.ply";
+  const auto r = traverseCli(
+      {"labels", run.slam, out, "--truth", run.session + "/gt_cloud.ply", "--register"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::cout << r.out;
+  EXPECT_NE(r.out.find("registered onto the reference"), std::string::npos) << r.out;
+  EXPECT_GT(printedIou(r.out, "floor"), 0.90);
+  EXPECT_GT(printedIou(r.out, "ceiling"), 0.94);
+  EXPECT_GT(printedIou(r.out, "wall"), 0.94);
+  // Without --register the frames differ: the same labels score far lower.
+  const auto raw = traverseCli({"labels", run.slam, out, "--truth", run.session + "/gt_cloud.ply"});
+  ASSERT_EQ(raw.code, 0) << raw.err;
+  EXPECT_LT(printedIou(raw.out, "wall"), 0.5) << raw.out;
+}
+
+// LAS carries the label as the point's classification (and reads it back as the label).
+TEST(LabelsCli, WritesTheLabelsToLas) {
+  const Files& f = labFiles();
+  const std::string out = test::scratchDir() + "/labelled.las";
+  const auto r = traverseCli({"labels", f.cloud, out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto back = readCloudFile(out);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_TRUE(back->has(kLabel));
+  auto engine = labels::labelPoints(f.points.positions);
+  ASSERT_TRUE(engine.ok());
+  EXPECT_EQ(back->label, engine->label);
 }
 
 TEST(LabelsCli, HelpAndUsageErrors) {
