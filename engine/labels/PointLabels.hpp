@@ -97,7 +97,8 @@ struct LabelResult {
   std::size_t onPlanes = 0;       // points on a plane, labelled by it (steps 2-3)
   std::size_t attached = 0;       // off-plane points that took a plane's label (step 4)
   std::size_t pillarObjects = 0;  // clutter points found to be pillars (step 5)
-  segment::PlaneResult planes;    // the planes (their planeClass as segment gives it)
+  segment::PlaneResult planes;    // both extractions' planes, the first's ids first
+                                  // (planeClass as segment gives it: see planeLabel)
   std::vector<Label> planeLabel;  // per plane of `planes`: its label
 };
 
