@@ -22,7 +22,8 @@ namespace {
 std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
-                     filterCommands, sectionCommands, planesCommands, compareCommands,
+                     filterCommands, sectionCommands, planesCommands, labelsCommands,
+                     compareCommands,
                      floorplanCommands, exportCommands, meshCommands, asbuiltCommands, changesCommands,
                      indexCommands,
                      recordCommands, emulateCommands}) {

@@ -63,6 +63,7 @@ TEST(InputCloud, AFolderWithoutCloudAndAnEmptyCloudAreOneLineErrors) {
   std::ofstream(dir + "/design.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   const std::vector<std::vector<std::string>> commands = {
       {"planes", "IN", "--out", dir + "/p.json"},
+      {"labels", "IN", dir + "/l.ply"},
       {"floorplan", "IN", "--out", dir + "/plan.json"},
       {"mesh", "IN", "--out", dir + "/m.obj"},
       {"section", "IN", "--out", dir + "/s.svg"},
