@@ -6,8 +6,10 @@
 #include <cctype>  // tolower
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
 
 #include "devices/recorder/DeviceSession.hpp"
 #include "devices/recorder/SessionBag.hpp"
@@ -43,7 +45,7 @@ std::string journalPath(const std::string& out) {
 }  // namespace
 
 Status RecorderSettings::validate() const {
-  if (out.empty()) return Error::invalid("give the bag to write (--out)");
+  if (out.empty() && !monitorOnly) return Error::invalid("give the bag to write (--out)");
   if (!vlp16 && !hokuyo && rplidar.empty() && pantilt.empty() && webcams.empty()) {
     return Error::invalid(
         "give at least one device to record (--vlp16 HOST:PORT, --hokuyo "
@@ -67,7 +69,25 @@ struct Recorder::Impl {
   std::vector<std::unique_ptr<DeviceSession>> polled;  // the scanners
   std::vector<DeviceSession*> all;                     // vlp16 (if any), then polled
 
-  Impl(const RecorderSettings& s, BagWriter b) : settings(s), bag(std::move(b), settings) {}
+  std::mutex markMutex;
+  std::vector<std::pair<std::string, double>> marks;  // label, time: not yet written
+
+  Impl(const RecorderSettings& s, std::optional<BagWriter> b)
+      : settings(s), bag(std::move(b), settings) {}
+
+  // The markers given since the last call, as events.
+  Status writeMarks() {
+    std::vector<std::pair<std::string, double>> due;
+    {
+      std::lock_guard<std::mutex> lock(markMutex);
+      due.swap(marks);
+    }
+    for (const auto& [label, t] : due) {
+      ++bag.report().markers;
+      TRAVERSE_TRY(bag.event({{"device", "recorder"}, {"event", "marker"}, {"label", label}}, t));
+    }
+    return {};
+  }
 
   // Every session, in a fixed order (the loop turns walk it ~500 times a second).
   const std::vector<DeviceSession*>& sessions() const { return all; }
@@ -102,6 +122,7 @@ struct Recorder::Impl {
 
   // True (and a disk_low event) when the disk holding the recording is nearly full.
   Result<bool> diskLow() {
+    if (settings.monitorOnly) return false;
     const std::uint64_t left = freeBytes(settings.out);
     if (left >= settings.minFreeBytes) return false;
     bag.report().stoppedForDisk = true;
@@ -140,6 +161,7 @@ Status Recorder::Impl::recordUntilStopped(const Progress& progress, Clock::time_
     }
     TRAVERSE_TRY(drain(Clock::now() + std::chrono::milliseconds(100)));
     TRAVERSE_TRY(watch());
+    TRAVERSE_TRY(writeMarks());
     if (!warnedWaiting && elapsed > 2.0) {
       warnedWaiting = true;
       for (auto* s : sessions()) {
@@ -175,6 +197,7 @@ Status Recorder::Impl::stopped() {
                     {"pantilt_packets", r.pantiltPackets},
                     {"camera_frames", cameraFrames},
                     {"stopped_for_disk", r.stoppedForDisk},
+                    {"markers", r.markers},
                     {"gaps", r.gaps.size()}},
                    wallNow());
 }
@@ -193,9 +216,13 @@ Result<std::unique_ptr<Recorder>> Recorder::open(const RecorderSettings& setting
     if (!w) return w.error();
     webcams.push_back(std::move(*w));
   }
-  auto bag = BagWriter::open(journalPath(settings.out));
-  if (!bag) return bag.error();
-  auto impl = std::make_unique<Impl>(settings, std::move(*bag));
+  std::optional<BagWriter> writer;
+  if (!settings.monitorOnly) {
+    auto bag = BagWriter::open(journalPath(settings.out));
+    if (!bag) return bag.error();
+    writer = std::move(*bag);
+  }
+  auto impl = std::make_unique<Impl>(settings, std::move(writer));
   impl->vlp16 = std::move(vlp16);
   if (impl->vlp16) impl->vlp16->attach(impl->bag);
   for (auto make : {hokuyoSession, rplidarSession, panTiltSession}) {
@@ -235,6 +262,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   for (auto* s : r.sessions()) {
     if (failure.ok()) failure = s->finish();
   }
+  if (failure.ok()) failure = r.writeMarks();  // given while the loop ended
   RecordReport& report = r.bag.report();
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   report.queueDrops = 0;
@@ -244,7 +272,7 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   if (!failure.ok()) return failure.error();
   if (!closed.ok()) return closed.error();
   const std::string journal = journalPath(r.settings.out);
-  if (journal != r.settings.out) {
+  if (!r.settings.monitorOnly && journal != r.settings.out) {
     // The MCAP file, message for message from the journal; the journal stays if that fails.
     ExportSettings es;
     es.format = "mcap";
@@ -256,6 +284,11 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
     std::filesystem::remove(journal, ec);
   }
   return report;
+}
+
+void Recorder::mark(const std::string& label) {
+  std::lock_guard<std::mutex> lock(impl_->markMutex);
+  impl_->marks.emplace_back(label, wallNow());
 }
 
 }  // namespace traverse::devices

@@ -25,7 +25,8 @@
 //                      clock_resync, health_warning / health_error / reset / motor
 //                      (RPLidar), device_reset / points_lost / station_lost / no_banner /
 //                      bad_lines (pan-tilt), ended / lost / reopened / bad_frames
-//                      (webcams), recording_stopped (the totals)
+//                      (webcams), marker (Recorder::mark: a label), recording_stopped (the
+//                      totals)
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
 // one revolution); `traverse bag reindex` indexes what was written.
@@ -55,6 +56,8 @@ struct WebcamInput {
 };
 std::string webcamTopic(const std::string& name);  // "/camera/<name>/image_raw/compressed"
 bool isWebcamName(const std::string& name);        // a letter, then letters, digits and _
+// The name of the index-th camera given none: front, back, camera3, camera4, ...
+std::string defaultWebcamName(std::size_t index);
 
 struct RecorderSettings {
   // The recording to write: a ROS 1 bag, or an MCAP file (a name ending in .mcap). An MCAP
@@ -85,6 +88,16 @@ struct RecorderSettings {
   // has less free space than this, checked every second. [bytes]
   std::uint64_t minFreeBytes = 256ull << 20;
   std::function<bool()> stopRequested;  // polled every 100 ms (a signal handler's flag)
+  // Live taps (a window's live view and device status), called on the recorder's thread:
+  // keep them quick and copy what is needed. onMessage sees every message as it is written
+  // (topic, record time [s since 1970], the ROS1-serialised bytes), onEvent every
+  // /traverse/events message (its JSON text, with "device", "event" and "t").
+  std::function<void(const std::string& topic, double time,
+                     const std::vector<std::uint8_t>& data)> onMessage;
+  std::function<void(const std::string& eventJson)> onEvent;
+  // The devices connected, watched and tapped as in a recording, but no bag written (`out`
+  // is not needed): what a live view shows before Record.
+  bool monitorOnly = false;
   Status validate() const;
 };
 
@@ -113,6 +126,7 @@ struct RecordReport {
   std::size_t kernelDrops = 0;      // datagrams the kernel dropped (SO_RXQ_OVFL)
   std::size_t queueDrops = 0;       // messages dropped because a queue was full (all devices)
   std::size_t events = 0;           // /traverse/events messages
+  std::size_t markers = 0;          // marker events (Recorder::mark)
   std::size_t queueHighWater = 0;   // most datagrams waiting at once
   std::size_t hourRollovers = 0, clockResyncs = 0;
   std::size_t hokuyoScans = 0;          // LaserScans written
@@ -144,6 +158,10 @@ class Recorder {
   // Records until the duration is over, stopRequested(), progress is cancelled or the disk
   // is nearly full (a clean stop in every case), then closes the bag. An Io error when the bag cannot be written.
   Result<RecordReport> run(const Progress& progress = Progress::none());
+
+  // A marker event ({"event": "marker", "label": label}) stamped now, written by run()'s
+  // loop within 0.1 s (or at its stop). Thread-safe: any thread may call it while run() runs.
+  void mark(const std::string& label);
 
   struct Impl;
 

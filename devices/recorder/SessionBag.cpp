@@ -23,7 +23,7 @@ std::string clockText(double t) {
   return text;
 }
 
-SessionBag::SessionBag(BagWriter bag, const RecorderSettings& settings)
+SessionBag::SessionBag(std::optional<BagWriter> bag, const RecorderSettings& settings)
     : bag_(std::move(bag)), settings_(settings) {
   const auto& text = ros::stringTypeInfo();
   eventConn_ = addConnection("/traverse/events", text.type, text.md5sum, text.definition);
@@ -31,19 +31,28 @@ SessionBag::SessionBag(BagWriter bag, const RecorderSettings& settings)
 
 std::uint32_t SessionBag::addConnection(const std::string& topic, const std::string& type,
                                         const std::string& md5sum, const std::string& definition) {
-  return bag_.addConnection(topic, type, md5sum, definition, "/traverse_record");
+  const auto id = bag_ ? bag_->addConnection(topic, type, md5sum, definition, "/traverse_record")
+                      : static_cast<std::uint32_t>(topics_.size());
+  if (topics_.size() <= id) topics_.resize(id + 1);
+  topics_[id] = topic;
+  return id;
 }
 
 Status SessionBag::write(std::uint32_t connection, double time,
                          const std::vector<std::uint8_t>& data) {
-  return bag_.write(connection, rosTime(time), data);
+  if (settings_.onMessage && connection < topics_.size()) {
+    settings_.onMessage(topics_[connection], time, data);
+  }
+  return bag_ ? bag_->write(connection, rosTime(time), data) : Status{};
 }
 
 Status SessionBag::event(const json& e, double time) {
   json out = e;
   out["t"] = time;
   ++report_.events;
-  return bag_.write(eventConn_, rosTime(time), ros::encodeString(out.dump()));
+  const std::string text = out.dump();
+  if (settings_.onEvent) settings_.onEvent(text);
+  return bag_ ? bag_->write(eventConn_, rosTime(time), ros::encodeString(text)) : Status{};
 }
 
 Status SessionBag::connected(const DeviceWatch& w, nlohmann::json details, double arrival) {

@@ -5,10 +5,13 @@
 // RecorderSettings::silenceSeconds of wall time without any (a `silent` event with the gap's
 // start and the time it was detected, and a Progress warning), and reconnected at its next
 // data (a `reconnected` event with the gap's start, end and length; the gap in the report).
+// Every message and event also goes to the settings' live taps (onMessage, onEvent); with
+// RecorderSettings::monitorOnly there is no bag and the taps are all that sees them.
 // Used by the recorder's thread only (not thread-safe, like BagWriter).
 #include <chrono>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,8 +37,8 @@ struct DeviceWatch {
 
 class SessionBag {
  public:
-  // Adds /traverse/events to `bag`.
-  SessionBag(BagWriter bag, const RecorderSettings& settings);
+  // Adds /traverse/events to `bag` (none: monitoring only, nothing is written).
+  SessionBag(std::optional<BagWriter> bag, const RecorderSettings& settings);
 
   // A connection of the bag (caller id /traverse_record).
   std::uint32_t addConnection(const std::string& topic, const std::string& type,
@@ -62,8 +65,8 @@ class SessionBag {
   // True when `w` has just gone silent (the event is written).
   Result<bool> silence(DeviceWatch& w);
 
-  Status flush() { return bag_.flush(); }
-  Status close() { return bag_.close(); }
+  Status flush() { return bag_ ? bag_->flush() : Status{}; }
+  Status close() { return bag_ ? bag_->close() : Status{}; }
 
   const RecorderSettings& settings() const { return settings_; }
   RecordReport& report() { return report_; }
@@ -73,8 +76,9 @@ class SessionBag {
  private:
   Status connected(const DeviceWatch& w, nlohmann::json details, double arrival);
 
-  BagWriter bag_;
+  std::optional<BagWriter> bag_;
   const RecorderSettings& settings_;
+  std::vector<std::string> topics_;  // by connection id (for the onMessage tap)
   RecordReport report_;
   const Progress* progress_ = &Progress::none();
   std::uint32_t eventConn_ = 0;

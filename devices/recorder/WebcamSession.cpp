@@ -14,6 +14,10 @@ std::string webcamTopic(const std::string& name) {
   return "/camera/" + name + "/image_raw/compressed";
 }
 
+std::string defaultWebcamName(std::size_t index) {
+  return index == 0 ? "front" : index == 1 ? "back" : "camera" + std::to_string(index + 1);
+}
+
 bool isWebcamName(const std::string& name) {
   return !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
          std::all_of(name.begin(), name.end(), [](char c) {
