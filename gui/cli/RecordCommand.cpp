@@ -11,11 +11,12 @@ namespace traverse::cli {
 namespace {
 
 volatile std::sig_atomic_t gStop = 0;
+volatile std::sig_atomic_t gMark = 0;
 void onSignal(int) { gStop = 1; }
+void onMark(int) { gMark = 1; }
 
 // --webcam SOURCE[:NAME], repeatable: unnamed ones are front, back, camera3, ... in order.
 bool webcamOptions(const Args& args, devices::RecorderSettings& s, Context& ctx) {
-  const char* defaults[] = {"front", "back"};
   for (const auto& v : args.values("webcam")) {
     devices::WebcamInput w{v, ""};
     const auto colon = v.rfind(':');
@@ -23,10 +24,7 @@ bool webcamOptions(const Args& args, devices::RecorderSettings& s, Context& ctx)
       const std::string name = v.substr(colon + 1);
       if (devices::isWebcamName(name)) w = {v.substr(0, colon), name};
     }
-    if (w.name.empty()) {
-      const std::size_t i = s.webcams.size();
-      w.name = i < 2 ? defaults[i] : "camera" + std::to_string(i + 1);
-    }
+    if (w.name.empty()) w.name = devices::defaultWebcamName(s.webcams.size());
     s.webcams.push_back(w);
   }
   double quality = s.webcamQuality;
@@ -74,12 +72,25 @@ int runRecord(const Args& args, Context& ctx) {
   if (!numberOption(args, "pantilt-reset", s.pantiltResetSeconds, ctx, "record")) return kExitUsage;
   if (!webcamOptions(args, s, ctx)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
+  // Polled by the recorder's loop (set before open(): the recorder keeps a copy of the
+  // settings): Ctrl-C or SIGTERM stops, SIGUSR1 adds a marker event.
+  gStop = 0;
+  gMark = 0;
+  devices::Recorder* live = nullptr;
+  std::size_t marks = 0;
+  s.stopRequested = [&live, &marks] {
+    if (gMark != 0 && live != nullptr) {
+      gMark = 0;
+      live->mark("marker " + std::to_string(++marks));
+    }
+    return gStop != 0;
+  };
   auto recorder = devices::Recorder::open(s);
   if (!recorder) return fail(ctx, "record", recorder.error());
-  gStop = 0;
+  live = recorder->get();
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  s.stopRequested = [] { return gStop != 0; };
+  std::signal(SIGUSR1, onMark);
   ctx.err << "recording to " << s.out << ":";
   if (s.vlp16) {
     ctx.err << " vlp16 on " << s.vlp16->text() << " (position port "
@@ -93,6 +104,7 @@ int runRecord(const Args& args, Context& ctx) {
   auto report = (*recorder)->run(ctx.progress);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGUSR1, SIG_DFL);
   if (!report) return fail(ctx, "record", report.error());
   const auto& r = *report;
   ctx.out << std::fixed << std::setprecision(1) << "recorded " << s.out << " for " << r.seconds
@@ -125,7 +137,8 @@ int runRecord(const Args& args, Context& ctx) {
           << " by the queue (at most " << r.queueHighWater << " waiting; kernel receive buffer "
           << r.receiveBuffer / 1024 << " KiB)\n"
           << "  bad         " << r.badPackets << " datagrams that were no packet\n"
-          << "  gaps        " << r.gaps.size() << '\n';
+          << "  gaps        " << r.gaps.size() << '\n'
+          << "  markers     " << r.markers << '\n';
   for (const auto& g : r.gaps) {
     ctx.out << std::setprecision(3) << "    " << g.device << " silent from " << g.start;
     if (g.end > 0) {
@@ -162,6 +175,7 @@ std::vector<Command> recordCommands() {
       "gap's start and end, drops, bad packets, PPS state, a webcam's end or loss).\n"
       "A chunk is flushed every 0.5 s, so a crash loses at most the last second;\n"
       "'traverse bag reindex' repairs such a bag. A device silent for 1 s is reported.\n"
+      "SIGUSR1 (kill -USR1 PID) adds a marker event (\"marker N\"); Ctrl-C or SIGTERM stops.\n"
       "  --out FILE               the bag to write, or an MCAP file (FILE.mcap: journalled\n"
       "                           crash-safely to FILE.mcap.bag, written as MCAP at the stop)\n"
       "  --vlp16 HOST:PORT        listen for VLP-16 data packets here (port default 2368)\n"
