@@ -18,6 +18,10 @@ add_library(traverse_window STATIC
   MainWindow.cpp
   Window.cpp
   window.qrc
+  acquire/AcquireDock.cpp
+  acquire/AcquireFeature.cpp
+  acquire/AcquireSession.cpp
+  acquire/LiveScan.cpp
   changes/ChangeBoxes.cpp
   changes/ChangesDock.cpp
   changes/ChangesFeature.cpp
@@ -59,6 +63,7 @@ target_include_directories(traverse_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
     traverse_project traverse_segment traverse_compare traverse_changes traverse_octree
+    traverse_devices
   PRIVATE Qt5::Concurrent traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")

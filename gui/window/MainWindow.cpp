@@ -21,6 +21,7 @@
 #include "CloudView.hpp"
 #include "LayersDock.hpp"
 #include "RecentFiles.hpp"
+#include "window/acquire/AcquireFeature.hpp"
 #include "window/slam/SlamWorkspace.hpp"
 #include "window/changes/ChangesFeature.hpp"
 #include "window/compare/CompareFeature.hpp"
@@ -90,6 +91,7 @@ MainWindow::MainWindow(QWidget* parent)
   planes_ = new PlanesFeature(this, toolsMenu_);
   compare_ = new CompareFeature(this, toolsMenu_);
   changes_ = new ChangesFeature(this, toolsMenu_);
+  acquire_ = new AcquireFeature(this);
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);
@@ -260,6 +262,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     event->ignore();
     return;
   }
+  acquire_->shutDown();  // a recording's bag is closed cleanly
   saveWindowSettings(*this);
   event->accept();
 }

@@ -7,7 +7,7 @@
 // cloud is listed in the Layers dock too; a project folder (or its project.json) to the
 // ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature, Tools >
 // Planes… the PlanesFeature, Tools > Compare… the CompareFeature, Tools > Changes… the
-// ChangesFeature. The
+// ChangesFeature; Acquire > Acquire Workspace… the AcquireFeature (devices live, recording). The
 // window's geometry, docks and view preferences are restored at start and saved on close
 // (WindowSettings).
 // Threading: UI thread only.
@@ -20,6 +20,7 @@ class QLabel;
 
 namespace traverse::gui {
 
+class AcquireFeature;
 class CloudLoader;
 class CloudView;
 class ChangesFeature;
@@ -54,6 +55,7 @@ class MainWindow : public QMainWindow {
   PlanesFeature* planes() const { return planes_; }
   CompareFeature* compare() const { return compare_; }
   ChangesFeature* changes() const { return changes_; }
+  AcquireFeature* acquire() const { return acquire_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -88,6 +90,7 @@ class MainWindow : public QMainWindow {
   PlanesFeature* planes_ = nullptr;
   CompareFeature* compare_ = nullptr;
   ChangesFeature* changes_ = nullptr;
+  AcquireFeature* acquire_ = nullptr;
   QMenu* fileMenu_ = nullptr;
   QMenu* toolsMenu_ = nullptr;
   QLabel* fileLabel_;

@@ -1,0 +1,245 @@
+#include "AcquireDock.hpp"
+
+#include <QCheckBox>
+#include <QFileInfo>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLocale>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "AcquireSession.hpp"
+
+namespace traverse::gui {
+namespace {
+
+constexpr int kTouchHeight = 48;  // [px] buttons a finger can hit on a tablet
+
+QPushButton* touchButton(const QString& text, const char* name, QWidget* parent) {
+  auto* b = new QPushButton(text, parent);
+  b->setObjectName(QLatin1String(name));
+  b->setMinimumHeight(kTouchHeight);
+  return b;
+}
+
+QLineEdit* field(const QString& text, const char* name, QWidget* parent) {
+  auto* e = new QLineEdit(text, parent);
+  e->setObjectName(QLatin1String(name));
+  e->setMinimumHeight(36);
+  return e;
+}
+
+QCheckBox* check(const QString& text, const char* name, bool on, QWidget* parent) {
+  auto* c = new QCheckBox(text, parent);
+  c->setObjectName(QLatin1String(name));
+  c->setChecked(on);
+  c->setMinimumHeight(36);
+  return c;
+}
+
+QString sizeText(qint64 bytes) {
+  return QLocale().formattedDataSize(bytes, 1, QLocale::DataSizeTraditionalFormat);
+}
+
+}  // namespace
+
+AcquireDock::AcquireDock(AcquireSession* session, QWidget* parent)
+    : QDockWidget(tr("Acquire"), parent), session_(session) {
+  setObjectName(QStringLiteral("AcquireDock"));
+  auto* body = new QWidget(this);
+  auto* layout = new QVBoxLayout(body);
+  layout->addWidget(buildDevices());
+  auto* buttons = new QHBoxLayout;
+  connect_ = touchButton(tr("Connect"), "acquireConnect", body);
+  disconnect_ = touchButton(tr("Disconnect"), "acquireDisconnect", body);
+  buttons->addWidget(connect_);
+  buttons->addWidget(disconnect_);
+  layout->addLayout(buttons);
+  state_ = new QLabel(body);
+  state_->setObjectName(QStringLiteral("acquireState"));
+  layout->addWidget(state_);
+  table_ = new QTableWidget(0, 5, body);
+  table_->setObjectName(QStringLiteral("acquireDevices"));
+  table_->setHorizontalHeaderLabels(
+      {tr("Device"), tr("State"), tr("Rate /s"), tr("Messages"), tr("Last event")});
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->verticalHeader()->hide();
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setMinimumHeight(110);
+  layout->addWidget(table_);
+  layout->addWidget(buildRecording());
+  status_ = new QLabel(body);
+  status_->setObjectName(QStringLiteral("acquireStatus"));
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  layout->addStretch();
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(body);
+  scroll->setWidgetResizable(true);
+  setWidget(scroll);
+
+  connect(connect_, &QPushButton::clicked, this, &AcquireDock::connectClicked);
+  connect(disconnect_, &QPushButton::clicked, session_, &AcquireSession::disconnectDevices);
+  connect(record_, &QPushButton::clicked, this, &AcquireDock::recordClicked);
+  connect(stop_, &QPushButton::clicked, session_, &AcquireSession::stopRecording);
+  connect(marker_, &QPushButton::clicked, this, [this] {
+    const QString label = session_->addMarker();
+    if (!label.isEmpty()) setStatus(tr("Added %1").arg(label));
+  });
+  connect(process_, &QPushButton::clicked, this, &AcquireDock::processClicked);
+  connect(chooseBag_, &QPushButton::clicked, this, &AcquireDock::chooseBagClicked);
+  connect(session_, &AcquireSession::stateChanged, this, &AcquireDock::update);
+  connect(session_, &AcquireSession::statusChanged, this, &AcquireDock::update);
+  update();
+}
+
+QWidget* AcquireDock::buildDevices() {
+  auto* box = new QGroupBox(tr("Devices"), this);
+  auto* grid = new QGridLayout(box);
+  vlp16On_ = check(tr("VLP-16 (UDP)"), "acquireVlp16On", true, box);
+  vlp16_ = field(QStringLiteral("127.0.0.1:2368"), "acquireVlp16", box);
+  hokuyoOn_ = check(tr("Hokuyo (TCP)"), "acquireHokuyoOn", false, box);
+  hokuyo_ = field(QStringLiteral("127.0.0.1:10940"), "acquireHokuyo", box);
+  rplidarOn_ = check(tr("RPLidar A1 (serial)"), "acquireRplidarOn", false, box);
+  rplidar_ = field(QStringLiteral("/dev/ttyUSB0"), "acquireRplidar", box);
+  pantiltOn_ = check(tr("Pan-tilt (serial)"), "acquirePantiltOn", false, box);
+  pantilt_ = field(QStringLiteral("/dev/ttyACM0"), "acquirePantilt", box);
+  webcamsOn_ = check(tr("Webcams"), "acquireWebcamsOn", false, box);
+  webcams_ = field(QStringLiteral("/dev/video0"), "acquireWebcams", box);
+  webcams_->setToolTip(tr("Devices, video files or URLs, separated by commas: the first is "
+                          "the front camera, the second the back one"));
+  const std::pair<QCheckBox*, QLineEdit*> rows[] = {{vlp16On_, vlp16_},
+                                                    {hokuyoOn_, hokuyo_},
+                                                    {rplidarOn_, rplidar_},
+                                                    {pantiltOn_, pantilt_},
+                                                    {webcamsOn_, webcams_}};
+  int row = 0;
+  for (const auto& [on, edit] : rows) {
+    grid->addWidget(on, row, 0);
+    grid->addWidget(edit, row++, 1);
+  }
+  return box;
+}
+
+QWidget* AcquireDock::buildRecording() {
+  auto* box = new QGroupBox(tr("Recording"), this);
+  auto* layout = new QVBoxLayout(box);
+  auto* path = new QHBoxLayout;
+  bag_ = field(QString(), "acquireBag", box);
+  chooseBag_ = touchButton(tr("…"), "acquireChooseBag", box);
+  chooseBag_->setMaximumWidth(60);
+  path->addWidget(bag_);
+  path->addWidget(chooseBag_);
+  layout->addLayout(path);
+  auto* buttons = new QHBoxLayout;
+  record_ = touchButton(tr("Record"), "acquireRecord", box);
+  marker_ = touchButton(tr("Marker"), "acquireMarker", box);
+  stop_ = touchButton(tr("Stop"), "acquireStop", box);
+  buttons->addWidget(record_);
+  buttons->addWidget(marker_);
+  buttons->addWidget(stop_);
+  layout->addLayout(buttons);
+  figures_ = new QLabel(box);
+  figures_->setObjectName(QStringLiteral("acquireFigures"));
+  figures_->setWordWrap(true);
+  QFont big = figures_->font();
+  big.setPointSizeF(big.pointSizeF() * 1.3);
+  figures_->setFont(big);
+  layout->addWidget(figures_);
+  process_ = touchButton(tr("Process this recording"), "acquireProcess", box);
+  process_->setEnabled(false);
+  layout->addWidget(process_);
+  return box;
+}
+
+Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
+  devices::RecorderSettings s;
+  if (vlp16On_->isChecked()) {
+    auto e = devices::parseEndpoint(vlp16_->text().trimmed().toStdString(), 2368);
+    if (!e) return Error::invalid("VLP-16: " + e.error().message);
+    s.vlp16 = *e;
+  }
+  if (hokuyoOn_->isChecked()) {
+    auto e = devices::parseEndpoint(hokuyo_->text().trimmed().toStdString(), 10940);
+    if (!e) return Error::invalid("Hokuyo: " + e.error().message);
+    s.hokuyo = *e;
+  }
+  if (rplidarOn_->isChecked()) s.rplidar = rplidar_->text().trimmed().toStdString();
+  if (pantiltOn_->isChecked()) s.pantilt = pantilt_->text().trimmed().toStdString();
+  if (webcamsOn_->isChecked()) {
+    for (const QString& source : webcams_->text().split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+      s.webcams.push_back(
+          {source.trimmed().toStdString(), devices::defaultWebcamName(s.webcams.size())});
+    }
+  }
+  return s;
+}
+
+void AcquireDock::setBagPath(const QString& path) { bag_->setText(path); }
+QString AcquireDock::bagPath() const { return bag_->text().trimmed(); }
+void AcquireDock::setStatus(const QString& sentence) { status_->setText(sentence); }
+QString AcquireDock::statusText() const { return status_->text(); }
+void AcquireDock::setProcessEnabled(bool enabled) { process_->setEnabled(enabled); }
+
+void AcquireDock::update() {
+  using State = AcquireSession::State;
+  const State s = session_->state();
+  const bool idle = s == State::Idle;
+  for (QWidget* w : std::initializer_list<QWidget*>{vlp16On_, vlp16_, hokuyoOn_, hokuyo_, rplidarOn_,
+                                                    rplidar_, pantiltOn_, pantilt_, webcamsOn_,
+                                                    webcams_}) {
+    w->setEnabled(idle);
+  }
+  connect_->setEnabled(idle);
+  disconnect_->setEnabled(s == State::Monitoring || s == State::Recording);
+  record_->setEnabled(s == State::Monitoring);
+  bag_->setEnabled(s != State::Recording && s != State::Switching);
+  chooseBag_->setEnabled(bag_->isEnabled());
+  marker_->setEnabled(s == State::Recording);
+  stop_->setEnabled(s == State::Recording);
+  QString state = session_->stateText();
+  if (session_->vlp16Port() != 0 && !idle) {
+    state += tr(" · VLP-16 on port %1").arg(session_->vlp16Port());
+  }
+  state_->setText(state);
+
+  const auto& devices = session_->devices();
+  table_->setRowCount(static_cast<int>(devices.size()));
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    const DeviceStatus& d = devices[static_cast<std::size_t>(row)];
+    const QString cells[] = {d.device, d.state, QString::number(d.rate, 'f', 1),
+                             QLocale().toString(d.messages), d.lastEvent};
+    for (int col = 0; col < 5; ++col) {
+      QTableWidgetItem* item = table_->item(row, col);
+      if (item == nullptr) table_->setItem(row, col, item = new QTableWidgetItem);
+      if (item->text() != cells[col]) item->setText(cells[col]);
+      if (col == 1) {
+        item->setForeground(d.state == tr("silent") ? QColor(200, 40, 40) : palette().text().color());
+      }
+    }
+  }
+  if (s == State::Recording) {
+    const int secs = static_cast<int>(session_->recordingSeconds());
+    figures_->setText(tr("● %1:%2 · %3 messages · %4 · markers: %5")
+                          .arg(secs / 60, 2, 10, QLatin1Char('0'))
+                          .arg(secs % 60, 2, 10, QLatin1Char('0'))
+                          .arg(QLocale().toString(session_->recordedMessages()))
+                          .arg(sizeText(session_->bagBytes()))
+                          .arg(session_->markers()));
+  } else if (session_->lastReport()) {
+    figures_->setText(tr("Last: %1 · %2 messages · %3")
+                          .arg(QFileInfo(session_->bagPath()).fileName())
+                          .arg(QLocale().toString(session_->recordedMessages()))
+                          .arg(sizeText(session_->bagBytes())));
+  } else {
+    figures_->clear();
+  }
+}
+
+}  // namespace traverse::gui

@@ -1,0 +1,73 @@
+#pragma once
+// The Acquire dock (touch-sized controls, usable on a 1280×800 tablet): the devices to use
+// (VLP-16 UDP HOST:PORT, Hokuyo HOST:PORT, RPLidar and pan-tilt serial lines, webcams),
+// Connect / Disconnect, a row per device (state, rate, messages, last event), the bag to
+// record to with Record, Marker and Stop and the recording's elapsed time, messages and bag
+// size, and "Process this recording". It shows an AcquireSession and asks it; the session does
+// the work. Threading: UI thread only.
+#include <QDockWidget>
+
+#include "core/Result.hpp"
+#include "devices/Recorder.hpp"
+
+class QCheckBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+class QTableWidget;
+
+namespace traverse::gui {
+
+class AcquireSession;
+
+class AcquireDock : public QDockWidget {
+  Q_OBJECT
+
+ public:
+  AcquireDock(AcquireSession* session, QWidget* parent);
+
+  // The devices as the fields give them; a one-sentence error for a bad address.
+  Result<devices::RecorderSettings> deviceSettings() const;
+  void setBagPath(const QString& path);
+  QString bagPath() const;
+  void setStatus(const QString& sentence);
+  QString statusText() const;
+  void setProcessEnabled(bool enabled);
+
+ signals:
+  void connectClicked();
+  void recordClicked();
+  void processClicked();
+  void chooseBagClicked();
+
+ private:
+  void update();
+  QWidget* buildDevices();
+  QWidget* buildRecording();
+
+  AcquireSession* session_;
+  QCheckBox* vlp16On_;
+  QLineEdit* vlp16_;
+  QCheckBox* hokuyoOn_;
+  QLineEdit* hokuyo_;
+  QCheckBox* rplidarOn_;
+  QLineEdit* rplidar_;
+  QCheckBox* pantiltOn_;
+  QLineEdit* pantilt_;
+  QCheckBox* webcamsOn_;
+  QLineEdit* webcams_;
+  QPushButton* connect_;
+  QPushButton* disconnect_;
+  QLabel* state_;
+  QTableWidget* table_;
+  QLineEdit* bag_;
+  QPushButton* chooseBag_;
+  QPushButton* record_;
+  QPushButton* marker_;
+  QPushButton* stop_;
+  QLabel* figures_;
+  QPushButton* process_;
+  QLabel* status_;
+};
+
+}  // namespace traverse::gui
