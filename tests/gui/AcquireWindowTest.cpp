@@ -25,6 +25,7 @@
 #include "ImageChecks.hpp"
 #include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
+#include "devices/HokuyoEmulator.hpp"
 #include "devices/Vlp16Emulator.hpp"
 #include "io/bag/BagReader.hpp"
 #include "io/messages/RosSerialization.hpp"
@@ -67,6 +68,31 @@ class Emulator {
   std::atomic<bool> stop_{false};
   std::atomic<bool> ok_{false};
   std::atomic<std::size_t> sent_{0};
+  std::thread thread_;
+};
+
+// A Hokuyo's SCIP 2.0 server on an ephemeral 127.0.0.1 port, until stop().
+class HokuyoServer {
+ public:
+  explicit HokuyoServer(const std::vector<msg::LaserScan>& scans) {
+    devices::HokuyoEmulatorSettings s;
+    s.at = {"127.0.0.1", 0};
+    s.stop = [this] { return stop_.load(); };
+    s.ready = [this](std::uint16_t port) { port_ = port; };
+    thread_ = std::thread([this, &scans, s] { ok_ = devices::runHokuyoEmulator(scans, s).ok(); });
+  }
+  ~HokuyoServer() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  std::uint16_t port() const { return port_; }
+  bool ok() const { return ok_; }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> ok_{false};
+  std::atomic<std::uint16_t> port_{0};
   std::thread thread_;
 };
 
@@ -153,12 +179,15 @@ class AcquireWindowTest : public QObject {
     QVERIFY2(b != nullptr && b->isEnabled(), button);
     QTest::mouseClick(b, Qt::LeftButton);
   }
-  // Opens the workspace on the VLP-16 alone at an ephemeral port and connects.
-  void connectVlp16(const QString& bag);
-  QString deviceState() const;
+  // Opens the workspace on the VLP-16 at an ephemeral port (and a Hokuyo at `hokuyoPort`
+  // when not 0) and connects.
+  void connectVlp16(const QString& bag, std::uint16_t hokuyoPort = 0);
+  QString deviceState(int row = 0) const;
+  quint64 deviceMessages(int row) { return session()->devices()[static_cast<std::size_t>(row)].messages; }
 
   QTemporaryDir scratch_;
   std::vector<devices::EmulatedDatagram> recording_;
+  std::vector<msg::LaserScan> hokuyoScans_;
   std::unique_ptr<MainWindow> window_;
 };
 
@@ -178,6 +207,18 @@ void AcquireWindowTest::initTestCase() {
   QVERIFY2(loaded.ok(), loaded.ok() ? "" : loaded.error().message.c_str());
   recording_ = std::move(*loaded);
   QVERIFY(recording_.size() > 15000);  // 754 packets/s at 600 rpm
+
+  sim::SimulationSettings h;  // the front UTM-30LX of a hokuyo-3 walk, 40 scans a second
+  h.rig = "hokuyo-3";
+  h.duration = 20.0;
+  h.writeReference = false;
+  const std::string hok = scratch_.filePath(QStringLiteral("hokuyo")).toStdString();
+  const auto hreport = sim::simulate("seminar-epochs", hok, h);
+  QVERIFY2(hreport.ok(), hreport.ok() ? "" : hreport.error().message.c_str());
+  auto scans = devices::loadLaserScans(hok + "/recording.bag", "/scan_front");
+  QVERIFY2(scans.ok(), scans.ok() ? "" : scans.error().message.c_str());
+  hokuyoScans_ = std::move(*scans);
+  QVERIFY(hokuyoScans_.size() > 700);
 }
 
 void AcquireWindowTest::init() {
@@ -193,19 +234,21 @@ void AcquireWindowTest::cleanup() {
   window_.reset();
 }
 
-void AcquireWindowTest::connectVlp16(const QString& bag) {
+void AcquireWindowTest::connectVlp16(const QString& bag, std::uint16_t hokuyoPort) {
   child<QCheckBox>("acquireVlp16On")->setChecked(true);
   child<QLineEdit>("acquireVlp16")->setText(QStringLiteral("127.0.0.1:0"));
+  child<QCheckBox>("acquireHokuyoOn")->setChecked(hokuyoPort != 0);
+  child<QLineEdit>("acquireHokuyo")->setText(QStringLiteral("127.0.0.1:%1").arg(hokuyoPort));
   child<QLineEdit>("acquireBag")->setText(bag);
   click("acquireConnect");
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
   QVERIFY(session()->vlp16Port() != 0);
 }
 
-QString AcquireWindowTest::deviceState() const {
+QString AcquireWindowTest::deviceState(int row) const {
   const auto* table = window_->acquire()->dock()->findChild<QTableWidget*>(
       QStringLiteral("acquireDevices"));
-  return table->rowCount() > 0 && table->item(0, 1) ? table->item(0, 1)->text() : QString();
+  return table->rowCount() > row && table->item(row, 1) ? table->item(row, 1)->text() : QString();
 }
 
 void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
@@ -250,6 +293,8 @@ void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
   QCOMPARE(finished.first().at(0).toString(), QFileInfo(bag).absoluteFilePath());
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
   QVERIFY(dock()->statusText().startsWith(QStringLiteral("Recorded walk.bag")));
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(), QStringLiteral("connected"), 3000);  // live again
+  QVERIFY(dock()->bagPath() != QFileInfo(bag).absoluteFilePath());  // a new name offered
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_stopped"));
   std::cout << "event loop: longest stall " << stalls.worst() << " ms while live and recording\n";
   emulator.stop();
@@ -295,33 +340,52 @@ void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
 }
 
 void AcquireWindowTest::emulatorStoppedMidRecordingIsReported() {
+  // The VLP-16 and a Hokuyo; the VLP-16's cable comes out, the Hokuyo goes on.
+  HokuyoServer hokuyo(hokuyoScans_);
+  QTRY_VERIFY_WITH_TIMEOUT(hokuyo.port() != 0, 3000);
   const QString bag = scratch_.filePath(QStringLiteral("recordings/unplugged.bag"));
-  connectVlp16(bag);
+  connectVlp16(bag, hokuyo.port());
+  QCOMPARE(session()->devices().size(), std::size_t{2});
+  QCOMPARE(session()->devices()[1].device, QStringLiteral("hokuyo"));
   Emulator emulator(recording_, session()->vlp16Port());
-  QTRY_COMPARE_WITH_TIMEOUT(deviceState(), QStringLiteral("connected"), 3000);
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(0), QStringLiteral("connected"), 3000);
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(1), QStringLiteral("connected"), 5000);
   click("acquireRecord");
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Recording, 3000);
-  QTRY_COMPARE_WITH_TIMEOUT(deviceState(), QStringLiteral("connected"), 3000);
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(0), QStringLiteral("connected"), 3000);
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(1), QStringLiteral("connected"), 5000);
   QTest::qWait(1500);
   emulator.stop();  // the cable is out
   QElapsedTimer sinceStop;
   sinceStop.start();
-  QTRY_COMPARE_WITH_TIMEOUT(deviceState(), QStringLiteral("silent"), 4000);
+  QTRY_COMPARE_WITH_TIMEOUT(deviceState(0), QStringLiteral("silent"), 4000);
   const qint64 reported = sinceStop.elapsed();
   std::cout << "silence shown " << reported << " ms after the emulator stopped\n";
-  // The recorder's 1 s of silence + 0.1 s + the 200 ms tick: measured 1.2-1.4 s; the issue's
+  // The recorder's 1 s of silence + 0.1 s + the 200 ms tick: measured 1.1-1.4 s; the issue's
   // bound is 2 s.
   QVERIFY(reported <= 2000);
   QVERIFY(reported >= 1000);  // not before a second without packets
+  QVERIFY(session()->devices()[0].lastEvent.startsWith(QStringLiteral("silent since")));
+  // The Hokuyo records on: 40 scans a second; measured ~60 in 1.5 s, bound 30.
+  const quint64 before = deviceMessages(1);
+  QTest::qWait(1500);
+  std::cout << "hokuyo: " << deviceMessages(1) - before << " scans in 1.5 s with the VLP-16 silent\n";
+  QVERIFY(deviceMessages(1) >= before + 30);
+  QCOMPARE(deviceState(1), QStringLiteral("connected"));
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_unplugged"));
-  QCOMPARE(session()->state(), AcquireSession::State::Recording);  // it goes on
+  QCOMPARE(session()->state(), AcquireSession::State::Recording);
   QSignalSpy finished(session(), &AcquireSession::recordingFinished);
   click("acquireStop");
   QVERIFY(finished.wait(5000));
   const BagContents contents = readBag(bag);
   QCOMPARE(contents.count(QStringLiteral("silent")), std::size_t{1});
-  QCOMPARE(session()->lastReport()->gaps.size(), std::size_t{1});
+  const auto& report = *session()->lastReport();
+  QCOMPARE(report.gaps.size(), std::size_t{1});
+  QCOMPARE(report.gaps[0].device, std::string("vlp16"));
   QVERIFY(contents.scans >= 10);
+  QVERIFY(report.hokuyoScans >= static_cast<std::size_t>(30 * report.seconds));
+  hokuyo.stop();
+  QVERIFY(hokuyo.ok());
 }
 
 void AcquireWindowTest::closingTheWindowClosesTheBag() {

@@ -69,6 +69,9 @@ AcquireDock::AcquireDock(AcquireSession* session, QWidget* parent)
   table_->setHorizontalHeaderLabels(
       {tr("Device"), tr("State"), tr("Rate /s"), tr("Messages"), tr("Last event")});
   table_->horizontalHeader()->setStretchLastSection(true);
+  for (int col = 0; col < 4; ++col) {
+    table_->horizontalHeader()->setSectionResizeMode(col, QHeaderView::ResizeToContents);
+  }
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setMinimumHeight(110);

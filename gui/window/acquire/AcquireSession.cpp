@@ -32,6 +32,7 @@ struct AcquireRun {
   int positionPort = -1;
   std::map<std::string, quint64> counts;  // messages per topic ("/traverse/events" too)
   std::vector<std::string> events;        // not yet read by the UI
+  std::vector<std::string> warnings;      // the recorder's Progress warnings, not yet read
   std::string latestTopic;
   std::vector<std::uint8_t> latest;  // the latest live message (serialised)
   quint64 latestSeq = 0;
@@ -65,7 +66,11 @@ void runRecorder(AcquireRun* run, const std::function<void(AcquireRun*)>& opened
     run->positionPort = (*recorder)->vlp16PositionPort();
   }
   opened(run);
-  Result<devices::RecordReport> report = (*recorder)->run();
+  const Progress progress({}, [run](const std::string& message) {
+    std::lock_guard<std::mutex> lock(run->mutex);
+    run->warnings.push_back(message);
+  });
+  Result<devices::RecordReport> report = (*recorder)->run(progress);
   {
     std::lock_guard<std::mutex> lock(run->mutex);
     run->recorder = nullptr;
@@ -341,13 +346,15 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
 void AcquireSession::tick() {
   if (run_ == nullptr) return;
   std::map<std::string, quint64> counts;
-  std::vector<std::string> events;
+  std::vector<std::string> events, warnings;
   {
     std::lock_guard<std::mutex> lock(run_->mutex);
     counts = run_->counts;
     events.swap(run_->events);
+    warnings.swap(run_->warnings);
   }
   for (const auto& e : events) applyEvent(QString::fromStdString(e));
+  for (const auto& w : warnings) applyWarning(QString::fromStdString(w));
   const double dt = rateClock_.elapsed() / 1000.0;
   const bool newRate = dt >= 1.0;
   for (std::size_t i = 0; i < devices_.size(); ++i) {
@@ -389,6 +396,20 @@ void AcquireSession::applyEvent(const QString& json) {
       d.lastEvent = describe(e);
     }
   }
+}
+
+// "DEVICE: sentence" goes to the row of a device not connected yet (not heard from, a tty
+// that does not open); once connected its events say more (the warnings repeat them). Any
+// other warning (the disk nearly full) goes to failed().
+void AcquireSession::applyWarning(const QString& message) {
+  const int colon = message.indexOf(QLatin1String(": "));
+  for (DeviceStatus& d : devices_) {
+    if (colon > 0 && message.left(colon) == d.device) {
+      if (d.state == tr("waiting")) d.lastEvent = message.mid(colon + 2);
+      return;
+    }
+  }
+  emit failed(message);
 }
 
 void AcquireSession::decodeLatest() {

@@ -92,6 +92,7 @@ class AcquireSession : public QObject {
   void onEnded(AcquireRun* run, const Result<devices::RecordReport>& report);
   void tick();
   void applyEvent(const QString& json);
+  void applyWarning(const QString& message);
   void decodeLatest();
   void setState(State s);
   void resetDevices(const devices::RecorderSettings& s);
