@@ -165,6 +165,7 @@ class AcquireWindowTest : public QObject {
   void connectLiveRecordMarkerStopAndProcess();
   void emulatorStoppedMidRecordingIsReported();
   void closingTheWindowClosesTheBag();
+  void badInputIsOneSentence();
 
  private:
   AcquireFeature* acquire() { return window_->acquire(); }
@@ -277,6 +278,7 @@ void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
   // Record ~10 s with a marker.
   click("acquireRecord");
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Recording, 3000);
+  StallMeter recordingStalls;  // the UI while recording with the live view (no screenshots)
   QTest::qWait(4000);
   click("acquireMarker");
   QCOMPARE(session()->markers(), 1);
@@ -285,6 +287,8 @@ void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
   QVERIFY(session()->recordedMessages() > 90);
   QVERIFY(session()->bagBytes() > 0);
   QVERIFY(child<QLabel>("acquireFigures")->text().contains(QStringLiteral("messages")));
+  std::cout << "event loop while recording: longest stall " << recordingStalls.worst()
+            << " ms\n";
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_recording"));
 
   QSignalSpy finished(session(), &AcquireSession::recordingFinished);
@@ -296,7 +300,8 @@ void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
   QTRY_COMPARE_WITH_TIMEOUT(deviceState(), QStringLiteral("connected"), 3000);  // live again
   QVERIFY(dock()->bagPath() != QFileInfo(bag).absoluteFilePath());  // a new name offered
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_stopped"));
-  std::cout << "event loop: longest stall " << stalls.worst() << " ms while live and recording\n";
+  std::cout << "event loop: longest stall " << stalls.worst()
+            << " ms from connect to stop (screenshots included)\n";
   emulator.stop();
   QVERIFY(emulator.ok());
 
@@ -356,7 +361,7 @@ void AcquireWindowTest::emulatorStoppedMidRecordingIsReported() {
   QTRY_COMPARE_WITH_TIMEOUT(deviceState(1), QStringLiteral("connected"), 5000);
   QTest::qWait(1500);
   emulator.stop();  // the cable is out
-  QElapsedTimer sinceStop;
+  QElapsedTimer sinceStop;  // QTRY polls every 50 ms
   sinceStop.start();
   QTRY_COMPARE_WITH_TIMEOUT(deviceState(0), QStringLiteral("silent"), 4000);
   const qint64 reported = sinceStop.elapsed();
@@ -401,6 +406,33 @@ void AcquireWindowTest::closingTheWindowClosesTheBag() {
   const BagContents contents = readBag(bag);  // the stop event: closed, not cut
   QCOMPARE(contents.count(QStringLiteral("recording_stopped")), std::size_t{1});
   QVERIFY(contents.scans >= 10);
+}
+
+// What an operator can get wrong is one sentence in the dock, and nothing starts.
+void AcquireWindowTest::badInputIsOneSentence() {
+  for (const char* name : {"acquireVlp16On", "acquireHokuyoOn", "acquireRplidarOn",
+                           "acquirePantiltOn", "acquireWebcamsOn"}) {
+    child<QCheckBox>(name)->setChecked(false);
+  }
+  click("acquireConnect");
+  QCOMPARE(dock()->statusText(), QStringLiteral("Choose at least one device to connect."));
+  QCOMPARE(session()->state(), AcquireSession::State::Idle);
+  child<QCheckBox>("acquireVlp16On")->setChecked(true);
+  child<QLineEdit>("acquireVlp16")->setText(QStringLiteral("localhost:x"));
+  click("acquireConnect");
+  QVERIFY2(dock()->statusText().startsWith(QStringLiteral("VLP-16: ")),
+           qPrintable(dock()->statusText()));
+  QCOMPARE(session()->state(), AcquireSession::State::Idle);
+  // A bag that exists is not overwritten.
+  const QString bag = scratch_.filePath(QStringLiteral("recordings/walk.bag"));
+  QVERIFY(QFileInfo::exists(bag));
+  const qint64 size = QFileInfo(bag).size();
+  connectVlp16(bag);
+  click("acquireRecord");
+  QVERIFY2(dock()->statusText().endsWith(QStringLiteral("exists already; choose another name")),
+           qPrintable(dock()->statusText()));
+  QCOMPARE(session()->state(), AcquireSession::State::Monitoring);
+  QCOMPARE(QFileInfo(bag).size(), size);
 }
 
 }  // namespace traverse::gui::test

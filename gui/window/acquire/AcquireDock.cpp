@@ -181,6 +181,9 @@ Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
           {source.trimmed().toStdString(), devices::defaultWebcamName(s.webcams.size())});
     }
   }
+  if (!s.vlp16 && !s.hokuyo && s.rplidar.empty() && s.pantilt.empty() && s.webcams.empty()) {
+    return Error::invalid("Choose at least one device to connect.");
+  }
   return s;
 }
 
