@@ -28,7 +28,9 @@ std::string corridorPacketSession() {
 
 LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
                                devices::Vlp16EmulatorSettings emulator, const std::string& bag,
-                               bool positionPackets) {
+                               bool positionPackets,
+                               const std::function<void(devices::RecorderSettings&)>& configure,
+                               const std::function<void(devices::Recorder&)>& opened) {
   LoopbackRun run;
   std::atomic<bool> sent{false};
   std::atomic<std::int64_t> sentAtMs{0};
@@ -42,10 +44,12 @@ LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& rec
   rs.vlp16 = devices::Endpoint{"127.0.0.1", 0};
   rs.vlp16PositionPort = positionPackets ? 0 : -1;
   const auto deadline = nowMs() + 1000 * 600;  // a bound should the emulator never finish
+  if (configure) configure(rs);
   rs.stopRequested = [&] { return (sent && nowMs() - sentAtMs > 1500) || nowMs() > deadline; };
   auto recorder = devices::Recorder::open(rs);
   EXPECT_TRUE(recorder.ok()) << recorder.error().message;
   if (!recorder.ok()) return run;
+  if (opened) opened(**recorder);
   emulator.data = {"127.0.0.1", (*recorder)->vlp16Port()};
   emulator.positionPort = positionPackets ? (*recorder)->vlp16PositionPort() : -1;
   if (emulator.startDelay == 0) emulator.startDelay = 0.3;

@@ -25,9 +25,13 @@ struct LoopbackRun {
 };
 
 // `emulator`'s ports are replaced by the recorder's. Fails the test on an error.
-LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
-                               devices::Vlp16EmulatorSettings emulator, const std::string& bag,
-                               bool positionPackets);
+// `configure` (if given) adjusts the recorder's settings before it opens (taps, monitorOnly;
+// not stopRequested), `opened` (if given) sees the recorder before it runs.
+LoopbackRun recordOverLoopback(
+    const std::vector<devices::EmulatedDatagram>& recording,
+    devices::Vlp16EmulatorSettings emulator, const std::string& bag, bool positionPackets,
+    const std::function<void(devices::RecorderSettings&)>& configure = {},
+    const std::function<void(devices::Recorder&)>& opened = {});
 
 // A serial device's emulator on a pseudo-terminal and the recorder against each other:
 // `emulate` runs on a thread and calls `ready` with each pty it opens; once the first is
