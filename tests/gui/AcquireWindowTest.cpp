@@ -369,7 +369,9 @@ void AcquireWindowTest::emulatorStoppedMidRecordingIsReported() {
   // The recorder's 1 s of silence + 0.1 s + the 200 ms tick: measured 1.1-1.4 s; the issue's
   // bound is 2 s.
   QVERIFY(reported <= 2000);
-  QVERIFY(reported >= 1000);  // not before a second without packets
+  // Not before a second without packets (the last one left just before the timer started:
+  // 900 ms leaves room for the emulator thread's join).
+  QVERIFY(reported >= 900);
   QVERIFY(session()->devices()[0].lastEvent.startsWith(QStringLiteral("silent since")));
   // The Hokuyo records on: 40 scans a second; measured ~60 in 1.5 s, bound 30.
   const quint64 before = deviceMessages(1);

@@ -81,6 +81,8 @@ traverse_gui_test(octree TARGET gui_octree_tests
 traverse_gui_test(acquire TARGET gui_acquire_tests
   SOURCES AcquireWindowTest.cpp
   LIBS traverse_devices traverse_sim traverse_slam traverse_bag)
+# Alone, like the devices tests: it times a silence against the 2 s bound at real rate.
+set_tests_properties(gui.acquire PROPERTIES RUN_SERIAL TRUE)
 
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
