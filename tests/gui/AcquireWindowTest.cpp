@@ -6,7 +6,9 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QDir>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
@@ -17,6 +19,10 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <atomic>
 #include <iostream>
 #include <memory>
@@ -242,6 +248,7 @@ void AcquireWindowTest::connectVlp16(const QString& bag, std::uint16_t hokuyoPor
   child<QLineEdit>("acquireHokuyo")->setText(QStringLiteral("127.0.0.1:%1").arg(hokuyoPort));
   child<QLineEdit>("acquireBag")->setText(bag);
   click("acquireConnect");
+  QVERIFY(!child<QPushButton>("acquireConnect")->isEnabled());  // not twice
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
   QVERIFY(session()->vlp16Port() != 0);
 }
@@ -425,9 +432,28 @@ void AcquireWindowTest::badInputIsOneSentence() {
   QVERIFY2(dock()->statusText().startsWith(QStringLiteral("VLP-16: ")),
            qPrintable(dock()->statusText()));
   QCOMPARE(session()->state(), AcquireSession::State::Idle);
+  // A port another program holds (a plain socket, as VeloView's): the recorder's sentence,
+  // back to not connected.
+  const int other = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  QVERIFY(::bind(other, reinterpret_cast<sockaddr*>(&at), sizeof at) == 0);
+  socklen_t len = sizeof at;
+  QVERIFY(::getsockname(other, reinterpret_cast<sockaddr*>(&at), &len) == 0);
+  const int port = ntohs(at.sin_port);
+  child<QLineEdit>("acquireVlp16")->setText(QStringLiteral("127.0.0.1:%1").arg(port));
+  click("acquireConnect");
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 3000);
+  ::close(other);
+  std::cout << "port taken: " << dock()->statusText().toStdString() << "\n";
+  QVERIFY(dock()->statusText().contains(QString::number(port)));
   // A bag that exists is not overwritten.
-  const QString bag = scratch_.filePath(QStringLiteral("recordings/walk.bag"));
-  QVERIFY(QFileInfo::exists(bag));
+  QVERIFY(QDir().mkpath(scratch_.filePath(QStringLiteral("recordings"))));
+  const QString bag = scratch_.filePath(QStringLiteral("recordings/yesterday.bag"));
+  QFile existing(bag);
+  QVERIFY(existing.open(QIODevice::WriteOnly) && existing.write("a day's work") > 0);
+  existing.close();
   const qint64 size = QFileInfo(bag).size();
   connectVlp16(bag);
   click("acquireRecord");

@@ -203,7 +203,7 @@ void AcquireDock::update() {
     w->setEnabled(idle);
   }
   connect_->setEnabled(idle);
-  disconnect_->setEnabled(s == State::Monitoring || s == State::Recording);
+  disconnect_->setEnabled(s == State::Connecting || s == State::Monitoring || s == State::Recording);
   record_->setEnabled(s == State::Monitoring);
   bag_->setEnabled(s != State::Recording && s != State::Switching);
   chooseBag_->setEnabled(bag_->isEnabled());

@@ -135,6 +135,7 @@ QString AcquireSession::stateText() const {
     case State::Idle: return tr("Not connected");
     case State::Monitoring: return tr("Connected (live view, not recording)");
     case State::Recording: return tr("Recording");
+    case State::Connecting: return tr("Connecting…");
     case State::Switching: return tr("Starting the recording…");
     case State::Stopping: return tr("Stopping…");
   }
@@ -258,6 +259,7 @@ void AcquireSession::start(devices::RecorderSettings settings) {
   r->thread = std::thread(runRecorder, r, opened, ended);
   shownSeq_ = 0;
   ticker_.start();
+  setState(r->recording() ? State::Switching : State::Connecting);
 }
 
 void AcquireSession::onOpened(AcquireRun* run) {
@@ -324,8 +326,8 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
     }
     pendingBag_.clear();
     resumeMonitoring_ = true;  // should the recording fail to open
+    bag_ = QString::fromStdString(s.out);
     start(s);
-    setState(State::Switching);
     return;
   }
   if (resumeMonitoring_ || (wasRecording && !report)) {
@@ -336,7 +338,6 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
       s.vlp16PositionPort = vlp16PositionPort_;
     }
     start(s);
-    setState(State::Switching);
     return;
   }
   ticker_.stop();

@@ -46,7 +46,9 @@ class AcquireSession : public QObject {
   Q_OBJECT
 
  public:
-  enum class State { Idle, Monitoring, Recording, Switching, Stopping };
+  // Connecting: the recorder opens the devices to monitor them (at Connect, after a Stop);
+  // Switching: monitoring stopped, the recording opens.
+  enum class State { Idle, Connecting, Monitoring, Recording, Switching, Stopping };
 
   explicit AcquireSession(QObject* parent = nullptr);
   ~AcquireSession() override;  // stops and waits; a bag being written is closed cleanly
