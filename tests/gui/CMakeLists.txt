@@ -77,7 +77,8 @@ traverse_gui_test(octree TARGET gui_octree_tests
 # Acquire > Acquire Workspace… against the VLP-16 emulator on 127.0.0.1 (a simulated
 # corridor-55m walk at real rate): connect, live view, record ~10 s with a marker, stop,
 # "Process this recording"; the emulator stopped mid-recording; the window closed while
-# recording. It streams in real time: measured ~40 s, the 300 s timeout a hang guard.
+# recording; bad input. It streams in real time: measured 26-29 s, the 300 s timeout a hang
+# guard.
 traverse_gui_test(acquire TARGET gui_acquire_tests
   SOURCES AcquireWindowTest.cpp
   LIBS traverse_devices traverse_sim traverse_slam traverse_bag)
