@@ -26,6 +26,14 @@ std::string corridorPacketSession() {
   return simulatedSession("corridor-55m", s);
 }
 
+std::string roverLabSession() {
+  sim::SimulationSettings s;
+  s.rig = "rover-2d";
+  s.duration = 12.0;
+  s.writeReference = false;
+  return simulatedSession("lab-13m", s);
+}
+
 LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
                                devices::Vlp16EmulatorSettings emulator, const std::string& bag,
                                bool positionPackets,

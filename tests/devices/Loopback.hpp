@@ -18,6 +18,10 @@ namespace traverse::test {
 // its run time on a shared machine.
 std::string corridorPacketSession();
 
+// The serial-device tests' session: 12 s of the rover in lab-13m (rover-2d: the horizontal
+// RPLidar's 360 beams at 5.5 Hz on /scan_horizontal), no reference.
+std::string roverLabSession();
+
 struct LoopbackRun {
   devices::RecordReport recorded;
   devices::Vlp16EmulatorReport sent;

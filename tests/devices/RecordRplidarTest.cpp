@@ -31,13 +31,7 @@ namespace {
 
 // 12 s of the rover (lab-13m, rover-2d: 360 beams at 5.5 Hz), shared by every test here.
 const std::string& roverSession() {
-  static const std::string session = [] {
-    sim::SimulationSettings s;
-    s.rig = "rover-2d";
-    s.duration = 12.0;
-    s.writeReference = false;
-    return simulatedSession("lab-13m", s);
-  }();
+  static const std::string session = roverLabSession();
   return session;
 }
 

@@ -143,10 +143,10 @@ TEST(RecordWebcam, TwoVideoCamerasBesideTheVlp16AreRecordedAsTheSlamReadsThem) {
     const auto& f = frames[topic] = readImages(bag, topic);
     ASSERT_GE(f.size(), 2u) << topic;
     // The video's frames (loadCameraFrames: the order the emulator wrote them), decoded once.
-    auto source = devices::loadCameraFrames(session + "/recording.bag", topic);
-    ASSERT_TRUE(source.ok()) << source.error().message;
+    auto video = devices::loadCameraFrames(session + "/recording.bag", topic);
+    ASSERT_TRUE(video.ok()) << video.error().message;
     std::vector<images::GreyImage> truth;
-    for (const auto& jpeg : source->images) truth.push_back(grey(jpeg));
+    for (const auto& jpeg : video->images) truth.push_back(grey(jpeg));
     // None lost (seq == index below), so the count is the span's at 5 Hz; the span is the
     // recording's: measured 31 frames over 6.0 s for --duration 6. Bound: the span within
     // -1.0 / +0.5 s of the duration (the cameras start after the bag opens and stop up to a
