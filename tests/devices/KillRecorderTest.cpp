@@ -1,9 +1,9 @@
 // Issue 12: `kill -9` of the real `traverse record` binary mid-session. After `traverse bag
 // reindex` the bag opens in python3-rosbag and holds every message older than 1 s before
 // the kill: for the VLP-16 the recorded scans are an unbroken prefix of what the emulator
-// sent, byte for byte; for a serial device (the RPLidar on a pseudo-terminal) no scan is
-// missing between the first and the last; for both the last arrived less than 1 s before
-// the kill.
+// sent, byte for byte; for a serial device (the RPLidar on a pseudo-terminal) and the
+// Hokuyo over TCP no scan is missing between the first and the last; for each the last
+// arrived less than 1 s before the kill.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -20,7 +20,7 @@
 #include "Loopback.hpp"
 #include "SimSessions.hpp"
 #include "TestData.hpp"
-#include "devices/HokuyoEmulator.hpp"  // loadLaserScans
+#include "devices/HokuyoEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Udp.hpp"
 
@@ -89,6 +89,38 @@ PythonCount countWithPythonRosbag(const std::string& bag, const std::string& top
   std::istringstream(commandOutput("/usr/bin/python3 " + dir + "/count.py " + bag + " " + topic)) >>
       c.messages >> c.last >> c.events;
   return c;
+}
+
+// After `traverse bag reindex` of the killed recorder's `bag`: python3-rosbag reads as many
+// LaserScans on `topic` as the engine, more than `atLeast`, none missing between the first
+// and the last (consecutive stamps one period of `source` apart; a lost scan leaves two) and
+// the last recorded less than 1 s before `killedAt`.
+void expectLaserScansUpToTheKill(const std::string& bag, const std::string& topic,
+                                 const std::vector<msg::LaserScan>& source, double killedAt,
+                                 std::size_t atLeast, const std::string& dir) {
+  const std::string fixed = dir + "/fixed.bag";
+  std::string out;
+  ASSERT_EQ(runCommand(std::string(TRAVERSE_EXE) + " bag reindex " + bag + " --out " + fixed, &out), 0)
+      << out;
+  const auto py = countWithPythonRosbag(fixed, topic, dir);
+  const auto recorded = readLaserScans(fixed, topic);
+  ASSERT_FALSE(recorded.empty());
+  EXPECT_EQ(py.messages, recorded.size());
+  EXPECT_GE(py.events, 1u);
+  const double period = source[1].header.stamp.toSec() - source[0].header.stamp.toSec();
+  double widest = 0.0;
+  for (std::size_t i = 1; i < recorded.size(); ++i) {
+    widest = std::max(widest, recorded[i].header.stamp.toSec() - recorded[i - 1].header.stamp.toSec());
+  }
+  const double lost = killedAt - py.last;
+  std::cout << "killed " << recorded.size() << " scans in on " << topic << "; python3-rosbag reads "
+            << py.messages << " scans and " << py.events << " events; widest stamp step "
+            << widest << " s (period " << period << " s); the last scan arrived " << lost
+            << " s before the kill\n";
+  EXPECT_GT(recorded.size(), atLeast);
+  EXPECT_LT(widest, 1.5 * period);
+  EXPECT_GE(lost, 0.0);
+  EXPECT_LT(lost, 1.0);
 }
 
 TEST(RecordVlp16, KillNineLosesAtMostTheLastSecond) {
@@ -190,31 +222,36 @@ TEST(RecordRplidar, KillNineLosesAtMostTheLastSecond) {
   ASSERT_GT(pid, 0) << "the emulator opened no pty, or traverse record did not start";
   ASSERT_TRUE(killed);
 
-  const std::string fixed = dir + "/fixed.bag";
-  std::string out;
-  ASSERT_EQ(runCommand(std::string(TRAVERSE_EXE) + " bag reindex " + bag + " --out " + fixed, &out), 0)
-      << out;
-  const auto py = countWithPythonRosbag(fixed, "/scan_horizontal", dir);
-  const auto recorded = readLaserScans(fixed, "/scan_horizontal");
-  ASSERT_FALSE(recorded.empty());
-  EXPECT_EQ(py.messages, recorded.size());
-  EXPECT_GE(py.events, 1u);
-  // No scan missing between the first and the last: consecutive stamps one period apart
-  // (the simulation's 1/5.5 s; a lost scan would leave two).
-  const double period = (*scans)[1].header.stamp.toSec() - (*scans)[0].header.stamp.toSec();
-  double widest = 0.0;
-  for (std::size_t i = 1; i < recorded.size(); ++i) {
-    widest = std::max(widest, recorded[i].header.stamp.toSec() - recorded[i - 1].header.stamp.toSec());
+  expectLaserScansUpToTheKill(bag, "/scan_horizontal", *scans, killedAt, 15, dir);  // ~6 s at 5.5 Hz
+}
+
+// The front UTM-30LX over TCP on 127.0.0.1 (hokuyoSeminarSession), killed 5 s in.
+TEST(RecordHokuyo, KillNineLosesAtMostTheLastSecond) {
+  auto scans = devices::loadLaserScans(hokuyoSeminarSession() + "/recording.bag", "/scan_front");
+  ASSERT_TRUE(scans.ok()) << scans.error().message;
+  ASSERT_GT(scans->size(), 250u);
+  const std::string dir = scratchDir();
+  std::atomic<int> port{-1};
+  std::atomic<bool> stop{false};
+  devices::HokuyoEmulatorSettings e;
+  e.at = {"127.0.0.1", 0};
+  e.ready = [&](std::uint16_t p) { port = p; };
+  e.stop = [&] { return stop.load(); };
+  std::thread emulator([&] { (void)devices::runHokuyoEmulator(*scans, e); });
+  for (int i = 0; i < 200 && port < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const double lost = killedAt - py.last;
-  std::cout << "killed " << recorded.size() << " RPLidar scans in; python3-rosbag reads "
-            << py.messages << " scans and " << py.events << " events; widest stamp step "
-            << widest << " s (period " << period << " s); the last scan arrived " << lost
-            << " s before the kill\n";
-  EXPECT_GT(recorded.size(), 15u);  // ~6 s at 5.5 Hz less the driver's start
-  EXPECT_LT(widest, 1.5 * period);
-  EXPECT_GE(lost, 0.0);
-  EXPECT_LT(lost, 1.0);
+  const std::string bag = dir + "/killed.bag";
+  const pid_t pid =
+      port < 0 ? 0 : startRecorder("--hokuyo 127.0.0.1:" + std::to_string(port.load()) + " --duration 60", bag, dir);
+  if (pid > 0) std::this_thread::sleep_for(std::chrono::seconds(5));
+  const double killedAt = wallNow();
+  const bool killed = pid > 0 && killNine(pid);
+  stop = true;
+  emulator.join();
+  ASSERT_GT(pid, 0) << "the emulator did not listen, or traverse record did not start";
+  ASSERT_TRUE(killed);
+  expectLaserScansUpToTheKill(bag, "/scan", *scans, killedAt, 100, dir);  // ~5 s at 40 Hz
 }
 }  // namespace
 }  // namespace traverse::test

@@ -34,6 +34,14 @@ std::string roverLabSession() {
   return simulatedSession("lab-13m", s);
 }
 
+std::string hokuyoSeminarSession() {
+  sim::SimulationSettings s;
+  s.rig = "hokuyo-3";
+  s.duration = 8.0;
+  s.writeReference = false;
+  return simulatedSession("seminar-epochs", s);
+}
+
 LoopbackRun recordOverLoopback(const std::vector<devices::EmulatedDatagram>& recording,
                                devices::Vlp16EmulatorSettings emulator, const std::string& bag,
                                bool positionPackets,

@@ -22,6 +22,10 @@ std::string corridorPacketSession();
 // RPLidar's 360 beams at 5.5 Hz on /scan_horizontal), no reference.
 std::string roverLabSession();
 
+// The Hokuyo tests' session: 8 s of the hokuyo-3 rig in seminar-epochs (the front UTM-30LX's
+// 40 Hz scans on /scan_front), no reference.
+std::string hokuyoSeminarSession();
+
 struct LoopbackRun {
   devices::RecordReport recorded;
   devices::Vlp16EmulatorReport sent;

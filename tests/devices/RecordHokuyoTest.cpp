@@ -43,11 +43,7 @@ struct EmulatedRun {
 
 EmulatedRun recordEmulatedHokuyo(devices::HokuyoEmulatorSettings e, const std::string& bagPath) {
   EmulatedRun run;
-  sim::SimulationSettings s;
-  s.rig = "hokuyo-3";
-  s.duration = 8.0;
-  s.writeReference = false;
-  const std::string session = simulatedSession("seminar-epochs", s);
+  const std::string session = hokuyoSeminarSession();
   auto source = devices::loadLaserScans(session + "/recording.bag", "/scan_front");
   EXPECT_TRUE(source.ok()) << source.error().message;
   if (!source.ok()) return run;
