@@ -6,6 +6,7 @@
 
 #include "cli/Command.hpp"
 #include "cli/InputCloud.hpp"
+#include "compare/CompareJson.hpp"  // moveCloud
 #include "compare/Registration.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "labels/LabelScore.hpp"
@@ -86,15 +87,12 @@ int runLabels(const Args& args, Context& ctx) {
   printCounts(*r, ctx.out);
   if (reference.empty()) return kExitOk;
   // --register: IN onto the reference first (a SLAM result is in its own levelled frame).
-  PointCloud scored = labelled;
+  PointCloud scored = std::move(labelled);  // written already
   if (args.has("register")) {
     auto reg =
-        compare::registerClouds(reference, labelled, compare::RegistrationSettings{}, ctx.progress);
+        compare::registerClouds(reference, scored, compare::RegistrationSettings{}, ctx.progress);
     if (!reg) return fail(ctx, kName, "registration onto the reference: " + reg.error().message);
-    for (std::size_t i = 0; i < scored.size(); ++i) {
-      scored.positions[i] = (reg->T_a_b * labelled.world(i)).cast<float>();
-    }
-    scored.origin.setZero();
+    compare::moveCloud(scored, reg->T_a_b);
     ctx.out << "registered onto the reference: rmse " << reg->rmse << " m, overlap " << reg->overlap
             << "\n";
   }
