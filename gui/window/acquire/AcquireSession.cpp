@@ -316,14 +316,20 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
     pendingBag_.clear();
     resumeMonitoring_ = false;
   }
-  if (!pendingBag_.isEmpty()) {
+  // The devices as connected, the VLP-16 on the ports already bound (the emulator or sensor
+  // sends to them).
+  const auto onTheSamePorts = [this] {
     devices::RecorderSettings s = devicesSettings_;
-    s.monitorOnly = false;
-    s.out = pendingBag_.toStdString();
     if (s.vlp16) {
-      s.vlp16->port = vlp16Port_;  // the port the emulator or sensor sends to
+      s.vlp16->port = vlp16Port_;
       s.vlp16PositionPort = vlp16PositionPort_;
     }
+    return s;
+  };
+  if (!pendingBag_.isEmpty()) {
+    devices::RecorderSettings s = onTheSamePorts();
+    s.monitorOnly = false;
+    s.out = pendingBag_.toStdString();
     pendingBag_.clear();
     resumeMonitoring_ = true;  // should the recording fail to open
     bag_ = QString::fromStdString(s.out);
@@ -332,12 +338,7 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
   }
   if (resumeMonitoring_ || (wasRecording && !report)) {
     resumeMonitoring_ = false;
-    devices::RecorderSettings s = devicesSettings_;
-    if (s.vlp16) {
-      s.vlp16->port = vlp16Port_;
-      s.vlp16PositionPort = vlp16PositionPort_;
-    }
-    start(s);
+    start(onTheSamePorts());
     return;
   }
   ticker_.stop();
