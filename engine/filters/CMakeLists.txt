@@ -5,4 +5,5 @@ traverse_engine_module(traverse_filters
     CloudFilters.cpp
     Normals.cpp
     Reflections.cpp
+    SweepImages.cpp
   DEPS traverse_core traverse_spatial)

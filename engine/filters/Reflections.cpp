@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "core/Parallel.hpp"
+#include "filters/SweepImages.hpp"
 #include "spatial/VoxelWalk.hpp"
 #include "spatial/PlaneFit.hpp"
 #include "spatial/PointGrid.hpp"
@@ -424,6 +425,118 @@ void classify(const std::vector<Eigen::Vector3f>& points,
       s.threads);
 }
 
+// How many sampled beams passed each brief spot (see markMoving).
+std::vector<unsigned> passesOfSampledBeams(const std::vector<Eigen::Vector3f>& points,
+                                           const std::vector<Eigen::Vector3f>& origins,
+                                           const std::vector<std::uint32_t>& originOf,
+                                           const PointGrid& fine,
+                                           const std::vector<std::uint32_t>& span,
+                                           const Cells& coarse, const ReflectionSettings& s) {
+  const std::size_t stride =
+      std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, s.sampledBeams));
+  const int workers = std::max(1, s.threads);
+  std::vector<std::vector<std::uint16_t>> passes(static_cast<std::size_t>(workers),
+                                                 std::vector<std::uint16_t>(fine.cellCount(), 0));
+  const float inverse = 1.0f / s.movingCell;
+  const double grazing = std::sin(30.0 * M_PI / 180.0);
+  parallelFor(
+      static_cast<std::size_t>(workers),
+      [&](std::size_t w) {
+        for (std::size_t i = w * stride; i < points.size();
+             i += stride * static_cast<std::size_t>(workers)) {
+          const Eigen::Vector3f& p = points[i];
+          const Eigen::Vector3f& o = origins[originOf[i]];
+          const float length = (p - o).norm();
+          if (length <= 2 * s.movingBeyond) continue;
+          const Eigen::Vector3f dir = (p - o) / length;
+          spatial::walkVoxels(o, p - dir * s.movingBeyond, inverse, [&](const Eigen::Vector3i& v) {
+            const auto c = fine.findCell(v.x(), v.y(), v.z());
+            if (c < 0 || span[static_cast<std::size_t>(c)] >= s.minOriginSpan) return;
+            const Eigen::Vector3i k = coarse.grid.cellOf(fine.point(*fine.cellBegin(c)));
+            const auto cc = coarse.grid.findCell(k.x(), k.y(), k.z());
+            if (cc >= 0 && coarse.planes[static_cast<std::size_t>(cc)].valid() &&
+                std::abs(coarse.planes[static_cast<std::size_t>(cc)].normal.dot(
+                    dir.cast<double>())) < grazing) {
+              return;
+            }
+            auto& n = passes[w][static_cast<std::size_t>(c)];
+            if (n < 65535) ++n;
+          });
+        }
+      },
+      workers);
+  std::vector<unsigned> total(fine.cellCount(), 0);
+  for (std::size_t c = 0; c < fine.cellCount(); ++c) {
+    for (const auto& part : passes) total[c] += part[c];
+  }
+  return total;
+}
+
+// How many beams of the sweeps around the time a brief spot was seen passed it, or 0 when no
+// more passed it than ended on it (a surface seen again and again stays). The sweep images
+// hold every beam, where the registered cloud kept one point per voxel, so the beams that
+// reached the wall behind where a person stood are all there. A beam tells something when it
+// passes within sweepLateral of the spot's centre and meets its surface at more than 30 deg
+// (a beam skimming a floor ends far beyond a floor spot beside it); it passed when it ended
+// more than movingBeyond further on, ended on the spot within movingBeyond of it.
+std::vector<unsigned> passesSeenInImages(const PointGrid& fine,
+                                         const std::vector<std::size_t>& solidIndex,
+                                         const std::vector<std::uint32_t>& originOf,
+                                         const std::vector<std::uint32_t>& span,
+                                         const Cells& coarse, const SweepImages& images,
+                                         const ReflectionSettings& s) {
+  std::vector<unsigned> total(fine.cellCount(), 0);
+  const double grazing = std::sin(30.0 * M_PI / 180.0);
+  const std::size_t sweeps = images.sweepCount();
+  const std::size_t w = s.sweepWindow, step = std::max<std::uint32_t>(1, s.sweepStride);
+  parallelFor(
+      fine.cellCount() / 1024 + 1,
+      [&](std::size_t block) {
+        const std::size_t end = std::min(fine.cellCount(), (block + 1) * 1024);
+        for (std::size_t c = block * 1024; c < end; ++c) {
+          if (span[c] >= s.minOriginSpan) continue;
+          Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+          std::size_t first = std::numeric_limits<std::size_t>::max(), last = 0;
+          for (const auto* i = fine.cellBegin(c); i != fine.cellEnd(c); ++i) {
+            centre += fine.point(*i);
+            first = std::min<std::size_t>(first, originOf[solidIndex[*i]]);
+            last = std::max<std::size_t>(last, originOf[solidIndex[*i]]);
+          }
+          centre /= static_cast<float>(fine.cellEnd(c) - fine.cellBegin(c));
+          const Eigen::Vector3i k = coarse.grid.cellOf(centre);
+          const auto cc = coarse.grid.findCell(k.x(), k.y(), k.z());
+          const PlaneFit* plane = cc >= 0 && coarse.planes[static_cast<std::size_t>(cc)].valid()
+                                      ? &coarse.planes[static_cast<std::size_t>(cc)]
+                                      : nullptr;
+          unsigned passes = 0, ends = 0;
+          auto look = [&](std::size_t sweep) {
+            const auto b = images.beamNear(sweep, centre, s.sweepLateral);
+            if (!b || b->lateral > s.sweepLateral) return;
+            if (plane != nullptr &&
+                std::abs(plane->normal.dot(b->direction.cast<double>())) < grazing) {
+              return;
+            }
+            if (b->range > b->distance + s.movingBeyond) {
+              ++passes;
+            } else if (b->range >= b->distance - s.movingBeyond) {
+              ++ends;
+            }
+          };
+          // The sweeps of its sightings (at most 2 windows' worth), then `w` before and after.
+          for (std::size_t j = first; j <= last && j < first + 2 * w; j += step) look(j);
+          for (std::size_t d = 1; d <= w; d += step) {
+            if (last + d < sweeps) look(last + d);
+            if (first >= d) look(first - d);
+          }
+          if (static_cast<float>(passes) >= s.sweepEndsRatio * static_cast<float>(ends)) {
+            total[c] = passes;
+          }
+        }
+      },
+      s.threads);
+  return total;
+}
+
 // Step 3: points on a spot that sampled beams later passed through. The spot is a 5 cm cell
 // holding points (not a reflection) seen from fewer than minOriginSpan origins; a pass is a
 // beam through it that ends more than `beyond` further on and meets the spot's surface at
@@ -434,8 +547,8 @@ void classify(const std::vector<Eigen::Vector3f>& points,
 void markMoving(const std::vector<Eigen::Vector3f>& points,
                 const std::vector<Eigen::Vector3f>& origins,
                 const std::vector<std::uint32_t>& originOf, const Cells& coarse,
-                const std::vector<Pane>& panes, const ReflectionSettings& s,
-                ReflectionResult& out) {
+                const std::vector<Pane>& panes, const SweepImages* images,
+                const ReflectionSettings& s, ReflectionResult& out) {
   auto onPane = [&](const Eigen::Vector3f& x) {
     for (const Pane& p : panes) {
       if (std::abs(p.n.dot(x) - p.d) < s.beyond && p.covers(x)) return true;
@@ -470,49 +583,17 @@ void markMoving(const std::vector<Eigen::Vector3f>& points,
         }
       },
       s.threads);
-  const std::size_t stride =
-      std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, s.sampledBeams));
-  const int workers = std::max(1, s.threads);
-  std::vector<std::vector<std::uint16_t>> passes(static_cast<std::size_t>(workers),
-                                                 std::vector<std::uint16_t>(fine.cellCount(), 0));
-  const float inverse = 1.0f / s.movingCell;
-  const double grazing = std::sin(30.0 * M_PI / 180.0);
-  parallelFor(
-      static_cast<std::size_t>(workers),
-      [&](std::size_t w) {
-        for (std::size_t i = w * stride; i < points.size();
-             i += stride * static_cast<std::size_t>(workers)) {
-          const Eigen::Vector3f& p = points[i];
-          const Eigen::Vector3f& o = origins[originOf[i]];
-          const float length = (p - o).norm();
-          if (length <= 2 * s.movingBeyond) continue;
-          const Eigen::Vector3f dir = (p - o) / length;
-          spatial::walkVoxels(o, p - dir * s.movingBeyond, inverse, [&](const Eigen::Vector3i& v) {
-            const auto c = fine.findCell(v.x(), v.y(), v.z());
-            if (c < 0 || span[static_cast<std::size_t>(c)] >= s.minOriginSpan) return;
-            const Eigen::Vector3i k = coarse.grid.cellOf(fine.point(*fine.cellBegin(c)));
-            const auto cc = coarse.grid.findCell(k.x(), k.y(), k.z());
-            if (cc >= 0 && coarse.planes[static_cast<std::size_t>(cc)].valid() &&
-                std::abs(coarse.planes[static_cast<std::size_t>(cc)].normal.dot(
-                    dir.cast<double>())) < grazing) {
-              return;
-            }
-            auto& n = passes[w][static_cast<std::size_t>(c)];
-            if (n < 65535) ++n;
-          });
-        }
-      },
-      workers);
+  const bool withImages = images != nullptr && images->sweepCount() == origins.size();
+  std::vector<unsigned> total =
+      withImages
+          ? passesSeenInImages(fine, solidIndex, originOf, span, coarse, *images, s)
+          : passesOfSampledBeams(points, origins, originOf, fine, span, coarse, s);
   // A spot that enough sampled beams passed moved; so did a brief spot beside it (its
   // 26 neighbours) that at least one sampled beam passed: the sample confirms a person's
   // trace in places, the trace's rim is passed by fewer of the sampled beams.
-  std::vector<unsigned> total(fine.cellCount(), 0);
-  for (std::size_t c = 0; c < fine.cellCount(); ++c) {
-    for (const auto& part : passes) total[c] += part[c];
-  }
   std::vector<bool> moved(fine.cellCount(), false);
   for (std::size_t c = 0; c < fine.cellCount(); ++c) {
-    if (total[c] < static_cast<unsigned>(s.minThrough)) continue;
+    if (total[c] < static_cast<unsigned>(withImages ? s.sweepPasses : s.minThrough)) continue;
     moved[c] = true;
     const Eigen::Vector3i v = fine.cellOf(fine.point(*fine.cellBegin(c)));
     for (int dx = -1; dx <= 1; ++dx) {
@@ -594,13 +675,19 @@ Status ReflectionSettings::validate() const {
         "and a mirror share in [0, 1]");
   }
   if (!(minPaneArea > 0)) return Error::invalid("the reflection filter's pane area must be > 0");
+  if (!(sweepLateral > 0) || sweepStride < 1 || sweepPasses < 1 || !(sweepEndsRatio >= 0)) {
+    return Error::invalid(
+        "the reflection filter's sweep test needs a lateral distance > 0 m, a stride and "
+        "passes >= 1 and an ends ratio >= 0");
+  }
   return Status::success();
 }
 
 Result<ReflectionResult> findReflections(const std::vector<Eigen::Vector3f>& points,
                                          const std::vector<Eigen::Vector3f>& origins,
                                          const std::vector<std::uint32_t>& originOf,
-                                         const ReflectionSettings& s, const Progress& progress) {
+                                         const ReflectionSettings& s, const Progress& progress,
+                                         const SweepImages* images) {
   TRAVERSE_TRY(s.validate());
   if (originOf.size() != points.size()) {
     return Error::invalid("the reflection filter needs one origin index per point");
@@ -646,7 +733,7 @@ Result<ReflectionResult> findReflections(const std::vector<Eigen::Vector3f>& poi
   summarise(points, origins, originOf, panes, out);
   if (s.moving) {
     progress.report(0.9, "moving objects");
-    markMoving(points, origins, originOf, orientation, panes, s, out);
+    markMoving(points, origins, originOf, orientation, panes, images, s, out);
   }
   out.movingPoints = static_cast<std::size_t>(std::count(out.moving.begin(), out.moving.end(), 1));
   progress.report(1.0, "mirror test");

@@ -31,11 +31,18 @@
 //    more than 30 deg to its surface was there only briefly: a person walking through. Brief
 //    spots next to one (26 neighbours) that a sampled beam passed are its rim. Their points
 //    are flagged `moving` (with `moving` on).
+//    With sweep images (filters/SweepImages.hpp: every beam of every sweep, not only those
+//    whose point the registered cloud kept), the passes are counted from all the beams of the
+//    sweeps around the spot's sightings instead, and a spot needs `sweepPasses` of them and
+//    at least as many passes as beams that ended on it (a surface that beams keep meeting
+//    stays, whatever passed beside it): a person's trace is met for a few sweeps and passed
+//    for many once they walked on.
 //
 // Units: metres, the cloud's frame; origins are the sensor positions the points were
 // measured from (per point, through originOf: a sweep's position serves its points).
 // Cost: O(n) for the cells and the mirror test, plus the sampled beams' walk (about 400 k
-// beams by default); two threads. Deterministic (the beam sample is every k-th point).
+// beams by default); with sweep images, step 3 instead looks each brief spot up in about
+// 2 x sweepWindow images (a few hundred million lookups for a 40 s walk); two threads. Deterministic (the beam sample is every k-th point).
 // Progress: report()/cancelled() between stages; a cancel returns Error::cancelled().
 #include <Eigen/Core>
 #include <cstdint>
@@ -45,6 +52,8 @@
 #include "core/Result.hpp"
 
 namespace traverse::filters {
+
+class SweepImages;
 
 struct ReflectionSettings {
   float glassCell = 0.2f;             // [m] > 0, cells of the beam-crossing counts
@@ -65,7 +74,21 @@ struct ReflectionSettings {
   // stands well in front of what is behind them, a corner's or an edge's spots lie within
   // centimetres of the surface the beams that pass them meet.
   float movingBeyond = 0.3f;
-  float mirrorTolerance = 0.08f;  // [m] > 0, see step 2 (noise of both copies + registration)
+  // Step 3 with sweep images (every beam of every sweep, see findReflections): a brief spot
+  // is tested against the beams of its sightings' sweeps and of the `sweepWindow` sweeps
+  // before and after them (every `sweepStride`-th; 150 = 15 s of a VLP-16 at 600 rpm).
+  std::uint32_t sweepWindow = 150;
+  std::uint32_t sweepStride = 1;
+  float sweepLateral = 0.035f;  // [m] > 0, a beam this near a spot's centre tells of it
+  // It moved when at least sweepPasses beams passed it and at least sweepEndsRatio times as
+  // many passed it as ended on it.
+  unsigned sweepPasses = 2;
+  float sweepEndsRatio = 1.0f;
+  // [m] > 0, see step 2: the noise of both copies, the registration, and the pane's own
+  // thickness and tilt (a 1 cm offset of the plane moves the image by 2 cm, a 0.2 deg tilt by
+  // 3.5 cm at 10 m behind it). 8 cm left 12 k points of a glass hall's ghosts unmatched
+  // (median 13 cm off); 12 cm matches most of them and moves no real surface more.
+  float mirrorTolerance = 0.12f;
   float minMirrorShare = 0.3f;    // a pane behind which fewer points are mirror images is none
   int threads = 2;
   Status validate() const;
@@ -91,11 +114,14 @@ struct ReflectionResult {
 };
 
 // points[i] was measured from origins[originOf[i]]. Error::invalid for mismatched sizes or
-// an origin index out of range; an empty cloud gives an empty result.
+// an origin index out of range; an empty cloud gives an empty result. `sweeps` (optional,
+// one image per origin: filters/SweepImages.hpp) holds every beam of the sweeps the points
+// came from; step 3 then tests brief spots against all of them instead of sampled beams.
 Result<ReflectionResult> findReflections(const std::vector<Eigen::Vector3f>& points,
                                          const std::vector<Eigen::Vector3f>& origins,
                                          const std::vector<std::uint32_t>& originOf,
                                          const ReflectionSettings& settings = {},
-                                         const Progress& progress = Progress::none());
+                                         const Progress& progress = Progress::none(),
+                                         const SweepImages* sweeps = nullptr);
 
 }  // namespace traverse::filters

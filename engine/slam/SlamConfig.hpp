@@ -83,7 +83,7 @@ struct SlamConfig {
   // surface seen directly, behind glass, go to reflections.ply instead of cloud.ply. Off:
   // cloud.ply keeps every point (the raw cloud).
   bool removeReflections = true;
-  double reflectionTolerance = 0.08;  // [m] mirror image to a directly seen point
+  double reflectionTolerance = 0.12;  // [m] mirror image to a directly seen point
   double keyframeDistance = 1.0;     // [m] a new pose-tree node after this much motion
   double keyframeAngleDeg = 15.0;    // [deg] or after this much rotation
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "filters/Reflections.hpp"
+#include "filters/SweepImages.hpp"
 #include "images/ImageSelection.hpp"
 #include "io/cloud/CloudFile.hpp"
 #include "slam/internal/OutputFiles.hpp"
@@ -37,7 +38,8 @@ using nlohmann::json;
 // The map cloud, one point per cloudVoxel; sweepOf[i] is the sweep point i was measured in.
 Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajectory& tr,
                               std::vector<SlamKeyframe>& keyframes,
-                              std::vector<std::uint32_t>& sweepOf, const Progress& progress) {
+                              std::vector<std::uint32_t>& sweepOf, filters::SweepImages* images,
+                              const Progress& progress) {
   PointCloud cloud;
   cloud.setFields(kIntensity | kPoseId);
   FirstPerVoxel thinning(c.cloudVoxel);
@@ -58,16 +60,20 @@ Result<PointCloud> buildCloud(const Input& in, const SlamConfig& c, const Trajec
     parallelFor(batch.size(), [&](std::size_t b) {
       auto& m = batch[b];
       SweepPoints s;
+      std::vector<std::uint16_t> ring;
+      const bool rings = images != nullptr && m.raw.ring.size() == m.raw.size();
       for (std::size_t i = 0; i < m.raw.size(); ++i) {
         const float r2 = m.raw.positions[i].squaredNorm();
         if (r2 < min2 || r2 > max2) continue;
         s.points.push_back(m.raw.positions[i]);
         s.time.push_back(m.raw.time.empty() ? 0.0f : m.raw.time[i]);
         m.intensity.push_back(m.raw.intensity.empty() ? 0.0f : m.raw.intensity[i]);
+        if (rings) ring.push_back(m.raw.ring[i]);
       }
       m.raw = PointCloud();
       const auto deskewed = deskew(s, periodMotion(in, tr, m.k), in.period);
       const Eigen::Isometry3f T = tr[m.k].transform().cast<float>();
+      if (rings) images->add(m.k, T, deskewed.points, ring);
       m.points.reserve(deskewed.size());
       for (const auto& p : deskewed.points) m.points.push_back(T * p);
     });
@@ -106,7 +112,8 @@ struct Ghosts {
 // Reflection ghosts and moving people (filters/Reflections.hpp) moved out of `cloud`; the
 // keyframes' point ranges follow the points that stay.
 Ghosts moveReflections(const SlamConfig& c, const Trajectory& tr,
-                       const std::vector<std::uint32_t>& sweepOf, PointCloud& cloud,
+                       const std::vector<std::uint32_t>& sweepOf,
+                       const filters::SweepImages& images, PointCloud& cloud,
                        std::vector<SlamKeyframe>& keyframes, SlamReport& report,
                        const Progress& progress) {
   Ghosts out;
@@ -117,7 +124,7 @@ Ghosts moveReflections(const SlamConfig& c, const Trajectory& tr,
   for (std::size_t k = 0; k < tr.size(); ++k) origins.push_back(tr[k].translation.cast<float>());
   filters::ReflectionSettings rs;
   rs.mirrorTolerance = static_cast<float>(c.reflectionTolerance);
-  auto found = filters::findReflections(cloud.positions, origins, sweepOf, rs, progress);
+  auto found = filters::findReflections(cloud.positions, origins, sweepOf, rs, progress, &images);
   if (!found) {
     progress.warn("reflection filter: " + found.error().message + "; cloud.ply keeps every point");
     return out;
@@ -229,13 +236,16 @@ Result<std::vector<SlamKeyframe>> writeOutputs(const Input& in, const SlamConfig
   auto keyframes = keyframesOf(trajectory, c);
   ImageJob images(c, in, trajectory, keyframes, outDir, progress);
   std::vector<std::uint32_t> sweepOf;
-  auto cloud = buildCloud(in, c, trajectory, keyframes, sweepOf, progress);
+  // Every beam of every sweep, for the reflection filter's test of brief spots.
+  filters::SweepImages sweepImages(c.removeReflections ? trajectory.size() : 0);
+  auto cloud = buildCloud(in, c, trajectory, keyframes, sweepOf,
+                          c.removeReflections ? &sweepImages : nullptr, progress);
   if (!cloud) return cloud.error();
   if (progress.cancelled()) return Error::cancelled();
   lap("cloud");
   Ghosts ghosts;
   if (c.removeReflections) {
-    ghosts = moveReflections(c, trajectory, sweepOf, *cloud, keyframes, report,
+    ghosts = moveReflections(c, trajectory, sweepOf, sweepImages, *cloud, keyframes, report,
                              progress.child(0.8, 0.85));
     if (progress.cancelled()) return Error::cancelled();
     lap("reflection filter");

@@ -331,8 +331,8 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
   measureOnSection(dir, *ate, {"corridor length", "corridor width 1", "corridor width 2",
                                "room length", "room width"});
   // The glass wall's inner face (y = 2.60) keeps its own returns: the pane is a surface.
-  // Measured 99.45 % real after the filter (76.18 % raw), completeness 99.01 -> 98.99 %:
-  // the issue's 99 % holds with 0.45 points of margin.
+  // Measured 99.54 % real after the filter (76.18 % raw), completeness 99.01 -> 98.95 %:
+  // the issue's 99 % holds with 0.54 points of margin.
   checkReflections("corridor-110m", dir, *ate, r->report, 0.99);
   ResultClouds c;
   ASSERT_NO_FATAL_FAILURE(c = resultClouds(dir, *ate));
@@ -362,11 +362,11 @@ TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
   EXPECT_LE(ate->rmse, 0.05);
   EXPECT_FALSE(r->report.lostTrack);  // the U-turn is reported, the gyro confirms it
   measureOnSection(dir, *ate, {"hall length", "hall width", "corridor width 2"});
-  // Measured 98.85 % real after the filter (79.39 % raw), completeness 99.42 -> 99.40 %.
-  // Under the issue's 99 %: the rest is mostly the four people's traces where no sampled
-  // beam passed the spot they stood on afterwards (the VLP-16's rings are 2 deg apart).
-  // Bound 98.5 %, 0.35 points under the figure.
-  checkReflections("hall-glass", dir, *ate, r->report, 0.985);
+  // Measured 99.10 % real after the filter (79.39 % raw), completeness 99.42 -> 99.40 %,
+  // with the people's traces tested against every beam of the sweeps around them (the sweep
+  // images). The bound is the issue's 99 %, 0.10 points under the figure; the rest (32 k
+  // points) lies mostly on the people's paths and behind the panes.
+  checkReflections("hall-glass", dir, *ate, r->report, 0.99);
   fs::remove_all(dir);
 }
 
