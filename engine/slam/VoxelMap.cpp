@@ -64,6 +64,9 @@ namespace {
 constexpr float kEmpty = 1e30f;
 // Points a cell keeps in its block (the SLAM's maps keep 20 per voxel: all in the block).
 constexpr int kBlockPoints = 32;
+// A cell's distance bound is scaled down by this before it is compared (float rounding of
+// the bound and of a point's distance never lets the bound exceed the distance).
+constexpr float kBoundShrink = 0.999f;
 }  // namespace
 
 VoxelMap::VoxelMap(double voxel, int maxPerVoxel)
@@ -159,8 +162,73 @@ void VoxelMap::removeFar(const Eigen::Vector3d& centre, double radius) {
 
 VoxelMap::Hit VoxelMap::nearest(const Eigen::Vector3f& q, float maxDistance) const {
   Hit hit;
-  // Only the cells the sphere of radius maxDistance touches: 2 per axis when the radius is
-  // up to half a voxel (8 lookups instead of a 27-cell cube).
+  // The cells of the box around the sphere of radius maxDistance (3 per axis when the radius
+  // is one voxel), in x, y, z order: the nearest point is the first one at the least
+  // distance in that order. The cell holding q is searched first, then every other cell
+  // only when its distance from q is below the best so far (most are not even looked up);
+  // an equal distance in a skipped cell cannot occur (the bound is a lower bound), and one
+  // found out of order wins only when it comes first in the x, y, z order, so the hit is
+  // the same as a search of every cell in order.
+  constexpr int kAxis = 8;  // cells per axis handled here (radius up to 3.5 voxels)
+  const Eigen::Vector3f lo = q.array() - maxDistance, hi = q.array() + maxDistance;
+  int first[3], count[3], own[3];
+  float gap2[3][kAxis];  // per axis and cell, squared distance of q from the cell's slab
+  for (int a = 0; a < 3; ++a) {
+    first[a] = cellOf(lo[a], voxel_);
+    count[a] = cellOf(hi[a], voxel_) - first[a] + 1;
+    own[a] = cellOf(q[a], voxel_) - first[a];
+    if (count[a] > kAxis) return nearestInBox(q, maxDistance);
+    for (int j = 0; j < count[a]; ++j) {
+      const double low = (first[a] + j) * voxel_, high = low + voxel_;
+      const double d = q[a] < low ? low - q[a] : (q[a] > high ? q[a] - high : 0.0);
+      gap2[a][j] = static_cast<float>(d * d);
+    }
+  }
+  float best = maxDistance * maxDistance;
+  std::size_t bestOrder = 0;  // x, y, z order of the hit (ties: the earlier one wins)
+  const Eigen::Vector3f* bestBlock = nullptr;
+  auto search = [&](int i, int j, int k) {
+    const std::uint32_t at = index_.find(packVoxel(first[0] + i, first[1] + j, first[2] + k));
+    if (at == spatial::KeyIndex::kNone) return;
+    const Eigen::Vector3f* block = &blocks_[at * stride_];
+    const std::size_t cellOrder =
+        ((static_cast<std::size_t>(i) * count[1] + j) * count[2] + k) << 32;
+    auto offer = [&](const Eigen::Vector3f& p, std::size_t order) {
+      const float d2 = (p - q).squaredNorm();
+      if (d2 < best || (d2 == best && bestBlock && order < bestOrder)) {
+        best = d2;
+        bestOrder = order;
+        hit.point = p;
+        bestBlock = block;
+      }
+    };
+    std::size_t n = 1;
+    for (; n < stride_ && block[n].x() != kEmpty; ++n) offer(block[n], cellOrder + n);
+    if (overflow_.empty()) return;
+    for (const auto& p : overflow_[at]) offer(p, cellOrder + n++);
+  };
+  search(own[0], own[1], own[2]);
+  for (int i = 0; i < count[0]; ++i) {
+    for (int j = 0; j < count[1]; ++j) {
+      const float gxy = gap2[0][i] + gap2[1][j];
+      if (gxy * kBoundShrink > best) continue;
+      for (int k = 0; k < count[2]; ++k) {
+        if ((gxy + gap2[2][k]) * kBoundShrink > best) continue;
+        if (i == own[0] && j == own[1] && k == own[2]) continue;
+        search(i, j, k);
+      }
+    }
+  }
+  if (bestBlock) {
+    hit.found = true;
+    hit.normal = bestBlock[0];
+  }
+  hit.distance = std::sqrt(best);
+  return hit;
+}
+
+VoxelMap::Hit VoxelMap::nearestInBox(const Eigen::Vector3f& q, float maxDistance) const {
+  Hit hit;
   const Eigen::Vector3f lo = q.array() - maxDistance, hi = q.array() + maxDistance;
   const int x0 = cellOf(lo.x(), voxel_), x1 = cellOf(hi.x(), voxel_);
   const int y0 = cellOf(lo.y(), voxel_), y1 = cellOf(hi.y(), voxel_);

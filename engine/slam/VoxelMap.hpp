@@ -81,6 +81,8 @@ class VoxelMap {
     std::uint32_t kept = 0;   // points stored in its block
   };
   void fitPlane(std::uint32_t cell);
+  // nearest() over every cell of the box around q, in x, y, z order (radii over 3.5 voxels).
+  Hit nearestInBox(const Eigen::Vector3f& q, float maxDistance) const;
   double voxel_;
   int maxPerVoxel_;
   std::size_t stride_;

@@ -1,6 +1,7 @@
 // The building blocks: rigid alignment, deskew, voxel map, ICP on a synthetic room.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "slam/Evaluation.hpp"
@@ -141,9 +142,12 @@ TEST(VoxelMap, NearestIsTheBruteForceNearestOfTheKeptPointsAtAnyPointsPerVoxel) 
       if (hit.found) kept.push_back(p);
     }
     EXPECT_EQ(kept.size(), map.size());
-    for (int k = 0; k < 2000; ++k) {
+    // Radii below a voxel, of one (the SLAM's), and beyond the 3.5 voxels the pruned search
+    // handles (the search of the whole box).
+    for (int k = 0; k < 4000; ++k) {
+      const float radius = std::array<float, 4>{0.3f, 0.5f, 1.1f, 2.0f}[k % 4];
       const Eigen::Vector3f q(u(rng), u(rng), 0.3f * u(rng));
-      float best = 0.3f * 0.3f;
+      float best = radius * radius;
       const Eigen::Vector3f* want = nullptr;
       for (const auto& p : kept) {
         const float d2 = (p - q).squaredNorm();
@@ -152,7 +156,7 @@ TEST(VoxelMap, NearestIsTheBruteForceNearestOfTheKeptPointsAtAnyPointsPerVoxel) 
           want = &p;
         }
       }
-      const auto hit = map.nearest(q, 0.3f);
+      const auto hit = map.nearest(q, radius);
       ASSERT_EQ(hit.found, want != nullptr);
       if (want) {
         ASSERT_EQ(hit.point, *want);
