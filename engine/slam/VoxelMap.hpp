@@ -5,8 +5,10 @@
 // deskewed; a VoxelMap is in the map (world) frame. Neither is thread-safe for writing;
 // const queries may run concurrently.
 #include <Eigen/Geometry>
-#include <cstdint>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "spatial/KeyIndex.hpp"
@@ -96,19 +98,44 @@ class VoxelMap {
 using spatial::packVoxel;
 
 // One point per `voxel`-sized cell of the map, the first offered (the thinning of cloud.ply).
+// Cells are bits of 16 x 16 x 16-cell bricks found by one hash probe per point: points of one
+// sweep fall into few bricks, so a take touches memory the last ones did (a table of every
+// cell, millions at 2 cm, misses the cache on each). The cell of p is the same integer cell
+// as packVoxel's grids use.
 class FirstPerVoxel {
  public:
   explicit FirstPerVoxel(double voxel) : voxel_(voxel) {}
   // True when p's cell had no point yet (p is then its point).
   bool take(const Eigen::Vector3f& p) {
     const auto cell = [&](float c) { return static_cast<int>(std::floor(c / voxel_)); };
-    return occupied_.insert(packVoxel(cell(p.x()), cell(p.y()), cell(p.z()))).second;
+    const int x = cell(p.x()), y = cell(p.y()), z = cell(p.z());
+    // Arithmetic shifts and masks: floor division and remainder by 16, also below zero.
+    const std::uint64_t brick = packVoxel(x >> kBrickBits, y >> kBrickBits, z >> kBrickBits);
+    if (brick != lastBrick_ || bricks_.empty()) {
+      const auto [b, added] = index_.insert(brick);
+      if (added) bricks_.emplace_back();
+      last_ = &bricks_[b];
+      lastBrick_ = brick;
+    }
+    const unsigned bit = (static_cast<unsigned>(x & kBrickMask) << (2 * kBrickBits)) |
+                         (static_cast<unsigned>(y & kBrickMask) << kBrickBits) |
+                         static_cast<unsigned>(z & kBrickMask);
+    std::uint64_t& word = (*last_)[bit >> 6];
+    const std::uint64_t mask = std::uint64_t{1} << (bit & 63);
+    if (word & mask) return false;
+    word |= mask;
+    return true;
   }
-  void reserve(std::size_t cells) { occupied_.reserve(cells); }
+  void reserve(std::size_t cells) { index_.reserve(cells / 64); }
 
  private:
+  static constexpr int kBrickBits = 4, kBrickMask = (1 << kBrickBits) - 1;
+  using Brick = std::array<std::uint64_t, (1u << (3 * kBrickBits)) / 64>;
   double voxel_;
-  spatial::KeyIndex occupied_;
+  spatial::KeyIndex index_;  // brick key -> bricks_
+  std::deque<Brick> bricks_;  // a deque: the brick last_ points to never moves
+  std::uint64_t lastBrick_ = 0;
+  Brick* last_ = nullptr;
 };
 
 }  // namespace traverse::slam

@@ -258,7 +258,9 @@ class ChunkCache {
     }
     if (failed_.count(chunk) != 0) return nullptr;
     const ChunkRef& c = impl_.chunks[chunk];
-    std::vector<std::uint8_t> raw(static_cast<std::size_t>(c.dataLen));
+    // The evicted chunk's buffer is refilled (no zeroing, no fresh pages for every chunk).
+    std::vector<std::uint8_t> raw = std::move(spare_);
+    raw.resize(static_cast<std::size_t>(c.dataLen));
     std::vector<std::uint8_t> bytes;
     std::string problem;
     if (!impl_.src->read(c.dataPos, raw.data(), raw.size())) {
@@ -282,7 +284,10 @@ class ChunkCache {
         return nullptr;
       }
     }
-    if (slots_.size() >= 3) slots_.erase(slots_.begin());
+    if (slots_.size() >= 3) {
+      spare_ = std::move(slots_.front().second);
+      slots_.erase(slots_.begin());
+    }
     slots_.emplace_back(chunk, std::move(bytes));
     return &slots_.back().second;
   }
@@ -290,6 +295,7 @@ class ChunkCache {
  private:
   const BagReader::Impl& impl_;
   std::vector<std::pair<std::uint32_t, std::vector<std::uint8_t>>> slots_;
+  std::vector<std::uint8_t> spare_;  // an evicted chunk's bytes, reused for the next one
   std::set<std::uint32_t> failed_;
 };
 
