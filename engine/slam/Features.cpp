@@ -84,16 +84,32 @@ class Grid {
     for (std::size_t c = count.size(); c > 0; --c) start_[c] = start_[c - 1];
     start_[0] = 0;
   }
+  // f(p) for the points of the 27 cells around q's, in cell order, leaving out the cells
+  // farther than `radius` (at most one cell) from q: none of their points is within it.
   template <class F>
-  void around(const Eigen::Vector3f& q, F&& f) const {
+  void around(const Eigen::Vector3f& q, float radius, F&& f) const {
     const int x = cellOf(q.x()), y = cellOf(q.y()), z = cellOf(q.z());
+    float gap2[3][3];  // per axis, squared distance of q from the slab of cell -1, 0, +1
+    for (int a = 0; a < 3; ++a) {
+      const int c = a == 0 ? x : (a == 1 ? y : z);
+      const double low = c * cell_, high = low + cell_;
+      gap2[a][0] = static_cast<float>((q[a] - low) * (q[a] - low));
+      gap2[a][1] = 0.0f;
+      gap2[a][2] = static_cast<float>((high - q[a]) * (high - q[a]));
+    }
+    // Shrunk so that float rounding never lets a bound exceed a point's distance.
+    const float r2 = radius * radius / 0.999f;
     for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const float gxy = gap2[0][dx + 1] + gap2[1][dy + 1];
+        if (gxy > r2) continue;
         for (int dz = -1; dz <= 1; ++dz) {
+          if (gxy + gap2[2][dz + 1] > r2) continue;
           const std::uint32_t c = index_.find(packVoxel(x + dx, y + dy, z + dz));
           if (c == spatial::KeyIndex::kNone) continue;
           for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(pts_[order_[k]]);
         }
+      }
   }
 
  private:
@@ -116,7 +132,7 @@ Eigen::Vector3f planeNormal(const Grid& grid, const Eigen::Vector3f& q, float ra
   int n = 0;
   thread_local std::vector<Eigen::Vector3f> near;
   near.clear();
-  grid.around(q, [&](const Eigen::Vector3f& p) {
+  grid.around(q, radius, [&](const Eigen::Vector3f& p) {
     if ((p - q).squaredNorm() > r2) return;
     near.push_back(p);
     const Eigen::Vector3d d = (p - q).cast<double>();

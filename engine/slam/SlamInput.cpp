@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <thread>
 
 #include "io/messages/PointCloudConversion.hpp"
@@ -211,7 +212,7 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
   const auto features = featureSettings(c);
   const auto name = fileName(c.bagPath);
   // Decoding follows the bag; the features of a batch of sweeps are extracted in parallel
-  // and appended in order.
+  // and appended in order. A batch's extraction runs beside the decoding of the next one.
   struct Pending {
     std::size_t message = 0;
     double stamp = 0.0;
@@ -220,12 +221,13 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     Sweep sweep;
     bool covered = false;
   };
-  std::vector<Pending> batch;
+  std::vector<Pending> batch, extracting;
+  std::future<void> job;
   std::size_t message = 0, covered = 0;
   double lastStamp = -1e300;
-  auto flush = [&]() {
-    parallelFor(batch.size(), [&](std::size_t i) {
-      auto& p = batch[i];
+  auto extract = [&c, &features](std::vector<Pending>& pending) {
+    parallelFor(pending.size(), [&](std::size_t i) {
+      auto& p = pending[i];
       const auto f = extractFeatures(p.cloud, features);
       p.cloud = PointCloud();
       if (f.dense.size() < kMinSweepPoints) {  // a covered sensor: nothing to register
@@ -240,14 +242,24 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
       p.sweep.refine = refinePoints(f, c);
       p.sweep.dense = f.dense;
     });
-    for (auto& p : batch) {
+  };
+  // Waits for the batch being extracted and appends its sweeps.
+  auto collect = [&]() {
+    if (!job.valid()) return;
+    job.get();
+    for (auto& p : extracting) {
       if (p.covered) {
         ++covered;
       } else {
         in.sweeps.push_back(std::move(p.sweep));
       }
     }
-    batch.clear();
+    extracting.clear();
+  };
+  auto flush = [&]() {
+    collect();
+    std::swap(batch, extracting);
+    job = std::async(std::launch::async, [&extract, &extracting] { extract(extracting); });
   };
   auto st = in.recording->read({in.topic}, [&](const RecordingMessage& m) -> Status {
     const std::size_t index = message++;
@@ -274,6 +286,7 @@ Result<Input> readInput(const SlamConfig& c, const Progress& progress) {
     return {};
   });
   if (st) flush();
+  collect();
   if (!st) return st.error();
   if (covered > 0) {
     progress.warn(name + ": " + std::to_string(covered) + " sweep(s) with fewer than " +

@@ -125,24 +125,36 @@ Ghosts moveReflections(const SlamConfig& c, const Trajectory& tr,
   report.glass = found->panes;
   report.reflectionPoints = found->reflections;
   report.movingPoints = found->movingPoints;
-  PointCloud kept;
-  kept.setFields(kIntensity | kPoseId);
-  kept.positions.reserve(cloud.size() - found->reflections - found->movingPoints);
-  std::vector<std::size_t> keptBefore(cloud.size() + 1, 0);
+  // The points that stay move down in place (no second cloud); keptBefore[i] counts the
+  // ones before point i.
+  out.reflections.reserve(found->reflections);
+  out.moving.reserve(found->movingPoints);
+  std::vector<std::uint32_t> keptBefore(cloud.size() + 1, 0);
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
+    keptBefore[i] = static_cast<std::uint32_t>(kept);
     const bool stays = !found->reflection[i] && !found->moving[i];
-    PointCloud& dst = stays ? kept : (found->reflection[i] ? out.reflections : out.moving);
-    dst.positions.push_back(cloud.positions[i]);
-    dst.intensity.push_back(cloud.intensity[i]);
-    dst.poseId.push_back(cloud.poseId[i]);
-    keptBefore[i + 1] = keptBefore[i] + (stays ? 1 : 0);
+    if (!stays) {
+      PointCloud& dst = found->reflection[i] ? out.reflections : out.moving;
+      dst.positions.push_back(cloud.positions[i]);
+      dst.intensity.push_back(cloud.intensity[i]);
+      dst.poseId.push_back(cloud.poseId[i]);
+      continue;
+    }
+    cloud.positions[kept] = cloud.positions[i];
+    cloud.intensity[kept] = cloud.intensity[i];
+    cloud.poseId[kept] = cloud.poseId[i];
+    ++kept;
   }
+  keptBefore[cloud.size()] = static_cast<std::uint32_t>(kept);
+  cloud.positions.resize(kept);
+  cloud.intensity.resize(kept);
+  cloud.poseId.resize(kept);
   for (auto& kf : keyframes) {
     const std::size_t first = keptBefore[kf.firstPoint];
     kf.pointCount = keptBefore[kf.firstPoint + kf.pointCount] - first;
     kf.firstPoint = first;
   }
-  cloud = std::move(kept);
   return out;
 }
 

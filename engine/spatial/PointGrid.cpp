@@ -23,12 +23,10 @@ PointGrid::PointGrid(const Eigen::Vector3f* points, std::size_t count, float cel
 }
 
 void PointGrid::build() {
-  std::vector<std::uint64_t> keys(count_);
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
   Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
   for (std::size_t i = 0; i < count_; ++i) {
     const Eigen::Vector3i v = voxelOf(points_[i], inverse_);
-    keys[i] = packVoxel(v.x(), v.y(), v.z());
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
@@ -60,22 +58,30 @@ void PointGrid::build() {
       ++bits;
     }
     radixSortBits(words, 32, bits);
+    // A new place is a new cell: its key comes from the place (no per-point key array).
+    std::uint64_t last = ~std::uint64_t{0};
     for (std::size_t k = 0; k < count_; ++k) {
-      const auto i = static_cast<std::uint32_t>(words[k] & 0xffffffffu);
-      order_[k] = i;
-      addCell(k, keys[i]);
+      order_[k] = static_cast<std::uint32_t>(words[k] & 0xffffffffu);
+      const std::uint64_t place = words[k] >> 32;
+      if (place == last) continue;
+      last = place;
+      const auto z = static_cast<int>(place % dz), y = static_cast<int>(place / dz % dy);
+      const auto x = static_cast<int>(place / dz / dy);
+      addCell(k, packVoxel(lo.x() + x, lo.y() + y, lo.z() + z));
     }
   } else {
     // (key, index) pairs sort in place, by key then index: no indirection per comparison.
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(count_);
-    for (std::size_t i = 0; i < count_; ++i) keyed[i] = {keys[i], static_cast<std::uint32_t>(i)};
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Eigen::Vector3i v = voxelOf(points_[i], inverse_);
+      keyed[i] = {packVoxel(v.x(), v.y(), v.z()), static_cast<std::uint32_t>(i)};
+    }
     std::sort(keyed.begin(), keyed.end());
     for (std::size_t k = 0; k < count_; ++k) {
       order_[k] = keyed[k].second;
       addCell(k, keyed[k].first);
     }
   }
-  std::vector<std::uint64_t>().swap(keys);
   cellStart_.push_back(static_cast<std::uint32_t>(count_));
   std::size_t slots = 16;
   while (slots < 2 * cellKeys_.size()) slots *= 2;
@@ -98,11 +104,16 @@ void PointGrid::build() {
   lo_ = lo;
   dims_ = dims.cast<int>().matrix();
   occupied_.assign((static_cast<std::size_t>(bits) + 63) / 64, 0);
-  for (const std::uint32_t i : order_) {
-    const Eigen::Vector3i v = voxelOf(points_[i], inverse_) - lo_;
+  const auto occupy = [&](const Eigen::Vector3i& cell) {
+    const Eigen::Vector3i v = cell - lo_;
     const std::size_t bit =
         (static_cast<std::size_t>(v.x()) * dims_.y() + v.y()) * dims_.z() + v.z();
     occupied_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+  };
+  if (packable) {  // keys unpack to their cells: once per cell, not per point
+    for (const std::uint64_t key : cellKeys_) occupy(unpackVoxel(key));
+  } else {
+    for (std::size_t i = 0; i < count_; ++i) occupy(voxelOf(points_[i], inverse_));
   }
 }
 
