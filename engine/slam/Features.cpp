@@ -128,20 +128,30 @@ Eigen::Vector3f planeNormal(const Grid& grid, const Eigen::Vector3f& q, float ra
                             int minInliers, int* neighbours = nullptr) {
   const float r2 = radius * radius;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  // The 6 distinct sums of d d^T (xx, xy, xz, yy, yz, zz): the same products as the full
+  // matrix's, added in the same order.
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   int n = 0;
   thread_local std::vector<Eigen::Vector3f> near;
   near.clear();
   grid.around(q, radius, [&](const Eigen::Vector3f& p) {
-    if ((p - q).squaredNorm() > r2) return;
+    const Eigen::Vector3f df = p - q;
+    if (df.squaredNorm() > r2) return;
     near.push_back(p);
-    const Eigen::Vector3d d = (p - q).cast<double>();
+    const Eigen::Vector3d d = df.cast<double>();
     sum += d;
-    outer += d * d.transpose();
+    xx += d.x() * d.x();
+    xy += d.x() * d.y();
+    xz += d.x() * d.z();
+    yy += d.y() * d.y();
+    yz += d.y() * d.z();
+    zz += d.z() * d.z();
     ++n;
   });
   if (neighbours) *neighbours = n;
   if (n < std::max(minInliers, 5)) return Eigen::Vector3f::Zero();
+  Eigen::Matrix3d outer;
+  outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   const Eigen::Vector3d mean = sum / n;
   const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
