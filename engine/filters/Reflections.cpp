@@ -522,12 +522,21 @@ std::vector<unsigned> passesSeenInImages(const PointGrid& fine,
               ++ends;
             }
           };
-          // The sweeps of its sightings (at most 2 windows' worth), then `w` before and after.
-          for (std::size_t j = first; j <= last && j < first + 2 * w; j += step) look(j);
-          for (std::size_t d = 1; d <= w; d += step) {
-            if (last + d < sweeps) look(last + d);
-            if (first >= d) look(first - d);
+          // The sweeps of its sightings (at most 2 windows' worth), then `w` before and after;
+          // first every sweepScreen-th of them: a spot none of those passed stays.
+          auto window = [&](std::size_t every) {
+            for (std::size_t j = first; j <= last && j < first + 2 * w; j += every) look(j);
+            for (std::size_t d = 1; d <= w; d += every) {
+              if (last + d < sweeps) look(last + d);
+              if (first >= d) look(first - d);
+            }
+          };
+          if (s.sweepScreen > step) {
+            window(s.sweepScreen);
+            if (passes == 0) continue;
+            passes = ends = 0;
           }
+          window(step);
           if (static_cast<float>(passes) >= s.sweepEndsRatio * static_cast<float>(ends)) {
             total[c] = passes;
           }

@@ -79,6 +79,9 @@ struct ReflectionSettings {
   // before and after them (every `sweepStride`-th; 150 = 15 s of a VLP-16 at 600 rpm).
   std::uint32_t sweepWindow = 150;
   std::uint32_t sweepStride = 1;
+  // Screening: a spot that none of every sweepScreen-th sweep of the window passed is not
+  // looked up in the others (most spots are walls that every beam near them meets).
+  std::uint32_t sweepScreen = 4;
   float sweepLateral = 0.035f;  // [m] > 0, a beam this near a spot's centre tells of it
   // It moved when at least sweepPasses beams passed it and at least sweepEndsRatio times as
   // many passed it as ended on it.

@@ -36,13 +36,14 @@ struct SweepImages::Image {
   // The rows' mean elevation per azimuth sector (kSectors x byElevation.size(), in the order
   // of byElevation): a deskewed ring tilts with the motion over the sweep.
   std::vector<float> sectorElevation;
+  float maxTilt = 0;  // [rad] the largest gap between a row's sector elevation and its mean
   std::vector<std::uint16_t> range;     // rows x bins, 0 = no return
   std::vector<std::int16_t> elevation;  // of the pixel's return
 };
 
 SweepImages::SweepImages(std::size_t sweepCount, int azimuthBins, int rowsHint,
                          std::size_t maxBytes)
-    : bins_(std::max(8, azimuthBins)), images_(sweepCount) {
+    : bins_(std::max(8, azimuthBins)), images_(sweepCount), quick_(sweepCount) {
   const std::size_t perSweep =
       static_cast<std::size_t>(std::max(1, rowsHint)) * static_cast<std::size_t>(bins_) * 4;
   const std::size_t total = perSweep * std::max<std::size_t>(1, sweepCount);
@@ -111,23 +112,42 @@ void SweepImages::add(std::size_t k, const Eigen::Isometry3f& sensorToMap,
     for (std::size_t j = 0; j < used; ++j) {
       const auto at = static_cast<std::size_t>(image->byElevation[j].second) * kSectors +
                       static_cast<std::size_t>(sector);
-      image->sectorElevation[static_cast<std::size_t>(sector) * used + j] =
-          sectorCount[at] > 0 ? static_cast<float>(sectorSum[at] / static_cast<double>(sectorCount[at]))
-                              : image->byElevation[j].first;
+      float& el = image->sectorElevation[static_cast<std::size_t>(sector) * used + j];
+      el = sectorCount[at] > 0 ? static_cast<float>(sectorSum[at] / static_cast<double>(sectorCount[at]))
+                               : image->byElevation[j].first;
+      image->maxTilt = std::max(image->maxTilt, std::abs(el - image->byElevation[j].first));
     }
   }
+  Quick& q = quick_[k];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) q.mapToSensor[4 * r + c] = image->mapToSensor.matrix()(r, c);
+  }
+  q.maxTilt = image->maxTilt;
+  q.rows = used <= static_cast<std::size_t>(Quick::kRows) ? static_cast<int>(used) : 0;
+  for (int j = 0; j < q.rows; ++j) q.mean[j] = image->byElevation[static_cast<std::size_t>(j)].first;
   images_[k] = std::move(image);
 }
 
 std::optional<SweepImages::Beam> SweepImages::beamNear(std::size_t k, const Eigen::Vector3f& x,
                                                       float within) const {
-  if (!has(k)) return std::nullopt;
-  const Image& im = *images_[k];
-  const Eigen::Vector3f y = im.mapToSensor * x;
+  if (k >= quick_.size() || quick_[k].rows < 0) return std::nullopt;
+  const Quick& q = quick_[k];
+  const float* m = q.mapToSensor;
+  const Eigen::Vector3f y(m[0] * x.x() + m[1] * x.y() + m[2] * x.z() + m[3],
+                          m[4] * x.x() + m[5] * x.y() + m[6] * x.z() + m[7],
+                          m[8] * x.x() + m[9] * x.y() + m[10] * x.z() + m[11]);
   const float r = y.norm();
   if (r < kMinRange) return std::nullopt;
   const float horizontal = std::sqrt(y.x() * y.x() + y.y() * y.y());
   const float el = fastAtan2(y.z(), horizontal);
+  const float slack = within / r + 0.002f;
+  if (q.rows > 0 && within < std::numeric_limits<float>::infinity()) {
+    // Most lookups end here: no row's mean comes within the rows' tilt of x's elevation.
+    float gap = std::numeric_limits<float>::infinity();
+    for (int j = 0; j < q.rows; ++j) gap = std::min(gap, std::abs(el - q.mean[j]));
+    if (gap - q.maxTilt > slack) return std::nullopt;
+  }
+  const Image& im = *images_[k];
   const float perRadian = static_cast<float>(bins_) / (2.0f * static_cast<float>(M_PI));
   const float az = fastAtan2(y.y(), y.x());
   const int bin = std::min(bins_ - 1, static_cast<int>((az + static_cast<float>(M_PI)) * perRadian));
@@ -139,7 +159,7 @@ std::optional<SweepImages::Beam> SweepImages::beamNear(std::size_t k, const Eige
   std::size_t j = static_cast<std::size_t>(std::lower_bound(rowEl, rowEl + used, el) - rowEl);
   if (j == used || (j > 0 && el - rowEl[j - 1] < rowEl[j] - el)) --j;
   // A pixel's return lies within a few hundredths of a degree of its row's sector mean.
-  if (std::abs(el - rowEl[j]) * r > within + 0.002f * r) return std::nullopt;
+  if (std::abs(el - rowEl[j]) > slack) return std::nullopt;
   const std::size_t px = static_cast<std::size_t>(im.byElevation[j].second) *
                              static_cast<std::size_t>(bins_) +
                          static_cast<std::size_t>(std::max(0, bin));

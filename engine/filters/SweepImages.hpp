@@ -57,9 +57,19 @@ class SweepImages {
 
  private:
   struct Image;
+  // What most lookups need, packed per sweep so a spot's few hundred lookups stay in cache:
+  // the pose and the rows' mean elevations (rows = -1: no image; 0: more rows than fit).
+  struct Quick {
+    static constexpr int kRows = 16;
+    float mapToSensor[12] = {};  // 3x4, row-major
+    float maxTilt = 0;
+    int rows = -1;
+    float mean[kRows] = {};
+  };
   int bins_;
   std::size_t stride_ = 1;
   std::vector<std::unique_ptr<Image>> images_;
+  std::vector<Quick> quick_;
 };
 
 }  // namespace traverse::filters

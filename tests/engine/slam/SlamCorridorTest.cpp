@@ -331,8 +331,8 @@ TEST(SlamCorridor, LongGlassCorridorWithinTheIssueBounds) {
   measureOnSection(dir, *ate, {"corridor length", "corridor width 1", "corridor width 2",
                                "room length", "room width"});
   // The glass wall's inner face (y = 2.60) keeps its own returns: the pane is a surface.
-  // Measured 99.54 % real after the filter (76.18 % raw), completeness 99.01 -> 98.95 %:
-  // the issue's 99 % holds with 0.54 points of margin.
+  // Measured 99.53 % real after the filter (76.18 % raw), completeness 99.01 -> 98.96 %:
+  // the issue's 99 % holds with 0.53 points of margin.
   checkReflections("corridor-110m", dir, *ate, r->report, 0.99);
   ResultClouds c;
   ASSERT_NO_FATAL_FAILURE(c = resultClouds(dir, *ate));
@@ -362,10 +362,13 @@ TEST(SlamCorridor, GlassHallWithPeopleWithinTheIssueBounds) {
   EXPECT_LE(ate->rmse, 0.05);
   EXPECT_FALSE(r->report.lostTrack);  // the U-turn is reported, the gyro confirms it
   measureOnSection(dir, *ate, {"hall length", "hall width", "corridor width 2"});
-  // Measured 99.10 % real after the filter (79.39 % raw), completeness 99.42 -> 99.40 %,
-  // with the people's traces tested against every beam of the sweeps around them (the sweep
-  // images). The bound is the issue's 99 %, 0.10 points under the figure; the rest (32 k
-  // points) lies mostly on the people's paths and behind the panes.
+  // Measured 99.05 % real after the filter (79.39 % raw), completeness 99.42 -> 99.41 %,
+  // with the people's traces tested against the beams of the sweeps around them (the sweep
+  // images; every 4th sweep screens, 99.10 % with every sweep, at twice the filter's time).
+  // The bound is the issue's 99 %, 0.05 points under the figure: the simulation and the SLAM
+  // are deterministic and the same on every instruction set (isa test), so the figure does
+  // not move between machines. The rest (33 k points) lies mostly on the people's paths and
+  // behind the panes.
   checkReflections("hall-glass", dir, *ate, r->report, 0.99);
   fs::remove_all(dir);
 }
