@@ -28,9 +28,7 @@ inline float fastAtan2(float y, float x) {
 }  // namespace
 
 struct SweepImages::Image {
-  Eigen::Isometry3f mapToSensor = Eigen::Isometry3f::Identity();
   Eigen::Vector3f origin = Eigen::Vector3f::Zero();
-  int rows = 0;
   // Rows with returns, by elevation: (mean elevation [rad], row).
   std::vector<std::pair<float, int>> byElevation;
   // The rows' mean elevation per azimuth sector (kSectors x byElevation.size(), in the order
@@ -63,9 +61,7 @@ void SweepImages::add(std::size_t k, const Eigen::Isometry3f& sensorToMap,
   const int rows = 1 + *std::max_element(ring.begin(), ring.end());
   if (rows > 512) return;  // not a ring number
   auto image = std::make_unique<Image>();
-  image->mapToSensor = sensorToMap.inverse();
   image->origin = sensorToMap.translation();
-  image->rows = rows;
   const std::size_t pixels = static_cast<std::size_t>(rows) * static_cast<std::size_t>(bins_);
   image->range.assign(pixels, 0);
   image->elevation.assign(pixels, 0);
@@ -119,8 +115,9 @@ void SweepImages::add(std::size_t k, const Eigen::Isometry3f& sensorToMap,
     }
   }
   Quick& q = quick_[k];
+  const Eigen::Matrix4f mapToSensor = sensorToMap.inverse().matrix();
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) q.mapToSensor[4 * r + c] = image->mapToSensor.matrix()(r, c);
+    for (int c = 0; c < 4; ++c) q.mapToSensor[4 * r + c] = mapToSensor(r, c);
   }
   q.maxTilt = image->maxTilt;
   q.rows = used <= static_cast<std::size_t>(Quick::kRows) ? static_cast<int>(used) : 0;
