@@ -323,11 +323,11 @@ Result<PanTiltSession> loadPanTiltSession(const std::string& path, const std::st
                               m.time.toSec(), std::move(*cloud)});
       return {};
     }
-    if (m.size < 4) return Error::format(path + ": an empty packet on " + packetTopic);
-    const std::string text(reinterpret_cast<const char*>(m.data) + 4, m.size - 4);
-    auto packet = sensors::decodePanTiltBody(text);
+    const auto text = ros::decodeString(m.data, m.size);
+    if (!text) return Error::format(path + ": " + text.error().message + " on " + packetTopic);
+    auto packet = sensors::decodePanTiltBody(*text);
     if (!packet || packet->kind != PanTiltKind::Odometry)
-      return Error::format(path + ": '" + text + "' on " + packetTopic + " is no O,cm,deg packet");
+      return Error::format(path + ": '" + *text + "' on " + packetTopic + " is no O,cm,deg packet");
     out.packets.push_back({m.time.toSec(), packet->odometry});
     return {};
   });

@@ -173,8 +173,9 @@ std::vector<msg::LaserScan> readLaserScans(const std::string& bag, const std::st
 std::vector<std::string> readEvents(const std::string& bag) {
   std::vector<std::string> out;
   readTopic(bag, "/traverse/events", [&](const BagMessageView& m) {
-    ASSERT_GE(m.size, 4u);
-    out.emplace_back(reinterpret_cast<const char*>(m.data) + 4, m.size - 4);
+    auto text = ros::decodeString(m.data, m.size);
+    ASSERT_TRUE(text.ok()) << text.error().message;
+    out.push_back(std::move(*text));
   });
   return out;
 }

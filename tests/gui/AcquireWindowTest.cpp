@@ -149,9 +149,9 @@ BagContents readBag(const QString& path) {
         out.sweepPoints = sweep->cloud.size();
       }
     } else {
-      // std_msgs/String: a uint32 length, then the text.
-      out.events.push_back(QJsonDocument::fromJson(QByteArray(
-          reinterpret_cast<const char*>(m.data) + 4, static_cast<int>(m.size) - 4)).object());
+      auto text = ros::decodeString(m.data, m.size);
+      TRAVERSE_TRY(text.ok() ? Status{} : Status(text.error()));
+      out.events.push_back(QJsonDocument::fromJson(QByteArray::fromStdString(*text)).object());
     }
     return {};
   });

@@ -350,4 +350,12 @@ std::vector<std::uint8_t> encodeString(const std::string& text) {
   return out;
 }
 
+Result<std::string> decodeString(const std::uint8_t* data, std::size_t size) {
+  Reader r(data, size);
+  std::string text = r.string();
+  if (!r.ok()) return Error::format("a std_msgs/String message is cut short");
+  if (r.remaining() != 0) return Error::format("a std_msgs/String message runs past its text");
+  return text;
+}
+
 }  // namespace traverse::ros

@@ -44,6 +44,9 @@ Result<M> decode(const std::vector<std::uint8_t>& bytes) {
 // for it): the raw lines of a serial sensor in a bag.
 const TypeInfo& stringTypeInfo();
 std::vector<std::uint8_t> encodeString(const std::string& text);
+// The text of a std_msgs/String; an error when the length is missing or runs past `size`
+// (bytes after the text are an error too: a String is nothing but its text).
+Result<std::string> decodeString(const std::uint8_t* data, std::size_t size);
 
 // Reads just the std_msgs/Header at the start of a message (every stamped type starts with
 // one); cheap way to get the stamp/frame without decoding the payload.

@@ -1,6 +1,5 @@
 #include "io/recording/RecordingExport.hpp"
 
-#include <cstring>
 #include <map>
 #include <optional>
 
@@ -37,12 +36,10 @@ Result<std::vector<std::uint8_t>> toCdr(const std::string& type, const BagMessag
     if (!v) return v.error();
     return rosbag2::encodeLaserScan(*v);
   }
-  if (type == kString) {  // ROS 1: uint32 length, the bytes
-    std::uint32_t n = 0;
-    if (m.size < 4) return Error::format("a std_msgs/String message is shorter than its length");
-    std::memcpy(&n, m.data, 4);
-    if (n > m.size - 4) return Error::format("a std_msgs/String message is cut short");
-    return rosbag2::encodeString(std::string(reinterpret_cast<const char*>(m.data) + 4, n));
+  if (type == kString) {
+    auto text = ros::decodeString(m.data, m.size);
+    if (!text) return text.error();
+    return rosbag2::encodeString(*text);
   }
   auto v = ros::decode<msg::Imu>(m.data, m.size);
   if (!v) return v.error();

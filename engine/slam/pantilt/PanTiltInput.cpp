@@ -63,13 +63,9 @@ std::pair<std::string, std::string> odometryTopic(const BagReader& bag) {
 
 // std_msgs/String "O,<distance cm>,<angle deg>" (seed 001 Sec. 3.2).
 bool parsePacket(const std::uint8_t* data, std::size_t size, double& metres, double& deg) {
-  if (size < 4) return false;
-  const std::uint32_t n = data[0] | (data[1] << 8) | (data[2] << 16) |
-                          (static_cast<std::uint32_t>(data[3]) << 24);
-  if (n != size - 4) return false;
-  const std::string line(reinterpret_cast<const char*>(data + 4), n);
+  const auto line = ros::decodeString(data, size);
   double cm = 0;
-  if (std::sscanf(line.c_str(), "O,%lf,%lf", &cm, &deg) != 2) return false;
+  if (!line || std::sscanf(line->c_str(), "O,%lf,%lf", &cm, &deg) != 2) return false;
   metres = cm / 100.0;
   return std::isfinite(metres) && std::isfinite(deg);
 }

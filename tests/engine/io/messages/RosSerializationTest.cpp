@@ -194,5 +194,27 @@ TEST(RosSerialization, TypeInfoIsWellFormed) {
   EXPECT_EQ(ros::typeInfo<msg::TFMessage>().md5sum, "94810edda583a504dfda3829e70d7eec");
 }
 
+// std_msgs/String as the recorder writes events and the simulator the pan-tilt's lines: the
+// text back exactly (with a NUL and non-ASCII bytes inside), and a cut or overlong message
+// is an error, not a shorter or longer text.
+TEST(RosSerialization, StringRoundTripsAndRejectsBadLengths) {
+  const std::string text = std::string("O,12.5,-3\0\xc3\xa9", 12);
+  const auto bytes = ros::encodeString(text);
+  ASSERT_EQ(bytes.size(), 4 + text.size());
+  auto back = ros::decodeString(bytes.data(), bytes.size());
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(*back, text);
+  auto empty = ros::decodeString(ros::encodeString("").data(), 4);
+  ASSERT_TRUE(empty.ok());
+  EXPECT_EQ(*empty, "");
+  EXPECT_FALSE(ros::decodeString(bytes.data(), 3).ok());                 // no whole length
+  EXPECT_FALSE(ros::decodeString(bytes.data(), bytes.size() - 1).ok());  // cut short
+  auto longer = bytes;
+  longer.push_back('x');
+  auto overlong = ros::decodeString(longer.data(), longer.size());
+  ASSERT_FALSE(overlong.ok());
+  EXPECT_NE(overlong.error().message.find("std_msgs/String"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace traverse
