@@ -28,16 +28,6 @@ void forBlocks(std::size_t n, Fn&& fn, std::size_t block = 1 << 14) {
   parallelFor(blocks, [&](std::size_t b) { fn(b * block, std::min(n, (b + 1) * block)); });
 }
 
-// The grid's points in cell order, so neighbouring queries touch neighbouring memory.
-std::vector<Index> cellOrder(const spatial::PointGrid& grid) {
-  std::vector<Index> order;
-  order.reserve(grid.size());
-  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
-    order.insert(order.end(), grid.cellBegin(c), grid.cellEnd(c));
-  }
-  return order;
-}
-
 // The points copied in a grid's cell order, with a grid over the copy: a cell's points sit
 // side by side in memory, so neighbour queries read memory in runs instead of a cache line per
 // candidate. original[j] is the input index of points[j].
@@ -46,14 +36,9 @@ struct CellSorted {
   std::vector<Index> original;
   std::unique_ptr<spatial::PointGrid> grid;
 
-  CellSorted(const std::vector<Eigen::Vector3f>& p, float cell) {
-    {
-      const spatial::PointGrid first(p, cell);
-      original = cellOrder(first);
-    }
-    points.resize(p.size());
-    for (std::size_t j = 0; j < p.size(); ++j) points[j] = p[original[j]];
-    grid = std::make_unique<spatial::PointGrid>(points, cell);
+  CellSorted(const std::vector<Eigen::Vector3f>& p, float cell)
+      : grid(std::make_unique<spatial::PointGrid>(p, cell)) {
+    original = grid->moveToCellOrder(points);
   }
 };
 

@@ -22,6 +22,17 @@ PointGrid::PointGrid(const Eigen::Vector3f* points, std::size_t count, float cel
   build();
 }
 
+std::vector<std::uint32_t> PointGrid::moveToCellOrder(std::vector<Eigen::Vector3f>& sorted) {
+  sorted.resize(count_);
+  for (std::size_t j = 0; j < count_; ++j) sorted[j] = points_[order_[j]];
+  std::vector<std::uint32_t> original(count_);
+  original.swap(order_);
+  // order_ is sorted by cell key, then index: in the copy that is 0, 1, 2, ... by construction.
+  for (std::size_t j = 0; j < count_; ++j) order_[j] = static_cast<std::uint32_t>(j);
+  points_ = sorted.data();
+  return original;
+}
+
 void PointGrid::build() {
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
   Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());

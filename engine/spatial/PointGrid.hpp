@@ -59,6 +59,13 @@ class PointGrid {
   std::int64_t findCell(int x, int y, int z) const;
   Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const { return voxelOf(p, inverse_); }
 
+  // Copies the points into `sorted` in cell order and points the grid at that copy: then a
+  // cell's points sit side by side in memory, and the grid is the one a build over the copy
+  // would give (same cells, index j = the j-th point of the copy), without building it again.
+  // Returns, per point of the copy, its index in the points the grid was built on. `sorted`
+  // must outlive the grid and not be resized.
+  std::vector<std::uint32_t> moveToCellOrder(std::vector<Eigen::Vector3f>& sorted);
+
  private:
   void build();
   // fn(index, squaredDistance) for the points within `radius` of q until fn returns true;

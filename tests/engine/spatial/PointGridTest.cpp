@@ -143,5 +143,35 @@ TEST(PointGrid, CellsAndTheirPointsAreOrderedTheSameOnBothSortPaths) {
   }
 }
 
+// A grid moved onto its cell-sorted copy answers as a grid built over that copy: the same
+// cells with the same members, and every query (nearest, k nearest, radius) the same indices.
+TEST(PointGrid, MovedToCellOrderEqualsAGridBuiltOverTheSortedCopy) {
+  const auto points = roomCloud();
+  PointGrid moved(points, 0.2f);
+  std::vector<Eigen::Vector3f> sorted;
+  const auto original = moved.moveToCellOrder(sorted);
+  ASSERT_EQ(sorted.size(), points.size());
+  ASSERT_EQ(original.size(), points.size());
+  for (std::size_t j = 0; j < sorted.size(); ++j) ASSERT_EQ(sorted[j], points[original[j]]);
+  const PointGrid built(sorted, 0.2f);
+  ASSERT_EQ(moved.cellCount(), built.cellCount());
+  for (std::size_t c = 0; c < built.cellCount(); ++c) {
+    ASSERT_EQ(moved.cellKey(c), built.cellKey(c));
+    ASSERT_TRUE(std::equal(built.cellBegin(c), built.cellEnd(c), moved.cellBegin(c),
+                           moved.cellEnd(c)));
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> room(-5.5f, 5.5f);
+  std::vector<std::pair<float, std::uint32_t>> a, b;
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3f q(room(rng), room(rng), 0.3f * room(rng));
+    EXPECT_EQ(moved.nearest(q, 0.3f), built.nearest(q, 0.3f));
+    moved.kNearest(q, 8, 1.0f, a);
+    built.kNearest(q, 8, 1.0f, b);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(moved.countWithin(q, 0.25f, 1000), built.countWithin(q, 0.25f, 1000));
+  }
+}
+
 }  // namespace
 }  // namespace traverse::spatial
