@@ -39,7 +39,10 @@ Cylinder project(const spatial::PointGrid& grid, const Eigen::Vector3f& shift,
   out.count = count;
   if (count == 0) return out;
   out.mean = sum / count;
-  out.sigma = std::sqrt(std::max(0.0, sum2 / count - out.mean * out.mean));
+  // The sample standard deviation (n - 1): with the few points of a small cylinder, the
+  // population's (n) underestimates the spread and so the level of detection.
+  out.sigma = count < 2 ? 0.0
+                        : std::sqrt(std::max(0.0, (sum2 - sum * out.mean) / (count - 1.0)));
   return out;
 }
 

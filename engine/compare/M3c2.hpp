@@ -11,7 +11,7 @@
 // 2. projection: A's and B's points in the cylinder of radius `projectionRadius` (the paper's
 //    d = 2 x projectionRadius) around the normal through the core, at most `maxDepth` along
 //    it either way; each cloud's mean position along the normal (i1, i2) and its spread
-//    (sigma1, sigma2, standard deviations) and counts n1, n2;
+//    (sigma1, sigma2, sample standard deviations) and counts n1, n2;
 // 3. distance = i2 - i1 (signed along the normal: B in front of A is positive);
 //    LoD95 = 1.96 x sqrt(sigma1^2 / n1 + sigma2^2 / n2) + registrationError (the paper's
 //    eq. 1-2); significant when |distance| > LoD95.

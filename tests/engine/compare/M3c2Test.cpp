@@ -72,7 +72,11 @@ TEST(M3c2, TwoCentimetreWallDisplacementMeasured) {
   EXPECT_NEAR(mean, 0.020, 0.002);
   EXPECT_NEAR(median, 0.020, 0.002);
   EXPECT_GT(double(wallSignificant), 0.95 * wall);
-  EXPECT_LT(double(floorSignificant), 0.10 * floor);  // ~5 % false at a 95 % level
+  // False significance on the unchanged floor: 5 % at a 95 % level if the spread were known.
+  // The cylinders hold ~8 points a cloud (LoD95 0.29 cm at 3 mm noise), so the sample spread
+  // is uncertain and the paper's 1.96 lets through more: measured 6.2 % (528 of 8,511) with the
+  // sample standard deviation, 7.6 % with the population's. Bound 10 %, 3.8 points above.
+  EXPECT_LT(double(floorSignificant), 0.10 * floor);
 }
 
 TEST(M3c2, BadSettingsAreInvalid) {
