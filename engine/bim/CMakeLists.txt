@@ -11,6 +11,7 @@ traverse_engine_module(traverse_bim
     IfcCheck.cpp
     PlanSvg.cpp
     PlanModel.cpp
+    PlanExport.cpp
     internal/Step.cpp
     internal/Walls.cpp
     internal/Openings.cpp

@@ -3,18 +3,12 @@
 // traverse check-ifc FILE
 #include <chrono>
 #include <ctime>
-#include <filesystem>
-#include <iomanip>
 #include <ostream>
 
 #include "bim/IfcCheck.hpp"
-#include "bim/IfcWriter.hpp"
-#include "bim/PlanDxf.hpp"
+#include "bim/PlanExport.hpp"
 #include "bim/PlanJson.hpp"
-#include "bim/PlanModel.hpp"
-#include "bim/PlanSvg.hpp"
 #include "cli/Command.hpp"
-#include "core/AtomicFile.hpp"
 #include "mesh/MeshFile.hpp"
 
 namespace traverse::cli {
@@ -31,80 +25,6 @@ std::string nowIso() {
 
 std::string given(const Args& args, const char* flag) {
   return args.value(flag).value_or(std::string());
-}
-
-int writeIfc(const Args& args, Context& ctx, const bim::FloorPlan& plan, const std::string& ifc) {
-  constexpr const char* kName = "export";
-  bim::IfcSettings s;
-  s.projectName = args.value("name").value_or(s.projectName);
-  s.fileName = std::filesystem::path(ifc).filename().string();
-  s.timestamp = nowIso();
-  auto text = bim::planToIfc(plan, s);
-  if (!text) return fail(ctx, kName, args.positional().front() + ": " + text.error().message);
-  // What we write must pass our own check.
-  auto check = bim::checkIfc(*text);
-  if (!check) return fail(ctx, kName, check.error().message);
-  if (!check->ok()) return fail(ctx, kName, "the model fails its check: " + check->errors.front());
-  if (auto st = writeFileAtomically(ifc, *text); !st) return fail(ctx, kName, st.error().message);
-  const auto count = [&](const char* t) {
-    auto it = check->counts.find(t);
-    return it == check->counts.end() ? std::size_t{0} : it->second;
-  };
-  ctx.out << "IFC4: " << count("IFCWALL") << " walls, " << count("IFCOPENINGELEMENT")
-          << " openings (" << count("IFCDOOR") << " doors, " << count("IFCWINDOW") << " windows), "
-          << count("IFCSPACE") << " spaces, " << count("IFCSLAB") << " slabs, "
-          << count("IFCCOLUMN") << " columns\n";
-  return kExitOk;
-}
-
-int writeSvg(Context& ctx, const bim::FloorPlan& plan, const std::string& svg, double scale) {
-  bim::SvgSummary n;
-  auto text = bim::planToSvg(plan, {scale}, &n);
-  if (!text) return fail(ctx, "export", text.error());
-  if (auto st = writeFileAtomically(svg, *text); !st) return fail(ctx, "export", st.error());
-  ctx.out << "SVG at 1:" << scale << ": " << n.walls << " walls, " << n.openings << " openings, "
-          << n.rooms << " rooms, " << n.dimensions << " dimensions on " << std::fixed
-          << std::setprecision(1) << n.width << " x " << n.height << " mm\n"
-          << std::defaultfloat;
-  return kExitOk;
-}
-
-int writeModel(Context& ctx, const bim::FloorPlan& plan, const std::vector<std::string>& paths) {
-  auto meshes = bim::planMeshes(plan);
-  if (!meshes) return fail(ctx, "export", meshes.error());
-  std::size_t triangles = 0;
-  for (const auto& m : *meshes) triangles += m.triangles.size();
-  for (const auto& path : paths) {
-    if (auto st = mesh::writeMeshes(path, *meshes); !st) return fail(ctx, "export", st.error());
-    ctx.out << mesh::meshFormatName(mesh::meshFormatFromPath(path)) << ": " << meshes->size()
-            << " elements, " << triangles << " triangles\n";
-  }
-  return kExitOk;
-}
-
-int writePrint(const Args& args, Context& ctx, const bim::FloorPlan& plan, const std::string& path,
-               double scale) {
-  constexpr const char* kName = "export";
-  if (mesh::meshFormatFromPath(path) != mesh::MeshFormat::Stl) {
-    return fail(ctx, kName, "--print writes an STL file (.stl)", kExitUsage);
-  }
-  bim::PrintSettings s;
-  s.scale = scale;
-  if (!numberOption(args, "min-wall", s.minWall, ctx, kName)) return kExitUsage;
-  if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
-  auto print = bim::printMesh(plan, s);
-  if (!print) return fail(ctx, kName, print.error());
-  const auto& c = print->check;
-  ctx.out << std::fixed << std::setprecision(1) << "print at 1:" << scale << ": "
-          << print->mesh.triangles.size() << " triangles, " << print->size.x() << " x "
-          << print->size.y() << " x " << print->size.z() << " mm, " << print->thickened
-          << " walls thickened to " << s.minWall << " mm; closed " << (c.closed ? "yes" : "no")
-          << ", self-intersections " << (c.selfIntersects ? "yes" : "none") << ", bounds a volume "
-          << (c.boundsVolume ? "yes" : "no") << '\n'
-          << std::defaultfloat;
-  if (!c.ok()) return fail(ctx, kName, "the print is not a watertight solid; not written");
-  if (auto st = mesh::writeMeshes(path, {print->mesh}); !st) return fail(ctx, kName, st.error());
-  return kExitOk;
 }
 
 int runExport(const Args& args, Context& ctx) {
@@ -135,28 +55,29 @@ int runExport(const Args& args, Context& ctx) {
                 "and --print",
                 kExitUsage);
   }
-  double scale = 100.0;
-  if (!numberOption(args, "scale", scale, ctx, kName)) return kExitUsage;
-  if (!(scale > 0)) return fail(ctx, kName, "--scale must be above 0", kExitUsage);
+  bim::PlanExport e;
+  e.ifc = ifc;
+  e.dxf = dxf;
+  e.svg = svg;
+  e.meshes = meshes;
+  e.print = print;
+  if (!numberOption(args, "scale", e.scale, ctx, kName) ||
+      !numberOption(args, "min-wall", e.printSettings.minWall, ctx, kName)) {
+    return kExitUsage;
+  }
+  if (!(e.scale > 0)) return fail(ctx, kName, "--scale must be above 0", kExitUsage);
+  if (!print.empty() && mesh::meshFormatFromPath(print) != MeshFormat::Stl) {
+    return fail(ctx, kName, "--print writes an STL file (.stl)", kExitUsage);
+  }
+  if (auto st = e.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
+  e.ifcSettings.projectName = args.value("name").value_or(e.ifcSettings.projectName);
+  e.ifcSettings.timestamp = nowIso();
   auto plan = bim::readPlanFile(args.positional().front());
   if (!plan) return fail(ctx, kName, plan.error().message);
-  if (!dxf.empty()) {
-    bim::DxfSummary n;
-    const std::string text = bim::planToDxf(*plan, &n);
-    if (auto st = writeFileAtomically(dxf, text); !st) return fail(ctx, kName, st.error().message);
-    ctx.out << "DXF: " << n.walls << " wall lines, " << n.openings << " opening lines, " << n.rooms
-            << " room lines, " << n.texts << " room texts\n";
-  }
-  if (!svg.empty()) {
-    if (const int rc = writeSvg(ctx, *plan, svg, scale); rc != kExitOk) return rc;
-  }
-  if (!meshes.empty()) {
-    if (const int rc = writeModel(ctx, *plan, meshes); rc != kExitOk) return rc;
-  }
-  if (!print.empty()) {
-    if (const int rc = writePrint(args, ctx, *plan, print, scale); rc != kExitOk) return rc;
-  }
-  return ifc.empty() ? kExitOk : writeIfc(args, ctx, *plan, ifc);
+  auto written = bim::exportPlan(*plan, e, ctx.progress);
+  if (!written) return fail(ctx, kName, written.error().message);
+  for (const auto& f : *written) ctx.out << f.summary << '\n';
+  return kExitOk;
 }
 
 int runCheckIfc(const Args& args, Context& ctx) {
