@@ -22,6 +22,8 @@ add_library(traverse_window STATIC
   acquire/AcquireFeature.cpp
   acquire/AcquireSession.cpp
   acquire/LiveScan.cpp
+  bim/ExportModelDialog.cpp
+  bim/ExportModelFeature.cpp
   changes/ChangeBoxes.cpp
   changes/ChangesDock.cpp
   changes/ChangesFeature.cpp
@@ -65,6 +67,7 @@ target_link_libraries(traverse_window
     traverse_project traverse_segment traverse_compare traverse_changes traverse_octree
     traverse_devices
   PRIVATE Qt5::Concurrent traverse_io traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
+    traverse_bim
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)

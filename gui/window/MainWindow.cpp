@@ -23,6 +23,7 @@
 #include "RecentFiles.hpp"
 #include "window/acquire/AcquireFeature.hpp"
 #include "window/slam/SlamWorkspace.hpp"
+#include "window/bim/ExportModelFeature.hpp"
 #include "window/changes/ChangesFeature.hpp"
 #include "window/compare/CompareFeature.hpp"
 #include "window/filters/FilterFeature.hpp"
@@ -92,6 +93,7 @@ MainWindow::MainWindow(QWidget* parent)
   compare_ = new CompareFeature(this, toolsMenu_);
   changes_ = new ChangesFeature(this, toolsMenu_);
   acquire_ = new AcquireFeature(this);
+  exportModel_ = new ExportModelFeature(this, fileMenu_, fileEnd_);
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);
@@ -107,7 +109,7 @@ void MainWindow::createFileMenu() {
   recent_ = new RecentFiles(menu->addMenu(tr("Open &Recent")), this);
   connect(recent_, &RecentFiles::openRequested, this,
           [this](const QString& path) { openFiles({path}); });
-  menu->addSeparator();
+  fileEnd_ = menu->addSeparator();  // File > Export Model… goes above it
   QAction* quit = menu->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 }

@@ -7,7 +7,8 @@
 // cloud is listed in the Layers dock too; a project folder (or its project.json) to the
 // ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature, Tools >
 // Planes… the PlanesFeature, Tools > Compare… the CompareFeature, Tools > Changes… the
-// ChangesFeature; Acquire > Acquire Workspace… the AcquireFeature (devices live, recording). The
+// ChangesFeature; Acquire > Acquire Workspace… the AcquireFeature (devices live, recording);
+// File > Export Model… the ExportModelFeature (floor plan, IFC, DXF, SVG, meshes). The
 // window's geometry, docks and view preferences are restored at start and saved on close
 // (WindowSettings).
 // Threading: UI thread only.
@@ -25,6 +26,7 @@ class CloudLoader;
 class CloudView;
 class ChangesFeature;
 class CompareFeature;
+class ExportModelFeature;
 class FilterFeature;
 class LayersDock;
 class MeasureFeature;
@@ -56,6 +58,7 @@ class MainWindow : public QMainWindow {
   CompareFeature* compare() const { return compare_; }
   ChangesFeature* changes() const { return changes_; }
   AcquireFeature* acquire() const { return acquire_; }
+  ExportModelFeature* exportModel() const { return exportModel_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -91,7 +94,9 @@ class MainWindow : public QMainWindow {
   CompareFeature* compare_ = nullptr;
   ChangesFeature* changes_ = nullptr;
   AcquireFeature* acquire_ = nullptr;
+  ExportModelFeature* exportModel_ = nullptr;
   QMenu* fileMenu_ = nullptr;
+  QAction* fileEnd_ = nullptr;  // the separator above File > Quit
   QMenu* toolsMenu_ = nullptr;
   QLabel* fileLabel_;
   QLabel* countLabel_;

@@ -74,6 +74,11 @@ traverse_gui_test(changes TARGET gui_changes_tests
 traverse_gui_test(octree TARGET gui_octree_tests
   SOURCES OctreeWindowTest.cpp SimulatedLab.cpp LIBS traverse_octree traverse_sim traverse_cloudio)
 
+# File > Export Model… on the simulated lab-13m: the plan is the engine's, the IFC passes our
+# check, the GLB reads back through assimp, the print is closed; bad input and Cancel.
+traverse_gui_test(export TARGET gui_export_tests
+  SOURCES ExportModelWindowTest.cpp SimulatedLab.cpp
+  LIBS traverse_bim traverse_mesh traverse_sim traverse_cloudio)
 # Acquire > Acquire Workspace… against the VLP-16 emulator on 127.0.0.1 (a simulated
 # corridor-55m walk at real rate): connect, live view, record ~10 s with a marker, stop,
 # "Process this recording"; the emulator stopped mid-recording; the window closed while
