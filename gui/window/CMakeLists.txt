@@ -24,6 +24,7 @@ add_library(traverse_window STATIC
   acquire/LiveScan.cpp
   bim/ExportModelDialog.cpp
   bim/ExportModelFeature.cpp
+  bim/ModelOverlay.cpp
   changes/ChangeBoxes.cpp
   changes/ChangesDock.cpp
   changes/ChangesFeature.cpp

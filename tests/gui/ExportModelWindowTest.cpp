@@ -4,7 +4,8 @@
 // cloud (same walls, same room area), the IFC passes our check with the plan's walls and
 // spaces, the GLB reads back through assimp with one mesh per element, the print is a closed
 // solid; the written plan.json exported again gives the same SVG; bad input and Cancel give
-// one sentence and write nothing new. A screenshot of the dialog lands in
+// one sentence and write nothing new. The exported model is drawn over the cloud while the
+// dialog's box is checked. Screenshots of the dialog and the view land in
 // tests/gui/artifacts/ of the build folder.
 #include <QAction>
 #include <QCheckBox>
@@ -34,6 +35,8 @@
 #include "window/MainWindow.hpp"
 #include "window/bim/ExportModelDialog.hpp"
 #include "window/bim/ExportModelFeature.hpp"
+#include "window/bim/ModelOverlay.hpp"
+#include "window/CloudView.hpp"
 
 namespace traverse::gui::test {
 
@@ -102,6 +105,7 @@ void ExportModelWindowTest::checkOnly(std::initializer_list<Format> formats) {
 
 void ExportModelWindowTest::layerExportIsTheEnginesPlanAndModel() {
   checkOnly({Format::Ifc, Format::Dxf, Format::Svg, Format::Glb, Format::Print});
+  const QImage before = window_->view()->grabImage();
   const auto [ok, summary] = exportNow();
   QVERIFY2(ok, qPrintable(summary));
   qInfo().noquote() << summary;
@@ -135,6 +139,23 @@ void ExportModelWindowTest::layerExportIsTheEnginesPlanAndModel() {
   auto glb = mesh::readModel((dir + QStringLiteral("/lab.glb")).toStdString());
   QVERIFY2(glb.ok(), glb.ok() ? "" : glb.error().message.c_str());
   QCOMPARE(glb->size(), meshes->size());
+  // The model is drawn over the cloud (its ceilings left out), and taken away with the box.
+  std::size_t drawn = 0;
+  for (const auto& m : *meshes) {
+    if (m.name.rfind("Ceiling", 0) != 0) drawn += m.triangles.size();
+  }
+  const ModelOverlay& overlay = window_->exportModel()->model();
+  QCOMPARE(overlay.triangleCount(), drawn);
+  const QImage withModel = window_->view()->grabImage();
+  saveArtifact(withModel, QStringLiteral("export_model_view"));
+  const double changed = differingFraction(before, withModel);
+  qInfo() << "the model changed" << changed * 100 << "% of the view's pixels";
+  // Measured 6.7 % (the cloud's ceiling hides most of it from the default view); bound 3 %.
+  QVERIFY2(changed > 0.03, "the model is drawn");
+  dialog_->showModelBox()->setChecked(false);
+  QCOMPARE(overlay.triangleCount(), std::size_t{0});
+  QVERIFY(differingFraction(before, window_->view()->grabImage()) < 0.001);
+  dialog_->showModelBox()->setChecked(true);
   QVERIFY(summary.contains(QStringLiteral("closed yes, self-intersections none, bounds a volume yes")));
   const int svgLine = summary.indexOf(QStringLiteral("lab.svg"));
   svgSummary_ = summary.mid(svgLine, summary.indexOf('\n', svgLine) - svgLine);

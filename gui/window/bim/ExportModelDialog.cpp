@@ -63,6 +63,7 @@ ExportModelDialog::ExportModelDialog(CloudView* view, SlamWorkspace* slam, QWidg
       name_(new QLineEdit(QStringLiteral("model"), this)),
       scale_(new QDoubleSpinBox(this)),
       minWall_(new QDoubleSpinBox(this)),
+      showModel_(new QCheckBox(tr("Show the &model over the cloud"), this)),
       job_(new BackgroundJob(this)),
       controls_(new JobControls(tr("&Export"), job_, this)) {
   setObjectName(QStringLiteral("exportModelDialog"));
@@ -132,6 +133,9 @@ ExportModelDialog::ExportModelDialog(CloudView* view, SlamWorkspace* slam, QWidg
   minWall_->setSuffix(tr(" mm"));
   numbers->addRow(tr("Printer's thinnest &wall:"), minWall_);
   layout->addLayout(numbers);
+  showModel_->setObjectName(QStringLiteral("showModel"));
+  showModel_->setChecked(true);
+  layout->addWidget(showModel_);
   layout->addWidget(controls_);
   controls_->setStatus(tr("Export writes the checked files into the folder."));
   auto* close = new QPushButton(tr("Close"), this);
@@ -249,6 +253,7 @@ void ExportModelDialog::start() {
     auto written = bim::exportPlan(plan, e, exportPart);
     if (!written) return written.error();
     o.files = std::move(*written);
+    o.plan = std::make_shared<const bim::FloorPlan>(std::move(plan));
     *out = std::move(o);
     return {};
   });
@@ -265,6 +270,7 @@ void ExportModelDialog::done(const Status& status) {
     return;
   }
   const Outcome& o = outcome_->value();
+  lastPlan_ = o.plan;
   QStringList files, lines;
   if (!o.planPath.empty()) {
     files << QString::fromStdString(o.planPath);

@@ -51,6 +51,9 @@ class ExportModelDialog : public QDialog {
   QLineEdit* nameEdit() const { return name_; }
   QCheckBox* formatBox(Format f) const;
   QDoubleSpinBox* scaleBox() const { return scale_; }
+  QCheckBox* showModelBox() const { return showModel_; }
+  // The plan of the last export that succeeded (null before one).
+  std::shared_ptr<const bim::FloorPlan> lastPlan() const { return lastPlan_; }
   JobControls* controls() const { return controls_; }
   bool busy() const;
   // The files the checked formats give under the chosen folder and name.
@@ -63,6 +66,7 @@ class ExportModelDialog : public QDialog {
 
  private:
   struct Outcome {
+    std::shared_ptr<const bim::FloorPlan> plan;
     std::vector<bim::ExportedFile> files;
     std::string planPath;  // NAME.plan.json when the plan was extracted from a layer
   };
@@ -85,6 +89,8 @@ class ExportModelDialog : public QDialog {
   std::vector<std::pair<Format, QCheckBox*>> formats_;
   QDoubleSpinBox* scale_;
   QDoubleSpinBox* minWall_;
+  QCheckBox* showModel_;
+  std::shared_ptr<const bim::FloorPlan> lastPlan_;
   BackgroundJob* job_;
   JobControls* controls_;
   std::shared_ptr<Result<Outcome>> outcome_;

@@ -5,7 +5,11 @@
 #include <QMenu>
 #include <QStatusBar>
 
+#include <QCheckBox>
+
 #include "ExportModelDialog.hpp"
+#include "ModelOverlay.hpp"
+#include "bim/PlanModel.hpp"
 #include "window/MainWindow.hpp"
 
 namespace traverse::gui {
@@ -14,7 +18,8 @@ ExportModelFeature::ExportModelFeature(MainWindow* window, QMenu* file, QAction*
     : QObject(window),
       window_(window),
       action_(new QAction(tr("&Export Model…"), this)),
-      dialog_(new ExportModelDialog(window->view(), window->slam(), window)) {
+      dialog_(new ExportModelDialog(window->view(), window->slam(), window)),
+      model_(std::make_unique<ModelOverlay>(window->view())) {
   setObjectName(QStringLiteral("ExportModelFeature"));
   action_->setObjectName(QStringLiteral("exportModelAction"));
   action_->setStatusTip(
@@ -25,7 +30,25 @@ ExportModelFeature::ExportModelFeature(MainWindow* window, QMenu* file, QAction*
     window_->statusBar()->showMessage(
         tr("Exported %n file(s) to %1", nullptr, files.size())
             .arg(files.isEmpty() ? QString() : QFileInfo(files.front()).absolutePath()));
+    updateModel();
   });
+  connect(dialog_->showModelBox(), &QCheckBox::toggled, this, &ExportModelFeature::updateModel);
+}
+
+ExportModelFeature::~ExportModelFeature() = default;
+
+void ExportModelFeature::updateModel() {
+  const auto plan = dialog_->lastPlan();
+  if (plan == nullptr || !dialog_->showModelBox()->isChecked()) {
+    model_->clear();
+    return;
+  }
+  auto meshes = bim::planMeshes(*plan);  // an exported plan is a valid one: this succeeds
+  if (meshes) {
+    model_->show(*meshes);
+  } else {
+    model_->clear();
+  }
 }
 
 void ExportModelFeature::showDialog() {
