@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <string>
 #include <utility>
 
 namespace traverse::devices {
@@ -18,8 +19,9 @@ Result<UdpReceiver> UdpReceiver::bind(const Endpoint& at, int receiveBuffer) {
   UdpReceiver r;
   r.fd_ = SocketFd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!r.fd_.valid()) return Error::io("cannot open a UDP socket (" + lastSocketError() + ")");
+  // No SO_REUSEADDR: with it a second program (another Traverse) could bind a port this one
+  // holds, and the kernel would hand the sensor's datagrams to only one of them.
   const int one = 1;
-  setsockopt(r.fd_.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   // SO_RCVBUFFORCE passes rmem_max with CAP_NET_ADMIN; otherwise SO_RCVBUF is capped there.
   if (setsockopt(r.fd_.get(), SOL_SOCKET, SO_RCVBUFFORCE, &receiveBuffer, sizeof receiveBuffer) != 0) {
     setsockopt(r.fd_.get(), SOL_SOCKET, SO_RCVBUF, &receiveBuffer, sizeof receiveBuffer);
@@ -32,6 +34,10 @@ Result<UdpReceiver> UdpReceiver::bind(const Endpoint& at, int receiveBuffer) {
                      lastSocketError() + ")");
   }
   if (::bind(r.fd_.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    if (errno == EADDRINUSE) {
+      return Error::io("port " + std::to_string(at.port) + " on " + at.host +
+                       " is held by another program (close it, or choose another port)");
+    }
     return Error::io("cannot listen on " + at.text() + " (" + lastSocketError() + ")");
   }
   r.port_ = boundPort(r.fd_.get());

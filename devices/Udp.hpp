@@ -27,7 +27,9 @@ struct Datagram {
 class UdpReceiver {
  public:
   // Binds; `receiveBuffer` [bytes] is asked for (SO_RCVBUFFORCE, then SO_RCVBUF up to the
-  // system's rmem_max). Port 0 binds an ephemeral port (see port()).
+  // system's rmem_max). Port 0 binds an ephemeral port (see port()). The port is this
+  // socket's alone (no SO_REUSEADDR): a port another socket holds is an Io error, "port N on
+  // HOST is held by another program (...)".
   static Result<UdpReceiver> bind(const Endpoint& at, int receiveBuffer = 8 << 20);
 
   // Waits up to `timeoutMs` for a datagram. On timeout the Datagram has arrival 0; an Io
