@@ -71,6 +71,9 @@ struct Recorder::Impl {
 
   std::mutex markMutex;
   std::vector<std::pair<std::string, double>> marks;  // label, time: not yet written
+  std::vector<std::pair<json, double>> pauses;  // paused / resumed events, time: not yet written
+  bool isPaused = false;
+  double pausedSince = 0.0;  // [s since 1970] the running pause's start
 
   Impl(const RecorderSettings& s, std::optional<BagWriter> b)
       : settings(s), bag(std::move(b), settings) {}
@@ -86,7 +89,31 @@ struct Recorder::Impl {
       ++bag.report().markers;
       TRAVERSE_TRY(bag.event({{"device", "recorder"}, {"event", "marker"}, {"label", label}}, t));
     }
+    std::vector<std::pair<json, double>> pauseEvents;
+    {
+      std::lock_guard<std::mutex> lock(markMutex);
+      pauseEvents.swap(pauses);
+    }
+    for (const auto& [e, t] : pauseEvents) TRAVERSE_TRY(bag.event(e, t));
     return {};
+  }
+
+  // Under markMutex: the paused / resumed event of `time`, queued for writeMarks().
+  bool setPaused(bool pause, double time, bool atStop = false) {
+    if (settings.monitorOnly) return false;
+    if (pause) {
+      if (!bag.pause(time)) return false;
+      isPaused = true;
+      pausedSince = time;
+      pauses.emplace_back(json{{"device", "recorder"}, {"event", "paused"}}, time);
+      return true;
+    }
+    if (!bag.resume(time)) return false;
+    isPaused = false;
+    json e{{"device", "recorder"}, {"event", "resumed"}, {"paused_s", time - pausedSince}};
+    if (atStop) e["at_stop"] = true;
+    pauses.emplace_back(e, time);
+    return true;
   }
 
   // Every session, in a fixed order (the loop turns walk it ~500 times a second).
@@ -198,6 +225,8 @@ Status Recorder::Impl::stopped() {
                     {"camera_frames", cameraFrames},
                     {"stopped_for_disk", r.stoppedForDisk},
                     {"markers", r.markers},
+                    {"paused_messages", r.pausedMessages},
+                    {"paused_s", r.pausedSeconds},
                     {"gaps", r.gaps.size()}},
                    wallNow());
 }
@@ -262,10 +291,15 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
   for (auto* s : r.sessions()) {
     if (failure.ok()) failure = s->finish();
   }
+  {
+    std::lock_guard<std::mutex> lock(r.markMutex);
+    r.setPaused(false, wallNow(), true);  // a stop while paused ends the pause
+  }
   if (failure.ok()) failure = r.writeMarks();  // given while the loop ended
   RecordReport& report = r.bag.report();
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   report.queueDrops = 0;
+  report.pausedSeconds = r.bag.pausedSeconds();
   for (auto* s : r.sessions()) s->addTotals(report);
   if (failure.ok()) failure = r.stopped();
   const Status closed = r.bag.close();
@@ -289,6 +323,21 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
 void Recorder::mark(const std::string& label) {
   std::lock_guard<std::mutex> lock(impl_->markMutex);
   impl_->marks.emplace_back(label, wallNow());
+}
+
+bool Recorder::pause() {
+  std::lock_guard<std::mutex> lock(impl_->markMutex);
+  return impl_->setPaused(true, wallNow());
+}
+
+bool Recorder::resume() {
+  std::lock_guard<std::mutex> lock(impl_->markMutex);
+  return impl_->setPaused(false, wallNow());
+}
+
+bool Recorder::paused() const {
+  std::lock_guard<std::mutex> lock(impl_->markMutex);
+  return impl_->isPaused;
 }
 
 }  // namespace traverse::devices

@@ -25,7 +25,8 @@
 //                      clock_resync, health_warning / health_error / reset / motor
 //                      (RPLidar), device_reset / points_lost / station_lost / no_banner /
 //                      bad_lines (pan-tilt), ended / lost / reopened / bad_frames
-//                      (webcams), marker (Recorder::mark: a label), recording_stopped (the
+//                      (webcams), marker (Recorder::mark: a label), paused / resumed
+//                      (Recorder::pause: resumed with paused_s), recording_stopped (the
 //                      totals)
 // Crash safety: the open chunk is closed and flushed every `flushSeconds` of wall time, so
 // a kill -9 or a power cut loses at most that much (plus the scan being assembled, at most
@@ -127,6 +128,8 @@ struct RecordReport {
   std::size_t queueDrops = 0;       // messages dropped because a queue was full (all devices)
   std::size_t events = 0;           // /traverse/events messages
   std::size_t markers = 0;          // marker events (Recorder::mark)
+  std::size_t pausedMessages = 0;   // messages kept out of the bag by a pause
+  double pausedSeconds = 0.0;       // [s] of wall time paused (Recorder::pause .. resume)
   std::size_t queueHighWater = 0;   // most datagrams waiting at once
   std::size_t hourRollovers = 0, clockResyncs = 0;
   std::size_t hokuyoScans = 0;          // LaserScans written
@@ -162,6 +165,15 @@ class Recorder {
   // A marker event ({"event": "marker", "label": label}) stamped now, written by run()'s
   // loop within 0.1 s (or at its stop). Thread-safe: any thread may call it while run() runs.
   void mark(const std::string& label);
+  // Pause: from now until resume() no message is written (the devices stay connected and
+  // watched, the live taps go on; a VLP-16 revolution begun in the pause is left out too),
+  // and a `paused` event now; resume() writes a `resumed` event with the pause's `paused_s`.
+  // The events are written by run()'s loop within 0.1 s. False when already paused (for
+  // pause) or not paused (for resume). Thread-safe. A stop while paused ends the pause at
+  // the stop.
+  bool pause();
+  bool resume();
+  bool paused() const;
 
   struct Impl;
 

@@ -64,7 +64,7 @@ class HokuyoSession : public DeviceSession {
                       {"sync_round_trip", driver_->syncRoundTrip()}};
         },
         s.arrival));
-    ++bag_.report().hokuyoScans;
+    if (!bag_.pausedAt(s.arrival)) ++bag_.report().hokuyoScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }
 

@@ -75,13 +75,14 @@ class PanTiltSession : public DeviceSession {
         [&] { return json{{"tty", bag_.settings().pantilt}, {"info", driver_->banner()}}; },
         item.arrival));
     auto& report = bag_.report();
+    const bool written = !bag_.pausedAt(item.arrival);
     if (item.kind == PanTiltItem::Station) {
-      ++report.pantiltStations;
-      report.pantiltPoints += item.cloud.width * item.cloud.height;
+      report.pantiltStations += written;
+      if (written) report.pantiltPoints += item.cloud.width * item.cloud.height;
       return bag_.write(cloudConn_, item.arrival, ros::encode(item.cloud));
     }
     if (item.kind == PanTiltItem::Odometry) {
-      ++report.pantiltPackets;
+      report.pantiltPackets += written;
       return bag_.write(packetConn_, item.arrival, ros::encodeString(item.packet));
     }
     return {};

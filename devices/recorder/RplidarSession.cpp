@@ -85,7 +85,7 @@ class RplidarSession : public DeviceSession {
                       {"info", driver_->device()}};
         },
         s.arrival));
-    ++bag_.report().rplidarScans;
+    if (!bag_.pausedAt(s.arrival)) ++bag_.report().rplidarScans;
     return bag_.write(conn_, s.arrival, ros::encode(s.scan));
   }
 

@@ -1,5 +1,6 @@
 #include "devices/recorder/SessionBag.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -37,12 +38,50 @@ std::uint32_t SessionBag::addConnection(const std::string& topic, const std::str
   return id;
 }
 
-Status SessionBag::write(std::uint32_t connection, double time,
-                         const std::vector<std::uint8_t>& data) {
+void SessionBag::tap(std::uint32_t connection, double time, const std::vector<std::uint8_t>& data) {
   if (settings_.onMessage && connection < topics_.size()) {
     settings_.onMessage(topics_[connection], time, data);
   }
-  return bag_ ? bag_->write(connection, msg::Time::fromSec(time), data) : Status{};
+}
+
+Status SessionBag::write(std::uint32_t connection, double time,
+                         const std::vector<std::uint8_t>& data) {
+  tap(connection, time, data);
+  if (!bag_) return {};
+  if (pausedAt(time)) {
+    ++report_.pausedMessages;
+    return {};
+  }
+  return bag_->write(connection, msg::Time::fromSec(time), data);
+}
+
+bool SessionBag::pause(double time) {
+  std::lock_guard<std::mutex> lock(pauseMutex_);
+  if (!paused_.empty() && paused_.back().second == 0.0) return false;
+  paused_.emplace_back(time, 0.0);
+  return true;
+}
+
+bool SessionBag::resume(double time) {
+  std::lock_guard<std::mutex> lock(pauseMutex_);
+  if (paused_.empty() || paused_.back().second != 0.0) return false;
+  paused_.back().second = std::max(time, paused_.back().first);
+  return true;
+}
+
+bool SessionBag::pausedAt(double time) const {
+  std::lock_guard<std::mutex> lock(pauseMutex_);
+  for (const auto& [from, to] : paused_) {
+    if (time >= from && (to == 0.0 || time <= to)) return true;
+  }
+  return false;
+}
+
+double SessionBag::pausedSeconds() const {
+  std::lock_guard<std::mutex> lock(pauseMutex_);
+  double total = 0.0;
+  for (const auto& [from, to] : paused_) total += to == 0.0 ? 0.0 : to - from;
+  return total;
 }
 
 Status SessionBag::event(const json& e, double time) {

@@ -7,9 +7,13 @@
 // data (a `reconnected` event with the gap's start, end and length; the gap in the report).
 // Every message and event also goes to the settings' live taps (onMessage, onEvent); with
 // RecorderSettings::monitorOnly there is no bag and the taps are all that sees them.
-// Used by the recorder's thread only (not thread-safe, like BagWriter).
+// Pausing (Recorder::pause): no message whose record time falls in a paused interval is
+// written to the bag (the taps still see it; events are always written).
+// Used by the recorder's thread only (not thread-safe, like BagWriter), except pause(),
+// resume() and pausedAt(), which any thread may call.
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -43,8 +47,11 @@ class SessionBag {
   // A connection of the bag (caller id /traverse_record).
   std::uint32_t addConnection(const std::string& topic, const std::string& type,
                               const std::string& md5sum, const std::string& definition);
-  // `time` is the record time [s since 1970]; `data` a ROS1-serialised message.
+  // `time` is the record time [s since 1970]; `data` a ROS1-serialised message. Not written
+  // (counted in the report's pausedMessages) when pausedAt(time).
   Status write(std::uint32_t connection, double time, const std::vector<std::uint8_t>& data);
+  // The live taps only (a message kept out of the bag by the pause).
+  void tap(std::uint32_t connection, double time, const std::vector<std::uint8_t>& data);
   // One /traverse/events message: `e` (which names its "device" and "event") with "t": time.
   Status event(const nlohmann::json& e, double time);
 
@@ -65,6 +72,15 @@ class SessionBag {
   // True when `w` has just gone silent (the event is written).
   Result<bool> silence(DeviceWatch& w);
 
+  // From `time` [s since 1970] until resume(): messages of that time are not written.
+  // False when already paused (or resumed: true when it was paused).
+  bool pause(double time);
+  bool resume(double time);
+  // True when a message of record time `time` falls in a paused interval (or after the
+  // start of the pause now running).
+  bool pausedAt(double time) const;
+  double pausedSeconds() const;  // [s] of closed paused intervals
+
   Status flush() { return bag_ ? bag_->flush() : Status{}; }
   Status close() { return bag_ ? bag_->close() : Status{}; }
 
@@ -82,6 +98,8 @@ class SessionBag {
   RecordReport report_;
   const Progress* progress_ = &Progress::none();
   std::uint32_t eventConn_ = 0;
+  mutable std::mutex pauseMutex_;
+  std::vector<std::pair<double, double>> paused_;  // [start, end]; end 0 while paused
 };
 
 }  // namespace traverse::devices

@@ -46,6 +46,15 @@ Result<bool> Vlp16Session::pump(std::chrono::milliseconds wait) {
 Status Vlp16Session::writeScans(const std::vector<CompletedScan>& done) {
   auto& report = bag_->report();
   for (const auto& s : done) {
+    // A revolution begun while paused is not written either (its record time is its last
+    // packet's arrival, after the resume; its first packet's firing is in the pause).
+    const bool paused = bag_->pausedAt(s.arrival) ||
+                        (!s.scan.packets.empty() && bag_->pausedAt(s.scan.packets.front().stamp.toSec()));
+    if (paused) {
+      bag_->tap(packetConn_, s.arrival, ros::encode(s.scan));
+      ++report.pausedMessages;
+      continue;
+    }
     report.dataPackets += s.scan.packets.size();
     ++report.scans;
     TRAVERSE_TRY(bag_->write(packetConn_, s.arrival, ros::encode(s.scan)));

@@ -87,7 +87,7 @@ Status WebcamSession::onFrame(const WebcamFrame& f) {
                     {"rate", camera_->rate()}};
       },
       f.arrival));
-  ++frames_;
+  if (!bag_->pausedAt(f.arrival)) ++frames_;
   return bag_->write(conn_, f.arrival, ros::encode(f.image));
 }
 
