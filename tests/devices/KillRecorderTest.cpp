@@ -2,8 +2,9 @@
 // reindex` the bag opens in python3-rosbag and holds every message older than 1 s before
 // the kill: for the VLP-16 the recorded scans are an unbroken prefix of what the emulator
 // sent, byte for byte; for a serial device (the RPLidar on a pseudo-terminal) and the
-// Hokuyo over TCP no scan is missing between the first and the last; for each the last
-// arrived less than 1 s before the kill.
+// Hokuyo over TCP no scan is missing between the first and the last; for the pan-tilt
+// scanner (a pseudo-terminal) the stations and odometry packets are a prefix of the survey,
+// each station whole; for each the last arrived less than 1 s before the kill.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include "SimSessions.hpp"
 #include "TestData.hpp"
 #include "devices/HokuyoEmulator.hpp"
+#include "devices/PanTiltEmulator.hpp"
 #include "devices/RplidarEmulator.hpp"
 #include "devices/Udp.hpp"
 
@@ -65,6 +67,57 @@ bool killNine(pid_t pid) {
   }
   return !alive(pid);
 }
+
+// `traverse record ARGS --out DIR/killed.bag` started (then `started()`, if given), left to
+// run `seconds`, then killed with SIGKILL: the bag and the kill's wall time; `killed` false
+// (and the reason) when the recorder did not start or did not die.
+struct Killed {
+  std::string bag, failure;
+  double at = 0.0;
+  bool killed = false;
+};
+
+Killed killAfter(const std::string& args, double seconds, const std::string& dir,
+                 const std::function<void()>& started = {}) {
+  Killed k;
+  k.bag = dir + "/killed.bag";
+  const pid_t pid = startRecorder(args, k.bag, dir);
+  if (pid <= 0) {
+    k.failure = "traverse record did not start (" + dir + "/record.log)";
+    return k;
+  }
+  if (started) started();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  k.at = wallNow();
+  k.killed = killNine(pid);
+  if (!k.killed) k.failure = "traverse record survived kill -9";
+  return k;
+}
+
+// A serial emulator's first pty, waited for (2 s at the most) as `ready` reports it.
+class FirstTty {
+ public:
+  std::function<void(const std::string&)> ready() {
+    return [this](const std::string& path) {
+      std::lock_guard<std::mutex> lock(m_);
+      if (tty_.empty()) tty_ = path;
+    };
+  }
+  std::string wait() {
+    for (int i = 0; i < 200 && path().empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return path();
+  }
+
+ private:
+  std::string path() {
+    std::lock_guard<std::mutex> lock(m_);
+    return tty_;
+  }
+  std::mutex m_;
+  std::string tty_;
+};
 
 // python3-rosbag's count of `topic`'s messages in `bag`, the record time of the last one and
 // the number of /traverse/events messages.
@@ -135,24 +188,22 @@ TEST(RecordVlp16, KillNineLosesAtMostTheLastSecond) {
     ASSERT_TRUE(probe.ok());
     port = probe->port();
   }
-  const std::string bag = dir + "/killed.bag";
   const std::string exe = TRAVERSE_EXE;
-  const pid_t pid = startRecorder(
-      "--vlp16 127.0.0.1:" + std::to_string(port) + " --vlp16-position-port -1 --duration 60", bag, dir);
-  ASSERT_GT(pid, 0);
-
+  // The recorder binds first, then the emulator sends: killed 7 s into the 20 s session.
   std::atomic<bool> stop{false};
+  std::thread sender;
   devices::Vlp16EmulatorSettings e;
   e.data = {"127.0.0.1", port};
   e.positionPort = -1;
   e.stop = [&] { return stop.load(); };
-  std::thread sender([&] { (void)devices::runVlp16Emulator(*source, e); });
-  std::this_thread::sleep_for(std::chrono::seconds(7));  // 7 s into the 20 s session
-  const double killedAt = wallNow();
-  const bool killed = killNine(pid);
+  const Killed k = killAfter(
+      "--vlp16 127.0.0.1:" + std::to_string(port) + " --vlp16-position-port -1 --duration 60",
+      7.0, dir, [&] { sender = std::thread([&] { (void)devices::runVlp16Emulator(*source, e); }); });
   stop = true;
-  sender.join();
-  ASSERT_TRUE(killed);
+  if (sender.joinable()) sender.join();
+  ASSERT_TRUE(k.killed) << k.failure;
+  const std::string& bag = k.bag;
+  const double killedAt = k.at;
 
   const std::string fixed = dir + "/fixed.bag";
   std::string out;
@@ -195,34 +246,19 @@ TEST(RecordRplidar, KillNineLosesAtMostTheLastSecond) {
   ASSERT_GT(scans->size(), 50u);
   const std::string dir = scratchDir();
 
-  std::mutex m;
-  std::string tty;
+  FirstTty tty;
   std::atomic<bool> stop{false};
   devices::RplidarEmulatorSettings e;
   e.stop = [&] { return stop.load(); };
-  e.ready = [&](const std::string& path) {
-    std::lock_guard<std::mutex> lock(m);
-    if (tty.empty()) tty = path;
-  };
+  e.ready = tty.ready();
   std::thread emulator([&] { (void)devices::runRplidarEmulator(*scans, e); });
-  auto ttyPath = [&] {
-    std::lock_guard<std::mutex> lock(m);
-    return tty;
-  };
-  for (int i = 0; i < 200 && ttyPath().empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  const std::string bag = dir + "/killed.bag";
-  const pid_t pid = ttyPath().empty() ? 0 : startRecorder("--rplidar " + ttyPath() + " --duration 60", bag, dir);
-  if (pid > 0) std::this_thread::sleep_for(std::chrono::seconds(6));
-  const double killedAt = wallNow();
-  const bool killed = pid > 0 && killNine(pid);
+  const std::string path = tty.wait();
+  const Killed k = path.empty() ? Killed{"", "the emulator opened no pty"}
+                                : killAfter("--rplidar " + path + " --duration 60", 6.0, dir);
   stop = true;
   emulator.join();
-  ASSERT_GT(pid, 0) << "the emulator opened no pty, or traverse record did not start";
-  ASSERT_TRUE(killed);
-
-  expectLaserScansUpToTheKill(bag, "/scan_horizontal", *scans, killedAt, 15, dir);  // ~6 s at 5.5 Hz
+  ASSERT_TRUE(k.killed) << k.failure;
+  expectLaserScansUpToTheKill(k.bag, "/scan_horizontal", *scans, k.at, 15, dir);  // ~6 s at 5.5 Hz
 }
 
 // The front UTM-30LX over TCP on 127.0.0.1 (hokuyoSeminarSession), killed 5 s in.
@@ -241,17 +277,93 @@ TEST(RecordHokuyo, KillNineLosesAtMostTheLastSecond) {
   for (int i = 0; i < 200 && port < 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const std::string bag = dir + "/killed.bag";
-  const pid_t pid =
-      port < 0 ? 0 : startRecorder("--hokuyo 127.0.0.1:" + std::to_string(port.load()) + " --duration 60", bag, dir);
-  if (pid > 0) std::this_thread::sleep_for(std::chrono::seconds(5));
-  const double killedAt = wallNow();
-  const bool killed = pid > 0 && killNine(pid);
+  const Killed k =
+      port < 0 ? Killed{"", "the emulator did not listen"}
+               : killAfter("--hokuyo 127.0.0.1:" + std::to_string(port.load()) + " --duration 60", 5.0, dir);
   stop = true;
   emulator.join();
-  ASSERT_GT(pid, 0) << "the emulator did not listen, or traverse record did not start";
-  ASSERT_TRUE(killed);
-  expectLaserScansUpToTheKill(bag, "/scan", *scans, killedAt, 100, dir);  // ~5 s at 40 Hz
+  ASSERT_TRUE(k.killed) << k.failure;
+  expectLaserScansUpToTheKill(k.bag, "/scan", *scans, k.at, 100, dir);  // ~5 s at 40 Hz
+}
+
+// The pan-tilt LiDAR-Lite on a pseudo-terminal: the 5-degree flat-4-rooms survey the
+// pan-tilt recording tests stream (at 20 times the true line and clock), recorded by the
+// real binary and killed 5 s in. The stations and odometry packets
+// in the repaired bag are the survey's first ones, none missing, each station whole.
+TEST(RecordPanTilt, KillNineLosesAtMostTheLastSecond) {
+  sim::SimulationSettings s;  // RecordPanTiltTest's survey(5.0): the same cached session
+  s.rig = "static-pantilt";
+  s.seed = 1;
+  s.pantilt.stepDeg = 5.0;
+  s.writeReference = false;
+  auto survey = devices::loadPanTiltSession(simulatedSession("flat-4-rooms", s) + "/recording.bag");
+  ASSERT_TRUE(survey.ok()) << survey.error().message;
+  ASSERT_EQ(survey->stations.size(), 11u);
+  const std::string dir = scratchDir();
+  FirstTty tty;
+  std::atomic<bool> stop{false};
+  devices::PanTiltEmulatorSettings e;
+  e.speed = 20.0;
+  e.resetSeconds = 0.3;
+  e.stop = [&] { return stop.load(); };
+  e.ready = tty.ready();
+  std::thread emulator([&] { (void)devices::runPanTiltEmulator(*survey, e); });
+  const std::string path = tty.wait();
+  const Killed k =
+      path.empty() ? Killed{"", "the emulator opened no pty"}
+                   : killAfter("--pantilt " + path + " --pantilt-reset 0.8 --duration 60", 5.0, dir);
+  stop = true;
+  emulator.join();
+  ASSERT_TRUE(k.killed) << k.failure;
+
+  const std::string fixed = dir + "/fixed.bag";
+  std::string out;
+  ASSERT_EQ(runCommand(std::string(TRAVERSE_EXE) + " bag reindex " + k.bag + " --out " + fixed, &out), 0)
+      << out;
+  const auto pyStations = countWithPythonRosbag(fixed, "/pantilt/points", dir);
+  const auto pyPackets = countWithPythonRosbag(fixed, "/odometry_packets", dir);
+  auto recorded = devices::loadPanTiltSession(fixed);
+  ASSERT_TRUE(recorded.ok()) << recorded.error().message;
+  EXPECT_EQ(pyStations.messages, recorded->stations.size());
+  EXPECT_EQ(pyPackets.messages, recorded->packets.size());
+  EXPECT_GE(pyStations.events, 1u);
+  // Measured 2 stations and 6 packets 5 s in (the 0.3 s boot, the line-bound raster's lag).
+  ASSERT_GE(recorded->stations.size(), 1u);
+  ASSERT_GE(recorded->packets.size(), 3u);
+  ASSERT_LE(recorded->stations.size(), survey->stations.size());
+  for (std::size_t i = 0; i < recorded->stations.size(); ++i) {  // a prefix, each whole
+    EXPECT_EQ(recorded->stations[i].index, survey->stations[i].index) << "station " << i;
+    EXPECT_EQ(recorded->stations[i].cloud.size(), survey->stations[i].cloud.size()) << "station " << i;
+  }
+  ASSERT_LE(recorded->packets.size(), survey->packets.size());
+  for (std::size_t i = 0; i < recorded->packets.size(); ++i) {
+    EXPECT_EQ(recorded->packets[i].odometry.text(), survey->packets[i].odometry.text()) << "packet " << i;
+  }
+  // The pan-tilt's messages are sparse (a station every ~0.9 s here, none while it scans),
+  // so "every message older than 1 s before the kill" is checked on the survey's clock: the
+  // first message missing was due (survey time / speed after the last one recorded; the
+  // line's lag only delays it) less than 1 s before the kill.
+  const auto& lastStation = recorded->stations.back();
+  const bool stationLast =
+      recorded->packets.empty() || lastStation.end >= recorded->packets.back().time;
+  const double lastArrival = stationLast ? lastStation.end : recorded->packets.back().time;
+  const double lastSurvey = stationLast ? survey->stations[recorded->stations.size() - 1].end
+                                        : survey->packets[recorded->packets.size() - 1].time;
+  double nextSurvey = 1e300;
+  if (recorded->stations.size() < survey->stations.size())
+    nextSurvey = survey->stations[recorded->stations.size()].end;
+  if (recorded->packets.size() < survey->packets.size())
+    nextSurvey = std::min(nextSurvey, survey->packets[recorded->packets.size()].time);
+  const double nextDue = lastArrival + (nextSurvey - lastSurvey) / e.speed;
+  EXPECT_DOUBLE_EQ(std::max(pyStations.last, pyPackets.last), lastArrival);
+  std::cout << "killed " << recorded->stations.size() << " stations and " << recorded->packets.size()
+            << " odometry packets in; python3-rosbag reads " << pyStations.messages << " stations, "
+            << pyPackets.messages << " packets and " << pyStations.events
+            << " events; the last message arrived " << k.at - lastArrival
+            << " s before the kill, the first missing one was due " << k.at - nextDue
+            << " s before it\n";
+  EXPECT_GE(k.at - lastArrival, 0.0);
+  EXPECT_LT(k.at - nextDue, 1.0);
 }
 }  // namespace
 }  // namespace traverse::test
