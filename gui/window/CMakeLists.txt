@@ -21,6 +21,7 @@ add_library(traverse_window STATIC
   acquire/AcquireDock.cpp
   acquire/AcquireFeature.cpp
   acquire/AcquireSession.cpp
+  acquire/EmulatedRig.cpp
   acquire/LiveScan.cpp
   changes/ChangeBoxes.cpp
   changes/ChangesDock.cpp
@@ -64,7 +65,7 @@ target_link_libraries(traverse_window
   PUBLIC Qt5::Widgets traverse_core traverse_cloudio traverse_bag traverse_measure
     traverse_project traverse_segment traverse_compare traverse_changes traverse_octree
     traverse_devices
-  PRIVATE Qt5::Concurrent traverse_io traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors
+  PRIVATE Qt5::Concurrent traverse_io traverse_filters traverse_slam traverse_recording traverse_rosbag2 traverse_sensors traverse_sim
     ${VTK_LIBRARIES})
 target_compile_definitions(traverse_window PRIVATE TRAVERSE_VERSION="${PROJECT_VERSION}")
 traverse_warnings(traverse_window)

@@ -85,6 +85,13 @@ traverse_gui_test(acquire TARGET gui_acquire_tests
 # Alone, like the devices tests: it times a silence against the 2 s bound at real rate.
 set_tests_properties(gui.acquire PROPERTIES RUN_SERIAL TRUE)
 
+# Acquire > Connect to Emulated Rig (the walk simulated, the emulator in the window's
+# process), pause / resume, disk minutes, the reminder. Real rate: ~30-40 s expected.
+traverse_gui_test(acquire_rig TARGET gui_acquire_rig_tests
+  SOURCES AcquireRigTest.cpp
+  LIBS traverse_devices traverse_bag traverse_messages)
+set_tests_properties(gui.acquire_rig PROPERTIES RUN_SERIAL TRUE)
+
 # Projects (save, reopen in a fresh window, refused files, unsaved changes) and settings.
 traverse_gui_test(project TARGET gui_project_tests SOURCES ProjectWindowTest.cpp)
 

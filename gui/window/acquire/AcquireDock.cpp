@@ -11,6 +11,7 @@
 #include <QLocale>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -95,6 +96,15 @@ AcquireDock::AcquireDock(AcquireSession* session, QWidget* parent)
     const QString label = session_->addMarker();
     if (!label.isEmpty()) setStatus(tr("Added %1").arg(label));
   });
+  connect(pause_, &QPushButton::clicked, this, [this] {
+    if (session_->paused() ? session_->resumeRecording() : session_->pauseRecording()) {
+      setStatus(session_->paused() ? tr("Paused: nothing is written until Resume")
+                                   : tr("Recording again"));
+    }
+  });
+  connect(reminder_, QOverload<int>::of(&QSpinBox::valueChanged), this,
+          [this](int minutes) { session_->setReminderSeconds(minutes * 60.0); });
+  connect(session_, &AcquireSession::warning, this, &AcquireDock::setStatus);
   connect(process_, &QPushButton::clicked, this, &AcquireDock::processClicked);
   connect(chooseBag_, &QPushButton::clicked, this, &AcquireDock::chooseBagClicked);
   connect(session_, &AcquireSession::stateChanged, this, &AcquireDock::update);
@@ -142,12 +152,29 @@ QWidget* AcquireDock::buildRecording() {
   layout->addLayout(path);
   auto* buttons = new QHBoxLayout;
   record_ = touchButton(tr("Record"), "acquireRecord", box);
+  pause_ = touchButton(tr("Pause"), "acquirePause", box);
   marker_ = touchButton(tr("Marker"), "acquireMarker", box);
   stop_ = touchButton(tr("Stop"), "acquireStop", box);
   buttons->addWidget(record_);
+  buttons->addWidget(pause_);
   buttons->addWidget(marker_);
   buttons->addWidget(stop_);
   layout->addLayout(buttons);
+  auto* remind = new QHBoxLayout;
+  remind->addWidget(new QLabel(tr("Remind me after"), box));
+  reminder_ = new QSpinBox(box);
+  reminder_->setObjectName(QStringLiteral("acquireReminder"));
+  reminder_->setRange(0, 24 * 60);
+  reminder_->setSuffix(tr(" min"));
+  reminder_->setSpecialValueText(tr("never"));
+  reminder_->setMinimumHeight(36);
+  remind->addWidget(reminder_);
+  remind->addStretch();
+  layout->addLayout(remind);
+  disk_ = new QLabel(box);
+  disk_->setObjectName(QStringLiteral("acquireDisk"));
+  disk_->setWordWrap(true);
+  layout->addWidget(disk_);
   figures_ = new QLabel(box);
   figures_->setObjectName(QStringLiteral("acquireFigures"));
   figures_->setWordWrap(true);
@@ -167,6 +194,9 @@ Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
     auto e = devices::parseEndpoint(vlp16_->text().trimmed().toStdString(), 2368);
     if (!e) return Error::invalid("VLP-16: " + e.error().message);
     s.vlp16 = *e;
+    // A free data port (0) takes a free position port too, so nothing else's 8308 is asked
+    // for; a sensor's own port keeps its position packets on 8308.
+    s.vlp16PositionPort = e->port == 0 ? 0 : 8308;
   }
   if (hokuyoOn_->isChecked()) {
     auto e = devices::parseEndpoint(hokuyo_->text().trimmed().toStdString(), 10940);
@@ -187,11 +217,50 @@ Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
   return s;
 }
 
+void AcquireDock::setDeviceFields(const devices::RecorderSettings& s) {
+  vlp16On_->setChecked(s.vlp16.has_value());
+  if (s.vlp16) vlp16_->setText(QString::fromStdString(s.vlp16->text()));
+  hokuyoOn_->setChecked(s.hokuyo.has_value());
+  if (s.hokuyo) hokuyo_->setText(QString::fromStdString(s.hokuyo->text()));
+  rplidarOn_->setChecked(!s.rplidar.empty());
+  if (!s.rplidar.empty()) rplidar_->setText(QString::fromStdString(s.rplidar));
+  pantiltOn_->setChecked(!s.pantilt.empty());
+  if (!s.pantilt.empty()) pantilt_->setText(QString::fromStdString(s.pantilt));
+  webcamsOn_->setChecked(!s.webcams.empty());
+  QStringList sources;
+  for (const auto& w : s.webcams) sources << QString::fromStdString(w.source);
+  if (!sources.isEmpty()) webcams_->setText(sources.join(QStringLiteral(", ")));
+}
+
 void AcquireDock::setBagPath(const QString& path) { bag_->setText(path); }
 QString AcquireDock::bagPath() const { return bag_->text().trimmed(); }
 void AcquireDock::setStatus(const QString& sentence) { status_->setText(sentence); }
 QString AcquireDock::statusText() const { return status_->text(); }
 void AcquireDock::setProcessEnabled(bool enabled) { process_->setEnabled(enabled); }
+
+// "Disk: N min left" while recording (red, with a warning sign, under the threshold).
+void AcquireDock::updateDisk() {
+  const double minutes = session_->diskMinutesLeft();
+  if (session_->state() != AcquireSession::State::Recording || minutes < 0.0) {
+    disk_->setText(session_->paused() ? tr("Disk: not written while paused") : QString());
+    disk_->setStyleSheet(QString());
+    return;
+  }
+  const QString left = minutes >= 600.0 ? tr("%1 h").arg(minutes / 60.0, 0, 'f', 0)
+                                        : tr("%1 min").arg(minutes, 0, 'f', minutes < 10 ? 1 : 0);
+  const QString text = tr("Disk: %1 left (%2 free, %3/s)")
+                           .arg(left, sizeText(session_->diskFreeBytes()),
+                                sizeText(static_cast<qint64>(session_->writeRate())));
+  if (session_->diskLow()) {
+    disk_->setText(tr("⚠ %1: under %2 min").arg(text).arg(session_->diskWarningMinutes(), 0, 'f', 0));
+    disk_->setStyleSheet(QStringLiteral("color: rgb(200, 40, 40); font-weight: bold;"));
+  } else {
+    disk_->setText(text);
+    disk_->setStyleSheet(QString());
+  }
+}
+
+QString AcquireDock::diskText() const { return disk_->text(); }
 
 void AcquireDock::update() {
   using State = AcquireSession::State;
@@ -208,6 +277,8 @@ void AcquireDock::update() {
   bag_->setEnabled(s != State::Recording && s != State::Switching);
   chooseBag_->setEnabled(bag_->isEnabled());
   marker_->setEnabled(s == State::Recording);
+  pause_->setEnabled(s == State::Recording);
+  pause_->setText(session_->paused() ? tr("Resume") : tr("Pause"));
   stop_->setEnabled(s == State::Recording);
   QString state = session_->stateText();
   if (session_->vlp16Port() != 0 && !idle) {
@@ -230,14 +301,16 @@ void AcquireDock::update() {
       }
     }
   }
+  updateDisk();
   if (s == State::Recording) {
-    const int secs = static_cast<int>(session_->recordingSeconds());
-    figures_->setText(tr("● %1:%2 · %3 messages · %4 · markers: %5")
+    const int secs = static_cast<int>(session_->recordedSeconds());
+    figures_->setText(tr("%6 %1:%2 · %3 messages · %4 · markers: %5")
                           .arg(secs / 60, 2, 10, QLatin1Char('0'))
                           .arg(secs % 60, 2, 10, QLatin1Char('0'))
                           .arg(QLocale().toString(session_->recordedMessages()))
                           .arg(sizeText(session_->bagBytes()))
-                          .arg(session_->markers()));
+                          .arg(session_->markers())
+                          .arg(session_->paused() ? tr("❚❚ paused") : tr("●")));
   } else if (session_->lastReport()) {
     figures_->setText(tr("Last: %1 · %2 messages · %3")
                           .arg(QFileInfo(session_->bagPath()).fileName())

@@ -3,7 +3,8 @@
 // (VLP-16 UDP HOST:PORT, Hokuyo HOST:PORT, RPLidar and pan-tilt serial lines, webcams),
 // Connect / Disconnect, a row per device (state, rate, messages, last event), the bag to
 // record to with Record, Marker and Stop and the recording's elapsed time, messages and bag
-// size, and "Process this recording". It shows an AcquireSession and asks it; the session does
+// size, and "Process this recording"; Pause / Resume, the disk minutes left (red under the
+// session's threshold) and a reminder after a length the operator sets (minutes). It shows an AcquireSession and asks it; the session does
 // the work. Threading: UI thread only.
 #include <QDockWidget>
 
@@ -11,6 +12,7 @@
 #include "devices/Recorder.hpp"
 
 class QCheckBox;
+class QSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -28,10 +30,13 @@ class AcquireDock : public QDockWidget {
 
   // The devices as the fields give them; a one-sentence error for a bad address.
   Result<devices::RecorderSettings> deviceSettings() const;
+  // The fields and their checks set from `s` (a device it does not name is unchecked).
+  void setDeviceFields(const devices::RecorderSettings& s);
   void setBagPath(const QString& path);
   QString bagPath() const;
   void setStatus(const QString& sentence);
   QString statusText() const;
+  QString diskText() const;  // the disk line shown while recording
   void setProcessEnabled(bool enabled);
 
  signals:
@@ -42,6 +47,7 @@ class AcquireDock : public QDockWidget {
 
  private:
   void update();
+  void updateDisk();
   QWidget* buildDevices();
   QWidget* buildRecording();
 
@@ -64,6 +70,9 @@ class AcquireDock : public QDockWidget {
   QPushButton* chooseBag_;
   QPushButton* record_;
   QPushButton* marker_;
+  QPushButton* pause_;
+  QSpinBox* reminder_;
+  QLabel* disk_;
   QPushButton* stop_;
   QLabel* figures_;
   QPushButton* process_;

@@ -7,6 +7,8 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QStatusBar>
+#include <QTemporaryDir>
+#include <QtConcurrent>
 
 #include "AcquireDock.hpp"
 #include "AcquireSession.hpp"
@@ -32,6 +34,10 @@ AcquireFeature::AcquireFeature(MainWindow* window)
   action_ = menu->addAction(tr("Acquire &Workspace…"));
   action_->setObjectName(QStringLiteral("acquireAction"));
   action_->setStatusTip(tr("Connect the rig's devices, see them live and record a bag"));
+  rigAction_ = menu->addAction(tr("Connect to &Emulated Rig"));
+  rigAction_->setObjectName(QStringLiteral("acquireEmulatedRigAction"));
+  rigAction_->setStatusTip(tr("Try the workspace without hardware: a VLP-16 emulated on "
+                              "127.0.0.1, streaming a simulated corridor walk"));
   window->addDockWidget(Qt::RightDockWidgetArea, dock_);
   if (QDockWidget* measurements = window->measure()->measurementsDock()) {
     window->tabifyDockWidget(measurements, dock_);  // the whole height for the controls
@@ -42,6 +48,19 @@ AcquireFeature::AcquireFeature(MainWindow* window)
     dock_->show();
     dock_->raise();
   });
+  connect(rigAction_, &QAction::triggered, this, &AcquireFeature::onEmulatedRig);
+  connect(&rigSimulation_, &QFutureWatcher<std::pair<EmulatedPackets, QString>>::finished, this,
+          [this] {
+            const auto [packets, error] = rigSimulation_.result();
+            rigAction_->setEnabled(true);
+            if (packets == nullptr) {
+              dock_->setStatus(tr("The emulated rig could not be made: %1").arg(error));
+              return;
+            }
+            rigPackets_ = packets;
+            connectEmulatedRig();
+          });
+  connect(session_, &AcquireSession::stateChanged, this, &AcquireFeature::onSessionState);
   connect(dock_, &AcquireDock::connectClicked, this, &AcquireFeature::onConnect);
   connect(dock_, &AcquireDock::recordClicked, this, &AcquireFeature::onRecord);
   connect(dock_, &AcquireDock::processClicked, this, &AcquireFeature::processLastRecording);
@@ -56,6 +75,9 @@ AcquireFeature::AcquireFeature(MainWindow* window)
     dock_->setStatus(message);
     window_->statusBar()->showMessage(message);
   });
+  connect(session_, &AcquireSession::warning, this, [this](const QString& message) {
+    window_->statusBar()->showMessage(message);  // seen with the dock scrolled elsewhere
+  });
   connect(session_, &AcquireSession::recordingFinished, this,
           [this](const QString& bag, const QString& summary) {
             lastBag_ = bag;
@@ -67,9 +89,71 @@ AcquireFeature::AcquireFeature(MainWindow* window)
           });
 }
 
-AcquireFeature::~AcquireFeature() = default;
+AcquireFeature::~AcquireFeature() {
+  rigSimulation_.waitForFinished();
+  shutDown();
+}
 
-void AcquireFeature::shutDown() { session_->shutDown(); }
+void AcquireFeature::shutDown() {
+  session_->shutDown();
+  rigConnecting_ = false;
+  emulated_.reset();
+}
+
+void AcquireFeature::onEmulatedRig() {
+  action_->trigger();  // the dock shown
+  if (session_->state() != AcquireSession::State::Idle) {
+    dock_->setStatus(tr("Disconnect the devices before connecting the emulated rig."));
+    return;
+  }
+  if (rigPackets_ != nullptr) {
+    connectEmulatedRig();
+    return;
+  }
+  if (rigSimulation_.isRunning()) return;
+  rigFolder_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath(QStringLiteral("traverse-rig-XXXXXX")));
+  if (!rigFolder_->isValid()) {
+    dock_->setStatus(tr("The emulated rig needs a temporary folder: %1").arg(rigFolder_->errorString()));
+    return;
+  }
+  rigAction_->setEnabled(false);
+  dock_->setStatus(tr("Simulating %1 s of a walk along %2 for the emulated VLP-16…")
+                       .arg(kEmulatedRigSeconds)
+                       .arg(QLatin1String(kEmulatedRigScene)));
+  const std::string folder = rigFolder_->path().toStdString();
+  rigSimulation_.setFuture(QtConcurrent::run([folder] {
+    auto made = simulateEmulatedRig(folder);
+    return made ? std::make_pair(*made, QString())
+                : std::make_pair(EmulatedPackets(), QString::fromStdString(made.error().message));
+  }));
+}
+
+// The VLP-16 alone, on a free port of 127.0.0.1; the emulator follows once it is bound.
+void AcquireFeature::connectEmulatedRig() {
+  if (session_->state() != AcquireSession::State::Idle) return;
+  devices::RecorderSettings rig;
+  rig.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  dock_->setDeviceFields(rig);
+  onConnect();
+  rigConnecting_ = session_->state() != AcquireSession::State::Idle;
+}
+
+void AcquireFeature::onSessionState() {
+  const auto state = session_->state();
+  if (state == AcquireSession::State::Idle) {
+    rigConnecting_ = false;
+    emulated_.reset();  // Disconnect, or the connection failed
+  } else if (state == AcquireSession::State::Monitoring && rigConnecting_ && emulated_ == nullptr &&
+             session_->vlp16Port() != 0) {
+    rigConnecting_ = false;
+    emulated_ = std::make_unique<EmulatedVlp16>(rigPackets_, session_->vlp16Port());
+    dock_->setStatus(tr("Emulated rig: a VLP-16 on 127.0.0.1:%1 (a simulated %2 walk, %3 s, "
+                        "repeating)")
+                         .arg(session_->vlp16Port())
+                         .arg(QLatin1String(kEmulatedRigScene))
+                         .arg(kEmulatedRigSeconds));
+  }
+}
 
 QString AcquireFeature::defaultBagPath() const {
   const QString project = window_->project()->folder();

@@ -4,11 +4,21 @@
 // each redraw, listed in no file), a default bag per recording (the project's folder when it
 // is saved, else ~/Traverse/recordings; session-YYYYMMDD-HHMMSS.bag), and "Process this
 // recording", which opens the SLAM Post-process dialog with the bag just written.
+// Acquire > Connect to Emulated Rig (EmulatedRig.hpp): the walk simulated off the UI thread
+// (once per window, into a temporary folder deleted with the window), the dock's rows set to
+// the VLP-16 on a free 127.0.0.1 port, Connect, and the emulator started on the port the
+// recorder bound; it runs while the devices are connected (recording included) and stops at
+// Disconnect or when the window closes.
 // Threading: UI thread only.
+#include <QFutureWatcher>
 #include <QObject>
 #include <QString>
+#include <memory>
+
+#include "EmulatedRig.hpp"
 
 class QAction;
+class QTemporaryDir;
 
 namespace traverse {
 struct PointCloud;
@@ -28,6 +38,9 @@ class AcquireFeature : public QObject {
   ~AcquireFeature() override;
 
   QAction* workspaceAction() const { return action_; }
+  QAction* emulatedRigAction() const { return rigAction_; }
+  // The emulated VLP-16 while it sends (null otherwise).
+  const EmulatedVlp16* emulatedVlp16() const { return emulated_.get(); }
   AcquireDock* dock() const { return dock_; }
   AcquireSession* session() const { return session_; }
   int liveLayer() const { return liveLayer_; }  // -1 before the first live scan
@@ -39,12 +52,21 @@ class AcquireFeature : public QObject {
  private:
   void onConnect();
   void onRecord();
+  void onEmulatedRig();
+  void connectEmulatedRig();
+  void onSessionState();
   void showLive(const PointCloud& cloud);
 
   MainWindow* window_;
   AcquireSession* session_;
   AcquireDock* dock_;
   QAction* action_;
+  QAction* rigAction_;
+  std::unique_ptr<QTemporaryDir> rigFolder_;  // the simulated walk
+  EmulatedPackets rigPackets_;
+  QFutureWatcher<std::pair<EmulatedPackets, QString>> rigSimulation_;  // packets, or why not
+  bool rigConnecting_ = false;  // Connect given for the emulated rig; start it when up
+  std::unique_ptr<EmulatedVlp16> emulated_;
   int liveLayer_ = -1;
   QString lastBag_;
   QString suggested_;  // the default bag the dock was last given

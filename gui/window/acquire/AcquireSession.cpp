@@ -5,6 +5,7 @@
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QStorageInfo>
 #include <QtConcurrent>
 #include <atomic>
 #include <chrono>
@@ -221,6 +222,69 @@ QString AcquireSession::addMarker(const QString& label) {
   return text;
 }
 
+bool AcquireSession::pauseRecording() {
+  if (state_ != State::Recording || run_ == nullptr || paused_) return false;
+  {
+    std::lock_guard<std::mutex> lock(run_->mutex);
+    if (run_->recorder == nullptr || !run_->recorder->pause()) return false;
+  }
+  paused_ = true;
+  pauseClock_.start();
+  bagGrowth_.clear();
+  diskMinutes_ = -1.0;
+  writeRate_ = 0.0;
+  emit stateChanged();
+  return true;
+}
+
+bool AcquireSession::resumeRecording() {
+  if (state_ != State::Recording || run_ == nullptr || !paused_) return false;
+  {
+    std::lock_guard<std::mutex> lock(run_->mutex);
+    if (run_->recorder == nullptr || !run_->recorder->resume()) return false;
+  }
+  paused_ = false;
+  pausedTotal_ += pauseClock_.elapsed() / 1000.0;
+  emit stateChanged();
+  return true;
+}
+
+double AcquireSession::pausedSeconds() const {
+  return pausedTotal_ + (paused_ && pauseClock_.isValid() ? pauseClock_.elapsed() / 1000.0 : 0.0);
+}
+
+// The free space of the bag's file system and the bag's growth over the last
+// kRateWindowSeconds of recording (pauses excluded: the window restarts at a pause).
+void AcquireSession::measureDisk() {
+  if (paused_) return;
+  const double t = recordingSeconds();
+  bagGrowth_.emplace_back(t, bagBytes_);
+  while (bagGrowth_.size() > 2 && t - bagGrowth_[1].first >= kRateWindowSeconds) {
+    bagGrowth_.erase(bagGrowth_.begin());
+  }
+  diskFree_ = QStorageInfo(QFileInfo(bag_).absolutePath()).bytesAvailable();
+  const double span = t - bagGrowth_.front().first;
+  const qint64 grown = bagBytes_ - bagGrowth_.front().second;
+  if (span < 1.0 || grown <= 0 || diskFree_ < 0) return;  // not known yet
+  writeRate_ = grown / span;
+  diskMinutes_ = diskFree_ / writeRate_ / 60.0;
+  if (diskLow() && !diskWarned_) {
+    diskWarned_ = true;
+    emit warning(tr("Only %1 minutes of recording left on the disk of %2.")
+                     .arg(diskMinutes_, 0, 'f', 1)
+                     .arg(QFileInfo(bag_).absolutePath()));
+  }
+}
+
+void AcquireSession::checkReminder() {
+  if (reminded_ || reminderSeconds_ <= 0.0 || recordedSeconds() < reminderSeconds_) return;
+  reminded_ = true;
+  const int secs = static_cast<int>(reminderSeconds_);
+  emit warning(tr("Reminder: %1:%2 recorded, the length you set.")
+                   .arg(secs / 60, 2, 10, QLatin1Char('0'))
+                   .arg(secs % 60, 2, 10, QLatin1Char('0')));
+}
+
 void AcquireSession::start(devices::RecorderSettings settings) {
   auto run = std::make_shared<AcquireRun>();
   AcquireRun* r = run.get();
@@ -275,6 +339,14 @@ void AcquireSession::onOpened(AcquireRun* run) {
     recordedMessages_ = 0;
     bagBytes_ = 0;
     markers_ = 0;
+    paused_ = false;
+    pausedTotal_ = 0.0;
+    tappedMessages_ = pausedMessages_ = 0;
+    bagGrowth_.clear();
+    diskMinutes_ = -1.0;
+    writeRate_ = 0.0;
+    diskWarned_ = false;
+    reminded_ = false;
     setState(State::Recording);
   } else if (run->stop) {
     setState(State::Stopping);  // asked to stop before it was up
@@ -289,6 +361,8 @@ void AcquireSession::onEnded(AcquireRun* run, const Result<devices::RecordReport
   tick();  // the last events and counts
   const bool wasRecording = run_->recording();
   run_.reset();
+  if (wasRecording && paused_) pausedTotal_ += pauseClock_.elapsed() / 1000.0;
+  paused_ = false;
   if (wasRecording) {
     if (report) {
       lastReport_ = *report;
@@ -372,8 +446,12 @@ void AcquireSession::tick() {
   if (run_->recording()) {
     quint64 total = 0;
     for (const auto& [topic, n] : counts) total += n;
-    recordedMessages_ = total;
+    if (paused_) pausedMessages_ += total - tappedMessages_;  // not in the bag
+    tappedMessages_ = total;
+    recordedMessages_ = total - pausedMessages_;
     bagBytes_ = QFileInfo(bag_).size();
+    measureDisk();
+    checkReminder();
   }
   decodeLatest();
   emit statusChanged();

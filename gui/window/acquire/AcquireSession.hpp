@@ -11,6 +11,11 @@
 // /traverse/events the recorder writes: connected, silent, reconnected, drops, ...), its rate,
 // the recording's elapsed time, messages and bag size, and the latest scan decoded off the
 // UI thread (at most 5 a second) for the live view (liveScan()).
+// Pause / Resume (Recorder::pause): nothing of the paused time is written, the events topic
+// has a `paused` and a `resumed` event, the live view goes on. While recording it also
+// estimates the disk minutes left (the free space of the bag's file system over the bag's
+// growth in the last kRateWindowSeconds), warns once under diskWarningMinutes(), and
+// reminds once when the recorded time (pauses left out) reaches reminderSeconds().
 // Destroying the session (closing the window) while it records stops it and closes the bag
 // cleanly (it waits for the recorder: ~0.5 s).
 // Threading: create and call on the UI thread; signals are emitted there.
@@ -64,6 +69,25 @@ class AcquireSession : public QObject {
   // A marker event in the recording, labelled `label` (empty: "marker N"); its label, or an
   // empty string when not recording.
   QString addMarker(const QString& label = {});
+  // Recording -> paused and back; false when not recording, or already so.
+  bool pauseRecording();
+  bool resumeRecording();
+  bool paused() const { return paused_; }
+  double pausedSeconds() const;  // [s] paused in this recording so far
+  // Disk: minutes of recording left at the recent write rate; negative when not known yet
+  // (not recording, paused, nothing written for kRateWindowSeconds). A warning (warning())
+  // once it falls under the threshold [min] (default 10).
+  static constexpr double kRateWindowSeconds = 5.0;
+  double diskMinutesLeft() const { return diskMinutes_; }
+  double writeRate() const { return writeRate_; }  // [bytes/s] over the window; 0: unknown
+  qint64 diskFreeBytes() const { return diskFree_; }  // when last measured
+  void setDiskWarningMinutes(double minutes) { diskWarningMinutes_ = minutes; }
+  double diskWarningMinutes() const { return diskWarningMinutes_; }
+  bool diskLow() const { return diskMinutes_ >= 0.0 && diskMinutes_ < diskWarningMinutes_; }
+  // The reminder: once per recording at this recorded length [s] (0: none).
+  void setReminderSeconds(double seconds) { reminderSeconds_ = seconds; }
+  double reminderSeconds() const { return reminderSeconds_; }
+  double recordedSeconds() const { return recordingSeconds() - pausedSeconds(); }
   // Stops whatever runs and waits for the recorder (the window's close).
   void shutDown();
 
@@ -87,6 +111,7 @@ class AcquireSession : public QObject {
   void liveScan(const traverse::PointCloud& cloud, const QString& device);
   void recordingFinished(const QString& bag, const QString& summary);
   void failed(const QString& message);  // one sentence (a device not opened, the bag)
+  void warning(const QString& message);  // the disk nearly full, the reminder: one sentence
 
  private:
   void start(devices::RecorderSettings settings);
@@ -98,6 +123,8 @@ class AcquireSession : public QObject {
   void decodeLatest();
   void setState(State s);
   void resetDevices(const devices::RecorderSettings& s);
+  void measureDisk();
+  void checkReminder();
 
   std::shared_ptr<AcquireRun> run_;
   devices::RecorderSettings devicesSettings_;  // what Connect was given
@@ -113,6 +140,16 @@ class AcquireSession : public QObject {
   quint64 recordedMessages_ = 0;
   qint64 bagBytes_ = 0;
   int markers_ = 0;
+  bool paused_ = false;
+  QElapsedTimer pauseClock_;
+  double pausedTotal_ = 0.0;  // [s] of the pauses ended
+  quint64 tappedMessages_ = 0, pausedMessages_ = 0;  // all the taps saw; seen while paused
+  std::vector<std::pair<double, qint64>> bagGrowth_;  // (recording s, bag bytes) in the window
+  double diskMinutes_ = -1.0, writeRate_ = 0.0, diskWarningMinutes_ = 10.0;
+  qint64 diskFree_ = -1;
+  bool diskWarned_ = false;
+  double reminderSeconds_ = 0.0;
+  bool reminded_ = false;
   int liveRedraws_ = 0;
   quint64 shownSeq_ = 0;  // the run's latest message last decoded
   std::optional<devices::RecordReport> lastReport_;

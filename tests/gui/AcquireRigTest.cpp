@@ -1,0 +1,346 @@
+// Acquire > Connect to Emulated Rig end to end under Xvfb: the menu entry simulates the walk,
+// fills the dock's VLP-16 row (a free 127.0.0.1 port), connects and starts the emulator; the
+// live view shows a revolution; 3 s recorded and stopped, the bag read back with the engine's
+// bag reader; a recording paused and resumed (nothing of the pause in the bag, the events
+// there), the disk minutes left and the reminder; Disconnect and the window's close stop the
+// emulator; the walk played again keeps the sensor's clock running (no clock resync).
+// Screenshots in tests/gui/artifacts/.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QStorageInfo>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+#include <iostream>
+#include <memory>
+
+#include "ImageChecks.hpp"
+#include "WindowFixture.hpp"
+#include "WindowTestMain.hpp"
+#include "devices/Recorder.hpp"
+#include "io/bag/BagReader.hpp"
+#include "io/messages/RosSerialization.hpp"
+#include "window/CloudView.hpp"
+#include "window/MainWindow.hpp"
+#include "window/acquire/AcquireDock.hpp"
+#include "window/acquire/AcquireFeature.hpp"
+#include "window/acquire/AcquireSession.hpp"
+#include "window/acquire/EmulatedRig.hpp"
+
+namespace traverse::gui::test {
+namespace {
+
+struct RigBag {
+  std::size_t scans = 0, packets = 0;
+  std::vector<double> scanTimes, scanStamps;  // record times, first packets' firings [s]
+  std::vector<QJsonObject> events;
+  const QJsonObject* first(const QString& name) const {
+    for (const auto& e : events) {
+      if (e.value(QStringLiteral("event")).toString() == name) return &e;
+    }
+    return nullptr;
+  }
+};
+
+RigBag readRigBag(const QString& path) {
+  RigBag out;
+  auto bag = BagReader::open(path.toStdString());
+  if (!bag) {
+    QTest::qFail(bag.error().message.c_str(), __FILE__, __LINE__);
+    return out;
+  }
+  BagQuery q;
+  q.topics = {"/velodyne_packets", "/traverse/events"};
+  const Status st = bag->read(q, [&](const BagMessageView& m) -> Status {
+    if (m.connection->topic == "/velodyne_packets") {
+      auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
+      if (!scan) return scan.error();
+      ++out.scans;
+      out.packets += scan->packets.size();
+      out.scanTimes.push_back(m.time.toSec());
+      out.scanStamps.push_back(scan->packets.empty() ? 0.0 : scan->packets.front().stamp.toSec());
+    } else {
+      out.events.push_back(QJsonDocument::fromJson(QByteArray(
+          reinterpret_cast<const char*>(m.data) + 4, static_cast<int>(m.size) - 4)).object());
+    }
+    return {};
+  });
+  if (!st) QTest::qFail(st.error().message.c_str(), __FILE__, __LINE__);
+  return out;
+}
+
+}  // namespace
+
+class AcquireRigTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase();
+  void cleanupTestCase();
+  void theMenuEntryConnectsRecordsAndDisconnects();
+  void aPauseLeavesItsTimeOut();
+  void diskMinutesAndTheReminder();
+  void closingTheWindowStopsTheEmulator();
+  void theWalkRepeatsWithTheClockRunningOn();
+
+ private:
+  AcquireFeature* acquire() { return window_->acquire(); }
+  AcquireDock* dock() { return acquire()->dock(); }
+  AcquireSession* session() { return acquire()->session(); }
+  template <class W>
+  W* child(const char* name) {
+    return dock()->findChild<W*>(QLatin1String(name));
+  }
+  void click(const char* button) {
+    auto* b = child<QPushButton>(button);
+    QVERIFY2(b != nullptr && b->isEnabled(), button);
+    QTest::mouseClick(b, Qt::LeftButton);
+  }
+  void connectRig();  // the menu entry, until the emulator sends
+  void record(const QString& bag);
+  void stop();
+  QString cell(int row, int col) const {
+    const auto* table = dock()->findChild<QTableWidget*>(QStringLiteral("acquireDevices"));
+    return table->rowCount() > row && table->item(row, col) ? table->item(row, col)->text()
+                                                             : QString();
+  }
+  AcquireDock* dock() const { return window_->acquire()->dock(); }
+
+  QTemporaryDir scratch_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+void AcquireRigTest::initTestCase() {
+  QVERIFY(scratch_.isValid());
+  window_ = shownWindow();
+  QVERIFY(window_ != nullptr);
+  window_->resize(1280, 800);  // the tablet
+}
+
+void AcquireRigTest::cleanupTestCase() {
+  if (window_ != nullptr) acquire()->shutDown();
+  window_.reset();
+}
+
+void AcquireRigTest::connectRig() {
+  acquire()->emulatedRigAction()->trigger();
+  QVERIFY(dock()->isVisible());
+  // The walk simulated once per window (measured 3-6 s), then Connect and the emulator.
+  QTRY_VERIFY_WITH_TIMEOUT(acquire()->emulatedVlp16() != nullptr, 90000);
+  QCOMPARE(session()->state(), AcquireSession::State::Monitoring);
+  QCOMPARE(acquire()->emulatedVlp16()->port(), session()->vlp16Port());
+  QVERIFY(session()->vlp16Port() != 0);
+  QVERIFY(child<QCheckBox>("acquireVlp16On")->isChecked());
+  QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("127.0.0.1:0"));
+  for (const char* off : {"acquireHokuyoOn", "acquireRplidarOn", "acquirePantiltOn", "acquireWebcamsOn"}) {
+    QVERIFY2(!child<QCheckBox>(off)->isChecked(), off);
+  }
+  QTRY_COMPARE_WITH_TIMEOUT(cell(0, 1), QStringLiteral("connected"), 3000);
+  QCOMPARE(cell(0, 0), QStringLiteral("vlp16"));
+}
+
+void AcquireRigTest::record(const QString& bag) {
+  child<QLineEdit>("acquireBag")->setText(bag);
+  click("acquireRecord");
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Recording, 3000);
+}
+
+void AcquireRigTest::stop() {
+  QSignalSpy finished(session(), &AcquireSession::recordingFinished);
+  click("acquireStop");
+  QVERIFY(finished.wait(5000));
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
+}
+
+void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {
+  connectRig();
+  QVERIFY2(dock()->statusText().contains(QStringLiteral("Emulated rig: a VLP-16 on 127.0.0.1:%1")
+                                             .arg(session()->vlp16Port())),
+           qPrintable(dock()->statusText()));
+  // The live view: a revolution of the corridor.
+  QTRY_VERIFY_WITH_TIMEOUT(acquire()->liveLayer() >= 0, 3000);
+  CloudView* view = window_->view();
+  QTRY_VERIFY_WITH_TIMEOUT(view->layerPointCount(acquire()->liveLayer()) > 10000, 3000);
+  view->resetView();
+  QVERIFY(nonBackgroundFraction(view->grabImage(), CloudView::backgroundColour()) > 0.01);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_live"));
+  std::cout << "emulated rig: VLP-16 on 127.0.0.1:" << session()->vlp16Port() << ", live scan of "
+            << view->layerPointCount(acquire()->liveLayer()) << " points\n";
+
+  const QString bag = scratch_.filePath(QStringLiteral("rig/three.bag"));
+  record(bag);
+  QTRY_VERIFY_WITH_TIMEOUT(session()->recordingSeconds() >= 3.0, 6000);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_recording"));
+  stop();
+  const auto& report = *session()->lastReport();
+  const RigBag contents = readRigBag(bag);
+  std::cout << "emulated rig: " << report.seconds << " s recorded, " << contents.scans
+            << " scans, " << contents.packets << " data packets, " << report.kernelDrops
+            << " kernel and " << report.queueDrops << " queue drops\n";
+  QCOMPARE(contents.scans, report.scans);
+  QCOMPARE(contents.packets, report.dataPackets);
+  // 600 rpm, 754 packets a second: measured (see the README) ~30 scans, ~2,300 packets for
+  // 3.1 s; bounds 9 scans and 700 packets a second.
+  QVERIFY(report.seconds >= 3.0);
+  QVERIFY(contents.scans >= static_cast<std::size_t>(9 * report.seconds));
+  QVERIFY(contents.packets >= static_cast<std::size_t>(700 * report.seconds));
+  QCOMPARE(report.queueDrops, std::size_t{0});
+  QVERIFY(contents.first(QStringLiteral("recording_stopped")) != nullptr);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_stopped"));
+
+  // Disconnect stops the emulator.
+  click("acquireDisconnect");
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 5000);
+  QVERIFY(acquire()->emulatedVlp16() == nullptr);
+}
+
+void AcquireRigTest::aPauseLeavesItsTimeOut() {
+  connectRig();  // the walk made already: at once
+  const QString bag = scratch_.filePath(QStringLiteral("rig/paused.bag"));
+  record(bag);
+  QTest::qWait(1500);
+  click("acquirePause");
+  QVERIFY(session()->paused());
+  QCOMPARE(child<QPushButton>("acquirePause")->text(), QStringLiteral("Resume"));
+  QVERIFY(child<QLabel>("acquireFigures")->text().contains(QStringLiteral("paused")));
+  const quint64 atPause = session()->recordedMessages();
+  QTest::qWait(1500);
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_paused"));
+  QVERIFY(session()->recordedMessages() <= atPause + 2);  // the revolution in hand, an event
+  QCOMPARE(cell(0, 1), QStringLiteral("connected"));     // the device still watched
+  click("acquirePause");
+  QVERIFY(!session()->paused());
+  QTest::qWait(1500);
+  stop();
+  const auto& report = *session()->lastReport();
+  const RigBag contents = readRigBag(bag);
+  const QJsonObject* paused = contents.first(QStringLiteral("paused"));
+  const QJsonObject* resumed = contents.first(QStringLiteral("resumed"));
+  QVERIFY(paused != nullptr && resumed != nullptr);
+  const double from = paused->value(QStringLiteral("t")).toDouble();
+  const double to = resumed->value(QStringLiteral("t")).toDouble();
+  std::cout << "paused " << to - from << " s: " << contents.scans << " scans written, "
+            << report.pausedMessages << " kept out\n";
+  QVERIFY(to - from >= 1.4);  // the 1.5 s wait
+  QCOMPARE(resumed->value(QStringLiteral("paused_s")).toDouble(), to - from);
+  std::size_t before = 0, after = 0;
+  for (std::size_t i = 0; i < contents.scans; ++i) {
+    QVERIFY(!(contents.scanTimes[i] >= from && contents.scanTimes[i] <= to));
+    QVERIFY(!(contents.scanStamps[i] >= from && contents.scanStamps[i] <= to));
+    (contents.scanTimes[i] < from ? before : after) += 1;
+  }
+  QVERIFY(before >= 10 && after >= 10);  // ~15 each side at 10 a second
+  QVERIFY(report.pausedMessages >= 10);   // ~15 revolutions
+  QVERIFY(std::abs(report.pausedSeconds - (to - from)) < 1e-6);
+  click("acquireDisconnect");
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 5000);
+}
+
+void AcquireRigTest::diskMinutesAndTheReminder() {
+  connectRig();
+  child<QSpinBox>("acquireReminder")->setValue(1);
+  QCOMPARE(session()->reminderSeconds(), 60.0);
+  session()->setReminderSeconds(2.0);  // a minute is too long a wait for a test
+  QSignalSpy warnings(session(), &AcquireSession::warning);
+  record(scratch_.filePath(QStringLiteral("rig/disk.bag")));
+  // The reminder, once, at 2 s recorded.
+  QTRY_VERIFY_WITH_TIMEOUT(dock()->statusText().startsWith(QStringLiteral("Reminder: 00:02")), 4000);
+  // The rate over a full window (the bag grows at each 0.5 s flush: within ~10 %).
+  QTRY_VERIFY_WITH_TIMEOUT(session()->recordingSeconds() >= 5.5, 6000);
+  QVERIFY(session()->diskMinutesLeft() > 0.0);
+  // The estimate is the free space over the bag's recent growth.
+  const double free = QStorageInfo(scratch_.path()).bytesAvailable();
+  const double expected = free / session()->writeRate() / 60.0;
+  std::cout << "disk: " << session()->diskMinutesLeft() << " min left at "
+            << session()->writeRate() / 1e6 << " MB/s (" << free / 1e9 << " GB free): "
+            << dock()->diskText().toStdString() << "\n";
+  QVERIFY(std::abs(session()->diskMinutesLeft() - expected) < 0.05 * expected);
+  // A VLP-16 writes ~0.92 MB/s (754 packets of 1,206 bytes, their stamps, the bag's records).
+  QVERIFY(session()->writeRate() > 0.7e6 && session()->writeRate() < 1.3e6);
+  QVERIFY(dock()->diskText().startsWith(QStringLiteral("Disk: ")));
+  QVERIFY(!session()->diskLow());  // the scratch disk holds hours of it
+  // A threshold above what is left: the warning, once, and the line in red.
+  session()->setDiskWarningMinutes(2.0 * session()->diskMinutesLeft());
+  QTRY_VERIFY_WITH_TIMEOUT(dock()->diskText().startsWith(QStringLiteral("⚠")), 2000);
+  QTRY_VERIFY_WITH_TIMEOUT(dock()->statusText().startsWith(QStringLiteral("Only ")), 2000);
+  QVERIFY(child<QLabel>("acquireDisk")->styleSheet().contains(QStringLiteral("200, 40, 40")));
+  QTest::qWait(600);
+  int reminders = 0, disk = 0;
+  for (const auto& w : warnings) {
+    reminders += w.at(0).toString().startsWith(QStringLiteral("Reminder"));
+    disk += w.at(0).toString().startsWith(QStringLiteral("Only "));
+  }
+  QCOMPARE(reminders, 1);
+  QCOMPARE(disk, 1);
+  QVERIFY(window_->statusBar()->currentMessage().startsWith(QStringLiteral("Only ")));
+  dock()->findChild<QScrollArea*>()->ensureWidgetVisible(child<QLabel>("acquireDisk"));
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_disk_warning"));
+  session()->setDiskWarningMinutes(10.0);
+  stop();
+  click("acquireDisconnect");
+  QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 5000);
+}
+
+void AcquireRigTest::closingTheWindowStopsTheEmulator() {
+  connectRig();
+  record(scratch_.filePath(QStringLiteral("rig/closed.bag")));
+  QTest::qWait(1000);
+  QVERIFY(window_->close());
+  QCOMPARE(session()->state(), AcquireSession::State::Idle);
+  QVERIFY(acquire()->emulatedVlp16() == nullptr);
+  const RigBag contents = readRigBag(scratch_.filePath(QStringLiteral("rig/closed.bag")));
+  QVERIFY(contents.first(QStringLiteral("recording_stopped")) != nullptr);
+}
+
+// The walk's first 1.2 s played three times into a recorder: every revolution recorded, the
+// stamps rising across the repeats and no clock_resync (the sensor's clock ran on).
+void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
+  auto packets = simulateEmulatedRig(scratch_.filePath(QStringLiteral("walk")).toStdString());
+  QVERIFY2(packets.ok(), packets.ok() ? "" : packets.error().message.c_str());
+  auto head = std::make_shared<std::vector<devices::EmulatedDatagram>>();
+  for (const auto& d : **packets) {
+    if (d.time - (*packets)->front().time > 1.2) break;
+    head->push_back(d);
+  }
+  devices::RecorderSettings s;
+  s.out = scratch_.filePath(QStringLiteral("rig/repeats.bag")).toStdString();
+  s.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  s.vlp16PositionPort = -1;
+  s.duration = 4.0;
+  auto recorder = devices::Recorder::open(s);
+  QVERIFY2(recorder.ok(), recorder.ok() ? "" : recorder.error().message.c_str());
+  std::unique_ptr<EmulatedVlp16> emulator =
+      std::make_unique<EmulatedVlp16>(head, (*recorder)->vlp16Port());
+  auto report = (*recorder)->run();
+  const int plays = emulator->plays();
+  emulator.reset();
+  QVERIFY2(report.ok(), report.ok() ? "" : report.error().message.c_str());
+  const RigBag contents = readRigBag(QString::fromStdString(s.out));
+  double widest = 0.0;
+  for (std::size_t i = 1; i < contents.scanStamps.size(); ++i) {
+    QVERIFY(contents.scanStamps[i] > contents.scanStamps[i - 1]);
+    widest = std::max(widest, contents.scanStamps[i] - contents.scanStamps[i - 1]);
+  }
+  std::cout << "repeats: " << plays << " plays in 4 s, " << contents.scans << " scans, "
+            << report->clockResyncs << " clock resyncs, widest stamp step " << widest << " s\n";
+  QVERIFY(plays >= 3);
+  QCOMPARE(report->clockResyncs, std::size_t{0});
+  QVERIFY(contents.scans >= 36);  // 10 a second over 4 s and the last queued; measured 44
+  QVERIFY(widest < 0.25);         // a revolution is 0.1 s; none lost at a repeat
+}
+
+}  // namespace traverse::gui::test
+
+TRAVERSE_WINDOW_TEST_MAIN(traverse::gui::test::AcquireRigTest)
+#include "AcquireRigTest.moc"
