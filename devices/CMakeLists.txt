@@ -28,7 +28,8 @@ add_library(traverse_devices STATIC
   WebcamVideo.cpp
   WebcamStream.cpp
   recorder/WebcamSession.cpp
-  Recorder.cpp)
+  Recorder.cpp
+  RigFile.cpp)
 target_include_directories(traverse_devices PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(traverse_devices PUBLIC traverse_bag traverse_messages traverse_sensors traverse_recording
   Threads::Threads PRIVATE traverse_images nlohmann_json::nlohmann_json ${OpenCV_LIBS})

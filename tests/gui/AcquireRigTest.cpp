@@ -8,7 +8,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QFile>
+#include <QElapsedTimer>
 #include <QFileInfo>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
@@ -88,6 +91,7 @@ class AcquireRigTest : public QObject {
  private slots:
   void initTestCase();
   void cleanupTestCase();
+  void aRigFileSavesAndLoadsTheDevices();
   void theMenuEntryConnectsRecordsAndDisconnects();
   void aPauseLeavesItsTimeOut();
   void diskMinutesAndTheReminder();
@@ -134,10 +138,13 @@ void AcquireRigTest::cleanupTestCase() {
 }
 
 void AcquireRigTest::connectRig() {
+  QElapsedTimer clock;
+  clock.start();
   acquire()->emulatedRigAction()->trigger();
   QVERIFY(dock()->isVisible());
-  // The walk simulated once per window (measured 3-6 s), then Connect and the emulator.
+  // The walk simulated once per window, then Connect and the emulator.
   QTRY_VERIFY_WITH_TIMEOUT(acquire()->emulatedVlp16() != nullptr, 90000);
+  std::cout << "emulated rig sending " << clock.elapsed() << " ms after the menu entry\n";
   QCOMPARE(session()->state(), AcquireSession::State::Monitoring);
   QCOMPARE(acquire()->emulatedVlp16()->port(), session()->vlp16Port());
   QVERIFY(session()->vlp16Port() != 0);
@@ -161,6 +168,75 @@ void AcquireRigTest::stop() {
   click("acquireStop");
   QVERIFY(finished.wait(5000));
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
+}
+
+// Save Rig: the dock's devices into a rig file whose frames (what the SLAM reads) are kept;
+// Load Rig: the fields back; bad files are one sentence in the dock.
+void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
+  acquire()->workspaceAction()->trigger();
+  const QString path = scratch_.filePath(QStringLiteral("rig.json"));
+  const QByteArray frames = R"({"rig": "rover-2d", "trajectoryFrame": "base_link", "frames": [
+    {"frame": "laser_horizontal", "parent": "base_link", "parentFromFrame": {"translation": [0, 0, 0], "quaternion": [0, 0, 0, 1]}},
+    {"frame": "laser_vertical", "parent": "base_link", "parentFromFrame": {"translation": [0.1, 0, -0.05], "quaternion": [0, -0.707106781187, 0, 0.707106781187]}}]})";
+  QFile file(path);
+  QVERIFY(file.open(QIODevice::WriteOnly) && file.write(frames) == frames.size());
+  file.close();
+  devices::RecorderSettings rig;
+  rig.vlp16 = devices::Endpoint{"192.168.1.201", 2368};
+  rig.hokuyo = devices::Endpoint{"192.168.0.10", 10940};
+  rig.rplidar = "/dev/ttyUSB1";
+  rig.webcams = {{"/dev/video0", "front"}, {"/dev/video2", "back"}};
+  dock()->setDeviceFields(rig);
+  QVERIFY(acquire()->saveRig(path));
+  QVERIFY(dock()->statusText().startsWith(QStringLiteral("Saved the rig's devices")));
+  QFile saved(path);
+  QVERIFY(saved.open(QIODevice::ReadOnly));
+  const QJsonObject j = QJsonDocument::fromJson(saved.readAll()).object();
+  QCOMPARE(j.value(QStringLiteral("frames")),
+           QJsonDocument::fromJson(frames).object().value(QStringLiteral("frames")));  // kept
+  QCOMPARE(j.value(QStringLiteral("rig")).toString(), QStringLiteral("rover-2d"));
+  const QJsonObject d = j.value(QStringLiteral("devices")).toObject();
+  QCOMPARE(d.value(QStringLiteral("vlp16")).toString(), QStringLiteral("192.168.1.201:2368"));
+  QCOMPARE(d.value(QStringLiteral("vlp16PositionPort")).toInt(), 8308);
+  QCOMPARE(d.value(QStringLiteral("hokuyo")).toString(), QStringLiteral("192.168.0.10:10940"));
+  QCOMPARE(d.value(QStringLiteral("rplidar")).toString(), QStringLiteral("/dev/ttyUSB1"));
+  QVERIFY(!d.contains(QStringLiteral("pantilt")));
+  const QJsonArray cams = d.value(QStringLiteral("webcams")).toArray();
+  QCOMPARE(cams.size(), 2);
+  QCOMPARE(cams[1].toObject().value(QStringLiteral("name")).toString(), QStringLiteral("back"));
+
+  dock()->setDeviceFields(devices::RecorderSettings{});  // everything off
+  QVERIFY(acquire()->loadRig(path));
+  QVERIFY(child<QCheckBox>("acquireVlp16On")->isChecked());
+  QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("192.168.1.201:2368"));
+  QVERIFY(child<QCheckBox>("acquireHokuyoOn")->isChecked());
+  QCOMPARE(child<QLineEdit>("acquireHokuyo")->text(), QStringLiteral("192.168.0.10:10940"));
+  QVERIFY(child<QCheckBox>("acquireRplidarOn")->isChecked());
+  QVERIFY(!child<QCheckBox>("acquirePantiltOn")->isChecked());
+  QCOMPARE(child<QLineEdit>("acquireWebcams")->text(), QStringLiteral("/dev/video0, /dev/video2"));
+  auto settings = dock()->deviceSettings();
+  QVERIFY(settings.ok());
+  QCOMPARE(settings->webcams.size(), std::size_t{2});
+
+  // Bad files: one sentence each, the fields left as they were.
+  const auto refused = [&](const QByteArray& text, const QString& start) {
+    const QString bad = scratch_.filePath(QStringLiteral("bad.json"));
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    f.write(text);
+    f.close();
+    QVERIFY(!acquire()->loadRig(bad));
+    QVERIFY2(dock()->statusText().startsWith(bad + start), qPrintable(dock()->statusText()));
+    QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("192.168.1.201:2368"));
+  };
+  refused("{\"frames\": [", QStringLiteral(" is not a rig file (not a JSON object)"));
+  refused("{\"frames\": []}", QStringLiteral(" names no devices (no \"devices\" object)"));
+  refused("{\"devices\": {\"vlp16\": \"127.0.0.1:x\"}}", QStringLiteral(": devices.vlp16: "));
+  refused("{\"devices\": {\"webcams\": [{\"source\": \"a.avi\", \"name\": \"2nd\"}]}}",
+          QStringLiteral(": the webcam name '2nd' is not"));
+  QVERIFY(!acquire()->loadRig(scratch_.filePath(QStringLiteral("missing.json"))));
+  QVERIFY(dock()->statusText().startsWith(QStringLiteral("cannot read the rig file")));
+  saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_file"));
 }
 
 void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {

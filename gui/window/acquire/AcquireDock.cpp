@@ -107,6 +107,8 @@ AcquireDock::AcquireDock(AcquireSession* session, QWidget* parent)
   connect(session_, &AcquireSession::warning, this, &AcquireDock::setStatus);
   connect(process_, &QPushButton::clicked, this, &AcquireDock::processClicked);
   connect(chooseBag_, &QPushButton::clicked, this, &AcquireDock::chooseBagClicked);
+  connect(loadRig_, &QPushButton::clicked, this, &AcquireDock::loadRigClicked);
+  connect(saveRig_, &QPushButton::clicked, this, &AcquireDock::saveRigClicked);
   connect(session_, &AcquireSession::stateChanged, this, &AcquireDock::update);
   connect(session_, &AcquireSession::statusChanged, this, &AcquireDock::update);
   update();
@@ -137,6 +139,14 @@ QWidget* AcquireDock::buildDevices() {
     grid->addWidget(on, row, 0);
     grid->addWidget(edit, row++, 1);
   }
+  loadRig_ = touchButton(tr("Load Rig…"), "acquireLoadRig", box);
+  loadRig_->setToolTip(tr("The devices of a rig file (rig.json)"));
+  saveRig_ = touchButton(tr("Save Rig…"), "acquireSaveRig", box);
+  saveRig_->setToolTip(tr("These devices into a rig file (rig.json; its frames are kept)"));
+  auto* rig = new QHBoxLayout;
+  rig->addWidget(loadRig_);
+  rig->addWidget(saveRig_);
+  grid->addLayout(rig, row, 0, 1, 2);
   return box;
 }
 
@@ -268,7 +278,7 @@ void AcquireDock::update() {
   const bool idle = s == State::Idle;
   for (QWidget* w : std::initializer_list<QWidget*>{vlp16On_, vlp16_, hokuyoOn_, hokuyo_, rplidarOn_,
                                                     rplidar_, pantiltOn_, pantilt_, webcamsOn_,
-                                                    webcams_}) {
+                                                    webcams_, loadRig_}) {
     w->setEnabled(idle);
   }
   connect_->setEnabled(idle);

@@ -44,6 +44,8 @@ class AcquireDock : public QDockWidget {
   void recordClicked();
   void processClicked();
   void chooseBagClicked();
+  void loadRigClicked();
+  void saveRigClicked();
 
  private:
   void update();
@@ -62,6 +64,8 @@ class AcquireDock : public QDockWidget {
   QLineEdit* pantilt_;
   QCheckBox* webcamsOn_;
   QLineEdit* webcams_;
+  QPushButton* loadRig_;
+  QPushButton* saveRig_;
   QPushButton* connect_;
   QPushButton* disconnect_;
   QLabel* state_;

@@ -12,6 +12,7 @@
 
 #include "AcquireDock.hpp"
 #include "AcquireSession.hpp"
+#include "devices/RigFile.hpp"
 #include "window/CloudView.hpp"
 #include "window/MainWindow.hpp"
 #include "window/measure/MeasureFeature.hpp"
@@ -68,6 +69,17 @@ AcquireFeature::AcquireFeature(MainWindow* window)
     const QString path = QFileDialog::getSaveFileName(window_, tr("Record to"), dock_->bagPath(),
                                                       tr("ROS bags (*.bag);;MCAP (*.mcap)"));
     if (!path.isEmpty()) dock_->setBagPath(path);
+  });
+  connect(dock_, &AcquireDock::loadRigClicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(window_, tr("Load Rig"), QString(),
+                                                      tr("Rig files (*.json)"));
+    if (!path.isEmpty()) (void)loadRig(path);
+  });
+  connect(dock_, &AcquireDock::saveRigClicked, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(window_, tr("Save Rig"),
+                                                      QStringLiteral("rig.json"),
+                                                      tr("Rig files (*.json)"));
+    if (!path.isEmpty()) (void)saveRig(path);
   });
   connect(session_, &AcquireSession::liveScan, this,
           [this](const PointCloud& cloud, const QString&) { showLive(cloud); });
@@ -185,6 +197,31 @@ void AcquireFeature::showLive(const PointCloud& cloud) {
     view->resetView();  // framed on the first scan; the operator's camera kept after
   }
   window_->updateStatus();
+}
+
+Status AcquireFeature::loadRig(const QString& path) {
+  if (session_->state() != AcquireSession::State::Idle) {
+    const Status busy = Error::invalid("Disconnect the devices before loading a rig.");
+    dock_->setStatus(QString::fromStdString(busy.error().message));
+    return busy;
+  }
+  auto rig = devices::readRigDevices(path.toStdString());
+  if (!rig) {
+    dock_->setStatus(QString::fromStdString(rig.error().message));
+    return rig.error();
+  }
+  dock_->setDeviceFields(*rig);
+  dock_->setStatus(tr("Loaded the rig %1").arg(path));
+  return {};
+}
+
+Status AcquireFeature::saveRig(const QString& path) {
+  auto devices = dock_->deviceSettings();
+  Status st = devices ? devices::writeRigDevices(path.toStdString(), *devices)
+                      : Status(devices.error());
+  dock_->setStatus(st ? tr("Saved the rig's devices to %1").arg(path)
+                      : QString::fromStdString(st.error().message));
+  return st;
 }
 
 void AcquireFeature::processLastRecording() {

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "EmulatedRig.hpp"
+#include "core/Result.hpp"
 
 class QAction;
 class QTemporaryDir;
@@ -47,6 +48,10 @@ class AcquireFeature : public QObject {
   QString lastBag() const { return lastBag_; }  // the last recording closed
   QString defaultBagPath() const;
   void processLastRecording();  // what "Process this recording" does
+  // The dock's devices from / into a rig file (devices/RigFile.hpp); the sentence shown in
+  // the dock's status is returned as the error.
+  Status loadRig(const QString& path);
+  Status saveRig(const QString& path);
   void shutDown();              // the window closes: a recording is stopped and its bag closed
 
  private:
