@@ -6,6 +6,7 @@
 
 #include "cli/Command.hpp"
 #include "devices/Recorder.hpp"
+#include "devices/RigFile.hpp"
 
 namespace traverse::cli {
 namespace {
@@ -16,7 +17,9 @@ void onSignal(int) { gStop = 1; }
 void onMark(int) { gMark = 1; }
 
 // --webcam SOURCE[:NAME], repeatable: unnamed ones are front, back, camera3, ... in order.
+// Given any, they replace a rig file's cameras.
 bool webcamOptions(const Args& args, devices::RecorderSettings& s, Context& ctx) {
+  if (!args.values("webcam").empty()) s.webcams.clear();
   for (const auto& v : args.values("webcam")) {
     devices::WebcamInput w{v, ""};
     const auto colon = v.rfind(':');
@@ -38,9 +41,15 @@ int runRecord(const Args& args, Context& ctx) {
     return fail(ctx, "record", "unexpected argument '" + args.positional()[0] + "'", kExitUsage);
   }
   devices::RecorderSettings s;
+  if (const auto rig = args.value("rig")) {  // its devices; the device flags add or replace
+    auto fromRig = devices::readRigDevices(*rig);
+    if (!fromRig) return fail(ctx, "record", fromRig.error());
+    s = *fromRig;
+    s.monitorOnly = false;
+  }
   s.out = args.value("out").value_or("");
   if (s.out.empty()) return fail(ctx, "record", "give --out SESSION.bag", kExitUsage);
-  double positionPort = 8308, minFreeMb = 256;
+  double positionPort = s.vlp16PositionPort, minFreeMb = 256;
   if (!numberOption(args, "duration", s.duration, ctx, "record") ||
       !numberOption(args, "min-free", minFreeMb, ctx, "record") ||
       !numberOption(args, "vlp16-position-port", positionPort, ctx, "record", false)) {
@@ -61,14 +70,14 @@ int runRecord(const Args& args, Context& ctx) {
     if (!e) return fail(ctx, "record", "--hokuyo: " + e.error().message, kExitUsage);
     s.hokuyo = *e;
   }
-  s.rplidar = args.value("rplidar").value_or("");
+  s.rplidar = args.value("rplidar").value_or(s.rplidar);
   if (const auto mode = args.value("rplidar-mode")) {
     if (*mode != "scan" && *mode != "express") {
       return fail(ctx, "record", "--rplidar-mode is scan or express, not '" + *mode + "'", kExitUsage);
     }
     s.rplidarExpress = *mode == "express";
   }
-  s.pantilt = args.value("pantilt").value_or("");
+  s.pantilt = args.value("pantilt").value_or(s.pantilt);
   if (!numberOption(args, "pantilt-reset", s.pantiltResetSeconds, ctx, "record")) return kExitUsage;
   if (!webcamOptions(args, s, ctx)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "record", st.error());
@@ -161,7 +170,8 @@ std::vector<Command> recordCommands() {
       "                       [--rplidar TTY [--rplidar-mode scan|express]]\n"
       "                       [--pantilt TTY [--pantilt-reset S]]\n"
       "                       [--webcam SOURCE[:NAME]]... [--webcam-quality Q]\n"
-      "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n\n"
+      "                       [--duration S] [--vlp16-position-port Q] [--min-free MB]\n"
+      "                       [--rig rig.json]\n\n"
       "Writes /velodyne_packets (velodyne_msgs/VelodyneScan, one message per revolution,\n"
       "the packets byte for byte), /scan (sensor_msgs/LaserScan from a Hokuyo over SCIP 2.0,\n"
       "its clock synchronised by TM), /scan_horizontal (sensor_msgs/LaserScan from an RPLidar A1\n"
@@ -194,9 +204,13 @@ std::vector<Command> recordCommands() {
       "                           second), or any letters, digits and _\n"
       "  --webcam-quality Q       JPEG quality of the recorded frames, 1-100 (default 85)\n"
       "  --duration S             stop after S s (default: at Ctrl-C)\n"
-      "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n";
+      "  --min-free MB            stop cleanly when the disk has less free space (default 256)\n"
+      "  --rig FILE               the devices of a rig file's \"devices\" object (what the\n"
+      "                           window's Save Rig writes; docs/acquire.md); the device flags\n"
+      "                           add to them or replace them\n";
   c.flags.options = {"out", "vlp16", "vlp16-position-port", "hokuyo", "rplidar", "rplidar-mode",
-                     "pantilt", "pantilt-reset", "webcam", "webcam-quality", "duration", "min-free"};
+                     "pantilt", "pantilt-reset", "webcam", "webcam-quality", "duration", "min-free",
+                     "rig"};
   c.run = runRecord;
   return {c};
 }
