@@ -60,7 +60,8 @@ Result<RecorderSettings> readRigDevices(const std::string& path) {
   const json& d = j["devices"];
   RecorderSettings s;
   s.monitorOnly = true;
-  for (const auto& [key, port] : {std::pair<const char*, std::uint16_t>{"vlp16", 2368}, {"hokuyo", 10940}}) {
+  for (const auto& [key, port] :
+       {std::pair<const char*, std::uint16_t>{"vlp16", 2368}, {"hokuyo", 10940}}) {
     if (!d.contains(key)) continue;
     auto text = textOf(d, key, path);
     if (!text) return text.error();
@@ -75,8 +76,8 @@ Result<RecorderSettings> readRigDevices(const std::string& path) {
     }
     s.vlp16PositionPort = p.get<int>();
   }
-  for (const auto& [key, field] : {std::pair<const char*, std::string*>{"rplidar", &s.rplidar},
-                                   {"pantilt", &s.pantilt}}) {
+  for (const auto& [key, field] :
+       {std::pair<const char*, std::string*>{"rplidar", &s.rplidar}, {"pantilt", &s.pantilt}}) {
     if (!d.contains(key)) continue;
     auto text = textOf(d, key, path);
     if (!text) return text.error();

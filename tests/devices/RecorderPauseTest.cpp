@@ -1,8 +1,8 @@
 // Issue 12: pausing a recording (Recorder::pause / resume, the Acquire dock's Pause). The
 // simulated corridor walk over 127.0.0.1, paused 2.0 s in for 1.5 s: no scan in the bag was
-// received or begun (its first packet's firing) in the paused interval, scans before and after it, the `paused` and
-// `resumed` events in /traverse/events with the pause's length, and the totals count only
-// what was written.
+// received or begun (its first packet's firing) in the paused interval, scans before and after it,
+// the `paused` and `resumed` events in /traverse/events with the pause's length, and the totals
+// count only what was written.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -39,7 +39,7 @@ TEST(RecorderPause, NothingOfThePausedTimeIsWrittenAndThePauseIsInTheEvents) {
       [&](devices::Recorder& r) {
         pauser = std::thread([&r, &pausedOk, &resumedOk, &pausedTwice, &resumedTwice, &inPause] {
           std::this_thread::sleep_for(std::chrono::milliseconds(2300));  // 2.0 s of packets
-          EXPECT_FALSE(r.resume());  // not paused
+          EXPECT_FALSE(r.resume());                                      // not paused
           pausedOk = r.pause();
           inPause = true;
           pausedTwice = r.pause();

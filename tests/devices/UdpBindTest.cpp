@@ -15,7 +15,8 @@ namespace traverse::test {
 namespace {
 
 std::string heldSentence(std::uint16_t port) {
-  return "port " + std::to_string(port) + " on 127.0.0.1 is held by another program (close it, "
+  return "port " + std::to_string(port) +
+         " on 127.0.0.1 is held by another program (close it, "
          "or choose another port)";
 }
 

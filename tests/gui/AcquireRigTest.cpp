@@ -8,8 +8,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
-#include <QFile>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -18,9 +18,9 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollArea>
-#include <QStatusBar>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QStatusBar>
 #include <QStorageInfo>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -74,8 +74,10 @@ RigBag readRigBag(const QString& path) {
       out.scanTimes.push_back(m.time.toSec());
       out.scanStamps.push_back(scan->packets.empty() ? 0.0 : scan->packets.front().stamp.toSec());
     } else {
-      out.events.push_back(QJsonDocument::fromJson(QByteArray(
-          reinterpret_cast<const char*>(m.data) + 4, static_cast<int>(m.size) - 4)).object());
+      out.events.push_back(
+          QJsonDocument::fromJson(
+              QByteArray(reinterpret_cast<const char*>(m.data) + 4, static_cast<int>(m.size) - 4))
+              .object());
     }
     return {};
   });
@@ -117,7 +119,7 @@ class AcquireRigTest : public QObject {
   QString cell(int row, int col) const {
     const auto* table = dock()->findChild<QTableWidget*>(QStringLiteral("acquireDevices"));
     return table->rowCount() > row && table->item(row, col) ? table->item(row, col)->text()
-                                                             : QString();
+                                                            : QString();
   }
   AcquireDock* dock() const { return window_->acquire()->dock(); }
 
@@ -150,7 +152,8 @@ void AcquireRigTest::connectRig() {
   QVERIFY(session()->vlp16Port() != 0);
   QVERIFY(child<QCheckBox>("acquireVlp16On")->isChecked());
   QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("127.0.0.1:0"));
-  for (const char* off : {"acquireHokuyoOn", "acquireRplidarOn", "acquirePantiltOn", "acquireWebcamsOn"}) {
+  for (const char* off :
+       {"acquireHokuyoOn", "acquireRplidarOn", "acquirePantiltOn", "acquireWebcamsOn"}) {
     QVERIFY2(!child<QCheckBox>(off)->isChecked(), off);
   }
   QTRY_COMPARE_WITH_TIMEOUT(cell(0, 1), QStringLiteral("connected"), 3000);
@@ -241,9 +244,10 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
 
 void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {
   connectRig();
-  QVERIFY2(dock()->statusText().contains(QStringLiteral("Emulated rig: a VLP-16 on 127.0.0.1:%1")
-                                             .arg(session()->vlp16Port())),
-           qPrintable(dock()->statusText()));
+  QVERIFY2(
+      dock()->statusText().contains(
+          QStringLiteral("Emulated rig: a VLP-16 on 127.0.0.1:%1").arg(session()->vlp16Port())),
+      qPrintable(dock()->statusText()));
   // The live view: a revolution of the corridor.
   QTRY_VERIFY_WITH_TIMEOUT(acquire()->liveLayer() >= 0, 3000);
   CloudView* view = window_->view();
@@ -261,9 +265,9 @@ void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {
   stop();
   const auto& report = *session()->lastReport();
   const RigBag contents = readRigBag(bag);
-  std::cout << "emulated rig: " << report.seconds << " s recorded, " << contents.scans
-            << " scans, " << contents.packets << " data packets, " << report.kernelDrops
-            << " kernel and " << report.queueDrops << " queue drops\n";
+  std::cout << "emulated rig: " << report.seconds << " s recorded, " << contents.scans << " scans, "
+            << contents.packets << " data packets, " << report.kernelDrops << " kernel and "
+            << report.queueDrops << " queue drops\n";
   QCOMPARE(contents.scans, report.scans);
   QCOMPARE(contents.packets, report.dataPackets);
   // 600 rpm, 754 packets a second: measured (see the README) ~30 scans, ~2,300 packets for
@@ -294,7 +298,7 @@ void AcquireRigTest::aPauseLeavesItsTimeOut() {
   QTest::qWait(1500);
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_paused"));
   QVERIFY(session()->recordedMessages() <= atPause + 2);  // the revolution in hand, an event
-  QCOMPARE(cell(0, 1), QStringLiteral("connected"));     // the device still watched
+  QCOMPARE(cell(0, 1), QStringLiteral("connected"));      // the device still watched
   click("acquirePause");
   QVERIFY(!session()->paused());
   QTest::qWait(1500);
@@ -317,7 +321,7 @@ void AcquireRigTest::aPauseLeavesItsTimeOut() {
     (contents.scanTimes[i] < from ? before : after) += 1;
   }
   QVERIFY(before >= 10 && after >= 10);  // ~15 each side at 10 a second
-  QVERIFY(report.pausedMessages >= 10);   // ~15 revolutions
+  QVERIFY(report.pausedMessages >= 10);  // ~15 revolutions
   QVERIFY(std::abs(report.pausedSeconds - (to - from)) < 1e-6);
   click("acquireDisconnect");
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 5000);
@@ -331,7 +335,8 @@ void AcquireRigTest::diskMinutesAndTheReminder() {
   QSignalSpy warnings(session(), &AcquireSession::warning);
   record(scratch_.filePath(QStringLiteral("rig/disk.bag")));
   // The reminder, once, at 2 s recorded.
-  QTRY_VERIFY_WITH_TIMEOUT(dock()->statusText().startsWith(QStringLiteral("Reminder: 00:02")), 4000);
+  QTRY_VERIFY_WITH_TIMEOUT(dock()->statusText().startsWith(QStringLiteral("Reminder: 00:02")),
+                           4000);
   // The rate over a full window (the bag grows at each 0.5 s flush: within ~10 %).
   QTRY_VERIFY_WITH_TIMEOUT(session()->recordingSeconds() >= 5.5, 6000);
   QVERIFY(session()->diskMinutesLeft() > 0.0);
@@ -339,8 +344,8 @@ void AcquireRigTest::diskMinutesAndTheReminder() {
   const double free = QStorageInfo(scratch_.path()).bytesAvailable();
   const double expected = free / session()->writeRate() / 60.0;
   std::cout << "disk: " << session()->diskMinutesLeft() << " min left at "
-            << session()->writeRate() / 1e6 << " MB/s (" << free / 1e9 << " GB free): "
-            << dock()->diskText().toStdString() << "\n";
+            << session()->writeRate() / 1e6 << " MB/s (" << free / 1e9
+            << " GB free): " << dock()->diskText().toStdString() << "\n";
   QVERIFY(std::abs(session()->diskMinutesLeft() - expected) < 0.05 * expected);
   // A VLP-16 writes ~0.92 MB/s (754 packets of 1,206 bytes, their stamps, the bag's records).
   QVERIFY(session()->writeRate() > 0.7e6 && session()->writeRate() < 1.3e6);

@@ -46,7 +46,9 @@ EmulatedVlp16::EmulatedVlp16(EmulatedPackets packets, std::uint16_t port)
   thread_ = std::thread([this] { run(); });
 }
 
-EmulatedVlp16::~EmulatedVlp16() { stop(); }
+EmulatedVlp16::~EmulatedVlp16() {
+  stop();
+}
 
 void EmulatedVlp16::stop() {
   stop_ = true;
