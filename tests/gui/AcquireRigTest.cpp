@@ -270,8 +270,9 @@ void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {
             << report.queueDrops << " queue drops\n";
   QCOMPARE(contents.scans, report.scans);
   QCOMPARE(contents.packets, report.dataPackets);
-  // 600 rpm, 754 packets a second: measured (see the README) ~30 scans, ~2,300 packets for
-  // 3.1 s; bounds 9 scans and 700 packets a second.
+  // 600 rpm, 754 packets a second (the switch to recording misses ~0.1 s): measured 34 scans
+  // and 2,446-2,530 packets in 3.33-3.42 s (10.0-10.2 scans/s, 734-739 packets/s); bounds 9
+  // scans and 700 packets a second.
   QVERIFY(report.seconds >= 3.0);
   QVERIFY(contents.scans >= static_cast<std::size_t>(9 * report.seconds));
   QVERIFY(contents.packets >= static_cast<std::size_t>(700 * report.seconds));
