@@ -186,6 +186,7 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
   file.close();
   devices::RecorderSettings rig;
   rig.vlp16 = devices::Endpoint{"192.168.1.201", 2368};
+  rig.vlp16PositionPort = 8309;
   rig.hokuyo = devices::Endpoint{"192.168.0.10", 10940};
   rig.rplidar = "/dev/ttyUSB1";
   rig.webcams = {{"/dev/video0", "front"}, {"/dev/video2", "back"}};
@@ -200,7 +201,7 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
   QCOMPARE(j.value(QStringLiteral("rig")).toString(), QStringLiteral("rover-2d"));
   const QJsonObject d = j.value(QStringLiteral("devices")).toObject();
   QCOMPARE(d.value(QStringLiteral("vlp16")).toString(), QStringLiteral("192.168.1.201:2368"));
-  QCOMPARE(d.value(QStringLiteral("vlp16PositionPort")).toInt(), 8308);
+  QCOMPARE(d.value(QStringLiteral("vlp16PositionPort")).toInt(), 8309);
   QCOMPARE(d.value(QStringLiteral("hokuyo")).toString(), QStringLiteral("192.168.0.10:10940"));
   QCOMPARE(d.value(QStringLiteral("rplidar")).toString(), QStringLiteral("/dev/ttyUSB1"));
   QVERIFY(!d.contains(QStringLiteral("pantilt")));
@@ -220,6 +221,7 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
   auto settings = dock()->deviceSettings();
   QVERIFY(settings.ok());
   QCOMPARE(settings->webcams.size(), std::size_t{2});
+  QCOMPARE(settings->vlp16PositionPort, 8309);
 
   // Bad files: one sentence each, the fields left as they were.
   const auto refused = [&](const QByteArray& text, const QString& start) {

@@ -205,8 +205,8 @@ Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
     if (!e) return Error::invalid("VLP-16: " + e.error().message);
     s.vlp16 = *e;
     // A free data port (0) takes a free position port too, so nothing else's 8308 is asked
-    // for; a sensor's own port keeps its position packets on 8308.
-    s.vlp16PositionPort = e->port == 0 ? 0 : 8308;
+    // for; a sensor's own port keeps its position packets on 8308 (or a rig file's port).
+    s.vlp16PositionPort = e->port == 0 && positionPort_ >= 0 ? 0 : positionPort_;
   }
   if (hokuyoOn_->isChecked()) {
     auto e = devices::parseEndpoint(hokuyo_->text().trimmed().toStdString(), 10940);
@@ -230,6 +230,7 @@ Result<devices::RecorderSettings> AcquireDock::deviceSettings() const {
 void AcquireDock::setDeviceFields(const devices::RecorderSettings& s) {
   vlp16On_->setChecked(s.vlp16.has_value());
   if (s.vlp16) vlp16_->setText(QString::fromStdString(s.vlp16->text()));
+  positionPort_ = s.vlp16 ? s.vlp16PositionPort : 8308;
   hokuyoOn_->setChecked(s.hokuyo.has_value());
   if (s.hokuyo) hokuyo_->setText(QString::fromStdString(s.hokuyo->text()));
   rplidarOn_->setChecked(!s.rplidar.empty());

@@ -30,7 +30,8 @@ class AcquireDock : public QDockWidget {
 
   // The devices as the fields give them; a one-sentence error for a bad address.
   Result<devices::RecorderSettings> deviceSettings() const;
-  // The fields and their checks set from `s` (a device it does not name is unchecked).
+  // The fields and their checks set from `s` (a device it does not name is unchecked; the
+  // VLP-16's position port is kept for deviceSettings()).
   void setDeviceFields(const devices::RecorderSettings& s);
   void setBagPath(const QString& path);
   QString bagPath() const;
@@ -56,6 +57,7 @@ class AcquireDock : public QDockWidget {
   AcquireSession* session_;
   QCheckBox* vlp16On_;
   QLineEdit* vlp16_;
+  int positionPort_ = 8308;  // the VLP-16's position port (-1: none) for a given data port
   QCheckBox* hokuyoOn_;
   QLineEdit* hokuyo_;
   QCheckBox* rplidarOn_;
