@@ -113,14 +113,20 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
         s.clockStartMs + std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start).count());
   };
   auto stopped = [&] { return (s.stop && s.stop()) || progress.cancelled(); };
-  std::size_t next = 0;  // the next scan of the recording, by time
+  std::size_t next = 0;  // the next scan of the recording, by time (repeat: of all plays)
+  const std::size_t total = scans.size();
+  // With `repeat`, play k of the recording starts one scan period after play k-1's last scan.
+  const double span = scans.back().header.stamp.toSec() - first;
+  const double play = span + (total > 1 ? span / static_cast<double>(total - 1) : 0.025);
+  auto scanAt = [&](std::size_t k) -> const msg::LaserScan& { return scans[k % total]; };
+  auto timeOf = [&](std::size_t k) {  // [s] since the first scan
+    return static_cast<double>(k / total) * play + (scanAt(k).header.stamp.toSec() - first);
+  };
   auto due = [&](std::size_t k) {
-    return start + std::chrono::duration_cast<Clock::duration>(
-                       std::chrono::duration<double>(scans[k].header.stamp.toSec() - first));
+    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeOf(k)));
   };
   auto over = [&] {
-    return next >= scans.size() ||
-           (s.duration > 0 && scans[next].header.stamp.toSec() - first > s.duration);
+    return (!s.repeat && next >= total) || (s.duration > 0 && timeOf(next) > s.duration);
   };
   // The link is closed while the recording's time is inside [closeAt, closeAt + closeFor).
   auto closed = [&] {
@@ -213,7 +219,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
             out = reply(cmd, "04");  // this emulator serves cluster 1 within 0..1080
           }
           if (out.empty() && c.command == "GD") {
-            out = laserOn ? scanReply(cmd, "00", sensorMs(), scans[std::min(next, scans.size() - 1)],
+            out = laserOn ? scanReply(cmd, "00", sensorMs(), scanAt(s.repeat ? next : std::min(next, total - 1)),
                                       c.start, c.end, false, false)
                           : reply(cmd, "10");  // the laser is off
           } else if (out.empty()) {
@@ -229,7 +235,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
       }
       // Scans fall due on the recording's clock whether or not MD is running.
       while (alive && !over() && Clock::now() >= due(next)) {
-        const double at = scans[next].header.stamp.toSec() - first;
+        const double at = timeOf(next);
         const bool silent = inFaultWindow(at, s.silentAt, s.silentFor);
         if (md.active && silent) ++report.silenced;
         if (md.active && !silent) {
@@ -239,7 +245,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
                                    number(md.cluster, 2) + std::to_string(md.interval) + number(md.left, 2);
           // Stamped with the scan's own time on the sensor's clock, not the send time.
           const auto stamp = static_cast<std::uint32_t>(s.clockStartMs + std::llround(at * 1000.0));
-          if (!client.write(scanReply(echo, "99", stamp, scans[next], md.start, md.end,
+          if (!client.write(scanReply(echo, "99", stamp, scanAt(next), md.start, md.end,
                                       md.command == "ME", broken)).ok()) {
             alive = false;
           }
@@ -249,7 +255,7 @@ Result<HokuyoEmulatorReport> runHokuyoEmulator(const std::vector<msg::LaserScan>
         }
         ++next;
       }
-      if (next % 40 == 0) progress.report(static_cast<double>(next) / scans.size(), "sending scans");
+      if (next % 40 == 0) progress.report(static_cast<double>(next % total) / total, "sending scans");
     }
   }
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -32,7 +32,10 @@ struct HokuyoEmulatorSettings {
   double closeAt = -1.0;            // [s] into the scans: close the link (negative: never)
   double closeFor = 0.0;            // [s] during which a client is hung up on at once
   std::size_t badChecksumEvery = 0; // every Nth scan sent with a broken checksum (0: never)
-  double duration = 0.0;            // [s] of scans to send; 0: all
+  double duration = 0.0;            // [s] of scans to send; 0: all (with repeat: until stop)
+  // Play the scans again from the first when they end, one scan period after the last, the
+  // sensor's clock running on (the walk starts over; the link stays up).
+  bool repeat = false;
   std::uint32_t clockStartMs = 5000000;
   std::function<bool()> stop;
   std::function<void(std::uint16_t port)> ready;  // called once listening

@@ -46,7 +46,8 @@ namespace {
 
 struct RigBag {
   std::size_t scans = 0, packets = 0;
-  std::vector<double> scanTimes, scanStamps;  // record times, first packets' firings [s]
+  std::vector<double> hokuyoTimes, hokuyoStamps;  // /scan: record times, header stamps [s]
+  std::vector<double> scanTimes, scanStamps;      // record times, first packets' firings [s]
   std::vector<QJsonObject> events;
   const QJsonObject* first(const QString& name) const {
     for (const auto& e : events) {
@@ -64,9 +65,14 @@ RigBag readRigBag(const QString& path) {
     return out;
   }
   BagQuery q;
-  q.topics = {"/velodyne_packets", "/traverse/events"};
+  q.topics = {"/velodyne_packets", "/traverse/events", "/scan"};
   const Status st = bag->read(q, [&](const BagMessageView& m) -> Status {
-    if (m.connection->topic == "/velodyne_packets") {
+    if (m.connection->topic == "/scan") {
+      auto scan = ros::decode<msg::LaserScan>(m.data, m.size);
+      if (!scan) return scan.error();
+      out.hokuyoTimes.push_back(m.time.toSec());
+      out.hokuyoStamps.push_back(scan->header.stamp.toSec());
+    } else if (m.connection->topic == "/velodyne_packets") {
       auto scan = ros::decode<msg::VelodyneScan>(m.data, m.size);
       if (!scan) return scan.error();
       ++out.scans;
@@ -152,12 +158,17 @@ void AcquireRigTest::connectRig() {
   QVERIFY(session()->vlp16Port() != 0);
   QVERIFY(child<QCheckBox>("acquireVlp16On")->isChecked());
   QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("127.0.0.1:0"));
-  for (const char* off :
-       {"acquireHokuyoOn", "acquireRplidarOn", "acquirePantiltOn", "acquireWebcamsOn"}) {
+  QVERIFY(acquire()->emulatedHokuyo() != nullptr);
+  QVERIFY(child<QCheckBox>("acquireHokuyoOn")->isChecked());
+  QVERIFY(child<QLineEdit>("acquireHokuyo")->text().startsWith(QStringLiteral("127.0.0.1:")));
+  QVERIFY(child<QLineEdit>("acquireHokuyo")->text() != QStringLiteral("127.0.0.1:0"));
+  for (const char* off : {"acquireRplidarOn", "acquirePantiltOn", "acquireWebcamsOn"}) {
     QVERIFY2(!child<QCheckBox>(off)->isChecked(), off);
   }
   QTRY_COMPARE_WITH_TIMEOUT(cell(0, 1), QStringLiteral("connected"), 3000);
+  QTRY_COMPARE_WITH_TIMEOUT(cell(1, 1), QStringLiteral("connected"), 5000);
   QCOMPARE(cell(0, 0), QStringLiteral("vlp16"));
+  QCOMPARE(cell(1, 0), QStringLiteral("hokuyo"));
 }
 
 void AcquireRigTest::record(const QString& bag) {
@@ -280,6 +291,10 @@ void AcquireRigTest::theMenuEntryConnectsRecordsAndDisconnects() {
   QVERIFY(contents.packets >= static_cast<std::size_t>(700 * report.seconds));
   QCOMPARE(report.queueDrops, std::size_t{0});
   QVERIFY(contents.first(QStringLiteral("recording_stopped")) != nullptr);
+  // The Hokuyo at 40 scans a second: bound 30 a second.
+  std::cout << "emulated rig: " << contents.hokuyoTimes.size() << " Hokuyo scans\n";
+  QCOMPARE(contents.hokuyoTimes.size(), report.hokuyoScans);
+  QVERIFY(report.hokuyoScans >= static_cast<std::size_t>(30 * report.seconds));
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_stopped"));
 
   // Disconnect stops the emulator.
@@ -301,7 +316,8 @@ void AcquireRigTest::aPauseLeavesItsTimeOut() {
   QTest::qWait(1500);
   saveArtifact(window_->grab().toImage(), QStringLiteral("acquire_rig_paused"));
   QVERIFY(session()->recordedMessages() <= atPause + 2);  // the revolution in hand, an event
-  QCOMPARE(cell(0, 1), QStringLiteral("connected"));      // the device still watched
+  QCOMPARE(cell(0, 1), QStringLiteral("connected"));      // the devices still watched
+  QCOMPARE(cell(1, 1), QStringLiteral("connected"));
   click("acquirePause");
   QVERIFY(!session()->paused());
   QTest::qWait(1500);
@@ -323,8 +339,14 @@ void AcquireRigTest::aPauseLeavesItsTimeOut() {
     QVERIFY(!(contents.scanStamps[i] >= from && contents.scanStamps[i] <= to));
     (contents.scanTimes[i] < from ? before : after) += 1;
   }
-  QVERIFY(before >= 10 && after >= 10);  // ~15 each side at 10 a second
-  QVERIFY(report.pausedMessages >= 10);  // ~15 revolutions
+  std::size_t hokuyoBefore = 0, hokuyoAfter = 0;
+  for (double t : contents.hokuyoTimes) {
+    QVERIFY(!(t >= from && t <= to));
+    (t < from ? hokuyoBefore : hokuyoAfter) += 1;
+  }
+  QVERIFY(hokuyoBefore >= 40 && hokuyoAfter >= 40);  // ~60 each side at 40 a second
+  QVERIFY(before >= 10 && after >= 10);              // ~15 each side at 10 a second
+  QVERIFY(report.pausedMessages >= 10);              // ~15 revolutions
   QVERIFY(std::abs(report.pausedSeconds - (to - from)) < 1e-6);
   click("acquireDisconnect");
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Idle, 5000);
@@ -350,8 +372,9 @@ void AcquireRigTest::diskMinutesAndTheReminder() {
             << session()->writeRate() / 1e6 << " MB/s (" << free / 1e9
             << " GB free): " << dock()->diskText().toStdString() << "\n";
   QVERIFY(std::abs(session()->diskMinutesLeft() - expected) < 0.05 * expected);
-  // A VLP-16 writes ~0.92 MB/s (754 packets of 1,206 bytes, their stamps, the bag's records).
-  QVERIFY(session()->writeRate() > 0.7e6 && session()->writeRate() < 1.3e6);
+  // The VLP-16 writes ~0.92 MB/s (754 packets of 1,206 bytes, their stamps, the bag's
+  // records), the Hokuyo ~0.25 MB/s (40 scans of 1,081 ranges and intensities): measured 1.16.
+  QVERIFY(session()->writeRate() > 0.9e6 && session()->writeRate() < 1.5e6);
   QVERIFY(dock()->diskText().startsWith(QStringLiteral("Disk: ")));
   QVERIFY(!session()->diskLow());  // the scratch disk holds hours of it
   // A threshold above what is left: the warning, once, and the line in red.
@@ -387,20 +410,31 @@ void AcquireRigTest::closingTheWindowStopsTheEmulator() {
   QVERIFY(contents.first(QStringLiteral("recording_stopped")) != nullptr);
 }
 
-// The walk's first 1.2 s played three times into a recorder: every revolution recorded, the
-// stamps rising across the repeats and no clock_resync (the sensor's clock ran on).
+// The walks' first 1.2 s played over and over into a recorder: every revolution and scan
+// recorded, the stamps rising across the repeats, no clock_resync (the VLP-16's clock ran
+// on) and one TCP connection (the Hokuyo's link stayed up).
 void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
-  auto packets = simulateEmulatedRig(scratch_.filePath(QStringLiteral("walk")).toStdString());
-  QVERIFY2(packets.ok(), packets.ok() ? "" : packets.error().message.c_str());
+  auto source = simulateEmulatedRig(scratch_.filePath(QStringLiteral("walk")).toStdString());
+  QVERIFY2(source.ok(), source.ok() ? "" : source.error().message.c_str());
+  const auto& packets = *source->vlp16;
   auto head = std::make_shared<std::vector<devices::EmulatedDatagram>>();
-  for (const auto& d : **packets) {
-    if (d.time - (*packets)->front().time > 1.2) break;
+  for (const auto& d : packets) {
+    if (d.time - packets.front().time > 1.2) break;
     head->push_back(d);
   }
+  const auto& scans = *source->hokuyo;
+  auto scanHead = std::make_shared<std::vector<msg::LaserScan>>();
+  for (const auto& scan : scans) {
+    if (scan.header.stamp.toSec() - scans.front().header.stamp.toSec() > 1.2) break;
+    scanHead->push_back(scan);
+  }
+  EmulatedHokuyo hokuyo(scanHead);
+  QVERIFY(hokuyo.waitForPort() != 0);
   devices::RecorderSettings s;
   s.out = scratch_.filePath(QStringLiteral("rig/repeats.bag")).toStdString();
   s.vlp16 = devices::Endpoint{"127.0.0.1", 0};
   s.vlp16PositionPort = -1;
+  s.hokuyo = devices::Endpoint{"127.0.0.1", hokuyo.waitForPort()};
   s.duration = 4.0;
   auto recorder = devices::Recorder::open(s);
   QVERIFY2(recorder.ok(), recorder.ok() ? "" : recorder.error().message.c_str());
@@ -409,6 +443,7 @@ void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
   auto report = (*recorder)->run();
   const int plays = emulator->plays();
   emulator.reset();
+  hokuyo.stop();
   QVERIFY2(report.ok(), report.ok() ? "" : report.error().message.c_str());
   const RigBag contents = readRigBag(QString::fromStdString(s.out));
   double widest = 0.0;
@@ -422,6 +457,17 @@ void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
   QCOMPARE(report->clockResyncs, std::size_t{0});
   QVERIFY(contents.scans >= 36);  // 10 a second over 4 s and the last queued; measured 44
   QVERIFY(widest < 0.25);         // a revolution is 0.1 s; none lost at a repeat
+  double hokuyoWidest = 0.0;
+  for (std::size_t i = 1; i < contents.hokuyoStamps.size(); ++i) {
+    QVERIFY(contents.hokuyoStamps[i] > contents.hokuyoStamps[i - 1]);
+    hokuyoWidest = std::max(hokuyoWidest, contents.hokuyoStamps[i] - contents.hokuyoStamps[i - 1]);
+  }
+  std::cout << "repeats: " << contents.hokuyoStamps.size() << " Hokuyo scans over "
+            << report->hokuyoConnections << " connection(s), widest stamp step " << hokuyoWidest
+            << " s\n";
+  QCOMPARE(report->hokuyoConnections, std::size_t{1});
+  QVERIFY(contents.hokuyoStamps.size() >= 120);  // 40 a second over the ~3.5 s connected
+  QVERIFY(hokuyoWidest < 0.06);                  // 25 ms apart; none lost at a repeat
 }
 
 }  // namespace traverse::gui::test

@@ -50,15 +50,16 @@ AcquireFeature::AcquireFeature(MainWindow* window)
     dock_->raise();
   });
   connect(rigAction_, &QAction::triggered, this, &AcquireFeature::onEmulatedRig);
-  connect(&rigSimulation_, &QFutureWatcher<std::pair<EmulatedPackets, QString>>::finished, this,
+  connect(&rigSimulation_,
+          &QFutureWatcher<std::pair<std::optional<EmulatedRigSource>, QString>>::finished, this,
           [this] {
-            const auto [packets, error] = rigSimulation_.result();
+            const auto [source, error] = rigSimulation_.result();
             rigAction_->setEnabled(true);
-            if (packets == nullptr) {
+            if (!source) {
               dock_->setStatus(tr("The emulated rig could not be made: %1").arg(error));
               return;
             }
-            rigPackets_ = packets;
+            rigSource_ = source;
             connectEmulatedRig();
           });
   connect(session_, &AcquireSession::stateChanged, this, &AcquireFeature::onSessionState);
@@ -110,6 +111,7 @@ void AcquireFeature::shutDown() {
   session_->shutDown();
   rigConnecting_ = false;
   emulated_.reset();
+  emulatedHokuyo_.reset();
 }
 
 void AcquireFeature::onEmulatedRig() {
@@ -118,7 +120,7 @@ void AcquireFeature::onEmulatedRig() {
     dock_->setStatus(tr("Disconnect the devices before connecting the emulated rig."));
     return;
   }
-  if (rigPackets_ != nullptr) {
+  if (rigSource_) {
     connectEmulatedRig();
     return;
   }
@@ -129,25 +131,37 @@ void AcquireFeature::onEmulatedRig() {
     return;
   }
   rigAction_->setEnabled(false);
-  dock_->setStatus(tr("Simulating %1 s of a walk along %2 for the emulated VLP-16…")
+  dock_->setStatus(tr("Simulating %1 s of walks along %2 and in %3 for the emulated VLP-16 "
+                      "and Hokuyo…")
                        .arg(kEmulatedRigSeconds)
-                       .arg(QLatin1String(kEmulatedRigScene)));
+                       .arg(QLatin1String(kEmulatedRigScene), QLatin1String(kEmulatedRigHokuyoScene)));
   const std::string folder = rigFolder_->path().toStdString();
   rigSimulation_.setFuture(QtConcurrent::run([folder] {
     auto made = simulateEmulatedRig(folder);
-    return made ? std::make_pair(*made, QString())
-                : std::make_pair(EmulatedPackets(), QString::fromStdString(made.error().message));
+    using Made = std::pair<std::optional<EmulatedRigSource>, QString>;
+    return made ? Made(*made, QString())
+                : Made(std::nullopt, QString::fromStdString(made.error().message));
   }));
 }
 
-// The VLP-16 alone, on a free port of 127.0.0.1; the emulator follows once it is bound.
+// The Hokuyo listening first (the recorder connects to it), the VLP-16 on a free port of
+// 127.0.0.1; its emulator follows once the port is bound.
 void AcquireFeature::connectEmulatedRig() {
   if (session_->state() != AcquireSession::State::Idle) return;
+  emulatedHokuyo_ = std::make_unique<EmulatedHokuyo>(rigSource_->hokuyo);
+  const std::uint16_t hokuyoPort = emulatedHokuyo_->waitForPort();
+  if (hokuyoPort == 0) {
+    emulatedHokuyo_.reset();
+    dock_->setStatus(tr("The emulated Hokuyo could not listen on 127.0.0.1."));
+    return;
+  }
   devices::RecorderSettings rig;
   rig.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  rig.hokuyo = devices::Endpoint{"127.0.0.1", hokuyoPort};
   dock_->setDeviceFields(rig);
   onConnect();
   rigConnecting_ = session_->state() != AcquireSession::State::Idle;
+  if (!rigConnecting_) emulatedHokuyo_.reset();
 }
 
 void AcquireFeature::onSessionState() {
@@ -155,14 +169,16 @@ void AcquireFeature::onSessionState() {
   if (state == AcquireSession::State::Idle) {
     rigConnecting_ = false;
     emulated_.reset();  // Disconnect, or the connection failed
+    emulatedHokuyo_.reset();
   } else if (state == AcquireSession::State::Monitoring && rigConnecting_ && emulated_ == nullptr &&
              session_->vlp16Port() != 0) {
     rigConnecting_ = false;
-    emulated_ = std::make_unique<EmulatedVlp16>(rigPackets_, session_->vlp16Port());
-    dock_->setStatus(tr("Emulated rig: a VLP-16 on 127.0.0.1:%1 (a simulated %2 walk, %3 s, "
-                        "repeating)")
+    emulated_ = std::make_unique<EmulatedVlp16>(rigSource_->vlp16, session_->vlp16Port());
+    dock_->setStatus(tr("Emulated rig: a VLP-16 on 127.0.0.1:%1 and a Hokuyo on 127.0.0.1:%2 "
+                        "(simulated walks in %3 and %4, %5 s, repeating)")
                          .arg(session_->vlp16Port())
-                         .arg(QLatin1String(kEmulatedRigScene))
+                         .arg(emulatedHokuyo_ ? emulatedHokuyo_->waitForPort() : 0)
+                         .arg(QLatin1String(kEmulatedRigScene), QLatin1String(kEmulatedRigHokuyoScene))
                          .arg(kEmulatedRigSeconds));
   }
 }

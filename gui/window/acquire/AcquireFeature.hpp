@@ -4,16 +4,18 @@
 // each redraw, listed in no file), a default bag per recording (the project's folder when it
 // is saved, else ~/Traverse/recordings; session-YYYYMMDD-HHMMSS.bag), and "Process this
 // recording", which opens the SLAM Post-process dialog with the bag just written.
-// Acquire > Connect to Emulated Rig (EmulatedRig.hpp): the walk simulated off the UI thread
-// (once per window, into a temporary folder deleted with the window), the dock's rows set to
-// the VLP-16 on a free 127.0.0.1 port, Connect, and the emulator started on the port the
-// recorder bound; it runs while the devices are connected (recording included) and stops at
-// Disconnect or when the window closes.
+// Acquire > Connect to Emulated Rig (EmulatedRig.hpp): the walks simulated off the UI thread
+// (once per window, into a temporary folder deleted with the window), the Hokuyo emulator
+// listening on a free 127.0.0.1 port, the dock's rows set to it and to the VLP-16 on a free
+// port, Connect, and the VLP-16 emulator started on the port the recorder bound; they run
+// while the devices are connected (recording included) and stop at Disconnect or when the
+// window closes.
 // Threading: UI thread only.
 #include <QFutureWatcher>
 #include <QObject>
 #include <QString>
 #include <memory>
+#include <optional>
 
 #include "EmulatedRig.hpp"
 #include "core/Result.hpp"
@@ -40,8 +42,9 @@ class AcquireFeature : public QObject {
 
   QAction* workspaceAction() const { return action_; }
   QAction* emulatedRigAction() const { return rigAction_; }
-  // The emulated VLP-16 while it sends (null otherwise).
+  // The emulated VLP-16 while it sends, the Hokuyo while it listens (null otherwise).
   const EmulatedVlp16* emulatedVlp16() const { return emulated_.get(); }
+  const EmulatedHokuyo* emulatedHokuyo() const { return emulatedHokuyo_.get(); }
   AcquireDock* dock() const { return dock_; }
   AcquireSession* session() const { return session_; }
   int liveLayer() const { return liveLayer_; }  // -1 before the first live scan
@@ -68,10 +71,11 @@ class AcquireFeature : public QObject {
   QAction* action_;
   QAction* rigAction_;
   std::unique_ptr<QTemporaryDir> rigFolder_;  // the simulated walk
-  EmulatedPackets rigPackets_;
-  QFutureWatcher<std::pair<EmulatedPackets, QString>> rigSimulation_;  // packets, or why not
+  std::optional<EmulatedRigSource> rigSource_;
+  QFutureWatcher<std::pair<std::optional<EmulatedRigSource>, QString>> rigSimulation_;  // or why not
   bool rigConnecting_ = false;  // Connect given for the emulated rig; start it when up
   std::unique_ptr<EmulatedVlp16> emulated_;
+  std::unique_ptr<EmulatedHokuyo> emulatedHokuyo_;
   int liveLayer_ = -1;
   QString lastBag_;
   QString suggested_;  // the default bag the dock was last given

@@ -14,7 +14,7 @@ constexpr std::uint64_t kMicrosPerHour = 3600ull * 1000000ull;
 
 }  // namespace
 
-Result<EmulatedPackets> simulateEmulatedRig(const std::string& folder, const Progress& progress) {
+Result<EmulatedRigSource> simulateEmulatedRig(const std::string& folder, const Progress& progress) {
   sim::SimulationSettings s;
   s.rig = "backpack-vlp16";
   s.duration = kEmulatedRigSeconds;
@@ -22,12 +22,52 @@ Result<EmulatedPackets> simulateEmulatedRig(const std::string& folder, const Pro
   s.cameras.enabled = false;
   s.velodynePoints = false;
   s.velodynePackets = true;
-  const auto report = sim::simulate(kEmulatedRigScene, folder, s, progress);
+  const auto report =
+      sim::simulate(kEmulatedRigScene, folder + "/vlp16", s, progress.child(0, 0.7));
   if (!report) return report.error();
-  auto loaded = devices::loadVlp16Recording(folder + "/recording.bag");
-  if (!loaded) return loaded.error();
-  return EmulatedPackets(
-      std::make_shared<const std::vector<devices::EmulatedDatagram>>(std::move(*loaded)));
+  sim::SimulationSettings h;
+  h.rig = "hokuyo-3";
+  h.duration = kEmulatedRigSeconds;
+  h.writeReference = false;
+  const auto hreport =
+      sim::simulate(kEmulatedRigHokuyoScene, folder + "/hokuyo", h, progress.child(0.7, 1.0));
+  if (!hreport) return hreport.error();
+  auto packets = devices::loadVlp16Recording(folder + "/vlp16/recording.bag");
+  if (!packets) return packets.error();
+  auto scans = devices::loadLaserScans(folder + "/hokuyo/recording.bag", "/scan_front");
+  if (!scans) return scans.error();
+  EmulatedRigSource out;
+  out.vlp16 = std::make_shared<const std::vector<devices::EmulatedDatagram>>(std::move(*packets));
+  out.hokuyo = std::make_shared<const std::vector<msg::LaserScan>>(std::move(*scans));
+  return out;
+}
+
+EmulatedHokuyo::EmulatedHokuyo(EmulatedScans scans) : scans_(std::move(scans)) {
+  thread_ = std::thread([this] {
+    devices::HokuyoEmulatorSettings s;
+    s.at = {"127.0.0.1", 0};
+    s.repeat = true;
+    s.stop = [this] { return stop_.load(); };
+    s.ready = [this](std::uint16_t port) { port_ = port; };
+    (void)devices::runHokuyoEmulator(*scans_, s);
+    done_ = true;
+  });
+}
+
+EmulatedHokuyo::~EmulatedHokuyo() {
+  stop();
+}
+
+void EmulatedHokuyo::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+std::uint16_t EmulatedHokuyo::waitForPort() {
+  for (int i = 0; i < 200 && port_ == 0 && !done_; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return port_;
 }
 
 void shiftClock(std::vector<devices::EmulatedDatagram>& packets, std::uint64_t shift) {
