@@ -25,7 +25,7 @@ echo "== traverse convert: a real VLP-16 capture (bundled) decoded into points"
 
 if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ] && [ -z "${TRAVERSE_HEADLESS:-}" ]; then
   echo "== opening the window: the SLAM result with its pose tree and each pose's image pair"
-  echo "   (Acquire > Connect to Emulated Rig streams an emulated VLP-16 on 127.0.0.1 into the Acquire dock)"
+  echo "   (Acquire > Connect to Emulated Rig streams an emulated VLP-16 and Hokuyo on 127.0.0.1 into the Acquire dock)"
   exec "$traverse" "$out/hall/result"
 fi
 echo
