@@ -2,6 +2,7 @@
 #include "devices/FaultWindow.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <random>
 #include <thread>
@@ -82,6 +83,17 @@ Status Vlp16EmulatorSettings::validate() const {
   return {};
 }
 
+void shiftVlp16Clock(std::vector<std::uint8_t>& packet, std::uint64_t shift) {
+  constexpr std::size_t kStampOffset = 1200;  // a data packet's µs-past-hour stamp (LE uint32)
+  constexpr std::uint64_t kMicrosPerHour = 3600ull * 1000000ull;
+  if (packet.size() != 1206) return;
+  std::uint8_t* p = packet.data() + kStampOffset;
+  const std::uint64_t us = std::uint64_t{p[0]} | (std::uint64_t{p[1]} << 8) |
+                           (std::uint64_t{p[2]} << 16) | (std::uint64_t{p[3]} << 24);
+  const auto stamp = static_cast<std::uint32_t>((us + shift) % kMicrosPerHour);
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(stamp >> (8 * i));
+}
+
 Result<Vlp16EmulatorReport> runVlp16Emulator(const std::vector<EmulatedDatagram>& recording,
                                              const Vlp16EmulatorSettings& s,
                                              const Progress& progress) {
@@ -103,9 +115,16 @@ Result<Vlp16EmulatorReport> runVlp16Emulator(const std::vector<EmulatedDatagram>
   const auto start = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(s.startDelay));
   std::size_t dataSeen = 0;
-  for (std::size_t i = 0; i < recording.size(); ++i) {
-    const auto& d = recording[i];
-    const double at = d.time - first;  // [s] into the recording
+  const std::size_t total = recording.size();
+  // With `repeat`, play k starts one packet interval after play k-1's last packet, and its
+  // data packets' µs stamps are moved on by k play lengths (the sensor's clock runs on).
+  const double span = recording.back().time - first;
+  const double play = span + (total > 1 ? span / static_cast<double>(total - 1) : 0.0);
+  std::vector<std::uint8_t> moved;
+  for (std::size_t i = 0; s.repeat || i < total; ++i) {
+    const std::size_t round = i / total;
+    const auto& d = recording[i % total];
+    const double at = static_cast<double>(round) * play + (d.time - first);  // [s] into the stream
     if (s.duration > 0 && at > s.duration) break;
     if ((s.stop && s.stop()) || progress.cancelled()) break;
     const auto due = start + std::chrono::duration_cast<Clock::duration>(
@@ -114,26 +133,32 @@ Result<Vlp16EmulatorReport> runVlp16Emulator(const std::vector<EmulatedDatagram>
     report.worstLateness =
         std::max(report.worstLateness, std::chrono::duration<double>(Clock::now() - due).count());
     if (i % 1000 == 0) {
-      progress.report(static_cast<double>(i) / recording.size(), "sending VLP-16 packets");
+      progress.report(static_cast<double>(i % total) / total, "sending VLP-16 packets");
     }
     if (inFaultWindow(at, s.silentAt, s.silentFor)) {
       ++report.silenced;
       continue;
     }
     if (d.position) {
-      if (!position) continue;
+      if (!position || round > 0) continue;  // their GPS times would repeat
       TRAVERSE_TRY(position->send(d.bytes.data(), d.bytes.size()));
       ++report.positionPackets;
       continue;
     }
     ++dataSeen;
+    const std::vector<std::uint8_t>* bytes = &d.bytes;
+    if (round > 0) {
+      moved = d.bytes;
+      shiftVlp16Clock(moved, static_cast<std::uint64_t>(std::llround(round * play * 1e6)));
+      bytes = &moved;
+    }
     if (s.badEvery > 0 && dataSeen % s.badEvery == 0) {
-      auto broken = d.bytes;
+      auto broken = *bytes;
       broken[0] = 0x00;  // block 0's 0xFFEE flag
       TRAVERSE_TRY(data->send(broken.data(), broken.size()));
       ++report.bad;
     } else {
-      TRAVERSE_TRY(data->send(d.bytes.data(), d.bytes.size()));
+      TRAVERSE_TRY(data->send(bytes->data(), bytes->size()));
       ++report.dataPackets;
     }
     if (s.garbageEvery > 0 && dataSeen % s.garbageEvery == 0) {

@@ -37,7 +37,11 @@ struct Vlp16EmulatorSettings {
   double silentFor = 0.0;      // [s]
   std::size_t garbageEvery = 0;  // send a random datagram after every N data packets (0: never)
   std::size_t badEvery = 0;      // replace every Nth data packet by a broken one (0: never)
-  double duration = 0.0;       // [s] of the recording to send; 0: all of it
+  double duration = 0.0;       // [s] of the recording to send; 0: all of it (repeat: until stop)
+  // Send the recording again from the start when it ends, one packet interval after its last,
+  // the data packets' µs stamps moved on (the sensor's clock runs on); position packets only
+  // in the first play (their GPS times would repeat).
+  bool repeat = false;
   double startDelay = 0.0;     // [s] to wait before the first packet
   std::uint64_t seed = 1;      // for the garbage bytes
   std::function<bool()> stop;  // polled between packets
@@ -51,6 +55,10 @@ struct Vlp16EmulatorReport {
   double seconds = 0.0;        // [s] wall time sending
   double worstLateness = 0.0;  // [s] the latest a packet left after its due time
 };
+
+// Moves a data packet's µs-past-hour stamp on by `shift` [µs], modulo the hour (other sizes
+// are left alone).
+void shiftVlp16Clock(std::vector<std::uint8_t>& packet, std::uint64_t shift);
 
 Result<Vlp16EmulatorReport> runVlp16Emulator(const std::vector<EmulatedDatagram>& recording,
                                              const Vlp16EmulatorSettings& settings,

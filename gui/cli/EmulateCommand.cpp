@@ -84,6 +84,7 @@ int runHokuyo(const Args& args, Context& ctx, const std::string& from) {
   s.at.host = args.value("host").value_or("127.0.0.1");
   s.at.port = static_cast<std::uint16_t>(port);
   s.badChecksumEvery = static_cast<std::size_t>(bad);
+  s.repeat = args.has("loop");
   if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto scans = devices::loadLaserScans(from, args.value("topic").value_or(""));
@@ -295,6 +296,7 @@ int runEmulate(const Args& args, Context& ctx) {
   s.garbageEvery = static_cast<std::size_t>(garbage);
   s.badEvery = static_cast<std::size_t>(bad);
   s.startDelay = delay;
+  s.repeat = args.has("loop");
   if (!faultWindows(args, ctx, s)) return kExitUsage;
   if (auto st = s.validate(); !st) return fail(ctx, "emulate", st.error());
   auto recording = devices::loadVlp16Recording(*from);
@@ -325,7 +327,7 @@ std::vector<Command> emulateCommands() {
   c.help =
       "Usage: traverse emulate vlp16 --from FILE [--port P] [--position-port Q] [--rate X]\n"
       "                        [--silent-at S,DUR] [--garbage-every N] [--bad-every N]\n"
-      "                        [--duration S] [--delay S]\n\n"
+      "                        [--duration S] [--delay S] [--loop]\n\n"
       "Sends the VLP-16 packets of FILE over UDP to 127.0.0.1 at the pace they were recorded,\n"
       "byte for byte: a .pcap capture (data and position packets) or a bag with\n"
       "velodyne_msgs/VelodyneScan messages (e.g. 'traverse simulate ... --packets'). Only\n"
@@ -340,9 +342,13 @@ std::vector<Command> emulateCommands() {
       "  --garbage-every N    a random datagram after every N data packets\n"
       "  --bad-every N        every Nth data packet with a broken block flag instead\n"
       "  --duration S         send only the first S s of the recording\n"
-      "  --delay S            wait S s before the first packet\n\n"
+      "  --delay S            wait S s before the first packet\n"
+      "  --loop               send FILE again when it ends, the sensor's clock running on\n"
+      "                       (data packets' stamps moved on; position packets once), until\n"
+      "                       --duration or Ctrl-C\n\n"
       "Usage: traverse emulate hokuyo --from BAG [--topic T] [--port P] [--silent-at S,DUR]\n"
-      "                        [--close-at S,DUR] [--bad-checksum-every N] [--duration S]\n\n"
+      "                        [--close-at S,DUR] [--bad-checksum-every N] [--duration S]\n"
+      "                        [--loop]\n\n"
       "A Hokuyo UTM-30LX on 127.0.0.1: a TCP SCIP 2.0 server (VV, PP, II, BM, QT, RS, TM, GD,\n"
       "MD, ME) sending the sensor_msgs/LaserScan messages of BAG at their pace (e.g. a\n"
       "'traverse simulate seminar-epochs --rig hokuyo-3' session's /scan_front).\n"
@@ -351,7 +357,9 @@ std::vector<Command> emulateCommands() {
       "  --silent-at S,DUR    no scans from S s into the recording for DUR s\n"
       "  --close-at S,DUR     close the link at S s and hang up on clients for DUR s\n"
       "  --bad-checksum-every N  every Nth scan with a broken checksum\n"
-      "  --duration S         send only the first S s of scans\n\n"
+      "  --duration S         send only the first S s of scans\n"
+      "  --loop               send the scans again when they end, the sensor's clock running\n"
+      "                       on and the link kept up, until --duration or Ctrl-C\n\n"
       "Usage: traverse emulate rplidar --from BAG [--topic T] [--link PATH] [--silent-at S,DUR]\n"
       "                        [--close-at S,DUR] [--garbage-every N] [--bad-every N]\n"
       "                        [--health good|warning|error] [--baud B] [--duration S]\n\n"

@@ -441,7 +441,6 @@ void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
   std::unique_ptr<EmulatedVlp16> emulator =
       std::make_unique<EmulatedVlp16>(head, (*recorder)->vlp16Port());
   auto report = (*recorder)->run();
-  const int plays = emulator->plays();
   emulator.reset();
   hokuyo.stop();
   QVERIFY2(report.ok(), report.ok() ? "" : report.error().message.c_str());
@@ -451,12 +450,12 @@ void AcquireRigTest::theWalkRepeatsWithTheClockRunningOn() {
     QVERIFY(contents.scanStamps[i] > contents.scanStamps[i - 1]);
     widest = std::max(widest, contents.scanStamps[i] - contents.scanStamps[i - 1]);
   }
-  std::cout << "repeats: " << plays << " plays in 4 s, " << contents.scans << " scans, "
+  std::cout << "repeats: a 1.2 s clip for 4 s, " << contents.scans << " scans, "
             << report->clockResyncs << " clock resyncs, widest stamp step " << widest << " s\n";
-  QVERIFY(plays >= 3);
   QCOMPARE(report->clockResyncs, std::size_t{0});
-  QVERIFY(contents.scans >= 36);  // 10 a second over 4 s and the last queued; measured 44
-  QVERIFY(widest < 0.25);         // a revolution is 0.1 s; none lost at a repeat
+  // 10 a second over 4 s and the last queued (one play of the clip: 12); measured 44.
+  QVERIFY(contents.scans >= 36);
+  QVERIFY(widest < 0.25);  // a revolution is 0.1 s; none lost at a repeat
   double hokuyoWidest = 0.0;
   for (std::size_t i = 1; i < contents.hokuyoStamps.size(); ++i) {
     QVERIFY(contents.hokuyoStamps[i] > contents.hokuyoStamps[i - 1]);

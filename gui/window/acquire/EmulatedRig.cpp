@@ -3,16 +3,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "sensors/Vlp16Decoder.hpp"
 #include "sim/Simulator.hpp"
 
 namespace traverse::gui {
-namespace {
-
-constexpr std::size_t kStampOffset = 1200;  // a data packet's µs-past-hour stamp (LE uint32)
-constexpr std::uint64_t kMicrosPerHour = 3600ull * 1000000ull;
-
-}  // namespace
 
 Result<EmulatedRigSource> simulateEmulatedRig(const std::string& folder, const Progress& progress) {
   sim::SimulationSettings s;
@@ -70,17 +63,6 @@ std::uint16_t EmulatedHokuyo::waitForPort() {
   return port_;
 }
 
-void shiftClock(std::vector<devices::EmulatedDatagram>& packets, std::uint64_t shift) {
-  for (auto& d : packets) {
-    if (d.position || d.bytes.size() != sensors::kVelodyneDataPacketSize) continue;
-    std::uint8_t* p = d.bytes.data() + kStampOffset;
-    const std::uint64_t us = std::uint64_t{p[0]} | (std::uint64_t{p[1]} << 8) |
-                             (std::uint64_t{p[2]} << 16) | (std::uint64_t{p[3]} << 24);
-    const auto moved = static_cast<std::uint32_t>((us + shift) % kMicrosPerHour);
-    for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(moved >> (8 * i));
-  }
-}
-
 EmulatedVlp16::EmulatedVlp16(EmulatedPackets packets, std::uint16_t port)
     : packets_(std::move(packets)), port_(port) {
   thread_ = std::thread([this] { run(); });
@@ -95,30 +77,15 @@ void EmulatedVlp16::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-// Each play's stamps are moved on by the wall time since the first play started, so the
-// sensor's clock keeps pace with the host's across the repeats (the copy is made before the
-// clock is read: its time is not counted twice).
+// Repeating with the sensor's clock running on (Vlp16EmulatorSettings::repeat).
 void EmulatedVlp16::run() {
   devices::Vlp16EmulatorSettings s;
   s.data = {"127.0.0.1", port_};
   s.positionPort = -1;
+  s.repeat = true;
   s.stop = [this] { return stop_.load(); };
-  const auto first = std::chrono::steady_clock::now();
-  std::size_t before = 0;
-  while (!stop_) {
-    std::vector<devices::EmulatedDatagram> play;
-    if (plays_ > 0) {
-      play = *packets_;
-      const auto since = std::chrono::steady_clock::now() - first;
-      shiftClock(play, static_cast<std::uint64_t>(
-                           std::chrono::duration_cast<std::chrono::microseconds>(since).count()));
-    }
-    ++plays_;
-    auto r = devices::runVlp16Emulator(plays_ == 1 ? *packets_ : play, s);
-    if (!r) return;  // nothing to send to (the socket failed): the row shows it silent
-    before += r->dataPackets;
-    sent_ = before;
-  }
+  auto r = devices::runVlp16Emulator(*packets_, s);
+  if (r) sent_ = r->dataPackets;  // else nothing to send to: the row shows it silent
 }
 
 }  // namespace traverse::gui

@@ -42,10 +42,6 @@ struct EmulatedRigSource {
 Result<EmulatedRigSource> simulateEmulatedRig(const std::string& folder,
                                               const Progress& progress = Progress::none());
 
-// Moves every data packet's µs-past-hour stamp on by `shift` [µs] (modulo the hour); the
-// position packets and the rest of the bytes are left as they are.
-void shiftClock(std::vector<devices::EmulatedDatagram>& packets, std::uint64_t shift);
-
 class EmulatedVlp16 {
  public:
   EmulatedVlp16(EmulatedPackets packets, std::uint16_t port);
@@ -55,8 +51,7 @@ class EmulatedVlp16 {
 
   void stop();
   std::uint16_t port() const { return port_; }
-  std::size_t sent() const { return sent_; }  // data packets of the finished plays
-  int plays() const { return plays_; }        // times the walk was started
+  std::size_t sent() const { return sent_; }  // data packets, once stopped
 
  private:
   void run();
@@ -65,7 +60,6 @@ class EmulatedVlp16 {
   std::uint16_t port_;
   std::atomic<bool> stop_{false};
   std::atomic<std::size_t> sent_{0};
-  std::atomic<int> plays_{0};
   std::thread thread_;
 };
 
