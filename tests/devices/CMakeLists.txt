@@ -11,7 +11,7 @@ target_link_libraries(traverse_devices_testkit PUBLIC traverse_devices traverse_
 traverse_warnings(traverse_devices_testkit)
 
 add_executable(devices_tests RecordVlp16Test.cpp KillRecorderTest.cpp RecordHokuyoTest.cpp RecordRplidarTest.cpp
-  RecordPanTiltTest.cpp RecordWebcamTest.cpp RecorderTapsTest.cpp UdpBindTest.cpp RecorderPauseTest.cpp RecordRigTest.cpp
+  RecordPanTiltTest.cpp RecordWebcamTest.cpp RecorderTapsTest.cpp UdpBindTest.cpp RecorderPauseTest.cpp RecordRigTest.cpp EmulatorLoopTest.cpp
   Loopback.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(devices_tests PRIVATE traverse_devices traverse_devices_testkit traverse_slam traverse_images traverse_testsim
