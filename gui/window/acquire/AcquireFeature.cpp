@@ -7,9 +7,12 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QStatusBar>
+#include <QTemporaryDir>
+#include <QtConcurrent>
 
 #include "AcquireDock.hpp"
 #include "AcquireSession.hpp"
+#include "devices/RigFile.hpp"
 #include "window/CloudView.hpp"
 #include "window/MainWindow.hpp"
 #include "window/measure/MeasureFeature.hpp"
@@ -32,6 +35,10 @@ AcquireFeature::AcquireFeature(MainWindow* window)
   action_ = menu->addAction(tr("Acquire &Workspace…"));
   action_->setObjectName(QStringLiteral("acquireAction"));
   action_->setStatusTip(tr("Connect the rig's devices, see them live and record a bag"));
+  rigAction_ = menu->addAction(tr("Connect to &Emulated Rig"));
+  rigAction_->setObjectName(QStringLiteral("acquireEmulatedRigAction"));
+  rigAction_->setStatusTip(tr("Try the workspace without hardware: a VLP-16 emulated on "
+                              "127.0.0.1, streaming a simulated corridor walk"));
   window->addDockWidget(Qt::RightDockWidgetArea, dock_);
   if (QDockWidget* measurements = window->measure()->measurementsDock()) {
     window->tabifyDockWidget(measurements, dock_);  // the whole height for the controls
@@ -42,6 +49,20 @@ AcquireFeature::AcquireFeature(MainWindow* window)
     dock_->show();
     dock_->raise();
   });
+  connect(rigAction_, &QAction::triggered, this, &AcquireFeature::onEmulatedRig);
+  connect(&rigSimulation_,
+          &QFutureWatcher<std::pair<std::optional<EmulatedRigSource>, QString>>::finished, this,
+          [this] {
+            const auto [source, error] = rigSimulation_.result();
+            rigAction_->setEnabled(true);
+            if (!source) {
+              dock_->setStatus(tr("The emulated rig could not be made: %1").arg(error));
+              return;
+            }
+            rigSource_ = source;
+            connectEmulatedRig();
+          });
+  connect(session_, &AcquireSession::stateChanged, this, &AcquireFeature::onSessionState);
   connect(dock_, &AcquireDock::connectClicked, this, &AcquireFeature::onConnect);
   connect(dock_, &AcquireDock::recordClicked, this, &AcquireFeature::onRecord);
   connect(dock_, &AcquireDock::processClicked, this, &AcquireFeature::processLastRecording);
@@ -50,11 +71,25 @@ AcquireFeature::AcquireFeature(MainWindow* window)
                                                       tr("ROS bags (*.bag);;MCAP (*.mcap)"));
     if (!path.isEmpty()) dock_->setBagPath(path);
   });
+  connect(dock_, &AcquireDock::loadRigClicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(window_, tr("Load Rig"), QString(),
+                                                      tr("Rig files (*.json)"));
+    if (!path.isEmpty()) (void)loadRig(path);
+  });
+  connect(dock_, &AcquireDock::saveRigClicked, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(window_, tr("Save Rig"),
+                                                      QStringLiteral("rig.json"),
+                                                      tr("Rig files (*.json)"));
+    if (!path.isEmpty()) (void)saveRig(path);
+  });
   connect(session_, &AcquireSession::liveScan, this,
           [this](const PointCloud& cloud, const QString&) { showLive(cloud); });
   connect(session_, &AcquireSession::failed, this, [this](const QString& message) {
     dock_->setStatus(message);
     window_->statusBar()->showMessage(message);
+  });
+  connect(session_, &AcquireSession::warning, this, [this](const QString& message) {
+    window_->statusBar()->showMessage(message);  // seen with the dock scrolled elsewhere
   });
   connect(session_, &AcquireSession::recordingFinished, this,
           [this](const QString& bag, const QString& summary) {
@@ -67,9 +102,86 @@ AcquireFeature::AcquireFeature(MainWindow* window)
           });
 }
 
-AcquireFeature::~AcquireFeature() = default;
+AcquireFeature::~AcquireFeature() {
+  rigSimulation_.waitForFinished();
+  shutDown();
+}
 
-void AcquireFeature::shutDown() { session_->shutDown(); }
+void AcquireFeature::shutDown() {
+  session_->shutDown();
+  rigConnecting_ = false;
+  emulated_.reset();
+  emulatedHokuyo_.reset();
+}
+
+void AcquireFeature::onEmulatedRig() {
+  action_->trigger();  // the dock shown
+  if (session_->state() != AcquireSession::State::Idle) {
+    dock_->setStatus(tr("Disconnect the devices before connecting the emulated rig."));
+    return;
+  }
+  if (rigSource_) {
+    connectEmulatedRig();
+    return;
+  }
+  if (rigSimulation_.isRunning()) return;
+  rigFolder_ = std::make_unique<QTemporaryDir>(QDir::temp().filePath(QStringLiteral("traverse-rig-XXXXXX")));
+  if (!rigFolder_->isValid()) {
+    dock_->setStatus(tr("The emulated rig needs a temporary folder: %1").arg(rigFolder_->errorString()));
+    return;
+  }
+  rigAction_->setEnabled(false);
+  dock_->setStatus(tr("Simulating %1 s of walks along %2 and in %3 for the emulated VLP-16 "
+                      "and Hokuyo…")
+                       .arg(kEmulatedRigSeconds)
+                       .arg(QLatin1String(kEmulatedRigScene), QLatin1String(kEmulatedRigHokuyoScene)));
+  const std::string folder = rigFolder_->path().toStdString();
+  rigSimulation_.setFuture(QtConcurrent::run([folder] {
+    auto made = simulateEmulatedRig(folder);
+    using Made = std::pair<std::optional<EmulatedRigSource>, QString>;
+    return made ? Made(*made, QString())
+                : Made(std::nullopt, QString::fromStdString(made.error().message));
+  }));
+}
+
+// The Hokuyo listening first (the recorder connects to it), the VLP-16 on a free port of
+// 127.0.0.1; its emulator follows once the port is bound.
+void AcquireFeature::connectEmulatedRig() {
+  if (session_->state() != AcquireSession::State::Idle) return;
+  emulatedHokuyo_ = std::make_unique<EmulatedHokuyo>(rigSource_->hokuyo);
+  const std::uint16_t hokuyoPort = emulatedHokuyo_->waitForPort();
+  if (hokuyoPort == 0) {
+    emulatedHokuyo_.reset();
+    dock_->setStatus(tr("The emulated Hokuyo could not listen on 127.0.0.1."));
+    return;
+  }
+  devices::RecorderSettings rig;
+  rig.vlp16 = devices::Endpoint{"127.0.0.1", 0};
+  rig.hokuyo = devices::Endpoint{"127.0.0.1", hokuyoPort};
+  dock_->setDeviceFields(rig);
+  onConnect();
+  rigConnecting_ = session_->state() != AcquireSession::State::Idle;
+  if (!rigConnecting_) emulatedHokuyo_.reset();
+}
+
+void AcquireFeature::onSessionState() {
+  const auto state = session_->state();
+  if (state == AcquireSession::State::Idle) {
+    rigConnecting_ = false;
+    emulated_.reset();  // Disconnect, or the connection failed
+    emulatedHokuyo_.reset();
+  } else if (state == AcquireSession::State::Monitoring && rigConnecting_ && emulated_ == nullptr &&
+             session_->vlp16Port() != 0) {
+    rigConnecting_ = false;
+    emulated_ = std::make_unique<EmulatedVlp16>(rigSource_->vlp16, session_->vlp16Port());
+    dock_->setStatus(tr("Emulated rig: a VLP-16 on 127.0.0.1:%1 and a Hokuyo on 127.0.0.1:%2 "
+                        "(simulated walks in %3 and %4, %5 s, repeating)")
+                         .arg(session_->vlp16Port())
+                         .arg(emulatedHokuyo_ ? emulatedHokuyo_->waitForPort() : 0)
+                         .arg(QLatin1String(kEmulatedRigScene), QLatin1String(kEmulatedRigHokuyoScene))
+                         .arg(kEmulatedRigSeconds));
+  }
+}
 
 QString AcquireFeature::defaultBagPath() const {
   const QString project = window_->project()->folder();
@@ -101,6 +213,31 @@ void AcquireFeature::showLive(const PointCloud& cloud) {
     view->resetView();  // framed on the first scan; the operator's camera kept after
   }
   window_->updateStatus();
+}
+
+Status AcquireFeature::loadRig(const QString& path) {
+  if (session_->state() != AcquireSession::State::Idle) {
+    const Status busy = Error::invalid("Disconnect the devices before loading a rig.");
+    dock_->setStatus(QString::fromStdString(busy.error().message));
+    return busy;
+  }
+  auto rig = devices::readRigDevices(path.toStdString());
+  if (!rig) {
+    dock_->setStatus(QString::fromStdString(rig.error().message));
+    return rig.error();
+  }
+  dock_->setDeviceFields(*rig);
+  dock_->setStatus(tr("Loaded the rig %1").arg(path));
+  return {};
+}
+
+Status AcquireFeature::saveRig(const QString& path) {
+  auto devices = dock_->deviceSettings();
+  Status st = devices ? devices::writeRigDevices(path.toStdString(), *devices)
+                      : Status(devices.error());
+  dock_->setStatus(st ? tr("Saved the rig's devices to %1").arg(path)
+                      : QString::fromStdString(st.error().message));
+  return st;
 }
 
 void AcquireFeature::processLastRecording() {
