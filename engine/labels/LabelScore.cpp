@@ -1,5 +1,6 @@
 #include "labels/LabelScore.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "spatial/PointGrid.hpp"
@@ -30,6 +31,14 @@ Label labelOfSurface(std::uint16_t surfaceClass) {
 
 Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud& cloud,
                                    double maxDistance) {
+  return transferLabels(reference, cloud, maxDistance, [](std::uint16_t c) {
+    return static_cast<std::uint16_t>(labelOfSurface(c));
+  });
+}
+
+Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud& cloud,
+                                   double maxDistance,
+                                   const std::function<std::uint16_t(std::uint16_t)>& codeOf) {
   if (!(maxDistance > 0) || !std::isfinite(maxDistance)) {
     return Error::invalid("the label transfer distance must be a finite number > 0");
   }
@@ -45,7 +54,7 @@ Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud
   t.truth.assign(cloud.size(), static_cast<std::uint16_t>(Label::Unknown));
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::int64_t j = grid.nearest(cloud.positions[i], static_cast<float>(maxDistance));
-    if (j >= 0) t.truth[i] = static_cast<std::uint16_t>(labelOfSurface(reference.label[j]));
+    if (j >= 0) t.truth[i] = codeOf(reference.label[j]);
     t.unknown += t.truth[i] == static_cast<std::uint16_t>(Label::Unknown);
   }
   return t;
@@ -53,20 +62,41 @@ Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud
 
 Result<LabelScore> scoreLabels(const std::vector<std::uint16_t>& truth,
                                const std::vector<std::uint16_t>& label) {
+  std::vector<std::uint16_t> codes;
+  for (const Label l : kLabels) codes.push_back(static_cast<std::uint16_t>(l));
+  auto c = scoreCodes(truth, label, codes);
+  if (!c) return c.error();
+  LabelScore s;
+  std::copy(c->classes.begin(), c->classes.end(), s.classes.begin());
+  s.meanIou = c->meanIou;
+  s.scored = c->scored;
+  s.unknown = c->unknown;
+  s.accuracy = c->accuracy;
+  return s;
+}
+
+Result<CodeScore> scoreCodes(const std::vector<std::uint16_t>& truth,
+                             const std::vector<std::uint16_t>& label,
+                             const std::vector<std::uint16_t>& codes) {
   if (truth.size() != label.size()) {
     return Error::invalid("the truth and the labels differ in their number of points");
   }
-  LabelScore s;
-  for (std::size_t k = 0; k < kLabels.size(); ++k) s.classes[k].label = kLabels[k];
+  std::vector<int> index(65536, -1);  // code -> position in `codes`
+  CodeScore s;
+  s.classes.resize(codes.size());
+  for (std::size_t k = 0; k < codes.size(); ++k) {
+    s.classes[k].label = static_cast<Label>(codes[k]);
+    index[codes[k]] = static_cast<int>(k);
+  }
   std::size_t right = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const int t = labelIndex(truth[i]);
+    const int t = truth[i] == 0 ? -1 : index[truth[i]];
     if (t < 0) {
       ++s.unknown;
       continue;
     }
     ++s.scored;
-    const int l = labelIndex(label[i]);
+    const int l = label[i] == 0 ? -1 : index[label[i]];
     if (l == t) {
       ++s.classes[t].truePositive;
       ++right;

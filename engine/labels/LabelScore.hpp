@@ -12,6 +12,7 @@
 // Deterministic, single-threaded, O(n log n).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/PointCloud.hpp"
@@ -30,6 +31,12 @@ struct Transferred {
 // Error::invalid when the reference has no points or no label field, or maxDistance <= 0.
 Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud& cloud,
                                    double maxDistance);
+
+// The same with another mapping of the reference's SurfaceClass codes (engine/classify's
+// classes); `codeOf` returns 0 (unknown) for a code it leaves out.
+Result<Transferred> transferLabels(const PointCloud& reference, const PointCloud& cloud,
+                                   double maxDistance,
+                                   const std::function<std::uint16_t(std::uint16_t)>& codeOf);
 
 struct ClassScore {
   Label label = Label::Unknown;
@@ -51,5 +58,18 @@ struct LabelScore {
 // Error::invalid when the two differ in length or nothing is scored.
 Result<LabelScore> scoreLabels(const std::vector<std::uint16_t>& truth,
                                const std::vector<std::uint16_t>& label);
+
+// The same over any list of codes (engine/classify's classes): ClassScore::label holds the
+// code, classes[k] is codes[k]. A truth code not in `codes` is left out (unknown); a label
+// not in `codes` is only a miss of the truth's class.
+struct CodeScore {
+  std::vector<ClassScore> classes;  // codes' order
+  double meanIou = 0.0;             // over the classes present in the truth
+  std::size_t scored = 0, unknown = 0;
+  double accuracy = 0.0;
+};
+Result<CodeScore> scoreCodes(const std::vector<std::uint16_t>& truth,
+                             const std::vector<std::uint16_t>& label,
+                             const std::vector<std::uint16_t>& codes);
 
 }  // namespace traverse::labels

@@ -5,6 +5,7 @@ foreach(dir spatial filters io/bag io/cloud io/rosbag2 io/mcap io/recording io/m
 endforeach()
 add_subdirectory(segment)
 add_subdirectory(labels)
+add_subdirectory(classify)
 add_subdirectory(compare)
 add_subdirectory(bim)
 add_subdirectory(mesh)
