@@ -23,6 +23,7 @@ std::vector<Command> allCommands() {
   std::vector<Command> all;
   for (auto group : {infoCommands, bagCommands, convertCommands, simulateCommands, slamCommands,
                      filterCommands, sectionCommands, planesCommands, labelsCommands,
+                     classifyCommands,
                      compareCommands,
                      floorplanCommands, exportCommands, meshCommands, asbuiltCommands, changesCommands,
                      indexCommands,

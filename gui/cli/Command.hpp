@@ -52,6 +52,7 @@ std::vector<Command> slamCommands();
 std::vector<Command> filterCommands();
 std::vector<Command> planesCommands();
 std::vector<Command> labelsCommands();
+std::vector<Command> classifyCommands();
 std::vector<Command> compareCommands();
 std::vector<Command> emulateCommands();
 std::vector<Command> recordCommands();

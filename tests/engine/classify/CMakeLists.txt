@@ -3,3 +3,7 @@ traverse_add_test(classify_tests
   SOURCES ClassifyTest.cpp
   LIBS traverse_classify traverse_labels traverse_sim
   LABELS unit)
+traverse_add_test(classify_cli_tests
+  SOURCES ClassifyCliTest.cpp
+  LIBS traverse_classify traverse_cli traverse_cloudio
+  LABELS cli)

@@ -1,0 +1,174 @@
+// `traverse classify`, run in-process as a user calls it: a model trained on one simulated
+// reference (--train/--save), applied to another scene's reference (--out: the same labels as
+// the engine gives), evaluated there (--evaluate: the IoU table), and the exit codes and
+// one-line errors of wrong flags and bad files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+
+#include "CliRun.hpp"
+#include "SceneReference.hpp"
+#include "TestData.hpp"
+#include "classify/Classifier.hpp"
+#include "io/cloud/CloudFile.hpp"
+
+namespace traverse {
+namespace {
+
+using test::traverseCli;
+
+struct Files {
+  std::string train;     // lab-13m's labelled reference
+  std::string test;      // corridor-room's labelled reference
+  std::string unlabelled;
+  std::string model;     // trained by the CLI from `train`
+  std::string trainOut;  // what --train printed
+};
+
+// A small forest (5 trees, 3000 points per class) keeps the CLI test quick; the engine test
+// measures the default one.
+const Files& files() {
+  static const Files files = [] {
+    Files f;
+    const std::string dir = test::processScratchDir("classify_cli");
+    f.train = dir + "/lab.ply";
+    f.test = dir + "/corridor-room.ply";
+    f.unlabelled = dir + "/corridor-room-points.ply";
+    f.model = dir + "/lab.model";
+    EXPECT_TRUE(writeCloudFile(f.train, test::sceneReference("lab-13m").cloud).ok());
+    PointCloud room = test::sceneReference("corridor-room").cloud;
+    EXPECT_TRUE(writeCloudFile(f.test, room).ok());
+    room.setFields(room.fields() & ~std::uint32_t(kLabel));
+    EXPECT_TRUE(writeCloudFile(f.unlabelled, room).ok());
+    const auto r = traverseCli({"classify", "--train", f.train, "--save", f.model, "--trees", "5",
+                                "--per-class", "3000"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    f.trainOut = r.out;
+    return f;
+  }();
+  return files;
+}
+
+double printedIou(const std::string& out, const std::string& name) {
+  const std::string key = "\n  " + name + " ";
+  const auto at = out.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stod(out.substr(at + key.size()));
+}
+
+int lines(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
+
+TEST(ClassifyCli, TrainsSavesAppliesAndEvaluates) {
+  const Files& f = files();
+  std::cout << f.trainOut;
+  EXPECT_NE(f.trainOut.find("saved"), std::string::npos) << f.trainOut;
+  const std::string out = test::scratchDir() + "/classified.ply";
+  const auto r = traverseCli({"classify", f.unlabelled, "--out", out, "--model", f.model});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto back = readCloudFile(out);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_TRUE(back->has(kLabel));
+  auto model = classify::loadModel(f.model);
+  ASSERT_TRUE(model.ok());
+  auto engine = classify::predict(*model, back->positions);
+  ASSERT_TRUE(engine.ok());
+  EXPECT_EQ(back->label, engine->label);
+
+  const auto e = traverseCli({"classify", f.test, "--model", f.model, "--evaluate"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::cout << e.out;
+  EXPECT_NE(e.out.find("mean IoU"), std::string::npos) << e.out;
+  // corridor-room, held out, with the small forest: measured floor 0.977, ceiling 0.978,
+  // wall 0.918, mean 0.723 (bounds 0.035 below, 0.06 for the mean).
+  EXPECT_GT(printedIou(e.out, "floor"), 0.94) << e.out;
+  EXPECT_GT(printedIou(e.out, "ceiling"), 0.94) << e.out;
+  EXPECT_GT(printedIou(e.out, "wall"), 0.88) << e.out;
+  const auto mean = e.out.find("mean IoU ");
+  ASSERT_NE(mean, std::string::npos);
+  EXPECT_GT(std::stod(e.out.substr(mean + 9)), 0.66) << e.out;
+}
+
+TEST(ClassifyCli, HelpAndUsageErrors) {
+  const auto help = traverseCli({"classify", "--help"});
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("Usage: traverse classify"), std::string::npos) << help.out;
+  const Files& f = files();
+  const std::string out = test::scratchDir() + "/x.ply";
+  const std::string m = test::scratchDir() + "/x.model";
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"classify"},
+           {"classify", f.test},
+           {"classify", f.test, f.test, "--out", out},
+           {"classify", f.test, "--evaluate"},
+           {"classify", f.test, "--out", out, "--model", f.model, "--smooth", "-1"},
+           {"classify", f.test, "--out", out, "--model", f.model, "--smooth", "5"},
+           {"classify", f.test, "--out", out, "--model", f.model, "--threads", "0"},
+           {"classify", f.test, "--out", out, "--model", f.model, "--trees", "3"},
+           {"classify", "--train", f.train},
+           {"classify", "--train", f.train, "--save", m, "--trees", "0"},
+           {"classify", "--train", f.train, "--save", m, "--trees", "2.5"},
+           {"classify", "--train", f.train, "--save", m, "--voxel", "1e9"},
+           {"classify", "--train", f.train, "--save", m, "--voxel", "abc"},
+           {"classify", "--train", f.train, "--save", m, "--depth", "1000"},
+           {"classify", f.test, "--no-such-flag"}}) {
+    const auto r = traverseCli(args);
+    EXPECT_EQ(r.code, 2) << args.back() << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
+  EXPECT_FALSE(std::ifstream(m).good());
+}
+
+TEST(ClassifyCli, BadFilesFail) {
+  const Files& f = files();
+  const std::string dir = test::scratchDir();
+  const std::string out = dir + "/out.ply";
+  PointCloud tiny;
+  tiny.positions = {{0, 0, 0}};
+  tiny.setFields(kLabel);
+  ASSERT_TRUE(writeCloudFile(dir + "/one.ply", tiny).ok());
+  PointCloud empty;
+  ASSERT_TRUE(writeCloudFile(dir + "/empty.ply", empty).ok());
+  std::ofstream(dir + "/damaged.model") << "traverse-classify-model 1\nvoxel 0.05\n";
+  // 29 points on a slanted line and one whose x is `last` (ASCII PLY).
+  const auto line = [&](const std::string& name, const std::string& last) {
+    std::ofstream f(dir + "/" + name);
+    f << "ply\nformat ascii 1.0\nelement vertex 30\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n";
+    for (int i = 0; i < 29; ++i) f << i << ' ' << i % 5 << " 1\n";
+    f << last << " 0 0\n";
+  };
+  line("nan.ply", "nan");
+  line("inf.ply", "inf");
+  // The cloud readers skip points with a NaN coordinate (organized clouds): the rest is
+  // classified; an infinite one reaches the classifier, which names it.
+  const auto nan = traverseCli({"classify", dir + "/nan.ply", "--out", dir + "/nan-out.ply",
+                                "--model", f.model});
+  EXPECT_EQ(nan.code, 0) << nan.err;
+  auto nanOut = readCloudFile(dir + "/nan-out.ply");
+  ASSERT_TRUE(nanOut.ok());
+  EXPECT_EQ(nanOut->size(), 29u);
+  const auto inf = traverseCli({"classify", dir + "/inf.ply", "--out", out, "--model", f.model});
+  EXPECT_NE(inf.code, 0);
+  EXPECT_EQ(lines(inf.err), 1) << inf.err;
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"classify", dir + "/none.ply", "--out", out, "--model", f.model},
+           {"classify", dir + "/one.ply", "--out", out, "--model", f.model},
+           {"classify", dir + "/empty.ply", "--out", out, "--model", f.model},
+           {"classify", f.test, "--out", out, "--model", dir + "/none.model"},
+           {"classify", f.test, "--out", out, "--model", dir + "/damaged.model"},
+           {"classify", f.test, "--out", out, "--model", f.train},
+           {"classify", f.unlabelled, "--model", f.model, "--evaluate"},
+           {"classify", "--train", f.unlabelled, "--save", dir + "/m.model"},
+           {"classify", "--train", dir + "/one.ply", "--save", dir + "/m.model"}}) {
+    const auto r = traverseCli(args);
+    EXPECT_EQ(r.code, 1) << args[1] << ' ' << args.back() << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
+  EXPECT_FALSE(std::ifstream(out).good());  // nothing written on a failure
+  EXPECT_FALSE(std::ifstream(dir + "/m.model").good());
+}
+
+}  // namespace
+}  // namespace traverse
