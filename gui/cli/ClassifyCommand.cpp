@@ -141,9 +141,6 @@ int runPredict(const Args& args, Context& ctx) {
     return fail(ctx, kName, "--save, --voxel, --scales, --trees, --depth and --per-class go "
                 "with --train", kExitUsage);
   }
-  if (evaluate && !args.has("model")) {
-    return fail(ctx, kName, "--evaluate needs the --model to evaluate", kExitUsage);
-  }
   classify::PredictSettings ps;
   if (!readPredictSettings(args, ctx, ps)) return kExitUsage;
   if (auto st = ps.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);

@@ -90,18 +90,45 @@ TEST(ClassifyCli, TrainsSavesAppliesAndEvaluates) {
   EXPECT_GT(std::stod(e.out.substr(mean + 9)), 0.66) << e.out;
 }
 
+// Without --model the default model is trained on the spot on the simulated lab-13m
+// reference (stderr says so). On every 10th point of corridor-room's reference (a tenth of
+// the training density): measured floor 0.972, ceiling 0.976, wall 0.882 (bounds 0.035
+// below); window and clutter drop (0.002, 0.251: the finest scale's 12 neighbours span
+// another size at another density, docs/classify.md).
+TEST(ClassifyCli, DefaultModelIsTrainedOnTheSpot) {
+  const Files& f = files();
+  auto room = readCloudFile(f.test);
+  ASSERT_TRUE(room.ok());
+  std::vector<std::uint32_t> every10;
+  for (std::uint32_t i = 0; i < room->size(); i += 10) every10.push_back(i);
+  const std::string dir = test::scratchDir();
+  const std::string in = dir + "/room10.ply";
+  ASSERT_TRUE(writeCloudFile(in, selectPoints(*room, every10)).ok());
+  const std::string out = dir + "/room10-classified.ply";
+  const auto r = traverseCli({"classify", in, "--out", out, "--evaluate"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::cout << r.out;
+  EXPECT_NE(r.err.find("training the default model"), std::string::npos) << r.err;
+  EXPECT_GT(printedIou(r.out, "floor"), 0.93) << r.out;
+  EXPECT_GT(printedIou(r.out, "ceiling"), 0.94) << r.out;
+  EXPECT_GT(printedIou(r.out, "wall"), 0.845) << r.out;
+  auto back = readCloudFile(out);
+  ASSERT_TRUE(back.ok());
+  EXPECT_TRUE(back->has(kLabel));
+}
+
 TEST(ClassifyCli, HelpAndUsageErrors) {
   const auto help = traverseCli({"classify", "--help"});
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("Usage: traverse classify"), std::string::npos) << help.out;
   const Files& f = files();
-  const std::string out = test::scratchDir() + "/x.ply";
-  const std::string m = test::scratchDir() + "/x.model";
+  const std::string dir = test::scratchDir();
+  const std::string out = dir + "/x.ply";
+  const std::string m = dir + "/x.model";
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"classify"},
            {"classify", f.test},
            {"classify", f.test, f.test, "--out", out},
-           {"classify", f.test, "--evaluate"},
            {"classify", f.test, "--out", out, "--model", f.model, "--smooth", "-1"},
            {"classify", f.test, "--out", out, "--model", f.model, "--smooth", "5"},
            {"classify", f.test, "--out", out, "--model", f.model, "--threads", "0"},
@@ -133,11 +160,11 @@ TEST(ClassifyCli, BadFilesFail) {
   std::ofstream(dir + "/damaged.model") << "traverse-classify-model 1\nvoxel 0.05\n";
   // 29 points on a slanted line and one whose x is `last` (ASCII PLY).
   const auto line = [&](const std::string& name, const std::string& last) {
-    std::ofstream f(dir + "/" + name);
-    f << "ply\nformat ascii 1.0\nelement vertex 30\nproperty float x\nproperty float y\n"
+    std::ofstream ply(dir + "/" + name);
+    ply << "ply\nformat ascii 1.0\nelement vertex 30\nproperty float x\nproperty float y\n"
          "property float z\nend_header\n";
-    for (int i = 0; i < 29; ++i) f << i << ' ' << i % 5 << " 1\n";
-    f << last << " 0 0\n";
+    for (int i = 0; i < 29; ++i) ply << i << ' ' << i % 5 << " 1\n";
+    ply << last << " 0 0\n";
   };
   line("nan.ply", "nan");
   line("inf.ply", "inf");
