@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "classify/internal/Forest.hpp"
@@ -87,6 +88,22 @@ std::vector<int> trainingTruth(const std::vector<std::uint16_t>& codes,
   return truth;
 }
 
+// `points` with Gaussian noise of `sigma` on each coordinate: Box-Muller on a fixed-seed
+// mt19937_64 (the standard's distributions are not the same on every library).
+std::vector<Eigen::Vector3f> jittered(const std::vector<Eigen::Vector3f>& points, double sigma) {
+  if (sigma <= 0) return points;
+  std::mt19937_64 rng(20261221);
+  const auto uniform = [&] { return (double(rng() >> 11) + 0.5) * 0x1.0p-53; };
+  std::vector<Eigen::Vector3f> out(points);
+  for (auto& p : out) {
+    for (int a = 0; a < 3; ++a) {
+      const double g = std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
+      p[a] += static_cast<float>(sigma * g);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Status FeatureSettings::validate() const {
@@ -103,6 +120,7 @@ Status TrainSettings::validate() const {
   if (maxDepth < 1 || maxDepth > 60) {
     return Error::invalid("the tree depth must be between 1 and 60");
   }
+  if (!within(jitter, 0.0, 0.2)) return Error::invalid("the jitter must be between 0 and 0.2 m");
   if (maxPerClass < kMinClassPoints || maxPerClass > 10000000) {
     return Error::invalid("the training points per class must be between 10 and 10^7");
   }
@@ -141,7 +159,8 @@ Result<Model> train(const PointCloud& labelled, const TrainSettings& settings,
   }
   // A class under kMinClassPoints is not learned: its points are not trained on.
   const auto truth = trainingTruth(codes, m.classes, counts, settings.maxPerClass, m.trainedOn);
-  auto t = internal::trainForest(labelled.positions, truth, m.classes.size(), settings, progress);
+  auto t = internal::trainForest(jittered(labelled.positions, settings.jitter), truth,
+                                 m.classes.size(), settings, progress);
   if (!t) return t.error();
   m.featureCount = t->featureCount;
   m.forest = std::move(t->forest);

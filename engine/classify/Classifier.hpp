@@ -9,13 +9,14 @@
 //   // p->label[i]: a class code per point (Classes.hpp), the `label` field of PointCloud
 //
 // Features: CGAL's Point_set_feature_generator (CGAL::Classification) at `scales` scales,
-// the finest a grid of `voxelSize`, each next one twice as coarse; at each scale 10 values:
+// the finest a grid of `voxelSize`, each next one twice as coarse; at each scale 8 values:
 // the three normalised eigenvalues of the 12 nearest points' covariance (the finest scale)
-// or of the scale's voxel centres, the distance to their plane, the vertical dispersion,
-// the elevation above a terrain model, the height below and above the point in its grid
-// column (height above floor, under ceiling), the column's vertical range, and the
-// verticality. The voxel size is fixed (not estimated from the cloud's spacing), so a model
-// trained on a dense reference means the same on a sparser SLAM cloud.
+// or of the scale's voxel centres, the vertical dispersion in the grid column, the point's
+// height in its column (relative, and below / above clipped at 1 m: the same in rooms of
+// any height), and the verticality of the local plane (computed here: CGAL 5.5's own is
+// wrong for walls). The voxel size is fixed (not estimated from the cloud's spacing), so a
+// model trained on a dense reference means the same on a sparser SLAM cloud.
+// Training points are jittered by `jitter` (the simulated VLP-16's range noise is 1.5 cm).
 // Learner: CGAL's ETHZ random forest (Gini splits, `trees` trees of at most `maxDepth`),
 // trained on at most `maxPerClass` points per class (evenly spread over the class's points,
 // so a small class such as column weighs as much as wall).
@@ -25,9 +26,11 @@
 // Units: metres, the points' frame (z up). Cost: features O(n log n) per scale; training
 // O(trees * samples * log samples); prediction O(n * trees * depth).
 // Threads: features and training run on the calling thread (CGAL's sequential path);
-// prediction and smoothing use `threads` workers. Deterministic: the same cloud, settings and
-// model give the same labels whatever the thread count, and the same training cloud and
-// settings give the same model bytes (the forest's trees are seeded by their index).
+// prediction and smoothing use `threads` workers. Deterministic prediction: the same cloud,
+// settings and model give the same labels whatever the thread count. Training is NOT
+// bit-reproducible: two trainings on the same cloud and settings gave forests differing in
+// 46 of 101,265 bytes (and a few labels), although CGAL seeds each tree by its index; the
+// cause was not found. Keep the model file to reproduce a figure.
 // Progress: report() between steps and through prediction; cancelled() is checked between
 // steps and prediction chunks (training the forest itself is one CGAL call that cannot be
 // interrupted); a cancel returns Error::cancelled().
@@ -54,6 +57,10 @@ struct TrainSettings {
   int trees = 25;                    // in [1, 500]
   int maxDepth = 20;                 // in [1, 60]
   std::size_t maxPerClass = 20000;   // in [10, 10^7], training points per class at most
+  // [m] in [0, 0.2]: 1-sigma Gaussian noise added to each training coordinate (seeded, so
+  // deterministic). A noise-free reference puts a floor exactly at its column's bottom;
+  // a forest trained on it splits there and calls a SLAM cloud's noisy floor wall.
+  double jitter = 0.015;
   Status validate() const;
 };
 
@@ -66,7 +73,7 @@ struct PredictSettings {
 // A trained model. Equal models predict equally; saveModel / loadModel keep every member.
 struct Model {
   FeatureSettings features;             // the features it was trained on
-  std::size_t featureCount = 0;         // values per point (10 per scale)
+  std::size_t featureCount = 0;         // values per point (8 per scale)
   std::vector<std::uint16_t> classes;   // class codes, in the forest's label order
   std::vector<std::size_t> trainedOn;   // training points per class (classes' order)
   std::string forest;                   // CGAL's ETHZ save_configuration bytes
@@ -94,7 +101,7 @@ Result<Prediction> predict(const Model& model, const std::vector<Eigen::Vector3f
 //   traverse-classify-model 1
 //   voxel 0.05
 //   scales 4
-//   features 40
+//   features 32
 //   classes 2 1 3 4 6 5 8
 //   trained 20000 20000 20000 4113 3008 2230 20000
 //   forest BYTES FNV1A64HEX

@@ -1,7 +1,7 @@
 // traverse classify IN --out OUT [--model M] [--smooth M] [--threads N]
 // traverse classify IN --model M --evaluate [--out OUT] [--smooth M] [--threads N]
 // traverse classify --train LABELLED --save M [--voxel M] [--scales N] [--trees N]
-//                   [--depth N] [--per-class N]
+//                   [--depth N] [--per-class N] [--jitter M]
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -43,6 +43,7 @@ bool wholeOption(const Args& args, const std::string& flag, int& value, int lo, 
 bool readTrainSettings(const Args& args, Context& ctx, classify::TrainSettings& s) {
   int perClass = static_cast<int>(s.maxPerClass);
   if (!numberOption(args, "voxel", s.features.voxelSize, ctx, kName) ||
+      !numberOption(args, "jitter", s.jitter, ctx, kName) ||
       !wholeOption(args, "scales", s.features.scales, 1, 8, ctx) ||
       !wholeOption(args, "trees", s.trees, 1, 500, ctx) ||
       !wholeOption(args, "depth", s.maxDepth, 1, 60, ctx) ||
@@ -137,9 +138,9 @@ int runPredict(const Args& args, Context& ctx) {
   const auto out = args.value("out");
   if (!out && !evaluate) return fail(ctx, kName, "give --out OUT (or --evaluate)", kExitUsage);
   if (args.has("save") || args.has("trees") || args.has("depth") || args.has("per-class") ||
-      args.has("voxel") || args.has("scales")) {
-    return fail(ctx, kName, "--save, --voxel, --scales, --trees, --depth and --per-class go "
-                "with --train", kExitUsage);
+      args.has("voxel") || args.has("scales") || args.has("jitter")) {
+    return fail(ctx, kName, "--save, --voxel, --scales, --trees, --depth, --per-class and "
+                "--jitter go with --train", kExitUsage);
   }
   classify::PredictSettings ps;
   if (!readPredictSettings(args, ctx, ps)) return kExitUsage;
@@ -200,7 +201,7 @@ std::vector<Command> classifyCommands() {
       "Usage: traverse classify IN --out OUT [--model M] [--smooth M] [--threads N]\n"
       "       traverse classify IN --model M --evaluate [--out OUT] [--smooth M]\n"
       "       traverse classify --train LABELLED --save M [--voxel M] [--scales N]\n"
-      "                         [--trees N] [--depth N] [--per-class N]\n\n"
+      "                         [--trees N] [--depth N] [--per-class N] [--jitter M]\n\n"
       "Labels every point of a levelled (z up) cloud or SLAM result folder IN with a class\n"
       "learned by a random forest over geometric features (CGAL Classification): 1 floor,\n"
       "2 ceiling, 3 wall, 4 column, 5 door, 6 window, 8 clutter (PLY `label`, LAS\n"
@@ -219,9 +220,11 @@ std::vector<Command> classifyCommands() {
       "  --scales N       feature scales, each twice the last (default 4)\n"
       "  --trees N        trees in the forest (default 25)\n"
       "  --depth N        their greatest depth (default 20)\n"
-      "  --per-class N    training points per class at most (default 20000)\n";
+      "  --per-class N    training points per class at most (default 20000)\n"
+      "  --jitter M       noise added to the training points [m] (default 0.015; 0 for a\n"
+      "                   model of noise-free clouds only)\n";
   c.flags.options = {"out",   "model",  "smooth", "threads", "train",    "save",
-                     "voxel", "scales", "trees",  "depth",   "per-class"};
+                     "voxel", "scales", "trees",  "depth",   "per-class", "jitter"};
   c.flags.switches = {"evaluate"};
   c.run = runClassify;
   return {c};

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include "CliRun.hpp"
 #include "SceneReference.hpp"
@@ -21,7 +22,7 @@ using test::traverseCli;
 
 struct Files {
   std::string train;     // lab-13m's labelled reference
-  std::string test;      // corridor-room's labelled reference
+  std::string test;      // corridor-room's labelled reference, with noise
   std::string unlabelled;
   std::string model;     // trained by the CLI from `train`
   std::string trainOut;  // what --train printed
@@ -38,7 +39,12 @@ const Files& files() {
     f.unlabelled = dir + "/corridor-room-points.ply";
     f.model = dir + "/lab.model";
     EXPECT_TRUE(writeCloudFile(f.train, test::sceneReference("lab-13m").cloud).ok());
+    // With 1.5 cm of Gaussian noise per coordinate (the simulated VLP-16's range noise):
+    // what a sensor gives, and what the models are trained for (TrainSettings::jitter).
     PointCloud room = test::sceneReference("corridor-room").cloud;
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0.f, 0.015f);
+    for (auto& p : room.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
     EXPECT_TRUE(writeCloudFile(f.test, room).ok());
     room.setFields(room.fields() & ~std::uint32_t(kLabel));
     EXPECT_TRUE(writeCloudFile(f.unlabelled, room).ok());
@@ -64,9 +70,12 @@ TEST(ClassifyCli, TrainsSavesAppliesAndEvaluates) {
   const Files& f = files();
   std::cout << f.trainOut;
   EXPECT_NE(f.trainOut.find("saved"), std::string::npos) << f.trainOut;
+  // One call writes the labels (replacing the truth's) and prints the IoU table.
   const std::string out = test::scratchDir() + "/classified.ply";
-  const auto r = traverseCli({"classify", f.unlabelled, "--out", out, "--model", f.model});
-  ASSERT_EQ(r.code, 0) << r.err;
+  const auto e =
+      traverseCli({"classify", f.test, "--model", f.model, "--evaluate", "--out", out});
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::cout << e.out;
   auto back = readCloudFile(out);
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_TRUE(back->has(kLabel));
@@ -75,26 +84,21 @@ TEST(ClassifyCli, TrainsSavesAppliesAndEvaluates) {
   auto engine = classify::predict(*model, back->positions);
   ASSERT_TRUE(engine.ok());
   EXPECT_EQ(back->label, engine->label);
-
-  const auto e = traverseCli({"classify", f.test, "--model", f.model, "--evaluate"});
-  ASSERT_EQ(e.code, 0) << e.err;
-  std::cout << e.out;
   EXPECT_NE(e.out.find("mean IoU"), std::string::npos) << e.out;
-  // corridor-room, held out, with the small forest: measured floor 0.977, ceiling 0.978,
-  // wall 0.918, mean 0.723 (bounds 0.035 below, 0.06 for the mean).
-  EXPECT_GT(printedIou(e.out, "floor"), 0.94) << e.out;
-  EXPECT_GT(printedIou(e.out, "ceiling"), 0.94) << e.out;
-  EXPECT_GT(printedIou(e.out, "wall"), 0.88) << e.out;
+  // corridor-room, held out, with the small forest: measured floor 0.967, ceiling 0.972,
+  // wall 0.835, mean 0.604 (bounds 0.035 below, 0.06 for the mean).
+  EXPECT_GT(printedIou(e.out, "floor"), 0.93) << e.out;
+  EXPECT_GT(printedIou(e.out, "ceiling"), 0.935) << e.out;
+  EXPECT_GT(printedIou(e.out, "wall"), 0.80) << e.out;
   const auto mean = e.out.find("mean IoU ");
   ASSERT_NE(mean, std::string::npos);
-  EXPECT_GT(std::stod(e.out.substr(mean + 9)), 0.66) << e.out;
+  EXPECT_GT(std::stod(e.out.substr(mean + 9)), 0.54) << e.out;
 }
 
 // Without --model the default model is trained on the spot on the simulated lab-13m
-// reference (stderr says so). On every 10th point of corridor-room's reference (a tenth of
-// the training density): measured floor 0.972, ceiling 0.976, wall 0.882 (bounds 0.035
-// below); window and clutter drop (0.002, 0.251: the finest scale's 12 neighbours span
-// another size at another density, docs/classify.md).
+// reference (stderr says so). On every 10th point of the noisy corridor-room reference (a
+// tenth of the training density): measured floor 0.957, ceiling 0.964, wall 0.848 (bounds
+// 0.035 below).
 TEST(ClassifyCli, DefaultModelIsTrainedOnTheSpot) {
   const Files& f = files();
   auto room = readCloudFile(f.test);
@@ -109,9 +113,9 @@ TEST(ClassifyCli, DefaultModelIsTrainedOnTheSpot) {
   ASSERT_EQ(r.code, 0) << r.err;
   std::cout << r.out;
   EXPECT_NE(r.err.find("training the default model"), std::string::npos) << r.err;
-  EXPECT_GT(printedIou(r.out, "floor"), 0.93) << r.out;
-  EXPECT_GT(printedIou(r.out, "ceiling"), 0.94) << r.out;
-  EXPECT_GT(printedIou(r.out, "wall"), 0.845) << r.out;
+  EXPECT_GT(printedIou(r.out, "floor"), 0.92) << r.out;
+  EXPECT_GT(printedIou(r.out, "ceiling"), 0.925) << r.out;
+  EXPECT_GT(printedIou(r.out, "wall"), 0.81) << r.out;
   auto back = readCloudFile(out);
   ASSERT_TRUE(back.ok());
   EXPECT_TRUE(back->has(kLabel));

@@ -110,15 +110,17 @@ TEST(ClassifyTest, HeldOutSceneScoresFloorCeilingAndWall) {
   const auto s = score(corridor, p->label);
   print("corridor-37m reference, lab-13m model, predicted in " + std::to_string(took) + " s",
         s);
-  // Bounds: the measured figure less 0.035 for floor, ceiling and wall (issue 13 asks 0.8),
-  // 0.06 for the smaller column and window classes and the mean. Doors are not learned
-  // (IoU 0.007: a closed leaf is a wall-like plane a few cm off its wall).
-  EXPECT_GT(iou(s, SemanticClass::Floor), 0.93);    // measured 0.965
-  EXPECT_GT(iou(s, SemanticClass::Ceiling), 0.93);  // measured 0.965
-  EXPECT_GT(iou(s, SemanticClass::Wall), 0.89);     // measured 0.926
-  EXPECT_GT(iou(s, SemanticClass::Column), 0.34);   // measured 0.403
-  EXPECT_GT(iou(s, SemanticClass::Window), 0.70);   // measured 0.765
-  EXPECT_GT(s.meanIou, 0.61);                       // measured 0.672
+  // Bounds: the measured figure less 0.035 for floor and ceiling, 0.03 for wall (issue 13
+  // asks 0.8), 0.06 for the smaller column and window classes and the mean. Doors are not
+  // learned (IoU 0.015: a closed leaf is a wall-like plane a few cm off its wall). With
+  // jitter 0 (a model for noise-free clouds only, see ClassifySurveyTest) the same scene
+  // measured floor 0.965, ceiling 0.965, wall 0.926, window 0.765, mean 0.672.
+  EXPECT_GT(iou(s, SemanticClass::Floor), 0.90);    // measured 0.938
+  EXPECT_GT(iou(s, SemanticClass::Ceiling), 0.905); // measured 0.940
+  EXPECT_GT(iou(s, SemanticClass::Wall), 0.805);    // measured 0.838
+  EXPECT_GT(iou(s, SemanticClass::Column), 0.35);   // measured 0.411
+  EXPECT_GT(iou(s, SemanticClass::Window), 0.32);   // measured 0.386
+  EXPECT_GT(s.meanIou, 0.53);                       // measured 0.588
 }
 
 TEST(ClassifyTest, ModelFileRoundTripPredictsTheSame) {
