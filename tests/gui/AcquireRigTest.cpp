@@ -80,10 +80,9 @@ RigBag readRigBag(const QString& path) {
       out.scanTimes.push_back(m.time.toSec());
       out.scanStamps.push_back(scan->packets.empty() ? 0.0 : scan->packets.front().stamp.toSec());
     } else {
-      out.events.push_back(
-          QJsonDocument::fromJson(
-              QByteArray(reinterpret_cast<const char*>(m.data) + 4, static_cast<int>(m.size) - 4))
-              .object());
+      auto text = ros::decodeString(m.data, m.size);
+      if (!text) return text.error();
+      out.events.push_back(QJsonDocument::fromJson(QByteArray::fromStdString(*text)).object());
     }
     return {};
   });
