@@ -6,6 +6,8 @@
 // Each must find the same point count and bounds as the input (to the 0.1 mm resolution).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "BuildingCloud.hpp"
@@ -58,8 +60,13 @@ void checkWithOutsideReaders(const std::string& cloudPath, const std::string& ep
   EXPECT_EQ(potree["colour"].get<bool>(), input->has(kColor));
   expectSameBounds(potree, b, margin, "copc.js + Potree");
 
-  const Json qgis = runJson("/usr/bin/python3 " + test::sourceDir() + "/tests/interop/ept_qgis.py '" +
-                            eptDir + "' 2>/dev/null");
+  // QGIS's Qt makes temporary files and a runtime folder: both go into the test's scratch
+  // folder beside the EPT, not the machine's /tmp.
+  const std::string qgisTemp = (std::filesystem::path(eptDir).parent_path() / "qgis-tmp").string();
+  std::filesystem::create_directories(qgisTemp);
+  const Json qgis = runJson("TMPDIR='" + qgisTemp + "' XDG_RUNTIME_DIR='" + qgisTemp +
+                            "/runtime' /usr/bin/python3 " + test::sourceDir() +
+                            "/tests/interop/ept_qgis.py '" + eptDir + "' 2>/dev/null");
   ASSERT_TRUE(qgis.is_object() && qgis.contains("valid"))
       << "QGIS did not answer (is python3-qgis installed? run installer/install-deps.sh)";
   ASSERT_TRUE(qgis["valid"].get<bool>()) << "QGIS does not take the EPT as a point-cloud layer";
