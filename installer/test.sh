@@ -8,15 +8,17 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TRAVERSE_BUILD_DIR:-$root/build}"
-"$root/installer/install-deps.sh"
-"$root/installer/build.sh"
-# Real sample files live beside the clone in ../shared/data/real.
+# Real sample files live beside the clone in ../shared/data/real. The tests take the folder
+# from the build's configuration (ctest's ENVIRONMENT), so it is passed to CMake as well:
+# TRAVERSE_SHARED_DATA=DIR installer/test.sh works for a clone anywhere.
 export TRAVERSE_SHARED_DATA="${TRAVERSE_SHARED_DATA:-$root/../shared/data/real}"
 export TZ=UTC
 if [ ! -d "$TRAVERSE_SHARED_DATA" ]; then
   echo "test: sample data not found at $TRAVERSE_SHARED_DATA (set TRAVERSE_SHARED_DATA)" >&2
   exit 2
 fi
+"$root/installer/install-deps.sh"
+"$root/installer/build.sh" -DTRAVERSE_SHARED_DATA="$TRAVERSE_SHARED_DATA"
 sanitized="${TRAVERSE_SANITIZED_REPLAYS:-$([ $# -eq 0 ] && echo 1 || echo 0)}"
 rc=0
 (cd "$build" && ctest --output-on-failure -j "${TRAVERSE_TEST_JOBS:-2}" --timeout 900 "$@") || rc=$?
