@@ -2,7 +2,7 @@
 // The devices of a rig, kept in the Traverse rig file (rig.json, docs/rig.md) beside the
 // frames the SLAM reads: an optional "devices" object,
 //   "devices": {"vlp16": "127.0.0.1:2368", "vlp16PositionPort": 8308,
-//               "hokuyo": "192.168.0.10:10940", "rplidar": "/dev/ttyUSB0",
+//               "hokuyo": "127.0.0.1:10940", "rplidar": "/dev/ttyUSB0",
 //               "rplidarMode": "scan" | "express", "pantilt": "/dev/ttyACM0",
 //               "webcams": [{"source": "/dev/video0", "name": "front"}, ...]}
 // every key optional. The Acquire dock loads and saves it (Load Rig… / Save Rig…).

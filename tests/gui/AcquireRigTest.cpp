@@ -28,6 +28,7 @@
 #include <iostream>
 #include <memory>
 
+#include "AcquireDockDriver.hpp"
 #include "ImageChecks.hpp"
 #include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
@@ -92,8 +93,11 @@ RigBag readRigBag(const QString& path) {
 
 }  // namespace
 
-class AcquireRigTest : public QObject {
+class AcquireRigTest : public QObject, AcquireDockDriver {
   Q_OBJECT
+
+ public:
+  AcquireRigTest() : AcquireDockDriver(window_) {}
 
  private slots:
   void initTestCase();
@@ -106,27 +110,9 @@ class AcquireRigTest : public QObject {
   void theWalkRepeatsWithTheClockRunningOn();
 
  private:
-  AcquireFeature* acquire() { return window_->acquire(); }
-  AcquireDock* dock() { return acquire()->dock(); }
-  AcquireSession* session() { return acquire()->session(); }
-  template <class W>
-  W* child(const char* name) {
-    return dock()->findChild<W*>(QLatin1String(name));
-  }
-  void click(const char* button) {
-    auto* b = child<QPushButton>(button);
-    QVERIFY2(b != nullptr && b->isEnabled(), button);
-    QTest::mouseClick(b, Qt::LeftButton);
-  }
   void connectRig();  // the menu entry, until the emulator sends
   void record(const QString& bag);
   void stop();
-  QString cell(int row, int col) const {
-    const auto* table = dock()->findChild<QTableWidget*>(QStringLiteral("acquireDevices"));
-    return table->rowCount() > row && table->item(row, col) ? table->item(row, col)->text()
-                                                            : QString();
-  }
-  AcquireDock* dock() const { return window_->acquire()->dock(); }
 
   QTemporaryDir scratch_;
   std::unique_ptr<MainWindow> window_;
@@ -195,9 +181,9 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
   QVERIFY(file.open(QIODevice::WriteOnly) && file.write(frames) == frames.size());
   file.close();
   devices::RecorderSettings rig;
-  rig.vlp16 = devices::Endpoint{"192.168.1.201", 2368};
+  rig.vlp16 = devices::Endpoint{"127.0.0.2", 2368};
   rig.vlp16PositionPort = 8309;
-  rig.hokuyo = devices::Endpoint{"192.168.0.10", 10940};
+  rig.hokuyo = devices::Endpoint{"127.0.0.3", 10940};
   rig.rplidar = "/dev/ttyUSB1";
   rig.webcams = {{"/dev/video0", "front"}, {"/dev/video2", "back"}};
   dock()->setDeviceFields(rig);
@@ -210,9 +196,9 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
            QJsonDocument::fromJson(frames).object().value(QStringLiteral("frames")));  // kept
   QCOMPARE(j.value(QStringLiteral("rig")).toString(), QStringLiteral("rover-2d"));
   const QJsonObject d = j.value(QStringLiteral("devices")).toObject();
-  QCOMPARE(d.value(QStringLiteral("vlp16")).toString(), QStringLiteral("192.168.1.201:2368"));
+  QCOMPARE(d.value(QStringLiteral("vlp16")).toString(), QStringLiteral("127.0.0.2:2368"));
   QCOMPARE(d.value(QStringLiteral("vlp16PositionPort")).toInt(), 8309);
-  QCOMPARE(d.value(QStringLiteral("hokuyo")).toString(), QStringLiteral("192.168.0.10:10940"));
+  QCOMPARE(d.value(QStringLiteral("hokuyo")).toString(), QStringLiteral("127.0.0.3:10940"));
   QCOMPARE(d.value(QStringLiteral("rplidar")).toString(), QStringLiteral("/dev/ttyUSB1"));
   QVERIFY(!d.contains(QStringLiteral("pantilt")));
   const QJsonArray cams = d.value(QStringLiteral("webcams")).toArray();
@@ -222,9 +208,9 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
   dock()->setDeviceFields(devices::RecorderSettings{});  // everything off
   QVERIFY(acquire()->loadRig(path));
   QVERIFY(child<QCheckBox>("acquireVlp16On")->isChecked());
-  QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("192.168.1.201:2368"));
+  QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("127.0.0.2:2368"));
   QVERIFY(child<QCheckBox>("acquireHokuyoOn")->isChecked());
-  QCOMPARE(child<QLineEdit>("acquireHokuyo")->text(), QStringLiteral("192.168.0.10:10940"));
+  QCOMPARE(child<QLineEdit>("acquireHokuyo")->text(), QStringLiteral("127.0.0.3:10940"));
   QVERIFY(child<QCheckBox>("acquireRplidarOn")->isChecked());
   QVERIFY(!child<QCheckBox>("acquirePantiltOn")->isChecked());
   QCOMPARE(child<QLineEdit>("acquireWebcams")->text(), QStringLiteral("/dev/video0, /dev/video2"));
@@ -242,7 +228,7 @@ void AcquireRigTest::aRigFileSavesAndLoadsTheDevices() {
     f.close();
     QVERIFY(!acquire()->loadRig(bad));
     QVERIFY2(dock()->statusText().startsWith(bad + start), qPrintable(dock()->statusText()));
-    QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("192.168.1.201:2368"));
+    QCOMPARE(child<QLineEdit>("acquireVlp16")->text(), QStringLiteral("127.0.0.2:2368"));
   };
   refused("{\"frames\": [", QStringLiteral(" is not a rig file (not a JSON object)"));
   refused("{\"frames\": []}", QStringLiteral(" names no devices (no \"devices\" object)"));

@@ -28,6 +28,7 @@
 #include <memory>
 #include <thread>
 
+#include "AcquireDockDriver.hpp"
 #include "ImageChecks.hpp"
 #include "WindowFixture.hpp"
 #include "WindowTestMain.hpp"
@@ -161,8 +162,11 @@ BagContents readBag(const QString& path) {
 
 }  // namespace
 
-class AcquireWindowTest : public QObject {
+class AcquireWindowTest : public QObject, AcquireDockDriver {
   Q_OBJECT
+
+ public:
+  AcquireWindowTest() : AcquireDockDriver(window_) {}
 
  private slots:
   void initTestCase();
@@ -174,22 +178,10 @@ class AcquireWindowTest : public QObject {
   void badInputIsOneSentence();
 
  private:
-  AcquireFeature* acquire() { return window_->acquire(); }
-  AcquireDock* dock() { return acquire()->dock(); }
-  AcquireSession* session() { return acquire()->session(); }
-  template <class W>
-  W* child(const char* name) {
-    return dock()->findChild<W*>(QLatin1String(name));
-  }
-  void click(const char* button) {
-    auto* b = child<QPushButton>(button);
-    QVERIFY2(b != nullptr && b->isEnabled(), button);
-    QTest::mouseClick(b, Qt::LeftButton);
-  }
   // Opens the workspace on the VLP-16 at an ephemeral port (and a Hokuyo at `hokuyoPort`
   // when not 0) and connects.
   void connectVlp16(const QString& bag, std::uint16_t hokuyoPort = 0);
-  QString deviceState(int row = 0) const;
+  QString deviceState(int row = 0) const { return cell(row, 1); }
   quint64 deviceMessages(int row) { return session()->devices()[static_cast<std::size_t>(row)].messages; }
 
   QTemporaryDir scratch_;
@@ -251,12 +243,6 @@ void AcquireWindowTest::connectVlp16(const QString& bag, std::uint16_t hokuyoPor
   QVERIFY(!child<QPushButton>("acquireConnect")->isEnabled());  // not twice
   QTRY_VERIFY_WITH_TIMEOUT(session()->state() == AcquireSession::State::Monitoring, 5000);
   QVERIFY(session()->vlp16Port() != 0);
-}
-
-QString AcquireWindowTest::deviceState(int row) const {
-  const auto* table = window_->acquire()->dock()->findChild<QTableWidget*>(
-      QStringLiteral("acquireDevices"));
-  return table->rowCount() > row && table->item(row, 1) ? table->item(row, 1)->text() : QString();
 }
 
 void AcquireWindowTest::connectLiveRecordMarkerStopAndProcess() {
