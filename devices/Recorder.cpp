@@ -70,31 +70,25 @@ struct Recorder::Impl {
   std::vector<DeviceSession*> all;                     // vlp16 (if any), then polled
 
   std::mutex markMutex;
-  std::vector<std::pair<std::string, double>> marks;  // label, time: not yet written
-  std::vector<std::pair<json, double>> pauses;  // paused / resumed events, time: not yet written
+  // Markers and paused / resumed events with their times, in the order given: not yet written.
+  std::vector<std::pair<json, double>> marks;
   bool isPaused = false;
   double pausedSince = 0.0;  // [s since 1970] the running pause's start
 
   Impl(const RecorderSettings& s, std::optional<BagWriter> b)
       : settings(s), bag(std::move(b), settings) {}
 
-  // The markers given since the last call, as events.
+  // The markers, pauses and resumes given since the last call, as events.
   Status writeMarks() {
-    std::vector<std::pair<std::string, double>> due;
+    std::vector<std::pair<json, double>> due;
     {
       std::lock_guard<std::mutex> lock(markMutex);
       due.swap(marks);
     }
-    for (const auto& [label, t] : due) {
-      ++bag.report().markers;
-      TRAVERSE_TRY(bag.event({{"device", "recorder"}, {"event", "marker"}, {"label", label}}, t));
+    for (const auto& [e, t] : due) {
+      if (e.at("event") == "marker") ++bag.report().markers;
+      TRAVERSE_TRY(bag.event(e, t));
     }
-    std::vector<std::pair<json, double>> pauseEvents;
-    {
-      std::lock_guard<std::mutex> lock(markMutex);
-      pauseEvents.swap(pauses);
-    }
-    for (const auto& [e, t] : pauseEvents) TRAVERSE_TRY(bag.event(e, t));
     return {};
   }
 
@@ -105,14 +99,14 @@ struct Recorder::Impl {
       if (!bag.pause(time)) return false;
       isPaused = true;
       pausedSince = time;
-      pauses.emplace_back(json{{"device", "recorder"}, {"event", "paused"}}, time);
+      marks.emplace_back(json{{"device", "recorder"}, {"event", "paused"}}, time);
       return true;
     }
     if (!bag.resume(time)) return false;
     isPaused = false;
     json e{{"device", "recorder"}, {"event", "resumed"}, {"paused_s", time - pausedSince}};
     if (atStop) e["at_stop"] = true;
-    pauses.emplace_back(e, time);
+    marks.emplace_back(e, time);
     return true;
   }
 
@@ -322,7 +316,8 @@ Result<RecordReport> Recorder::run(const Progress& progress) {
 
 void Recorder::mark(const std::string& label) {
   std::lock_guard<std::mutex> lock(impl_->markMutex);
-  impl_->marks.emplace_back(label, wallNow());
+  impl_->marks.emplace_back(json{{"device", "recorder"}, {"event", "marker"}, {"label", label}},
+                            wallNow());
 }
 
 bool Recorder::pause() {
