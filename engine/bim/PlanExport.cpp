@@ -102,15 +102,19 @@ Result<std::vector<ExportedFile>> exportPlan(const FloorPlan& plan, const PlanEx
                                              const Progress& progress) {
   TRAVERSE_TRY(e.validate());
   std::vector<ExportedFile> written;
-  const std::size_t total = !e.dxf.empty() + !e.svg.empty() + !e.print.empty() + !e.ifc.empty() +
+  // Steps: each file, the meshes (all their files) as one.
+  const std::size_t steps = !e.dxf.empty() + !e.svg.empty() + !e.print.empty() + !e.ifc.empty() +
                             (e.meshes.empty() ? 0 : 1);
+  std::size_t done = 0;
+  const auto stepDone = [&](const char* stage) -> Status {
+    progress.report(static_cast<double>(++done) / static_cast<double>(steps), stage);
+    return progress.cancelled() ? Status(Error::cancelled()) : Status{};
+  };
   const auto step = [&](const std::string& path, const char* stage,
                         const Result<std::string>& summary) -> Status {
     if (!summary) return summary.error();  // writers' errors name the file
     written.push_back({path, *summary});
-    progress.report(static_cast<double>(written.size()) / static_cast<double>(total), stage);
-    if (progress.cancelled()) return Error::cancelled();
-    return {};
+    return stepDone(stage);
   };
   if (!e.dxf.empty()) TRAVERSE_TRY(step(e.dxf, "DXF plan", writeDxf(plan, e.dxf)));
   if (!e.svg.empty()) TRAVERSE_TRY(step(e.svg, "SVG plan", writeSvg(plan, e.svg, e.scale)));
@@ -126,10 +130,7 @@ Result<std::vector<ExportedFile>> exportPlan(const FloorPlan& plan, const PlanEx
          << " elements, " << triangles << " triangles";
       written.push_back({path, os.str()});
     }
-    progress.report(static_cast<double>(written.size() - e.meshes.size() + 1) /
-                        static_cast<double>(total),
-                    "meshes");
-    if (progress.cancelled()) return Error::cancelled();
+    TRAVERSE_TRY(stepDone("meshes"));
   }
   if (!e.print.empty()) TRAVERSE_TRY(step(e.print, "3-D print", writePrint(plan, e)));
   if (!e.ifc.empty()) TRAVERSE_TRY(step(e.ifc, "IFC model", writeIfc(plan, e)));
