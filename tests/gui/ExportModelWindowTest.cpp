@@ -66,15 +66,10 @@ class ExportModelWindowTest : public QObject {
 
 void ExportModelWindowTest::initTestCase() {
   QVERIFY(scratch_.isValid());
-  auto lab = simulateLabReference();
+  auto lab = openLabReference(scratch_.path());
   QVERIFY2(lab.ok(), lab.ok() ? "" : lab.error().message.c_str());
-  const QString path = scratch_.path() + QStringLiteral("/lab.ply");
-  auto reread = writeAndRead(path, lab->cloud);
-  QVERIFY(reread.ok());
-  cloud_ = std::move(*reread);
-  window_ = shownWindow();
-  QVERIFY(window_ != nullptr);
-  QVERIFY(openAndWait(*window_, {path}));
+  cloud_ = std::move(lab->cloud);
+  window_ = std::move(lab->window);
   QAction* action = window_->exportModel()->exportAction();
   QVERIFY(action->isEnabled());
   action->trigger();  // File > Export Model…

@@ -73,16 +73,11 @@ class PlanesWindowTest : public QObject {
 
 void PlanesWindowTest::initTestCase() {
   QVERIFY(scratch_.isValid());
-  auto lab = simulateLabReference();
+  auto lab = openLabReference(scratch_.path());
   QVERIFY2(lab.ok(), lab.ok() ? "" : lab.error().message.c_str());
-  truth_ = lab->truth;
-  const QString path = scratch_.path() + QStringLiteral("/lab.ply");
-  auto reread = writeAndRead(path, lab->cloud);
-  QVERIFY(reread.ok());
-  cloud_ = std::move(*reread);
-  window_ = shownWindow();
-  QVERIFY(window_ != nullptr);
-  QVERIFY(openAndWait(*window_, {path}));
+  truth_ = std::move(lab->truth);
+  cloud_ = std::move(lab->cloud);
+  window_ = std::move(lab->window);
   QCOMPARE(window_->view()->layerPointCount(0), cloud_.size());
   feature_ = window_->planes();
   QVERIFY(feature_ != nullptr);
