@@ -9,6 +9,7 @@
 
 #include "classify/internal/Forest.hpp"
 #include "core/AtomicFile.hpp"
+#include "core/Fnv1a.hpp"
 
 namespace traverse::classify {
 namespace {
@@ -52,14 +53,11 @@ Status checkPoints(const std::vector<Eigen::Vector3f>& points, const FeatureSett
   return {};
 }
 
-// FNV-1a, 64 bits: the model file's check that the forest bytes are whole.
+// The model file's check that the forest bytes are whole.
 std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
+  Fnv1a f;
+  f.add(bytes);
+  return f.value();
 }
 
 // Per point the index of its class in `classes`, or -1; at most maxPerClass per class, taken

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "TestData.hpp"
+#include "core/Fnv1a.hpp"
 #include "sim/SettingsJson.hpp"
 
 namespace traverse::test {
@@ -20,19 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// FNV-1a, 64 bits: a cache key, not a security boundary.
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const char* data, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= static_cast<unsigned char>(data[i]);
-      h *= 1099511628211ull;
-    }
-  }
-  void add(const std::string& s) { add(s.data(), s.size()); }
+// The cache key: FNV-1a (core/Fnv1a.hpp) of what makes a session, as 16 hex digits.
+struct Fnv : Fnv1a {
   std::string hex() const {
     char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(value()));
     return buf;
   }
 };
