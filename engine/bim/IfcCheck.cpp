@@ -122,7 +122,7 @@ class ArgParser {
 
 // IFC4 attribute kinds per entity, in order. G GlobalId, S/s string, R/r reference, F/f real,
 // I/i integer, E/e enumeration, L/l list, D derived (*); lower case: optional ($ allowed).
-const std::map<std::string, std::string>& schema() {
+const std::map<std::string, std::string>& ifc4Schema() {
   static const std::map<std::string, std::string> s = {
       {"IFCPROJECT", "Grssssslr"},
       {"IFCSIUNIT", "DEeE"},
@@ -163,9 +163,54 @@ const std::map<std::string, std::string>& schema() {
       {"IFCQUANTITYLENGTH", "SsrFs"},
       {"IFCQUANTITYVOLUME", "SsrFs"},
       {"IFCRELDEFINESBYPROPERTIES", "GrssLR"},
+      {"IFCWALLSTANDARDCASE", "Grsssrrse"},
+      {"IFCOWNERHISTORY", "RReeirrI"},
+      {"IFCPERSON", "ssslllll"},
+      {"IFCORGANIZATION", "sSsll"},
+      {"IFCPERSONANDORGANIZATION", "RRl"},
+      {"IFCAPPLICATION", "RSSS"},
   };
   return s;
 }
+
+// IFC2X3 (TC1): every rooted entity's OwnerHistory is required, spatial elements' composition
+// type too; walls, openings, columns, doors and windows have no predefined (operation)
+// types; materials, layers and quantities have fewer attributes; a space says internal or
+// external. Everything else is as in IFC4.
+const std::map<std::string, std::string>& ifc2x3Schema() {
+  static const std::map<std::string, std::string> s = [] {
+    std::map<std::string, std::string> m = ifc4Schema();
+    for (auto& [type, spec] : m) {
+      if (spec.rfind("Gr", 0) == 0) spec[1] = 'R';
+    }
+    const std::map<std::string, std::string> differ = {
+        {"IFCPROJECT", "GRsssssLR"},
+        {"IFCSITE", "GRsssrrsEllfsr"},
+        {"IFCBUILDING", "GRsssrrsEffr"},
+        {"IFCBUILDINGSTOREY", "GRsssrrsEf"},
+        {"IFCWALL", "GRsssrrs"},
+        {"IFCWALLSTANDARDCASE", "GRsssrrs"},
+        {"IFCCOLUMN", "GRsssrrs"},
+        {"IFCOPENINGELEMENT", "GRsssrrs"},
+        {"IFCDOOR", "GRsssrrsff"},
+        {"IFCWINDOW", "GRsssrrsff"},
+        {"IFCSPACE", "GRsssrrsEEf"},
+        {"IFCMATERIAL", "S"},
+        {"IFCMATERIALLAYER", "rFe"},
+        {"IFCMATERIALLAYERSET", "Ls"},
+        {"IFCMATERIALLAYERSETUSAGE", "REEF"},
+        {"IFCQUANTITYAREA", "SsrF"},
+        {"IFCQUANTITYLENGTH", "SsrF"},
+        {"IFCQUANTITYVOLUME", "SsrF"},
+        {"IFCOWNERHISTORY", "RReEirrI"},
+    };
+    for (const auto& [type, spec] : differ) m[type] = spec;
+    return m;
+  }();
+  return s;
+}
+
+
 
 // (type, attribute) -> the types a reference there may point at.
 const std::map<std::pair<std::string, int>, std::set<std::string>>& targets() {
@@ -175,8 +220,9 @@ const std::map<std::pair<std::string, int>, std::set<std::string>>& targets() {
                                                 "IFCGEOMETRICREPRESENTATIONSUBCONTEXT"};
   static const std::map<std::pair<std::string, int>, std::set<std::string>> t = [] {
     std::map<std::pair<std::string, int>, std::set<std::string>> m;
-    for (const char* p : {"IFCSITE", "IFCBUILDING", "IFCBUILDINGSTOREY", "IFCWALL", "IFCSLAB",
-                          "IFCCOLUMN", "IFCOPENINGELEMENT", "IFCDOOR", "IFCWINDOW", "IFCSPACE"}) {
+    for (const char* p : {"IFCSITE", "IFCBUILDING", "IFCBUILDINGSTOREY", "IFCWALL",
+                          "IFCWALLSTANDARDCASE", "IFCSLAB", "IFCCOLUMN", "IFCOPENINGELEMENT",
+                          "IFCDOOR", "IFCWINDOW", "IFCSPACE"}) {
       m[{p, 5}] = placement;
       m[{p, 6}] = shape;
     }
@@ -213,6 +259,8 @@ bool validGuid(const std::string& g) {
 class Checker {
  public:
   IfcCheckReport report;
+  std::string schemaName = "IFC4";
+  const std::map<std::string, std::string>* schema = &ifc4Schema();
   std::map<long long, Instance> inst;
 
   void error(const std::string& m) {
@@ -228,11 +276,11 @@ class Checker {
   }
 
   void attributes(long long id, const Instance& i) {
-    auto it = schema().find(i.type);
-    if (it == schema().end()) return;
+    auto it = schema->find(i.type);
+    if (it == schema->end()) return;
     const std::string& spec = it->second;
     if (i.args.size() != spec.size()) {
-      error(name(id, i) + " has " + std::to_string(i.args.size()) + " attributes, IFC4 has " +
+      error(name(id, i) + " has " + std::to_string(i.args.size()) + " attributes, " + schemaName + " has " +
             std::to_string(spec.size()));
       return;
     }
@@ -261,18 +309,20 @@ class Checker {
       }
       if (!ok) {
         error(where + (want == 'G' ? " is no valid 22-character GlobalId"
-                                   : " is not of the kind IFC4 expects"));
+                                   : " is not of the kind " + schemaName + " expects"));
         continue;
       }
       if (want == 'G' && !guids_.insert(v.text).second) {
         error(name(id, i) + " repeats the GlobalId " + v.text);
       }
       auto t = targets().find({i.type, static_cast<int>(k)});
-      if (t != targets().end()) {
-        const Instance* target = at(v);
-        if (target != nullptr && t->second.count(target->type) == 0) {
-          error(where + " points at " + target->type + ", not at what IFC4 expects there");
-        }
+      const Instance* target = at(v);
+      if (t != targets().end() && target != nullptr && t->second.count(target->type) == 0) {
+        error(where + " points at " + target->type + ", not at what " + schemaName +
+              " expects there");
+      }
+      if (spec[0] == 'G' && k == 1 && target != nullptr && target->type != "IFCOWNERHISTORY") {
+        error(where + " points at " + target->type + ", not at an IfcOwnerHistory");
       }
     }
   }
@@ -348,8 +398,8 @@ class Checker {
           error(name(id, i) + " is not aggregated under an " + w->second);
         }
       }
-      static const std::set<std::string> elements = {"IFCWALL", "IFCSLAB", "IFCCOLUMN",
-                                                     "IFCDOOR", "IFCWINDOW"};
+      static const std::set<std::string> elements = {"IFCWALL", "IFCWALLSTANDARDCASE", "IFCSLAB",
+                                                     "IFCCOLUMN", "IFCDOOR", "IFCWINDOW"};
       if (elements.count(i.type) && !contained.count(id) && !parent.count(id)) {
         error(name(id, i) + " is in no spatial structure (IfcRelContainedInSpatialStructure)");
       }
@@ -357,19 +407,37 @@ class Checker {
         error(name(id, i) + " voids no element (IfcRelVoidsElement)");
       }
       if ((i.type == "IFCDOOR" || i.type == "IFCWINDOW") && !fills.count(id)) {
-        error(name(id, i) + " fills no opening (IfcRelFillsElement)");
+        // Valid IFC (a window may stand free), but never what Traverse writes.
+        report.warnings.push_back(name(id, i) + " fills no opening (IfcRelFillsElement)");
       }
     }
   }
 
   void project() {
+    static const std::set<std::string> unitNames = {
+        "AMPERE", "BECQUEREL", "CANDELA", "COULOMB", "CUBIC_METRE", "DEGREE_CELSIUS", "FARAD",
+        "GRAM", "GRAY", "HENRY", "HERTZ", "JOULE", "KELVIN", "LUMEN", "LUX", "METRE", "MOLE",
+        "NEWTON", "OHM", "PASCAL", "RADIAN", "SECOND", "SIEMENS", "SIEVERT", "SQUARE_METRE",
+        "STERADIAN", "TESLA", "VOLT", "WATT", "WEBER"};
+    static const std::set<std::string> prefixes = {"EXA", "PETA", "TERA", "GIGA", "MEGA",
+                                                   "KILO", "HECTO", "DECA", "DECI", "CENTI",
+                                                   "MILLI", "MICRO", "NANO", "PICO", "FEMTO",
+                                                   "ATTO"};
     std::size_t projects = 0;
-    bool metre = false, model = false;
+    bool length = false, model = false;
     for (const auto& [id, i] : inst) {
       if (i.type == "IFCPROJECT") ++projects;
-      if (i.type == "IFCSIUNIT" && i.args.size() == 4 && i.args[1].text == "LENGTHUNIT" &&
-          i.args[3].text == "METRE" && i.args[2].kind == Value::Kind::Null) {
-        metre = true;
+      if (i.type == "IFCSIUNIT" && i.args.size() == 4) {
+        const bool prefixed = i.args[2].kind == Value::Kind::Enum;
+        if (!unitNames.count(i.args[3].text) || (prefixed && !prefixes.count(i.args[2].text))) {
+          error(name(id, i) + " is no SI unit (" + (prefixed ? i.args[2].text + " " : "") +
+                i.args[3].text + ")");
+        } else if (i.args[1].text == "LENGTHUNIT" && i.args[3].text == "METRE") {
+          length = true;
+          if (prefixed) {  // valid IFC, but not what Traverse writes
+            report.warnings.push_back("lengths are in " + i.args[2].text + " METRE, not metres");
+          }
+        }
       }
       if (i.type == "IFCGEOMETRICREPRESENTATIONCONTEXT" && i.args.size() == 6 &&
           i.args[1].text == "Model" && i.args[2].number == 3) {
@@ -380,7 +448,7 @@ class Checker {
       }
     }
     if (projects != 1) error("the file has " + std::to_string(projects) + " IfcProject, not 1");
-    if (!metre) error("no length unit is the metre (IfcSIUnit LENGTHUNIT METRE)");
+    if (!length) error("no length unit is a metre (IfcSIUnit LENGTHUNIT METRE)");
     if (!model) error("no 3-D 'Model' IfcGeometricRepresentationContext");
   }
 
@@ -396,8 +464,14 @@ Result<IfcCheckReport> checkIfc(const std::string& text) {
   }
   Checker c;
   const auto schemaAt = text.find("FILE_SCHEMA");
-  if (schemaAt == std::string::npos || text.find("'IFC4'", schemaAt) == std::string::npos) {
-    c.error("the header's FILE_SCHEMA is not IFC4");
+  const auto schemaEnd = schemaAt == std::string::npos ? schemaAt : text.find(';', schemaAt);
+  const std::string header =
+      schemaAt == std::string::npos ? std::string() : text.substr(schemaAt, schemaEnd - schemaAt);
+  if (header.find("'IFC2X3'") != std::string::npos) {
+    c.schemaName = "IFC2X3";
+    c.schema = &ifc2x3Schema();
+  } else if (header.find("'IFC4'") == std::string::npos) {
+    c.error("the header's FILE_SCHEMA is neither IFC4 nor IFC2X3");
   }
   const auto data = text.find("\nDATA;");
   if (data == std::string::npos) return Error::format("has no DATA section");
@@ -450,7 +524,7 @@ Result<IfcCheckReport> checkIfc(const std::string& text) {
   if (c.inst.empty()) return Error::format("has no instances in its DATA section");
   std::set<std::string> unknown;
   for (const auto& [id, i] : c.inst) {
-    if (!schema().count(i.type)) unknown.insert(i.type);
+    if (!c.schema->count(i.type)) unknown.insert(i.type);
     c.references(id, i, i.args);
     c.attributes(id, i);
     if (i.type == "IFCARBITRARYCLOSEDPROFILEDEF") c.profile(id, i);

@@ -1,5 +1,9 @@
 #include "bim/IfcWriter.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <ctime>
 #include <map>
 
 #include "bim/internal/Step.hpp"
@@ -15,11 +19,40 @@ using internal::stepReal;
 using internal::stepString;
 
 // Builds the entities of one model; every product's GlobalId is derived from its role.
+// Seconds since 1970 (UTC) of an ISO 8601 "YYYY-MM-DDTHH:MM:SS" time stamp; 0 when it is
+// none (IfcTimeStamp is an integer).
+long long epochSeconds(const std::string& iso) {
+  std::tm t{};
+  if (std::sscanf(iso.c_str(), "%d-%d-%dT%d:%d:%d", &t.tm_year, &t.tm_mon, &t.tm_mday, &t.tm_hour,
+                  &t.tm_min, &t.tm_sec) != 6) {
+    return 0;
+  }
+  t.tm_year -= 1900;
+  t.tm_mon -= 1;
+  return static_cast<long long>(timegm(&t));
+}
+
 class Builder {
  public:
-  explicit Builder(const IfcSettings& s) : settings_(s) {}
+  explicit Builder(const IfcSettings& s) : settings_(s), ifc4_(s.schema == IfcSchema::Ifc4) {}
 
-  std::string text() const { return f_.text(settings_.fileName, settings_.timestamp); }
+  bool ifc4() const { return ifc4_; }
+
+  std::string text() const {
+    return f_.text(settings_.fileName, settings_.timestamp, ifcSchemaName(settings_.schema),
+                   ifc4_ ? "DesignTransferView" : "CoordinationView_V2.0");
+  }
+
+  // IFC2X3 requires an owner history on every rooted entity: one for the file.
+  void ownerHistory() {
+    if (ifc4_) return;
+    const auto person = f_.add("IFCPERSON", "$,'Traverse user',$,$,$,$,$,$");
+    const auto org = f_.add("IFCORGANIZATION", "$,'Traverse',$,$,$");
+    const auto user = f_.add("IFCPERSONANDORGANIZATION", person + "," + org + ",$");
+    const auto app = f_.add("IFCAPPLICATION", org + ",'1','Traverse','Traverse'");
+    owner_ = f_.add("IFCOWNERHISTORY", user + "," + app + ",$,.ADDED.,$,$,$," +
+                                           std::to_string(epochSeconds(settings_.timestamp)));
+  }
 
   void context() {
     origin_ = f_.add("IFCCARTESIANPOINT", stepPoint3(Eigen::Vector3d::Zero()));
@@ -42,8 +75,9 @@ class Builder {
       units.push_back(f_.add("IFCSIUNIT", std::string("*,") + u));
     }
     const auto assignment = f_.add("IFCUNITASSIGNMENT", stepList(units));
-    return f_.add("IFCPROJECT", guid("project") + ",$," + stepString(settings_.projectName) +
-                                    ",$,$,$,$,(" + model_ + ")," + assignment);
+    return f_.add("IFCPROJECT", guid("project") + "," + owner() + "," +
+                                    stepString(settings_.projectName) + ",$,$,$,$,(" + model_ +
+                                    ")," + assignment);
   }
 
   // A local placement relative to `parent` ("$" for none) at `at`, local X along `x`.
@@ -83,25 +117,31 @@ class Builder {
     return f_.add("IFCSHAPEREPRESENTATION", axis_ + ",'Axis','Curve2D',(" + line + ")");
   }
 
-  // Objects: GlobalId, OwnerHistory ($), Name, Description ($) then `rest`.
+  // Objects: GlobalId, OwnerHistory ($ in IFC4), Name, Description ($) then `rest`.
   std::string object(const std::string& type, const std::string& key, const std::string& name,
                      const std::string& rest) {
-    return f_.add(type, guid(key) + ",$," + stepString(name) + ",$," + rest);
+    return f_.add(type, guid(key) + "," + owner() + "," + stepString(name) + ",$," + rest);
   }
 
   std::string relation(const std::string& type, const std::string& key, const std::string& rest) {
-    return f_.add(type, guid(key) + ",$,$,$," + rest);
+    return f_.add(type, guid(key) + "," + owner() + ",$,$," + rest);
   }
 
+  // IFC4's material entities have more (optional) attributes than IFC2X3's.
   std::string layerUsage(double thickness) {
-    if (material_.empty()) material_ = f_.add("IFCMATERIAL", "'Wall',$,$");
-    const auto layer = f_.add("IFCMATERIALLAYER",
-                              material_ + "," + stepReal(thickness) + ",.U.,$,$,$,$");
+    if (material_.empty()) material_ = f_.add("IFCMATERIAL", ifc4_ ? "'Wall',$,$" : "'Wall'");
+    const auto layer = f_.add("IFCMATERIALLAYER", material_ + "," + stepReal(thickness) +
+                                                      (ifc4_ ? ",.U.,$,$,$,$" : ",.U."));
     const auto set = f_.add("IFCMATERIALLAYERSET",
                             "(" + layer + ")," + stepString("Wall " + stepReal(thickness) + " m") +
-                                ",$");
-    return f_.add("IFCMATERIALLAYERSETUSAGE",
-                  set + ",.AXIS2.,.POSITIVE.," + stepReal(-thickness / 2) + ",$");
+                                (ifc4_ ? ",$" : ""));
+    return f_.add("IFCMATERIALLAYERSETUSAGE", set + ",.AXIS2.,.POSITIVE.," +
+                                                  stepReal(-thickness / 2) + (ifc4_ ? ",$" : ""));
+  }
+
+  // A quantity (IFC4's has a Formula more).
+  std::string quantity(const char* type, const char* name, double value) {
+    return f_.add(type, std::string("'") + name + "',$,$," + stepReal(value) + (ifc4_ ? ",$" : ""));
   }
 
   std::string add(const std::string& type, const std::string& args) { return f_.add(type, args); }
@@ -116,7 +156,11 @@ class Builder {
     return "'" + g + "'";
   }
 
+  std::string owner() const { return ifc4_ ? "$" : owner_; }
+
   const IfcSettings& settings_;
+  const bool ifc4_;
+  std::string owner_;
   internal::StepFile f_;
   std::map<std::string, std::string> guids_;
   std::string origin_, zDir_, xDir_, identity_, model_, body_, axis_, material_;
@@ -136,8 +180,11 @@ void writeWall(Builder& b, const Wall& w, std::size_t k, const std::string& stor
   const double len = w.length(), t = w.thickness;
   const auto pl = b.placement(storeyPlacement, {w.start.x(), w.start.y(), 0.0}, w.direction());
   const auto shape = b.shape({b.axisLine(len), b.body(rectangle(0, -t / 2, len, t / 2), w.height)});
-  const auto wall = b.object("IFCWALL", key, "Wall " + std::to_string(k + 1),
-                             "$," + pl + "," + shape + ",$,.NOTDEFINED.");
+  const auto wall =
+      b.ifc4() ? b.object("IFCWALL", key, "Wall " + std::to_string(k + 1),
+                          "$," + pl + "," + shape + ",$,.NOTDEFINED.")
+               : b.object("IFCWALLSTANDARDCASE", key, "Wall " + std::to_string(k + 1),
+                          "$," + pl + "," + shape + ",$");
   out.contained.push_back(wall);
   b.relation("IFCRELASSOCIATESMATERIAL", key + " material",
              "(" + wall + ")," + b.layerUsage(t));
@@ -148,8 +195,8 @@ void writeWall(Builder& b, const Wall& w, std::size_t k, const std::string& stor
     const auto opl = b.placement(pl, {o.offset, 0.0, o.sill});
     const auto oshape = b.shape({b.body(rectangle(0, -t / 2 - margin, o.width, t / 2 + margin),
                                         o.height)});
-    const auto opening = b.object("IFCOPENINGELEMENT", ok, "Opening", "$," + opl + "," + oshape +
-                                                                          ",$,.OPENING.");
+    const auto opening = b.object("IFCOPENINGELEMENT", ok, "Opening",
+                                  "$," + opl + "," + oshape + (b.ifc4() ? ",$,.OPENING." : ",$"));
     b.relation("IFCRELVOIDSELEMENT", ok + " voids", wall + "," + opening);
     if (o.kind == Opening::Kind::Passage) continue;
     const double leaf = std::min(s.leafThickness, t);
@@ -157,11 +204,12 @@ void writeWall(Builder& b, const Wall& w, std::size_t k, const std::string& stor
     const auto fshape = b.shape({b.body(rectangle(0, -leaf / 2, o.width, leaf / 2), o.height)});
     const bool door = o.kind == Opening::Kind::Door;
     const std::string sizes = stepReal(o.height) + "," + stepReal(o.width);
-    const auto filling =
-        door ? b.object("IFCDOOR", ok + " door", "Door", "$," + fpl + "," + fshape + ",$," +
-                                                             sizes + ",.DOOR.,.SINGLE_SWING_LEFT.,$")
-             : b.object("IFCWINDOW", ok + " window", "Window", "$," + fpl + "," + fshape + ",$," +
-                                                                   sizes + ",.WINDOW.,.SINGLE_PANEL.,$");
+    const std::string types = !b.ifc4() ? ""
+                              : door    ? ",.DOOR.,.SINGLE_SWING_LEFT.,$"
+                                        : ",.WINDOW.,.SINGLE_PANEL.,$";
+    const auto filling = b.object(door ? "IFCDOOR" : "IFCWINDOW", ok + (door ? " door" : " window"),
+                                  door ? "Door" : "Window",
+                                  "$," + fpl + "," + fshape + ",$," + sizes + types);
     b.relation("IFCRELFILLSELEMENT", ok + " fills", opening + "," + filling);
     out.contained.push_back(filling);
   }
@@ -173,13 +221,15 @@ void writeRoom(Builder& b, const Room& r, std::size_t k, const std::string& stor
   const auto pl = b.placement(storeyPlacement, Eigen::Vector3d::Zero());
   const auto space = b.object("IFCSPACE", key, r.name,
                               "$," + pl + "," + b.shape({b.body(r.polygon, r.height)}) + "," +
-                                  stepString(r.name) + ",.ELEMENT.,.SPACE.,$");
+                                  stepString(r.name) +
+                                  (b.ifc4() ? ",.ELEMENT.,.SPACE.,$" : ",.ELEMENT.,.INTERNAL.,$"));
   out.spaces.push_back(space);
-  const auto area = b.add("IFCQUANTITYAREA", "'NetFloorArea',$,$," + stepReal(r.area) + ",$");
-  const auto per = b.add("IFCQUANTITYLENGTH", "'GrossPerimeter',$,$," + stepReal(r.perimeter) + ",$");
-  const auto h = b.add("IFCQUANTITYLENGTH", "'Height',$,$," + stepReal(r.height) + ",$");
-  const auto vol = b.add("IFCQUANTITYVOLUME", "'NetVolume',$,$," + stepReal(r.area * r.height) + ",$");
-  const auto qto = b.object("IFCELEMENTQUANTITY", key + " quantities", "Qto_SpaceBaseQuantities",
+  const auto area = b.quantity("IFCQUANTITYAREA", "NetFloorArea", r.area);
+  const auto per = b.quantity("IFCQUANTITYLENGTH", "GrossPerimeter", r.perimeter);
+  const auto h = b.quantity("IFCQUANTITYLENGTH", "Height", r.height);
+  const auto vol = b.quantity("IFCQUANTITYVOLUME", "NetVolume", r.area * r.height);
+  const auto qto = b.object("IFCELEMENTQUANTITY", key + " quantities",
+                            b.ifc4() ? "Qto_SpaceBaseQuantities" : "BaseQuantities",
                             "$,(" + area + "," + per + "," + h + "," + vol + ")");
   b.relation("IFCRELDEFINESBYPROPERTIES", key + " defines", "(" + space + ")," + qto);
   for (const bool ceiling : {false, true}) {
@@ -195,6 +245,16 @@ void writeRoom(Builder& b, const Room& r, std::size_t k, const std::string& stor
 
 }  // namespace
 
+const char* ifcSchemaName(IfcSchema s) { return s == IfcSchema::Ifc4 ? "IFC4" : "IFC2X3"; }
+
+Result<IfcSchema> ifcSchemaFromName(const std::string& name) {
+  std::string u = name;
+  std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return std::toupper(c); });
+  if (u == "IFC4") return IfcSchema::Ifc4;
+  if (u == "IFC2X3") return IfcSchema::Ifc2x3;
+  return Error::invalid("the IFC schema '" + name + "' is none of IFC4, IFC2X3");
+}
+
 Result<std::string> planToIfc(const FloorPlan& plan, const IfcSettings& settings) {
   if (plan.storeys.empty()) return Error::invalid("the plan has no storey to write");
   if (plan.walls.empty()) return Error::invalid("the plan has no wall to write");
@@ -202,6 +262,7 @@ Result<std::string> planToIfc(const FloorPlan& plan, const IfcSettings& settings
     return Error::invalid("slab and leaf thickness must be above 0");
   }
   Builder b(settings);
+  b.ownerHistory();
   b.context();
   const auto project = b.project();
   const auto sitePl = b.placement("$", Eigen::Vector3d::Zero());
@@ -229,7 +290,8 @@ Result<std::string> planToIfc(const FloorPlan& plan, const IfcSettings& settings
     const auto pl = b.placement(storeyPl, Eigen::Vector3d::Zero());
     products.contained.push_back(
         b.object("IFCCOLUMN", "column " + std::to_string(k), "Column " + std::to_string(k + 1),
-                 "$," + pl + "," + b.shape({b.body(c.polygon, c.height)}) + ",$,.COLUMN."));
+                 "$," + pl + "," + b.shape({b.body(c.polygon, c.height)}) +
+                     (b.ifc4() ? ",$,.COLUMN." : ",$")));
   }
   b.relation("IFCRELCONTAINEDINSPATIALSTRUCTURE", "storey 0 contains",
              stepList(products.contained) + "," + storey);

@@ -11,6 +11,14 @@
 //   IfcSpace per room, aggregated under the storey, with an IfcElementQuantity (area,
 //   perimeter, height, volume). GlobalIds are derived from the plan's content (deterministic).
 // Coordinates: the plan's, local (no georeferencing yet).
+//
+// IFC2X3 (for older Revit and other tools that read no IFC4), the same model in the 2X3
+// schema: every rooted entity has an IfcOwnerHistory (required there; one per file, its
+// creation date the settings' timestamp), walls are IfcWallStandardCase (the 2X3 entity for
+// a wall with an axis and a material layer set usage), openings, columns, doors and windows
+// without IFC4's predefined and operation types, IFC2X3's material layer attributes, spaces
+// INTERNAL, and the spaces' quantities named 'BaseQuantities'. FILE_SCHEMA 'IFC2X3',
+// view definition CoordinationView_V2.0.
 #include <string>
 
 #include "bim/FloorPlan.hpp"
@@ -18,7 +26,13 @@
 
 namespace traverse::bim {
 
+enum class IfcSchema { Ifc4, Ifc2x3 };
+const char* ifcSchemaName(IfcSchema s);  // "IFC4", "IFC2X3" (FILE_SCHEMA's spelling)
+// "IFC4" or "IFC2X3" (any case); an Invalid error naming both otherwise.
+Result<IfcSchema> ifcSchemaFromName(const std::string& name);
+
 struct IfcSettings {
+  IfcSchema schema = IfcSchema::Ifc4;
   std::string projectName = "Traverse survey";
   std::string fileName = "model.ifc";  // FILE_NAME in the header
   std::string timestamp = "2000-01-01T00:00:00";  // ISO 8601, FILE_NAME's time stamp

@@ -28,7 +28,8 @@ Result<std::string> writeIfc(const FloorPlan& plan, const PlanExport& e) {
     return it == check->counts.end() ? std::size_t{0} : it->second;
   };
   std::ostringstream os;
-  os << "IFC4: " << count("IFCWALL") << " walls, " << count("IFCOPENINGELEMENT")
+  os << ifcSchemaName(s.schema) << ": " << count("IFCWALL") + count("IFCWALLSTANDARDCASE")
+     << " walls, " << count("IFCOPENINGELEMENT")
      << " openings (" << count("IFCDOOR") << " doors, " << count("IFCWINDOW") << " windows), "
      << count("IFCSPACE") << " spaces, " << count("IFCSLAB") << " slabs, " << count("IFCCOLUMN")
      << " columns";

@@ -70,6 +70,11 @@ int runExport(const Args& args, Context& ctx) {
     return fail(ctx, kName, "--print writes an STL file (.stl)", kExitUsage);
   }
   if (auto st = e.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
+  if (auto schema = args.value("ifc-schema")) {
+    auto parsed = bim::ifcSchemaFromName(*schema);
+    if (!parsed) return fail(ctx, kName, "--ifc-schema: " + parsed.error().message, kExitUsage);
+    e.ifcSettings.schema = *parsed;
+  }
   e.ifcSettings.projectName = args.value("name").value_or(e.ifcSettings.projectName);
   e.ifcSettings.timestamp = nowIso();
   auto plan = bim::readPlanFile(args.positional().front());
@@ -106,13 +111,15 @@ std::vector<Command> exportCommands() {
   e.help =
       "Usage: traverse export plan.json [--ifc model.ifc] [--dxf plan.dxf] [--svg plan.svg]\n"
       "         [--obj F.obj] [--gltf F.gltf|.glb] [--glb F.glb] [--stl F.stl] [--ply F.ply]\n"
-      "         [--print F.stl] [--scale N] [--min-wall MM] [--name NAME]\n\n"
+      "         [--print F.stl] [--scale N] [--min-wall MM] [--name NAME] [--ifc-schema S]\n\n"
       "The IFC4 model has walls (axis and body, material layer), openings cut through them\n"
       "with their doors and windows, floor and ceiling slabs, columns and spaces with\n"
       "quantities (docs/ifc.md); it is checked as check-ifc does before it is written. The\n"
       "meshes hold one closed solid per element named as in the IFC ('Wall 3'), openings cut\n"
       "(docs/mesh.md).\n\n"
-      "  --ifc FILE      the IFC4 file to write\n"
+      "  --ifc FILE      the IFC file to write (IFC4 unless --ifc-schema says otherwise)\n"
+      "  --ifc-schema S  IFC4 (default) or IFC2X3 for tools that read no IFC4 (older Revit):\n"
+      "                  the same model with IfcWallStandardCase walls and an owner history\n"
       "  --dxf FILE      the 2-D plan as DXF R12 (layers WALLS, OPENINGS, ROOMS, DIMENSIONS,\n"
       "                  TEXT; metres)\n"
       "  --svg FILE      the 2-D plan as SVG at 1:scale (groups walls, openings, rooms,\n"
@@ -127,11 +134,12 @@ std::vector<Command> exportCommands() {
       "  --min-wall MM   the printer's thinnest wall (default 1 mm)\n"
       "  --name NAME     the project's name (default 'Traverse survey')\n";
   e.flags.options = {"ifc", "dxf", "svg",   "obj",   "gltf",     "glb",
-                     "stl", "ply", "print", "scale", "min-wall", "name"};
+                     "stl", "ply", "print", "scale", "min-wall", "name", "ifc-schema"};
   e.run = runExport;
   Command c;
   c.name = "check-ifc";
-  c.summary = "check an IFC4 file: schema attributes, GlobalIds, contexts, profiles, relations";
+  c.summary =
+      "check an IFC4 or IFC2X3 file: schema attributes, GlobalIds, contexts, profiles, relations";
   c.help =
       "Usage: traverse check-ifc FILE\n\n"
       "Prints every error and warning; exit 1 when there is an error (docs/ifc.md lists what\n"

@@ -9,6 +9,7 @@
 // tests/gui/artifacts/ of the build folder.
 #include <QAction>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileInfo>
 #include <QLineEdit>
@@ -167,6 +168,18 @@ void ExportModelWindowTest::thePlanFileExportsTheSameSvg() {
   QVERIFY2(ok, qPrintable(summary));
   QCOMPARE(summary, QString(svgSummary_).replace(QStringLiteral("lab.svg"), QStringLiteral("again.svg")));
   QVERIFY(!QFileInfo::exists(scratch_.path() + QStringLiteral("/again.plan.json")));
+  // The same plan as IFC2X3, chosen in the dialog: the 2X3 schema's walls, checked.
+  dialog_->nameEdit()->setText(QStringLiteral("older"));
+  dialog_->ifcSchemaBox()->setCurrentIndex(1);
+  checkOnly({Format::Ifc});
+  const auto [ok2x3, summary2x3] = exportNow();
+  QVERIFY2(ok2x3, qPrintable(summary2x3));
+  QVERIFY2(summary2x3.contains(QStringLiteral("IFC2X3: 5 walls")), qPrintable(summary2x3));
+  auto check = bim::checkIfcFile((scratch_.path() + QStringLiteral("/older.ifc")).toStdString());
+  QVERIFY(check.ok());
+  QVERIFY2(check->ok(), check->errors.empty() ? "" : check->errors.front().c_str());
+  QCOMPARE(check->counts["IFCWALLSTANDARDCASE"], std::size_t{5});
+  dialog_->ifcSchemaBox()->setCurrentIndex(0);
   dialog_->fromLayerButton()->setChecked(true);
 }
 

@@ -39,7 +39,9 @@ function meshStats(api, model, id) {
   const api = new WebIFC.IfcAPI();
   await api.Init();
   const model = api.OpenModel(new Uint8Array(fs.readFileSync(process.argv[2])));
-  for (const [name, type] of [['IFCWALL', WebIFC.IFCWALL], ['IFCSLAB', WebIFC.IFCSLAB],
+  for (const [name, type] of [['IFCWALL', WebIFC.IFCWALL],
+                              ['IFCWALLSTANDARDCASE', WebIFC.IFCWALLSTANDARDCASE],
+                              ['IFCSLAB', WebIFC.IFCSLAB],
                               ['IFCCOLUMN', WebIFC.IFCCOLUMN], ['IFCDOOR', WebIFC.IFCDOOR],
                               ['IFCWINDOW', WebIFC.IFCWINDOW], ['IFCSPACE', WebIFC.IFCSPACE]]) {
     const ids = api.GetLineIDsWithType(model, type);

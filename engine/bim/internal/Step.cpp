@@ -11,13 +11,14 @@ std::string StepFile::add(const std::string& type, const std::string& args) {
   return ref;
 }
 
-std::string StepFile::text(const std::string& fileName, const std::string& timestamp) const {
+std::string StepFile::text(const std::string& fileName, const std::string& timestamp,
+                           const std::string& schema, const std::string& viewDefinition) const {
   std::ostringstream s;
   s << "ISO-10303-21;\nHEADER;\n"
-    << "FILE_DESCRIPTION(('ViewDefinition [DesignTransferView]'),'2;1');\n"
+    << "FILE_DESCRIPTION(('ViewDefinition [" << viewDefinition << "]'),'2;1');\n"
     << "FILE_NAME(" << stepString(fileName) << "," << stepString(timestamp)
     << ",(''),(''),'Traverse','Traverse','');\n"
-    << "FILE_SCHEMA(('IFC4'));\nENDSEC;\nDATA;\n";
+    << "FILE_SCHEMA((" << stepString(schema) << "));\nENDSEC;\nDATA;\n";
   for (const auto& l : lines_) s << l << '\n';
   s << "ENDSEC;\nEND-ISO-10303-21;\n";
   return s.str();

@@ -12,8 +12,10 @@ class StepFile {
  public:
   // Adds `TYPE(args)` and returns its reference "#id".
   std::string add(const std::string& type, const std::string& args);
-  // The whole file: header (IFC4 schema, `fileName`, `timestamp`) and the data section.
-  std::string text(const std::string& fileName, const std::string& timestamp) const;
+  // The whole file: header (FILE_SCHEMA `schema`, e.g. "IFC4", its `viewDefinition`,
+  // `fileName`, `timestamp`) and the data section.
+  std::string text(const std::string& fileName, const std::string& timestamp,
+                   const std::string& schema, const std::string& viewDefinition) const;
   std::size_t size() const { return lines_.size(); }
 
  private:

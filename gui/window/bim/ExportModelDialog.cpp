@@ -39,7 +39,7 @@ struct FormatInfo {
 // The suffixes keep every file of one export apart: NAME.ifc, NAME.plan.svg, NAME.stl and
 // NAME.print.stl can sit in one folder.
 constexpr FormatInfo kFormats[] = {
-    {ExportModelDialog::Format::Ifc, "IFC4 building model (.ifc)", ".ifc", true},
+    {ExportModelDialog::Format::Ifc, "IFC building model (.ifc)", ".ifc", true},
     {ExportModelDialog::Format::Dxf, "DXF plan (.dxf)", ".dxf", true},
     {ExportModelDialog::Format::Svg, "SVG plan at 1:scale (.svg)", ".svg", true},
     {ExportModelDialog::Format::Obj, "OBJ meshes (.obj)", ".obj", false},
@@ -63,6 +63,7 @@ ExportModelDialog::ExportModelDialog(CloudView* view, SlamWorkspace* slam, QWidg
       name_(new QLineEdit(QStringLiteral("model"), this)),
       scale_(new QDoubleSpinBox(this)),
       minWall_(new QDoubleSpinBox(this)),
+      ifcSchema_(new QComboBox(this)),
       showModel_(new QCheckBox(tr("Show the &model over the cloud"), this)),
       job_(new BackgroundJob(this)),
       controls_(new JobControls(tr("&Export"), job_, this)) {
@@ -132,6 +133,11 @@ ExportModelDialog::ExportModelDialog(CloudView* view, SlamWorkspace* slam, QWidg
   minWall_->setValue(bim::PrintSettings{}.minWall);
   minWall_->setSuffix(tr(" mm"));
   numbers->addRow(tr("Printer's thinnest &wall:"), minWall_);
+  ifcSchema_->setObjectName(QStringLiteral("ifcSchema"));
+  ifcSchema_->addItem(tr("IFC4"), static_cast<int>(bim::IfcSchema::Ifc4));
+  ifcSchema_->addItem(tr("IFC2X3 (older Revit and other tools without IFC4)"),
+                      static_cast<int>(bim::IfcSchema::Ifc2x3));
+  numbers->addRow(tr("IFC &schema:"), ifcSchema_);
   layout->addLayout(numbers);
   showModel_->setObjectName(QStringLiteral("showModel"));
   showModel_->setChecked(true);
@@ -191,6 +197,7 @@ bim::PlanExport ExportModelDialog::request() const {
   }
   e.scale = scale_->value();
   e.printSettings.minWall = minWall_->value();
+  e.ifcSettings.schema = static_cast<bim::IfcSchema>(ifcSchema_->currentData().toInt());
   e.ifcSettings.projectName = name.toStdString();
   e.ifcSettings.timestamp =
       QDateTime::currentDateTimeUtc().toString(Qt::ISODate).remove(QLatin1Char('Z')).toStdString();

@@ -3,7 +3,7 @@
 // the view or from a plan.json, without the command line. The source is a layer (its floor
 // plan is extracted first, with the pose tree of the SLAM result it came from so that
 // openings are seen through; the plan is written too, as NAME.plan.json) or a plan file. The
-// formats are those of `traverse export`: IFC4 (checked before it is written), DXF, SVG at
+// formats are those of `traverse export`: IFC4 or IFC2X3 (checked before it is written), DXF, SVG at
 // 1:scale, OBJ, glTF (.glb), STL and a watertight 3-D print STL. Export runs on a worker
 // thread with a progress bar and Cancel; the result lists each file with what it holds, or
 // one sentence saying what went wrong (the files written before it stay).
@@ -51,6 +51,7 @@ class ExportModelDialog : public QDialog {
   QLineEdit* nameEdit() const { return name_; }
   QCheckBox* formatBox(Format f) const;
   QDoubleSpinBox* scaleBox() const { return scale_; }
+  QComboBox* ifcSchemaBox() const { return ifcSchema_; }
   QCheckBox* showModelBox() const { return showModel_; }
   // The plan of the last export that succeeded (null before one).
   std::shared_ptr<const bim::FloorPlan> lastPlan() const { return lastPlan_; }
@@ -89,6 +90,7 @@ class ExportModelDialog : public QDialog {
   std::vector<std::pair<Format, QCheckBox*>> formats_;
   QDoubleSpinBox* scale_;
   QDoubleSpinBox* minWall_;
+  QComboBox* ifcSchema_;
   QCheckBox* showModel_;
   std::shared_ptr<const bim::FloorPlan> lastPlan_;
   BackgroundJob* job_;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -42,6 +43,80 @@ TEST(Ifc, Corridor55mModelPassesTheCheckAndWebIfcCutsItsOpenings) {
   test::checkModel(seedPlan("corridor-55m"), "corridor-55m");
 }
 
+// The same three models in IFC2X3 (older Revit): our check against the 2X3 schema, web-ifc's
+// meshes with the same volumes and boxes as the IFC4 models'.
+TEST(Ifc, Ifc2x3ModelsPassTheCheckAndWebIfcCutsTheirOpenings) {
+  for (const char* scene : {"lab-13m", "flat-4-rooms", "corridor-55m"}) {
+    SCOPED_TRACE(scene);
+    test::checkModel(seedPlan(scene), std::string(scene) + "-2x3", IfcSchema::Ifc2x3);
+  }
+}
+
+// What differs between the schemas is what the 2X3 check demands: an IFC4 wall in a 2X3
+// file has an attribute too many, an entity without its owner history is refused.
+TEST(Ifc, Ifc2x3CheckHoldsTheFileToThatSchema) {
+  const auto plan = scenePlan("lab-13m", {rectangleRoom("Lab", 0, 0, 13.0, 5.5, 2.3)});
+  IfcSettings s;
+  s.schema = IfcSchema::Ifc2x3;
+  s.timestamp = "2026-12-21T10:00:00";
+  auto text = planToIfc(plan, s);
+  ASSERT_TRUE(text.ok());
+  EXPECT_NE(text->find("FILE_SCHEMA(('IFC2X3'))"), std::string::npos);
+  EXPECT_NE(text->find(",.ADDED.,$,$,$,1797847200);"), std::string::npos);  // its time stamp
+  auto report = checkIfc(*text);
+  ASSERT_TRUE(report.ok());
+  EXPECT_TRUE(report->errors.empty()) << report->errors.front();
+  auto errorsOf = [&](const std::string& t) {
+    auto r = checkIfc(t);
+    EXPECT_TRUE(r.ok());
+    return r ? r->errors : std::vector<std::string>{};
+  };
+  // The IFC4 file read as IFC2X3: its walls have 9 attributes, its roots no owner history.
+  auto ifc4 = planToIfc(plan);
+  ASSERT_TRUE(ifc4.ok());
+  std::string as2x3 = *ifc4;
+  as2x3.replace(as2x3.find("'IFC4'"), 6, "'IFC2X3'");
+  const auto errors = errorsOf(as2x3);
+  ASSERT_FALSE(errors.empty());
+  bool attributes = false, owner = false;
+  for (const auto& e : errors) {
+    attributes |= e.find("IFCWALL has 9 attributes, IFC2X3 has 8") != std::string::npos;
+    owner |= e.find("attribute 2 is required but $") != std::string::npos;
+  }
+  EXPECT_TRUE(attributes);
+  EXPECT_TRUE(owner);
+  // The 2X3 file read as IFC4: its doors lack IFC4's three type attributes.
+  std::string as4 = *text;
+  as4.replace(as4.find("'IFC2X3'"), 8, "'IFC4'");
+  bool door = false;
+  for (const auto& e : errorsOf(as4)) door |= e.find("IFCDOOR has 10 attributes, IFC4 has 13") != std::string::npos;
+  EXPECT_TRUE(door);
+  EXPECT_EQ(ifcSchemaFromName("ifc2x3").value(), IfcSchema::Ifc2x3);
+  EXPECT_FALSE(ifcSchemaFromName("IFC2X2").ok());
+}
+
+// A file none of us wrote (IfcOpenShell's IfcOpenHouse, IFC4, millimetres): no error, the
+// millimetre unit and the five windows that fill no opening warned (both valid IFC), and the
+// counts PROVENANCE.md lists.
+TEST(Ifc, CheckPassesIfcOpenShellsHouseWithItsWarnings) {
+  auto report = checkIfcFile(test::realData("ifc/IfcOpenHouse_ifcopenshell_ifc4.ifc"));
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  EXPECT_TRUE(report->errors.empty()) << report->errors.front();
+  std::size_t mm = 0, freeWindows = 0;
+  for (const auto& w : report->warnings) {
+    mm += w == "lengths are in MILLI METRE, not metres";
+    freeWindows += w.find("IFCWINDOW fills no opening") != std::string::npos;
+  }
+  EXPECT_EQ(mm, 1u);
+  EXPECT_EQ(freeWindows, 5u);
+  EXPECT_EQ(report->counts["IFCWALLSTANDARDCASE"], 4u);
+  EXPECT_EQ(report->counts["IFCSLAB"], 2u);
+  EXPECT_EQ(report->counts["IFCDOOR"], 1u);
+  EXPECT_EQ(report->counts["IFCWINDOW"], 5u);
+  EXPECT_EQ(report->counts["IFCOPENINGELEMENT"], 4u);
+  EXPECT_EQ(report->counts["IFCROOF"], 1u);
+}
+
 TEST(Ifc, PlanJsonRoundTripsIntoTheSameModel) {
   const auto plan = scenePlan("flat-4-rooms", {rectangleRoom("Room C", 0, 0, 4.5, 3.5, 2.6)});
   auto back = planFromJson(planToJson(plan), "plan.json");
@@ -68,7 +143,8 @@ TEST(Ifc, CheckFindsBrokenFiles) {
   auto report = checkIfc(*good);
   ASSERT_TRUE(report.ok());
   EXPECT_TRUE(report->errors.empty()) << report->errors.front();
-  EXPECT_FALSE(broken(".METRE.", ".MILLIMETRE.").empty());        // no metre unit
+  EXPECT_FALSE(broken(".METRE.", ".MILLIMETRE.").empty());        // no SI unit name
+  EXPECT_FALSE(broken(".LENGTHUNIT.", ".TIMEUNIT.").empty());     // no length unit
   EXPECT_FALSE(broken(",.NOTDEFINED.);", ");").empty());          // an attribute short
   EXPECT_FALSE(broken("IFCRELVOIDSELEMENT", "IFCRELNESTS").empty());  // an unvoided opening
   EXPECT_FALSE(broken("IFCWALL('", "IFCWALL('!").empty());        // a bad GlobalId
@@ -94,6 +170,20 @@ TEST(IfcCli, ExportAndCheckIfcAndTheirErrors) {
   r = test::traverseCli({"check-ifc", dir + "/lab.ifc"});
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("0 errors, 0 warnings"), std::string::npos) << r.out;
+  r = test::traverseCli(
+      {"export", dir + "/plan.json", "--ifc", dir + "/lab2x3.ifc", "--ifc-schema", "IFC2X3"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("IFC2X3: 4 walls, 4 openings (1 doors, 3 windows), 1 spaces"),
+            std::string::npos)
+      << r.out;
+  r = test::traverseCli({"check-ifc", dir + "/lab2x3.ifc"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("0 errors, 0 warnings"), std::string::npos) << r.out;
+  r = test::traverseCli(
+      {"export", dir + "/plan.json", "--ifc", dir + "/x.ifc", "--ifc-schema", "IFC2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is none of IFC4, IFC2X3"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.ifc"));
 
   ASSERT_TRUE(writeFileAtomically(dir + "/not.ifc", "ISO-10303-21;\nHEADER;\nENDSEC;\n").ok());
   r = test::traverseCli({"check-ifc", dir + "/not.ifc"});

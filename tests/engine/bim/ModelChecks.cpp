@@ -28,8 +28,9 @@ struct Mesh {
 
 }  // namespace
 
-std::string writeIfc(const FloorPlan& plan, const std::string& name) {
+std::string writeIfc(const FloorPlan& plan, const std::string& name, IfcSchema schema) {
   IfcSettings s;
+  s.schema = schema;
   s.fileName = name + ".ifc";
   auto text = planToIfc(plan, s);
   EXPECT_TRUE(text.ok()) << text.error().message;
@@ -64,8 +65,10 @@ std::map<std::string, std::vector<Mesh>> webIfcMeshes(const std::string& ifc) {
 }
 }  // namespace
 
-void checkModel(const FloorPlan& plan, const std::string& name) {
-  const std::string ifc = writeIfc(plan, name);
+void checkModel(const FloorPlan& plan, const std::string& name, IfcSchema schema) {
+  const std::string ifc = writeIfc(plan, name, schema);
+  const bool ifc4 = schema == IfcSchema::Ifc4;
+  const std::string wallType = ifc4 ? "IFCWALL" : "IFCWALLSTANDARDCASE";
   auto report = checkIfcFile(ifc);
   ASSERT_TRUE(report.ok()) << report.error().message;
   for (const auto& e : report->errors) ADD_FAILURE() << e;
@@ -75,7 +78,9 @@ void checkModel(const FloorPlan& plan, const std::string& name) {
     openings += w.openings.size();
     for (const auto& o : w.openings) fillings += o.kind != Opening::Kind::Passage;
   }
-  EXPECT_EQ(report->counts["IFCWALL"], plan.walls.size());
+  EXPECT_EQ(report->counts[wallType], plan.walls.size());
+  EXPECT_EQ(report->counts[ifc4 ? "IFCWALLSTANDARDCASE" : "IFCWALL"], 0u);
+  EXPECT_EQ(report->counts["IFCOWNERHISTORY"], ifc4 ? 0u : 1u);
   EXPECT_EQ(report->counts["IFCOPENINGELEMENT"], openings);
   EXPECT_EQ(report->counts["IFCDOOR"] + report->counts["IFCWINDOW"], fillings);
   EXPECT_EQ(report->counts["IFCSPACE"], plan.rooms.size());
@@ -84,6 +89,9 @@ void checkModel(const FloorPlan& plan, const std::string& name) {
 
   // IFC++ reads it back with the same instances of every type our check counted.
 #ifdef IFCPP_COUNTS
+  // IFC++ 2019 knows IFC4 only: it reads a 2X3 file's instances as IFC4 ones, so its counts
+  // say nothing of a 2X3 file (web-ifc, which reads both, meshes it below).
+  if (ifc4) {
   std::string counts;
   EXPECT_EQ(runCommand(std::string(IFCPP_COUNTS) + " '" + ifc + "' 2>/dev/null", &counts), 0);
   std::istringstream in(counts);
@@ -95,11 +103,12 @@ void checkModel(const FloorPlan& plan, const std::string& name) {
     EXPECT_EQ(ifcpp[t], c) << "IFC++ read back another count of " << t;
   }
   for (const auto& [t, c] : ifcpp) EXPECT_EQ(report->counts.count(t), 1u) << "IFC++ found " << t;
+  }
 #else
   ADD_FAILURE() << "IFC++ is not installed (libifcplusplus-dev): run installer/install-deps.sh";
 #endif
   auto meshes = webIfcMeshes(ifc);
-  const auto& walls = meshes["IFCWALL"];
+  const auto& walls = meshes[wallType];
   ASSERT_EQ(walls.size(), plan.walls.size());
   double worstVolume = 0, worstBox = 0;
   std::size_t cut = 0;
