@@ -15,6 +15,7 @@
 #include "core/Parallel.hpp"
 #include "spatial/PlaneFit.hpp"
 #include "spatial/PointGrid.hpp"
+#include "spatial/VoxelKey.hpp"
 
 namespace traverse::compare {
 namespace {
@@ -90,15 +91,17 @@ constexpr std::size_t kBlocks = 64;
 
 class Icp {
  public:
-  Icp(const PointCloud& a, const std::vector<Eigen::Vector3d>& samples,
-      const RegistrationSettings& s)
-      : s_(s), samples_(samples),
-        grid_(a.positions, internal::gridCell(a.positions)),
+  Icp(const PointCloud& a, const RegistrationSettings& s)
+      : s_(s), grid_(a.positions, internal::gridCell(a.positions)),
         normals_(a, grid_, s.neighbours) {}
+
+  // The samples of B (in A's local frame before T) the next pairs and steps use.
+  void use(const std::vector<Eigen::Vector3d>& samples) { samples_ = &samples; }
 
   // Pairs every sample moved by T (A's local frame) within `reach`.
   Pairing pair(const Eigen::Isometry3d& T, double reach) const {
     Pairing p;
+    const auto& samples_ = *this->samples_;
     const std::size_t n = samples_.size();
     p.residual.assign(n, std::numeric_limits<float>::quiet_NaN());
     p.distance2.assign(n, 0.0f);
@@ -147,6 +150,7 @@ class Icp {
     const double scale2 = scale * scale;
     std::vector<Mat6> hBlock(kBlocks, Mat6::Zero());
     std::vector<Vec6> gBlock(kBlocks, Vec6::Zero());
+    const auto& samples_ = *this->samples_;
     const std::size_t n = samples_.size();
     parallelFor(
         kBlocks,
@@ -179,7 +183,7 @@ class Icp {
 
  private:
   const RegistrationSettings& s_;
-  const std::vector<Eigen::Vector3d>& samples_;
+  const std::vector<Eigen::Vector3d>* samples_ = nullptr;
   spatial::PointGrid grid_;
   NormalCache normals_;
 };
@@ -231,13 +235,38 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
     return Error::invalid("registration needs at least 3 points in each cloud");
   }
   progress.report(0.0, "sampling and indexing");
-  const auto picked =
-      internal::voxelSample(b.positions, internal::gridCell(b.positions, 1.0), s.maxSamples);
-  std::vector<Eigen::Vector3d> samples;
-  samples.reserve(picked.size());
   const Eigen::Vector3d shift = b.origin - a.origin;
-  for (const std::uint32_t i : picked) samples.push_back(b.positions[i].cast<double>() + shift);
-  const Icp icp(a, samples, s);
+  const auto samplesOf = [&](const std::vector<std::uint32_t>& picked) {
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(picked.size());
+    for (const std::uint32_t i : picked) out.push_back(b.positions[i].cast<double>() + shift);
+    return out;
+  };
+  double voxel = internal::gridCell(b.positions, 1.0);
+  auto picked = internal::voxelSample(b.positions, voxel, s.maxSamples, &voxel);
+  // In the order of 1 m blocks (then B's order): neighbouring samples query neighbouring
+  // cells of A's grid, which stay in cache.
+  {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+    keyed.reserve(picked.size());
+    for (const std::uint32_t i : picked) keyed.emplace_back(spatial::voxelKey(b.positions[i], 1.0f), i);
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < keyed.size(); ++k) picked[k] = keyed[k].second;
+  }
+  const auto samples = samplesOf(picked);
+  // The first stage's samples: fewer, over the same extent (a coarser voxel over the samples).
+  const bool twoStages = s.coarseSamples > 0 && s.coarseSamples < samples.size();
+  std::vector<Eigen::Vector3d> coarse;
+  if (twoStages) {
+    std::vector<Eigen::Vector3f> at;
+    at.reserve(picked.size());
+    for (const std::uint32_t i : picked) at.push_back(b.positions[i]);
+    const double start = voxel * std::sqrt(double(samples.size()) / double(s.coarseSamples));
+    for (const std::uint32_t k : internal::voxelSample(at, start, s.coarseSamples)) {
+      coarse.push_back(samples[k]);
+    }
+  }
+  Icp icp(a, s);
   // T works in A's local frame on B's points shifted by the two origins' difference.
   const auto toLocal = [&](const Eigen::Isometry3d& T) {
     Eigen::Isometry3d L = T;
@@ -248,7 +277,17 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
   Registration r;
   r.samples = samples.size();
   double reach = s.maxCorrespondence;
-  for (r.iterations = 0; r.iterations < s.maxIterations;) {
+  // Stage 1 (the coarse samples) stops at ten times the thresholds, stage 2 (all) at them.
+  bool fine = !twoStages;
+  icp.use(fine ? samples : coarse);
+  // Each stage has maxIterations of its own (a coarse iteration costs a tenth of a fine one).
+  int stageIterations = 0;
+  for (r.iterations = 0; stageIterations < s.maxIterations || !fine;) {
+    if (stageIterations >= s.maxIterations) {  // the coarse stage's budget is spent
+      fine = true;
+      icp.use(samples);
+      stageIterations = 0;
+    }
     if (progress.cancelled()) return Error::cancelled();
     const Pairing p = icp.pair(T, reach);
     Vec6 xi;
@@ -257,18 +296,32 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
         return Error::invalid("no part of B lies within " + std::to_string(s.maxCorrespondence) +
                               " m of A: the clouds do not overlap from this initial transform");
       }
-      break;
+      if (fine) break;
+      fine = true;  // too few coarse pairs left: go on with all samples
+      icp.use(samples);
+      stageIterations = 0;
+      continue;
     }
     T = applyStep(xi, T);
     ++r.iterations;
+    ++stageIterations;
     const double rms = std::sqrt(p.sumDistance2 / double(std::max<std::size_t>(1, p.paired)));
     reach = std::clamp(3.0 * rms, s.minCorrespondence, reach);
-    progress.report(double(r.iterations) / s.maxIterations, "ICP");
-    if (xi.head<3>().norm() < s.stopRotation && xi.tail<3>().norm() < s.stopTranslation) {
-      r.converged = true;
-      break;
+    progress.report((fine ? 0.5 : 0.0) + 0.5 * double(stageIterations) / s.maxIterations,
+                    fine ? "ICP (all samples)" : "ICP (coarse samples)");
+    const double loose = fine ? 1.0 : 10.0;
+    if (xi.head<3>().norm() < loose * s.stopRotation &&
+        xi.tail<3>().norm() < loose * s.stopTranslation) {
+      if (fine) {
+        r.converged = true;
+        break;
+      }
+      fine = true;
+      icp.use(samples);
+      stageIterations = 0;
     }
   }
+  icp.use(samples);
   const Pairing last = icp.pair(T, reach);
   if (last.paired == 0) return Error::invalid("ICP lost every pair between B and A");
   r.rmse = std::sqrt(last.sumDistance2 / double(last.paired));

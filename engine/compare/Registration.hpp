@@ -18,6 +18,10 @@
 // correspondence distance starts at `maxCorrespondence` and shrinks to max(`minCorrespondence`,
 // 3 x the last pairs' point-to-point rms): far wrong pairs go first, close walls are not
 // mixed up later. Converged when a step moves less than `stopRotation` and `stopTranslation`.
+// Two stages: the iterations run on at most `coarseSamples` of B's points (a coarser voxel)
+// until a step moves less than ten times those thresholds, then on all samples until it
+// moves less than them (most iterations are spent far from the answer, where fewer pairs
+// steer as well; the last ones see every sample).
 // Reported: rmse = the root mean square of the point-to-point distances of the samples
 // paired within the final correspondence distance, overlap = their share of the samples.
 //
@@ -43,6 +47,7 @@ struct RegistrationSettings {
   double kernelScale = 3.0;         // > 0, Geman-McClure scale in robust sigmas
   double minKernel = 0.002;         // [m] > 0, the kernel scale's floor (noise-free clouds)
   std::size_t maxSamples = 100000;  // >= 10, B's points used
+  std::size_t coarseSamples = 10000;  // the first stage's points; 0 (or >= the samples): one stage
   int neighbours = 10;              // >= 3, A's points of a normal's plane
   double stopRotation = 1e-6;       // [rad] > 0, converged below this step...
   double stopTranslation = 1e-5;    // [m] > 0, ...and this one
