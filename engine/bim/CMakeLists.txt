@@ -6,6 +6,7 @@ traverse_engine_module(traverse_bim
   SOURCES
     FloorPlan.cpp
     PlanJson.cpp
+    PlanEdit.cpp
     IfcWriter.cpp
     PlanDxf.cpp
     IfcCheck.cpp
