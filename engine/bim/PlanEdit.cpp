@@ -9,10 +9,10 @@
 namespace traverse::bim {
 namespace {
 
-constexpr double kJoin = 1e-3;      // [m] wall ends this close are one corner
-constexpr double kOnFace = 0.05;    // [m] a room vertex this close to a face lies on it
-constexpr double kMinPart = 0.01;   // [m] the shortest wall an edit leaves
-constexpr double kSlack = 1e-9;     // [m] rounding allowed at an opening's edges
+constexpr double kJoin = 1e-3;     // [m] wall ends this close are one corner
+constexpr double kOnFace = 0.05;   // [m] a room vertex this close to a face lies on it
+constexpr double kMinPart = 0.01;  // [m] the shortest wall an edit leaves
+constexpr double kSlack = 1e-9;    // [m] rounding allowed at an opening's edges
 constexpr double kMaxThickness = 2.0;
 
 std::string metres(double v) {
@@ -22,7 +22,9 @@ std::string metres(double v) {
   return s.str();
 }
 
-std::string wallName(std::size_t i) { return "wall " + std::to_string(i + 1); }
+std::string wallName(std::size_t i) {
+  return "wall " + std::to_string(i + 1);
+}
 
 Status checkWall(const FloorPlan& plan, std::size_t wall) {
   if (wall >= plan.walls.size()) {
@@ -43,14 +45,14 @@ Status checkOpeningIndex(const FloorPlan& plan, std::size_t wall, std::size_t op
 // An opening's place along the wall: inside it and clear of the others (`skip` left out).
 Status checkAlong(const Wall& w, const Opening& o, std::size_t skip) {
   if (!std::isfinite(o.offset) || o.offset < -kSlack || o.offset + o.width > w.length() + kSlack) {
-    return Error::invalid("the opening (" + metres(o.offset) + " to " +
-                          metres(o.offset + o.width) + ") does not lie inside the wall (0 to " +
-                          metres(w.length()) + ")");
+    return Error::invalid("the opening (" + metres(o.offset) + " to " + metres(o.offset + o.width) +
+                          ") does not lie inside the wall (0 to " + metres(w.length()) + ")");
   }
   for (std::size_t i = 0; i < w.openings.size(); ++i) {
     const Opening& other = w.openings[i];
     if (i == skip) continue;
-    if (o.offset < other.offset + other.width - kSlack && other.offset < o.offset + o.width - kSlack) {
+    if (o.offset < other.offset + other.width - kSlack &&
+        other.offset < o.offset + o.width - kSlack) {
       return Error::invalid("the opening would overlap the " +
                             std::string(openingKindName(other.kind)) + " at " +
                             metres(other.offset) + " along the wall");
@@ -103,7 +105,8 @@ Status followCorners(Wall& wj, std::size_t j, const Wall& moved, const Eigen::Ve
   }
   if (atEnd) wj.end += by;
   if (wj.length() < kMinPart) {
-    return Error::invalid("the move would shrink " + wallName(j) + ", which is joined to it, to nothing");
+    return Error::invalid("the move would shrink " + wallName(j) +
+                          ", which is joined to it, to nothing");
   }
   for (const Opening& o : wj.openings) {
     if (o.offset < -kSlack || o.offset + o.width > wj.length() + kSlack) {
@@ -138,8 +141,9 @@ Status splitWall(FloorPlan& plan, std::size_t wall, double at) {
   TRAVERSE_TRY(checkWall(plan, wall));
   const Wall& w = plan.walls[wall];
   if (!std::isfinite(at) || at < kMinPart || at > w.length() - kMinPart) {
-    return Error::invalid("a split point must lie inside the wall, at least 1 cm from its ends (0 to " +
-                          metres(w.length()) + ")");
+    return Error::invalid(
+        "a split point must lie inside the wall, at least 1 cm from its ends (0 to " +
+        metres(w.length()) + ")");
   }
   for (const Opening& o : w.openings) {
     if (o.offset < at && at < o.offset + o.width) {

@@ -26,6 +26,9 @@ add_library(traverse_window STATIC
   bim/ExportModelDialog.cpp
   bim/ExportModelFeature.cpp
   bim/ModelOverlay.cpp
+  bim/PlanDock.cpp
+  bim/PlanFeature.cpp
+  bim/PlanView.cpp
   changes/ChangeBoxes.cpp
   changes/ChangesDock.cpp
   changes/ChangesFeature.cpp

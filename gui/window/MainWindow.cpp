@@ -24,6 +24,7 @@
 #include "window/acquire/AcquireFeature.hpp"
 #include "window/slam/SlamWorkspace.hpp"
 #include "window/bim/ExportModelFeature.hpp"
+#include "window/bim/PlanFeature.hpp"
 #include "window/changes/ChangesFeature.hpp"
 #include "window/compare/CompareFeature.hpp"
 #include "window/filters/FilterFeature.hpp"
@@ -94,6 +95,7 @@ MainWindow::MainWindow(QWidget* parent)
   changes_ = new ChangesFeature(this, toolsMenu_);
   acquire_ = new AcquireFeature(this);
   exportModel_ = new ExportModelFeature(this, fileMenu_, fileEnd_);
+  plan_ = new PlanFeature(this, toolsMenu_, measure_->store()->undoStack());
   project_->addMenuEntries(fileMenu_);
   resize(1280, 800);
   restoreWindowSettings(*this);

@@ -8,7 +8,8 @@
 // ProjectFeature (File > New/Open/Save Project); Tools > Filter… is the FilterFeature, Tools >
 // Planes… the PlanesFeature, Tools > Compare… the CompareFeature, Tools > Changes… the
 // ChangesFeature; Acquire > Acquire Workspace… the AcquireFeature (devices live, recording);
-// File > Export Model… the ExportModelFeature (floor plan, IFC, DXF, SVG, meshes). The
+// File > Export Model… the ExportModelFeature (floor plan, IFC, DXF, SVG, meshes); Tools >
+// Floor Plan… the PlanFeature (the plan in 2-D, edited with undo). The
 // window's geometry, docks and view preferences are restored at start and saved on close
 // (WindowSettings).
 // Threading: UI thread only.
@@ -30,6 +31,7 @@ class ExportModelFeature;
 class FilterFeature;
 class LayersDock;
 class MeasureFeature;
+class PlanFeature;
 class PlanesFeature;
 class ProjectFeature;
 class RecentFiles;
@@ -59,6 +61,7 @@ class MainWindow : public QMainWindow {
   ChangesFeature* changes() const { return changes_; }
   AcquireFeature* acquire() const { return acquire_; }
   ExportModelFeature* exportModel() const { return exportModel_; }
+  PlanFeature* plan() const { return plan_; }
   QString pointCountText() const;  // what the status bar shows, e.g. "1,065 points"
   QString fileText() const;        // the last file opened, e.g. "simple.las"
   QAction* colourAction(ColourMode mode) const;
@@ -95,6 +98,7 @@ class MainWindow : public QMainWindow {
   ChangesFeature* changes_ = nullptr;
   AcquireFeature* acquire_ = nullptr;
   ExportModelFeature* exportModel_ = nullptr;
+  PlanFeature* plan_ = nullptr;
   QMenu* fileMenu_ = nullptr;
   QAction* fileEnd_ = nullptr;  // the separator above File > Quit
   QMenu* toolsMenu_ = nullptr;

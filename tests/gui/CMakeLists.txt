@@ -79,6 +79,11 @@ traverse_gui_test(octree TARGET gui_octree_tests
 traverse_gui_test(export TARGET gui_export_tests
   SOURCES ExportModelWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_bim traverse_mesh traverse_sim traverse_cloudio)
+# Tools > Floor Plan… on the plan Export Model… kept of the simulated lab-13m: the view holds
+# the plan, edits equal the engine's, undo gives the plan.json text back, save and reload.
+traverse_gui_test(plan_view TARGET gui_plan_view_tests
+  SOURCES PlanViewWindowTest.cpp SimulatedLab.cpp
+  LIBS traverse_bim traverse_sim traverse_cloudio)
 # Acquire > Acquire Workspace… against the VLP-16 emulator on 127.0.0.1 (a simulated
 # corridor-55m walk at real rate): connect, live view, record ~10 s with a marker, stop,
 # "Process this recording"; the emulator stopped mid-recording; the window closed while

@@ -64,9 +64,12 @@ TEST(PlanEdit, ThickerWallHasItsVolumeAndPushesTheRoomFace) {
   EXPECT_NE(*svgAfter, *svgBefore);
   EXPECT_NE(svgBefore->find("Lab 71.50 m²"), std::string::npos);
   EXPECT_EQ(svgAfter->find("Lab 71.50 m²"), std::string::npos);  // 71.175 m2 now
-  expectRefused(plan, [](FloorPlan& p) { return setWallThickness(p, kSouth, 0.0); }, "thickness");
-  expectRefused(plan, [](FloorPlan& p) { return setWallThickness(p, kSouth, -0.1); }, "thickness");
-  expectRefused(plan, [](FloorPlan& p) { return setWallThickness(p, 9, 0.3); }, "no wall 10");
+  expectRefused(
+      plan, [](FloorPlan& p) { return setWallThickness(p, kSouth, 0.0); }, "thickness");
+  expectRefused(
+      plan, [](FloorPlan& p) { return setWallThickness(p, kSouth, -0.1); }, "thickness");
+  expectRefused(
+      plan, [](FloorPlan& p) { return setWallThickness(p, 9, 0.3); }, "no wall 10");
 }
 
 TEST(PlanEdit, SplitGivesTwoWallsOfTheLengthWithTheirOpenings) {
@@ -89,9 +92,12 @@ TEST(PlanEdit, SplitGivesTwoWallsOfTheLengthWithTheirOpenings) {
   EXPECT_EQ(plan.walls[kWest + 1].start, whole.walls[kWest].start);
   EXPECT_NEAR(wallVolume(plan, kNorth) + wallVolume(plan, kNorth + 1), wallVolume(whole, kNorth),
               1e-9);
-  expectRefused(plan, [](FloorPlan& p) { return splitWall(p, kNorth + 1, 2.0); }, "lies in the window");
-  expectRefused(plan, [](FloorPlan& p) { return splitWall(p, kNorth, 0.005); }, "inside the wall");
-  expectRefused(plan, [](FloorPlan& p) { return splitWall(p, kNorth, 4.5); }, "inside the wall");
+  expectRefused(
+      plan, [](FloorPlan& p) { return splitWall(p, kNorth + 1, 2.0); }, "lies in the window");
+  expectRefused(
+      plan, [](FloorPlan& p) { return splitWall(p, kNorth, 0.005); }, "inside the wall");
+  expectRefused(
+      plan, [](FloorPlan& p) { return splitWall(p, kNorth, 4.5); }, "inside the wall");
 }
 
 TEST(PlanEdit, MovedWallTakesTheRoomFaceAcrossOnly) {
@@ -104,10 +110,18 @@ TEST(PlanEdit, MovedWallTakesTheRoomFaceAcrossOnly) {
   ASSERT_TRUE(moveWall(plan, kEast, {0.0, 0.3}).ok());
   EXPECT_NEAR(plan.rooms[0].area, 13.5 * 5.5, 1e-9);
   EXPECT_NEAR(plan.walls[kEast].end.y(), 6.0, 1e-12);
-  expectRefused(plan, [](FloorPlan& p) { return moveWall(p, 7, {1.0, 0.0}); }, "no wall 8");
-  expectRefused(plan, [](FloorPlan& p) {
-    return moveWall(p, 0, {std::numeric_limits<double>::infinity(), 0.0});
-  }, "finite");
+  expectRefused(
+      plan,
+      [](FloorPlan& p) {
+        return moveWall(p, 7, {1.0, 0.0});
+      },
+      "no wall 8");
+  expectRefused(
+      plan,
+      [](FloorPlan& p) {
+        return moveWall(p, 0, {std::numeric_limits<double>::infinity(), 0.0});
+      },
+      "finite");
 }
 
 // Two walls joined at a corner (as extractFloorPlan joins them): the joined end follows and
@@ -126,7 +140,12 @@ TEST(PlanEdit, JoinedWallsFollowAndKeepTheirOpeningsInPlace) {
   EXPECT_TRUE(plan.walls[1].start.isApprox(Eigen::Vector2d(0, 0.5)));
   EXPECT_NEAR(plan.walls[1].length(), 4.5, 1e-12);
   EXPECT_NEAR(plan.walls[1].openings[0].offset, 0.5, 1e-12);  // still 1.0 m from y = 0
-  expectRefused(plan, [](FloorPlan& p) { return moveWall(p, 0, {0.0, 0.8}); }, "push a window out of wall 2");
+  expectRefused(
+      plan,
+      [](FloorPlan& p) {
+        return moveWall(p, 0, {0.0, 0.8});
+      },
+      "push a window out of wall 2");
 }
 
 TEST(PlanEdit, OpeningsAddMoveDeleteInsideTheirWall) {
@@ -140,28 +159,36 @@ TEST(PlanEdit, OpeningsAddMoveDeleteInsideTheirWall) {
   const double solid = 5.9 * 2.3 * 0.2;
   EXPECT_NEAR(wallVolume(plan, kWest), solid - 0.9 * 2.1 * 0.2, 1e-9);
   door.offset = 2.5;  // over the first
-  expectRefused(plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "overlap the door");
+  expectRefused(
+      plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "overlap the door");
   door.offset = 5.5;  // 5.5 + 0.9 > 5.9
-  expectRefused(plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "inside the wall");
+  expectRefused(
+      plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "inside the wall");
   door.offset = 0.5, door.height = 2.5;  // the wall is 2.3 m high
-  expectRefused(plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "above the wall");
+  expectRefused(
+      plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "above the wall");
   door.height = 0;
-  expectRefused(plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "above 0");
+  expectRefused(
+      plan, [&](FloorPlan& p) { return addOpening(p, kWest, door); }, "above 0");
   // The south door from 11.7 m to 8.0 m: the same volume, the hole elsewhere.
   const double south = wallVolume(plan, kSouth);
   ASSERT_TRUE(moveOpening(plan, kSouth, 0, 8.0, &index).ok());
   EXPECT_DOUBLE_EQ(plan.walls[kSouth].openings[0].offset, 8.0);
   EXPECT_NEAR(wallVolume(plan, kSouth), south, 1e-9);
-  expectRefused(plan, [](FloorPlan& p) { return moveOpening(p, kSouth, 0, 12.9); }, "inside the wall");
+  expectRefused(
+      plan, [](FloorPlan& p) { return moveOpening(p, kSouth, 0, 12.9); }, "inside the wall");
   // The first north window to 5.0 m runs into the second (5.7 m).
-  expectRefused(plan, [](FloorPlan& p) { return moveOpening(p, kNorth, 0, 5.0); }, "overlap the window at 5.700 m");
+  expectRefused(
+      plan, [](FloorPlan& p) { return moveOpening(p, kNorth, 0, 5.0); },
+      "overlap the window at 5.700 m");
   // Past the second: re-sorted, it is now the second of three.
   ASSERT_TRUE(moveOpening(plan, kNorth, 0, 8.0, &index).ok());
   EXPECT_EQ(index, 1u);
   EXPECT_DOUBLE_EQ(plan.walls[kNorth].openings[0].offset, 5.7);
   ASSERT_TRUE(deleteOpening(plan, kNorth, 2).ok());
   EXPECT_EQ(plan.walls[kNorth].openings.size(), 2u);
-  expectRefused(plan, [](FloorPlan& p) { return deleteOpening(p, kNorth, 2); }, "no opening 3");
+  expectRefused(
+      plan, [](FloorPlan& p) { return deleteOpening(p, kNorth, 2); }, "no opening 3");
 }
 
 TEST(PlanEdit, RoomsAreRenamedWithOneLineNames) {
@@ -169,9 +196,12 @@ TEST(PlanEdit, RoomsAreRenamedWithOneLineNames) {
   ASSERT_TRUE(renameRoom(plan, 0, "Survey lab").ok());
   EXPECT_EQ(plan.rooms[0].name, "Survey lab");
   EXPECT_NEAR(plan.rooms[0].area, 71.5, 1e-12);
-  expectRefused(plan, [](FloorPlan& p) { return renameRoom(p, 0, ""); }, "name");
-  expectRefused(plan, [](FloorPlan& p) { return renameRoom(p, 0, "a\nb"); }, "one line");
-  expectRefused(plan, [](FloorPlan& p) { return renameRoom(p, 1, "x"); }, "no room 2");
+  expectRefused(
+      plan, [](FloorPlan& p) { return renameRoom(p, 0, ""); }, "name");
+  expectRefused(
+      plan, [](FloorPlan& p) { return renameRoom(p, 0, "a\nb"); }, "one line");
+  expectRefused(
+      plan, [](FloorPlan& p) { return renameRoom(p, 1, "x"); }, "no room 2");
 }
 
 }  // namespace
