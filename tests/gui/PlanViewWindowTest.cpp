@@ -12,6 +12,7 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QRadioButton>
 #include <QSignalSpy>
@@ -52,6 +53,7 @@ class PlanViewWindowTest : public QObject {
   void theViewHoldsTheExtractedPlan();
   void editsAreTheEnginesAndUndoGivesTheOriginalBack();
   void splitAndAddAreUndoneToo();
+  void aSelectedWallIsDraggedAcross();
   void refusedEditsChangeNothing();
   void theSavedPlanReadsBackAndExports();
 
@@ -237,6 +239,47 @@ void PlanViewWindowTest::splitAndAddAreUndoneToo() {
   window_->activateWindow();
   QVERIFY(QTest::qWaitForWindowActive(window_.get()));
   QTest::keyClick(window_.get(), Qt::Key_Z, Qt::ControlModifier);
+  QTest::keyClick(window_.get(), Qt::Key_Z, Qt::ControlModifier);
+  QCOMPARE(bim::planToJson(view_->plan()), edited_);
+}
+
+// Press on the selected wall, drag 40 px, release: the wall moves across by those pixels in
+// whole centimetres, exactly as the engine's moveWall; Ctrl+Z takes it back.
+void PlanViewWindowTest::aSelectedWallIsDraggedAcross() {
+  bim::FloorPlan expected = view_->plan();
+  std::size_t wall = 0;  // the longest wall without openings, as above
+  double longest = 0;
+  for (std::size_t i = 0; i < expected.walls.size(); ++i) {
+    if (expected.walls[i].openings.empty() && expected.walls[i].length() > longest) {
+      wall = i, longest = expected.walls[i].length();
+    }
+  }
+  const bim::Wall w = expected.walls[wall];
+  const Eigen::Vector2d at = w.start + w.direction() * (0.5 * w.length());
+  clickAt(at);
+  QCOMPARE(view_->selection().wall, wall);
+  QSignalSpy dragged(view_, &PlanView::wallDragged);
+  const QPoint from = view_->toPixel(at).toPoint();
+  const Eigen::Vector2d n(-w.direction().y(), w.direction().x());
+  const QPoint step(static_cast<int>(std::lround(n.x() * 10)),
+                    static_cast<int>(std::lround(-n.y() * 10)));
+  QTest::mousePress(view_, Qt::LeftButton, Qt::NoModifier, from);
+  // QTest::mouseMove moves the cursor, which a widget under Xvfb is not told of while a
+  // button is held: the moves a held button sends, sent as they come.
+  for (int k = 1; k <= 4; ++k) {
+    QMouseEvent move(QEvent::MouseMove, QPointF(from + step * k), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
+    QApplication::sendEvent(view_, &move);
+  }
+  QTest::mouseRelease(view_, Qt::LeftButton, Qt::NoModifier, from + step * 4);
+  QCOMPARE(dragged.size(), 1);
+  const Eigen::Vector2d by(dragged.front().at(1).toDouble(), dragged.front().at(2).toDouble());
+  qInfo() << "dragged" << by.x() << by.y() << "m";
+  // 40 px at the view's scale, rounded to the centimetre.
+  QVERIFY(std::abs(by.norm() - 40.0 / view_->pixelsPerMetre()) <= 0.0051);
+  QVERIFY(std::abs(std::abs(by.dot(n)) - by.norm()) < 1e-12);  // across only
+  QVERIFY(bim::moveWall(expected, wall, by).ok());
+  QCOMPARE(bim::planToJson(view_->plan()), bim::planToJson(expected));
   QTest::keyClick(window_.get(), Qt::Key_Z, Qt::ControlModifier);
   QCOMPARE(bim::planToJson(view_->plan()), edited_);
 }

@@ -68,6 +68,8 @@ PlanDock::PlanDock(QUndoStack* undo, QWidget* parent)
   setWidget(body);
   connect(view_, &PlanView::selectionChanged, this, &PlanDock::updatePanel);
   connect(view_, &PlanView::roomDoubleClicked, this, &PlanDock::askRename);
+  connect(view_, &PlanView::wallDragged, this,
+          [this](int, double dx, double dy) { (void)moveWall(dx, dy); });
   updatePanel();
 }
 

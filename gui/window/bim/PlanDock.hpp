@@ -1,6 +1,7 @@
 #pragma once
 // The Plan dock: a floor plan (plan.json) in a PlanView with its edits beside it. Select a
-// wall to set its thickness, move it by a numeric offset or split it where it was clicked;
+// wall to set its thickness, move it (drag it across, or by a numeric offset) or split it
+// where it was clicked;
 // select an opening to move it along its wall or delete it; add a door or a window on a wall
 // where it was clicked; double-click a room to rename it. Every edit is a bim/PlanEdit
 // operation pushed on the window's undo stack (Edit > Undo / Redo, Ctrl+Z) as the plan

@@ -79,6 +79,12 @@ class PlanView::Painter {
       p_.setPen(QPen(sel ? kSelected : kWall, sel ? 2.5 : 1.0));
       p_.setBrush(sel ? kSelected.lighter(130) : kWall);
       p_.drawPolygon(polygon({w.start - h, w.end - h, w.end + h, w.start + h}));
+      if (sel && v_.movingWall_) {  // where the drag puts it
+        const Eigen::Vector2d d = v_.wallShift_;
+        p_.setPen(QPen(kSelected, 1.5, Qt::DashLine));
+        p_.setBrush(Qt::NoBrush);
+        p_.drawPolygon(polygon({w.start - h + d, w.end - h + d, w.end + h + d, w.start + h + d}));
+      }
       for (std::size_t k = 0; k < w.openings.size(); ++k) {
         const bool on = v_.selection_.kind == Pick::Opening && v_.selection_.wall == i &&
                         v_.selection_.opening == k;
@@ -342,6 +348,10 @@ void PlanView::mousePressEvent(QMouseEvent* event) {
   dragged_ = false;
   pressAt_ = event->localPos();
   pressCentre_ = centre_;
+  const Selection under = pickAt(toPlan(pressAt_));
+  movingWall_ =
+      selection_.kind == Pick::Wall && under.kind == Pick::Wall && under.wall == selection_.wall;
+  wallShift_.setZero();
 }
 
 void PlanView::mouseMoveEvent(QMouseEvent* event) {
@@ -349,14 +359,27 @@ void PlanView::mouseMoveEvent(QMouseEvent* event) {
   const QPointF d = event->localPos() - pressAt_;
   if (!dragged_ && std::hypot(d.x(), d.y()) < 4) return;
   dragged_ = true;
-  centre_ = pressCentre_ - Eigen::Vector2d(d.x(), -d.y()) / scale_;
+  const Eigen::Vector2d moved = Eigen::Vector2d(d.x(), -d.y()) / scale_;
+  if (movingWall_) {
+    const Eigen::Vector2d n = normalOf(plan_.walls[selection_.wall]);
+    wallShift_ = n * (std::round(moved.dot(n) * 100) / 100);  // whole centimetres across
+  } else {
+    centre_ = pressCentre_ - moved;
+  }
   update();
 }
 
 void PlanView::mouseReleaseEvent(QMouseEvent* event) {
   if (event->button() != Qt::LeftButton || !pressed_) return;
   pressed_ = false;
-  if (!dragged_) select(pickAt(toPlan(event->localPos())));
+  const bool moving = movingWall_;
+  movingWall_ = false;
+  update();
+  if (!dragged_) {
+    select(pickAt(toPlan(event->localPos())));
+  } else if (moving && wallShift_.norm() > 0) {
+    emit wallDragged(static_cast<int>(selection_.wall), wallShift_.x(), wallShift_.y());
+  }
 }
 
 void PlanView::mouseDoubleClickEvent(QMouseEvent* event) {

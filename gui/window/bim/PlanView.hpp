@@ -4,8 +4,10 @@
 // dashed line), rooms tinted with their name and area ("Lab 71.50 m²") at the centroid, per
 // wall a dimension line with its length 0.5 m off the face away from the plan's centre, a
 // scale bar and north (the plan's +y) up. The wheel zooms about the cursor, a drag pans, a
-// click selects the opening, wall or room under it (in that order) and a double click on a
-// room asks for its rename (roomDoubleClicked). The view shows a copy of the plan it is given
+// click selects the opening, wall or room under it (in that order), a drag that starts on the
+// selected wall moves it across its axis (drawn as it goes, in whole centimetres; asked for
+// on release through wallDragged) and a double click on a room asks for its rename
+// (roomDoubleClicked). The view shows a copy of the plan it is given
 // and never edits it. Threading: UI thread only.
 #include <Eigen/Core>
 #include <QPointF>
@@ -52,6 +54,7 @@ class PlanView : public QWidget {
  signals:
   void selectionChanged();
   void roomDoubleClicked(int room);
+  void wallDragged(int wall, double dx, double dy);  // [m] across the wall
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -70,7 +73,8 @@ class PlanView : public QWidget {
   Eigen::Vector2d centre_ = Eigen::Vector2d::Zero();  // [m] the plan point at the middle
   QPointF pressAt_;
   Eigen::Vector2d pressCentre_ = Eigen::Vector2d::Zero();
-  bool pressed_ = false, dragged_ = false, fitted_ = false;
+  bool pressed_ = false, dragged_ = false, fitted_ = false, movingWall_ = false;
+  Eigen::Vector2d wallShift_ = Eigen::Vector2d::Zero();  // [m] the dragged wall's preview
 };
 
 }  // namespace traverse::gui
