@@ -319,6 +319,13 @@ void PlanViewWindowTest::theSavedPlanReadsBackAndExports() {
   QCOMPARE(bim::planToJson(*read), edited_);
   QVERIFY(dock_->openPlan(path).ok());
   QCOMPARE(bim::planToJson(view_->plan()), edited_);
+  // The edits of the plan shown before the reload no longer apply: an undo drops one.
+  QUndoStack* undo = window_->measure()->store()->undoStack();
+  const int commands = undo->count();
+  QVERIFY(undo->canUndo());
+  undo->undo();
+  QCOMPARE(bim::planToJson(view_->plan()), edited_);
+  QCOMPARE(undo->count(), commands - 1);
   // Export Model… now exports the saved plan: its SVG is not the original's.
   QCOMPARE(dialog_->planEdit()->text(), path);
   QVERIFY(dialog_->fromPlanButton()->isChecked());

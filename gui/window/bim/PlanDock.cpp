@@ -22,20 +22,30 @@ namespace traverse::gui {
 namespace {
 
 // One plan edit: redo shows the plan after it, undo the plan before it (whole plans, so an
-// undo gives back exactly the plan that was; a plan is a few kilobytes).
+// undo gives back exactly the plan that was; a plan is a few kilobytes). An edit of a plan
+// the dock no longer shows (another was opened since) does nothing and leaves the stack.
 class PlanEditCommand : public QUndoCommand {
  public:
   PlanEditCommand(PlanDock* dock, const QString& text, bim::FloorPlan before, bim::FloorPlan after)
-      : QUndoCommand(text), dock_(dock), before_(std::move(before)), after_(std::move(after)) {}
-  void redo() override {
-    if (dock_) dock_->showPlan(after_);
-  }
-  void undo() override {
-    if (dock_) dock_->showPlan(before_);
-  }
+      : QUndoCommand(text),
+        dock_(dock),
+        generation_(dock->generation()),
+        before_(std::move(before)),
+        after_(std::move(after)) {}
+  void redo() override { show(after_); }
+  void undo() override { show(before_); }
 
  private:
+  void show(const bim::FloorPlan& plan) {
+    if (dock_ && dock_->generation() == generation_) {
+      dock_->showPlan(plan);
+    } else {
+      setObsolete(true);
+    }
+  }
+
   QPointer<PlanDock> dock_;
+  int generation_;
   bim::FloorPlan before_, after_;
 };
 
@@ -150,6 +160,7 @@ Status PlanDock::openPlan(const QString& path) {
     return plan.error();
   }
   hasPlan_ = true;
+  ++generation_;
   path_ = path;
   savedText_ = bim::planToJson(*plan);
   view_->select({});

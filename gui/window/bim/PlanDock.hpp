@@ -36,7 +36,9 @@ class PlanDock : public QDockWidget {
   QString planPath() const { return path_; }  // the file last opened or saved
   bool modified() const;                      // the plan differs from that file's text
 
-  Status openPlan(const QString& path);  // replaces the plan (not an undoable edit)
+  // Replaces the plan (not an undoable edit; the edits of the plan before it are dropped from
+  // the undo stack when undo or redo reaches them).
+  Status openPlan(const QString& path);
   Status savePlan(const QString& path);
 
   // The edits on the view's selection (what the buttons do); a refused edit's error.
@@ -58,6 +60,7 @@ class PlanDock : public QDockWidget {
 
   // Shows `plan` as the current one (the undo commands' way back and forth).
   void showPlan(const bim::FloorPlan& plan);
+  int generation() const { return generation_; }  // counts the plans opened
 
  signals:
   void saved(const QString& path);
@@ -74,6 +77,7 @@ class PlanDock : public QDockWidget {
   QUndoStack* undo_;
   PlanView* view_;
   bool hasPlan_ = false;
+  int generation_ = 0;
   QString path_;
   std::string savedText_;
   QLabel* selected_ = nullptr;
