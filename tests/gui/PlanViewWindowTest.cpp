@@ -4,12 +4,15 @@
 // walls, openings and room with its area text, read from the view's model. A wall's thickness
 // is set and a door moved by clicking and the dock's buttons; the plan changes by exactly the
 // engine's edits (plan.json text), Edit > Undo twice gives back the original text, Redo the
-// edited one; Save Plan… writes it, it reads back the same and Export Model… exports it.
+// edited one; a split, an added window and a dragged wall are the engine's edits too and
+// Ctrl+Z undoes them; refused edits change nothing; Save Plan… writes the plan, it reads back
+// the same and Export Model… exports it; a double click renames the room.
 // Screenshots land in tests/gui/artifacts/plan_view*.png of the build folder.
 #include <QAction>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMouseEvent>
@@ -18,6 +21,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <QUndoStack>
 #include <fstream>
 #include <memory>
@@ -342,8 +346,20 @@ void PlanViewWindowTest::theSavedPlanReadsBackAndExports() {
   const std::string b = slurp(scratch_.path() + QStringLiteral("/edited.svg"));
   QVERIFY(!a.empty() && !b.empty());
   QVERIFY(a != b);
-  // The room selected and renamed (undoable) for the last picture.
-  QVERIFY(dock_->renameRoom(0, QStringLiteral("Survey Lab")).ok());
+  // A double click on the room asks for its name (the dialog answered as a person would).
+  bool asked = false;
+  QTimer::singleShot(300, this, [&asked] {
+    auto* ask = qobject_cast<QInputDialog*>(QApplication::activeModalWidget());
+    if (ask == nullptr) return;
+    asked = true;
+    ask->setTextValue(QStringLiteral("Survey Lab"));
+    ask->accept();
+  });
+  const auto& room = view_->plan().rooms.front();
+  const QPoint inside = view_->toPixel(room.polygon[0] * 0.7 + room.polygon[2] * 0.3).toPoint();
+  QTest::mouseDClick(view_, Qt::LeftButton, Qt::NoModifier, inside);
+  QVERIFY(asked);
+  QCOMPARE(view_->selection().kind, Pick::Room);
   QVERIFY(
       PlanView::roomText(view_->plan().rooms.front()).startsWith(QStringLiteral("Survey Lab 71.")));
   saveArtifact(dock_->grab().toImage(), QStringLiteral("plan_view_saved"));
