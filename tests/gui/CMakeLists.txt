@@ -81,6 +81,7 @@ traverse_gui_test(export TARGET gui_export_tests
   LIBS traverse_bim traverse_mesh traverse_sim traverse_cloudio)
 # Tools > Floor Plan… on the plan Export Model… kept of the simulated lab-13m: the view holds
 # the plan, edits equal the engine's, undo gives the plan.json text back, save and reload.
+# Measured 3.4-10.4 s (the plan extracted from the reference included); TIMEOUT as above.
 traverse_gui_test(plan_view TARGET gui_plan_view_tests
   SOURCES PlanViewWindowTest.cpp SimulatedLab.cpp
   LIBS traverse_bim traverse_sim traverse_cloudio)
