@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/AtomicFile.hpp"
+#include "mesh/IfcModel.hpp"
 
 namespace traverse::mesh {
 namespace {
@@ -178,22 +179,36 @@ Result<std::vector<TriangleMesh>> readMeshes(const std::string& path) {
   return out;
 }
 
-Result<std::vector<TriangleMesh>> readModel(const std::string& path, double scale) {
+Result<DesignModel> readDesignModel(const std::string& path, double scale) {
+  if (lowerExtension(path) == "ifc") {
+    auto ifc = readIfc(path, scale);
+    if (!ifc) return ifc.error();
+    DesignModel out;
+    for (auto& e : ifc->elements) out.meshes.push_back(std::move(e.mesh));
+    out.warnings = std::move(ifc->warnings);
+    return out;
+  }
   if (meshFormatFromPath(path) == MeshFormat::Unknown) {
-    return Error::invalid(path + ": is no mesh file (give an OBJ, glTF, GLB, STL or PLY model; "
-                          "IFC is not read, export the model as OBJ or glTF from the BIM tool)");
+    return Error::invalid(path + ": is no design model (give an IFC, OBJ, glTF, GLB, STL or "
+                          "PLY file)");
   }
   if (!(scale > 0) || !std::isfinite(scale)) return Error::invalid("the model scale must be > 0");
   auto meshes = readMeshes(path);
   if (!meshes) return meshes.error();
-  std::vector<TriangleMesh> out;
+  DesignModel out;
   for (auto& m : *meshes) {
     if (m.triangles.empty()) continue;
     for (auto& v : m.vertices) v *= scale;
-    out.push_back(std::move(m));
+    out.meshes.push_back(std::move(m));
   }
-  if (out.empty()) return Error::invalid(path + ": holds no triangle (an empty mesh)");
+  if (out.meshes.empty()) return Error::invalid(path + ": holds no triangle (an empty mesh)");
   return out;
+}
+
+Result<std::vector<TriangleMesh>> readModel(const std::string& path, double scale) {
+  auto model = readDesignModel(path, scale);
+  if (!model) return model.error();
+  return std::move(model->meshes);
 }
 
 std::string metreWarning(const Eigen::AlignedBox3d& box, const std::string& what,

@@ -24,11 +24,20 @@ const char* meshFormatName(MeshFormat f);  // "OBJ", "glTF", "GLB", "STL", "PLY"
 // extension or no triangle at all, an Io error when the file cannot be written.
 Status writeMeshes(const std::string& path, const std::vector<TriangleMesh>& meshes);
 
-// A design model (the simulator's `--model`, as-built's DESIGN): readMeshes of an OBJ, glTF,
-// GLB, STL or PLY file, the meshes without a triangle left out, each vertex times `scale`
-// (model units to metres). Invalid for another extension (IFC is not read: Debian has no
-// IFC geometry reader), Format for a file assimp cannot read, Invalid when no triangle is
-// left.
+// A design model (the simulator's `--model`, as-built's DESIGN): an IFC file through
+// readIfc (IfcModel.hpp: one mesh per building element, openings cut, in metres by the file's
+// own unit) or readMeshes of an OBJ, glTF, GLB, STL or PLY file, the meshes without a
+// triangle left out; each vertex times `scale` (model units to metres; an IFC's unit is
+// applied before). Invalid for another extension or when no triangle is left, Format for a
+// file assimp or IFC++ cannot read. `warnings`: the reader's, one sentence each (an IFC
+// element IFC++ could not mesh or whose solid is open).
+struct DesignModel {
+  std::vector<TriangleMesh> meshes;
+  std::vector<std::string> warnings;
+};
+Result<DesignModel> readDesignModel(const std::string& path, double scale = 1.0);
+
+// readDesignModel's meshes.
 Result<std::vector<TriangleMesh>> readModel(const std::string& path, double scale = 1.0);
 
 // One sentence when a model meant in metres looks like millimetres (its box is wider than

@@ -128,9 +128,14 @@ Result<ModelScene> modelScene(const std::vector<mesh::TriangleMesh>& meshes,
 }
 
 Result<ModelScene> loadModelScene(const std::string& file, const ModelSceneSettings& settings) {
-  auto meshes = mesh::readModel(file, settings.scale);
-  if (!meshes) return meshes.error();
-  return modelScene(*meshes, std::filesystem::path(file).stem().string(), settings);
+  auto model = mesh::readDesignModel(file, settings.scale);
+  if (!model) return model.error();
+  auto scene = modelScene(model->meshes, std::filesystem::path(file).stem().string(), settings);
+  if (scene) {
+    scene->warnings.insert(scene->warnings.begin(), model->warnings.begin(),
+                           model->warnings.end());
+  }
+  return scene;
 }
 
 }  // namespace traverse::sim

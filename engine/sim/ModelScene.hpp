@@ -1,10 +1,10 @@
 #pragma once
 // A design model as a scene (issue 14 item 7): `traverse simulate --model FILE` surveys the
-// triangles of any mesh mesh::readModel reads (OBJ, glTF, GLB, STL, PLY) with the same rigs,
+// triangles of any model mesh::readDesignModel reads (IFC, OBJ, glTF, GLB, STL, PLY) with the same rigs,
 // walks and outputs as a built-in scene. Every triangle becomes one two-sided face of the
 // scene's surfaces (SceneMesh.hpp), labelled by its element's name (door, window, column or
 // pillar, glass, furniture) or else by its normal: facing up floor, facing down ceiling,
-// otherwise wall. IFC is not read (Debian has no IFC geometry reader).
+// otherwise wall. An IFC's elements are named by mesh::readIfc (IfcModel.hpp) for this.
 //
 // Units: the model is taken in metres times `scale`; a model wider than 500 m along an axis
 // gets a warning that it looks like millimetres (mesh::metreWarning).
@@ -42,7 +42,7 @@ struct ModelScene {
   bool defaultPath = false;           // the walk is the default straight one
 };
 
-// The scene of a model file (mesh::readModel's errors, or the path's).
+// The scene of a model file (mesh::readDesignModel's errors, or the path's; its warnings first).
 Result<ModelScene> loadModelScene(const std::string& file, const ModelSceneSettings& settings = {});
 
 // The scene of meshes already read (in metres; settings.scale is not applied again).

@@ -79,16 +79,18 @@ int runAsbuilt(const Args& args, Context& ctx) {
   if (!surveyFile) return fail(ctx, kName, surveyFile.error().message);
   const std::string surveyPath = *surveyFile;
   const std::string designPath = args.positional()[1];
-  auto design = mesh::readModel(designPath, scale);
-  if (!design) return fail(ctx, kName, design.error().message);
+  auto model = mesh::readDesignModel(designPath, scale);
+  if (!model) return fail(ctx, kName, model.error().message);
+  for (const auto& w : model->warnings) ctx.err << "traverse asbuilt: warning: " << w << '\n';
+  const auto& design = model->meshes;
   Eigen::AlignedBox3d box;
-  for (const auto& m : *design) box.extend(mesh::bounds(m));
+  for (const auto& m : design) box.extend(mesh::bounds(m));
   if (auto w = mesh::metreWarning(box, "the design " + designPath, "--model-scale"); !w.empty()) {
     ctx.err << "traverse asbuilt: warning: " << w << '\n';
   }
   auto survey = readInputCloud(surveyPath, "to compare", ctx.progress.child(0.0, 0.1));
   if (!survey) return fail(ctx, kName, survey.error().message);
-  auto r = asbuilt::compareToDesign(*survey, *design, s, ctx.progress.child(0.1, 0.9));
+  auto r = asbuilt::compareToDesign(*survey, design, s, ctx.progress.child(0.1, 0.9));
   if (!r) return fail(ctx, kName, r.error().message);
   for (const auto& w : r->warnings) ctx.err << "traverse asbuilt: warning: " << w << '\n';
   if (auto st = writeFileAtomically(*out, asbuilt::deviationsCsv(*r)); !st) {
@@ -121,9 +123,10 @@ std::vector<Command> asbuiltCommands() {
       "                        [--model-scale S] [--threads N]\n\n"
       "How far the surveyed points lie from a design model, per point and per element\n"
       "(docs/asbuilt.md). SURVEY is a cloud (PLY, PCD, LAS, XYZ) or a SLAM result folder\n"
-      "(its cloud.ply); DESIGN an OBJ, glTF, GLB, STL or PLY mesh whose named parts are the\n"
-      "elements (`traverse export --obj` names them as the IFC does; IFC itself is not read:\n"
-      "Debian has no IFC geometry reader). Both in metres, in the same frame unless --register.\n"
+      "(its cloud.ply); DESIGN an IFC model (read through IFC++: one element per wall, slab,\n"
+      "door, window..., openings cut, in metres by the file's unit) or an OBJ, glTF, GLB, STL\n"
+      "or PLY mesh whose named parts are the elements (`traverse export --obj` names them as\n"
+      "the IFC does). Both in metres, in the same frame unless --register.\n"
       "Every point gets its signed distance to the nearest design triangle (+ in front of the\n"
       "face, - behind it) and that triangle's element; per element: the offset of its points\n"
       "along its design normal (mean, median), the rms of their distances, and a sentence\n"
@@ -146,7 +149,8 @@ std::vector<Command> asbuiltCommands() {
       "                      (furniture, clutter; default 0.3)\n"
       "  --threshold M       an element is off beyond this median offset [m] (default 0.02)\n"
       "  --model-scale S     design units to metres (0.001 for millimetres; a design wider\n"
-      "                      than 500 units is warned as looking like millimetres)\n"
+      "                      than 500 units is warned as looking like millimetres; an IFC's\n"
+      "                      own unit is applied first)\n"
       "  --threads N         worker threads (default 2)\n";
   c.flags.switches = {"register", "no-coarse"};
   c.flags.options = {"out",       "json",        "cloud",   "max-distance",

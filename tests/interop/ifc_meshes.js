@@ -1,6 +1,7 @@
 // Loads an IFC file with npm's web-ifc (the geometry referee of docs/ifc.md) and prints, per
 // element of the given types, one line: TYPE expressID triangles volume minX minY minZ maxX
-// maxY maxZ, in the file's own frame (web-ifc's y-up output turned back to z-up).
+// maxY maxZ, in the file's own frame (web-ifc's y-up output turned back to z-up) and in
+// metres (web-ifc applies the file's length unit). Elements without triangles are left out.
 // Usage: node ifc_meshes.js FILE.ifc
 const fs = require('fs');
 const WebIFC = require('web-ifc');
@@ -41,11 +42,16 @@ function meshStats(api, model, id) {
   const model = api.OpenModel(new Uint8Array(fs.readFileSync(process.argv[2])));
   for (const [name, type] of [['IFCWALL', WebIFC.IFCWALL], ['IFCSLAB', WebIFC.IFCSLAB],
                               ['IFCCOLUMN', WebIFC.IFCCOLUMN], ['IFCDOOR', WebIFC.IFCDOOR],
-                              ['IFCWINDOW', WebIFC.IFCWINDOW], ['IFCSPACE', WebIFC.IFCSPACE]]) {
+                              ['IFCWINDOW', WebIFC.IFCWINDOW], ['IFCSPACE', WebIFC.IFCSPACE],
+                              ['IFCWALLSTANDARDCASE', WebIFC.IFCWALLSTANDARDCASE],
+                              ['IFCFOOTING', WebIFC.IFCFOOTING],
+                              ['IFCSTAIRFLIGHT', WebIFC.IFCSTAIRFLIGHT],
+                              ['IFCMEMBER', WebIFC.IFCMEMBER], ['IFCPLATE', WebIFC.IFCPLATE]]) {
     const ids = api.GetLineIDsWithType(model, type);
     for (let i = 0; i < ids.size(); ++i) {
       const id = ids.get(i);
       const s = meshStats(api, model, id);
+      if (s.triangles === 0) continue;  // no body of its own (a window made of parts)
       console.log(name, id, s.triangles, s.volume.toFixed(6), ...s.lo.map(x => x.toFixed(6)),
                   ...s.hi.map(x => x.toFixed(6)));
     }

@@ -150,7 +150,7 @@ TEST(ModelSimulationCli, SimulateModelAndBadModels) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   r = test::traverseCli({"simulate", "--model", dir + "/model.ifc", "--out", dir + "/bad"});
-  EXPECT_NE(r.err.find("IFC is not read"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("model.ifc: cannot be read"), std::string::npos) << r.err;
   EXPECT_EQ(test::traverseCli({"simulate", "lab-13m", "--path", "x.json", "--out", dir}).code, 2);
   for (const char* modelOnly : {"--model-scale", "--floor"}) {  // ignored without --model
     SCOPED_TRACE(modelOnly);

@@ -4,7 +4,7 @@ traverse_add_test(bim_tests
   LIBS traverse_bim traverse_slam traverse_sim traverse_cloudio nlohmann_json::nlohmann_json
   LABELS bim slam interop)
 traverse_add_test(ifc_tests
-  SOURCES IfcTest.cpp ModelChecks.cpp ScenePlans.cpp
+  SOURCES IfcTest.cpp IfcModelTest.cpp ModelChecks.cpp MeshChecks.cpp ScenePlans.cpp
   LIBS traverse_bim traverse_sim traverse_cli
   LABELS bim interop)
 # The plan as SVG, meshes (assimp's importer reads them back) and a 3-D print (CGAL checks it).

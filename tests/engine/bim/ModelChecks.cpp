@@ -18,15 +18,23 @@ namespace traverse::test {
 
 using namespace traverse::bim;
 
-namespace {
+double wallVolume(const Wall& w) {
+  double holes = 0;
+  for (const auto& o : w.openings) holes += o.width * o.height * w.thickness;
+  return w.length() * w.thickness * w.height - holes;
+}
 
-struct Mesh {
-  std::size_t triangles = 0;
-  double volume = 0;
-  Eigen::Vector3d lo, hi;
-};
-
-}  // namespace
+Eigen::AlignedBox3d wallBox(const Wall& w, double floor) {
+  const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
+  const Eigen::Vector2d half = n * (w.thickness / 2);
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(w.start + half), Eigen::Vector2d(w.start - half),
+                                   Eigen::Vector2d(w.end + half), Eigen::Vector2d(w.end - half)}) {
+    box.extend(Eigen::Vector3d(p.x(), p.y(), floor));
+    box.extend(Eigen::Vector3d(p.x(), p.y(), floor + w.height));
+  }
+  return box;
+}
 
 std::string writeIfc(const FloorPlan& plan, const std::string& name) {
   IfcSettings s;
@@ -38,10 +46,8 @@ std::string writeIfc(const FloorPlan& plan, const std::string& name) {
   return path;
 }
 
-// web-ifc's meshes by type, in file order.
-namespace {
-std::map<std::string, std::vector<Mesh>> webIfcMeshes(const std::string& ifc) {
-  std::map<std::string, std::vector<Mesh>> out;
+std::map<std::string, std::vector<WebIfcMesh>> webIfcMeshes(const std::string& ifc) {
+  std::map<std::string, std::vector<WebIfcMesh>> out;
   const std::string modules = npmRootWith({"web-ifc"});
   if (modules.empty()) {
     ADD_FAILURE() << npmReaderMissing("npm's web-ifc");
@@ -54,15 +60,13 @@ std::map<std::string, std::vector<Mesh>> webIfcMeshes(const std::string& ifc) {
   EXPECT_EQ(rc, 0) << text;
   std::istringstream in(text);
   std::string type;
-  long id = 0;
-  Mesh m;
-  while (in >> type >> id >> m.triangles >> m.volume >> m.lo.x() >> m.lo.y() >> m.lo.z() >>
+  WebIfcMesh m;
+  while (in >> type >> m.id >> m.triangles >> m.volume >> m.lo.x() >> m.lo.y() >> m.lo.z() >>
          m.hi.x() >> m.hi.y() >> m.hi.z()) {
     out[type].push_back(m);
   }
   return out;
 }
-}  // namespace
 
 void checkModel(const FloorPlan& plan, const std::string& name) {
   const std::string ifc = writeIfc(plan, name);
@@ -106,26 +110,16 @@ void checkModel(const FloorPlan& plan, const std::string& name) {
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const auto& w = plan.walls[k];
     const double box = w.length() * w.thickness * w.height;
-    double holes = 0;
-    for (const auto& o : w.openings) holes += o.width * o.height * w.thickness;
-    const double expected = box - holes;
+    const double expected = wallVolume(w), holes = box - expected;
     worstVolume = std::max(worstVolume, std::abs(walls[k].volume - expected));
     if (!w.openings.empty()) {
       ++cut;
       EXPECT_LT(walls[k].volume, box - 0.5 * holes) << "wall " << k << " is not cut";
     }
     EXPECT_NEAR(walls[k].volume, expected, 1e-4 * box + 1e-6) << "wall " << k;
-    const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
-    Eigen::Vector2d lo = w.start, hi = w.start;
-    const Eigen::Vector2d half = n * (w.thickness / 2);
-    for (const Eigen::Vector2d& p : {Eigen::Vector2d(w.start + half), Eigen::Vector2d(w.start - half),
-                                     Eigen::Vector2d(w.end + half), Eigen::Vector2d(w.end - half)}) {
-      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    }
-    const Eigen::Vector3d elo(lo.x(), lo.y(), plan.storeys[0].floor);
-    const Eigen::Vector3d ehi(hi.x(), hi.y(), plan.storeys[0].floor + w.height);
-    worstBox = std::max({worstBox, (walls[k].lo - elo).cwiseAbs().maxCoeff(),
-                         (walls[k].hi - ehi).cwiseAbs().maxCoeff()});
+    const auto e = wallBox(w, plan.storeys[0].floor);
+    worstBox = std::max({worstBox, (walls[k].lo - e.min()).cwiseAbs().maxCoeff(),
+                         (walls[k].hi - e.max()).cwiseAbs().maxCoeff()});
   }
   std::cout << name << ": " << walls.size() << " walls (" << cut << " with openings cut), "
             << "worst volume error " << worstVolume << " m3, worst bounding box error "
