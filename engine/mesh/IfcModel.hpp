@@ -13,9 +13,9 @@
 //
 // Names, for the name-based labelling of sim::modelSurface and asbuilt: the element's Name
 // when it holds its kind's word ("Wall 3", "South wall"), the Name with the kind appended
-// otherwise ("D01 (Door)"), or the kind numbered in file order when it has no Name ("Door 1",
-// "Window 2"); a name shared by several elements gets their number in file order ("Door" x 3:
-// "Door 1" .. "Door 3"). The kind is the IFC class without "Ifc" and "StandardCase", in words
+// otherwise ("D01 (Door)"), or the kind numbered in file order when it has no Name or only
+// the kind ("Door 1", "Window 2"); a name shared by several elements gets their number in
+// file order. The kind is the IFC class without "Ifc" and "StandardCase", in words
 // ("IfcWallStandardCase": "Wall", "IfcStairFlight": "Stair flight", furnishing: "Furniture").
 //
 // Units and frame: IFC++ applies the file's length unit (a millimetre file comes out in

@@ -189,7 +189,8 @@ Result<DesignModel> readDesignModel(const std::string& path, double scale) {
     return out;
   }
   if (meshFormatFromPath(path) == MeshFormat::Unknown) {
-    return Error::invalid(path + ": is no design model (give an IFC, OBJ, glTF, GLB, STL or "
+    return Error::invalid(path +
+                          ": is no design model (give an IFC, OBJ, glTF, GLB, STL or "
                           "PLY file)");
   }
   if (!(scale > 0) || !std::isfinite(scale)) return Error::invalid("the model scale must be > 0");

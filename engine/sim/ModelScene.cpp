@@ -132,8 +132,7 @@ Result<ModelScene> loadModelScene(const std::string& file, const ModelSceneSetti
   if (!model) return model.error();
   auto scene = modelScene(model->meshes, std::filesystem::path(file).stem().string(), settings);
   if (scene) {
-    scene->warnings.insert(scene->warnings.begin(), model->warnings.begin(),
-                           model->warnings.end());
+    scene->warnings.insert(scene->warnings.begin(), model->warnings.begin(), model->warnings.end());
   }
   return scene;
 }

@@ -55,8 +55,8 @@ std::map<std::string, std::vector<WebIfcMesh>> webIfcMeshes(const std::string& i
   }
   std::string text;
   const int rc = runCommand("NODE_PATH='" + modules + "' node " + sourceDir() +
-                                      "/tests/interop/ifc_meshes.js '" + ifc + "' 2>&1",
-                                  &text);
+                                "/tests/interop/ifc_meshes.js '" + ifc + "' 2>&1",
+                            &text);
   EXPECT_EQ(rc, 0) << text;
   std::istringstream in(text);
   std::string type;
