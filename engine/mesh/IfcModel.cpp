@@ -245,6 +245,18 @@ std::string nameOf(const IfcElement& e) {
 }
 
 // The labels of the header: Name (+ kind), or the kind numbered; repeats numbered.
+// Whether a Name already says what the element is: its kind's word, or for a slab the
+// floor, roof or ceiling it is ("Floor of Lab", "South roof").
+bool saysKind(const std::string& name, const std::string& kind) {
+  const std::string n = lower(name);
+  if (n.find(lower(kind)) != std::string::npos) return true;
+  if (kind != "Slab") return false;
+  for (const char* w : {"floor", "roof", "ceiling"}) {
+    if (n.find(w) != std::string::npos) return true;
+  }
+  return false;
+}
+
 void nameElements(std::vector<IfcElementMesh>& elements, const std::vector<std::string>& names) {
   std::map<std::string, int> kindCount, nameCount, nameSeen;
   std::vector<std::string> label(elements.size());
@@ -257,7 +269,7 @@ void nameElements(std::vector<IfcElementMesh>& elements, const std::vector<std::
       label[i] = kind + " " + std::to_string(++kindCount[kind]);
       continue;
     }
-    label[i] = lower(n).find(lower(kind)) != std::string::npos ? n : n + " (" + kind + ")";
+    label[i] = saysKind(n, kind) ? n : n + " (" + kind + ")";
     ++nameCount[label[i]];
   }
   for (std::size_t i = 0; i < elements.size(); ++i) {

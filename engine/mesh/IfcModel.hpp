@@ -12,7 +12,8 @@
 // all its parts.
 //
 // Names, for the name-based labelling of sim::modelSurface and asbuilt: the element's Name
-// when it holds its kind's word ("Wall 3", "South wall"), the Name with the kind appended
+// when it holds its kind's word ("Wall 3", "South wall"; a slab's also "floor", "roof" or
+// "ceiling": "Floor of Lab", "South roof"), the Name with the kind appended
 // otherwise ("D01 (Door)"), or the kind numbered in file order when it has no Name or only
 // the kind ("Door 1", "Window 2"); a name shared by several elements gets their number in
 // file order. The kind is the IFC class without "Ifc" and "StandardCase", in words

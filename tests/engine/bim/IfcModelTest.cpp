@@ -4,7 +4,9 @@
 // and the volumes and boxes npm's web-ifc gives. Bad files: one sentence, no crash.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <clocale>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -34,8 +36,12 @@ std::map<std::string, std::size_t> countTypes(const IfcModel& m) {
 }
 
 TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
-  const auto plan = test::seedPlan("lab-13m");
+  auto plan = test::seedPlan("lab-13m");
+  ASSERT_EQ(plan.rooms.size(), 1u);
+  plan.rooms[0].name = "Lab Süd";  // written as \X2\, decoded by IFC++, back in UTF-8
+  const std::string before = std::setlocale(LC_CTYPE, nullptr);
   auto m = readIfc(test::writeIfc(plan, "lab-13m"));
+  EXPECT_EQ(std::setlocale(LC_CTYPE, nullptr), before);  // IFC++'s UTF-8 locale undone
   ASSERT_TRUE(m.ok()) << m.error().message;
   EXPECT_TRUE(m->warnings.empty()) << m->warnings.front();
   EXPECT_EQ(m->metresPerUnit, 1.0);
@@ -81,6 +87,12 @@ TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
             << cut << " cut), worst volume error " << worstVolume << " m3, worst box error "
             << worstBox << " m\n";
   EXPECT_LE(worstBox, 0.001);
+  std::vector<std::string> names;
+  for (const auto& e : m->elements) names.push_back(e.mesh.name);
+  for (const char* n :
+       {"Floor of Lab Süd", "Ceiling of Lab Süd", "Column 4", "Door 1", "Window 3"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
   // Doors and windows: closed leaves, named for the labelling.
   for (const auto& e : m->elements) {
     if (e.type != "IfcDoor" && e.type != "IfcWindow") continue;
@@ -171,7 +183,7 @@ TEST(IfcModel, IfcOpenHouseGivesWebIfcsElements) {
   std::vector<std::string> names;
   for (const auto& e : m->elements) names.push_back(e.mesh.name);
   for (const char* n : {"South wall", "North wall", "East wall", "West wall", "Door 1", "Window 1",
-                        "Window 5", "Footing 1", "Stair flight 1", "South roof (Slab)"}) {
+                        "Window 5", "Footing 1", "Stair flight 1", "South roof"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }
