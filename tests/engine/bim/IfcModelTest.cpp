@@ -35,14 +35,14 @@ std::map<std::string, std::size_t> countTypes(const IfcModel& m) {
   return out;
 }
 
-TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
-  auto plan = test::seedPlan("lab-13m");
-  ASSERT_EQ(plan.rooms.size(), 1u);
-  plan.rooms[0].name = "Lab Süd";  // written as \X2\, decoded by IFC++, back in UTF-8
+// The plan written by our IFC writer and read back: its elements, every wall closed with its
+// openings cut, in metres, outward; returns the model (empty on failure).
+IfcModel roundTrip(const bim::FloorPlan& plan, const std::string& name) {
   const std::string before = std::setlocale(LC_CTYPE, nullptr);
-  auto m = readIfc(test::writeIfc(plan, "lab-13m"));
+  auto m = readIfc(test::writeIfc(plan, name));
   EXPECT_EQ(std::setlocale(LC_CTYPE, nullptr), before);  // IFC++'s UTF-8 locale undone
-  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_TRUE(m.ok()) << m.error().message;
+  if (!m) return {};
   EXPECT_TRUE(m->warnings.empty()) << m->warnings.front();
   EXPECT_EQ(m->metresPerUnit, 1.0);
   std::size_t doors = 0, windows = 0;
@@ -62,8 +62,8 @@ TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
                                     plan.columns.size());  // no space, no opening
 
   // Walls in file order (the plan's): closed, the box less the openings, the plan's box.
-  // Measured: worst volume error 1.9e-14 m3, worst box error 1.8e-15 m (bounds 1e-6 of the
-  // box, 1 mm as for web-ifc).
+  // Measured over the three seeds: worst volume error 5.2e-14 m3, worst box error 7.1e-15 m
+  // (bounds 1e-6 of the box, 1 mm as for web-ifc).
   double worstVolume = 0, worstBox = 0;
   std::size_t k = 0, cut = 0;
   for (const auto& e : m->elements) {
@@ -83,16 +83,10 @@ TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
     worstBox = std::max({worstBox, (got.min() - expected.min()).cwiseAbs().maxCoeff(),
                          (got.max() - expected.max()).cwiseAbs().maxCoeff()});
   }
-  std::cout << "lab-13m through IFC++: " << m->elements.size() << " elements, " << k << " walls ("
+  std::cout << name << " through IFC++: " << m->elements.size() << " elements, " << k << " walls ("
             << cut << " cut), worst volume error " << worstVolume << " m3, worst box error "
             << worstBox << " m\n";
   EXPECT_LE(worstBox, 0.001);
-  std::vector<std::string> names;
-  for (const auto& e : m->elements) names.push_back(e.mesh.name);
-  for (const char* n :
-       {"Floor of Lab Süd", "Ceiling of Lab Süd", "Column 4", "Door 1", "Window 3"}) {
-    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
-  }
   // Doors and windows: closed leaves, named for the labelling.
   for (const auto& e : m->elements) {
     if (e.type != "IfcDoor" && e.type != "IfcWindow") continue;
@@ -108,6 +102,32 @@ TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
   }
   for (double v : volumes) expectedTotal += v;
   EXPECT_NEAR(total, expectedTotal, 1e-6 * expectedTotal);
+  return std::move(*m);
+}
+
+TEST(IfcModel, OurLab13mModelReadsBackWithItsOpeningsCut) {
+  auto plan = test::seedPlan("lab-13m");
+  ASSERT_EQ(plan.rooms.size(), 1u);
+  plan.rooms[0].name = "Lab Süd";  // written as \X2\, decoded by IFC++, back in UTF-8
+  const auto m = roundTrip(plan, "lab-13m");
+  std::vector<std::string> names;
+  for (const auto& e : m.elements) names.push_back(e.mesh.name);
+  for (const char* n :
+       {"Floor of Lab Süd", "Ceiling of Lab Süd", "Column 4", "Door 1", "Window 3"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+}
+
+TEST(IfcModel, OurFlat4RoomsAndCorridor55mModelsReadBackWithTheirOpeningsCut) {
+  for (const char* scene : {"flat-4-rooms", "corridor-55m"}) {
+    SCOPED_TRACE(scene);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto m = roundTrip(test::seedPlan(scene), scene);
+    std::cout << scene << ": read in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s\n";
+    EXPECT_FALSE(m.elements.empty());
+  }
 }
 
 // IfcOpenHouse: 4 IfcWallStandardCase (3 with openings), 2 roof IfcSlab, 1 IfcFooting,
