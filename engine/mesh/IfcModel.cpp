@@ -9,6 +9,7 @@
 #include <ifcpp/IFC4/include/IfcGloballyUniqueId.h>
 #include <ifcpp/IFC4/include/IfcLabel.h>
 #include <ifcpp/IFC4/include/IfcRelAggregates.h>
+#include <ifcpp/IFC4/include/IfcRelVoidsElement.h>
 #include <ifcpp/IFC4/include/IfcVirtualElement.h>
 #include <ifcpp/IFC4/include/IfcWindow.h>
 #include <ifcpp/geometry/Carve/GeometryConverter.h>
@@ -24,6 +25,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_set>
 
 namespace traverse::mesh {
 namespace {
@@ -289,6 +291,42 @@ Result<std::string> readText(const std::string& path) {
   return text.str();
 }
 
+// An instance number given twice (ISO 10303-21 forbids it): IFC++ keeps one of the two, the
+// other's users then hold an entity of the wrong type, and its converter dereferences the
+// null that casts to (measured: a segfault in FaceConverter on a mutated IfcOpenHouse).
+// Statements start after a ';' outside a 'string'.
+Status firstRepeatedId(const std::string& path, const std::string& text) {
+  std::unordered_set<unsigned long> ids;
+  bool inString = false, atStart = true;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      inString = c != '\'';
+      continue;
+    }
+    if (c == '\'') {
+      inString = true, atStart = false;
+    } else if (c == ';') {
+      atStart = true;
+    } else if (atStart && c == '#') {
+      std::size_t j = i + 1;
+      unsigned long id = 0;
+      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) {
+        id = id * 10 + static_cast<unsigned long>(text[j++] - '0');
+      }
+      while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+      if (j < text.size() && text[j] == '=' && !ids.insert(id).second) {
+        return Error::format(path + ": holds instance #" + std::to_string(id) +
+                             " twice (a broken IFC file)");
+      }
+      atStart = false;
+    } else if (!std::isspace(static_cast<unsigned char>(c))) {
+      atStart = false;
+    }
+  }
+  return Status::success();
+}
+
 // A STEP file starts with ISO-10303-21; (after a byte-order mark or blanks) and ends with
 // END-ISO-10303-21; (then blanks): IFC++ reads whatever lines a cut file holds, silently.
 Status checkStep(const std::string& path, const std::string& text) {
@@ -303,7 +341,7 @@ Status checkStep(const std::string& path, const std::string& text) {
   if (end < tail.size() || text.compare(end - tail.size(), tail.size(), tail) != 0) {
     return Error::format(path + ": is truncated (the IFC file does not end with " + tail + ")");
   }
-  return Status::success();
+  return firstRepeatedId(path, text);
 }
 
 struct Gathered {
@@ -382,6 +420,29 @@ void warn(const Messages& messages, const std::vector<std::string>& noTriangles,
   }
 }
 
+// IFC++'s RepresentationConverter::subtractOpenings reads an opening's placement before it
+// checks it is there: an opening without one (optional in IFC, or a reference of the wrong
+// type, which IFC++ reads as none) would crash it. Such openings are taken off the elements
+// they void (not cut, warned); returns their numbers.
+std::vector<std::string> dropUnplacedOpenings(BuildingModel& model) {
+  std::vector<std::string> dropped;
+  for (const auto& [id, entity] : model.getMapIfcEntities()) {
+    const auto element = dynamic_pointer_cast<IfcElement>(entity);
+    if (!element) continue;
+    auto& voids = element->m_HasOpenings_inverse;
+    voids.erase(std::remove_if(voids.begin(), voids.end(),
+                               [&](const weak_ptr<IfcRelVoidsElement>& v) {
+                                 const auto rel = v.lock();
+                                 const auto opening = rel ? rel->m_RelatedOpeningElement : nullptr;
+                                 if (!opening || opening->m_ObjectPlacement) return false;
+                                 dropped.push_back("#" + std::to_string(opening->m_entity_id));
+                                 return true;
+                               }),
+                voids.end());
+  }
+  return dropped;
+}
+
 // Parses and meshes; IFC++'s and carve's exceptions are caught by the caller.
 Result<IfcModel> convert(const std::string& path, std::string& text, double scale) {
   Messages messages;
@@ -396,6 +457,7 @@ Result<IfcModel> convert(const std::string& path, std::string& text, double scal
     return Error::format(path + ": IFC++ read no IFC entity from it" +
                          (messages.texts.empty() ? "" : " (" + messages.texts.front() + ")"));
   }
+  const auto unplaced = dropUnplacedOpenings(*model);
   GeometryConverter converter(model);
   converter.setMessageCallBack(&messages, &Messages::receive);
   converter.convertGeometry();
@@ -409,6 +471,11 @@ Result<IfcModel> convert(const std::string& path, std::string& text, double scal
                           " building elements, none with a body IFC++ could mesh)");
   }
   warn(messages, noTriangles, out);
+  if (!unplaced.empty()) {
+    out.warnings.insert(out.warnings.begin(), std::to_string(unplaced.size()) +
+                                                  " opening(s) without a placement are not cut (" +
+                                                  listed(unplaced) + ")");
+  }
   return out;
 }
 

@@ -53,8 +53,9 @@ struct IfcModel {
 };
 
 // The elements of an IFC file. Errors, one sentence each: Io when the file cannot be read,
-// Format for a file that is no IFC (no STEP header), a truncated one (no END-ISO-10303-21)
-// or one IFC++ cannot parse, Invalid for an IFC without any element geometry or a scale
+// Format for a file that is no IFC (no STEP header), a truncated one (no END-ISO-10303-21),
+// one with an instance number given twice (IFC++'s converter would crash on it) or one IFC++
+// cannot parse, Invalid for an IFC without any element geometry or a scale
 // that is not > 0.
 Result<IfcModel> readIfc(const std::string& path, double scale = 1.0);
 

@@ -225,6 +225,11 @@ TEST(IfcModel, BadFilesGiveOneSentence) {
                   "#2=IFCWALL('1YvctVUKr0kugbFTf53O9L',$,'Wall',$,$,$,$,$,.NOTDEFINED.);\n"
                   "ENDSEC;\nEND-ISO-10303-21;\n",
         "holds no element geometry"}},
+      // The person given #2322, the number of the site's open shell: a mutated copy with
+      // this and other repeats crashed IFC++'s FaceConverter before the check.
+      {"repeated-id.ifc",
+       {std::string(text).replace(text.find("#1=IFCPERSON"), 3, "#2322="),
+        "holds instance #2322 twice"}},
       {"garbage.ifc",
        {kHeader + "#1=IFCWALL(((((;\n#2=12;\n#x=IFCSLAB('a');\n"
                   "ENDSEC;\nEND-ISO-10303-21;\n",
@@ -240,6 +245,22 @@ TEST(IfcModel, BadFilesGiveOneSentence) {
     EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
     EXPECT_NE(msg.find(content.second), std::string::npos) << msg;
   }
+  // An opening whose placement is a reference of the wrong type (IFC++ reads none; its
+  // converter crashed on it): read, that opening not cut, a warning says so.
+  const std::string from = "IFCOPENINGELEMENT('1RBjKX3ZvFfwXeqVcf3G6M',#5,$,$,$,#310,";
+  ASSERT_NE(text.find(from), std::string::npos);
+  std::string unplaced = text;
+  unplaced.replace(unplaced.find(from), from.size(),
+                   "IFCOPENINGELEMENT('1RBjKX3ZvFfwXeqVcf3G6M',#5,$,$,$,#1909,");
+  ASSERT_TRUE(writeFileAtomically(dir + "/unplaced.ifc", unplaced).ok());
+  auto read = readIfc(dir + "/unplaced.ifc");
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(read->elements.size(), 14u);
+  ASSERT_FALSE(read->warnings.empty());
+  EXPECT_NE(read->warnings.front().find("1 opening(s) without a placement are not cut (#311)"),
+            std::string::npos)
+      << read->warnings.front();
+
   auto missing = readModel(dir + "/missing.ifc");
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("cannot be read"), std::string::npos);
