@@ -45,7 +45,6 @@ function meshStats(api, model, id) {
                               ['IFCSLAB', WebIFC.IFCSLAB],
                               ['IFCCOLUMN', WebIFC.IFCCOLUMN], ['IFCDOOR', WebIFC.IFCDOOR],
                               ['IFCWINDOW', WebIFC.IFCWINDOW], ['IFCSPACE', WebIFC.IFCSPACE],
-                              ['IFCWALLSTANDARDCASE', WebIFC.IFCWALLSTANDARDCASE],
                               ['IFCFOOTING', WebIFC.IFCFOOTING],
                               ['IFCSTAIRFLIGHT', WebIFC.IFCSTAIRFLIGHT],
                               ['IFCMEMBER', WebIFC.IFCMEMBER], ['IFCPLATE', WebIFC.IFCPLATE]]) {

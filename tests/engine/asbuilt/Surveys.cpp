@@ -20,7 +20,9 @@ std::vector<mesh::TriangleMesh> labModel(const std::string& path, int wall, doub
   auto meshes = bim::planMeshes(plan);
   EXPECT_TRUE(meshes.ok());
   if (!meshes) return {};
-  if (!path.empty()) EXPECT_TRUE(mesh::writeMeshes(path, *meshes).ok());
+  if (!path.empty()) {
+    EXPECT_TRUE(mesh::writeMeshes(path, *meshes).ok());
+  }
   return *meshes;
 }
 
