@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/TextFile.hpp"
+
 namespace traverse::bim {
 namespace {
 
@@ -536,11 +538,9 @@ Result<IfcCheckReport> checkIfc(const std::string& text) {
 }
 
 Result<IfcCheckReport> checkIfcFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error::io(path + ": cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = checkIfc(ss.str());
+  auto text = readTextFile(path);
+  if (!text) return text.error();
+  auto r = checkIfc(*text);
   if (!r) return Error::format(path + ": " + r.error().message);
   return r;
 }

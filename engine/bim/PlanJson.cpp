@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/TextFile.hpp"
+
 namespace traverse::bim {
 namespace {
 
@@ -120,11 +122,9 @@ Result<FloorPlan> planFromJson(const std::string& text, const std::string& where
 }
 
 Result<FloorPlan> readPlanFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error::io(path + ": cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return planFromJson(ss.str(), path);
+  auto text = readTextFile(path);
+  if (!text) return text.error();
+  return planFromJson(*text, path);
 }
 
 }  // namespace traverse::bim

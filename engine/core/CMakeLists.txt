@@ -1,6 +1,7 @@
 traverse_engine_module(traverse_core
   SOURCES
     AtomicFile.cpp
+    TextFile.cpp
     Parallel.cpp
     PointCloud.cpp
     Progress.cpp

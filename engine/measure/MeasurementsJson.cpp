@@ -9,6 +9,7 @@
 
 #include "core/AtomicFile.hpp"
 #include "measure/Measurements.hpp"
+#include "core/TextFile.hpp"
 
 namespace traverse::measure {
 namespace {
@@ -17,14 +18,6 @@ using nlohmann::json;
 
 Status writeAtomically(const std::string& path, const std::string& text) {
   return writeFileAtomically(path, text);
-}
-
-Result<std::string> readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error::io(path + ": cannot be opened");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 json toJsonItem(const Measurement& m) {
@@ -99,7 +92,7 @@ Status MeasurementList::save(const std::string& path) const {
 }
 
 Result<MeasurementList> MeasurementList::load(const std::string& path) {
-  auto text = readText(path);
+  auto text = readTextFile(path);
   if (!text) return text.error();
   return fromJson(*text, path);
 }

@@ -1,6 +1,7 @@
 // The one translation unit that includes IFC++ and carve (their headers are heavy: the
 // geometry converter is header-only and pulls in every entity it meshes).
 #include "mesh/IfcModel.hpp"
+#include "core/TextFile.hpp"
 
 #include <ifcpp/IFC4/include/IfcDoor.h>
 #include <ifcpp/IFC4/include/IfcElement.h>
@@ -282,15 +283,6 @@ void nameElements(std::vector<IfcElementMesh>& elements, const std::vector<std::
   }
 }
 
-Result<std::string> readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error::io(path + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error::io(path + ": cannot be read");
-  return text.str();
-}
-
 // An instance number given twice (ISO 10303-21 forbids it): IFC++ keeps one of the two, the
 // other's users then hold an entity of the wrong type, and its converter dereferences the
 // null that casts to (measured: a segfault in FaceConverter on a mutated IfcOpenHouse).
@@ -483,7 +475,7 @@ Result<IfcModel> convert(const std::string& path, std::string& text, double scal
 
 Result<IfcModel> readIfc(const std::string& path, double scale) {
   if (!(scale > 0) || !std::isfinite(scale)) return Error::invalid("the model scale must be > 0");
-  auto text = readText(path);
+  auto text = readTextFile(path);
   if (!text) return text.error();
   if (auto st = checkStep(path, *text); !st) return st.error();
   try {

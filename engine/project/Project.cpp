@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/AtomicFile.hpp"
+#include "core/TextFile.hpp"
 
 namespace traverse::project {
 namespace {
@@ -25,15 +26,6 @@ std::string withoutTrailingSlash(fs::path p) {
   std::string s = p.string();
   while (s.size() > 1 && s.back() == '/') s.pop_back();
   return s;
-}
-
-Result<std::string> readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error::io(path + ": cannot be opened");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) return Error::io(path + ": cannot be read");
-  return s.str();
 }
 
 }  // namespace
@@ -89,7 +81,7 @@ Result<Project> loadProject(const std::string& path) {
   if (!fs::exists(file, ec)) {
     return Error::io(folder + ": is not a Traverse project (it holds no project.json)");
   }
-  auto text = readText(file);
+  auto text = readTextFile(file);
   if (!text) return text.error();
   auto project = projectFromJson(*text, folder, file);
   if (project && project->name.empty()) project->name = fs::path(folder).filename().string();
@@ -114,7 +106,7 @@ Result<ProcessingRun> slamRunFromFolder(const std::string& resultFolder) {
   const std::string reportPath = (fs::path(run.resultFolder) / "report.json").string();
   std::error_code ec;
   if (!fs::exists(reportPath, ec)) return run;
-  auto text = readText(reportPath);
+  auto text = readTextFile(reportPath);
   if (!text) return text.error();
   nlohmann::json report = nlohmann::json::parse(*text, nullptr, false);
   if (report.is_discarded() || !report.is_object()) {

@@ -23,6 +23,7 @@
 #include <memory>
 #include <tuple>
 
+#include "ExportModelDriver.hpp"
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
 #include "WindowFixture.hpp"
@@ -55,7 +56,7 @@ class ExportModelWindowTest : public QObject {
 
  private:
   // Clicks Export and waits; the exported (true) or failed (false) signal's text.
-  std::pair<bool, QString> exportNow();
+  std::pair<bool, QString> exportNow() { return exportAndWait(dialog_); }
   void checkOnly(std::initializer_list<Format> formats);
 
   std::unique_ptr<MainWindow> window_;
@@ -80,16 +81,6 @@ void ExportModelWindowTest::initTestCase() {
   QVERIFY(dialog_->poseTreeEdit()->text().isEmpty());  // a plain cloud: no SLAM result
   dialog_->folderEdit()->setText(scratch_.path());
   dialog_->nameEdit()->setText(QStringLiteral("lab"));
-}
-
-std::pair<bool, QString> ExportModelWindowTest::exportNow() {
-  QSignalSpy exported(dialog_, &ExportModelDialog::exported);
-  QSignalSpy failed(dialog_, &ExportModelDialog::failed);
-  QTest::mouseClick(dialog_->controls()->startButton(), Qt::LeftButton);
-  for (int i = 0; i < 2400 && exported.isEmpty() && failed.isEmpty(); ++i) QTest::qWait(100);
-  if (!exported.isEmpty()) return {true, exported.takeFirst().at(1).toString()};
-  if (!failed.isEmpty()) return {false, failed.takeFirst().at(0).toString()};
-  return {false, QStringLiteral("(no answer in 240 s)")};
 }
 
 void ExportModelWindowTest::checkOnly(std::initializer_list<Format> formats) {

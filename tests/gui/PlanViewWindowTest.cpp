@@ -27,6 +27,7 @@
 #include <memory>
 #include <sstream>
 
+#include "ExportModelDriver.hpp"
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
 #include "WindowFixture.hpp"
@@ -62,7 +63,7 @@ class PlanViewWindowTest : public QObject {
   void theSavedPlanReadsBackAndExports();
 
  private:
-  std::pair<bool, QString> exportNow();
+  std::pair<bool, QString> exportNow() { return exportAndWait(dialog_); }
   void clickAt(const Eigen::Vector2d& p);
 
   std::unique_ptr<MainWindow> window_;
@@ -107,16 +108,6 @@ void PlanViewWindowTest::initTestCase() {
   text << in.rdbuf();
   original_ = text.str();
   QVERIFY(!original_.empty());
-}
-
-std::pair<bool, QString> PlanViewWindowTest::exportNow() {
-  QSignalSpy exported(dialog_, &ExportModelDialog::exported);
-  QSignalSpy failed(dialog_, &ExportModelDialog::failed);
-  QTest::mouseClick(dialog_->controls()->startButton(), Qt::LeftButton);
-  for (int i = 0; i < 2400 && exported.isEmpty() && failed.isEmpty(); ++i) QTest::qWait(100);
-  if (!exported.isEmpty()) return {true, exported.takeFirst().at(1).toString()};
-  if (!failed.isEmpty()) return {false, failed.takeFirst().at(0).toString()};
-  return {false, QStringLiteral("(no answer in 240 s)")};
 }
 
 void PlanViewWindowTest::clickAt(const Eigen::Vector2d& p) {
