@@ -111,6 +111,8 @@ TEST(Asbuilt, RegistrationRecoversAShiftedTurnedSurveyBeforeMeasuring) {
     EXPECT_NE(r->warnings[0].find("ICP from the survey as it lies"), std::string::npos);
   }
   const Eigen::Isometry3d error = r->registration->T_a_b * T_design_survey.inverse();
+  std::cout << "recovered within " << error.translation().norm() * 1000 << " mm, "
+            << Eigen::AngleAxisd(error.rotation()).angle() * 180 / M_PI << " deg\n";
   EXPECT_LT(error.translation().norm(), 0.005);
   EXPECT_LT(Eigen::AngleAxisd(error.rotation()).angle() * 180 / M_PI, 0.05);
   expectOnlyTheMovedWallOff(*r);
