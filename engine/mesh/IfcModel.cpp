@@ -24,6 +24,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <unordered_set>
@@ -63,10 +64,12 @@ std::string lower(std::string s) {
 }
 
 // IFC++ decodes STEP strings into wide strings with the C library's multibyte functions:
-// they need a UTF-8 character type. Set for the read, the caller's restored after.
+// they need a UTF-8 character type. Set for the read, the caller's restored after. The
+// locale is the process's: one IFC read at a time holds it (a second waits), so two reads
+// on two threads never restore each other's setting halfway.
 class Utf8Ctype {
  public:
-  Utf8Ctype() {
+  Utf8Ctype() : lock_(mutex()) {
     const char* now = std::setlocale(LC_CTYPE, nullptr);
     previous_ = now ? now : "C";
     if (!std::setlocale(LC_CTYPE, "C.UTF-8")) std::setlocale(LC_CTYPE, "en_US.UTF-8");
@@ -76,6 +79,11 @@ class Utf8Ctype {
   Utf8Ctype& operator=(const Utf8Ctype&) = delete;
 
  private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
   std::string previous_;
 };
 

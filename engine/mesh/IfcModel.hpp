@@ -24,8 +24,9 @@
 // Triangles are as the converter's faces wind them (outward for its closed solids); an
 // element whose solids are closed and enclose a negative volume is turned outward.
 //
-// Not thread-safe: IFC++ needs a UTF-8 character type (LC_CTYPE), which is process-wide; it is
-// set for the read and restored after. Cost: the file's entities, plus one CSG subtraction per
+// Threads: IFC++ needs a UTF-8 character type (LC_CTYPE), which is process-wide; it is set for
+// the read and restored after, and reads on several threads take turns (one holds it at a
+// time). Other code reading LC_CTYPE during a read sees UTF-8. Cost: the file's entities, plus one CSG subtraction per
 // opening (IfcOpenHouse, 2,900 lines: well under a second).
 #include <cstddef>
 #include <string>

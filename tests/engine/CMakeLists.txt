@@ -17,5 +17,8 @@ add_subdirectory(asbuilt)
 add_test(NAME isa.same_figures_with_sse2_kernels
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isa/same_figures.sh $<TARGET_FILE:images_tests>
           $<TARGET_FILE:slam_tests>)
+# It reruns the image and SLAM cases twice (best and SSE2 kernels): 338-345 s in a clean
+# clone's run; two suites at once on 2 cores took it past the suite's 900 s default, so its
+# hang guard is 2700 s.
 set_tests_properties(isa.same_figures_with_sse2_kernels PROPERTIES LABELS "isa;images;slam"
-  ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA}")
+  TIMEOUT 2700 ENVIRONMENT "TRAVERSE_SHARED_DATA=${TRAVERSE_SHARED_DATA}")
