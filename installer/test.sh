@@ -30,7 +30,8 @@ if [ "$sanitized" = 1 ]; then
   # them between runs).
   echo "== test: fuzz replays under ASan + UBSan (build-sanitize/)"
   start=$SECONDS
-  TRAVERSE_PRESET=fuzz-replays-sanitized "$root/installer/build.sh"
+  TRAVERSE_PRESET=fuzz-replays-sanitized "$root/installer/build.sh" \
+    -DTRAVERSE_SHARED_DATA="$TRAVERSE_SHARED_DATA"
   (cd "$root" && ctest --preset fuzz-replays-sanitized) || rc=$?
   echo "== test: sanitized fuzz replays took $((SECONDS - start)) s (build and run)"
 fi
