@@ -101,8 +101,8 @@ class Icp {
   // Pairs every sample moved by T (A's local frame) within `reach`.
   Pairing pair(const Eigen::Isometry3d& T, double reach) const {
     Pairing p;
-    const auto& samples_ = *this->samples_;
-    const std::size_t n = samples_.size();
+    const auto& samples = *samples_;
+    const std::size_t n = samples.size();
     p.residual.assign(n, std::numeric_limits<float>::quiet_NaN());
     p.distance2.assign(n, 0.0f);
     p.normal.assign(n, Eigen::Vector3f::Zero());
@@ -112,7 +112,7 @@ class Icp {
           Neighbours nb;
           Eigen::Vector3d normal;
           for (std::size_t i = n * k / kBlocks; i < n * (k + 1) / kBlocks; ++i) {
-            const Eigen::Vector3d x = T * samples_[i];
+            const Eigen::Vector3d x = T * samples[i];
             const auto found =
                 internal::nearestPoint(grid_, x.cast<float>(), static_cast<float>(reach), nb);
             if (found.second < 0) continue;
@@ -150,15 +150,15 @@ class Icp {
     const double scale2 = scale * scale;
     std::vector<Mat6> hBlock(kBlocks, Mat6::Zero());
     std::vector<Vec6> gBlock(kBlocks, Vec6::Zero());
-    const auto& samples_ = *this->samples_;
-    const std::size_t n = samples_.size();
+    const auto& samples = *samples_;
+    const std::size_t n = samples.size();
     parallelFor(
         kBlocks,
         [&](std::size_t k) {
           for (std::size_t i = n * k / kBlocks; i < n * (k + 1) / kBlocks; ++i) {
             const float r = p.residual[i];
             if (std::isnan(r) || std::abs(r) > cut) continue;
-            const Eigen::Vector3d x = T * samples_[i];
+            const Eigen::Vector3d x = T * samples[i];
             const Eigen::Vector3d nn = p.normal[i].cast<double>();
             Vec6 J;
             J << x.cross(nn), nn;
@@ -277,48 +277,43 @@ Result<Registration> registerClouds(const PointCloud& a, const PointCloud& b,
   Registration r;
   r.samples = samples.size();
   double reach = s.maxCorrespondence;
-  // Stage 1 (the coarse samples) stops at ten times the thresholds, stage 2 (all) at them.
-  bool fine = !twoStages;
-  icp.use(fine ? samples : coarse);
-  // Each stage has maxIterations of its own (a coarse iteration costs a tenth of a fine one).
-  int stageIterations = 0;
-  for (r.iterations = 0; stageIterations < s.maxIterations || !fine;) {
-    if (stageIterations >= s.maxIterations) {  // the coarse stage's budget is spent
-      fine = true;
-      icp.use(samples);
-      stageIterations = 0;
-    }
-    if (progress.cancelled()) return Error::cancelled();
-    const Pairing p = icp.pair(T, reach);
-    Vec6 xi;
-    if (!icp.step(T, p, xi)) {
-      if (r.iterations == 0) {
-        return Error::invalid("no part of B lies within " + std::to_string(s.maxCorrespondence) +
-                              " m of A: the clouds do not overlap from this initial transform");
-      }
-      if (fine) break;
-      fine = true;  // too few coarse pairs left: go on with all samples
-      icp.use(samples);
-      stageIterations = 0;
-      continue;
-    }
-    T = applyStep(xi, T);
-    ++r.iterations;
-    ++stageIterations;
-    const double rms = std::sqrt(p.sumDistance2 / double(std::max<std::size_t>(1, p.paired)));
-    reach = std::clamp(3.0 * rms, s.minCorrespondence, reach);
-    progress.report((fine ? 0.5 : 0.0) + 0.5 * double(stageIterations) / s.maxIterations,
-                    fine ? "ICP (all samples)" : "ICP (coarse samples)");
-    const double loose = fine ? 1.0 : 10.0;
-    if (xi.head<3>().norm() < loose * s.stopRotation &&
-        xi.tail<3>().norm() < loose * s.stopTranslation) {
-      if (fine) {
-        r.converged = true;
+  // Stage 1 (the coarse samples) stops at ten times the thresholds, stage 2 (all) at them;
+  // each has maxIterations of its own (a coarse iteration costs a tenth of a fine one). A
+  // coarse stage that runs out of pairs or iterations hands on to the fine one.
+  struct Stage {
+    const std::vector<Eigen::Vector3d>* samples;
+    double loose;
+  };
+  std::vector<Stage> stages;
+  if (twoStages) stages.push_back({&coarse, 10.0});
+  stages.push_back({&samples, 1.0});
+  for (std::size_t st = 0; st < stages.size() && !r.converged; ++st) {
+    const bool last = st + 1 == stages.size();
+    icp.use(*stages[st].samples);
+    for (int it = 0; it < s.maxIterations; ++it) {
+      if (progress.cancelled()) return Error::cancelled();
+      const Pairing p = icp.pair(T, reach);
+      Vec6 xi;
+      if (!icp.step(T, p, xi)) {
+        if (r.iterations == 0) {
+          return Error::invalid("no part of B lies within " +
+                                std::to_string(s.maxCorrespondence) +
+                                " m of A: the clouds do not overlap from this initial transform");
+        }
         break;
       }
-      fine = true;
-      icp.use(samples);
-      stageIterations = 0;
+      T = applyStep(xi, T);
+      ++r.iterations;
+      const double rms = std::sqrt(p.sumDistance2 / double(std::max<std::size_t>(1, p.paired)));
+      reach = std::clamp(3.0 * rms, s.minCorrespondence, reach);
+      progress.report((double(st) + double(it + 1) / s.maxIterations) / double(stages.size()),
+                      last ? "ICP (all samples)" : "ICP (coarse samples)");
+      const double loose = stages[st].loose;
+      if (xi.head<3>().norm() < loose * s.stopRotation &&
+          xi.tail<3>().norm() < loose * s.stopTranslation) {
+        r.converged = last;
+        break;
+      }
     }
   }
   icp.use(samples);
