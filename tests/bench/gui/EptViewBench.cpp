@@ -84,15 +84,26 @@ bool makeBuilding(std::size_t n, const std::string& ply, const std::string& ept)
          WEXITSTATUS(status) == 0;
 }
 
-void benchEpt(gui::CloudView& view, double m, const std::string& ept, int frames) {
+void benchEpt(gui::CloudView& view, double m, const std::string& ept,
+              const EptBenchSettings& settings) {
+  const int frames = settings.frames;
+  const std::string& screenshot = settings.screenshot;
   view.removeAll();
   malloc_trim(0);
   auto t0 = Clock::now();
   auto reader = octree::EptReader::open(ept);
   if (!reader.ok()) return;
+  const double floorZ = reader->info().boundsConforming.empty()
+                            ? reader->info().bounds.min.z()
+                            : reader->info().boundsConforming.min.z();
   const int id =
       view.addOctree(std::make_shared<const octree::EptReader>(std::move(reader).value()));
   gui::OctreeLayer& layer = *view.octreeLayer(id);
+  if (settings.clipAbove >= 0) view.setClipAbove(floorZ + settings.clipAbove);
+  if (settings.zoom > 0 && settings.zoom != 1.0) {
+    view.renderer()->GetActiveCamera()->Dolly(settings.zoom);
+    view.render();
+  }
   for (int i = 0; i < 6000 && layer.drawnPoints() == 0; ++i) QTest::qWait(5);
   view.grabImage();  // the first frame with points in it
   const double first = seconds(t0);
@@ -104,6 +115,12 @@ void benchEpt(gui::CloudView& view, double m, const std::string& ept, int frames
   const double refined = seconds(t0);
   const Frame still = medianFrame(view, frames, {});
   const std::size_t stillDrawn = layer.drawnPoints();
+  if (!screenshot.empty()) {
+    const QString path =
+        QStringLiteral("%1-%2M.png").arg(QString::fromStdString(screenshot)).arg(m);
+    if (!view.grabImage().save(path))
+      std::fprintf(stderr, "bench_gui_view: cannot write %s\n", qPrintable(path));
+  }
   const Frame moving = movingFrames(view, frames);
   const std::size_t movingDrawn = layer.drawnPoints();
   view.render();
@@ -118,6 +135,7 @@ void benchEpt(gui::CloudView& view, double m, const std::string& ept, int frames
       moving.wall * 1e3, moving.cpu * 1e3, movingDrawn, pick * 1e3, hit ? "" : " (no hit)",
       layer.residentBytes() / 1048576.0, residentMb());
   std::fflush(stdout);
+  view.setClipAbove(std::nullopt);
   view.removeAll();
 }
 
@@ -153,28 +171,43 @@ void benchWhole(gui::CloudView& view, double m, const std::string& ply, int fram
 
 }  // namespace
 
-void runEptBench(gui::CloudView& view, const std::vector<double>& millions, int frames,
-                 double wholeUpTo) {
-  const QString dir = QDir::temp().filePath(
-      QStringLiteral("traverse-view-bench-%1").arg(QApplication::applicationPid()));
+void runEptBench(gui::CloudView& view, const std::vector<double>& millions,
+                 const EptBenchSettings& settings) {
+  const bool keep = !settings.keep.empty();
+  const QString dir =
+      keep ? QString::fromStdString(settings.keep)
+           : QDir::temp().filePath(
+                 QStringLiteral("traverse-view-bench-%1").arg(QApplication::applicationPid()));
   QDir().mkpath(dir);
   const gui::PointBudget budget = view.pointBudget();
   std::printf(
-      "EPT budget %llu points still, %llu moving, %zu MB of tiles; resident before "
-      "any cloud %.0f MB; work folder %s\n",
+      "EPT budget %llu points still, %llu moving, %zu MB of tiles; point size %s, EDL %s; "
+      "resident before any cloud %.0f MB; work folder %s\n",
       static_cast<unsigned long long>(budget.still), static_cast<unsigned long long>(budget.moving),
-      budget.memoryMb, residentMb(), qPrintable(dir));
+      budget.memoryMb,
+      view.pointSize() > 0 ? qPrintable(QString::number(view.pointSize())) : "automatic",
+      view.eyeDomeLighting() ? "on" : "off", residentMb(), qPrintable(dir));
   for (double m : millions) {
-    const std::string ply = (dir + QStringLiteral("/building.ply")).toStdString();
-    const std::string ept = (dir + QStringLiteral("/building-ept")).toStdString();
-    QDir(QString::fromStdString(ept)).removeRecursively();
-    if (!makeBuilding(static_cast<std::size_t>(m * 1e6), ply, ept)) break;
-    benchEpt(view, m, ept, frames);
-    if (m <= wholeUpTo) benchWhole(view, m, ply, frames);
-    QDir(QString::fromStdString(ept)).removeRecursively();
-    QFile::remove(QString::fromStdString(ply));
+    const QString stem =
+        keep ? QStringLiteral("/building-%1M").arg(m) : QStringLiteral("/building");
+    const std::string ply = (dir + stem + QStringLiteral(".ply")).toStdString();
+    const std::string ept = (dir + stem + QStringLiteral("-ept")).toStdString();
+    const bool reuse = keep && QFile::exists(QString::fromStdString(ept + "/ept.json")) &&
+                       (m > settings.wholeUpTo || QFile::exists(QString::fromStdString(ply)));
+    if (reuse) {
+      std::printf("%5.1f M index: kept from an earlier run (%s)\n", m, ept.c_str());
+    } else {
+      QDir(QString::fromStdString(ept)).removeRecursively();
+      if (!makeBuilding(static_cast<std::size_t>(m * 1e6), ply, ept)) break;
+    }
+    benchEpt(view, m, ept, settings);
+    if (m <= settings.wholeUpTo) benchWhole(view, m, ply, settings.frames);
+    if (!keep) {
+      QDir(QString::fromStdString(ept)).removeRecursively();
+      QFile::remove(QString::fromStdString(ply));
+    }
   }
-  QDir(dir).removeRecursively();
+  if (!keep) QDir(dir).removeRecursively();
 }
 
 }  // namespace traverse::bench

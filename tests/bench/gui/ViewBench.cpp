@@ -6,7 +6,14 @@
 // With --ept [--whole-up-to M] it opens a generated building as an EPT index and (up to M
 // millions, 10 by default) as the whole cloud, side by side (EptViewBench.cpp): index time,
 // first frame, refinement, still and moving frames (the camera turning 1 degree a frame),
-// pick, resident memory.
+// pick, resident memory. --keep DIR makes the building and index in DIR and leaves them there
+// for the next run (which reuses them: no 60 s of generating and indexing per 30 M run);
+// --screenshot STEM saves each size's refined still frame as STEM-<millions>M.png.
+// --budget STILL,MOVING sets the indexed cloud's point budget (the window's default
+// otherwise), --point-size PX the point size (automatic otherwise), --edl turns on eye-dome
+// lighting, --zoom F moves the camera F times closer to the building's centre than the
+// overview, --clip-above H hides the points more than H m above the lowest (View > Hide
+// Points Above: the rooms seen from above, not the ceiling).
 // --lod sets the level-of-detail subset (the view's default otherwise; the window uses
 // 300 k), --frames the frames whose median is reported (5). Frames are wall time and, in
 // brackets, the process's CPU time (all threads) over the frame.
@@ -26,6 +33,7 @@
 #include "core/PointCloud.hpp"
 #include "window/CloudView.hpp"
 #include "window/Window.hpp"
+#include "window/octree/PointBudget.hpp"
 
 using namespace traverse;
 using bench::Clock;
@@ -33,6 +41,24 @@ using bench::Frame;
 using bench::seconds;
 
 namespace {
+
+const char* const kUsage =
+    "usage: bench_gui_view [--lod N] [--frames K] [MILLIONS...]   (default 1 10 30)\n"
+    "       bench_gui_view --ept [--whole-up-to M] [--frames K] [--budget STILL,MOVING]\n"
+    "                      [--point-size PX] [--edl] [--keep DIR] [--screenshot STEM] "
+    "[--zoom F] [--clip-above H] [MILLIONS...]\n"
+    "  --lod N            level-of-detail subset of a whole cloud while moving (view default)\n"
+    "  --frames K         frames whose median is reported (5)\n"
+    "  --ept              a generated building as an EPT index beside the whole cloud\n"
+    "  --whole-up-to M    the whole cloud too, up to M millions (10)\n"
+    "  --budget S,M       the indexed cloud's point budget, still and moving (window default)\n"
+    "  --point-size PX    point size in pixels (automatic)\n"
+    "  --edl              eye-dome lighting on\n"
+    "  --keep DIR         make the building and its index in DIR and keep them for later runs\n"
+    "  --zoom F           move the camera F times closer than the overview (1)\n"
+    "  --clip-above H     hide the points more than H m above the building's floor\n"
+    "  --screenshot STEM  save the refined still frame of each size as STEM-<millions>M.png\n"
+    "Run under an X display: xvfb-run -a -s \"-screen 0 1600x1000x24\" bench_gui_view ...\n";
 
 PointCloud hall(std::size_t n) {
   PointCloud cloud;
@@ -83,13 +109,13 @@ Frame medianFrame(gui::CloudView& view, int frames, const std::function<void()>&
 }  // namespace traverse::bench
 
 int main(int argc, char** argv) {
-  gui::useVtkSurfaceFormat();
-  QApplication app(argc, argv);
   std::vector<double> millions;
   long lod = -1;
   int frames = 5;
-  bool ept = false;
-  double wholeUpTo = 10.0;
+  bool ept = false, edl = false;
+  float pointSize = 0.0f;
+  bench::EptBenchSettings settings;
+  gui::PointBudget budget;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--lod" && i + 1 < argc) {
@@ -97,14 +123,43 @@ int main(int argc, char** argv) {
     } else if (arg == "--ept") {
       ept = true;
     } else if (arg == "--whole-up-to" && i + 1 < argc) {
-      wholeUpTo = std::atof(argv[++i]);
+      settings.wholeUpTo = std::atof(argv[++i]);
     } else if (arg == "--frames" && i + 1 < argc) {
       frames = std::max(1, std::atoi(argv[++i]));
+    } else if (arg == "--keep" && i + 1 < argc) {
+      settings.keep = argv[++i];
+    } else if (arg == "--screenshot" && i + 1 < argc) {
+      settings.screenshot = argv[++i];
+    } else if (arg == "--budget" && i + 1 < argc) {
+      unsigned long long still = 0, moving = 0;
+      if (std::sscanf(argv[++i], "%llu,%llu", &still, &moving) != 2 || still == 0 || moving == 0) {
+        std::fprintf(stderr,
+                     "bench_gui_view: --budget wants STILL,MOVING points (e.g. 750000,80000)\n");
+        return 2;
+      }
+      budget.still = still;
+      budget.moving = moving;
+    } else if (arg == "--point-size" && i + 1 < argc) {
+      pointSize = static_cast<float>(std::atof(argv[++i]));
+    } else if (arg == "--edl") {
+      edl = true;
+    } else if (arg == "--help" || arg == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    } else if (arg == "--zoom" && i + 1 < argc) {
+      settings.zoom = std::atof(argv[++i]);
+    } else if (arg == "--clip-above" && i + 1 < argc) {
+      settings.clipAbove = std::atof(argv[++i]);
+    } else if (arg.empty() || arg[0] == '-') {
+      std::fprintf(stderr, "bench_gui_view: unknown option %s\n%s", arg.c_str(), kUsage);
+      return 2;
     } else {
       millions.push_back(std::atof(argv[i]));
     }
   }
   if (millions.empty()) millions = {1, 10, 30};
+  gui::useVtkSurfaceFormat();
+  QApplication app(argc, argv);
   gui::CloudView view;
   view.resize(1280, 800);
   if (lod >= 0) view.setLodThreshold(static_cast<std::size_t>(lod));
@@ -113,9 +168,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_gui_view: no window (is there an X display?)\n");
     return 1;
   }
+  view.setPointBudget(budget);
+  view.setPointSize(pointSize);
+  if (edl) view.setEyeDomeLighting(true);
   std::printf("view 1280 x 800, level-of-detail subset %zu points\n", view.lodThreshold());
   if (ept) {
-    bench::runEptBench(view, millions, frames, wholeUpTo);
+    settings.frames = frames;
+    bench::runEptBench(view, millions, settings);
     return 0;
   }
   for (double m : millions) {
