@@ -47,6 +47,8 @@ add_library(traverse_window STATIC
   measure/SectionView.cpp
   octree/OctreeLayer.cpp
   octree/PointBudgetMenu.cpp
+  octree/PointSplat.cpp
+  octree/SplatProp.cpp
   octree/TileLoader.cpp
   planes/PlaneHighlight.cpp
   planes/PlanesDock.cpp

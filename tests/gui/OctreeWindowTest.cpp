@@ -9,6 +9,7 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -48,6 +49,7 @@ class OctreeWindowTest : public QObject {
   void initTestCase();
   void picksEqualTheFullCloud();
   void drawsWithinTheBudgetCoarseToFine();
+  void splatsLookLikeGlPoints();
   void damagedTilesAreReportedAndTheRestShown();
   void aProjectKeepsTheIndexedLayer();
 
@@ -175,6 +177,66 @@ void OctreeWindowTest::drawsWithinTheBudgetCoarseToFine() {
   const QImage edl = view->grabImage();
   QVERIFY(nonBackgroundFraction(edl, CloudView::backgroundColour()) > 0.05);
   QVERIFY(!saveArtifact(window->grab().toImage(), QStringLiteral("octree_lab_still")).isEmpty());
+}
+
+// The indexed layer's tiles are splatted on the CPU (SplatProp); the same points as a cloud
+// layer are drawn by VTK as GL points: both must give the same picture in each colour mode,
+// at another point size, with points hidden above a height and with EDL.
+void OctreeWindowTest::splatsLookLikeGlPoints() {
+  auto window = openWindow({eptPath_}, {400000, 5000, 1024});
+  QVERIFY(window != nullptr);
+  CloudView* view = window->view();
+  OctreeLayer* octree = view->octreeLayer(0);
+  QVERIFY(octree != nullptr);
+  QVERIFY(settle(*view, *octree));
+  // The shown tiles' points as one cloud (world positions kept), drawn by VTK.
+  const auto tiles = octree->shownTiles();
+  QVERIFY(!tiles.empty());
+  PointCloud drawn;
+  drawn.origin = tiles.front()->origin;
+  for (const auto& tile : tiles) {
+    for (std::size_t i = 0; i < tile->size(); ++i) {
+      drawn.pushFrom(*tile, i);
+      drawn.positions.back() = (tile->world(i) - drawn.origin).cast<float>();
+    }
+  }
+  QCOMPARE(drawn.size(), octree->drawnPoints());
+  QVERIFY(drawn.size() > 300000);
+  QCOMPARE(view->addCloud(drawn), 1);
+  const auto both = [&](const char* what) {
+    view->setLayerVisible(0, false);
+    view->setLayerVisible(1, true);
+    const QImage gl = view->grabImage();
+    view->setLayerVisible(1, false);
+    view->setLayerVisible(0, true);
+    const bool settled = settle(*view, *octree);
+    const QImage splat = view->grabImage();
+    const double shown = nonBackgroundFraction(splat, CloudView::backgroundColour());
+    const double differ = differingFraction(gl, splat, 24);
+    qInfo("%s: %.1f %% of the view shows points, %.3f %% of it differs", what, 100 * shown,
+          100 * differ / std::max(shown, 1e-9));
+    view->setLayerVisible(1, true);
+    return settled && shown > 0.05 &&
+                   nonBackgroundFraction(gl, CloudView::backgroundColour()) > 0.05
+               ? differ / shown
+               : 1.0;
+  };
+  // Measured: 0.003-0.009 % of the shown pixels differ, 0.41 % with EDL (ties between points
+  // at one depth); bound 2 %. Splats moved by one pixel made 15.6 % differ.
+  QVERIFY(both("height") < 0.02);
+  view->setColourMode(ColourMode::Intensity);
+  QVERIFY(both("intensity") < 0.02);
+  view->setColourMode(ColourMode::Height);
+  view->setPointSize(4);
+  QVERIFY(both("4 px points") < 0.02);
+  view->setPointSize(0);
+  const Bounds box = octree->sceneBounds();
+  view->setClipAbove(view->sceneOrigin().z() + 0.5 * (box.min.z() + box.max.z()));
+  QVERIFY(both("hidden above mid-height") < 0.02);
+  view->setClipAbove(std::nullopt);
+  view->setEyeDomeLighting(true);
+  QVERIFY(both("eye-dome lighting") < 0.02);
+  QVERIFY(!saveArtifact(view->grabImage(), QStringLiteral("octree_lab_splat_edl")).isEmpty());
 }
 
 void OctreeWindowTest::damagedTilesAreReportedAndTheRestShown() {

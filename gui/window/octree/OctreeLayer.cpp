@@ -1,18 +1,17 @@
 #include "OctreeLayer.hpp"
 
-#include <vtkActor.h>
 #include <vtkFloatArray.h>
 #include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkScalarsToColors.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <utility>
 
+#include "SplatProp.hpp"
 #include "TileLoader.hpp"
 #include "octree/EptReader.hpp"
 #include "window/ColourRange.hpp"
@@ -20,11 +19,14 @@
 namespace traverse::gui {
 namespace {
 
+constexpr std::uint32_t kPlainGrey = 0xffccccccu;  // RGBA 0.8 grey, opaque: no colouring field
+
 // Memory of a resident tile: its decoded fields, the VTK arrays (height and the colouring
-// fields as floats, 4-byte ids) and what the GL driver keeps (float positions, RGBA colours).
+// fields as floats, 4-byte ids) and its mapped RGBA colours (SplatProp draws from these; no
+// GL copy is kept).
 std::size_t tileBytes(const PointCloud& cloud, vtkPolyData* poly) {
   const std::size_t n = cloud.size();
-  std::size_t bytes = n * (sizeof(Eigen::Vector3f) + 4 /* ids */ + 16 /* GL copy */ + 4 /* RGBA */);
+  std::size_t bytes = n * (sizeof(Eigen::Vector3f) + 4 /* ids */ + 4 /* RGBA */);
   bytes += cloud.intensity.size() * 4 + cloud.time.size() * 4 + cloud.label.size() * 2 +
            cloud.color.size() * 3;
   vtkPointData* data = poly->GetPointData();
@@ -40,7 +42,12 @@ std::size_t tileBytes(const PointCloud& cloud, vtkPolyData* poly) {
 struct OctreeLayer::Tile {
   std::shared_ptr<const PointCloud> cloud;
   vtkSmartPointer<vtkPolyData> poly;
-  vtkSmartPointer<vtkActor> actor;
+  vtkSmartPointer<vtkUnsignedCharArray> rgba;  // null: plain grey
+  // What `rgba` was mapped from: the table, its modification time after mapping, the array.
+  const vtkScalarsToColors* colouredWith = nullptr;
+  vtkMTimeType colouredAt = 0;
+  const vtkDataArray* colouredFrom = nullptr;
+  bool shown = false;
   std::size_t bytes = 0;
   std::uint64_t lastUsed = 0;
 };
@@ -50,7 +57,14 @@ OctreeLayer::OctreeLayer(std::shared_ptr<const octree::EptReader> reader, vtkRen
     : reader_(std::move(reader)),
       renderer_(renderer),
       shift_(shift),
-      tree_(reader_->nodes(), reader_->info().span) {
+      tree_(reader_->nodes(), reader_->info().span),
+      prop_(SplatProp::New()) {
+  const Bounds b = sceneBounds();
+  const double bounds[6] = {b.min.x(), b.max.x(), b.min.y(), b.max.y(), b.min.z(), b.max.z()};
+  prop_->setSceneBounds(bounds);
+  prop_->setPlainColour(kPlainGrey);
+  prop_->setPointSize(style_.pointSize);
+  renderer_->AddViewProp(prop_);
   // The worker's results come back through this object's event queue (dropped if it is gone).
   loader_ = std::make_unique<TileLoader>(reader_, shift_.z(), [this](LoadedTile tile) {
     QMetaObject::invokeMethod(
@@ -61,7 +75,8 @@ OctreeLayer::OctreeLayer(std::shared_ptr<const octree::EptReader> reader, vtkRen
 
 OctreeLayer::~OctreeLayer() {
   loader_.reset();  // joins the worker before the tiles go
-  for (const auto& [node, tile] : tiles_) renderer_->RemoveActor(tile->actor);
+  renderer_->RemoveViewProp(prop_);
+  prop_->Delete();
 }
 
 std::uint64_t OctreeLayer::totalPoints() const {
@@ -108,17 +123,28 @@ void OctreeLayer::update(const octree::ViewVolume& view, bool moving) {
   showChosen();
 }
 
+// The chosen tiles that are resident go to the prop, coloured by the current style.
 void OctreeLayer::showChosen() {
-  for (auto& [node, tile] : tiles_) tile->actor->SetVisibility(false);
+  for (auto& [node, tile] : tiles_) tile->shown = false;
   drawn_ = 0;
-  if (!visible_) return;
-  for (std::size_t node : chosen_) {
-    auto it = tiles_.find(node);
-    if (it == tiles_.end()) continue;
-    it->second->actor->SetVisibility(true);
-    it->second->lastUsed = frame_;
-    drawn_ += it->second->cloud->size();
+  std::vector<SplatProp::Set> sets;
+  if (visible_) {
+    for (std::size_t node : chosen_) {
+      auto it = tiles_.find(node);
+      if (it == tiles_.end()) continue;
+      Tile& tile = *it->second;
+      tile.shown = true;
+      tile.lastUsed = frame_;
+      drawn_ += tile.cloud->size();
+      colourTile(tile);
+      const auto* rgba = tile.rgba != nullptr
+                             ? reinterpret_cast<const std::uint32_t*>(tile.rgba->GetPointer(0))
+                             : nullptr;
+      sets.push_back({tile.cloud->positions.data(), rgba, tile.cloud->size()});
+    }
   }
+  prop_->setSets(std::move(sets), shift_);
+  prop_->SetVisibility(visible_);
 }
 
 void OctreeLayer::setVisible(bool visible) {
@@ -129,24 +155,35 @@ void OctreeLayer::setVisible(bool visible) {
 
 void OctreeLayer::setStyle(const TileStyle& style) {
   style_ = style;
-  for (auto& [node, tile] : tiles_) styleTile(*tile);
+  prop_->setPointSize(style_.pointSize);
+  prop_->setHidePlane(style_.clip);
+  showChosen();
 }
 
-void OctreeLayer::styleTile(Tile& tile) const {
-  auto* mapper = vtkPolyDataMapper::SafeDownCast(tile.actor->GetMapper());
-  const bool has =
-      style_.array != nullptr && tile.poly->GetPointData()->GetArray(style_.array) != nullptr;
-  mapper->SetScalarVisibility(has);
-  if (style_.lut != nullptr) mapper->SetLookupTable(style_.lut);
-  if (has) mapper->SelectColorArray(style_.array);
-  mapper->RemoveAllClippingPlanes();
-  if (style_.clip != nullptr) mapper->AddClippingPlane(style_.clip);
-  tile.actor->GetProperty()->SetPointSize(style_.pointSize);
+// The tile's colours from the style's array and table (the mapping VTK's mapper would do),
+// mapped again only when the array, the table or the table's range changed.
+void OctreeLayer::colourTile(Tile& tile) const {
+  vtkDataArray* values = style_.array != nullptr && style_.lut != nullptr
+                             ? tile.poly->GetPointData()->GetArray(style_.array)
+                             : nullptr;
+  if (values == nullptr) {
+    tile.rgba = nullptr;
+    tile.colouredWith = nullptr;
+    return;
+  }
+  if (tile.rgba != nullptr && tile.colouredWith == style_.lut && tile.colouredFrom == values &&
+      tile.colouredAt == style_.lut->GetMTime()) {
+    return;
+  }
+  tile.rgba.TakeReference(style_.lut->MapScalars(values, VTK_COLOR_MODE_DEFAULT, -1, VTK_RGBA));
+  tile.colouredWith = style_.lut;
+  tile.colouredFrom = values;
+  tile.colouredAt = style_.lut->GetMTime();
 }
 
 void OctreeLayer::addRange(ColourRange& range, const char* array) const {
   for (const auto& [node, tile] : tiles_) {
-    if (!tile->actor->GetVisibility() && tree_.nodes()[node].key.d > 0) continue;
+    if (!tile->shown && tree_.nodes()[node].key.d > 0) continue;
     auto* values = vtkFloatArray::SafeDownCast(tile->poly->GetPointData()->GetArray(array));
     if (values != nullptr) {
       range.add(values->GetPointer(0), static_cast<std::size_t>(values->GetNumberOfValues()));
@@ -155,8 +192,17 @@ void OctreeLayer::addRange(ColourRange& range, const char* array) const {
 }
 
 std::size_t OctreeLayer::pendingTiles() const {
-  return static_cast<std::size_t>(
-      std::count_if(chosen_.begin(), chosen_.end(), [this](std::size_t n) { return needsRead(n); }));
+  return static_cast<std::size_t>(std::count_if(chosen_.begin(), chosen_.end(),
+                                                [this](std::size_t n) { return needsRead(n); }));
+}
+
+std::vector<std::shared_ptr<const PointCloud>> OctreeLayer::shownTiles() const {
+  std::vector<std::shared_ptr<const PointCloud>> shown;
+  for (std::size_t node : chosen_) {
+    auto it = tiles_.find(node);
+    if (it != tiles_.end() && it->second->shown) shown.push_back(it->second->cloud);
+  }
+  return shown;
 }
 
 bool OctreeLayer::needsRead(std::size_t node) const {
@@ -176,19 +222,7 @@ void OctreeLayer::receive(LoadedTile loaded) {
   tile.cloud = std::move(loaded.cloud);
   tile.poly = std::move(loaded.poly);
   tile.bytes = tileBytes(*tile.cloud, tile.poly);
-  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(tile.poly);
-  mapper->UseLookupTableScalarRangeOn();
-  mapper->SetScalarModeToUsePointFieldData();
-  mapper->StaticOn();  // the tile never changes: no pipeline checks each frame
-  tile.actor = vtkSmartPointer<vtkActor>::New();
-  tile.actor->SetMapper(mapper);
-  tile.actor->SetPosition(shift_.x(), shift_.y(), shift_.z());
-  tile.actor->GetProperty()->SetColor(0.8, 0.8, 0.8);
-  tile.actor->SetVisibility(false);
   tile.lastUsed = frame_;
-  styleTile(tile);
-  renderer_->AddActor(tile.actor);
   bytes_ += tile.bytes;
   tiles_.emplace(loaded.node, std::move(owned));
   showChosen();
@@ -201,7 +235,7 @@ void OctreeLayer::evict() {
   if (bytes_ <= limit) return;
   std::vector<std::pair<std::uint64_t, std::size_t>> order;  // last use, node
   for (const auto& [node, tile] : tiles_) {
-    if (tree_.nodes()[node].key.d > 0 && !tile->actor->GetVisibility()) {
+    if (tree_.nodes()[node].key.d > 0 && !tile->shown) {
       order.emplace_back(tile->lastUsed, node);
     }
   }
@@ -209,7 +243,6 @@ void OctreeLayer::evict() {
   for (const auto& [used, node] : order) {
     if (bytes_ <= limit) break;
     auto it = tiles_.find(node);
-    renderer_->RemoveActor(it->second->actor);
     bytes_ -= it->second->bytes;
     tiles_.erase(it);
   }

@@ -4,8 +4,11 @@
 //
 // update() chooses the nodes for the camera (octree::NodeTree::select: screen size within the
 // still or the moving budget), shows those already read and asks the TileLoader for the others
-// in coarse-to-fine order (stale requests are dropped). Tiles arrive through the event loop:
-// each becomes one actor (its VBO uploaded once) and tileArrived() asks for a new frame.
+// in coarse-to-fine order (stale requests are dropped). Tiles arrive through the event loop
+// and tileArrived() asks for a new frame. The shown tiles are drawn by one SplatProp (splatted
+// on the CPU, ~0.1 us of CPU a point against ~0.5 us for a GL point in software GL), their
+// colours mapped through the style's table once per tile and again only when the table or
+// its range or the array changes.
 // Tiles not chosen are kept while the resident ones fit in the memory budget, then dropped
 // least recently used first (the root is kept). A tile that cannot be read (truncated,
 // missing) is reported once through problem() and skipped; the rest of the cloud is shown.
@@ -38,6 +41,7 @@ class EptReader;
 namespace traverse::gui {
 
 class ColourRange;
+class SplatProp;
 class TileLoader;
 struct LoadedTile;
 
@@ -74,6 +78,8 @@ class OctreeLayer : public QObject {
   std::size_t residentTiles() const { return tiles_.size(); }
   std::size_t residentBytes() const { return bytes_; }
   std::size_t pendingTiles() const;  // chosen, not read yet (queued or being read)
+  // The tiles drawn in the last update (their points are what the view shows of the layer).
+  std::vector<std::shared_ptr<const PointCloud>> shownTiles() const;
   // The tiles whose cube `meets` returns true for, read now when not resident (the picker
   // needs every point near its ray, at full resolution). Unreadable tiles are left out.
   std::vector<std::shared_ptr<const PointCloud>> tilesWhere(
@@ -84,9 +90,9 @@ class OctreeLayer : public QObject {
   void problem(const QString& sentence);
 
  private:
-  struct Tile;  // a resident tile: its points, VTK data and actor
+  struct Tile;  // a resident tile: its points, VTK arrays and colours
   void receive(LoadedTile tile);
-  void styleTile(Tile& tile) const;
+  void colourTile(Tile& tile) const;
   void showChosen();
   void evict();
   bool needsRead(std::size_t node) const;  // neither resident nor failed
@@ -104,6 +110,7 @@ class OctreeLayer : public QObject {
   std::uint64_t frame_ = 0;
   std::size_t bytes_ = 0;
   std::size_t drawn_ = 0;
+  SplatProp* prop_;  // draws the shown tiles; owned (New in the constructor, Delete after use)
   std::unique_ptr<TileLoader> loader_;
 };
 
