@@ -10,8 +10,11 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <random>
+#include <tuple>
 
 #include "ImageChecks.hpp"
 #include "SimulatedLab.hpp"
@@ -23,6 +26,7 @@
 #include "window/CloudView.hpp"
 #include "window/MainWindow.hpp"
 #include "window/octree/OctreeLayer.hpp"
+#include "window/octree/PointSplat.hpp"
 #include "window/project/ProjectFeature.hpp"
 
 namespace traverse::gui::test {
@@ -50,6 +54,7 @@ class OctreeWindowTest : public QObject {
   void picksEqualTheFullCloud();
   void drawsWithinTheBudgetCoarseToFine();
   void splatsLookLikeGlPoints();
+  void splatsAreTheSameOnAnyThreadCount();
   void damagedTilesAreReportedAndTheRestShown();
   void aProjectKeepsTheIndexedLayer();
 
@@ -221,8 +226,8 @@ void OctreeWindowTest::splatsLookLikeGlPoints() {
                ? differ / shown
                : 1.0;
   };
-  // Measured: 0.003-0.009 % of the shown pixels differ, 0.41 % with EDL (ties between points
-  // at one depth); bound 2 %. Splats moved by one pixel made 15.6 % differ.
+  // Measured in two runs: 0.003-0.029 % of the shown pixels differ, 0.21-0.41 % with EDL
+  // (ties between points at one depth); bound 2 %. Splats moved by one pixel: 15.6 %.
   QVERIFY(both("height") < 0.02);
   view->setColourMode(ColourMode::Intensity);
   QVERIFY(both("intensity") < 0.02);
@@ -237,6 +242,68 @@ void OctreeWindowTest::splatsLookLikeGlPoints() {
   view->setEyeDomeLighting(true);
   QVERIFY(both("eye-dome lighting") < 0.02);
   QVERIFY(!saveArtifact(view->grabImage(), QStringLiteral("octree_lab_splat_edl")).isEmpty());
+}
+
+// PointSplat deals rows to threads: 1, 2 or 3 threads must give the same pixels, the nearest
+// of overlapping points must win, and the hide plane must hide.
+void OctreeWindowTest::splatsAreTheSameOnAnyThreadCount() {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<Eigen::Vector3f> points(200000);
+  std::vector<std::uint32_t> rgba(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i] = {u(rng), u(rng), u(rng)};
+    rgba[i] = 0xff000000u | static_cast<std::uint32_t>(rng() & 0xffffffu);
+  }
+  // A perspective view from z = 4 looking down -z (GL's clip matrix: fov 60 deg, 1..10 m).
+  const float f = 1.0f / std::tan(30.0f * float(M_PI) / 180.0f), n = 1.0f, far = 10.0f;
+  Eigen::Matrix4f clipFromView;
+  clipFromView << f / 1.6f, 0, 0, 0, 0, f, 0, 0, 0, 0, (far + n) / (n - far),
+      2 * far * n / (n - far), 0, 0, -1, 0;
+  Eigen::Matrix4f viewFromLocal = Eigen::Matrix4f::Identity();
+  viewFromLocal(2, 3) = -4.0f;
+  SplatSet set{points.data(), rgba.data(), points.size(), clipFromView * viewFromLocal};
+  SplatSettings settings;
+  settings.width = 640;
+  settings.height = 400;
+  settings.pointSize = 3;
+  std::vector<SplatImage> images(3);
+  for (int threads = 1; threads <= 3; ++threads) {
+    settings.threads = threads;
+    splat({set}, settings, images[std::size_t(threads - 1)]);
+  }
+  const auto same = [](const SplatImage& a, const SplatImage& b) {
+    if (a.pixels.size() != b.pixels.size()) return false;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+      if (a.pixels[i].depth != b.pixels[i].depth || a.pixels[i].rgba != b.pixels[i].rgba) {
+        return false;
+      }
+    }
+    return std::tie(a.rowMin, a.rowMax, a.colMin, a.colMax) ==
+           std::tie(b.rowMin, b.rowMax, b.colMin, b.colMax);
+  };
+  QVERIFY(same(images[0], images[1]));
+  QVERIFY(same(images[0], images[2]));
+  std::size_t covered = 0;
+  for (const SplatPixel& p : images[0].pixels) covered += p.depth < 1.0f ? 1 : 0;
+  qInfo("200,000 points of 3 px: %zu of %d pixels covered", covered, 640 * 400);
+  QVERIFY(covered > 640 * 400 / 10);  // measured 51,813 (20 %)
+  // Two points on the axis, the nearer one (z = 0.5) hides the farther (z = -0.5).
+  std::vector<Eigen::Vector3f> pair{{0, 0, -0.5f}, {0, 0, 0.5f}};
+  std::vector<std::uint32_t> colours{0xff0000ffu, 0xff00ff00u};
+  SplatSet two{pair.data(), colours.data(), 2, clipFromView * viewFromLocal};
+  SplatImage image;
+  splat({two}, settings, image);
+  const SplatPixel centre = image.pixels[std::size_t(200 * 640 + 320)];
+  QCOMPARE(centre.rgba, 0xff00ff00u);
+  std::swap(pair[0], pair[1]);
+  std::swap(colours[0], colours[1]);
+  splat({two}, settings, image);
+  QCOMPARE(image.pixels[std::size_t(200 * 640 + 320)].rgba, 0xff00ff00u);  // order does not matter
+  // Hidden above z = 0 (normal -z): only the farther point is left.
+  two.hidePlane = Eigen::Vector4f(0, 0, -1, 0);
+  splat({two}, settings, image);
+  QCOMPARE(image.pixels[std::size_t(200 * 640 + 320)].rgba, 0xff0000ffu);
 }
 
 void OctreeWindowTest::damagedTilesAreReportedAndTheRestShown() {
