@@ -1,8 +1,9 @@
 #include "SplatProp.hpp"
 
-#include <vtkCamera.h>
+#include <vtkMatrix3x3.h>
 #include <vtkMatrix4x4.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLCamera.h>
 #include <vtkOpenGLQuadHelper.h>
 #include <vtkOpenGLRenderUtilities.h>
 #include <vtkOpenGLRenderWindow.h>
@@ -81,12 +82,16 @@ int SplatProp::RenderOpaqueGeometry(vtkViewport* viewport) {
   renderer->GetTiledSizeAndOrigin(&width, &height, &x, &y);
   if (width <= 0 || height <= 0) return 0;
 
-  // Clip from VTK coordinates (the camera's composite projection), then from a set's frame.
-  vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
-      renderer->GetTiledAspectRatio(), -1, 1);
+  // Clip from VTK coordinates: the camera's matrices as VTK's own mappers take them (tiles
+  // and stereo included; VTK keeps them transposed for GL), then from a set's frame.
+  auto* camera = vtkOpenGLCamera::SafeDownCast(renderer->GetActiveCamera());
+  if (camera == nullptr) return 0;
+  vtkMatrix4x4 *viewFromScene = nullptr, *clipFromView = nullptr, *clipFromSceneT = nullptr;
+  vtkMatrix3x3* normals = nullptr;
+  camera->GetKeyMatrices(renderer, viewFromScene, normals, clipFromView, clipFromSceneT);
   Eigen::Matrix4d clipFromScene;
   for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) clipFromScene(r, c) = projection->GetElement(r, c);
+    for (int c = 0; c < 4; ++c) clipFromScene(r, c) = clipFromSceneT->GetElement(c, r);
   }
   Eigen::Matrix4d sceneFromLocal = Eigen::Matrix4d::Identity();
   sceneFromLocal.block<3, 1>(0, 3) = shift_;
