@@ -68,6 +68,7 @@ class Extractor {
     const std::vector<std::size_t> order = seedOrder();
     for (std::size_t k = 0; k < order.size(); ++k) {
       if (progress.cancelled()) return Error::cancelled();
+      roughTurn_ = roughTurn_ || rough_[order[k]];
       if (used_[order[k]]) continue;
       Candidate c = grow(cells_[order[k]]);
       used_[order[k]] = 1;
@@ -81,6 +82,7 @@ class Extractor {
   void fitCells() {
     cells_.assign(grid_.cellCount(), {});
     flat_.assign(grid_.cellCount(), 0);
+    rough_.assign(grid_.cellCount(), 0);
     used_.assign(grid_.cellCount(), 0);
     parallelFor(
         grid_.cellCount(),
@@ -102,7 +104,9 @@ class Extractor {
   // The hypotheses and the cells a plane may take: flat cells no rougher than seedRmsFactor x
   // the cloud's noise (the median flat cell's rms), so that a cell holding a wall's face and
   // a pane behind it neither seeds nor tilts a plane between them; most points first, then
-  // lowest rms, then cell order.
+  // lowest rms, then cell order. Then, once those are used, the rougher flat cells whose
+  // roughness is noise, not layers (see `blurred`): a surface seen only from far or blurred
+  // by the registration (a corridor's end wall seen down its length) is still a plane.
   std::vector<std::size_t> seedOrder() {
     std::vector<double> rms;
     for (std::size_t c = 0; c < cells_.size(); ++c) {
@@ -112,17 +116,42 @@ class Extractor {
     std::nth_element(rms.begin(), rms.begin() + std::ptrdiff_t(rms.size() / 2), rms.end());
     noise_ = rms[rms.size() / 2];
     const double limit = std::max(s_.seedRmsFactor * noise_, s_.minBand / s_.bandSigmas);
+    parallelFor(
+        cells_.size(),
+        [&](std::size_t c) {
+          if (!flat_[c] || cells_[c].rms() <= limit) return;
+          rough_[c] = s_.blurredSeeds && blurred(c, limit);
+          flat_[c] = rough_[c];
+        },
+        s_.threads);
     std::vector<std::size_t> order;
     for (std::size_t c = 0; c < cells_.size(); ++c) {
-      flat_[c] = flat_[c] && cells_[c].rms() <= limit;
       if (flat_[c]) order.push_back(c);
     }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (rough_[a] != rough_[b]) return rough_[a] < rough_[b];
       if (cells_[a].count != cells_[b].count) return cells_[a].count > cells_[b].count;
       return cells_[a].rms() < cells_[b].rms();
     });
     return order;
   }
+
+  // A rough cell's points spread about its plane like noise: an rms at most twice the seeds'
+  // limit (a blur of the cloud's own order; a noise-free cloud's rough cells hold two
+  // surfaces, centimetres apart against its sub-millimetre noise) and at most 1.5 x their
+  // robust sigma (Gaussian noise: 1.0). A second layer (a pane 9.5 cm behind a face holding
+  // 5 % of the points: rms 2.2 cm against a robust sigma of the face's 0.6 cm, 3.6 x) is not.
+  bool blurred(std::size_t c, double limit) const {
+    if (cells_[c].rms() > 2 * limit) return false;
+    std::vector<double> dist;
+    for (const std::uint32_t* i = grid_.cellBegin(c); i != grid_.cellEnd(c); ++i) {
+      dist.push_back(std::abs(cells_[c].distance(points_[*i].cast<double>())));
+    }
+    return cells_[c].rms() <= 1.5 * robustSigma(dist);
+  }
+
+  // A rough cell takes part once the seeds have come to the rough cells.
+  bool open(std::size_t k) const { return flat_[k] && !used_[k] && (!rough_[k] || roughTurn_); }
 
   // The consensus of a hypothesis, refitted with a narrowing band; marks the cells it took.
   Candidate grow(const PlaneFit& seed) {
@@ -137,7 +166,7 @@ class Extractor {
       Indices near;
       dist.clear();
       for (std::size_t k = 0; k < cells_.size(); ++k) {
-        if (!flat_[k] || used_[k]) continue;
+        if (!open(k)) continue;
         if (std::abs(cells_[k].normal.dot(c.fit.normal)) < cosAngle) continue;
         const double e = std::abs(c.fit.distance(cells_[k].centroid));
         if (e > s_.threshold) continue;
@@ -160,7 +189,7 @@ class Extractor {
     }
     // A cell is used up when it lies on the plane; a pane behind a wall's face stays free.
     for (std::size_t k = 0; k < cells_.size(); ++k) {
-      if (flat_[k] && !used_[k] && std::abs(cells_[k].normal.dot(c.fit.normal)) >= cosAngle &&
+      if (open(k) && std::abs(cells_[k].normal.dot(c.fit.normal)) >= cosAngle &&
           std::abs(c.fit.distance(cells_[k].centroid)) <= c.band) {
         used_[k] = 1;
       }
@@ -173,7 +202,8 @@ class Extractor {
   const PlaneSettings& s_;
   PointGrid grid_;
   std::vector<PlaneFit> cells_;
-  std::vector<std::uint8_t> flat_, used_;
+  std::vector<std::uint8_t> flat_, rough_, used_;
+  bool roughTurn_ = false;  // the seeds have come to the rough cells
   double noise_ = 0.0;  // [m] the median flat cell's rms
 };
 

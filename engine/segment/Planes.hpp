@@ -10,7 +10,11 @@
 //    of `threshold`) no rougher than `seedRmsFactor` x the median flat cell (the cloud's
 //    noise: a cell holding a wall's face and a window pane behind it is rougher) are the
 //    hypotheses, largest first: a deterministic RANSAC whose samples are the cells' planes
-//    instead of random point triples.
+//    instead of random point triples. With `blurredSeeds`, then the rougher flat cells whose points spread like
+//    noise (rms at most 1.5 x their robust sigma; a face with a pane behind it spreads in
+//    two layers) seed and take part: a surface seen only from far or blurred by a SLAM's
+//    registration, such as a corridor's end wall seen down its length (2 cm rms against the
+//    side walls' 0.6 cm), is a plane too, found after the smooth ones took their cells.
 // 2. consensus: a hypothesis collects every unused flat cell in the whole cloud whose normal
 //    is within `angleDeg` of its own and whose centroid lies within `threshold` of it (so
 //    coplanar pieces anywhere are one plane before they are split), and those cells' points
@@ -74,6 +78,8 @@ struct PlaneSettings {
   double pillarMaxWidth = 1.0;      // [m] > 0, a tall vertical face narrower than this: pillar
   double minWallHeightShare = 0.6;  // (0, 1], of floor-to-ceiling, a wall's least height
   double minWallHeight = 1.5;       // [m] > 0, a wall's least height without floor and ceiling
+  bool blurredSeeds = false;        // the rough flat cells whose roughness is noise seed last
+                                    // (step 1; the floor plan's default: end walls seen from far)
   int threads = 2;                  // >= 1
   Status validate() const;
 };

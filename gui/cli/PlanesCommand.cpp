@@ -1,4 +1,5 @@
-// traverse planes IN --out planes.json [--threshold M] [--min-area M2] [--cloud OUT.ply]
+// traverse planes IN --out planes.json [--threshold M] [--min-area M2] [--blurred]
+//                 [--cloud OUT.ply]
 #include <ostream>
 
 #include "cli/Command.hpp"
@@ -30,6 +31,7 @@ int runPlanes(const Args& args, Context& ctx) {
       !numberOption(args, "min-area", s.minArea, ctx, kName)) {
     return kExitUsage;
   }
+  s.blurredSeeds = args.has("blurred");
   if (auto st = s.validate(); !st) return fail(ctx, kName, st.error().message, kExitUsage);
   auto cloud = readInputCloud(args.positional().front(), "to find planes in", ctx.progress);
   if (!cloud) return fail(ctx, kName, cloud.error().message);
@@ -59,13 +61,17 @@ std::vector<Command> planesCommands() {
   c.summary = "extract planes with classes (floor, ceiling, wall, pillar, other)";
   c.help =
       "Usage: traverse planes IN --out planes.json [--threshold M] [--min-area M2]\n"
-      "                       [--cloud OUT.ply]\n\n"
+      "                       [--blurred] [--cloud OUT.ply]\n\n"
       "  --out FILE       the planes: id, class, unit normal and offset d (normal . x = d),\n"
       "                   inliers, rms [m], area [m2] and outline (hull, 3-D points)\n"
       "  --threshold M    the consensus band [m] (default 0.10, seed 001's 10 cm)\n"
       "  --min-area M2    smaller pieces are no plane [m2] (default 0.5)\n"
+      "  --blurred        also planes whose points are rougher than the cloud's median\n"
+      "                   noise but spread like noise, after the smooth ones (a wall seen\n"
+      "                   only from far, such as a corridor's end; the floor plan's default)\n"
       "  --cloud OUT      IN with each point's plane (plane_id, -1 for none)\n";
   c.flags.options = {"out", "threshold", "min-area", "cloud"};
+  c.flags.switches = {"blurred"};
   c.run = runPlanes;
   return {c};
 }
