@@ -132,7 +132,9 @@ Result<FloorPlan> extractFloorPlan(const PointCloud& cloud,
   if (progress.cancelled()) return Error::cancelled();
   progress.report(0.9, "rooms");
   auto columns = internal::findColumns(points, drafts, *storey);
-  auto rooms = internal::findRooms(drafts, columns, *storey, settings);
+  auto rooms = internal::findRooms(drafts, columns, *storey, settings);  // low walls stand in rooms
+  auto low = faces.low;
+  internal::joinLowWalls(low, drafts, settings);
   if (viewpoints.empty()) {
     plan.warnings.push_back(
         "no viewpoints: openings are found from recesses only (door leaves, window panes), "
@@ -146,6 +148,10 @@ Result<FloorPlan> extractFloorPlan(const PointCloud& cloud,
   plan.storeys.push_back(st);
   for (std::size_t i = 0; i < drafts.size(); ++i) {
     plan.walls.push_back(finishWall(drafts[i], std::move(openings[i]), st, origin));
+  }
+  for (const auto& d : low) {
+    plan.walls.push_back(finishWall(d, {}, st, origin));
+    plan.walls.back().height = d.top;
   }
   for (auto& r : rooms) {
     for (auto& p : r.polygon) p += origin;

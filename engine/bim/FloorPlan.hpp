@@ -8,7 +8,9 @@
 // 1. planes (segment::extractPlanes): floor and ceiling give the storey's levels.
 // 2. wall faces: vertical planes whose points reach within `ceilingReach` of the ceiling
 //    (furniture, cabinets, people's traces and clutter stop below it), at least `minFaceLength`
-//    long. Each face knows its seen side (the side with the storey's other points).
+//    long. Each face knows its seen side (the side with the storey's other points). A face
+//    stopping lower with a thin top behind it (at most 30 cm deep, along most of it) is a
+//    low wall: a wall of the plan up to its top that bounds no room.
 // 3. walls: two parallel faces `minThickness`..`maxThickness` apart, seen from opposite
 //    sides and overlapping along the wall, are one wall (axis halfway, thickness measured);
 //    a face left alone is a wall of `defaultThickness` behind it (thicknessAssumed). Collinear
@@ -18,7 +20,10 @@
 //    open when rays from the viewpoints cross the face there and end behind it (a door leaf
 //    set back, a window pane, the room behind an entrance) more often than points lie on it.
 //    Connected open regions of at least `minOpeningWidth` x `minOpeningHeight` are openings;
-//    their edges are the face's points around them. Kind: reaching the floor with a leaf
+//    their edges are the face's points around them. Cells with no point and no ray that
+//    three viewpoints saw unblocked (rays through the cloud's voxels, at the slopes and
+//    distances the face's own points were seen at) are open too: openings onto nothing.
+//    Flush leaves (within the face's band) show in their depth or reflectivity. Kind: reaching the floor with a leaf
 //    inside the wall's thickness = door, reaching the floor with rays passing through =
 //    passage, with a sill = window. Without viewpoints only recesses (leaves, panes) are seen.
 // 5. rooms: the walls (openings closed) drawn on a `roomCell` grid; free regions enclosed by
@@ -42,8 +47,15 @@
 
 namespace traverse::bim {
 
+inline segment::PlaneSettings floorPlanes() {
+  segment::PlaneSettings s;
+  s.blurredSeeds = true;
+  return s;
+}
+
 struct FloorPlanSettings {
-  segment::PlaneSettings planes;   // plane extraction (threshold 10 cm, least area 0.5 m2)
+  segment::PlaneSettings planes = floorPlanes();  // plane extraction (threshold 10 cm, least
+                                   // area 0.5 m2, blurred seeds: walls seen only from far)
   double floor = std::numeric_limits<double>::quiet_NaN();  // [m] z of the floor when the
                                    // cloud does not see it (world frame); NaN: the floor plane
   double ceilingReach = 0.25;      // [m] > 0, a wall face's top within this of the ceiling
@@ -53,7 +65,7 @@ struct FloorPlanSettings {
   double defaultThickness = 0.2;   // [m] > 0, a wall seen from one side (thicknessAssumed)
   double parallelDeg = 3.0;        // [deg] (0, 45), faces this close in direction are parallel
   double cornerReach = 0.6;        // [m] > 0, a wall end this close to another axis joins it
-  double mergeGap = 1.0;           // [m] >= 0, collinear walls this close are one (a pillar
+  double mergeGap = 4.0;           // [m] >= 0, collinear walls this close are one (a pillar
                                    // between them); a passage in the gap is found as an opening
   double faceBand = 0.03;          // [m] > 0, a point this close to a face lies on it
   double openingCell = 0.04;       // [m] > 0, the openings' grid on a face
@@ -87,7 +99,7 @@ struct Wall {
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
   double thickness = 0.2;         // [m]
   bool thicknessAssumed = false;  // one face seen: defaultThickness behind it
-  double height = 0.0;            // [m] floor to ceiling
+  double height = 0.0;            // [m] floor to ceiling, or to a low wall's top
   std::vector<Opening> openings;  // by offset
   double length() const { return (end - start).norm(); }
   Eigen::Vector2d direction() const { return (end - start).normalized(); }

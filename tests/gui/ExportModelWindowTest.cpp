@@ -110,7 +110,7 @@ void ExportModelWindowTest::layerExportIsTheEnginesPlanAndModel() {
   QVERIFY2(plan.ok(), plan.ok() ? "" : plan.error().message.c_str());
   QCOMPARE(bim::planToJson(*plan), bim::planToJson(*engine));
   QCOMPARE(plan->rooms.size(), std::size_t{1});
-  // The lab's inside is 13.0 x 5.5 m (71.5 m2): measured 71.4993 m2 on the reference (5 walls,
+  // The lab's inside is 13.0 x 5.5 m (71.5 m2): measured 71.5006 m2 on the reference (4 walls,
   // 1 door, 3 windows, 4 columns); bound 1 %, the room-area bound.
   qInfo() << "room area" << plan->rooms.front().area << "m2," << plan->walls.size() << "walls";
   QVERIFY(std::abs(plan->rooms.front().area - 71.5) < 0.01 * 71.5);
@@ -165,11 +165,11 @@ void ExportModelWindowTest::thePlanFileExportsTheSameSvg() {
   checkOnly({Format::Ifc});
   const auto [ok2x3, summary2x3] = exportNow();
   QVERIFY2(ok2x3, qPrintable(summary2x3));
-  QVERIFY2(summary2x3.contains(QStringLiteral("IFC2X3: 5 walls")), qPrintable(summary2x3));
+  QVERIFY2(summary2x3.contains(QStringLiteral("IFC2X3: 4 walls")), qPrintable(summary2x3));
   auto check = bim::checkIfcFile((scratch_.path() + QStringLiteral("/older.ifc")).toStdString());
   QVERIFY(check.ok());
   QVERIFY2(check->ok(), check->errors.empty() ? "" : check->errors.front().c_str());
-  QCOMPARE(check->counts["IFCWALLSTANDARDCASE"], std::size_t{5});
+  QCOMPARE(check->counts["IFCWALLSTANDARDCASE"], std::size_t{4});
   dialog_->ifcSchemaBox()->setCurrentIndex(0);
   dialog_->fromLayerButton()->setChecked(true);
 }

@@ -117,9 +117,10 @@ void PlanViewWindowTest::clickAt(const Eigen::Vector2d& p) {
 void PlanViewWindowTest::theViewHoldsTheExtractedPlan() {
   const bim::FloorPlan& plan = view_->plan();
   QCOMPARE(bim::planToJson(plan), original_);
-  // The extracted lab (ExportModelWindowTest's figures): 5 walls, a door and 3 windows, one
+  // The extracted lab (ExportModelWindowTest's figures): the scene's 4 walls, a door and 3
+  // windows (a fifth, the door's leaf behind its frame, was taken for a wall before), one
   // room of 71.4993 m2 (13.0 x 5.5 m inside), which the drawing states to the hundredth.
-  QCOMPARE(plan.walls.size(), std::size_t{5});
+  QCOMPARE(plan.walls.size(), std::size_t{4});
   std::size_t doors = 0, windows = 0;
   for (const auto& w : plan.walls) {
     for (const auto& o : w.openings) {
@@ -216,7 +217,7 @@ void PlanViewWindowTest::splitAndAddAreUndoneToo() {
   QTest::mouseClick(dock_->findChild<QPushButton*>(QStringLiteral("splitWall")), Qt::LeftButton);
   QVERIFY(bim::splitWall(expected, wall, at).ok());
   QCOMPARE(bim::planToJson(view_->plan()), bim::planToJson(expected));
-  QCOMPARE(view_->plan().walls.size(), std::size_t{6});
+  QCOMPARE(view_->plan().walls.size(), std::size_t{5});
   QCOMPARE(view_->plan().walls[wall].length() + view_->plan().walls[wall + 1].length(), w.length());
   // A window centred where the second part is clicked, 1.2 x 1.2 m on a 0.9 m sill.
   const bim::Wall part = view_->plan().walls[wall + 1];

@@ -4,6 +4,7 @@
 
 #include "bim/internal/PlanParts.hpp"
 #include "core/Parallel.hpp"
+#include "spatial/VoxelWalk.hpp"
 
 namespace traverse::bim::internal {
 namespace {
@@ -15,8 +16,13 @@ struct FaceGrid {
   std::vector<std::uint16_t> face, cross, inside;  // points on it, rays through, ending in the wall
   std::vector<Eigen::Vector2f> facePoints;         // (s, z) of the points on it
   std::vector<float> faceIntensity;                // their intensity (empty without)
+  std::vector<float> faceDepth;                    // their depth behind the face's line [m]
   std::vector<Eigen::Vector3f> recessPoints;       // (s, z, depth) of points inside the wall behind it
+  std::vector<std::uint8_t> absent;                // seen empty: nothing came back from there
   double lowest = 0.0;  // [m] above the floor: where the face's points start (1 %)
+  // How the face's own points were seen from their viewpoints: the slope (dz / horizontal
+  // distance) range and the horizontal distance, 1-99 %.
+  double slope0 = 0.0, slope1 = 0.0, reach = 0.0;
   std::size_t at(int i, int k) const { return static_cast<std::size_t>(k) * ns + i; }
 };
 
@@ -51,15 +57,25 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
     return i >= 0 && k >= 0 && i < g.ns && k < g.nz;
   };
   const double inside = w.thickness + 0.03;
+  std::vector<float> slopes, reaches;
   for (std::size_t j = 0; j < points.size(); ++j) {
     const Eigen::Vector3f& p = points[j];
     const Eigen::Vector2d xy = p.head<2>().cast<double>();
     const double e = fc - fn.dot(xy);
     int i = 0, k = 0;
     if (std::abs(e) < s.faceBand) {
+      if (!seenFrom.empty()) {
+        const Eigen::Vector3f d = p - seenFrom[j];
+        const float flat = d.head<2>().norm();
+        if (flat > 0.1f) {
+          slopes.push_back(d.z() / flat);
+          reaches.push_back(flat);
+        }
+      }
       if (cellOf(xy, p.z(), i, k)) {
         bump(g.face, g.at(i, k));
         g.facePoints.emplace_back(static_cast<float>(u.dot(xy - origin)), p.z());
+        g.faceDepth.push_back(static_cast<float>(e));
         if (!intensity.empty()) g.faceIntensity.push_back(intensity[j]);
       }
       continue;
@@ -87,6 +103,16 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
     bump(g.cross, g.at(i, k));
     if (e < inside) bump(g.inside, g.at(i, k));
   }
+  if (slopes.size() >= 100) {
+    auto at = [](std::vector<float>& v, double q) {
+      const auto k = static_cast<std::size_t>(q * double(v.size() - 1));
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+      return static_cast<double>(v[k]);
+    };
+    g.slope0 = at(slopes, 0.01);
+    g.slope1 = at(slopes, 0.99);
+    g.reach = at(reaches, 0.99);
+  }
   if (!g.facePoints.empty()) {
     std::vector<float> z;
     for (const auto& p : g.facePoints) z.push_back(p.y());
@@ -97,6 +123,104 @@ FaceGrid gridFace(const std::vector<Eigen::Vector3f>& points,
   return g;
 }
 
+// Where the cloud has points, in 10 cm voxels over its bounds, floor and ceiling left out (a
+// ray grazing them is not blocked): a ray meeting one is blocked.
+struct Solid {
+  static constexpr float kVoxel = 0.1f;
+  Eigen::Vector3f lo = Eigen::Vector3f::Zero();
+  Eigen::Vector3i n = Eigen::Vector3i::Zero();
+  std::vector<std::uint8_t> bits;
+  bool at(const Eigen::Vector3i& c) const {  // c relative to lo
+    if ((c.array() < 0).any() || (c.array() >= n.array()).any()) return false;
+    return bits[(static_cast<std::size_t>(c.z()) * n.y() + c.y()) * n.x() + c.x()] != 0;
+  }
+};
+
+Solid solidOf(const std::vector<Eigen::Vector3f>& points, const Storey& storey) {
+  Solid g;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (points.empty()) return g;
+  g.lo = lo;
+  g.n = ((hi - lo) / Solid::kVoxel).cast<int>() + Eigen::Vector3i::Ones();
+  g.bits.assign(static_cast<std::size_t>(g.n.x()) * g.n.y() * g.n.z(), 0);
+  for (const auto& p : points) {
+    if (p.z() < storey.floor + 0.1 || p.z() > storey.ceiling - 0.1) continue;
+    const Eigen::Vector3i c = ((p - lo) / Solid::kVoxel).cast<int>();
+    g.bits[(static_cast<std::size_t>(c.z()) * g.n.y() + c.y()) * g.n.x() + c.x()] = 1;
+  }
+  return g;
+}
+
+// The distinct viewpoints (the pose tree's nodes the points were measured from).
+std::vector<Eigen::Vector3f> distinctViewpoints(const std::vector<Eigen::Vector3f>& seenFrom) {
+  std::vector<Eigen::Vector3f> v(seenFrom);
+  auto less = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(v.begin(), v.end(), less);
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+// Openings onto nothing (an exterior door or window with no ground or wall behind it in
+// range, a pane that returns nothing): no point on the face and no ray through it, though
+// three viewpoints saw the place unblocked, at a slope and distance the face's own points
+// were seen at and at 30 deg or more to the face. Decided per 3 x 3 cells; a block with any
+// point or ray in it is not absent.
+void markAbsent(FaceGrid& g, const WallDraft& w, const Face& f, const Storey& storey,
+                const Solid& solid, const std::vector<Eigen::Vector3f>& viewpoints) {
+  g.absent.assign(g.face.size(), 0);
+  if (g.reach <= 0 || solid.bits.empty()) return;
+  std::vector<Eigen::Vector3f> front;
+  for (const auto& v : viewpoints) {
+    if (f.n.dot(v.head<2>().cast<double>()) - f.c > 0.3) front.push_back(v);
+  }
+  const Eigen::Vector2d origin = w.at(w.s0);
+  const float inverse = 1.0f / Solid::kVoxel;
+  for (int k0 = 0; k0 + 3 <= g.nz; k0 += 3) {
+    for (int i0 = 0; i0 + 3 <= g.ns; i0 += 3) {
+      bool empty = true;
+      for (int k = k0; k < k0 + 3 && empty; ++k) {
+        for (int i = i0; i < i0 + 3 && empty; ++i) {
+          const std::size_t c = g.at(i, k);
+          empty = g.face[c] == 0 && g.cross[c] == 0;
+        }
+      }
+      if (!empty) continue;
+      // The block's centre on the face's line.
+      const Eigen::Vector2d axis = origin + w.u * ((i0 + 1.5) * g.cell);
+      const Eigen::Vector2d xy = axis + f.n * (f.c - f.n.dot(axis));
+      const Eigen::Vector3f q(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
+                              static_cast<float>(storey.floor + (k0 + 1.5) * g.cell));
+      int votes = 0;
+      for (const auto& v : front) {
+        const Eigen::Vector3f d = q - v;
+        const float flat = d.head<2>().norm();
+        if (flat > g.reach || flat < 0.3f) continue;
+        const double slope = d.z() / flat;
+        if (slope < g.slope0 || slope > g.slope1) continue;
+        // At 30 deg or more to the face (a grazing ray runs along the face's own voxels, and
+        // past a wall across it, short of the point), up to 15 cm before the face: the last
+        // stretch is the face's own neighbourhood.
+        const double dist = f.n.dot(v.head<2>().cast<double>()) - f.c;
+        if (dist < 0.5 * d.norm()) continue;
+        const Eigen::Vector3f stop = v + d * static_cast<float>(1.0 - 0.15 / dist);
+        bool blocked = false;
+        spatial::walkVoxels(v - solid.lo, stop - solid.lo, inverse, [&](const Eigen::Vector3i& c) {
+          blocked = solid.at(c);
+          return !blocked;
+        });
+        if (!blocked && ++votes >= 3) break;
+      }
+      if (votes < 3) continue;
+      for (int k = k0; k < k0 + 3; ++k) {
+        for (int i = i0; i < i0 + 3; ++i) g.absent[g.at(i, k)] = 1;
+      }
+    }
+  }
+}
+
 struct Region {
   int i0 = 1 << 30, i1 = -1, k0 = 1 << 30, k1 = -1;
   std::size_t cells = 0, cross = 0, inside = 0;
@@ -105,7 +229,9 @@ struct Region {
 // Open cells: more rays through than points on; one cell of closing fills the gaps.
 std::vector<std::uint8_t> openMask(const FaceGrid& g) {
   std::vector<std::uint8_t> open(g.face.size(), 0);
-  for (std::size_t c = 0; c < open.size(); ++c) open[c] = g.cross[c] > 0 && g.cross[c] > g.face[c];
+  for (std::size_t c = 0; c < open.size(); ++c) {
+    open[c] = (g.cross[c] > 0 && g.cross[c] > g.face[c]) || (!g.absent.empty() && g.absent[c]);
+  }
   auto dilate = [&](const std::vector<std::uint8_t>& m, bool grow) {
     std::vector<std::uint8_t> out(m);
     for (int k = 0; k < g.nz; ++k) {
@@ -222,7 +348,13 @@ Opening refine(const FaceGrid& g, const Region& r, const Storey& storey,
   // The head's underside is seen only from below it, rarely from a sensor carried at 2 m:
   // the points just under the head are the leaf's or the pane's, so the head is the face's
   // own edge (its points do not spread up or down: the range noise is across the face).
-  if (above.size() >= 5) zT = quantile(above, 0.02);
+  if (zT >= storey.height() - 3 * g.cell) {
+    // Open up to the ceiling's edge (an entrance the storey's height: its top cells hold the
+    // ceiling's points over the face's line, not rays through): the head is the ceiling.
+    zT = storey.height();
+  } else if (above.size() >= 5) {
+    zT = quantile(above, 0.02);
+  }
   // Reaching the floor: starting within doorMaxSill of it, or of the face's lowest points
   // when the rig does not see that low (a scanner tilting up from 0.4 m).
   const bool floorReached = r.k0 * g.cell <= std::max(s.doorMaxSill, g.lowest + s.doorMaxSill);
@@ -276,14 +408,18 @@ std::vector<Opening> faceOpenings(const FaceGrid& g, const Storey& storey,
   return out;
 }
 
-// A closed door flush with the face (its leaf within the face's band: no ray ends behind
-// it) shows only in its reflectivity: a rectangle reaching the floor whose points return
-// less than the face around it at the same height. Cells of 4 cm hold the face points' mean
-// intensity; a cell is dim below `kDim` x the median of its row within 1.5 m; dim regions
-// 0.6-1.6 m wide and at least 1.6 m tall from the face's lowest points, filling 70 % of
-// their box and overlapping no opening found otherwise, are doors. Each edge is the split of
-// the points' intensities across it with the least within-side variance.
+// A closed door flush with the face (its leaf within the face's band: rays end on it, none
+// behind) shows in two ways: its points return less than the face around it at the same
+// height (reflectivity), and they lie a centimetre behind the face's line (the leaf set back
+// in its frame: the depth's mean over a 4 cm cell is a few millimetres precise where one
+// point's noise is a centimetre). A cell is marked when its mean intensity is under `kDim` x
+// the median of its row within 1.5 m, or its mean depth over `kRecess` more than that row's
+// median; marked regions 0.6-1.6 m wide and at least 1.6 m tall from the face's lowest
+// points, filling 70 % of their box and overlapping no opening found otherwise, are doors.
+// Each edge is the split of the points' values across it with the least within-side
+// variance, on the depth where it marked a quarter of the region's cells.
 constexpr double kDim = 0.82;
+constexpr double kRecess = 0.005;  // [m]
 
 double splitAt(std::vector<std::pair<double, float>> v, double lo, double hi) {
   std::sort(v.begin(), v.end());
@@ -304,21 +440,25 @@ double splitAt(std::vector<std::pair<double, float>> v, double lo, double hi) {
   return best;
 }
 
-std::vector<Opening> flushDoors(const FaceGrid& g, const Storey& storey,
-                                const FloorPlanSettings& s, const std::vector<Opening>& found) {
-  std::vector<Opening> out;
-  if (g.faceIntensity.size() != g.facePoints.size() || g.facePoints.empty()) return out;
+// Per cell: marked when `differs(cell mean, row median)` of the face points' `value`.
+// `measured`, when given, gets the cells that had a mean and a row to compare it with.
+template <class Differs>
+std::vector<std::uint8_t> markCells(const FaceGrid& g, const Storey& storey,
+                                    const std::vector<float>& value, Differs differs,
+                                    std::vector<std::uint8_t>* measured = nullptr) {
   const std::size_t n = g.face.size();
+  std::vector<std::uint8_t> marked(n, 0);
+  if (measured != nullptr) measured->assign(n, 0);
+  if (value.size() != g.facePoints.size() || value.empty()) return marked;
   std::vector<float> sum(n, 0);
   std::vector<std::uint16_t> cnt(n, 0);
   for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
     const int i = static_cast<int>(std::floor(g.facePoints[j].x() / g.cell));
     const int k = static_cast<int>(std::floor((g.facePoints[j].y() - storey.floor) / g.cell));
     if (i < 0 || k < 0 || i >= g.ns || k >= g.nz) continue;
-    sum[g.at(i, k)] += g.faceIntensity[j];
+    sum[g.at(i, k)] += value[j];
     ++cnt[g.at(i, k)];
   }
-  std::vector<std::uint8_t> dim(n, 0);
   const int reach = static_cast<int>(1.5 / g.cell);
   std::vector<float> row;
   for (int k = 0; k < g.nz; ++k) {
@@ -330,26 +470,64 @@ std::vector<Opening> flushDoors(const FaceGrid& g, const Storey& storey,
       }
       if (row.size() < 20) continue;
       std::nth_element(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(row.size() / 2), row.end());
-      dim[g.at(i, k)] = sum[g.at(i, k)] / cnt[g.at(i, k)] < kDim * row[row.size() / 2];
+      marked[g.at(i, k)] = differs(sum[g.at(i, k)] / cnt[g.at(i, k)], row[row.size() / 2]);
+      if (measured != nullptr) (*measured)[g.at(i, k)] = 1;
     }
   }
-  for (const auto& r : regions(g, dim)) {
+  return marked;
+}
+
+std::vector<Opening> flushDoors(const FaceGrid& g, const Storey& storey,
+                                const FloorPlanSettings& s, const std::vector<Opening>& found) {
+  std::vector<Opening> out;
+  if (g.facePoints.empty()) return out;
+  const auto dim = markCells(g, storey, g.faceIntensity,
+                             [](float cell, float row) { return cell < kDim * row; });
+  std::vector<std::uint8_t> measured;
+  const auto recessed = markCells(
+      g, storey, g.faceDepth, [](float cell, float row) { return cell > row + kRecess; },
+      &measured);
+  std::vector<std::uint8_t> leaf(dim.size());
+  for (std::size_t c = 0; c < leaf.size(); ++c) leaf[c] = dim[c] || recessed[c];
+  for (const auto& r : regions(g, leaf)) {
     const double w = (r.i1 - r.i0 + 1) * g.cell, h = (r.k1 - r.k0 + 1) * g.cell;
     const double fill = double(r.cells) / double((r.i1 - r.i0 + 1) * (r.k1 - r.k0 + 1));
     if (w < 0.6 || w > 1.6 || h < 1.6 || fill < 0.7) continue;
-    if (r.k0 * g.cell > g.lowest + s.doorMaxSill) continue;  // not reaching the floor
+    // Reaching the floor: from the face's lowest points, or with the face under it too
+    // rarely measured to tell (seen from far, at a grazing angle: no cell mean to compare),
+    // never over a stretch of measured face that is not marked.
+    std::size_t below = 0, solid = 0;
+    const int lowK = static_cast<int>(std::floor((g.lowest + s.doorMaxSill) / g.cell));
+    for (int k = std::max(0, lowK); k < r.k0; ++k) {
+      for (int i = r.i0; i <= r.i1; ++i) {
+        ++below;
+        solid += measured[g.at(i, k)] && !leaf[g.at(i, k)];
+      }
+    }
+    if (10 * solid > 3 * below) continue;  // not reaching the floor
     double sL = r.i0 * g.cell, sR = (r.i1 + 1) * g.cell, zT = (r.k1 + 1) * g.cell;
     bool overlaps = false;
     for (const auto& o : found) overlaps = overlaps || (o.offset < sR && o.offset + o.width > sL);
     if (overlaps) continue;
+    std::size_t byDepth = 0;
+    for (int k = r.k0; k <= r.k1; ++k) {
+      for (int i = r.i0; i <= r.i1; ++i) {
+        byDepth += recessed[g.at(i, k)];
+      }
+    }
+    // The depth's step is the leaf's edge itself; the reflectivity's is blurred by the
+    // cloud's voxels on the jamb's side (measured on corridor-37m's four doors: widths 0.98-1.02
+    // m by depth, 0.95-0.96 by intensity, truth 1.0).
+    const bool deep = 4 * byDepth >= r.cells || g.faceIntensity.empty();
+    const std::vector<float>& cue = deep ? g.faceDepth : g.faceIntensity;
     std::vector<std::pair<double, float>> across, up;
     for (std::size_t j = 0; j < g.facePoints.size(); ++j) {
       const double ps = g.facePoints[j].x(), pz = g.facePoints[j].y() - storey.floor;
       if (pz > g.lowest + 0.1 && pz < zT - 0.2 && ps > sL - 0.3 && ps < sR + 0.3) {
-        across.emplace_back(ps, g.faceIntensity[j]);
+        across.emplace_back(ps, cue[j]);
       }
       if (ps > sL + 0.1 && ps < sR - 0.1 && pz > zT - 0.4 && pz < zT + 0.3) {
-        up.emplace_back(pz, g.faceIntensity[j]);
+        up.emplace_back(pz, cue[j]);
       }
     }
     std::vector<std::pair<double, float>> left, right;
@@ -401,12 +579,15 @@ std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f
                                                const std::vector<Face>& faces,
                                                const Storey& storey, const FloorPlanSettings& s) {
   std::vector<std::vector<Opening>> out(walls.size());
+  const Solid solid = seenFrom.empty() ? Solid{} : solidOf(points, storey);
+  const auto viewpoints = distinctViewpoints(seenFrom);
   parallelFor(
       walls.size(),
       [&](std::size_t w) {
         std::vector<Opening> all;
         for (int fi : walls[w].faces) {
-          const FaceGrid g = gridFace(points, seenFrom, intensity, walls[w], faces[fi], storey, s);
+          FaceGrid g = gridFace(points, seenFrom, intensity, walls[w], faces[fi], storey, s);
+          markAbsent(g, walls[w], faces[fi], storey, solid, viewpoints);
           auto found = faceOpenings(g, storey, s);
           auto flush = flushDoors(g, storey, s, found);
           found.insert(found.end(), flush.begin(), flush.end());

@@ -27,7 +27,8 @@ struct WallDraft {
   double s0 = 0.0, s1 = 0.0;
   double thickness = 0.2;
   bool assumed = false;
-  std::vector<int> faces;  // indices into the faces
+  double top = 0.0;        // [m] above the floor: a low wall's top (0: up to the ceiling)
+  std::vector<int> faces;  // indices into the faces (none for a low wall)
   Eigen::Vector2d n() const { return {-u.y(), u.x()}; }
   Eigen::Vector2d at(double s) const { return p0 + u * s; }
 };
@@ -36,8 +37,12 @@ struct WallDraft {
 // minFaceLength long, `pillars` under 1 m (a short face may be in both: findColumns decides).
 // `seenFrom`: per point its viewpoint, or empty (then the side with more of the storey's
 // points is the seen side).
+// `low`: walls short of the ceiling (a parapet, an unfinished wall): a face at least 2 m long
+// standing on the floor, 1 m tall or more, with a top at most 30 cm deep behind it (its
+// thickness, measured on the top's points; a cabinet's or a stack's is deeper).
 struct FaceSet {
   std::vector<Face> walls, pillars;
+  std::vector<WallDraft> low;
 };
 FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
                   const std::vector<Eigen::Vector3f>& seenFrom,
@@ -47,8 +52,12 @@ FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
 // Pairs faces into walls, merges collinear walls, joins the ends at corners.
 std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const FloorPlanSettings& s);
 
+// Moves the low walls' ends onto the walls' axes as joinCorners does (the walls stay).
+void joinLowWalls(std::vector<WallDraft>& low, const std::vector<WallDraft>& walls,
+                  const FloorPlanSettings& s);
+
 // The openings of each wall (offsets from s0), from the points and their viewpoints.
-// `intensity`: per point, or empty (then flush doors are not looked for).
+// `intensity`: per point, or empty (then flush doors are found by their depth alone).
 std::vector<std::vector<Opening>> findOpenings(const std::vector<Eigen::Vector3f>& points,
                                                const std::vector<Eigen::Vector3f>& seenFrom,
                                                const std::vector<float>& intensity,

@@ -224,6 +224,52 @@ void extendFace(const std::vector<Eigen::Vector3f>& points,
   }
 }
 
+namespace {
+
+// A low wall behind face f (see FaceSet::low), or false.
+bool lowWall(const std::vector<Eigen::Vector3f>& points, const Face& f, const Storey& storey,
+             const FloorPlanSettings& s, WallDraft& w) {
+  if (f.length() < 2.0 || f.z1 - storey.floor < 1.0 || f.z0 > storey.floor + 0.5) return false;
+  const double bin = 0.1;
+  std::vector<std::uint32_t> count(static_cast<std::size_t>(f.length() / bin) + 1, 0);
+  std::vector<double> depth;
+  const Eigen::Vector2d u = f.u();
+  // The top's level: the median height of the points just behind the face near its upper
+  // edge (the face's own points stop a few centimetres under it).
+  std::vector<double> z;
+  for (const auto& p : points) {
+    if (p.z() < f.z1 - 0.03 || p.z() > f.z1 + 0.1) continue;
+    const Eigen::Vector2d xy = p.head<2>().cast<double>();
+    const double e = f.c - f.n.dot(xy), t = u.dot(xy);
+    if (e > s.faceBand && e < 0.3 && t >= f.t0 && t <= f.t1) z.push_back(p.z());
+  }
+  if (z.size() < 20) return false;
+  const double top = quantile(z, 0.5);
+  for (const auto& p : points) {
+    if (std::abs(p.z() - top) > 0.03) continue;
+    const Eigen::Vector2d xy = p.head<2>().cast<double>();
+    const double e = f.c - f.n.dot(xy), t = u.dot(xy);
+    if (e <= s.faceBand || e > 0.5 || t < f.t0 || t > f.t1) continue;
+    depth.push_back(e);
+    ++count[static_cast<std::size_t>((t - f.t0) / bin)];
+  }
+  std::size_t occupied = 0;
+  for (auto c : count) occupied += c >= 3;
+  if (10 * occupied < 6 * count.size()) return false;  // no top along most of it
+  const double thickness = quantile(depth, 0.95);
+  if (thickness < s.minThickness || thickness > 0.3) return false;
+  w.u = u;
+  w.thickness = thickness;
+  w.assumed = false;
+  w.p0 = f.n * (f.c - thickness / 2);
+  w.s0 = f.t0;
+  w.s1 = f.t1;
+  w.top = top - storey.floor;
+  return true;
+}
+
+}  // namespace
+
 FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
                   const std::vector<Eigen::Vector3f>& seenFrom,
                   const segment::PlaneResult& planes, const Storey& storey,
@@ -301,8 +347,13 @@ FaceSet wallFaces(const std::vector<Eigen::Vector3f>& points,
   }
   FaceSet out;
   for (const auto& f : joined) {
-    // Furniture, cabinets, people and clutter stop below the ceiling; walls reach it.
-    if (f.z1 < storey.ceiling - s.ceilingReach) continue;
+    // Furniture, cabinets, people and clutter stop below the ceiling; walls reach it, but
+    // for low walls with a thin top.
+    if (f.z1 < storey.ceiling - s.ceilingReach) {
+      WallDraft w;
+      if (lowWall(points, f, storey, s, w)) out.low.push_back(w);
+      continue;
+    }
     if (f.length() < 1.0) out.pillars.push_back(f);
     if (f.length() >= s.minFaceLength) out.walls.push_back(f);
   }
@@ -437,6 +488,20 @@ std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const Floo
   std::vector<WallDraft> walls;
   std::vector<bool> paired(faces.size(), false);
   const double parallel = cosDeg(s.parallelDeg);
+  // A recess: a face behind a longer face seen from the same side, within a wall's thickness
+  // and along it (a door leaf set back in its frame, reaching near a low ceiling): no wall.
+  std::vector<bool> recess(faces.size(), false);
+  for (std::size_t j = 0; j < faces.size(); ++j) {
+    const Face& b = faces[j];
+    const Eigen::Vector2d mid = b.n * b.c + b.u() * ((b.t0 + b.t1) / 2);
+    for (std::size_t i = 0; i < faces.size() && !recess[j]; ++i) {
+      const Face& a = faces[i];
+      if (i == j || a.length() <= b.length() || a.n.dot(b.n) < parallel) continue;
+      const double depth = a.c - a.n.dot(mid);
+      recess[j] = depth > 2 * s.faceBand && depth < s.maxThickness &&
+                  overlap(a, b) >= 0.9 * b.length();
+    }
+  }
   for (std::size_t i = 0; i < faces.size(); ++i) {
     for (std::size_t j = i + 1; j < faces.size(); ++j) {
       const Face& a = faces[i];
@@ -452,7 +517,7 @@ std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const Floo
   }
   // Walls of two faces first, then the single faces on their lines or alone.
   for (std::size_t i = 0; i < faces.size(); ++i) {
-    if (!paired[i]) walls.push_back(singleWall(faces[i], static_cast<int>(i), s));
+    if (!paired[i] && !recess[i]) walls.push_back(singleWall(faces[i], static_cast<int>(i), s));
   }
   for (bool merged = true; merged;) {
     merged = false;
@@ -465,8 +530,30 @@ std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const Floo
       }
     }
   }
+  std::vector<std::pair<double, double>> before;
+  for (const auto& w : walls) before.emplace_back(w.s0, w.s1);
   joinCorners(walls, s);
-  return walls;
+  // A face under 1 m seen from one side and joined to no wall at either end is a pillar's
+  // or a cabinet's side (findColumns takes the pillars), not a wall.
+  std::vector<WallDraft> kept;
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const auto& w = walls[i];
+    const bool joined = w.s0 != before[i].first || w.s1 != before[i].second;
+    if (w.faces.size() == 1 && w.assumed && w.s1 - w.s0 < 1.0 && !joined) continue;
+    kept.push_back(w);
+  }
+  return kept;
+}
+
+void joinLowWalls(std::vector<WallDraft>& low, const std::vector<WallDraft>& walls,
+                  const FloorPlanSettings& s) {
+  std::vector<WallDraft> all(walls);
+  all.insert(all.end(), low.begin(), low.end());
+  joinCorners(all, s);
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    low[i].s0 = all[walls.size() + i].s0;
+    low[i].s1 = all[walls.size() + i].s1;
+  }
 }
 
 }  // namespace traverse::bim::internal

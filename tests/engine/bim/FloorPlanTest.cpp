@@ -88,7 +88,7 @@ void checkDimensions(const Outcome& o, double share) {
     }
     double got = 0;
     if (std::abs(d.axis.z()) > 0.9) {
-      got = o.plan.storeys.front().height();
+      got = test::clearHeight(o.plan, d.at);
     } else {
       got = test::planDimension(o.plan, d.at, d.height, d.axis.head<2>());
     }
@@ -125,7 +125,7 @@ void checkOpenings(const Outcome& o, double tol) {
   std::size_t found = 0;
   for (const auto& s : score.openings) {
     found += s.found;
-    std::cout << "  " << s.what << ": ";
+    std::cout << "  " << s.what << (s.flush ? " (flush)" : "") << ": ";
     if (!s.found) {
       std::cout << "not found\n";
     } else {
@@ -137,25 +137,16 @@ void checkOpenings(const Outcome& o, double tol) {
   std::cout << "  " << found << " of " << score.openings.size() << " openings found, "
             << score.falseOpenings << " false; " << score.measuredWalls
             << " walls with both faces, worst thickness error " << score.worstThickness << " m\n";
-  std::size_t flushMissed = 0;
   for (const auto& s : score.openings) {
-    // Known limit: a leaf 1 cm behind the face is within the cloud's noise of it (no rays
-    // end behind it); only its reflectivity shows it, and not always: a missed one is
-    // reported, not required.
-    if (s.flush && !s.found) {
-      ++flushMissed;
-      continue;
-    }
+    // Flush doors (a leaf 1 cm behind the face seen, no ray ends behind it) are found by
+    // their leaf's depth: the worst measured 2.3 cm narrow (corridor-37m), within the 3 cm.
     EXPECT_TRUE(s.found) << s.what;
     if (!s.found) continue;
     EXPECT_TRUE(s.kindMatches) << s.what;
-    // Flush doors are found by their reflectivity alone; their jambs lie where the points'
-    // intensity steps, which the 2 cm voxels blur: measured 2.9 and 3.5 cm narrow, 4 cm.
-    EXPECT_LE(std::abs(s.dWidth), s.flush ? 0.04 : tol) << s.what;
+    EXPECT_LE(std::abs(s.dWidth), tol) << s.what;
     EXPECT_LE(std::abs(s.dHeight), tol) << s.what;
     EXPECT_LE(std::abs(s.dSill), tol) << s.what;
   }
-  std::cout << "  " << flushMissed << " flush doors (leaf 1 cm behind the face seen) missed\n";
   EXPECT_EQ(score.falseOpenings, 0u);
   // The issue asks 2 cm; corridor-55m's 0.49 m wall measures 0.469 (its room side is seen
   // through one entrance only, registered 2 cm off): 2.5 cm.
@@ -167,6 +158,34 @@ TEST(FloorPlanThroughSlam, Lab13m) {
   ASSERT_NO_FATAL_FAILURE(planThroughSlam("lab-13m", o));
   checkDimensions(o, 0.005);
   checkRooms(o, {{"lab", {6.5, 2.75}, 13.0 * 5.5}}, 0.01);
+  checkOpenings(o, 0.03);
+  EXPECT_EQ(o.plan.columns.size(), 4u);
+}
+
+// corridor-37m (seed 003 Table 3): an L-shaped corridor whose south wall opens on a
+// courtyard through two entrances the storey's height (the wall's pieces either side are one
+// wall with two passages), its end walls seen mostly from far down the corridor (their cells
+// are rougher than the side walls': segment takes them after the smooth ones). The room: 37 x
+// 2.4 m and the turn's 2.4 x 8.0 m between the faces.
+TEST(FloorPlanThroughSlam, Corridor37m) {
+  Outcome o;
+  ASSERT_NO_FATAL_FAILURE(planThroughSlam("corridor-37m", o));
+  checkDimensions(o, 0.005);
+  checkRooms(o, {{"corridor", {18.0, 1.2}, 37.0 * 2.4 + 2.4 * 8.0}}, 0.01);
+  checkOpenings(o, 0.03);
+  EXPECT_EQ(o.plan.columns.size(), 4u);
+}
+
+// construction-site (seed 003 Table 4): one 18 x 12 m hall with columns, material stacks, a
+// scaffold and an unfinished wall 1.4 m high (a low wall: its clear height is a named
+// dimension); its openings in the 0.3 m outer walls look onto nothing (no ground or wall
+// behind them within range): found where the face has no point though viewpoints saw the
+// place unblocked.
+TEST(FloorPlanThroughSlam, ConstructionSite) {
+  Outcome o;
+  ASSERT_NO_FATAL_FAILURE(planThroughSlam("construction-site", o));
+  checkDimensions(o, 0.005);
+  checkRooms(o, {{"hall", {9.0, 6.0}, 18.0 * 12.0}}, 0.01);
   checkOpenings(o, 0.03);
   EXPECT_EQ(o.plan.columns.size(), 4u);
 }

@@ -30,7 +30,7 @@ bool solid(const bim::FloorPlan& plan, const Eigen::Vector2d& p, double h) {
     const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
     const double s = u.dot(p - w.start), e = n.dot(p - w.start);
     const double half = w.thickness / 2;
-    if (std::abs(e) > half || s < -half || s > w.length() + half) continue;
+    if (std::abs(e) > half || s < -half || s > w.length() + half || h > w.height) continue;
     bool hole = false;
     for (const auto& o : w.openings) {
       hole = hole || (s > o.offset && s < o.offset + o.width && h > o.sill && h < o.sill + o.height);
@@ -67,9 +67,11 @@ std::string describe(std::size_t wall, const sim::Opening& o) {
   return s.str();
 }
 
-bim::Opening::Kind expectedKind(sim::Opening::Kind k) {
-  switch (k) {
-    case sim::Opening::Kind::Entrance: return bim::Opening::Kind::Passage;
+// An entrance with a sill is a window without its pane (the construction site's).
+bim::Opening::Kind expectedKind(const sim::Opening& o) {
+  switch (o.kind) {
+    case sim::Opening::Kind::Entrance:
+      return o.sill > 0.15 ? bim::Opening::Kind::Window : bim::Opening::Kind::Passage;
     case sim::Opening::Kind::Door: return bim::Opening::Kind::Door;
     case sim::Opening::Kind::Window: return bim::Opening::Kind::Window;
   }
@@ -92,6 +94,17 @@ bim::FloorPlan planInFrame(const bim::FloorPlan& plan, const Eigen::Isometry3d& 
     for (auto& p : c.polygon) p = move(T, p, z);
   }
   return out;
+}
+
+double clearHeight(const bim::FloorPlan& plan, const Eigen::Vector2d& at) {
+  const double storey = plan.storeys.front().height();
+  for (const auto& w : plan.walls) {
+    const Eigen::Vector2d u = w.direction(), n(-u.y(), u.x());
+    const double s = u.dot(at - w.start), e = n.dot(at - w.start);
+    if (std::abs(e) > w.thickness / 2 + 0.05 || s < 0 || s > w.length()) continue;
+    if (w.height < storey - 0.01) return storey - w.height;
+  }
+  return storey;
 }
 
 double planDimension(const bim::FloorPlan& plan, const Eigen::Vector2d& at, double height,
@@ -136,7 +149,7 @@ PlanScore scorePlan(const bim::FloorPlan& plan, const sim::Scene& scene) {
           os.dWidth = o.width - so.width;
           os.dHeight = o.height - (head - so.sill);
           os.dSill = o.sill - so.sill;
-          os.kindMatches = o.kind == expectedKind(so.kind);
+          os.kindMatches = o.kind == expectedKind(so);
           break;
         }
       }

@@ -17,6 +17,9 @@ bim::FloorPlan planInFrame(const bim::FloorPlan& plan, const Eigen::Isometry3d& 
 // A named dimension measured on the plan like a surveyor on the building: from `at` at
 // `height` above the floor both ways along the horizontal `axis` to the first solid part of a
 // wall (openings are holes at their heights) or a column; < 0 when a way hits nothing.
+// The clear height at `at`: the storey's, or over a low wall there what is left above it.
+double clearHeight(const bim::FloorPlan& plan, const Eigen::Vector2d& at);
+
 double planDimension(const bim::FloorPlan& plan, const Eigen::Vector2d& at, double height,
                      const Eigen::Vector2d& axis);
 
