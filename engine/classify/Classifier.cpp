@@ -1,7 +1,6 @@
 #include "classify/Classifier.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <random>
@@ -10,6 +9,7 @@
 #include "classify/internal/Forest.hpp"
 #include "core/AtomicFile.hpp"
 #include "core/Fnv1a.hpp"
+#include "core/TextFile.hpp"
 
 namespace traverse::classify {
 namespace {
@@ -249,12 +249,9 @@ Status saveModel(const std::string& path, const Model& model) {
 }
 
 Result<Model> loadModel(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error::io("cannot open the model '" + path + "'");
-  std::ostringstream s;
-  s << f.rdbuf();
-  if (!f && !f.eof()) return Error::io("cannot read the model '" + path + "'");
-  auto m = modelFromBytes(s.str());
+  auto bytes = readTextFile(path);
+  if (!bytes) return Error::io("cannot open the model '" + path + "'");
+  auto m = modelFromBytes(*bytes);
   if (!m) return Error::format(path + ": " + m.error().message);
   return m;
 }

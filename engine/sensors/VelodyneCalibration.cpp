@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <numeric>
 #include <sstream>
+
+#include "core/TextFile.hpp"
 
 namespace traverse::sensors {
 namespace {
@@ -185,11 +186,9 @@ Result<VelodyneCalibration> parseVelodyneCalibration(const std::string& yamlText
 }
 
 Result<VelodyneCalibration> loadVelodyneCalibration(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Error::io(path + ": cannot open the calibration file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseVelodyneCalibration(ss.str(), path);
+  const auto text = readTextFile(path);
+  if (!text) return Error::io(path + ": cannot open the calibration file");
+  return parseVelodyneCalibration(*text, path);
 }
 
 }  // namespace traverse::sensors

@@ -1,11 +1,10 @@
 #include "sim/Scene.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "sim/EmbeddedScenes.hpp"
+#include "core/TextFile.hpp"
 
 namespace traverse::sim {
 namespace {
@@ -398,12 +397,10 @@ Result<ScenePath> loadScenePath(const std::string& nameOrPath) {
     if (!scene) return scene.error();
     return ScenePath{scene->path, scene->stations};
   }
-  std::ifstream in(nameOrPath, std::ios::binary);
-  if (!in) return Error::io("cannot open path file '" + nameOrPath + "'");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  const auto text = readTextFile(nameOrPath);
+  if (!text) return Error::io("cannot open path file '" + nameOrPath + "'");
   try {
-    const json j = json::parse(buffer.str());
+    const json j = json::parse(*text);
     if (!j.is_object()) fail("the document", "must be a JSON object");
     return parsePath(j);
   } catch (const SceneError& e) {
@@ -427,11 +424,9 @@ Result<Scene> loadScene(const std::string& nameOrPath) {
   const bool isFile = nameOrPath.size() > 5 &&
                       nameOrPath.compare(nameOrPath.size() - 5, 5, ".json") == 0;
   if (isFile) {
-    std::ifstream in(nameOrPath, std::ios::binary);
-    if (!in) return Error::io("cannot open scene file '" + nameOrPath + "'");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    return parseScene(buffer.str(), nameOrPath);
+    const auto text = readTextFile(nameOrPath);
+    if (!text) return Error::io("cannot open scene file '" + nameOrPath + "'");
+    return parseScene(*text, nameOrPath);
   }
   std::string names;
   for (const auto& e : detail::embeddedScenes()) {

@@ -15,6 +15,7 @@
 #include "io/rosbag2/Rosbag2Reader.hpp"
 #include "sensors/PcapReader.hpp"
 #include "sensors/VelodynePcap.hpp"
+#include "core/TextFile.hpp"
 
 namespace traverse {
 namespace {
@@ -249,13 +250,6 @@ class PcapRecording : public Recording {
 };
 
 // ---- rosbag2 folders ----
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 std::string yamlValue(const std::string& text, const std::string& key) {
   std::istringstream in(text);
   std::string line;
@@ -354,7 +348,9 @@ Result<std::unique_ptr<Recording>> Recording::open(const std::string& path,
   if (fs::is_regular_file(p, ec) && p.filename() == "metadata.yaml") p = p.parent_path();
   if (fs::is_directory(p, ec)) {
     const fs::path meta = p / "metadata.yaml";
-    const std::string text = fs::is_regular_file(meta, ec) ? slurp(meta) : std::string();
+    // An unreadable metadata.yaml reads as none: the folder's files then say what it holds.
+    const auto read = fs::is_regular_file(meta, ec) ? readTextFile(meta.string()) : Result<std::string>(std::string());
+    const std::string text = read ? *read : std::string();
     const std::string storage = yamlValue(text, "storage_identifier");
     bool hasMcap = storage == "mcap";
     if (storage.empty()) {

@@ -6,11 +6,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
+
+#include "core/TextFile.hpp"
 
 namespace traverse::rosbag2 {
 namespace {
@@ -144,10 +145,9 @@ Result<Metadata> locateFiles(const std::string& path) {
   Metadata m;
   const fs::path meta = p / "metadata.yaml";
   if (fs::is_regular_file(meta, ec)) {
-    std::ifstream f(meta);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    m = parseMetadata(ss.str());
+    auto text = readTextFile(meta.string());
+    if (!text) return text.error();
+    m = parseMetadata(*text);
     for (auto& f2 : m.files) f2 = (p / f2).string();
   }
   if (m.files.empty()) {
