@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
+
+#include "core/Parallel.hpp"
 
 namespace traverse::gui {
 namespace {
@@ -78,14 +79,11 @@ void splat(const std::vector<SplatSet>& sets, const SplatSettings& settings, Spl
     owner[std::size_t(row)] = static_cast<std::uint8_t>((row / kBandRows) % s.threads);
   }
   std::vector<Extent> extents(static_cast<std::size_t>(s.threads));
-  std::vector<std::thread> helpers;
   SplatPixel* out = image.pixels.data();
-  for (int part = 1; part < s.threads; ++part) {
-    helpers.emplace_back(
-        [&, part] { extents[std::size_t(part)] = drawPart(sets, s, owner, out, part); });
-  }
-  extents[0] = drawPart(sets, s, owner, out, 0);
-  for (std::thread& t : helpers) t.join();
+  parallelFor(
+      extents.size(),
+      [&](std::size_t part) { extents[part] = drawPart(sets, s, owner, out, static_cast<int>(part)); },
+      s.threads);
   Extent all;
   for (const Extent& e : extents) {
     all.rowMin = std::min(all.rowMin, e.rowMin);
