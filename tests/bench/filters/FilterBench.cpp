@@ -5,7 +5,9 @@
 // ceiling, 1.5 cm noise), like a SLAM cloud of an office floor.
 //
 //   filter_bench [--points N] [--mls-points N] [--write FILE] [--only voxel|sor|radius|mls]
+//                [--ours-only 1]
 //
+// --ours-only 1 skips PCL (for profiling ours on a smaller N).
 // --write FILE also writes the cloud as binary PLY, for CloudCompare's command line
 // (tests/bench/filters/run.sh times it on the same file). Prints one row per filter: our
 // time, PCL's, the ratio, and both kept counts.
@@ -38,12 +40,20 @@ double lastCpu = 0;  // CPU seconds (both threads, user + system) of the last se
 
 // Wall seconds of f; its CPU seconds go to lastCpu (on a busy machine the wall figure of the
 // two-threaded side suffers more than the single-threaded one's; the CPU figure shows that).
+bool skipPeer = false;  // --ours-only: the PCL side is not run (0 s, 0 kept)
+
 double seconds(const std::function<void()>& f) {
   const double c0 = cpuSeconds();
   const auto t0 = Clock::now();
   f();
   lastCpu = cpuSeconds() - c0;
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// seconds(f) of a peer's run, or 0 when --ours-only skips it.
+double peer(const std::function<void()>& f) {
+  lastCpu = 0;
+  return skipPeer ? 0.0 : seconds(f);
 }
 
 // A 40 x 20 m floor of 5 x 5 m rooms, 3 m high: every point on the floor, the ceiling or a
@@ -102,6 +112,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--mls-points")) mlsN = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
     if (!std::strcmp(argv[i], "--only")) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--ours-only")) skipPeer = std::strcmp(argv[i + 1], "0") != 0;
   }
   std::printf("filter_bench: %zu points (noisy office floor), MLS on %zu; both cores for ours,\n"
               "PCL as it ships (single-threaded filters)\n",
@@ -121,7 +132,7 @@ int main(int argc, char** argv) {
     const double ours = seconds([&] { out = f::voxelFilter(cloud, 0.05); });
     const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
-    const double theirs = seconds([&] {
+    const double theirs = peer([&] {
       pcl::VoxelGrid<pcl::PointXYZ> vg;
       vg.setInputCloud(pc);
       vg.setLeafSize(0.05f, 0.05f, 0.05f);
@@ -135,7 +146,7 @@ int main(int argc, char** argv) {
     const double ours = seconds([&] { out = f::statisticalOutlierFilter(cloud, 16, 1.0); });
     const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
-    const double theirs = seconds([&] {
+    const double theirs = peer([&] {
       pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
       sor.setInputCloud(pc);
       sor.setMeanK(16);  // neighbours besides the point itself, as ours
@@ -150,7 +161,7 @@ int main(int argc, char** argv) {
     const double ours = seconds([&] { out = f::radiusOutlierFilter(cloud, 0.05, 8); });
     const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
-    const double theirs = seconds([&] {
+    const double theirs = peer([&] {
       pcl::RadiusOutlierRemoval<pcl::PointXYZ> ror;
       ror.setInputCloud(pc);
       ror.setRadiusSearch(0.05);
@@ -167,7 +178,7 @@ int main(int argc, char** argv) {
     const double ours = seconds([&] { out = f::mlsFilter(small, 0.1); });
     const double oursCpu = lastCpu;
     pcl::PointCloud<pcl::PointXYZ> pout;
-    const double theirs = seconds([&] {
+    const double theirs = peer([&] {
       pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> mls;
       mls.setInputCloud(psmall);
       mls.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
