@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -12,6 +13,7 @@
 #include <unordered_map>
 
 #include "core/Parallel.hpp"
+#include "spatial/KeyIndex.hpp"
 #include "spatial/PointGrid.hpp"
 #include "spatial/RadixSort.hpp"
 #include "spatial/VoxelKey.hpp"
@@ -42,9 +44,9 @@ struct CellSorted {
   }
 };
 
-// A cell size near the distance of the k-th neighbour, from a sample of k-nearest queries on a
-// first grid: then most queries end after the 27 cells around their own.
-float knnCell(const std::vector<Eigen::Vector3f>& p, std::size_t k) {
+// The `quantile` of the points' k-th neighbour distances (the median by default), from a
+// sample of k-nearest queries on a first grid: a cell size for k-nearest searches.
+float knnCell(const std::vector<Eigen::Vector3f>& p, std::size_t k, double quantile) {
   Eigen::Vector3f lo = p.front(), hi = p.front();
   for (const auto& q : p) {
     lo = lo.cwiseMin(q);
@@ -63,8 +65,186 @@ float knnCell(const std::vector<Eigen::Vector3f>& p, std::size_t k) {
     if (nn.size() == k + 1) kth.push_back(std::sqrt(nn.back().first));
   }
   if (kth.empty()) return std::max(guess, 1e-3f);
-  std::nth_element(kth.begin(), kth.begin() + static_cast<long>(kth.size() / 2), kth.end());
-  return std::max(kth[kth.size() / 2], 1e-4f);
+  const auto at = std::min(kth.size() - 1, static_cast<std::size_t>(quantile * double(kth.size())));
+  std::nth_element(kth.begin(), kth.begin() + static_cast<long>(at), kth.end());
+  return std::max(kth[at], 1e-4f);
+}
+
+// How far a cell's bounds as computed (corner = index * size, in float) may lie from where
+// voxelOf's rounding puts them, near q: a few float steps of q's coordinates and the size.
+float roundingSlack(const Eigen::Vector3f& q, float size) {
+  return (q.cwiseAbs().maxCoeff() + size) * 1e-6f + size * 1e-4f;
+}
+
+// The k smallest distances from q to the points of a cell-ordered grid other than `self`,
+// for the few queries whose k nearest lie beyond the 27 cells around them (stray points in
+// the air, sparse edges): the cells gathered in blocks of 8 x 8 x 8, shells of blocks visited
+// outwards, and a block or cell skipped when its box lies beyond the k-th distance found so
+// far. Empty air then costs one lookup per block, not one per cell.
+class FarNeighbours {
+ public:
+  static constexpr int kBlock = 8;
+
+  FarNeighbours(const spatial::PointGrid& grid, const std::vector<Eigen::Vector3f>& p)
+      : grid_(grid), p_(p), size_(grid.cell() * kBlock) {
+    std::vector<std::uint32_t> blockOf(grid.cellCount());
+    std::vector<std::uint32_t> count;
+    for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+      const Eigen::Vector3i b = blockOfCell(spatial::unpackVoxel(grid.cellKey(c)));
+      lo_ = c == 0 ? b : lo_.cwiseMin(b);
+      hi_ = c == 0 ? b : hi_.cwiseMax(b);
+      const auto [id, added] = blocks_.insert(spatial::packVoxel(b.x(), b.y(), b.z()));
+      if (added) count.push_back(0);
+      ++count[id];
+      blockOf[c] = id;
+    }
+    start_.assign(count.size() + 1, 0);
+    for (std::size_t b = 0; b < count.size(); ++b) start_[b + 1] = start_[b] + count[b];
+    cells_.resize(grid.cellCount());
+    std::vector<std::uint32_t> at(start_.begin(), start_.end() - 1);
+    for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+      cells_[at[blockOf[c]]++] = static_cast<std::uint32_t>(c);
+    }
+  }
+
+  // top: the k smallest squared distances, ascending (fewer when the cloud has fewer others).
+  void kSmallest(const Eigen::Vector3f& q, std::uint32_t self, std::size_t k,
+                 std::vector<float>& top) const {
+    top.clear();
+    const auto bound = [&] {
+      return top.size() < k ? std::numeric_limits<float>::infinity() : top.back();
+    };
+    // Squared distance from q to a box grown by the rounding of cell bounds, so that nothing
+    // near is skipped.
+    const float slack = roundingSlack(q, size_);
+    const auto boxDistance2 = [&](const Eigen::Array3f& lo, float side) {
+      const Eigen::Array3f d =
+          (lo - slack - q.array()).max(q.array() - (lo + side + slack)).max(0.0f);
+      return d.matrix().squaredNorm();
+    };
+    const auto visitBlock = [&](const Eigen::Vector3i& b) {
+      const std::uint32_t id = blocks_.find(spatial::packVoxel(b.x(), b.y(), b.z()));
+      if (id == spatial::KeyIndex::kNone) return;
+      if (boxDistance2(b.cast<float>().array() * size_, size_) > bound()) return;
+      const float h = grid_.cell();
+      for (std::uint32_t e = start_[id]; e < start_[id + 1]; ++e) {
+        const std::uint32_t c = cells_[e];
+        const Eigen::Vector3i v = spatial::unpackVoxel(grid_.cellKey(c));
+        if (boxDistance2(v.cast<float>().array() * h, h) > bound()) continue;
+        for (const std::uint32_t* i = grid_.cellBegin(c); i != grid_.cellEnd(c); ++i) {
+          if (*i == self) continue;
+          const float d2 = (p_[*i] - q).squaredNorm();
+          if (top.size() == k) {
+            if (!(d2 < top.back())) continue;
+            top.pop_back();
+          }
+          top.insert(std::upper_bound(top.begin(), top.end(), d2), d2);
+        }
+      }
+    };
+    const Eigen::Vector3i b0 = blockOfCell(grid_.cellOf(q));
+    const Eigen::Array3f inBlock = q.array() - b0.cast<float>().array() * size_;
+    const float toFace = std::max(0.0f, std::min(inBlock.minCoeff(), (size_ - inBlock).minCoeff()));
+    const int lastShell = (hi_ - b0).cwiseAbs().cwiseMax((lo_ - b0).cwiseAbs()).maxCoeff();
+    for (int s = 0; s <= lastShell; ++s) {
+      const double shellBlocks = std::pow(2.0 * s + 1.0, 3.0) - std::pow(2.0 * s - 1.0, 3.0);
+      if (shellBlocks > static_cast<double>(blocks_.size())) {  // fewer blocks left than a shell
+        for (const std::uint64_t key : blocks_.keys()) {
+          const Eigen::Vector3i b = spatial::unpackVoxel(key);
+          if ((b - b0).cwiseAbs().maxCoeff() >= s) visitBlock(b);
+        }
+        return;
+      }
+      for (int x = -s; x <= s; ++x) {
+        for (int y = -s; y <= s; ++y) {
+          const bool side = std::abs(x) == s || std::abs(y) == s;
+          for (int z = -s; z <= s; z += side || s == 0 ? 1 : 2 * s) {
+            visitBlock(b0 + Eigen::Vector3i(x, y, z));
+          }
+        }
+      }
+      // Every unvisited point lies at least this far from q.
+      const float reach = std::max(0.0f, static_cast<float>(s) * size_ + toFace - slack);
+      if (top.size() == k && top.back() <= reach * reach) return;
+    }
+  }
+
+ private:
+  static Eigen::Vector3i blockOfCell(const Eigen::Vector3i& v) {
+    const auto down = [](int a) { return a >= 0 ? a / kBlock : -((-a + kBlock - 1) / kBlock); };
+    return {down(v.x()), down(v.y()), down(v.z())};
+  }
+  const spatial::PointGrid& grid_;
+  const std::vector<Eigen::Vector3f>& p_;
+  float size_;
+  spatial::KeyIndex blocks_;
+  std::vector<std::uint32_t> start_, cells_;
+  Eigen::Vector3i lo_ = Eigen::Vector3i::Zero(), hi_ = Eigen::Vector3i::Zero();
+};
+
+// Points as three coordinate arrays, padded with far-away points to a multiple of 4, so that
+// squared distances to a point go four at a time.
+struct Coordinates {
+  std::vector<float> x, y, z;
+  std::size_t size = 0;  // without the padding
+  void clear() {
+    x.clear();
+    y.clear();
+    z.clear();
+    size = 0;
+  }
+  void append(const Eigen::Vector3f* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      x.push_back(p[i].x());
+      y.push_back(p[i].y());
+      z.push_back(p[i].z());
+    }
+    size += n;
+  }
+  void pad() {
+    constexpr float kFar = 1e30f;  // its squared distance is infinite
+    while (x.size() % 4) {
+      x.push_back(kFar);
+      y.push_back(kFar);
+      z.push_back(kFar);
+    }
+  }
+  // out[i] = squared distance of point i from q, rounded exactly as Eigen's
+  // (p - q).squaredNorm(): dx^2 + (dy^2 + dz^2). out holds x.size() floats.
+  void squaredDistances(const Eigen::Vector3f& q, float* out) const {
+    using V4 = float __attribute__((vector_size(16)));
+    const V4 qx = {q.x(), q.x(), q.x(), q.x()}, qy = {q.y(), q.y(), q.y(), q.y()},
+             qz = {q.z(), q.z(), q.z(), q.z()};
+    for (std::size_t i = 0; i < x.size(); i += 4) {
+      V4 a, b, c;
+      std::memcpy(&a, x.data() + i, sizeof a);
+      std::memcpy(&b, y.data() + i, sizeof b);
+      std::memcpy(&c, z.data() + i, sizeof c);
+      a -= qx;
+      b -= qy;
+      c -= qz;
+      const V4 d = a * a + (b * b + c * c);
+      std::memcpy(out + i, &d, sizeof d);
+    }
+  }
+};
+
+// Moves the k smallest of v[0, n) to v[0, k), ascending (k <= n): insertion into a sorted
+// front, each later value first compared with the largest kept (few get in: k is small).
+void smallestFirst(float* v, std::size_t n, std::size_t k) {
+  for (std::size_t i = 1; i < k; ++i) {
+    const float x = v[i];
+    std::size_t at = i;
+    for (; at > 0 && x < v[at - 1]; --at) v[at] = v[at - 1];
+    v[at] = x;
+  }
+  for (std::size_t i = k; i < n; ++i) {
+    const float x = v[i];
+    if (!(x < v[k - 1])) continue;
+    std::size_t at = k - 1;
+    for (; at > 0 && x < v[at - 1]; --at) v[at] = v[at - 1];
+    v[at] = x;
+  }
 }
 
 }  // namespace
@@ -321,24 +501,85 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
 PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma) {
   const std::size_t n = cloud.size();
   if (n <= static_cast<std::size_t>(k)) return cloud;  // too few points to judge any
-  const CellSorted sorted(cloud.positions, knnCell(cloud.positions, static_cast<std::size_t>(k)));
+  const auto kk = static_cast<std::size_t>(k);
+  // Cells as wide as the k-th neighbour distance of nearly every point (the 95th percentile):
+  // then the 27 cells around a point's own hold its k nearest unless it is in the last 5 %.
+  const CellSorted sorted(cloud.positions, knnCell(cloud.positions, kk, 0.95));
   const auto& p = sorted.points;
+  const spatial::PointGrid& grid = *sorted.grid;
+  const float h = grid.cell();
+  const FarNeighbours far(grid, p);
   std::vector<float> mean(n);
-  forBlocks(n, [&](std::size_t b, std::size_t e) {
-    std::vector<std::pair<float, Index>> nn;
-    for (std::size_t j = b; j < e; ++j) {
-      sorted.grid->kNearest(p[j], static_cast<std::size_t>(k) + 1,
-                            std::numeric_limits<float>::max(), nn);
-      double sum = 0;
-      int used = 0;
-      for (const auto& [d2, other] : nn) {
-        if (other == j || used == k) continue;  // the point itself is not its neighbour
-        sum += std::sqrt(static_cast<double>(d2));
-        ++used;
+  // Cell by cell: the points of the 27 cells around it are gathered once and every point of
+  // the cell takes its k nearest from them when the k-th is nearer than the gathered block's
+  // edge (any point outside lies further); else (an outlier, a sparse edge) the grid's own
+  // search answers. Either way the k smallest distances are the same numbers, summed nearest
+  // first, so the means are those of a whole-cloud search.
+  forBlocks(grid.cellCount(), [&](std::size_t cb, std::size_t ce) {
+    Coordinates near;
+    std::vector<float> d2, dist;
+    std::vector<float> top;
+    float guess2 = std::numeric_limits<float>::infinity();
+    for (std::size_t c = cb; c < ce; ++c) {
+      const Eigen::Vector3i v = spatial::unpackVoxel(grid.cellKey(c));
+      near.clear();
+      std::size_t own = 0;  // where the cell's own points start in `near`
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            const std::int64_t o = grid.findCell(v.x() + dx, v.y() + dy, v.z() + dz);
+            if (o < 0) continue;
+            if (dx == 0 && dy == 0 && dz == 0) own = near.size;
+            // In cell order a cell's points are p[first], p[first + 1], ...
+            near.append(p.data() + *grid.cellBegin(o),
+                        static_cast<std::size_t>(grid.cellEnd(o) - grid.cellBegin(o)));
+          }
+        }
       }
-      mean[sorted.original[j]] = used > 0 ? static_cast<float>(sum / used) : 0.0f;
+      near.pad();
+      dist.resize(near.x.size());
+      d2.resize(near.size);
+      for (const std::uint32_t* jp = grid.cellBegin(c); jp != grid.cellEnd(c); ++jp) {
+        const std::uint32_t j = *jp;
+        const Eigen::Vector3f q = p[j];
+        double sum = 0;
+        bool done = false;
+        // Every point outside the 27 cells is at least a cell plus q's distance to its own
+        // cell's nearest face away (less the rounding of the cell bounds): only the distances
+        // below that can be the k nearest, and they must be k or more.
+        const Eigen::Array3f inCell = q.array() - v.cast<float>().array() * h;
+        const float toFace = std::max(0.0f, std::min(inCell.minCoeff(), (h - inCell).minCoeff()));
+        const float reach = std::max(0.0f, h + toFace - roundingSlack(q, h));
+        const float reach2 = reach * reach;
+        const std::size_t self = own + static_cast<std::size_t>(jp - grid.cellBegin(c));
+        near.squaredDistances(q, dist.data());
+        // First only the distances below a guess from the last point's k-th (the points of a
+        // cell are alike), fewer to choose from; when fewer than k are below it, all below
+        // the reach. The k smallest are the same either way.
+        std::size_t m = 0;
+        for (const float limit : {std::min(reach2, guess2), reach2}) {
+          m = 0;
+          for (std::size_t t = 0; t < near.size; ++t) {  // branch-free: most are too far
+            const float e = dist[t];
+            d2[m] = e;
+            m += static_cast<std::size_t>(e < limit) & static_cast<std::size_t>(t != self);
+          }
+          if (m >= kk || !(limit < reach2)) break;
+        }
+        if (m >= kk) {
+          smallestFirst(d2.data(), m, kk);
+          for (std::size_t t = 0; t < kk; ++t) sum += std::sqrt(static_cast<double>(d2[t]));
+          guess2 = d2[kk - 1] * 1.5f;
+          done = true;
+        }
+        if (!done) {
+          far.kSmallest(q, j, kk, top);
+          for (const float dd : top) sum += std::sqrt(static_cast<double>(dd));
+        }
+        mean[sorted.original[j]] = static_cast<float>(sum / double(k));
+      }
     }
-  });
+  }, 64);
   double s = 0, s2 = 0;
   for (float m : mean) {
     s += m;
