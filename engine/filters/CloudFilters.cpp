@@ -679,39 +679,94 @@ PointCloud mlsFilter(const PointCloud& cloud, double radius, bool quadric) {
 
 PointCloud spacingFilter(const PointCloud& cloud, double spacing) {
   const std::size_t n = cloud.size();
+  if (n == 0) return cloud;
   const auto& p = cloud.positions;
-  const float inv = static_cast<float>(1.0 / spacing);
   const float s2 = static_cast<float>(spacing * spacing);
-  // Kept points by cell (cells of the spacing: a conflict lies in the 27 around a point),
-  // as linked lists through `next`.
-  std::unordered_map<std::uint64_t, Index> head;
-  head.reserve(n / 4 + 16);
-  std::vector<Index> next;
-  std::vector<Index> kept;
+  // Cells a hair wider than the spacing, so that a point's conflicts lie in the 27 cells
+  // around its own whatever the rounding of its cell. The grid sorts the points by cell once;
+  // the greedy pass in point order then looks at a neighbour cell only when it holds a kept
+  // point (a bit per cell of the box says which do), and finds its number from a bit per
+  // occupied cell of the box and a count of the bits before each word: cells are numbered
+  // in key order, x-major as the box's bits, so the count is the number. These few MB stay
+  // in cache where the grid's table would not.
+  const spatial::PointGrid grid(p, static_cast<float>(spacing * (1.0 + 1e-6)));
   constexpr Index kNone = std::numeric_limits<Index>::max();
+  std::vector<Index> cellOf(n);
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+  for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+    for (const std::uint32_t* i = grid.cellBegin(c); i != grid.cellEnd(c); ++i) {
+      cellOf[*i] = static_cast<Index>(c);
+    }
+    const Eigen::Vector3i v = spatial::unpackVoxel(grid.cellKey(c));
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  // The box grown by a cell each way, so a neighbour's bit needs no bounds test.
+  lo -= Eigen::Vector3i::Ones();
+  const Eigen::Array3d dims = (hi - lo).cast<double>().array() + 2.0;
+  const bool useBits = dims.prod() <= std::max(double(1 << 24), 16.0 * double(n));
+  const auto dy = static_cast<std::size_t>(dims.y()), dz = static_cast<std::size_t>(dims.z());
+  const std::size_t words = useBits ? static_cast<std::size_t>(dims.prod()) / 64 + 1 : 0;
+  std::vector<std::uint64_t> keptBits(words), cellBits(words);
+  std::vector<Index> before(words);  // occupied cells in the words before each
+  const auto bitOf = [&](const Eigen::Vector3i& v) {
+    return (static_cast<std::size_t>(v.x() - lo.x()) * dy + static_cast<std::size_t>(v.y() - lo.y())) *
+               dz + static_cast<std::size_t>(v.z() - lo.z());
+  };
+  if (useBits) {
+    for (std::size_t c = 0; c < grid.cellCount(); ++c) {
+      const std::size_t bit = bitOf(spatial::unpackVoxel(grid.cellKey(c)));
+      cellBits[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+    }
+    Index count = 0;
+    for (std::size_t w = 0; w < words; ++w) {
+      before[w] = count;
+      count += static_cast<Index>(__builtin_popcountll(cellBits[w]));
+    }
+  }
+  // Kept points by cell as linked lists through `next`, their positions beside them.
+  std::vector<Index> head(grid.cellCount(), kNone), next, kept;
+  std::vector<Eigen::Vector3f> keptAt;
+  const auto clashIn = [&](Index c, const Eigen::Vector3f& q) {
+    for (Index k = head[c]; k != kNone; k = next[k]) {
+      if ((keptAt[k] - q).squaredNorm() < s2) return true;
+    }
+    return false;
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3i c = spatial::voxelOf(p[i], inv);
-    bool clash = false;
-    for (int dx = -1; dx <= 1 && !clash; ++dx) {
-      for (int dy = -1; dy <= 1 && !clash; ++dy) {
-        for (int dz = -1; dz <= 1 && !clash; ++dz) {
-          const auto it = head.find(spatial::packVoxel(c.x() + dx, c.y() + dy, c.z() + dz));
-          if (it == head.end()) continue;
-          for (Index k = it->second; k != kNone; k = next[k]) {
-            if ((p[kept[k]] - p[i]).squaredNorm() < s2) {
-              clash = true;
-              break;
+    const Eigen::Vector3f& q = p[i];
+    const Index own = cellOf[i];
+    bool clash = clashIn(own, q);  // the likeliest place of a clash first
+    if (!clash) {
+      const Eigen::Vector3i v = spatial::unpackVoxel(grid.cellKey(own));
+      for (int dx = -1; dx <= 1 && !clash; ++dx) {
+        for (int dy2 = -1; dy2 <= 1 && !clash; ++dy2) {
+          for (int dz2 = -1; dz2 <= 1 && !clash; ++dz2) {
+            if (dx == 0 && dy2 == 0 && dz2 == 0) continue;
+            const Eigen::Vector3i u = v + Eigen::Vector3i(dx, dy2, dz2);
+            if (useBits) {
+              const std::size_t bit = bitOf(u);
+              if (!((keptBits[bit >> 6] >> (bit & 63)) & 1)) continue;
+              const std::uint64_t below = cellBits[bit >> 6] & ((std::uint64_t{1} << (bit & 63)) - 1);
+              clash = clashIn(before[bit >> 6] + static_cast<Index>(__builtin_popcountll(below)), q);
+              continue;
             }
+            const std::int64_t o = grid.findCell(u.x(), u.y(), u.z());
+            clash = o >= 0 && clashIn(static_cast<Index>(o), q);
           }
         }
       }
     }
     if (clash) continue;
-    const std::uint64_t key = spatial::packVoxel(c.x(), c.y(), c.z());
-    const auto it = head.find(key);
-    next.push_back(it == head.end() ? kNone : it->second);
-    head[key] = static_cast<Index>(kept.size());
+    next.push_back(head[own]);
+    head[own] = static_cast<Index>(kept.size());
     kept.push_back(static_cast<Index>(i));
+    keptAt.push_back(q);
+    if (useBits) {
+      const std::size_t bit = bitOf(spatial::unpackVoxel(grid.cellKey(own)));
+      keptBits[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+    }
   }
   return selectPoints(cloud, kept);
 }
