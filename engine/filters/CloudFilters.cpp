@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -375,21 +376,26 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
   const auto cellOf = [&](const Eigen::Vector3f& p) -> Eigen::Array3d {
     return ((p.cast<double>() + shift) / size).array().floor();
   };
+  const auto axisCell = [&](float x, int axis) {
+    return std::floor((double(x) + shift[axis]) / size);
+  };
+  // The box of cells from the box of the points: a point's cell along an axis never decreases
+  // with its coordinate (sums and quotients round monotonically), so the lowest and highest
+  // cells are those of the lowest and highest coordinates.
   constexpr std::size_t kHalves = 2;
   const std::size_t half = (n + 1) / 2;
-  std::array<Eigen::Array3d, kHalves> lo, hi;
+  std::array<Eigen::Vector3f, kHalves> lo, hi;
   parallelFor(kHalves, [&](std::size_t t) {
-    lo[t] = Eigen::Array3d::Constant(std::numeric_limits<double>::max());
-    hi[t] = -lo[t];
+    lo[t] = hi[t] = cloud.positions[std::min(n - 1, t * half)];
     for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
-      const Eigen::Array3d c = cellOf(cloud.positions[i]);
-      lo[t] = lo[t].min(c);
-      hi[t] = hi[t].max(c);
+      lo[t] = lo[t].cwiseMin(cloud.positions[i]);
+      hi[t] = hi[t].cwiseMax(cloud.positions[i]);
     }
   });
-  const Eigen::Array3d lowest = lo[0].min(lo[1]), span = hi[0].max(hi[1]) - lowest + 1.0;
+  const Eigen::Array3d lowest = cellOf(lo[0].cwiseMin(lo[1]));
+  const Eigen::Array3d span = cellOf(hi[0].cwiseMax(hi[1])) - lowest + 1.0;
   // Cells are numbered with the longest axis major; slabs across that axis split the points
-  // so that each slab's cells are sorted and summed in cache, both cores taking slabs. The
+  // so that each slab's cells are found and summed in cache, both cores taking slabs. The
   // output comes in cell-number order, each cell's points in index order (ties of the
   // nearest real point go to the lower index).
   int major = 0;
@@ -401,56 +407,90 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
     Eigen::Vector3f p;
     Index index;
   };
-  // Counting sort of the points into slabs: each half counts, then writes its part.
-  std::vector<std::array<std::size_t, kHalves>> count(slabsOf + 1, {0, 0});
-  const auto slabOf = [&](const Eigen::Vector3f& p) {
-    const double c = cellOf(p)[major] - lowest[major];
-    return std::min(slabsOf - 1, static_cast<std::size_t>(c / perSlab));
-  };
+  // Counting sort of the points into slabs: each half counts (noting each point's slab),
+  // then writes its part. Each half its own counters: halves sharing a cache line of
+  // counters would take it from each other on every point.
+  std::array<std::vector<std::size_t>, kHalves> count, cursor;
+  std::vector<std::uint16_t> slabOfPoint(n);  // slabsOf <= 1024
   parallelFor(kHalves, [&](std::size_t t) {
+    count[t].assign(slabsOf, 0);
     for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
-      ++count[slabOf(cloud.positions[i])][t];
+      const double c = axisCell(cloud.positions[i][major], major) - lowest[major];
+      const auto sl = std::min(slabsOf - 1, static_cast<std::size_t>(c / perSlab));
+      slabOfPoint[i] = static_cast<std::uint16_t>(sl);
+      ++count[t][sl];
     }
   });
   std::vector<std::size_t> slabStart(slabsOf + 1, 0);
-  std::vector<std::array<std::size_t, kHalves>> cursor(slabsOf);
+  for (auto& c : cursor) c.resize(slabsOf);
   std::size_t at = 0;
   for (std::size_t sl = 0; sl < slabsOf; ++sl) {
     slabStart[sl] = at;
     for (std::size_t t = 0; t < kHalves; ++t) {
-      cursor[sl][t] = at;
-      at += count[sl][t];
+      cursor[t][sl] = at;
+      at += count[t][sl];
     }
   }
   slabStart[slabsOf] = n;
-  std::vector<Record> records(n);
+  // Default-initialised (not zeroed): every record is written below.
+  std::unique_ptr<Record[]> records(new Record[n]);
   parallelFor(kHalves, [&](std::size_t t) {
     for (std::size_t i = t * half; i < std::min(n, (t + 1) * half); ++i) {
       const Eigen::Vector3f& p = cloud.positions[i];
-      records[cursor[slabOf(p)][t]++] = {p, static_cast<Index>(i)};
+      records[cursor[t][slabOfPoint[i]]++] = {p, static_cast<Index>(i)};
     }
   });
-  // Per slab: its points sorted by cell (radix sort of cell << 32 | record), then per cell
-  // the centroid and the real point nearest it.
+  std::vector<std::uint16_t>().swap(slabOfPoint);
+  // Per slab: each record's cell number within the slab, then per cell (in number order) the
+  // centroid of its records and the real point nearest it, its records taken in index order
+  // (the sums so in the same order whichever way the cells are found).
   std::vector<std::vector<Eigen::Vector3f>> centroids(slabsOf);
   std::vector<std::vector<Index>> nearests(slabsOf);
-  parallelFor(slabsOf, [&](std::size_t sl) {
-    const std::size_t b = slabStart[sl], e = slabStart[sl + 1];
-    if (b == e) return;
-    const double first = std::floor(double(sl) * perSlab);
-    const double width = std::ceil(double(sl + 1) * perSlab) - first + 1.0;
-    const double cellsHere = width * span[mid] * span[minor];
-    // Each record's cell number within the slab, and the records in cell order (stable: a
-    // cell's records stay in index order).
-    std::vector<std::uint64_t> number(e - b);
-    for (std::size_t k = b; k < e; ++k) {
-      const Eigen::Array3d c = cellOf(records[k].p) - lowest;
-      number[k - b] = static_cast<std::uint64_t>(((c[major] - first) * span[mid] + c[mid]) *
-                                                     span[minor] + c[minor]);
+  // A slab's cells in a dense array when it has few (a few MB per core at most): the records
+  // summed into their cells in one pass, no sort. Else the records radix-sorted by cell.
+  struct Dense {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::uint32_t count = 0, slot = 0;  // slot: the cell's place among the slab's used cells
+  };
+  struct Work {
+    std::vector<Dense> dense;
+    std::vector<std::uint64_t> number, used;
+    std::vector<float> best;
+  };
+  const auto denseSlab = [&](std::size_t sl, const Record* rec, std::size_t m, Work& w) {
+    std::vector<Dense>& dense = w.dense;
+    w.used.clear();
+    for (std::size_t k = 0; k < m; ++k) {
+      Dense& d = dense[w.number[k]];
+      if (d.count++ == 0) w.used.push_back(w.number[k]);
+      d.sum += rec[k].p.cast<double>();
     }
-    std::vector<std::uint32_t> sorted(e - b);
+    std::sort(w.used.begin(), w.used.end());
+    auto& centroid = centroids[sl];
+    auto& nearest = nearests[sl];
+    centroid.resize(w.used.size());
+    nearest.assign(w.used.size(), 0);
+    w.best.assign(w.used.size(), std::numeric_limits<float>::max());
+    for (std::size_t u = 0; u < w.used.size(); ++u) {
+      Dense& d = dense[w.used[u]];
+      d.slot = static_cast<std::uint32_t>(u);
+      centroid[u] = (d.sum / double(d.count)).cast<float>();
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t u = dense[w.number[k]].slot;
+      const float d2 = (rec[k].p - centroid[u]).squaredNorm();
+      if (d2 < w.best[u]) {
+        w.best[u] = d2;
+        nearest[u] = rec[k].index;
+      }
+    }
+    for (const std::uint64_t c : w.used) dense[c] = Dense{};
+  };
+  const auto sortedSlab = [&](std::size_t sl, const Record* rec, std::size_t m, double cellsHere,
+                              const std::vector<std::uint64_t>& number) {
+    std::vector<std::uint32_t> sorted(m);
     if (cellsHere < 4294967295.0) {
-      std::vector<std::uint64_t> words(e - b);
+      std::vector<std::uint64_t> words(m);
       for (std::size_t k = 0; k < words.size(); ++k) words[k] = number[k] << 32 | k;
       const int bits = std::max(1, static_cast<int>(std::ceil(std::log2(cellsHere + 1.0))));
       spatial::radixSortBits(words, 32, bits);
@@ -460,7 +500,6 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
       std::stable_sort(sorted.begin(), sorted.end(),
                        [&](std::uint32_t x, std::uint32_t y) { return number[x] < number[y]; });
     }
-    const Record* rec = records.data() + b;
     for (std::size_t r = 0; r < sorted.size();) {
       std::size_t end = r + 1;
       while (end < sorted.size() && number[sorted[end]] == number[sorted[r]]) ++end;
@@ -481,8 +520,33 @@ PointCloud voxelFilter(const PointCloud& cloud, double size, VoxelPoint point,
       nearests[sl].push_back(bestIndex);
       r = end;
     }
+  };
+  constexpr double kDenseCells = 1 << 17;
+  std::atomic<std::size_t> nextSlab{0};
+  parallelFor(kHalves, [&](std::size_t) {
+    Work w;
+    for (std::size_t sl = nextSlab++; sl < slabsOf; sl = nextSlab++) {
+      const std::size_t b = slabStart[sl], e = slabStart[sl + 1];
+      if (b == e) continue;
+      const double first = std::floor(double(sl) * perSlab);
+      const double width = std::ceil(double(sl + 1) * perSlab) - first + 1.0;
+      const double cellsHere = width * span[mid] * span[minor];
+      const Record* rec = records.get() + b;
+      w.number.resize(e - b);
+      for (std::size_t k = 0; k < e - b; ++k) {
+        const Eigen::Array3d c = cellOf(rec[k].p) - lowest;
+        w.number[k] = static_cast<std::uint64_t>(((c[major] - first) * span[mid] + c[mid]) *
+                                                     span[minor] + c[minor]);
+      }
+      if (cellsHere <= std::max(kDenseCells, 4.0 * double(e - b))) {
+        if (w.dense.size() < cellsHere) w.dense.resize(static_cast<std::size_t>(cellsHere));
+        denseSlab(sl, rec, e - b, w);
+      } else {
+        sortedSlab(sl, rec, e - b, cellsHere, w.number);
+      }
+    }
   });
-  std::vector<Record>().swap(records);
+  records.reset();
   std::size_t cells = 0;
   for (const auto& c : centroids) cells += c.size();
   std::vector<Eigen::Vector3f> centroid;
