@@ -109,9 +109,10 @@ class FarNeighbours {
   }
 
   // top: the k smallest squared distances, ascending (fewer when the cloud has fewer others).
-  void kSmallest(const Eigen::Vector3f& q, std::uint32_t self, std::size_t k,
-                 std::vector<float>& top) const {
-    top.clear();
+  // On entry top holds those of the points in the 27 cells around q's cell `own` (ascending,
+  // at most k): those cells are not visited again, and top's k-th bounds the search at once.
+  void kSmallest(const Eigen::Vector3f& q, const Eigen::Vector3i& own, std::uint32_t self,
+                 std::size_t k, std::vector<float>& top) const {
     const auto bound = [&] {
       return top.size() < k ? std::numeric_limits<float>::infinity() : top.back();
     };
@@ -131,6 +132,7 @@ class FarNeighbours {
       for (std::uint32_t e = start_[id]; e < start_[id + 1]; ++e) {
         const std::uint32_t c = cells_[e];
         const Eigen::Vector3i v = spatial::unpackVoxel(grid_.cellKey(c));
+        if ((v - own).cwiseAbs().maxCoeff() <= 1) continue;  // in top already
         if (boxDistance2(v.cast<float>().array() * h, h) > bound()) continue;
         for (const std::uint32_t* i = grid_.cellBegin(c); i != grid_.cellEnd(c); ++i) {
           if (*i == self) continue;
@@ -229,6 +231,32 @@ struct Coordinates {
     }
   }
 };
+
+// The k smallest of v[0, n) to out[0, k), ascending (k <= n; out holds k + 1: the rest land
+// in out[k]). Each value's place is the count of values before it (smaller, or equal and
+// earlier), four at a time: no branch on the data, which a sort of a few dozen values
+// mispredicts at nearly every step. v must hold +inf (or be readable) up to n rounded up to 4.
+void smallestByRank(const float* v, std::size_t n, std::size_t k, float* out) {
+  using V4 = float __attribute__((vector_size(16)));
+  using I4 = std::int32_t __attribute__((vector_size(16)));
+  const std::size_t n4 = (n + 3) & ~std::size_t{3};
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = v[i];
+    const V4 xv = {x, x, x, x};
+    const auto ii = static_cast<std::int32_t>(i);
+    const I4 iv = {ii, ii, ii, ii};
+    I4 jv = {0, 1, 2, 3};
+    I4 before = {0, 0, 0, 0};  // -1 per lane and value before x
+    for (std::size_t j = 0; j < n4; j += 4) {
+      V4 a;
+      std::memcpy(&a, v + j, sizeof a);
+      before += (a < xv) | ((a == xv) & (jv < iv));
+      jv += 4;
+    }
+    const auto rank = static_cast<std::size_t>(-(before[0] + before[1] + before[2] + before[3]));
+    out[std::min(rank, k)] = x;
+  }
+}
 
 // Moves the k smallest of v[0, n) to v[0, k), ascending (k <= n): insertion into a sorted
 // front, each later value first compared with the largest kept (few get in: k is small).
@@ -581,7 +609,7 @@ PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma
   // first, so the means are those of a whole-cloud search.
   forBlocks(grid.cellCount(), [&](std::size_t cb, std::size_t ce) {
     Coordinates near;
-    std::vector<float> d2, dist;
+    std::vector<float> d2, dist, smallest(kk + 1);
     std::vector<float> top;
     float guess2 = std::numeric_limits<float>::infinity();
     for (std::size_t c = cb; c < ce; ++c) {
@@ -602,7 +630,7 @@ PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma
       }
       near.pad();
       dist.resize(near.x.size());
-      d2.resize(near.size);
+      d2.resize(near.x.size());
       for (const std::uint32_t* jp = grid.cellBegin(c); jp != grid.cellEnd(c); ++jp) {
         const std::uint32_t j = *jp;
         const Eigen::Vector3f q = p[j];
@@ -631,13 +659,23 @@ PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma
           if (m >= kk || !(limit < reach2)) break;
         }
         if (m >= kk) {
-          smallestFirst(d2.data(), m, kk);
-          for (std::size_t t = 0; t < kk; ++t) sum += std::sqrt(static_cast<double>(d2[t]));
-          guess2 = d2[kk - 1] * 1.5f;
+          std::fill(d2.begin() + static_cast<long>(m), d2.begin() + static_cast<long>((m + 3) & ~std::size_t{3}),
+                    std::numeric_limits<float>::infinity());
+          smallestByRank(d2.data(), m, kk, smallest.data());
+          for (std::size_t t = 0; t < kk; ++t) sum += std::sqrt(static_cast<double>(smallest[t]));
+          guess2 = smallest[kk - 1] * 1.5f;
           done = true;
         }
         if (!done) {
-          far.kSmallest(q, j, kk, top);
+          // The k nearest of the 27 cells first (all of them), then the cells beyond.
+          m = 0;
+          for (std::size_t t = 0; t < near.size; ++t) {
+            d2[m] = dist[t];
+            m += static_cast<std::size_t>(t != self);
+          }
+          smallestFirst(d2.data(), m, std::min(m, kk));
+          top.assign(d2.begin(), d2.begin() + static_cast<long>(std::min(m, kk)));
+          far.kSmallest(q, v, j, kk, top);
           for (const float dd : top) sum += std::sqrt(static_cast<double>(dd));
         }
         mean[sorted.original[j]] = static_cast<float>(sum / double(k));

@@ -176,6 +176,68 @@ TEST(CloudFilters, StatisticalOutliersAreThoseOfABruteForceNeighbourSearch) {
   EXPECT_LT(out.size(), part.size());
 }
 
+TEST(CloudFilters, StatisticalOutlierMeansAreTheBruteForceMeansToTheBitAlsoFarFromSurfaces) {
+  // The corner with 300 points 1-3 m off its surfaces (their k nearest lie far beyond the
+  // cells around them: the filter's far search) and 50 exact duplicates (neighbours at 0 m).
+  // Every mean must be the brute force's to the bit (both sum the k distances nearest
+  // first in double), so the kept points are exactly the brute force's.
+  PointCloud part = corner();
+  ASSERT_GT(part.size(), 5000u);
+  Eigen::Vector3f lo = part.positions.front(), hi = lo;
+  for (const auto& p : part.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const std::size_t inPart = part.size();
+  for (int k = 0; k < 300; ++k) {
+    part.pushFrom(part, rng() % inPart);
+    const Eigen::Vector3f in = lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng)));
+    part.positions.back() = in + Eigen::Vector3f(0.0f, 0.0f, hi.z() - in.z() + 1.0f + 2.0f * u(rng));
+  }
+  for (int k = 0; k < 50; ++k) part.pushFrom(part, rng() % inPart);
+  const int k = 16;
+  const std::vector<float> means = bruteKnnMeans(part.positions, k);
+  double s = 0, s2 = 0;
+  for (float m : means) {
+    s += m;
+    s2 += double(m) * m;
+  }
+  const double mu = s / double(means.size());
+  const double limit = mu + std::sqrt((s2 - s * mu) / double(means.size() - 1));
+  std::vector<Eigen::Vector3f> want;
+  for (std::size_t i = 0; i < part.size(); ++i) {
+    if (means[i] <= limit) want.push_back(part.positions[i]);
+  }
+  const PointCloud out = statisticalOutlierFilter(part, k, 1.0);
+  ASSERT_EQ(out.size(), want.size()) << "of " << part.size();
+  EXPECT_TRUE(out.positions == want);
+  for (const auto& p : out.positions) EXPECT_LE(p.z(), hi.z());  // every far point dropped
+  // Limits halfway between two neighbouring means, from the far points' down to the cloud's
+  // mean: a point whose mean were off by half that gap would land on the wrong side.
+  std::vector<float> sorted = means;
+  std::sort(sorted.begin(), sorted.end());
+  const double sd = std::sqrt((s2 - s * mu) / double(means.size() - 1));
+  const auto above = static_cast<std::size_t>(
+      std::count_if(means.begin(), means.end(), [&](float m) { return m > mu; }));
+  ASSERT_GT(above, 100u);
+  int cuts = 0;
+  for (std::size_t t = 0; t < 60; ++t) {
+    const std::size_t at = sorted.size() - 2 - t * (above - 2) / 60;
+    if (!(sorted[at] < sorted[at + 1])) continue;
+    const double sigma = ((double(sorted[at]) + sorted[at + 1]) / 2.0 - mu) / sd;
+    if (sigma < 0) continue;
+    const double cut = mu + sigma * sd;
+    const auto kept = static_cast<std::size_t>(
+        std::count_if(means.begin(), means.end(), [&](float m) { return m <= cut; }));
+    EXPECT_EQ(statisticalOutlierFilter(part, k, sigma).size(), kept) << "sigma " << sigma;
+    ++cuts;
+  }
+  std::printf("%d limits between neighbouring means, %zu means above the mean\n", cuts, above);
+  EXPECT_GT(cuts, 40);
+}
+
 TEST(CloudFilters, StatisticalAndRadiusFiltersDropTheStrayPointsAndKeepTheWalls) {
   const Noisy& n = noisyLab();
   const spatial::PointGrid clean(lab().positions, 0.1f);
