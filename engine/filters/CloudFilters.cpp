@@ -3,8 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -659,7 +659,8 @@ PointCloud statisticalOutlierFilter(const PointCloud& cloud, int k, double sigma
           if (m >= kk || !(limit < reach2)) break;
         }
         if (m >= kk) {
-          std::fill(d2.begin() + static_cast<long>(m), d2.begin() + static_cast<long>((m + 3) & ~std::size_t{3}),
+          const auto padded = static_cast<long>((m + 3) & ~std::size_t{3});
+          std::fill(d2.begin() + static_cast<long>(m), d2.begin() + padded,
                     std::numeric_limits<float>::infinity());
           smallestByRank(d2.data(), m, kk, smallest.data());
           for (std::size_t t = 0; t < kk; ++t) sum += std::sqrt(static_cast<double>(smallest[t]));
@@ -813,8 +814,9 @@ PointCloud spacingFilter(const PointCloud& cloud, double spacing) {
   std::vector<std::uint64_t> keptBits(words), cellBits(words);
   std::vector<Index> before(words);  // occupied cells in the words before each
   const auto bitOf = [&](const Eigen::Vector3i& v) {
-    return (static_cast<std::size_t>(v.x() - lo.x()) * dy + static_cast<std::size_t>(v.y() - lo.y())) *
-               dz + static_cast<std::size_t>(v.z() - lo.z());
+    const Eigen::Vector3i u = v - lo;
+    return (static_cast<std::size_t>(u.x()) * dy + static_cast<std::size_t>(u.y())) * dz +
+           static_cast<std::size_t>(u.z());
   };
   if (useBits) {
     for (std::size_t c = 0; c < grid.cellCount(); ++c) {
@@ -850,8 +852,10 @@ PointCloud spacingFilter(const PointCloud& cloud, double spacing) {
             if (useBits) {
               const std::size_t bit = bitOf(u);
               if (!((keptBits[bit >> 6] >> (bit & 63)) & 1)) continue;
-              const std::uint64_t below = cellBits[bit >> 6] & ((std::uint64_t{1} << (bit & 63)) - 1);
-              clash = clashIn(before[bit >> 6] + static_cast<Index>(__builtin_popcountll(below)), q);
+              const std::uint64_t below =
+                  cellBits[bit >> 6] & ((std::uint64_t{1} << (bit & 63)) - 1);
+              const auto rank = static_cast<Index>(__builtin_popcountll(below));
+              clash = clashIn(before[bit >> 6] + rank, q);
               continue;
             }
             const std::int64_t o = grid.findCell(u.x(), u.y(), u.z());

@@ -194,7 +194,8 @@ TEST(CloudFilters, StatisticalOutlierMeansAreTheBruteForceMeansToTheBitAlsoFarFr
   for (int k = 0; k < 300; ++k) {
     part.pushFrom(part, rng() % inPart);
     const Eigen::Vector3f in = lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng)));
-    part.positions.back() = in + Eigen::Vector3f(0.0f, 0.0f, hi.z() - in.z() + 1.0f + 2.0f * u(rng));
+    const float up = hi.z() - in.z() + 1.0f + 2.0f * u(rng);  // 1-3 m above the top
+    part.positions.back() = in + Eigen::Vector3f(0.0f, 0.0f, up);
   }
   for (int k = 0; k < 50; ++k) part.pushFrom(part, rng() % inPart);
   const int k = 16;
