@@ -85,6 +85,20 @@ std::vector<float> bruteKnnMeans(const std::vector<Eigen::Vector3f>& p, int k) {
   return means;
 }
 
+// The k-nearest means' mean and sample standard deviation: SOR cuts at mean + sigma x sd.
+struct MeanSd {
+  double mean = 0, sd = 0;
+};
+MeanSd meanSd(const std::vector<float>& means) {
+  double s = 0, s2 = 0;
+  for (float m : means) {
+    s += m;
+    s2 += double(m) * m;
+  }
+  const double mu = s / double(means.size());
+  return {mu, std::sqrt((s2 - s * mu) / double(means.size() - 1))};
+}
+
 TEST(CloudFilters, VoxelCellsAreTheBruteForceCellsFromTheStatedGridOrigin) {
   const PointCloud& c = lab();
   ASSERT_GT(c.size(), 500000u);
@@ -161,13 +175,8 @@ TEST(CloudFilters, StatisticalOutliersAreThoseOfABruteForceNeighbourSearch) {
   const int k = 12;
   const double sigma = 1.0;
   const std::vector<float> means = bruteKnnMeans(part.positions, k);
-  double s = 0, s2 = 0;
-  for (float m : means) {
-    s += m;
-    s2 += double(m) * m;
-  }
-  const double mu = s / double(means.size());
-  const double limit = mu + sigma * std::sqrt((s2 - s * mu) / double(means.size() - 1));
+  const MeanSd stats = meanSd(means);
+  const double limit = stats.mean + sigma * stats.sd;
   std::size_t want = 0;
   for (float m : means) want += m <= limit;
   const PointCloud out = statisticalOutlierFilter(part, k, sigma);
@@ -200,13 +209,8 @@ TEST(CloudFilters, StatisticalOutlierMeansAreTheBruteForceMeansToTheBitAlsoFarFr
   for (int k = 0; k < 50; ++k) part.pushFrom(part, rng() % inPart);
   const int k = 16;
   const std::vector<float> means = bruteKnnMeans(part.positions, k);
-  double s = 0, s2 = 0;
-  for (float m : means) {
-    s += m;
-    s2 += double(m) * m;
-  }
-  const double mu = s / double(means.size());
-  const double limit = mu + std::sqrt((s2 - s * mu) / double(means.size() - 1));
+  const auto [mu, sd] = meanSd(means);
+  const double limit = mu + sd;
   std::vector<Eigen::Vector3f> want;
   for (std::size_t i = 0; i < part.size(); ++i) {
     if (means[i] <= limit) want.push_back(part.positions[i]);
@@ -219,7 +223,6 @@ TEST(CloudFilters, StatisticalOutlierMeansAreTheBruteForceMeansToTheBitAlsoFarFr
   // mean: a point whose mean were off by half that gap would land on the wrong side.
   std::vector<float> sorted = means;
   std::sort(sorted.begin(), sorted.end());
-  const double sd = std::sqrt((s2 - s * mu) / double(means.size() - 1));
   const auto above = static_cast<std::size_t>(
       std::count_if(means.begin(), means.end(), [&](float m) { return m > mu; }));
   ASSERT_GT(above, 100u);
