@@ -388,12 +388,23 @@ WallDraft singleWall(const Face& f, int index, const FloorPlanSettings& s) {
 }
 
 // The wall between two faces seen from opposite sides, `a`'s direction.
+// The distance behind face a to face b (seen from the other side), at the middle of their
+// overlap along a: faces a few tenths of a degree apart in direction are parallel enough to
+// pair, but 75 m from the origin their offsets differ by half a metre there.
+double thicknessBetween(const Face& a, const Face& b) {
+  const Eigen::Vector2d ub = b.u(), base = b.n * b.c;
+  double b0 = a.u().dot(base + ub * b.t0), b1 = a.u().dot(base + ub * b.t1);
+  if (b0 > b1) std::swap(b0, b1);
+  const double mid = (std::max(a.t0, b0) + std::min(a.t1, b1)) / 2;
+  const Eigen::Vector2d m = a.n * a.c + a.u() * mid;  // on a
+  return b.c - b.n.dot(m);
+}
+
 WallDraft pairWall(const Face& a, const Face& b, int ia, int ib) {
   WallDraft w;
   w.u = a.u();
-  const double cb = -b.c;  // b's line in a's normal: a.n . p = -b.c (b.n ~ -a.n)
-  w.thickness = a.c - cb;
-  w.p0 = a.n * ((a.c + cb) / 2);
+  w.thickness = thicknessBetween(a, b);
+  w.p0 = a.n * (a.c - w.thickness / 2);
   const Eigen::Vector2d ub = b.u();
   const Eigen::Vector2d base = b.n * b.c;
   const double b0 = w.u.dot(base + ub * b.t0), b1 = w.u.dot(base + ub * b.t1);
@@ -406,7 +417,9 @@ WallDraft pairWall(const Face& a, const Face& b, int ia, int ib) {
 // Merges `b` into `a` when they are the same wall (collinear, overlapping or touching).
 bool mergeInto(WallDraft& a, const WallDraft& b, const FloorPlanSettings& s) {
   if (std::abs(a.u.dot(b.u)) < cosDeg(s.parallelDeg)) return false;
-  const double offset = a.n().dot(b.p0 - a.p0);
+  // Offsets at b's middle (not at the feet of the axes: see thicknessBetween).
+  const Eigen::Vector2d bMid = b.at((b.s0 + b.s1) / 2);
+  const double offset = a.n().dot(bMid - a.p0);
   const bool sameThickness = std::abs(a.thickness - b.thickness) < 0.03;
   const double tol = std::max(0.03, 0.25 * std::min(a.thickness, b.thickness));
   // An assumed wall on a measured one's face line, seen from the same side (an assumed
@@ -416,7 +429,7 @@ bool mergeInto(WallDraft& a, const WallDraft& b, const FloorPlanSettings& s) {
     const WallDraft& m = a.assumed ? b : a;
     const WallDraft& x = a.assumed ? a : b;
     const double side = m.n().dot(x.n()) > 0 ? 1.0 : -1.0;
-    const double off = m.n().dot(x.p0 - m.p0);
+    const double off = m.n().dot(x.at((x.s0 + x.s1) / 2) - m.p0);
     faceOffset = std::abs(off + side * x.thickness / 2 - side * m.thickness / 2);
   }
   if (a.assumed && b.assumed && a.n().dot(b.n()) < 0) return false;  // opposite faces
@@ -507,7 +520,7 @@ std::vector<WallDraft> wallsFromFaces(const std::vector<Face>& faces, const Floo
       const Face& a = faces[i];
       const Face& b = faces[j];
       if (a.n.dot(b.n) > -parallel) continue;  // seen from opposite sides
-      const double thickness = a.c + b.c;      // b behind a: a.n . p = -b.c on b
+      const double thickness = thicknessBetween(a, b);
       if (thickness < s.minThickness || thickness > s.maxThickness) continue;
       const double ov = overlap(a, b);
       if (ov < std::min(0.5, 0.5 * std::min(a.length(), b.length()))) continue;

@@ -119,7 +119,7 @@ void checkRooms(const Outcome& o, const std::vector<RoomTruth>& rooms, double sh
 }
 
 // Every opening of the scene found with its width, height and sill within `tol`, of its kind,
-// and no opening the scene lacks; both-face walls' thickness within 2.5 cm.
+// and no opening the scene lacks; both-face walls' thickness within 2 cm.
 void checkOpenings(const Outcome& o, double tol) {
   const auto score = test::scorePlan(o.plan, o.scene);
   std::size_t found = 0;
@@ -148,9 +148,9 @@ void checkOpenings(const Outcome& o, double tol) {
     EXPECT_LE(std::abs(s.dSill), tol) << s.what;
   }
   EXPECT_EQ(score.falseOpenings, 0u);
-  // The issue asks 2 cm; corridor-55m's 0.49 m wall measures 0.469 (its room side is seen
-  // through one entrance only, registered 2 cm off): 2.5 cm.
-  EXPECT_LE(score.worstThickness, 0.025);
+  // The issue's 2 cm (measured: 3.5 mm on corridor-55m's 0.49 m wall; 1.9 cm when the
+  // thickness was taken at the origin instead of along the faces' overlap).
+  EXPECT_LE(score.worstThickness, 0.02);
 }
 
 TEST(FloorPlanThroughSlam, Lab13m) {
